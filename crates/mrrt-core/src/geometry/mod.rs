@@ -1,0 +1,42 @@
+//! Plane geometry: points, segments, axis-aligned boxes, disks and quadratic Bézier pieces,
+//! with the exact closest-distance queries the collision layer is built on.
+
+mod aabb;
+mod bezier;
+mod point;
+mod segment;
+
+pub use aabb::Aabb;
+pub use bezier::QuadBezier;
+pub use point::Point;
+pub use segment::Segment;
+
+/// The one float type of the crate.
+pub type Real = f64;
+
+/// A closed disk: the robot (a point after inflation) may touch its boundary but not enter it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Disk {
+    /// Centre, metres.
+    pub center: Point,
+    /// Radius, metres (> 0).
+    pub radius: Real,
+}
+
+impl Disk {
+    /// A disk from centre and radius.
+    pub fn new(center: Point, radius: Real) -> Self {
+        Self { center, radius }
+    }
+    /// The bounding box of the disk.
+    pub fn aabb(&self) -> Aabb {
+        Aabb::new(
+            Point::new(self.center.x - self.radius, self.center.y - self.radius),
+            Point::new(self.center.x + self.radius, self.center.y + self.radius),
+        )
+    }
+    /// Area, square metres.
+    pub fn area(&self) -> Real {
+        std::f64::consts::PI * self.radius * self.radius
+    }
+}

@@ -1,0 +1,18 @@
+//! # mrrt-core
+//!
+//! The M-RRT path planner of Tang, Ma and Xue (2024) for mobile robots and mobile sensor
+//! nodes: a search corridor sized from obstacle coverage density, RRT restricted to it and
+//! widened on failure, greedy node deletion, and quadratic-Bézier smoothing with a guaranteed
+//! turning radius. Pure Rust; the Python package binds it through `mrrt-py`.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod geometry;
+pub mod path;
+pub mod sampling;
+pub mod world;
+
+pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
+pub use path::Piece;
+pub use sampling::{Corridor, Rng};
+pub use world::{CollisionChecker, DiskWorld, Scenario, ScenarioError, World};

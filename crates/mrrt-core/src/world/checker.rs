@@ -1,0 +1,118 @@
+use crate::geometry::{Aabb, Point, QuadBezier, Real};
+use crate::path::Piece;
+use std::cell::Cell;
+
+/// A closed interval `[lo, hi]` of signed offsets across a line, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: Real,
+    /// Upper end.
+    pub hi: Real,
+}
+
+/// The one collision interface of the planners and of post-processing.
+///
+/// The robot has already been shrunk to a point (obstacles are inflated by its radius, and the
+/// workspace is deflated by it), so every query is about a point, a segment or a curve. Free
+/// means "touches no obstacle interior and stays inside [`bounds`](Self::bounds)": touching an
+/// inflated boundary is allowed, as a tangent path must be. A new kind of obstacle (polygons,
+/// an occupancy grid) is a new implementation of this trait; the planners do not change.
+pub trait CollisionChecker {
+    /// Where the point robot may be: the workspace deflated by the robot radius.
+    fn bounds(&self) -> Aabb;
+    /// Whether `p` is free.
+    fn point_free(&self, p: Point) -> bool;
+    /// Whether the whole segment `a`–`b` is free (exact, not sampled).
+    fn segment_free(&self, a: Point, b: Point) -> bool;
+    /// Whether the whole quadratic Bézier piece is free (exact closest distance, not sampled).
+    fn bezier_free(&self, q: &QuadBezier) -> bool;
+    /// Distance from `p` to the nearest obstacle boundary or workspace edge (negative inside an
+    /// obstacle or outside the bounds).
+    fn clearance(&self, p: Point) -> Real;
+    /// The obstacles that meet the segment `a`–`b`, each as the interval of signed offsets it
+    /// covers across the line `a`→`b` (positive to the left). With `merge_touching`, obstacles
+    /// that overlap each other are merged first, so a wall of overlapping disks counts as one.
+    fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval>;
+    /// The area the obstacles cover, square metres, as Eq. 1 counts it (each obstacle once).
+    fn obstacle_area(&self) -> Real;
+
+    /// Whether a path piece is free.
+    fn piece_free(&self, piece: &Piece) -> bool {
+        match piece {
+            Piece::Line { a, b } => self.segment_free(*a, *b),
+            Piece::QuadBezier(q) => self.bezier_free(q),
+        }
+    }
+}
+
+impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
+    fn bounds(&self) -> Aabb {
+        (**self).bounds()
+    }
+    fn point_free(&self, p: Point) -> bool {
+        (**self).point_free(p)
+    }
+    fn segment_free(&self, a: Point, b: Point) -> bool {
+        (**self).segment_free(a, b)
+    }
+    fn bezier_free(&self, q: &QuadBezier) -> bool {
+        (**self).bezier_free(q)
+    }
+    fn clearance(&self, p: Point) -> Real {
+        (**self).clearance(p)
+    }
+    fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
+        (**self).crossing_extents(a, b, merge_touching)
+    }
+    fn obstacle_area(&self) -> Real {
+        (**self).obstacle_area()
+    }
+}
+
+/// A checker that counts the queries made through it (the `collision_checks` statistic).
+pub struct Counting<C> {
+    inner: C,
+    count: Cell<u64>,
+}
+
+impl<C: CollisionChecker> Counting<C> {
+    /// Wrap `inner`, starting the count at zero.
+    pub fn new(inner: C) -> Self {
+        Self { inner, count: Cell::new(0) }
+    }
+    /// The number of point, segment and curve queries so far.
+    pub fn count(&self) -> u64 {
+        self.count.get()
+    }
+    fn bump(&self) {
+        self.count.set(self.count.get() + 1);
+    }
+}
+
+impl<C: CollisionChecker> CollisionChecker for Counting<C> {
+    fn bounds(&self) -> Aabb {
+        self.inner.bounds()
+    }
+    fn point_free(&self, p: Point) -> bool {
+        self.bump();
+        self.inner.point_free(p)
+    }
+    fn segment_free(&self, a: Point, b: Point) -> bool {
+        self.bump();
+        self.inner.segment_free(a, b)
+    }
+    fn bezier_free(&self, q: &QuadBezier) -> bool {
+        self.bump();
+        self.inner.bezier_free(q)
+    }
+    fn clearance(&self, p: Point) -> Real {
+        self.inner.clearance(p)
+    }
+    fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
+        self.inner.crossing_extents(a, b, merge_touching)
+    }
+    fn obstacle_area(&self) -> Real {
+        self.inner.obstacle_area()
+    }
+}

@@ -1,0 +1,273 @@
+use super::checker::{CollisionChecker, Interval};
+use super::grid::Grid;
+use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
+use std::ops::ControlFlow;
+
+/// Free space among closed disks inside a rectangle, with a grid index.
+///
+/// The disks are the *inflated* obstacles (each grown by the robot radius) and `bounds` is the
+/// region the point robot may occupy. Point and segment queries cost O(cells crossed × disks per
+/// cell); nothing scans the whole obstacle list.
+pub struct DiskWorld {
+    bounds: Aabb,
+    disks: Vec<Disk>,
+    grid: Grid,
+    area: Real,
+}
+
+impl DiskWorld {
+    /// A world of `disks` (already inflated) in which the point robot must stay in `bounds`.
+    /// `obstacle_area` is the area Eq. 1 counts (the raw, un-inflated obstacles).
+    pub fn new(bounds: Aabb, disks: Vec<Disk>, obstacle_area: Real) -> Self {
+        let grid = Grid::build(bounds, &disks);
+        Self { bounds, disks, grid, area: obstacle_area }
+    }
+
+    /// The inflated disks, in the order given.
+    pub fn disks(&self) -> &[Disk] {
+        &self.disks
+    }
+
+    /// The grid's cell side, metres.
+    pub fn cell_size(&self) -> Real {
+        self.grid.cell_size()
+    }
+
+    fn any_in_segment(&self, a: Point, b: Point) -> bool {
+        let s = Segment::new(a, b);
+        self.grid
+            .visit_segment(a, b, |id| {
+                let d = &self.disks[id as usize];
+                if s.dist2_to_point(d.center) < d.radius * d.radius {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_break()
+    }
+
+    /// Ids of the disks that meet the segment (each once).
+    fn ids_on_segment(&self, a: Point, b: Point) -> Vec<u32> {
+        let s = Segment::new(a, b);
+        let mut out = Vec::new();
+        let _ = self.grid.visit_segment(a, b, |id| {
+            let d = &self.disks[id as usize];
+            if s.dist2_to_point(d.center) < d.radius * d.radius {
+                out.push(id);
+            }
+            ControlFlow::Continue(())
+        });
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The disks that overlap disk `id` (sharing interior points).
+    fn neighbours(&self, id: u32, out: &mut Vec<u32>) {
+        let d = self.disks[id as usize];
+        let _ = self.grid.visit_box(&d.aabb(), |j| {
+            if j != id {
+                let e = &self.disks[j as usize];
+                let r = d.radius + e.radius;
+                if d.center.dist2(e.center) < r * r {
+                    out.push(j);
+                }
+            }
+            ControlFlow::Continue(())
+        });
+    }
+}
+
+impl CollisionChecker for DiskWorld {
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn point_free(&self, p: Point) -> bool {
+        if !self.bounds.contains(p) {
+            return false;
+        }
+        let b = Aabb::new(p, p);
+        self.grid
+            .visit_box(&b, |id| {
+                let d = &self.disks[id as usize];
+                if p.dist2(d.center) < d.radius * d.radius {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
+    }
+
+    fn segment_free(&self, a: Point, b: Point) -> bool {
+        // The bounds are convex: both ends inside means the whole segment is.
+        self.bounds.contains(a) && self.bounds.contains(b) && !self.any_in_segment(a, b)
+    }
+
+    fn bezier_free(&self, q: &QuadBezier) -> bool {
+        let bx = q.aabb();
+        if !(self.bounds.contains(bx.min) && self.bounds.contains(bx.max)) {
+            return false;
+        }
+        self.grid
+            .visit_box(&bx, |id| {
+                let d = &self.disks[id as usize];
+                // Cheap reject: the curve lies in its box.
+                let c = d.center;
+                let dx = (bx.min.x - c.x).max(0.0).max(c.x - bx.max.x);
+                let dy = (bx.min.y - c.y).max(0.0).max(c.y - bx.max.y);
+                if dx * dx + dy * dy >= d.radius * d.radius {
+                    return ControlFlow::Continue(());
+                }
+                if q.closest_param(c).1 < d.radius * d.radius {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
+    }
+
+    fn clearance(&self, p: Point) -> Real {
+        let b = self.bounds;
+        let wall = (p.x - b.min.x).min(b.max.x - p.x).min(p.y - b.min.y).min(b.max.y - p.y);
+        if wall < 0.0 {
+            return wall;
+        }
+        let mut best = wall;
+        self.grid.visit_rings(p, |ids, reach| {
+            for &id in ids {
+                let d = &self.disks[id as usize];
+                best = best.min(p.dist(d.center) - d.radius);
+            }
+            if ids.is_empty() && best <= reach {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        best
+    }
+
+    fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
+        let Some(dir) = (b - a).normalized() else { return Vec::new() };
+        let normal = dir.perp();
+        let extent = |d: &Disk| {
+            let v = (d.center - a).dot(normal);
+            Interval { lo: v - d.radius, hi: v + d.radius }
+        };
+        let hits = self.ids_on_segment(a, b);
+        if !merge_touching {
+            return hits.iter().map(|&id| extent(&self.disks[id as usize])).collect();
+        }
+        // Flood each hit's cluster of mutually overlapping disks; a cluster counts once.
+        let mut cluster_of: std::collections::HashMap<u32, usize> = Default::default();
+        let mut out: Vec<Interval> = Vec::new();
+        let mut stack = Vec::new();
+        let mut nb = Vec::new();
+        for &h in &hits {
+            if cluster_of.contains_key(&h) {
+                continue;
+            }
+            let k = out.len();
+            let mut iv = extent(&self.disks[h as usize]);
+            cluster_of.insert(h, k);
+            stack.push(h);
+            while let Some(id) = stack.pop() {
+                nb.clear();
+                self.neighbours(id, &mut nb);
+                for &j in &nb {
+                    if let std::collections::hash_map::Entry::Vacant(e) = cluster_of.entry(j) {
+                        e.insert(k);
+                        let ej = extent(&self.disks[j as usize]);
+                        iv.lo = iv.lo.min(ej.lo);
+                        iv.hi = iv.hi.max(ej.hi);
+                        stack.push(j);
+                    }
+                }
+            }
+            out.push(iv);
+        }
+        out
+    }
+
+    fn obstacle_area(&self) -> Real {
+        self.area
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> Real {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 11) as Real / (1u64 << 53) as Real
+        }
+    }
+
+    fn random_world(seed: u64, n: usize) -> DiskWorld {
+        let mut r = Lcg(seed);
+        let disks = (0..n)
+            .map(|_| Disk::new(Point::new(r.next() * 100.0, r.next() * 100.0), 0.2 + r.next() * 4.0))
+            .collect();
+        DiskWorld::new(Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0)), disks, 0.0)
+    }
+
+    // The index against a linear scan over every disk (the kiddo habit: 1,000+ random queries).
+    #[test]
+    fn index_matches_brute_force() {
+        for (seed, n) in [(1u64, 0usize), (2, 1), (3, 40), (4, 400), (5, 3000)] {
+            let w = random_world(seed, n);
+            let mut r = Lcg(seed + 100);
+            for _ in 0..1500 {
+                let a = Point::new(r.next() * 100.0, r.next() * 100.0);
+                let len = if r.next() < 0.5 { 3.0 } else { 80.0 };
+                let ang = r.next() * std::f64::consts::TAU;
+                let b = a + Point::new(ang.cos(), ang.sin()) * (len * r.next());
+                let b = Point::new(b.x.clamp(0.0, 100.0), b.y.clamp(0.0, 100.0));
+                let s = Segment::new(a, b);
+                let brute_seg = w.disks.iter().all(|d| s.dist_to_point(d.center) >= d.radius);
+                assert_eq!(w.segment_free(a, b), brute_seg, "seed {seed} segment {a:?} {b:?}");
+                let brute_pt = w.disks.iter().all(|d| a.dist(d.center) >= d.radius);
+                assert_eq!(w.point_free(a), brute_pt);
+                let c = a.lerp(b, 0.5) + Point::new(r.next() - 0.5, r.next() - 0.5) * 6.0;
+                let q = QuadBezier::new(a, c, b);
+                if w.bounds().contains(q.aabb().min) && w.bounds().contains(q.aabb().max) {
+                    let brute_q = w.disks.iter().all(|d| q.dist_to_point(d.center) >= d.radius);
+                    assert_eq!(w.bezier_free(&q), brute_q);
+                }
+                let brute_cl = w
+                    .disks
+                    .iter()
+                    .map(|d| a.dist(d.center) - d.radius)
+                    .fold(a.x.min(100.0 - a.x).min(a.y).min(100.0 - a.y), Real::min);
+                assert!((w.clearance(a) - brute_cl).abs() < 1e-9, "clearance at {a:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn merged_extents_cover_a_wall() {
+        // Three overlapping disks straddling the x axis form one wall from y = -1 to y = 9.
+        let disks = vec![
+            Disk::new(Point::new(5.0, 0.0), 1.0),
+            Disk::new(Point::new(5.0, 1.8), 1.0),
+            Disk::new(Point::new(5.0, 8.0), 1.0),
+            Disk::new(Point::new(5.0, 3.6), 1.0),
+            Disk::new(Point::new(5.0, 5.4), 1.0),
+            Disk::new(Point::new(5.0, 7.2), 1.0),
+        ];
+        let w = DiskWorld::new(Aabb::new(Point::new(0.0, -10.0), Point::new(10.0, 10.0)), disks, 0.0);
+        let single = w.crossing_extents(Point::new(0.0, 0.0), Point::new(10.0, 0.0), false);
+        assert_eq!(single.len(), 1);
+        assert!((single[0].lo + 1.0).abs() < 1e-12 && (single[0].hi - 1.0).abs() < 1e-12);
+        let merged = w.crossing_extents(Point::new(0.0, 0.0), Point::new(10.0, 0.0), true);
+        assert_eq!(merged.len(), 1);
+        assert!((merged[0].lo + 1.0).abs() < 1e-12 && (merged[0].hi - 9.0).abs() < 1e-12);
+    }
+}

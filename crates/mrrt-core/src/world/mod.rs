@@ -1,0 +1,15 @@
+//! The world the robot plans in: the collision interface every planner and post-processing
+//! step talks to, the disk world of the paper's §3 with its spatial index, and the scenario
+//! file that describes it.
+
+mod checker;
+mod disks;
+mod grid;
+mod scenario;
+
+pub use checker::{CollisionChecker, Counting, Interval};
+pub use disks::DiskWorld;
+pub use scenario::{
+    NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World, DEFAULT_MOBILE_RADIUS,
+    DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
+};

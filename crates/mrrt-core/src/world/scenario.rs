@@ -1,0 +1,348 @@
+//! The scenario file (`mrrt-scenario/1`) and the world built from it.
+
+use super::checker::CollisionChecker;
+use super::disks::DiskWorld;
+use crate::geometry::{Aabb, Disk, Point, Real};
+use serde::{Deserialize, Serialize};
+
+/// The `format` string of a scenario file.
+pub const SCENARIO_FORMAT: &str = "mrrt-scenario/1";
+/// Radius of a static sensor node, metres, when the file gives none (the paper's §4: r = 0.1).
+pub const DEFAULT_STATIC_RADIUS: Real = 0.1;
+/// Radius of a mobile node (and of the robot), metres, when the file gives none (§4: R = 0.2).
+pub const DEFAULT_MOBILE_RADIUS: Real = 0.2;
+
+/// A problem: the workspace, its obstacles and nodes, the robot, start and goal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Always `"mrrt-scenario/1"`.
+    pub format: String,
+    /// Optional human-readable name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// `[xmin, ymin, xmax, ymax]`, metres.
+    pub bounds: [Real; 4],
+    /// The robot; defaults to a mobile node of radius 0.2 m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot: Option<RobotSpec>,
+    /// Obstacles (un-inflated).
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Static sensor nodes: obstacles too (assumption 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_nodes: Option<NodeSet>,
+    /// The other mobile nodes: obstacles too (assumption 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mobile_nodes: Option<NodeSet>,
+    /// Start, metres.
+    pub start: Point,
+    /// Goal, metres.
+    pub goal: Point,
+}
+
+/// The robot: its radius and its turning limit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Radius, metres (>= 0; 0 is a point robot). Default 0.2.
+    #[serde(default = "default_mobile_radius")]
+    pub radius: Real,
+    /// Forward speed v, m/s (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<Real>,
+    /// Largest angular speed U_max, rad/s (> 0). With `speed`, gives R_min = v / U_max (Eq. 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_angular_speed: Option<Real>,
+    /// Smallest turning radius R_min, metres (> 0), given directly instead of by Eq. 10.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_turn_radius: Option<Real>,
+}
+
+fn default_mobile_radius() -> Real {
+    DEFAULT_MOBILE_RADIUS
+}
+fn default_static_radius() -> Real {
+    DEFAULT_STATIC_RADIUS
+}
+
+/// An obstacle in the scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A circle.
+    Circle {
+        /// Centre, metres.
+        center: Point,
+        /// Radius, metres (> 0).
+        radius: Real,
+    },
+}
+
+/// A set of equal nodes (static sensors or mobile nodes).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeSet {
+    /// Node radius, metres (> 0).
+    #[serde(default = "default_static_radius")]
+    pub radius: Real,
+    /// Node positions, metres.
+    #[serde(default)]
+    pub positions: Vec<Point>,
+}
+
+/// A bad scenario: which field, and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct ScenarioError {
+    /// The field, as a path (`obstacles[3].radius`).
+    pub field: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl ScenarioError {
+    /// An error about `field`.
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { field: field.into(), message: message.into() }
+    }
+}
+
+fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(field, format!("must be a finite number, got {v}")))
+    }
+}
+fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(field, format!("must be > 0, got {v}")))
+    }
+}
+fn finite_point(field: &str, p: Point) -> Result<(), ScenarioError> {
+    finite(&format!("{field}[0]"), p.x)?;
+    finite(&format!("{field}[1]"), p.y)
+}
+
+impl Scenario {
+    /// Parse a scenario from JSON text, naming the field of any error.
+    pub fn from_json_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let field = if path == "." { "scenario".to_string() } else { path };
+            ScenarioError::new(field, inner.to_string())
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The robot radius, metres.
+    pub fn robot_radius(&self) -> Real {
+        self.robot.as_ref().map_or(DEFAULT_MOBILE_RADIUS, |r| r.radius)
+    }
+
+    /// The static-node radius in force, metres.
+    pub fn static_radius(&self) -> Real {
+        self.static_nodes.as_ref().map_or(DEFAULT_STATIC_RADIUS, |s| s.radius)
+    }
+
+    /// The smallest turning radius R_min, metres: given, or v / U_max (Eq. 10), or by default
+    /// R_move + R_static (the radius the paper's §3.5 turns on).
+    pub fn min_turn_radius(&self) -> Real {
+        if let Some(r) = &self.robot {
+            if let Some(m) = r.min_turn_radius {
+                return m;
+            }
+            if let (Some(v), Some(u)) = (r.speed, r.max_angular_speed) {
+                return v / u;
+            }
+        }
+        self.robot_radius() + self.static_radius()
+    }
+
+    /// The workspace rectangle.
+    pub fn workspace(&self) -> Aabb {
+        let [x0, y0, x1, y1] = self.bounds;
+        Aabb::new(Point::new(x0, y0), Point::new(x1, y1))
+    }
+
+    /// Check every number and every relation the planners rely on; the first problem found is
+    /// returned, naming its field.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        if self.format != SCENARIO_FORMAT {
+            return Err(ScenarioError::new("format", format!("must be \"{SCENARIO_FORMAT}\", got {:?}", self.format)));
+        }
+        for (i, v) in self.bounds.iter().enumerate() {
+            finite(&format!("bounds[{i}]"), *v)?;
+        }
+        let [x0, y0, x1, y1] = self.bounds;
+        if x1 <= x0 || y1 <= y0 {
+            return Err(ScenarioError::new(
+                "bounds",
+                format!("must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax, got {:?}", self.bounds),
+            ));
+        }
+        if let Some(r) = &self.robot {
+            finite("robot.radius", r.radius)?;
+            if r.radius < 0.0 {
+                return Err(ScenarioError::new("robot.radius", format!("must be >= 0 (0 is a point robot), got {}", r.radius)));
+            }
+            if let Some(v) = r.speed {
+                positive("robot.speed", v)?;
+            }
+            if let Some(u) = r.max_angular_speed {
+                positive("robot.max_angular_speed", u)?;
+            }
+            if let Some(m) = r.min_turn_radius {
+                positive("robot.min_turn_radius", m)?;
+                if r.max_angular_speed.is_some() {
+                    return Err(ScenarioError::new(
+                        "robot.min_turn_radius",
+                        "give either min_turn_radius or speed with max_angular_speed (Eq. 10), not both",
+                    ));
+                }
+            }
+            if r.max_angular_speed.is_some() && r.speed.is_none() {
+                return Err(ScenarioError::new("robot.speed", "is needed with max_angular_speed (R_min = speed / max_angular_speed)"));
+            }
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            match o {
+                ObstacleSpec::Circle { center, radius } => {
+                    finite_point(&format!("obstacles[{i}].center"), *center)?;
+                    positive(&format!("obstacles[{i}].radius"), *radius)?;
+                }
+            }
+        }
+        for (name, set) in [("static_nodes", &self.static_nodes), ("mobile_nodes", &self.mobile_nodes)] {
+            if let Some(s) = set {
+                positive(&format!("{name}.radius"), s.radius)?;
+                for (i, p) in s.positions.iter().enumerate() {
+                    finite_point(&format!("{name}.positions[{i}]"), *p)?;
+                }
+            }
+        }
+        let free = self.workspace().inflate(-self.robot_radius());
+        if free.width() < 0.0 || free.height() < 0.0 {
+            return Err(ScenarioError::new("robot.radius", "is larger than half the workspace: nothing is free"));
+        }
+        for (name, p) in [("start", self.start), ("goal", self.goal)] {
+            finite_point(name, p)?;
+            if !free.contains(p) {
+                return Err(ScenarioError::new(
+                    name,
+                    format!(
+                        "({}, {}) is outside the bounds {:?} shrunk by the robot radius {} (the whole robot must fit)",
+                        p.x,
+                        p.y,
+                        self.bounds,
+                        self.robot_radius()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A scenario made ready to plan in: obstacles and nodes inflated by the robot radius
+/// (assumption 4), indexed, and the paper's derived quantities.
+pub struct World {
+    scenario: Scenario,
+    disks: DiskWorld,
+    /// Which entry of the scenario each inflated disk came from: `(kind, index)`.
+    origins: Vec<(&'static str, usize)>,
+}
+
+impl World {
+    /// Validate `scenario` and build its world; start and goal must be free.
+    pub fn new(scenario: Scenario) -> Result<World, ScenarioError> {
+        let w = World::build(scenario)?;
+        w.check_endpoint("start", w.scenario.start)?;
+        w.check_endpoint("goal", w.scenario.goal)?;
+        Ok(w)
+    }
+
+    /// Validate `scenario` and build its world without checking start and goal against the
+    /// obstacles (for replanning from arbitrary states; the planners report such states as
+    /// `invalid_start` / `invalid_goal`).
+    pub fn build(scenario: Scenario) -> Result<World, ScenarioError> {
+        scenario.validate()?;
+        let rr = scenario.robot_radius();
+        let mut disks = Vec::new();
+        let mut origins = Vec::new();
+        let mut area = 0.0;
+        for (i, o) in scenario.obstacles.iter().enumerate() {
+            let ObstacleSpec::Circle { center, radius } = o;
+            disks.push(Disk::new(*center, radius + rr));
+            origins.push(("obstacles", i));
+            area += Disk::new(*center, *radius).area();
+        }
+        for (kind, set) in [("static_nodes", &scenario.static_nodes), ("mobile_nodes", &scenario.mobile_nodes)] {
+            if let Some(s) = set {
+                for (i, p) in s.positions.iter().enumerate() {
+                    disks.push(Disk::new(*p, s.radius + rr));
+                    origins.push((kind, i));
+                    if kind == "static_nodes" {
+                        area += Disk::new(*p, s.radius).area();
+                    }
+                }
+            }
+        }
+        // Eq. 1 counts obstacles and static nodes; the other mobile nodes are added to A_Obs too
+        // (they are obstacles by assumption 1).
+        if let Some(m) = &scenario.mobile_nodes {
+            area += m.positions.len() as Real * Disk::new(Point::default(), m.radius).area();
+        }
+        let free = scenario.workspace().inflate(-rr);
+        Ok(World { disks: DiskWorld::new(free, disks, area), origins, scenario })
+    }
+
+    fn check_endpoint(&self, name: &str, p: Point) -> Result<(), ScenarioError> {
+        if let Some(k) = self.disks.disks().iter().position(|d| p.dist2(d.center) < d.radius * d.radius) {
+            let (kind, i) = self.origins[k];
+            return Err(ScenarioError::new(
+                name,
+                format!(
+                    "({}, {}) is inside {kind}[{i}] inflated by the robot radius {} (it must be at least {:.6} m from its centre)",
+                    p.x,
+                    p.y,
+                    self.scenario.robot_radius(),
+                    self.disks.disks()[k].radius
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The scenario this world was built from.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+    /// The collision checker (inflated disks in the deflated workspace).
+    pub fn checker(&self) -> &DiskWorld {
+        &self.disks
+    }
+    /// The inflated disks, obstacles first, then static nodes, then mobile nodes.
+    pub fn inflated_disks(&self) -> &[Disk] {
+        self.disks.disks()
+    }
+    /// Eq. 1: rho = (A_Obs + N_static · A_Static) / A_s, with A_s the workspace area.
+    pub fn coverage_density(&self) -> Real {
+        self.disks.obstacle_area() / self.scenario.workspace().area()
+    }
+    /// Number of static nodes.
+    pub fn static_count(&self) -> usize {
+        self.scenario.static_nodes.as_ref().map_or(0, |s| s.positions.len())
+    }
+    /// Area of one static node, A_Static, square metres.
+    pub fn static_area(&self) -> Real {
+        Disk::new(Point::default(), self.scenario.static_radius()).area()
+    }
+}

@@ -1,0 +1,1 @@
+//! PyO3 bindings of mrrt-core (filled in by the bindings work).
