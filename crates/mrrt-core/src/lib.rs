@@ -7,8 +7,12 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod api;
 pub mod geometry;
+pub mod params;
 pub mod path;
+pub mod planners;
+pub mod postprocess;
 pub mod sampling;
 pub mod world;
 

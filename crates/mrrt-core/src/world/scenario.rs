@@ -321,6 +321,10 @@ impl World {
         Ok(())
     }
 
+    /// Where each inflated disk came from: `(list name, index)`.
+    pub fn origins(&self) -> &[(&'static str, usize)] {
+        &self.origins
+    }
     /// The scenario this world was built from.
     pub fn scenario(&self) -> &Scenario {
         &self.scenario

@@ -1,0 +1,430 @@
+//! One entry point for tools: planners by name, parameters by name, results as the
+//! `mrrt-result/1` record. The CLI, the Python package and the benchmark all go through here,
+//! so a parameter is declared once and a result has one shape.
+
+use crate::geometry::{Point, Real};
+use crate::params::{ParamSpec, ParameterError};
+use crate::path::{polyline_length, Piece};
+use crate::planners::{Density, Mrrt, MrrtConfig, Rrt, RrtConfig, SearchOutcome, Status};
+use crate::postprocess::{self, CornerReport, PostConfig, RepairReport, SmoothMode, SmoothOptions, Smoothed};
+use crate::sampling::Rng;
+use crate::world::{CollisionChecker, Counting, World};
+use serde::{Serialize, Serializer};
+use serde_json::{Map, Value};
+use std::time::Instant;
+
+/// The format string of a result file.
+pub const RESULT_FORMAT: &str = "mrrt-result/1";
+
+/// The planners, by the names tools use.
+pub fn planner_names() -> Vec<&'static str> {
+    vec!["rrt", "mrrt"]
+}
+
+fn unknown_planner(name: &str) -> ParameterError {
+    ParameterError::new("planner", format!("unknown planner {name:?}; known: {}", planner_names().join(", ")))
+}
+
+/// A planner's configuration: the search and the post-processing.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlannerConfig {
+    /// Plain RRT.
+    Rrt(RrtConfig),
+    /// M-RRT.
+    Mrrt(MrrtConfig),
+}
+
+fn default_post(planner: &str, preset: &str) -> PostConfig {
+    match (planner, preset) {
+        // The §2 baseline returns its tree path as it is.
+        ("rrt", _) => PostConfig { prune: false, tighten: false, smoothing: SmoothMode::None, repair: false, ..PostConfig::default() },
+        // The paper's pipeline: greedy deletion and minimum-angle-priority smoothing only.
+        ("mrrt", "paper") => PostConfig { prune: true, tighten: false, smoothing: SmoothMode::Paper, repair: false, ..PostConfig::default() },
+        _ => PostConfig::default(),
+    }
+}
+
+/// Resolve `params` (name → JSON value) for `planner`: a `preset` first (M-RRT: `default` or
+/// `paper`), then every other entry, each checked against its declaration.
+pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerConfig, PostConfig), ParameterError> {
+    let preset = match params.get("preset") {
+        None => "default".to_string(),
+        Some(Value::String(s)) => s.clone(),
+        Some(v) => return Err(ParameterError::new("preset", format!("expected a preset name, got {v}"))),
+    };
+    let mut post = default_post(planner, &preset);
+    let mut cfg = match planner {
+        "rrt" if preset == "default" => PlannerConfig::Rrt(RrtConfig::default()),
+        "rrt" => return Err(ParameterError::new("preset", "rrt has no presets")),
+        "mrrt" => PlannerConfig::Mrrt(MrrtConfig::preset(&preset)?),
+        other => return Err(unknown_planner(other)),
+    };
+    for (k, v) in params {
+        if k == "preset" {
+            continue;
+        }
+        let own = match &mut cfg {
+            PlannerConfig::Rrt(c) => c.set(k, v),
+            PlannerConfig::Mrrt(c) => c.set(k, v),
+        };
+        match own {
+            Ok(()) => {}
+            Err(e) if e.message.starts_with("unknown parameter") => {
+                post.set(k, v).map_err(|pe| {
+                    if pe.message.starts_with("unknown parameter") {
+                        let names: Vec<&str> = param_specs(planner).unwrap_or_default().iter().map(|s| s.name).collect();
+                        ParameterError::new(k.as_str(), format!("unknown parameter for {planner}; known: {}", names.join(", ")))
+                    } else {
+                        pe
+                    }
+                })?;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok((cfg, post))
+}
+
+/// Every parameter of `planner`, with its default, unit, range and meaning.
+pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
+    let mut specs = match planner {
+        "rrt" => RrtConfig::specs(),
+        "mrrt" => {
+            let mut v = vec![ParamSpec {
+                name: "preset",
+                kind: "one of: default paper",
+                default: Value::String("default".into()),
+                min: None,
+                max: None,
+                unit: "",
+                doc: "Named configuration applied before the other parameters: default (our best) or paper (the paper's §4 procedure, unchanged).",
+            }];
+            v.extend(MrrtConfig::specs());
+            v
+        }
+        other => return Err(unknown_planner(other)),
+    };
+    let post = default_post(planner, "default").to_json();
+    for mut s in PostConfig::specs() {
+        s.default = post[s.name].clone();
+        specs.push(s);
+    }
+    Ok(specs)
+}
+
+fn ser_finite<S: Serializer>(x: &Real, s: S) -> Result<S::Ok, S::Error> {
+    if x.is_finite() {
+        s.serialize_f64(*x)
+    } else {
+        s.serialize_none()
+    }
+}
+
+/// Seconds spent in each phase.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timing {
+    /// Tree search.
+    pub search: Real,
+    /// Pruning and tightening.
+    pub prune: Real,
+    /// Smoothing (and repair).
+    pub smooth: Real,
+    /// All of it.
+    pub total: Real,
+}
+
+/// Search statistics.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Stats {
+    /// Iterations (samples drawn).
+    pub iterations: u64,
+    /// Nodes in the tree.
+    pub tree_nodes: usize,
+    /// Rounds of search.
+    pub rounds: u32,
+    /// The area's half-width d_free in each round, metres.
+    pub round_widths: Vec<Real>,
+    /// Point, segment and curve collision queries, all phases.
+    pub collision_checks: u64,
+}
+
+/// The tree as the result file stores it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct TreeRecord {
+    /// Node positions, root first.
+    pub points: Vec<Point>,
+    /// Parent of each node, -1 for the root.
+    pub parents: Vec<i64>,
+}
+
+/// Everything a plan produced: the `mrrt-result/1` record.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlanResult {
+    /// Always `"mrrt-result/1"`.
+    pub format: &'static str,
+    /// Planner name.
+    pub planner: String,
+    /// Seed used.
+    pub seed: u64,
+    /// How the search ended.
+    pub status: Status,
+    /// The resolved parameters.
+    pub params: Value,
+    /// Start.
+    pub start: Point,
+    /// Goal.
+    pub goal: Point,
+    /// The tree path.
+    pub raw_path: Vec<Point>,
+    /// The path after greedy deletion (and tightening, when on): the polyline smoothed.
+    pub pruned_path: Vec<Point>,
+    /// The final path.
+    pub pieces: Vec<Piece>,
+    /// Exact arc length of `pieces` (null when no path).
+    #[serde(serialize_with = "ser_finite")]
+    pub length: Real,
+    /// Largest curvature along `pieces` (null when unbounded: a sharp corner, or no path).
+    #[serde(serialize_with = "ser_finite")]
+    pub max_curvature: Real,
+    /// R_min used, metres.
+    pub min_turn_radius: Real,
+    /// Whether every corner meets R_min and is collision-free.
+    pub curvature_ok: bool,
+    /// Each smoothed corner: cut, curvature, feasibility.
+    pub corners: Vec<CornerReport>,
+    /// What the repair step did.
+    pub repair: RepairReport,
+    /// Seconds per phase.
+    pub timing: Timing,
+    /// Statistics.
+    pub stats: Stats,
+    /// The search tree.
+    pub tree: TreeRecord,
+    /// The search-area polygon of each round (empty for RRT).
+    pub areas: Vec<Vec<Point>>,
+    /// rho, the obstacle coverage density of Eq. 1.
+    pub rho: Real,
+}
+
+impl PlanResult {
+    /// Whether a path was found.
+    pub fn ok(&self) -> bool {
+        self.status == Status::Exact
+    }
+    /// The record as JSON text.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a result always serialises")
+    }
+}
+
+/// Plan from the scenario's start to its goal.
+pub fn plan(world: &World, planner: &str, seed: u64, params: &Map<String, Value>) -> Result<PlanResult, ParameterError> {
+    let s = world.scenario();
+    plan_between(world, s.start, s.goal, planner, seed, params)
+}
+
+/// Plan between any two states of the world (replanning starts anywhere).
+pub fn plan_between(world: &World, start: Point, goal: Point, planner: &str, seed: u64, params: &Map<String, Value>) -> Result<PlanResult, ParameterError> {
+    let (cfg, post) = resolve(planner, params)?;
+    Ok(run(world, start, goal, planner, seed, &cfg, &post))
+}
+
+/// Run a resolved configuration.
+pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, cfg: &PlannerConfig, post: &PostConfig) -> PlanResult {
+    let t0 = Instant::now();
+    let checker = Counting::new(world.checker());
+    let mut rng = Rng::new(seed);
+    let search: SearchOutcome = match cfg {
+        PlannerConfig::Rrt(c) => Rrt::new(c.clone()).solve(&checker, start, goal, &mut rng),
+        PlannerConfig::Mrrt(c) => {
+            let density = Density { rho: world.coverage_density(), static_area: world.static_area() };
+            Mrrt { config: c.clone(), density: Some(density) }.solve(&checker, start, goal, &mut rng)
+        }
+    };
+    let t_search = t0.elapsed().as_secs_f64();
+    let r_min = if post.min_turn_radius > 0.0 { post.min_turn_radius } else { world.scenario().min_turn_radius() };
+    let mut params = match cfg {
+        PlannerConfig::Rrt(c) => c.to_json(),
+        PlannerConfig::Mrrt(c) => c.to_json(),
+    };
+    if let (Value::Object(m), Value::Object(p)) = (&mut params, post.to_json()) {
+        m.extend(p);
+    }
+    let mut result = PlanResult {
+        format: RESULT_FORMAT,
+        planner: planner.to_string(),
+        seed,
+        status: search.status,
+        params,
+        start,
+        goal,
+        raw_path: search.path.clone(),
+        pruned_path: Vec::new(),
+        pieces: Vec::new(),
+        length: Real::INFINITY,
+        max_curvature: Real::INFINITY,
+        min_turn_radius: r_min,
+        curvature_ok: false,
+        corners: Vec::new(),
+        repair: RepairReport::default(),
+        timing: Timing { search: t_search, ..Timing::default() },
+        stats: Stats {
+            iterations: search.iterations,
+            tree_nodes: search.tree.len(),
+            rounds: search.rounds,
+            round_widths: search.round_widths.clone(),
+            collision_checks: 0,
+        },
+        tree: TreeRecord { points: search.tree.points().to_vec(), parents: search.tree.parent_indices() },
+        areas: search.areas.clone(),
+        rho: world.coverage_density(),
+    };
+    if search.status == Status::Exact {
+        let t1 = Instant::now();
+        let pruned = simplify(&checker, &search.path, post);
+        let t2 = Instant::now();
+        let (polyline, smoothed, repair) = smooth_stage(&checker, &pruned, post, r_min);
+        let t3 = Instant::now();
+        result.pruned_path = polyline;
+        result.length = smoothed.length;
+        result.max_curvature = smoothed.max_curvature;
+        result.curvature_ok = smoothed.curvature_ok;
+        result.pieces = smoothed.pieces;
+        result.corners = smoothed.corners;
+        result.repair = repair;
+        result.timing.prune = (t2 - t1).as_secs_f64();
+        result.timing.smooth = (t3 - t2).as_secs_f64();
+    }
+    result.stats.collision_checks = checker.count();
+    result.timing.total = t0.elapsed().as_secs_f64();
+    result
+}
+
+/// Greedy deletion then tightening, as `post` asks.
+fn simplify<C: CollisionChecker + ?Sized>(checker: &C, raw: &[Point], post: &PostConfig) -> Vec<Point> {
+    let mut p = raw.to_vec();
+    if post.prune {
+        p = postprocess::prune(checker, &p).0;
+    }
+    if post.tighten {
+        p = postprocess::tighten(checker, &p).0;
+    }
+    p
+}
+
+fn smooth_stage<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point], post: &PostConfig, r_min: Real) -> (Vec<Point>, Smoothed, RepairReport) {
+    let opts = SmoothOptions { min_turn_radius: r_min, mode: post.smoothing };
+    if post.repair && post.smoothing != SmoothMode::None {
+        postprocess::smooth_with_repair(checker, path, &opts)
+    } else {
+        (path.to_vec(), postprocess::smooth(checker, path, &opts), RepairReport::default())
+    }
+}
+
+/// Greedy node deletion (§3.4) of any free polyline in `world`.
+pub fn prune_path(world: &World, path: &[Point]) -> Vec<Point> {
+    postprocess::prune(world.checker(), path).0
+}
+
+/// Tightening of any free polyline in `world` (see [`postprocess::tighten`]).
+pub fn tighten_path(world: &World, path: &[Point]) -> Vec<Point> {
+    postprocess::tighten(world.checker(), path).0
+}
+
+/// What [`smooth_path`] returns.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SmoothOutput {
+    /// The polyline actually smoothed (after repair, if any).
+    pub polyline: Vec<Point>,
+    /// Pieces.
+    pub pieces: Vec<Piece>,
+    /// Exact length.
+    #[serde(serialize_with = "ser_finite")]
+    pub length: Real,
+    /// Largest curvature (null when unbounded).
+    #[serde(serialize_with = "ser_finite")]
+    pub max_curvature: Real,
+    /// R_min used.
+    pub min_turn_radius: Real,
+    /// Whether every corner is feasible.
+    pub curvature_ok: bool,
+    /// Corner reports.
+    pub corners: Vec<CornerReport>,
+    /// What repair did.
+    pub repair: RepairReport,
+}
+
+/// Smooth any free polyline in `world`. `params` may hold `smoothing`, `repair` and
+/// `min_turn_radius` (the post-processing parameters; `prune`/`tighten` apply first when set).
+pub fn smooth_path(world: &World, path: &[Point], params: &Map<String, Value>) -> Result<SmoothOutput, ParameterError> {
+    let mut post = PostConfig { prune: false, tighten: false, ..PostConfig::default() };
+    for (k, v) in params {
+        post.set(k, v)?;
+    }
+    if path.len() < 2 || path.iter().any(|p| !p.is_finite()) {
+        return Err(ParameterError::new("path", "needs at least two points, all finite"));
+    }
+    let r_min = if post.min_turn_radius > 0.0 { post.min_turn_radius } else { world.scenario().min_turn_radius() };
+    let simplified = simplify(world.checker(), path, &post);
+    let (polyline, s, repair) = smooth_stage(world.checker(), &simplified, &post, r_min);
+    Ok(SmoothOutput {
+        polyline,
+        pieces: s.pieces,
+        length: s.length,
+        max_curvature: s.max_curvature,
+        min_turn_radius: r_min,
+        curvature_ok: s.curvature_ok,
+        corners: s.corners,
+        repair,
+    })
+}
+
+/// One inflated disk, and where it came from.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DiskInfo {
+    /// Centre.
+    pub center: Point,
+    /// Inflated radius.
+    pub radius: Real,
+    /// `obstacles`, `static_nodes` or `mobile_nodes`.
+    pub kind: &'static str,
+    /// Index within its list in the scenario.
+    pub index: usize,
+}
+
+/// What a world looks like to the planner.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WorldInfo {
+    /// rho (Eq. 1).
+    pub rho: Real,
+    /// Robot radius.
+    pub robot_radius: Real,
+    /// R_min in force.
+    pub min_turn_radius: Real,
+    /// Where the point robot may be: `[xmin, ymin, xmax, ymax]`.
+    pub free_bounds: [Real; 4],
+    /// Inflated disks.
+    pub disks: Vec<DiskInfo>,
+}
+
+/// Describe `world`.
+pub fn world_info(world: &World) -> WorldInfo {
+    let b = world.checker().bounds();
+    WorldInfo {
+        rho: world.coverage_density(),
+        robot_radius: world.scenario().robot_radius(),
+        min_turn_radius: world.scenario().min_turn_radius(),
+        free_bounds: [b.min.x, b.min.y, b.max.x, b.max.y],
+        disks: world
+            .inflated_disks()
+            .iter()
+            .zip(world.origins())
+            .map(|(d, &(kind, index))| DiskInfo { center: d.center, radius: d.radius, kind, index })
+            .collect(),
+    }
+}
+
+/// Length of a polyline (re-exported for tools).
+pub fn path_length(path: &[Point]) -> Real {
+    polyline_length(path)
+}

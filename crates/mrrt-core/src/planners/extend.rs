@@ -1,0 +1,89 @@
+//! One RRT extension step (§2, and Fig. 8's Extend_Tree), shared by every tree planner.
+
+use super::tree::Tree;
+use crate::geometry::{Point, Real};
+use crate::sampling::Rng;
+use crate::world::CollisionChecker;
+use std::time::Instant;
+
+/// What one extension did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Step {
+    /// No node was added (the new node collided or left the area).
+    Rejected,
+    /// A node was added.
+    Added,
+    /// A node was added and joined to the goal; the goal's node index.
+    Reached(usize),
+}
+
+/// How the tree grows: step length and goal bias.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Growth {
+    pub step: Real,
+    pub goal_bias: Real,
+    pub goal: Point,
+}
+
+impl Growth {
+    /// One iteration: sample (with goal biasing), find the nearest node, steer by at most one
+    /// step, and add the new node if its edge is free and `admit` accepts it; then try to join
+    /// the goal when it is within one step.
+    pub(crate) fn extend<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        tree: &mut Tree,
+        rng: &mut Rng,
+        sample: &mut impl FnMut(&mut Rng) -> Point,
+        admit: impl Fn(Point) -> bool,
+    ) -> Step {
+        // sample random state (with goal biasing)
+        let q_rand = if rng.unit() < self.goal_bias { self.goal } else { sample(rng) };
+        // nearest neighbour in the tree
+        let near = tree.nearest(q_rand);
+        let q_near = tree.points()[near];
+        // New_Configuration: at most d_step from q_near toward q_rand
+        let d = q_near.dist(q_rand);
+        if d == 0.0 {
+            return Step::Rejected;
+        }
+        let q_new = if d <= self.step { q_rand } else { q_near + (q_rand - q_near) * (self.step / d) };
+        // Collision(q_new, tree) and Collision_Border(q_new, d_free)
+        if !admit(q_new) || !checker.segment_free(q_near, q_new) {
+            return Step::Rejected;
+        }
+        let new = tree.add(q_new, near);
+        // |q_new − q_end| < d_step and the last segment free: done
+        if q_new == self.goal {
+            return Step::Reached(new);
+        }
+        if q_new.dist(self.goal) < self.step && checker.segment_free(q_new, self.goal) {
+            return Step::Reached(tree.add(self.goal, new));
+        }
+        Step::Added
+    }
+}
+
+/// An iteration and wall-clock budget.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Budget {
+    pub max_iterations: u64,
+    pub deadline: Instant,
+    pub used: u64,
+}
+
+impl Budget {
+    pub(crate) fn new(max_iterations: u64, time_limit: Real) -> Self {
+        let limit = std::time::Duration::from_secs_f64(time_limit.clamp(0.0, 1e9));
+        let deadline = Instant::now().checked_add(limit).unwrap_or_else(|| Instant::now() + std::time::Duration::from_secs(1 << 30));
+        Self { max_iterations, deadline, used: 0 }
+    }
+    /// Count one iteration; false when the budget is spent. The clock is read every 64.
+    pub(crate) fn tick(&mut self) -> bool {
+        if self.used >= self.max_iterations {
+            return false;
+        }
+        self.used += 1;
+        !(self.used % 64 == 0 && Instant::now() >= self.deadline)
+    }
+}

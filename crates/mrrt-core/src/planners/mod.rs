@@ -1,0 +1,77 @@
+//! The planners. Each one searches for a raw path from any start to any goal in any
+//! [`CollisionChecker`](crate::world::CollisionChecker) world; post-processing is separate
+//! (see [`crate::postprocess`] and [`crate::api`]).
+
+mod extend;
+mod mrrt;
+mod rrt;
+mod tree;
+
+pub use mrrt::{Density, Mrrt, MrrtConfig};
+pub use rrt::{Rrt, RrtConfig};
+pub use tree::Tree;
+
+use crate::geometry::{Point, Real};
+use serde::Serialize;
+
+/// How a search ended (OMPL's `PlannerStatus`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// A path from start to goal was found.
+    Exact,
+    /// The iteration or time budget ran out first.
+    Timeout,
+    /// The start is not free.
+    InvalidStart,
+    /// The goal is not free.
+    InvalidGoal,
+}
+
+impl Status {
+    /// The name used in files.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Exact => "exact",
+            Status::Timeout => "timeout",
+            Status::InvalidStart => "invalid_start",
+            Status::InvalidGoal => "invalid_goal",
+        }
+    }
+}
+
+/// What a search returns: the outcome, the raw tree path and what plots and statistics need.
+#[derive(Clone, Debug)]
+pub struct SearchOutcome {
+    /// How it ended.
+    pub status: Status,
+    /// The tree path from start to goal (empty unless `status` is `Exact`).
+    pub path: Vec<Point>,
+    /// The search tree.
+    pub tree: Tree,
+    /// Iterations used (samples drawn).
+    pub iterations: u64,
+    /// Rounds of search (1 for plain RRT).
+    pub rounds: u32,
+    /// The search area's half-width d_free in each round (empty for plain RRT), metres.
+    pub round_widths: Vec<Real>,
+    /// The search area polygon of each round (empty for plain RRT).
+    pub areas: Vec<Vec<Point>>,
+}
+
+impl SearchOutcome {
+    pub(crate) fn invalid(status: Status, start: Point) -> Self {
+        Self { status, path: Vec::new(), tree: Tree::new(start), iterations: 0, rounds: 0, round_widths: Vec::new(), areas: Vec::new() }
+    }
+}
+
+/// The common check every planner makes first.
+pub(crate) fn check_ends<C: crate::world::CollisionChecker + ?Sized>(checker: &C, start: Point, goal: Point) -> Option<Status> {
+    if !checker.point_free(start) {
+        Some(Status::InvalidStart)
+    } else if !checker.point_free(goal) {
+        Some(Status::InvalidGoal)
+    } else {
+        None
+    }
+}

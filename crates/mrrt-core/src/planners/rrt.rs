@@ -1,0 +1,63 @@
+//! The RRT baseline of the paper's §2: the whole workspace sampled, fixed step, goal bias.
+
+use super::extend::{Budget, Growth, Step};
+use super::tree::Tree;
+use super::{check_ends, SearchOutcome, Status};
+use crate::geometry::{Point, Real};
+use crate::params::{check_range, declare_config, finite_or_none};
+use crate::sampling::Rng;
+use crate::world::CollisionChecker;
+
+declare_config! {
+    /// Configuration of [`Rrt`].
+    pub struct RrtConfig {
+        /// Step d_step: the largest distance from q_near to q_new.
+        step: Real = 3.0, unit "m", range [1e-6, 1e9];
+        /// Probability of sampling the goal instead of a random point.
+        goal_bias: Real = 0.05, unit "", range [0.0, 1.0];
+        /// Iterations (samples) before giving up with status timeout.
+        max_iterations: u64 = 200_000, unit "", range [1, 1e12];
+        /// Wall-clock limit of the search before giving up with status timeout.
+        time_limit: Real = 10.0, unit "s", range [1e-6, 1e9];
+    }
+}
+
+/// RRT (LaValle 1998) as the paper's §2 describes it.
+#[derive(Clone, Debug, Default)]
+pub struct Rrt {
+    /// Its configuration.
+    pub config: RrtConfig,
+}
+
+impl Rrt {
+    /// A planner with configuration `config`.
+    pub fn new(config: RrtConfig) -> Self {
+        Self { config }
+    }
+
+    /// Search from `start` to `goal`.
+    pub fn solve<C: CollisionChecker + ?Sized>(&self, checker: &C, start: Point, goal: Point, rng: &mut Rng) -> SearchOutcome {
+        if let Some(bad) = check_ends(checker, start, goal) {
+            return SearchOutcome::invalid(bad, start);
+        }
+        let c = &self.config;
+        let bounds = checker.bounds();
+        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal };
+        let mut tree = Tree::new(start);
+        let mut budget = Budget::new(c.max_iterations, c.time_limit);
+        let mut sample = |r: &mut Rng| Point::new(r.range(bounds.min.x, bounds.max.x), r.range(bounds.min.y, bounds.max.y));
+        let mut status = Status::Timeout;
+        let mut path = Vec::new();
+        if start == goal {
+            status = Status::Exact;
+            path = vec![start, goal];
+        }
+        while status != Status::Exact && budget.tick() {
+            if let Step::Reached(g) = growth.extend(checker, &mut tree, rng, &mut sample, |p| bounds.contains(p)) {
+                status = Status::Exact;
+                path = tree.path_to(g);
+            }
+        }
+        SearchOutcome { status, path, tree, iterations: budget.used, rounds: 1, round_widths: Vec::new(), areas: Vec::new() }
+    }
+}

@@ -1,0 +1,46 @@
+//! Post-processing of a polyline path, usable on any path (like OMPL's `PathSimplifier`):
+//! greedy node deletion (§3.4), tightening toward the taut path, and quadratic-Bézier corner
+//! smoothing with a turning-radius guarantee (§3.5). Each step takes a path and returns a new
+//! one; none lengthens a path, and none leaves free space.
+
+mod prune;
+mod repair;
+mod smooth;
+mod tighten;
+
+pub use prune::prune;
+pub use repair::{smooth_with_repair, RepairReport};
+pub use smooth::{smooth, CornerReport, SmoothOptions, Smoothed};
+pub use tighten::tighten;
+
+use crate::params::{declare_choice, declare_config};
+use crate::params::{check_range, finite_or_none};
+
+declare_choice! {
+    /// How corners are smoothed.
+    pub enum SmoothMode {
+        /// No smoothing: the path stays a polyline (corners have infinite curvature).
+        None = "none",
+        /// The paper's §3.5 minimum-angle-priority rule: sharpest corner first, each cut as
+        /// long as the legs and obstacles allow, adjacent junction points meeting.
+        Paper = "paper",
+        /// The exact minimum-length choice of every corner cut (a linear program on a chain).
+        Optimal = "optimal",
+    }
+}
+
+declare_config! {
+    /// Post-processing applied to a planner's raw tree path.
+    pub struct PostConfig {
+        /// Greedy node deletion (§3.4): anchor-based line-of-sight pruning, repeated until the number of nodes stops changing.
+        prune: bool = true, unit "", range [0, 1];
+        /// Tighten the pruned path toward the locally shortest path by cutting each corner as far as free space allows, then pruning again, until the length stops improving.
+        tighten: bool = true, unit "", range [0, 1];
+        /// Corner smoothing with quadratic Béziers (§3.5): none, paper or optimal.
+        smoothing: SmoothMode = SmoothMode::Optimal, unit "", range [f64::NEG_INFINITY, f64::INFINITY];
+        /// When a corner cannot meet the turning radius, try to repair the path (split the corner, move it off the obstacle) before reporting it.
+        repair: bool = true, unit "", range [0, 1];
+        /// Smallest turning radius R_min; 0 takes the scenario's (v / U_max, or R_move + R_static).
+        min_turn_radius: crate::geometry::Real = 0.0, unit "m", range [0.0, 1e6];
+    }
+}

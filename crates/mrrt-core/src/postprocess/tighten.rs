@@ -1,0 +1,135 @@
+use super::prune::prune;
+use crate::geometry::{Point, Real};
+use crate::path::polyline_length;
+use crate::world::CollisionChecker;
+
+/// Rounds of corner cutting at most.
+const MAX_ROUNDS: usize = 8;
+/// Stop when a round shortens the path by less than this fraction of its length. Each round
+/// near an obstacle doubles the vertices that approximate its arc while the gain falls about
+/// fourfold; past this point the smoother, not more vertices, is what shortens the path.
+const REL_TOL: Real = 1e-5;
+/// A bisected cut is backed off by this fraction, so the chamfer clears the obstacle by a
+/// hair and the sub-segments cut from it stay free under rounding.
+const BACK_OFF: Real = 1e-6;
+/// Bisection steps for the largest free cut (a cut is found to 2⁻²⁴ of its leg).
+const BISECT_STEPS: usize = 24;
+
+/// Tighten a free polyline toward the locally shortest path in its homotopy class.
+///
+/// Greedy node deletion leaves every vertex on a tree node, up to a step length away from
+/// where the shortest path bends. Each round cuts every corner `v` (between `a` and `b`) by
+/// the chamfer `p`–`q`, `p = v + s (a − v)`, `q = v + s (m − v)`, with `m` the midpoint of
+/// `v`–`b` (or `b` itself on the last leg, so neighbouring cuts never overlap), and `s` the
+/// largest value in `[0, 1]` for which `p`–`q` is free. The region the chamfer sweeps is the
+/// triangle `(p, v, q)`, which only grows with `s`, and the legs are free, so "free" is
+/// monotone in `s` and bisection finds its limit; the chamfer then touches the obstacle the
+/// true shortest path wraps around. After each round the path is pruned again (§3.4), which
+/// removes the vertices that the cuts made redundant. Rounds stop when the length improves by
+/// less than 1e-5 of itself, or after 8.
+///
+/// Never lengthens the path (each cut replaces two sides of a triangle by the third), keeps
+/// the end points, and only ever adds free segments. Returns the path and whether it changed.
+///
+/// Cost per round: one segment query per corner when the whole cut is free, otherwise 24.
+pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
+    let mut cur = path.to_vec();
+    let mut len = polyline_length(&cur);
+    let mut changed = false;
+    for _ in 0..MAX_ROUNDS {
+        if cur.len() <= 2 {
+            break;
+        }
+        let cut = cut_corners(checker, &cur);
+        let (next, _) = prune(checker, &cut);
+        let next_len = polyline_length(&next);
+        if next_len >= len - REL_TOL * len {
+            if next_len < len {
+                cur = next;
+                changed = true;
+            }
+            break;
+        }
+        cur = next;
+        len = next_len;
+        changed = true;
+    }
+    (cur, changed)
+}
+
+fn cut_corners<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Point> {
+    let n = p.len();
+    let mut out = Vec::with_capacity(2 * n);
+    out.push(p[0]);
+    for i in 1..n - 1 {
+        let a = *out.last().expect("out starts with the first point");
+        let v = p[i];
+        let b = if i + 2 == n { p[i + 1] } else { v.lerp(p[i + 1], 0.5) };
+        let chamfer = |s: Real| (v.lerp(a, s), v.lerp(b, s));
+        let free = |s: Real| {
+            let (x, y) = chamfer(s);
+            checker.segment_free(x, y)
+        };
+        let s = if free(1.0) {
+            1.0
+        } else {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..BISECT_STEPS {
+                let mid = 0.5 * (lo + hi);
+                if free(mid) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo * (1.0 - BACK_OFF)
+        };
+        if s <= 0.0 {
+            out.push(v);
+            continue;
+        }
+        let (x, y) = chamfer(s);
+        if x != a {
+            out.push(x);
+        }
+        out.push(y);
+    }
+    out.push(p[n - 1]);
+    // The last corner's cut may end exactly on the goal.
+    out.dedup();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Aabb, Disk};
+    use crate::world::DiskWorld;
+
+    #[test]
+    fn wraps_a_disk_nearly_as_tight_as_the_exact_path() {
+        // Start and goal on either side of one disk: the shortest path is two tangents and an
+        // arc, of length 2 sqrt(d² − r²) + r (pi − 2 acos(r / d)) for distance d to the centre.
+        let bounds = Aabb::new(Point::new(-20.0, -20.0), Point::new(20.0, 20.0));
+        let r = 3.0;
+        let w = DiskWorld::new(bounds, vec![Disk::new(Point::new(0.0, 0.0), r)], 0.0);
+        let (s, g) = (Point::new(-10.0, 0.0), Point::new(10.0, 0.0));
+        let d: Real = 10.0;
+        let exact = 2.0 * (d * d - r * r).sqrt() + r * (std::f64::consts::PI - 2.0 * (r / d).acos());
+        // A loose path over the top.
+        let loose = [s, Point::new(-6.0, 6.0), Point::new(0.0, 7.0), Point::new(6.0, 6.0), g];
+        for q in loose.windows(2) {
+            assert!(w.segment_free(q[0], q[1]));
+        }
+        let (t, changed) = tighten(&w, &loose);
+        assert!(changed);
+        let lt = polyline_length(&t);
+        assert!(lt >= exact - 1e-9, "shorter than the exact optimum: {lt} < {exact}");
+        assert!(lt <= exact * 1.0005, "not tight: {lt} vs {exact}");
+        assert!(lt <= polyline_length(&loose));
+        assert_eq!((t[0], *t.last().unwrap()), (s, g));
+        for q in t.windows(2) {
+            assert!(w.segment_free(q[0], q[1]));
+        }
+    }
+}
