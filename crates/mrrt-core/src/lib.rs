@@ -13,6 +13,7 @@ pub mod params;
 pub mod path;
 pub mod planners;
 pub mod postprocess;
+pub mod scenarios;
 pub mod sampling;
 pub mod world;
 

@@ -1,0 +1,239 @@
+//! Every path a planner returns, checked over thousands of random worlds by checks that share
+//! nothing with the planner's fast path: a linear scan over every disk (no spatial index) with
+//! exact point–segment distances for polylines and dense sampling for curves.
+
+use mrrt_core::api::{self, PlanResult};
+use mrrt_core::geometry::{Point, Real, Segment};
+use mrrt_core::world::{ObstacleSpec, Scenario, World, SCENARIO_FORMAT};
+use mrrt_core::Piece;
+use proptest::prelude::*;
+use serde_json::{json, Map, Value};
+
+/// Inflated disks straight from the scenario, without the world's index.
+fn inflated(s: &Scenario) -> Vec<(Point, Real)> {
+    let rr = s.robot_radius();
+    let mut v: Vec<(Point, Real)> = s
+        .obstacles
+        .iter()
+        .map(|o| match o {
+            ObstacleSpec::Circle { center, radius } => (*center, radius + rr),
+        })
+        .collect();
+    for set in [&s.static_nodes, &s.mobile_nodes].into_iter().flatten() {
+        v.extend(set.positions.iter().map(|p| (*p, set.radius + rr)));
+    }
+    v
+}
+
+const TOL: Real = 1e-9;
+
+fn point_ok(s: &Scenario, disks: &[(Point, Real)], p: Point) -> bool {
+    let rr = s.robot_radius();
+    let [x0, y0, x1, y1] = s.bounds;
+    p.x >= x0 + rr - TOL && p.x <= x1 - rr + TOL && p.y >= y0 + rr - TOL && p.y <= y1 - rr + TOL && disks.iter().all(|&(c, r)| p.dist(c) >= r - TOL)
+}
+
+fn polyline_ok(s: &Scenario, disks: &[(Point, Real)], path: &[Point]) -> Result<(), String> {
+    for (i, w) in path.windows(2).enumerate() {
+        let seg = Segment::new(w[0], w[1]);
+        if !point_ok(s, disks, w[0]) || !point_ok(s, disks, w[1]) {
+            return Err(format!("vertex of segment {i} not free: {:?}", w));
+        }
+        if let Some(&(c, r)) = disks.iter().find(|&&(c, r)| seg.dist_to_point(c) < r - TOL) {
+            return Err(format!("segment {i} {:?} hits disk at {c:?} r {r}", w));
+        }
+    }
+    Ok(())
+}
+
+fn pieces_ok(s: &Scenario, disks: &[(Point, Real)], pieces: &[Piece], r_min: Real, curvature_ok: bool) -> Result<(), String> {
+    for (i, p) in pieces.iter().enumerate() {
+        let n = ((p.length() / 0.005).ceil() as usize).clamp(16, 20_000);
+        for k in 0..=n {
+            let q = p.eval(k as Real / n as Real);
+            if !point_ok(s, disks, q) {
+                return Err(format!("piece {i} {p:?} leaves free space at {q:?}"));
+            }
+        }
+        if let Piece::QuadBezier(b) = p {
+            if curvature_ok {
+                for k in 0..=200 {
+                    let kappa = b.curvature(k as Real / 200.0).abs();
+                    if kappa > (1.0 + 1e-9) / r_min {
+                        return Err(format!("piece {i}: curvature {kappa} > 1/R_min = {}", 1.0 / r_min));
+                    }
+                }
+            }
+        }
+    }
+    for (i, w) in pieces.windows(2).enumerate() {
+        let gap = w[0].end().dist(w[1].start());
+        if gap > 1e-9 {
+            return Err(format!("gap of {gap} between pieces {i} and {}", i + 1));
+        }
+        if let (Some(a), Some(b)) = (w[0].end_tangent(), w[1].start_tangent()) {
+            if curvature_ok && a.dist(b) > 1e-7 {
+                return Err(format!("not G1 at joint {i}: {a:?} vs {b:?}"));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn length(path: &[Point]) -> Real {
+    path.windows(2).map(|w| w[0].dist(w[1])).sum()
+}
+
+fn check_result(s: &Scenario, r: &PlanResult) -> Result<(), String> {
+    if !r.ok() {
+        return Ok(());
+    }
+    let disks = inflated(s);
+    for path in [&r.raw_path, &r.pruned_path] {
+        if path.first() != Some(&s.start) || path.last() != Some(&s.goal) {
+            return Err("polyline does not run from start to goal".into());
+        }
+        polyline_ok(s, &disks, path)?;
+    }
+    let first = r.pieces.first().ok_or("no pieces")?;
+    if first.start() != s.start || r.pieces.last().unwrap().end() != s.goal {
+        return Err("pieces do not run from start to goal".into());
+    }
+    pieces_ok(s, &disks, &r.pieces, r.min_turn_radius, r.curvature_ok)?;
+    let (lr, lp) = (length(&r.raw_path), length(&r.pruned_path));
+    if lp > lr + 1e-9 {
+        return Err(format!("pruning lengthened the path: {lr} -> {lp}"));
+    }
+    let exact: Real = r.pieces.iter().map(Piece::length).sum();
+    if (exact - r.length).abs() > 1e-9 * exact.max(1.0) {
+        return Err(format!("reported length {} but pieces sum to {exact}", r.length));
+    }
+    if !r.repair.needed && r.length > lp + 1e-9 {
+        return Err(format!("smoothing lengthened the path: {lp} -> {}", r.length));
+    }
+    Ok(())
+}
+
+fn world_strategy() -> impl Strategy<Value = Scenario> {
+    let disk = (0.0..60.0f64, 0.0..40.0f64, 0.3..4.0f64);
+    (prop::collection::vec(disk, 0..40), 0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64, 0.0..0.4f64).prop_filter_map(
+        "start or goal blocked",
+        |(disks, sx, sy, gx, gy, rr)| {
+            let s = Scenario {
+                format: SCENARIO_FORMAT.into(),
+                name: None,
+                bounds: [0.0, 0.0, 60.0, 40.0],
+                robot: Some(mrrt_core::world::RobotSpec { radius: rr, speed: None, max_angular_speed: None, min_turn_radius: None }),
+                obstacles: disks.into_iter().map(|(x, y, r)| ObstacleSpec::Circle { center: Point::new(x, y), radius: r }).collect(),
+                static_nodes: None,
+                mobile_nodes: None,
+                start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
+                goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
+            };
+            World::new(s.clone()).ok().map(|_| s)
+        },
+    )
+}
+
+fn params(v: Value) -> Map<String, Value> {
+    v.as_object().unwrap().clone()
+}
+
+fn configs() -> Vec<(&'static str, Map<String, Value>)> {
+    let lim = json!({"max_iterations": 20000, "time_limit": 60.0});
+    let mut paper = params(lim.clone());
+    paper.insert("preset".into(), "paper".into());
+    let mut rrt_full = params(lim.clone());
+    for (k, v) in [("prune", json!(true)), ("tighten", json!(true)), ("smoothing", json!("optimal")), ("repair", json!(true))] {
+        rrt_full.insert(k.into(), v);
+    }
+    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("mrrt", params(lim)), ("mrrt", paper)]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 600, ..ProptestConfig::default() })]
+
+    #[test]
+    fn every_returned_path_is_valid(s in world_strategy(), seed in 0u64..1000) {
+        let world = World::new(s.clone()).unwrap();
+        for (name, p) in configs() {
+            let r = api::plan(&world, name, seed, &p).unwrap();
+            if let Err(e) = check_result(&s, &r) {
+                return Err(TestCaseError::fail(format!("{name} {:?}: {e}", p.get("preset"))));
+            }
+        }
+    }
+
+    #[test]
+    fn same_seed_same_result_bit_for_bit(s in world_strategy(), seed in 0u64..1000) {
+        let world = World::new(s).unwrap();
+        for (name, p) in configs() {
+            let a = api::plan(&world, name, seed, &p).unwrap();
+            let b = api::plan(&world, name, seed, &p).unwrap();
+            let bits = |r: &PlanResult| -> Vec<u64> {
+                r.raw_path.iter().chain(&r.pruned_path).chain(&r.tree.points).flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).chain([r.length.to_bits()]).collect()
+            };
+            prop_assert_eq!(bits(&a), bits(&b));
+            prop_assert_eq!(&a.pieces, &b.pieces);
+            prop_assert_eq!(a.stats.iterations, b.stats.iterations);
+        }
+    }
+}
+
+#[test]
+fn mrrt_finds_paths_on_the_paper_maps() {
+    for i in 0..5 {
+        for seed in 0..10 {
+            let s = mrrt_core::scenarios::PaperMap::series(i).generate(seed);
+            let world = World::new(s.clone()).unwrap();
+            for (name, p) in configs() {
+                let r = api::plan(&world, name, seed, &p).unwrap();
+                assert!(r.ok(), "map {i} seed {seed} {name}: {:?}", r.status);
+                check_result(&s, &r).unwrap();
+            }
+        }
+    }
+}
+
+#[test]
+fn blocked_start_and_goal_are_reported_as_statuses() {
+    let s = mrrt_core::scenarios::default_scenario();
+    let world = World::build(s.clone()).unwrap();
+    let inside = match &s.obstacles[0] {
+        ObstacleSpec::Circle { center, .. } => *center,
+    };
+    for name in api::planner_names() {
+        let r = api::plan_between(&world, inside, s.goal, name, 0, &Map::new()).unwrap();
+        assert_eq!(r.status.as_str(), "invalid_start");
+        let r = api::plan_between(&world, s.start, inside, name, 0, &Map::new()).unwrap();
+        assert_eq!(r.status.as_str(), "invalid_goal");
+        assert!(r.pieces.is_empty() && r.length.is_infinite());
+    }
+}
+
+#[test]
+fn a_walled_off_goal_times_out_within_budget() {
+    // The goal is enclosed by a ring of overlapping disks: no path exists.
+    let mut obstacles = Vec::new();
+    for k in 0..40 {
+        let a = k as Real * std::f64::consts::TAU / 40.0;
+        obstacles.push(ObstacleSpec::Circle { center: Point::new(30.0 + 6.0 * a.cos(), 20.0 + 6.0 * a.sin()), radius: 1.0 });
+    }
+    let s = Scenario {
+        format: SCENARIO_FORMAT.into(),
+        name: None,
+        bounds: [0.0, 0.0, 60.0, 40.0],
+        robot: None,
+        obstacles,
+        static_nodes: None,
+        mobile_nodes: None,
+        start: Point::new(2.0, 2.0),
+        goal: Point::new(30.0, 20.0),
+    };
+    let world = World::new(s).unwrap();
+    for name in api::planner_names() {
+        let r = api::plan(&world, name, 1, &params(json!({"max_iterations": 5000}))).unwrap();
+        assert_eq!(r.status.as_str(), "timeout");
+        assert_eq!(r.stats.iterations, 5000);
+    }
+}
