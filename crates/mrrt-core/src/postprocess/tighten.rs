@@ -9,11 +9,7 @@ const MAX_ROUNDS: usize = 8;
 /// near an obstacle doubles the vertices that approximate its arc while the gain falls about
 /// fourfold; past this point the smoother, not more vertices, is what shortens the path.
 const REL_TOL: Real = 1e-5;
-/// A bisected cut is backed off by this fraction, so the chamfer clears the obstacle by a
-/// hair and the sub-segments cut from it stay free under rounding.
-const BACK_OFF: Real = 1e-6;
-/// Bisection steps for the largest free cut (a cut is found to 2⁻²⁴ of its leg).
-const BISECT_STEPS: usize = 24;
+
 
 /// Tighten a free polyline toward the locally shortest path in its homotopy class.
 ///
@@ -21,17 +17,16 @@ const BISECT_STEPS: usize = 24;
 /// where the shortest path bends. Each round cuts every corner `v` (between `a` and `b`) by
 /// the chamfer `p`–`q`, `p = v + s (a − v)`, `q = v + s (m − v)`, with `m` the midpoint of
 /// `v`–`b` (or `b` itself on the last leg, so neighbouring cuts never overlap), and `s` the
-/// largest value in `[0, 1]` for which `p`–`q` is free. The region the chamfer sweeps is the
-/// triangle `(p, v, q)`, which only grows with `s`, and the legs are free, so "free" is
-/// monotone in `s` and bisection finds its limit; the chamfer then touches the obstacle the
-/// true shortest path wraps around. After each round the path is pruned again (§3.4), which
+/// largest value in `[0, 1]` for which `p`–`q` is free
+/// ([`CollisionChecker::chamfer_limit`]); the chamfer then touches the obstacle the true
+/// shortest path wraps around. After each round the path is pruned again (§3.4), which
 /// removes the vertices that the cuts made redundant. Rounds stop when the length improves by
 /// less than 1e-5 of itself, or after 8.
 ///
 /// Never lengthens the path (each cut replaces two sides of a triangle by the third), keeps
 /// the end points, and only ever adds free segments. Returns the path and whether it changed.
 ///
-/// Cost per round: one segment query per corner when the whole cut is free, otherwise 24.
+/// Cost per round: one chamfer query per corner (exact and local for the disk world).
 pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
     let mut cur = path.to_vec();
     let mut len = polyline_length(&cur);
@@ -65,30 +60,12 @@ fn cut_corners<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Po
         let a = *out.last().expect("out starts with the first point");
         let v = p[i];
         let b = if i + 2 == n { p[i + 1] } else { v.lerp(p[i + 1], 0.5) };
-        let chamfer = |s: Real| (v.lerp(a, s), v.lerp(b, s));
-        let free = |s: Real| {
-            let (x, y) = chamfer(s);
-            checker.segment_free(x, y)
-        };
-        let s = if free(1.0) {
-            1.0
-        } else {
-            let (mut lo, mut hi) = (0.0, 1.0);
-            for _ in 0..BISECT_STEPS {
-                let mid = 0.5 * (lo + hi);
-                if free(mid) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo * (1.0 - BACK_OFF)
-        };
+        let s = checker.chamfer_limit(v, a, b);
         if s <= 0.0 {
             out.push(v);
             continue;
         }
-        let (x, y) = chamfer(s);
+        let (x, y) = (v.lerp(a, s), v.lerp(b, s));
         if x != a {
             out.push(x);
         }

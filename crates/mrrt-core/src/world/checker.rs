@@ -37,6 +37,28 @@ pub trait CollisionChecker {
     /// The area the obstacles cover, square metres, as Eq. 1 counts it (each obstacle once).
     fn obstacle_area(&self) -> Real;
 
+    /// The largest `s` in `[0, 1]` for which the chamfer `v + s (a − v)` – `v + s (b − v)` is
+    /// free, given free legs `v`–`a` and `v`–`b`. The triangle the chamfer sweeps grows with
+    /// `s`, so freedom is monotone in `s`; this default bisects to 2⁻³⁰ with segment queries,
+    /// and implementations may answer exactly. The result is backed off by a millionth of
+    /// itself so that sub-segments of the chamfer stay free under rounding.
+    fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
+        let free = |s: Real| self.segment_free(v.lerp(a, s), v.lerp(b, s));
+        if free(1.0) {
+            return 1.0;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if free(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo * (1.0 - 1e-6)
+    }
+
     /// Whether a path piece is free.
     fn piece_free(&self, piece: &Piece) -> bool {
         match piece {
@@ -67,6 +89,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn obstacle_area(&self) -> Real {
         (**self).obstacle_area()
+    }
+    fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
+        (**self).chamfer_limit(v, a, b)
     }
 }
 
@@ -114,5 +139,9 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     }
     fn obstacle_area(&self) -> Real {
         self.inner.obstacle_area()
+    }
+    fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
+        self.bump();
+        self.inner.chamfer_limit(v, a, b)
     }
 }
