@@ -49,7 +49,49 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
         len = next_len;
         changed = true;
     }
+    if changed {
+        cur = merge_tangents(checker, &cur);
+    }
     (cur, changed)
+}
+
+/// Largest deflection, radians, that one merged corner may take: beyond a right angle a corner
+/// is better left as two, for the smoother.
+const MAX_MERGED_TURN: Real = std::f64::consts::FRAC_PI_2;
+
+/// Corner cutting leaves many short sides tangent to each obstacle it wraps (a polygon
+/// circumscribing the arc). Where two consecutive corners `p_i`, `p_{i+1}` turn the same way,
+/// replace them by the intersection `x` of the lines `p_{i-1} p_i` and `p_{i+1} p_{i+2}`
+/// when the new sides are free and the merged turn stays under a right angle. The sides stay
+/// on the tangent lines the cuts found, the vertex count falls to about one per obstacle
+/// wrapped, and the smoother, which cuts every corner, recovers the length the merge adds.
+fn merge_tangents<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> Vec<Point> {
+    let mut p = path.to_vec();
+    let mut i = 1;
+    while i + 2 < p.len() {
+        let (a, v, w, b) = (p[i - 1], p[i], p[i + 1], p[i + 2]);
+        let (d1, d2, d3) = (v - a, w - v, b - w);
+        let turn1 = d1.cross(d2);
+        let turn2 = d2.cross(d3);
+        let det = d1.cross(d3);
+        let merged_turn = d1.cross(d3).atan2(d1.dot(d3)).abs();
+        let mergeable = turn1 * turn2 > 0.0 && det * turn1 > 0.0 && merged_turn < MAX_MERGED_TURN;
+        if mergeable {
+            // x = v + t d1 = w − u d3, both t, u >= 0
+            let t = (w - v).cross(d3) / det;
+            let u = d1.cross(w - v) / det;
+            if t >= 0.0 && u >= 0.0 {
+                let x = v + d1 * t;
+                if x.is_finite() && checker.segment_free(a, x) && checker.segment_free(x, b) {
+                    p.splice(i..i + 2, [x]);
+                    i = i.saturating_sub(1).max(1);
+                    continue;
+                }
+            }
+        }
+        i += 1;
+    }
+    p
 }
 
 fn cut_corners<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Point> {
@@ -102,7 +144,10 @@ mod tests {
         assert!(changed);
         let lt = polyline_length(&t);
         assert!(lt >= exact - 1e-9, "shorter than the exact optimum: {lt} < {exact}");
-        assert!(lt <= exact * 1.0005, "not tight: {lt} vs {exact}");
+        // The sides lie on the tangents of the exact path; merging leaves about one vertex per
+        // wrapped obstacle (the circumscribed corner), within half a percent of the arc.
+        assert!(lt <= exact * 1.005, "not tight: {lt} vs {exact}");
+        assert!(t.len() <= 5, "{} vertices", t.len());
         assert!(lt <= polyline_length(&loose));
         assert_eq!((t[0], *t.last().unwrap()), (s, g));
         for q in t.windows(2) {
