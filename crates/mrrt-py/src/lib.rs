@@ -1,1 +1,287 @@
-//! PyO3 bindings of mrrt-core (filled in by the bindings work).
+//! `mrrt._core`: the Python binding of `mrrt-core`.
+//!
+//! Conversions, error mapping and releasing the GIL; no algorithm lives here. Every function
+//! takes plain Python values (a scenario as a dict, points as lists of `[x, y]`, parameters as a
+//! dict of name to value) and returns plain values shaped exactly like the JSON files, because
+//! each result crosses as the core's own JSON text (so an unbounded number is `None` here just
+//! as it is `null` in a result file).
+//!
+//! Errors: a bad scenario raises `ScenarioError`, a bad planner name, parameter, seed or path
+//! raises `ParameterError`; both subclass `ValueError` and read `field: what is wrong and what
+//! is allowed`. A panic in the core is caught and raised as `RuntimeError` saying it is a bug,
+//! never as pyo3's `PanicException`.
+#![forbid(unsafe_code)]
+
+use mrrt_core::api;
+use mrrt_core::scenarios::PaperMap;
+use mrrt_core::params::ParameterError as CoreParameterError;
+use mrrt_core::{Point, Scenario, ScenarioError as CoreScenarioError, World};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyFloat, PyString};
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+create_exception!(
+    mrrt,
+    ScenarioError,
+    PyValueError,
+    "A scenario is invalid. The message reads `field: what is wrong and what is allowed`."
+);
+create_exception!(
+    mrrt,
+    ParameterError,
+    PyValueError,
+    "A planner name, parameter, seed or path is invalid. The message reads `name: what is wrong and what is allowed`."
+);
+
+fn scenario_error(e: CoreScenarioError) -> PyErr {
+    ScenarioError::new_err(e.to_string())
+}
+
+fn parameter_error(e: CoreParameterError) -> PyErr {
+    ParameterError::new_err(e.to_string())
+}
+
+/// Run `f`, turning a panic into a `RuntimeError` that names it a bug: a panic must never
+/// reach Python as `PanicException` (a `BaseException` that `except Exception` misses).
+fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "(no message)".to_string());
+        Err(PyRuntimeError::new_err(format!(
+            "internal error in mrrt-core while {what}: {msg} (this is a bug in mrrt; please report it with the scenario, planner, seed and parameters)"
+        )))
+    })
+}
+
+/// Run `f` with the GIL released (other Python threads go on meanwhile), panics guarded.
+fn detached<T: Send>(py: Python<'_>, what: &str, f: impl FnOnce() -> PyResult<T> + Send) -> PyResult<T> {
+    py.detach(|| guarded(what, f))
+}
+
+/// JSON text from the core to Python values (`json.loads`).
+fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.getattr("loads")?.call1((text,))
+}
+
+fn to_json(value: &impl Serialize) -> PyResult<String> {
+    serde_json::to_string(value)
+        .map_err(|e| PyRuntimeError::new_err(format!("internal error in mrrt: a core value did not serialise: {e}")))
+}
+
+/// A scenario dict to the core's `Scenario`, naming the field path of any error.
+fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    guarded("reading the scenario", || {
+        let mut de = pythonize::Depythonizer::from_object(obj);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            // `.` is the root, `?` a key that is not a string.
+            let field = if path == "." || path == "?" { "scenario".to_string() } else { path };
+            ScenarioError::new_err(format!("{field}: {}", e.into_inner()))
+        })
+    })
+}
+
+fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
+    obj.extract::<u64>().map_err(|_| {
+        let shown = obj.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
+        ParameterError::new_err(format!("seed: must be an integer in [0, {}], got {shown}", u64::MAX))
+    })
+}
+
+/// A dict of parameters to JSON values. A non-finite float would become `null` on the way,
+/// so it is refused here, by name.
+fn params_from_py(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Map<String, Value>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(Map::new());
+    };
+    let dict = obj
+        .cast::<PyDict>()
+        .map_err(|_| ParameterError::new_err("params: must be a dict of parameter name to value"))?;
+    for (k, v) in dict.iter() {
+        let name = k
+            .cast::<PyString>()
+            .map_err(|_| ParameterError::new_err(format!("params: names must be strings, got {k}")))?;
+        if let Ok(f) = v.cast::<PyFloat>() {
+            let x = f.value();
+            if !x.is_finite() {
+                return Err(ParameterError::new_err(format!("{name}: must be a finite number, got {x}")));
+            }
+        }
+    }
+    guarded("reading the parameters", || {
+        pythonize::depythonize::<Map<String, Value>>(dict)
+            .map_err(|e| ParameterError::new_err(format!("params: {e}")))
+    })
+}
+
+/// A sequence of `[x, y]` pairs to points, all finite.
+fn path_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Point>> {
+    let pairs: Vec<[f64; 2]> = obj
+        .extract()
+        .map_err(|_| ParameterError::new_err("path: must be a sequence of [x, y] pairs of numbers"))?;
+    for (i, p) in pairs.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(ParameterError::new_err(format!("path[{i}]: must be finite numbers, got [{}, {}]", p[0], p[1])));
+        }
+    }
+    Ok(pairs.into_iter().map(Point::from).collect())
+}
+
+/// The planner names, e.g. `["rrt", "mrrt"]`.
+#[pyfunction]
+fn planner_names() -> Vec<&'static str> {
+    api::planner_names()
+}
+
+/// The declared parameters of `planner`: a list of dicts with `name`, `kind`, `default`,
+/// `min`, `max`, `unit`, `doc`.
+#[pyfunction]
+fn param_specs<'py>(py: Python<'py>, planner: String) -> PyResult<Bound<'py, PyAny>> {
+    let text = guarded("listing parameters", || to_json(&api::param_specs(&planner).map_err(parameter_error)?))?;
+    from_json(py, &text)
+}
+
+/// Validate a scenario dict (start and goal must be free) and return it normalised: defaults
+/// filled in, numbers as floats.
+#[pyfunction]
+fn validate_scenario<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let scenario = scenario_from_py(scenario)?;
+    let text = detached(py, "validating the scenario", move || {
+        let world = World::new(scenario).map_err(scenario_error)?;
+        to_json(world.scenario())
+    })?;
+    from_json(py, &text)
+}
+
+/// What the planner sees of a scenario: `rho`, `robot_radius`, `min_turn_radius`,
+/// `free_bounds` and the inflated `disks` with their origin.
+#[pyfunction]
+fn world_info<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let scenario = scenario_from_py(scenario)?;
+    let text = detached(py, "describing the world", move || {
+        let world = World::new(scenario).map_err(scenario_error)?;
+        to_json(&api::world_info(&world))
+    })?;
+    from_json(py, &text)
+}
+
+/// Plan from the scenario's start to its goal; returns the `mrrt-result/1` record as a dict.
+/// The GIL is released while the world is built and the planner runs.
+#[pyfunction]
+#[pyo3(signature = (scenario, planner, seed, params=None))]
+fn plan<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    planner: String,
+    seed: &Bound<'py, PyAny>,
+    params: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let scenario = scenario_from_py(scenario)?;
+    let seed = seed_from_py(seed)?;
+    let params = params_from_py(params)?;
+    let text = detached(py, "planning", move || {
+        let world = World::new(scenario).map_err(scenario_error)?;
+        let result = api::plan(&world, &planner, seed, &params).map_err(parameter_error)?;
+        Ok(result.to_json())
+    })?;
+    from_json(py, &text)
+}
+
+/// Greedy node deletion (§3.4) of a free polyline; returns the kept points.
+#[pyfunction]
+fn prune<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, path: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let scenario = scenario_from_py(scenario)?;
+    let path = path_from_py(path)?;
+    let text = detached(py, "pruning", move || {
+        let world = World::new(scenario).map_err(scenario_error)?;
+        to_json(&api::prune_path(&world, &path))
+    })?;
+    from_json(py, &text)
+}
+
+/// Tighten a free polyline toward the locally shortest path; returns the new points.
+#[pyfunction]
+fn tighten<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, path: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let scenario = scenario_from_py(scenario)?;
+    let path = path_from_py(path)?;
+    let text = detached(py, "tightening", move || {
+        let world = World::new(scenario).map_err(scenario_error)?;
+        to_json(&api::tighten_path(&world, &path))
+    })?;
+    from_json(py, &text)
+}
+
+/// Smooth a free polyline with quadratic Béziers (§3.5); `params` takes the post-processing
+/// parameters. Returns `pieces`, `length`, `max_curvature`, `min_turn_radius`,
+/// `curvature_ok`, `corners`, `repair` and the `polyline` that was smoothed.
+#[pyfunction]
+#[pyo3(signature = (scenario, path, params=None))]
+fn smooth<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    path: &Bound<'py, PyAny>,
+    params: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let scenario = scenario_from_py(scenario)?;
+    let path = path_from_py(path)?;
+    let params = params_from_py(params)?;
+    let text = detached(py, "smoothing", move || {
+        let world = World::new(scenario).map_err(scenario_error)?;
+        to_json(&api::smooth_path(&world, &path, &params).map_err(parameter_error)?)
+    })?;
+    from_json(py, &text)
+}
+
+/// The names `paper_scenario` takes, with the core's map each stands for.
+fn paper_map(name: &str) -> PyResult<PaperMap> {
+    let series = |i: usize| PaperMap::series(i);
+    match name {
+        "low_density" => Ok(PaperMap::LOW_DENSITY),
+        "hundred" => Ok(PaperMap::HUNDRED),
+        "series1" => Ok(series(0)),
+        "series2" => Ok(series(1)),
+        "series3" => Ok(series(2)),
+        "series4" => Ok(series(3)),
+        "series5" => Ok(series(4)),
+        other => Err(ParameterError::new_err(format!(
+            "map: unknown paper map {other:?}; known: low_density (Figs 15-16), hundred (Figs 17-18), series1 .. series5 (Figs 19-20)"
+        ))),
+    }
+}
+
+/// A built-in scenario of the paper's section 4, drawn with `seed`, as a scenario dict.
+/// `map` is `low_density` (Figs 15-16, the default world), `hundred` (Figs 17-18) or
+/// `series1` .. `series5` (the 20 to 100 obstacle maps of Figs 19-20).
+#[pyfunction]
+#[pyo3(signature = (seed, map=None))]
+fn paper_scenario<'py>(py: Python<'py>, seed: &Bound<'py, PyAny>, map: Option<String>) -> PyResult<Bound<'py, PyAny>> {
+    let seed = seed_from_py(seed)?;
+    let map = paper_map(map.as_deref().unwrap_or("low_density"))?;
+    let text = detached(py, "drawing a paper scenario", move || to_json(&map.generate(seed)))?;
+    from_json(py, &text)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("ParameterError", py.get_type::<ParameterError>())?;
+    m.add_function(wrap_pyfunction!(planner_names, m)?)?;
+    m.add_function(wrap_pyfunction!(param_specs, m)?)?;
+    m.add_function(wrap_pyfunction!(paper_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(world_info, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(prune, m)?)?;
+    m.add_function(wrap_pyfunction!(tighten, m)?)?;
+    m.add_function(wrap_pyfunction!(smooth, m)?)?;
+    Ok(())
+}

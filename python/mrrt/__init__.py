@@ -1,0 +1,48 @@
+"""mrrt: M-RRT path planning for mobile robots and mobile sensor nodes.
+
+The planner of Tang, Ma and Xue (2024): a search corridor sized from obstacle coverage
+density, RRT restricted to it and widened on failure, greedy node deletion, and
+quadratic-Bézier smoothing with a guaranteed turning radius. The algorithm is the Rust crate
+``mrrt-core``; this package is its Python front.
+
+>>> import mrrt
+>>> result = mrrt.plan(mrrt.Scenario.paper_default(seed=0), planner="mrrt", seed=0)
+>>> result.status
+'exact'
+"""
+
+from ._core import __version__
+from .api import (
+    RESULT_FORMAT,
+    SCENARIO_FORMAT,
+    ParameterError,
+    Piece,
+    Result,
+    Scenario,
+    ScenarioError,
+    Smoothed,
+    param_specs,
+    plan,
+    planner_names,
+    prune,
+    smooth,
+    tighten,
+)
+
+__all__ = [
+    "RESULT_FORMAT",
+    "SCENARIO_FORMAT",
+    "ParameterError",
+    "Piece",
+    "Result",
+    "Scenario",
+    "ScenarioError",
+    "Smoothed",
+    "__version__",
+    "param_specs",
+    "plan",
+    "planner_names",
+    "prune",
+    "smooth",
+    "tighten",
+]

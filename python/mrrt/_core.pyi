@@ -1,0 +1,38 @@
+"""Type stubs of the Rust extension module ``mrrt._core`` (crates/mrrt-py).
+
+Values cross as plain Python objects shaped like the JSON files: a scenario is the dict of a
+``mrrt-scenario/1`` file, points are ``[x, y]`` lists, a result is the ``mrrt-result/1``
+record (``None`` where the file has ``null``).
+"""
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+__version__: str
+
+class ScenarioError(ValueError):
+    """A scenario is invalid; the message reads ``field: what is wrong and what is allowed``."""
+
+class ParameterError(ValueError):
+    """A planner name, parameter, seed or path is invalid; the message names it."""
+
+_Point = Sequence[float]
+
+def planner_names() -> list[str]: ...
+def param_specs(planner: str) -> list[dict[str, Any]]: ...
+def paper_scenario(seed: int, map: str | None = None) -> dict[str, Any]: ...
+def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
+def world_info(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
+def plan(
+    scenario: Mapping[str, Any],
+    planner: str,
+    seed: int,
+    params: Mapping[str, Any] | None = None,
+) -> dict[str, Any]: ...
+def prune(scenario: Mapping[str, Any], path: Sequence[_Point]) -> list[list[float]]: ...
+def tighten(scenario: Mapping[str, Any], path: Sequence[_Point]) -> list[list[float]]: ...
+def smooth(
+    scenario: Mapping[str, Any],
+    path: Sequence[_Point],
+    params: Mapping[str, Any] | None = None,
+) -> dict[str, Any]: ...

@@ -1,0 +1,530 @@
+"""The Python API: scenarios, planning, post-processing and results.
+
+This is the only module that talks to the Rust core (:mod:`mrrt._core`). Every rule about what
+a valid scenario or parameter is lives in the core; this module converts values (numpy arrays
+to lists, result records to arrays) and turns file problems into :class:`ScenarioError`.
+
+>>> import mrrt
+>>> result = mrrt.plan(mrrt.Scenario.paper_default(seed=0), planner="mrrt", seed=0)
+>>> result.ok, result.status
+(True, 'exact')
+>>> result.sample(50).shape
+(50, 2)
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any, NamedTuple, Union
+
+import numpy as np
+
+from . import _core
+from . import io as _io
+
+ScenarioError = _core.ScenarioError
+ParameterError = _core.ParameterError
+
+SCENARIO_FORMAT = "mrrt-scenario/1"
+RESULT_FORMAT = "mrrt-result/1"
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def planner_names() -> list[str]:
+    """The planners, by the names :func:`plan` takes (``["rrt", "mrrt"]``)."""
+    return list(_core.planner_names())
+
+
+def param_specs(planner: str) -> list[dict[str, Any]]:
+    """The declared parameters of ``planner``: one dict per parameter with ``name``,
+    ``kind``, ``default``, ``min``, ``max``, ``unit`` and ``doc`` (read from the core, where
+    each parameter is declared once)."""
+    return _core.param_specs(planner)
+
+
+def _plain(value: Any) -> Any:
+    """Numpy arrays and scalars, tuples and mappings as plain lists, numbers and dicts."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _points_arg(path: Any) -> Any:
+    """A path argument as a list of [x, y] lists (the core checks shape and finiteness)."""
+    try:
+        return np.asarray(path, dtype=float).tolist()
+    except (TypeError, ValueError):
+        raise ParameterError("path: must be a sequence of [x, y] pairs of numbers") from None
+
+
+def _array(points: Any) -> np.ndarray:
+    """Points from the core as an (n, 2) float array ((0, 2) when there are none)."""
+    return np.asarray(points, dtype=float).reshape(-1, 2)
+
+
+# --- Scenario ------------------------------------------------------------------------------
+
+
+class Scenario:
+    """A planning problem: workspace bounds, circular obstacles, static and mobile sensor
+    nodes (obstacles too), the robot, start and goal.
+
+    The keyword arguments mirror the fields of a ``mrrt-scenario/1`` file
+    (docs/scenario-format.md); numpy arrays are accepted wherever the file has lists. The
+    scenario is validated on construction (start and goal must be free) and raises
+    :class:`ScenarioError` naming the bad field.
+
+    >>> s = Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[9, 9],
+    ...              obstacles=[{"type": "circle", "center": [5, 5], "radius": 1.5}])
+    >>> s.world_info()["rho"] > 0
+    True
+    """
+
+    __slots__ = ("_data",)
+
+    def __init__(
+        self,
+        *,
+        bounds: Sequence[float],
+        start: Sequence[float],
+        goal: Sequence[float],
+        obstacles: Sequence[Mapping[str, Any]] = (),
+        static_nodes: Mapping[str, Any] | None = None,
+        mobile_nodes: Mapping[str, Any] | None = None,
+        robot: Mapping[str, Any] | None = None,
+        name: str | None = None,
+    ) -> None:
+        data: dict[str, Any] = {"format": SCENARIO_FORMAT}
+        if name is not None:
+            data["name"] = name
+        data["bounds"] = bounds
+        if robot is not None:
+            data["robot"] = robot
+        data["obstacles"] = obstacles
+        if static_nodes is not None:
+            data["static_nodes"] = static_nodes
+        if mobile_nodes is not None:
+            data["mobile_nodes"] = mobile_nodes
+        data["start"] = start
+        data["goal"] = goal
+        self._data = _core.validate_scenario(_plain(data))
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
+        """A scenario from the dict of a scenario file (``format`` included)."""
+        if not isinstance(data, Mapping):
+            kind = type(data).__name__
+            raise ScenarioError(
+                f"scenario: must be a mapping of fields (a JSON object), got {kind}"
+            )
+        obj = cls.__new__(cls)
+        obj._data = _core.validate_scenario(_plain(data))
+        return obj
+
+    @classmethod
+    def load(cls, path: PathLike) -> Scenario:
+        """Read a scenario file (JSON, or YAML by its ``.yaml``/``.yml`` suffix)."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        try:
+            return cls.from_dict(data)
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+    def save(self, path: PathLike) -> None:
+        """Write the scenario to ``path`` (YAML by a ``.yaml``/``.yml`` suffix, else JSON)."""
+        try:
+            _io.write_text(path, _io.scenario_text(self._data, path))
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scenario as the dict of its file, defaults filled in."""
+        return copy.deepcopy(self._data)
+
+    def to_json(self) -> str:
+        """The scenario as the JSON text of its file."""
+        return _io.scenario_text(self._data, "scenario.json")
+
+    def world_info(self) -> dict[str, Any]:
+        """What the planner sees: ``rho`` (Eq. 1), ``robot_radius``, ``min_turn_radius``,
+        ``free_bounds`` and the inflated ``disks`` (``center``, ``radius``, ``kind``,
+        ``index``)."""
+        return _core.world_info(self._data)
+
+    @classmethod
+    def paper_default(cls, seed: int = 0, *, map: str = "low_density") -> Scenario:
+        """The built-in default world of the paper's section 4, drawn with ``seed``:
+        [0, 100]², 120 static nodes (r = 0.1 m), the robot and 4 other mobile nodes
+        (R = 0.2 m), low-density circular obstacles, start (5, 5), goal (95, 95).
+
+        ``map`` picks another of the paper's worlds: ``hundred`` (100 obstacles, Figs 17-18)
+        or ``series1`` .. ``series5`` (20 to 100 obstacles, Figs 19-20). The worlds are
+        drawn by the core (docs/scenario-format.md says how); the same seed gives the same
+        world on every machine.
+        """
+        return cls.from_dict(_core.paper_scenario(seed, map))
+
+    # Read-only views of the fields.
+    @property
+    def name(self) -> str | None:
+        return self._data.get("name")
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        x0, y0, x1, y1 = self._data["bounds"]
+        return (x0, y0, x1, y1)
+
+    @property
+    def start(self) -> np.ndarray:
+        return np.array(self._data["start"], dtype=float)
+
+    @property
+    def goal(self) -> np.ndarray:
+        return np.array(self._data["goal"], dtype=float)
+
+    @property
+    def robot(self) -> dict[str, Any] | None:
+        return copy.deepcopy(self._data.get("robot"))
+
+    @property
+    def obstacles(self) -> list[dict[str, Any]]:
+        return copy.deepcopy(self._data.get("obstacles", []))
+
+    @property
+    def static_nodes(self) -> dict[str, Any] | None:
+        return copy.deepcopy(self._data.get("static_nodes"))
+
+    @property
+    def mobile_nodes(self) -> dict[str, Any] | None:
+        return copy.deepcopy(self._data.get("mobile_nodes"))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scenario) and self._data == other._data
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        n_static = len((self._data.get("static_nodes") or {}).get("positions", []))
+        n_mobile = len((self._data.get("mobile_nodes") or {}).get("positions", []))
+        return (
+            f"Scenario(name={self.name!r}, bounds={list(self.bounds)}, "
+            f"obstacles={len(self._data.get('obstacles', []))}, static_nodes={n_static}, "
+            f"mobile_nodes={n_mobile}, start={self._data['start']}, goal={self._data['goal']})"
+        )
+
+
+def _scenario_dict(scenario: Scenario | Mapping[str, Any] | PathLike) -> dict[str, Any]:
+    if isinstance(scenario, Scenario):
+        return scenario._data
+    if isinstance(scenario, Mapping):
+        return _plain(scenario)
+    if isinstance(scenario, (str, os.PathLike)):
+        return Scenario.load(scenario)._data
+    kind = type(scenario).__name__
+    raise ScenarioError(f"scenario: must be a Scenario, a scenario dict or a file path, got {kind}")
+
+
+# --- Paths made of pieces ------------------------------------------------------------------
+
+
+class Piece(NamedTuple):
+    """One piece of a smoothed path: ``kind`` is ``"line"`` (2 points) or ``"quad_bezier"``
+    (3 control points); ``points`` is a (2, 2) or (3, 2) array."""
+
+    kind: str
+    points: np.ndarray
+
+    def eval(self, t: Any) -> np.ndarray:
+        """Points at parameters ``t`` in [0, 1] (an (n, 2) array for n parameters)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+        p = self.points
+        if self.kind == "line":
+            return (1.0 - t) * p[0] + t * p[1]
+        return (1.0 - t) ** 2 * p[0] + 2.0 * (1.0 - t) * t * p[1] + t**2 * p[2]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": self.kind, "points": self.points.tolist()}
+
+
+def _pieces(records: Sequence[Mapping[str, Any]]) -> list[Piece]:
+    return [Piece(str(r["type"]), _array(r["points"])) for r in records]
+
+
+def _dense(pieces: Sequence[Piece], step: float) -> np.ndarray:
+    if not pieces:
+        return np.empty((0, 2))
+    chunks = [pieces[0].points[:1]]
+    for p in pieces:
+        # The control polygon is at least as long as the curve, so chords stay <= step.
+        span = float(np.sum(np.linalg.norm(np.diff(p.points, axis=0), axis=1)))
+        n = max(1, math.ceil(span / step))
+        chunks.append(p.eval(np.linspace(0.0, 1.0, n + 1)[1:]))
+    return np.concatenate(chunks)
+
+
+class _Piecewise:
+    """Dense sampling of a chain of pieces (shared by :class:`Result` and :class:`Smoothed`)."""
+
+    pieces: list[Piece]
+
+    def points(self, step: float = 0.05) -> np.ndarray:
+        """An (m, 2) array of points along the smoothed path, start and goal included, at
+        most ``step`` metres apart. Empty when there is no path."""
+        if not (step > 0 and math.isfinite(step)):
+            raise ParameterError(f"step: must be a positive finite number of metres, got {step}")
+        return _dense(self.pieces, step)
+
+    def sample(self, n: int = 200) -> np.ndarray:
+        """``n`` points evenly spaced by arc length along the smoothed path (an (n, 2)
+        array; empty when there is no path)."""
+        if not isinstance(n, (int, np.integer)) or n < 2:
+            raise ParameterError(f"n: must be an integer >= 2, got {n!r}")
+        if not self.pieces:
+            return np.empty((0, 2))
+        dense = _dense(self.pieces, step=1e-3 * max(self._span(), 1e-9))
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+        at = np.linspace(0.0, s[-1], int(n))
+        return np.column_stack([np.interp(at, s, dense[:, 0]), np.interp(at, s, dense[:, 1])])
+
+    def _span(self) -> float:
+        return float(
+            sum(np.sum(np.linalg.norm(np.diff(p.points, axis=0), axis=1)) for p in self.pieces)
+        )
+
+
+def _real(value: float | None) -> float:
+    """A JSON number that may be ``null`` (unbounded) as a float."""
+    return math.inf if value is None else float(value)
+
+
+# --- Results -------------------------------------------------------------------------------
+
+
+_RESULT_KEYS = (
+    "planner",
+    "seed",
+    "status",
+    "params",
+    "start",
+    "goal",
+    "raw_path",
+    "pruned_path",
+    "pieces",
+    "length",
+    "timing",
+    "stats",
+    "tree",
+    "areas",
+)
+
+
+class Result(_Piecewise):
+    """What :func:`plan` produced: the ``mrrt-result/1`` record (docs/result-format.md) with
+    its paths as numpy arrays.
+
+    ``ok`` is true when a path was found (``status == "exact"``); ``length`` and
+    ``max_curvature`` are ``inf`` when unbounded or when there is no path.
+    """
+
+    def __init__(self, record: Mapping[str, Any]) -> None:
+        if record.get("format") != RESULT_FORMAT:
+            raise ScenarioError(
+                f"format: a result must have format {RESULT_FORMAT!r}, got {record.get('format')!r}"
+            )
+        missing = [k for k in _RESULT_KEYS if k not in record]
+        if missing:
+            raise ScenarioError(f"{missing[0]}: missing from the result record")
+        self._record = dict(record)
+        try:
+            self.raw_path = _array(record["raw_path"])
+            self.pruned_path = _array(record["pruned_path"])
+            self.pieces = _pieces(record["pieces"])
+            tree = record["tree"]
+            self.tree_points = _array(tree["points"])
+            self.tree_parents = np.asarray(tree["parents"], dtype=np.int64)
+            self.areas = [_array(a) for a in record["areas"]]
+            self.start = np.asarray(record["start"], dtype=float)
+            self.goal = np.asarray(record["goal"], dtype=float)
+        except (KeyError, TypeError, ValueError) as e:
+            raise ScenarioError(f"result: malformed record ({e})") from None
+
+    @property
+    def status(self) -> str:
+        """``exact``, ``timeout``, ``invalid_start`` or ``invalid_goal``."""
+        return self._record["status"]
+
+    @property
+    def ok(self) -> bool:
+        """Whether a path was found."""
+        return self.status == "exact"
+
+    @property
+    def planner(self) -> str:
+        return self._record["planner"]
+
+    @property
+    def seed(self) -> int:
+        return self._record["seed"]
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The resolved parameters (every declared one, defaults included)."""
+        return copy.deepcopy(self._record["params"])
+
+    @property
+    def length(self) -> float:
+        """Exact length of the smoothed path, metres (``inf`` when there is none)."""
+        return _real(self._record["length"])
+
+    @property
+    def max_curvature(self) -> float:
+        """Largest curvature along the smoothed path, 1/m (``inf`` at a sharp corner)."""
+        return _real(self._record.get("max_curvature"))
+
+    @property
+    def min_turn_radius(self) -> float:
+        return float(self._record.get("min_turn_radius", math.nan))
+
+    @property
+    def curvature_ok(self) -> bool:
+        """Whether every corner meets the turning radius and is collision-free."""
+        return bool(self._record.get("curvature_ok", False))
+
+    @property
+    def corners(self) -> list[dict[str, Any]]:
+        return copy.deepcopy(self._record.get("corners", []))
+
+    @property
+    def repair(self) -> dict[str, Any]:
+        return copy.deepcopy(self._record.get("repair", {}))
+
+    @property
+    def timing(self) -> dict[str, float]:
+        """Seconds: ``search``, ``prune``, ``smooth``, ``total``."""
+        return dict(self._record["timing"])
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        """``iterations``, ``tree_nodes``, ``rounds``, ``round_widths``, ``collision_checks``."""
+        return copy.deepcopy(self._record["stats"])
+
+    @property
+    def rho(self) -> float:
+        """The obstacle coverage density of Eq. 1."""
+        return float(self._record.get("rho", math.nan))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The result record as plain Python values."""
+        return copy.deepcopy(self._record)
+
+    def to_json(self) -> str:
+        """The text of the result file."""
+        return json.dumps(self._record, separators=(",", ":"), allow_nan=False)
+
+    def save(self, path: PathLike) -> None:
+        """Write the result file (JSON) to ``path``."""
+        try:
+            _io.write_text(path, self.to_json() + "\n")
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    @classmethod
+    def load(cls, path: PathLike) -> Result:
+        """Read a result file written by :meth:`save` or ``mrrt plan --out``."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        if not isinstance(data, Mapping):
+            raise ScenarioError(f"{os.fspath(path)}: a result file holds a JSON object")
+        try:
+            return cls(data)
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Result) and self._record == other._record
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"Result(planner={self.planner!r}, seed={self.seed}, status={self.status!r}, "
+            f"length={self.length:.3f}, curvature_ok={self.curvature_ok})"
+        )
+
+
+class Smoothed(_Piecewise):
+    """What :func:`smooth` produced: ``pieces``, ``length``, ``max_curvature``,
+    ``min_turn_radius``, ``curvature_ok``, ``corners``, ``repair`` and the ``polyline`` that
+    was smoothed (after any repair)."""
+
+    def __init__(self, record: Mapping[str, Any]) -> None:
+        self._record = dict(record)
+        self.pieces = _pieces(record["pieces"])
+        self.polyline = _array(record["polyline"])
+        self.length = _real(record["length"])
+        self.max_curvature = _real(record["max_curvature"])
+        self.min_turn_radius = float(record["min_turn_radius"])
+        self.curvature_ok = bool(record["curvature_ok"])
+        self.corners = list(record["corners"])
+        self.repair = dict(record["repair"])
+
+    def to_dict(self) -> dict[str, Any]:
+        return copy.deepcopy(self._record)
+
+    def __repr__(self) -> str:
+        return (
+            f"Smoothed(pieces={len(self.pieces)}, length={self.length:.3f}, "
+            f"curvature_ok={self.curvature_ok})"
+        )
+
+
+# --- Functions -----------------------------------------------------------------------------
+
+
+def plan(
+    scenario: Scenario | Mapping[str, Any] | PathLike,
+    planner: str = "mrrt",
+    seed: int = 0,
+    **params: Any,
+) -> Result:
+    """Plan from the scenario's start to its goal.
+
+    ``planner`` is one of :func:`planner_names`; ``params`` are the planner's declared
+    parameters (``mrrt params`` lists them, with defaults and ranges). The same scenario,
+    planner, seed and parameters give the same result (``time_limit`` aside). The GIL is
+    released while the core plans, so threads plan in parallel.
+    """
+    return Result(_core.plan(_scenario_dict(scenario), planner, seed, _plain(params)))
+
+
+def prune(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any) -> np.ndarray:
+    """Greedy node deletion (§3.4) of a free polyline: an (k, 2) array of the kept points."""
+    return _array(_core.prune(_scenario_dict(scenario), _points_arg(path)))
+
+
+def tighten(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any) -> np.ndarray:
+    """Pull a free polyline toward the locally shortest path: an (k, 2) array."""
+    return _array(_core.tighten(_scenario_dict(scenario), _points_arg(path)))
+
+
+def smooth(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any, **params: Any) -> Smoothed:
+    """Smooth a free polyline with quadratic Béziers (§3.5). ``params`` are the
+    post-processing parameters (``smoothing``, ``repair``, ``min_turn_radius``, ``prune``,
+    ``tighten``)."""
+    return Smoothed(_core.smooth(_scenario_dict(scenario), _points_arg(path), _plain(params)))

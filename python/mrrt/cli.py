@@ -1,0 +1,287 @@
+"""The ``mrrt`` command line (docs/cli.md).
+
+Exit status: 0 when a path was found, 1 when none was, 2 on bad input (one line on stderr
+naming the field and what is allowed), 3 on an internal error (a bug).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import textwrap
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+import numpy as np
+
+from . import __version__
+from . import io as _io
+from .api import (
+    ParameterError,
+    Result,
+    Scenario,
+    ScenarioError,
+    param_specs,
+    plan,
+    planner_names,
+)
+
+EXIT_FOUND, EXIT_NOT_FOUND, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _parser() -> _Parser:
+    p = _Parser(
+        prog="mrrt",
+        description="M-RRT path planning for mobile robots and mobile sensor nodes "
+        "(Tang, Ma, Xue 2024).",
+        epilog="Exit status: 0 path found, 1 no path, 2 bad input, 3 internal error.",
+    )
+    p.add_argument("--version", action="version", version=f"mrrt {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    pl = sub.add_parser(
+        "plan",
+        help="plan a path and print a summary",
+        description="Plan from the scenario's start to its goal and print a summary. Without "
+        "SCENARIO, plan on the built-in default world of the paper's section 4 "
+        "(Scenario.paper_default(seed=0)).",
+    )
+    pl.add_argument(
+        "scenario", nargs="?", metavar="SCENARIO", help="scenario file (.json, .yaml, .yml)"
+    )
+    pl.add_argument(
+        "--planner",
+        default="mrrt",
+        metavar="NAME",
+        help="planner: " + ", ".join(planner_names()) + " (default: mrrt)",
+    )
+    pl.add_argument(
+        "--seed",
+        type=_seed,
+        default=0,
+        metavar="N",
+        help="random seed, an integer >= 0 (default: 0)",
+    )
+    pl.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        type=_assignment,
+        metavar="KEY=VALUE",
+        help="set a planner parameter (repeatable); 'mrrt params' lists them",
+    )
+    pl.add_argument("--out", metavar="RESULT.json", help="write the result file here")
+    pl.add_argument("--plot", metavar="FIG.png", help="draw the scenario and the result here")
+    pl.add_argument("--save-scenario", metavar="FILE", help="write the scenario planned on here")
+    pl.add_argument(
+        "-q", "--quiet", action="store_true", help="print nothing; the exit status tells"
+    )
+    pl.set_defaults(run=_plan)
+
+    sh = sub.add_parser(
+        "show",
+        help="draw a scenario, and a result over it",
+        description="Draw SCENARIO, and RESULT (a file from 'mrrt plan --out') over it.",
+    )
+    sh.add_argument("scenario", metavar="SCENARIO", help="scenario file (.json, .yaml, .yml)")
+    sh.add_argument("result", nargs="?", metavar="RESULT", help="result file (.json)")
+    sh.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="FIG.png",
+        help="picture to write (.png, .svg, .pdf)",
+    )
+    sh.set_defaults(run=_show)
+
+    pa = sub.add_parser(
+        "params",
+        help="list the planners' parameters",
+        description="List every declared parameter of PLANNER (default: all planners) with its "
+        "default, range, unit and meaning.",
+    )
+    pa.add_argument(
+        "planner", nargs="?", metavar="PLANNER", help="one of: " + ", ".join(planner_names())
+    )
+    pa.set_defaults(run=_params)
+    return p
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text, 10)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    return value
+
+
+def _assignment(text: str) -> tuple[str, str]:
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got {text!r}")
+    return key.strip(), value.strip()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version, or a usage error already printed
+        return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+    try:
+        return args.run(args)
+    except (ScenarioError, ParameterError, _io.DocumentError) as e:
+        print(f"mrrt {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except RuntimeError as e:
+        print(f"mrrt {args.command}: {e}", file=sys.stderr)
+        return EXIT_BUG
+
+
+def _plan(args: argparse.Namespace) -> int:
+    if args.scenario is None:
+        scenario = Scenario.paper_default(seed=0)
+    else:
+        scenario = Scenario.load(args.scenario)
+    # Refuse unwritable outputs before planning, not after.
+    for target in (args.out, args.plot, args.save_scenario):
+        if target is not None:
+            _io.prepare_output(target)
+    params = dict(args.set)  # the core parses the text of each value against its declaration
+    result = plan(scenario, planner=args.planner, seed=args.seed, **params)
+    if args.save_scenario is not None:
+        scenario.save(args.save_scenario)
+    if args.out is not None:
+        result.save(args.out)
+    if args.plot is not None:
+        from . import plot
+
+        plot.save(args.plot, scenario, result)
+    if not args.quiet:
+        print(summary(scenario, result))
+        for label, target in (
+            ("result", args.out),
+            ("plot", args.plot),
+            ("scenario", args.save_scenario),
+        ):
+            if target is not None:
+                print(f"{label + ' written':<16}{target}")
+    return EXIT_FOUND if result.ok else EXIT_NOT_FOUND
+
+
+def summary(scenario: Scenario, result: Result) -> str:
+    """A few lines on what a plan did."""
+    info = scenario.world_info()
+    counts = []
+    for key, label in (
+        ("obstacles", "obstacles"),
+        ("static_nodes", "static nodes"),
+        ("mobile_nodes", "mobile nodes"),
+    ):
+        n = sum(1 for d in info["disks"] if d["kind"] == key)
+        counts.append(f"{n} {label}")
+    t = result.timing
+    st = result.stats
+    lines = [
+        (
+            "scenario",
+            f"{scenario.name or 'unnamed'}: " + ", ".join(counts) + f", rho {info['rho']:.4f}",
+        ),
+        ("planner", f"{result.planner} (seed {result.seed})"),
+        ("status", result.status + ("" if result.ok else "  (no path found)")),
+    ]
+    if result.ok:
+        lines.append(
+            (
+                "length",
+                f"{result.length:.3f} m (raw {_polyline(result.raw_path):.3f} m, "
+                f"pruned {_polyline(result.pruned_path):.3f} m)",
+            )
+        )
+        k = result.max_curvature
+        kmax = "unbounded (sharp corner)" if k == float("inf") else f"{k:.4f} 1/m"
+        lines.append(
+            (
+                "curvature_ok",
+                f"{str(result.curvature_ok).lower()} (max curvature {kmax}, "
+                f"R_min {result.min_turn_radius:g} m)",
+            )
+        )
+    widths = ", ".join(f"{w:.2f}" for w in st.get("round_widths", []))
+    rounds = f"{st.get('rounds', 0)}" + (f" (d_free {widths} m)" if widths else "")
+    lines += [
+        ("rounds", rounds),
+        (
+            "tree",
+            f"{st.get('tree_nodes', 0)} nodes, {st.get('iterations', 0)} iterations, "
+            f"{st.get('collision_checks', 0)} collision checks",
+        ),
+        (
+            "timing",
+            f"search {t['search']:.4f} s, prune {t['prune']:.4f} s, "
+            f"smooth {t['smooth']:.4f} s, total {t['total']:.4f} s",
+        ),
+    ]
+    return "\n".join(f"{k:<16}{v}" for k, v in lines)
+
+
+def _polyline(points: Any) -> float:
+    pts = np.asarray(points, dtype=float)
+    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1))) if len(pts) > 1 else 0.0
+
+
+def _show(args: argparse.Namespace) -> int:
+    scenario = Scenario.load(args.scenario)
+    result = Result.load(args.result) if args.result is not None else None
+    from . import plot
+
+    plot.save(args.output, scenario, result)
+    print(f"{'plot written':<16}{args.output}")
+    return EXIT_FOUND
+
+
+def _params(args: argparse.Namespace) -> int:
+    names = [args.planner] if args.planner is not None else planner_names()
+    blocks = []
+    for name in names:
+        specs = param_specs(name)
+        lines = [f"{name}: set with --set NAME=VALUE, or mrrt.plan(..., NAME=VALUE)"]
+        for s in specs:
+            lines.append("  " + _spec_head(s))
+            lines += textwrap.wrap(
+                s["doc"], width=96, initial_indent="      ", subsequent_indent="      "
+            )
+        blocks.append("\n".join(lines))
+    print("\n\n".join(blocks))
+    return EXIT_FOUND
+
+
+def _spec_head(spec: dict[str, Any]) -> str:
+    unit = f" {spec['unit']}" if spec.get("unit") else ""
+    head = f"{spec['name']} = {json.dumps(spec['default'])}{unit}   ({spec['kind']}"
+    lo, hi = spec.get("min"), spec.get("max")
+    if spec["kind"] != "bool" and (lo is not None or hi is not None):
+        head += f" in [{_num(lo, '-inf')}, {_num(hi, 'inf')}]"
+    return head + ")"
+
+
+def _num(x: float | None, missing: str) -> str:
+    if x is None:
+        return missing
+    return f"{int(x)}" if float(x).is_integer() and abs(x) < 1e15 else f"{x:g}"
+
+
+if __name__ == "__main__":  # pragma: no cover - `python -m mrrt.cli`
+    sys.exit(main())

@@ -1,0 +1,363 @@
+"""Pictures of scenarios and results (the paper's Figs 15-18, readable).
+
+The only module that imports matplotlib. It draws on a bare :class:`~matplotlib.figure.Figure`
+with the Agg canvas, so it needs no display and never switches the pyplot backend of the
+program that imports it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection, PatchCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon
+
+from . import io as _io
+from .api import PathLike, Result, Scenario, ScenarioError
+
+_DISPLAY_NAMES = {"mrrt": "M-RRT", "rrt": "RRT"}
+
+_OBSTACLE = "#9e9e9e"
+_OBSTACLE_EDGE = "#616161"
+_INFLATED = "#424242"
+_STATIC = "#2e7d32"
+_MOBILE = "#6a1b9a"
+_TREE = "#9e9e9e"
+_RAW = "#ef6c00"
+_PRUNED = "#1565c0"
+_SMOOTH = "#c62828"
+
+
+def planner_label(name: str) -> str:
+    """How a planner is named in titles (``mrrt`` is M-RRT)."""
+    return _DISPLAY_NAMES.get(name, name)
+
+
+def draw(ax: Axes, scenario: Scenario, result: Result | None = None) -> list[Any]:
+    """Draw ``scenario`` (and ``result`` over it) on ``ax``; returns the legend handles."""
+    handles: list[Any] = []
+    x0, y0, x1, y1 = scenario.bounds
+    ax.add_patch(
+        Polygon(
+            [(x0, y0), (x1, y0), (x1, y1), (x0, y1)],
+            closed=True,
+            fill=False,
+            edgecolor="black",
+            linewidth=0.8,
+        )
+    )
+    if result is not None:
+        handles += _draw_areas(ax, result)
+        handles += _draw_tree(ax, result)
+    handles += _draw_obstacles(ax, scenario)
+    handles += _draw_nodes(ax, scenario)
+    if result is not None:
+        handles += _draw_paths(ax, result)
+    handles += _draw_ends(ax, scenario)
+    pad = 0.02 * max(x1 - x0, y1 - y0)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(True, linewidth=0.3, alpha=0.4)
+    return handles
+
+
+def _draw_areas(ax: Axes, result: Result) -> list[Any]:
+    areas = [a for a in result.areas if len(a) >= 3]
+    if not areas:
+        return []
+    widths = result.stats.get("round_widths", [])
+    cmap = colormaps["Blues"]
+    handles: list[Any] = []
+    for k, area in enumerate(areas):
+        color = cmap(0.35 + 0.5 * k / max(1, len(areas) - 1))
+        ax.add_patch(
+            Polygon(area, closed=True, facecolor=color, alpha=0.12, edgecolor="none", zorder=1)
+        )
+        ax.add_patch(
+            Polygon(area, closed=True, fill=False, edgecolor=color, linewidth=1.0, zorder=1)
+        )
+        # Label the first rounds and the last one; a legend of forty rounds reads as none.
+        if k < 3 or k == len(areas) - 1:
+            width = f", d_free = {widths[k]:.1f} m" if k < len(widths) else ""
+            handles.append(
+                Patch(
+                    facecolor=(*color[:3], 0.25),
+                    edgecolor=color,
+                    label=f"search area, round {k + 1}{width}",
+                )
+            )
+        elif k == 3:
+            handles.append(Patch(facecolor="none", edgecolor="none", label="  ..."))
+    s, g = result.start, result.goal
+    ax.plot([s[0], g[0]], [s[1], g[1]], color="#1565c0", linewidth=0.6, linestyle=":", zorder=1)
+    handles.append(
+        Line2D([], [], color="#1565c0", linewidth=0.6, linestyle=":", label="baseline start-goal")
+    )
+    return handles
+
+
+def _draw_tree(ax: Axes, result: Result) -> list[Any]:
+    pts, parents = result.tree_points, result.tree_parents
+    child = np.nonzero(parents >= 0)[0]
+    if child.size == 0:
+        return []
+    segments = np.stack([pts[child], pts[parents[child]]], axis=1)
+    ax.add_collection(LineCollection(segments, colors=_TREE, linewidths=0.4, alpha=0.8, zorder=2))
+    return [Line2D([], [], color=_TREE, linewidth=0.8, label=f"tree ({len(pts)} nodes)")]
+
+
+def _draw_obstacles(ax: Axes, scenario: Scenario) -> list[Any]:
+    obstacles = scenario.obstacles
+    if not obstacles:
+        return []
+    raw = [Circle(o["center"], o["radius"]) for o in obstacles]
+    inflated = [
+        Circle(d["center"], d["radius"])
+        for d in scenario.world_info()["disks"]
+        if d["kind"] == "obstacles"
+    ]
+    ax.add_collection(
+        PatchCollection(raw, facecolor=_OBSTACLE, edgecolor=_OBSTACLE_EDGE, linewidth=0.6, zorder=3)
+    )
+    ax.add_collection(
+        PatchCollection(
+            inflated,
+            facecolor="none",
+            edgecolor=_INFLATED,
+            linewidth=0.7,
+            linestyle=(0, (3, 2)),
+            zorder=3,
+        )
+    )
+    robot_r = scenario.world_info()["robot_radius"]
+    return [
+        Patch(facecolor=_OBSTACLE, edgecolor=_OBSTACLE_EDGE, label=f"obstacle ({len(obstacles)})"),
+        Line2D(
+            [],
+            [],
+            color=_INFLATED,
+            linewidth=0.7,
+            linestyle=(0, (3, 2)),
+            label=f"inflated by robot radius {robot_r:g} m",
+        ),
+    ]
+
+
+def _draw_nodes(ax: Axes, scenario: Scenario) -> list[Any]:
+    handles: list[Any] = []
+    size = max(b - a for a, b in zip(scenario.bounds[:2], scenario.bounds[2:]))
+    info = scenario.world_info()
+    for kind, nodes, marker, color, ms, label in (
+        ("static_nodes", scenario.static_nodes, "o", _STATIC, 3.0, "static node"),
+        ("mobile_nodes", scenario.mobile_nodes, "^", _MOBILE, 7.0, "mobile node"),
+    ):
+        if not nodes or not nodes["positions"]:
+            continue
+        pos = np.asarray(nodes["positions"], dtype=float)
+        inflated = [d for d in info["disks"] if d["kind"] == kind]
+        # Node disks are drawn to scale only where they would be visible.
+        if inflated and inflated[0]["radius"] > 0.004 * size:
+            ax.add_collection(
+                PatchCollection(
+                    [Circle(d["center"], d["radius"]) for d in inflated],
+                    facecolor="none",
+                    edgecolor=color,
+                    linewidth=0.5,
+                    linestyle=(0, (3, 2)),
+                    zorder=4,
+                )
+            )
+        ax.plot(
+            pos[:, 0],
+            pos[:, 1],
+            linestyle="none",
+            marker=marker,
+            markersize=ms,
+            color=color,
+            markeredgecolor="black" if kind == "mobile_nodes" else color,
+            markeredgewidth=0.5,
+            zorder=4,
+        )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                linestyle="none",
+                marker=marker,
+                markersize=ms,
+                color=color,
+                markeredgecolor="black" if kind == "mobile_nodes" else color,
+                markeredgewidth=0.5,
+                label=f"{label} ({len(pos)}, r = {nodes['radius']:g} m)",
+            )
+        )
+    return handles
+
+
+def _draw_paths(ax: Axes, result: Result) -> list[Any]:
+    handles: list[Any] = []
+    if len(result.raw_path) >= 2:
+        raw = result.raw_path
+        ax.plot(raw[:, 0], raw[:, 1], color=_RAW, linewidth=0.9, zorder=5)
+        handles.append(
+            Line2D([], [], color=_RAW, linewidth=0.9, label=f"raw tree path ({len(raw)} nodes)")
+        )
+    if len(result.pruned_path) >= 2:
+        pr = result.pruned_path
+        ax.plot(
+            pr[:, 0],
+            pr[:, 1],
+            color=_PRUNED,
+            linewidth=1.3,
+            linestyle="--",
+            marker="o",
+            markersize=2.5,
+            zorder=6,
+        )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=_PRUNED,
+                linewidth=1.3,
+                linestyle="--",
+                marker="o",
+                markersize=2.5,
+                label=f"pruned path ({len(pr)} anchors)",
+            )
+        )
+    if result.pieces:
+        sm = result.points(
+            step=max(1e-3, result.length / 2000) if math.isfinite(result.length) else 0.05
+        )
+        ax.plot(sm[:, 0], sm[:, 1], color=_SMOOTH, linewidth=2.6, solid_capstyle="round", zorder=7)
+        handles.append(
+            Line2D(
+                [], [], color=_SMOOTH, linewidth=2.6, label=f"smoothed path ({result.length:.2f} m)"
+            )
+        )
+        bad = [c["point"] for c in result.corners if not c.get("feasible", True)]
+        if bad:
+            b = np.asarray(bad, dtype=float)
+            ax.plot(
+                b[:, 0],
+                b[:, 1],
+                linestyle="none",
+                marker="X",
+                markersize=9,
+                color="black",
+                zorder=8,
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="none",
+                    marker="X",
+                    markersize=9,
+                    color="black",
+                    label=f"corner below R_min ({len(bad)})",
+                )
+            )
+    return handles
+
+
+def _draw_ends(ax: Axes, scenario: Scenario) -> list[Any]:
+    s, g = scenario.start, scenario.goal
+    ax.plot(*s, marker="o", markersize=10, color="#43a047", markeredgecolor="black", zorder=9)
+    ax.plot(*g, marker="*", markersize=16, color="#fdd835", markeredgecolor="black", zorder=9)
+    return [
+        Line2D(
+            [],
+            [],
+            linestyle="none",
+            marker="o",
+            markersize=10,
+            color="#43a047",
+            markeredgecolor="black",
+            label=f"start ({s[0]:g}, {s[1]:g})",
+        ),
+        Line2D(
+            [],
+            [],
+            linestyle="none",
+            marker="*",
+            markersize=16,
+            color="#fdd835",
+            markeredgecolor="black",
+            label=f"goal ({g[0]:g}, {g[1]:g})",
+        ),
+    ]
+
+
+def title(scenario: Scenario, result: Result | None = None) -> str:
+    """The figure title: planner, length and time (or the scenario when there is no result)."""
+    if result is None:
+        info = scenario.world_info()
+        name = scenario.name or "scenario"
+        return f"{name}\nrho = {info['rho']:.4f}, R_min = {info['min_turn_radius']:g} m"
+    t = result.timing["total"]
+    head = f"{planner_label(result.planner)} (seed {result.seed})"
+    if result.ok:
+        head += f": length {result.length:.2f} m in {_seconds(t)}"
+    else:
+        head += f": no path ({result.status}) after {_seconds(t)}"
+    rounds = result.stats.get("rounds", 0)
+    curv = "curvature ok" if result.curvature_ok else "curvature NOT ok"
+    tail = [f"{rounds} round{'s' if rounds != 1 else ''}", f"rho = {result.rho:.4f}"]
+    if result.ok:
+        tail.append(f"{curv} (R_min {result.min_turn_radius:g} m)")
+    return head + "\n" + ", ".join(tail)
+
+
+def _seconds(t: float) -> str:
+    return f"{t * 1e3:.1f} ms" if t < 1.0 else f"{t:.2f} s"
+
+
+def figure(
+    scenario: Scenario, result: Result | None = None, *, size: Sequence[float] = (11.0, 7.5)
+) -> Figure:
+    """A figure of ``scenario`` with ``result`` over it, legend on the right."""
+    fig = Figure(figsize=tuple(size), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    handles = draw(ax, scenario, result)
+    ax.set_title(title(scenario, result), fontsize=11)
+    ax.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8.5, frameon=False
+    )
+    return fig
+
+
+def save(
+    path: PathLike,
+    scenario: Scenario,
+    result: Result | None = None,
+    *,
+    dpi: float = 110,
+    size: Sequence[float] = (11.0, 7.5),
+) -> None:
+    """Draw ``scenario`` (and ``result``) and write the picture to ``path`` (format by
+    suffix: png, svg, pdf)."""
+    fig = figure(scenario, result, size=size)
+    try:
+        target = _io.prepare_output(path)
+        fig.savefig(target, dpi=dpi)
+    except _io.DocumentError as e:
+        raise ScenarioError(str(e)) from None
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot write ({e.strerror or e})") from None
+    except ValueError as e:
+        # matplotlib names the formats it knows when the suffix is none of them.
+        raise ScenarioError(f"{path}: {e}") from None

@@ -1,0 +1,228 @@
+"""The ``mrrt`` command line: exit codes, help, summaries, and writing only what is named."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from importlib.metadata import entry_points
+
+import pytest
+
+import mrrt
+from conftest import enclosed_goal_dict
+from mrrt.cli import main
+
+pytestmark = pytest.mark.cli
+
+
+def _run(*args: str, cwd: os.PathLike | str | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "mrrt", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        stdin=subprocess.DEVNULL,
+        timeout=120,
+    )
+
+
+def test_console_script_is_declared():
+    scripts = {e.name: e.value for e in entry_points(group="console_scripts")}
+    assert scripts.get("mrrt") == "mrrt.cli:main"
+
+
+def test_version(capsys):
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"mrrt {mrrt.__version__}"
+
+
+@pytest.mark.parametrize("command", [[], ["plan"], ["show"], ["params"]])
+def test_help_on_every_command(capsys, command):
+    assert main([*command, "--help"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: mrrt")
+    if command:
+        assert command[0] in out.splitlines()[0]
+
+
+def test_no_command_is_a_usage_error(capsys):
+    assert main([]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "error" in err
+
+
+def test_default_plan_exits_0_with_summary_and_writes_nothing(tmp_path):
+    # In an empty directory: the default job must leave it empty.
+    p = _run("plan", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert p.stderr == ""
+    out = p.stdout
+    for key in ("planner", "status", "length", "curvature_ok", "timing", "rounds"):
+        assert key in out
+    assert "mrrt" in out
+    assert "exact" in out
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_plan_summary_matches_the_api(capsys, paper_result):
+    assert main(["plan", "--seed", "0"]) == 0
+    out = capsys.readouterr().out
+    assert f"{paper_result.length:.3f} m" in out
+    assert "curvature_ok    true" in out
+
+
+def test_plan_writes_named_files(tmp_path, capsys):
+    out, fig, scen = (
+        tmp_path / "r" / "result.json",
+        tmp_path / "f" / "plan.png",
+        tmp_path / "s.yaml",
+    )
+    code = main(
+        [
+            "plan",
+            "--planner",
+            "rrt",
+            "--seed",
+            "4",
+            "--out",
+            str(out),
+            "--plot",
+            str(fig),
+            "--save-scenario",
+            str(scen),
+        ]
+    )
+    assert code == 0
+    r = mrrt.Result.load(out)
+    assert r.planner == "rrt"
+    assert r.seed == 4
+    assert r.ok
+    assert fig.stat().st_size > 10_000
+    assert mrrt.Scenario.load(scen) == mrrt.Scenario.paper_default(seed=0)
+    assert sorted(p.name for p in tmp_path.rglob("*") if p.is_file()) == [
+        "plan.png",
+        "result.json",
+        "s.yaml",
+    ]
+    printed = capsys.readouterr().out
+    assert str(out) in printed
+    assert str(fig) in printed
+
+
+def test_set_reaches_the_planner(tmp_path):
+    out = tmp_path / "r.json"
+    assert (
+        main(
+            [
+                "plan",
+                "--set",
+                "step=2.5",
+                "--set",
+                "smoothing=paper",
+                "--set",
+                "tighten=false",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    p = mrrt.Result.load(out).params
+    assert p["step"] == 2.5
+    assert p["smoothing"] == "paper"
+    assert p["tighten"] is False
+
+
+def test_no_path_exits_1(tmp_path, capsys):
+    scen = tmp_path / "enclosed.json"
+    mrrt.Scenario.from_dict(enclosed_goal_dict()).save(scen)
+    out = tmp_path / "r.json"
+    assert main(["plan", str(scen), "--set", "max_iterations=2000", "--out", str(out)]) == 1
+    printed = capsys.readouterr().out
+    assert "timeout" in printed
+    assert "no path" in printed
+    assert mrrt.Result.load(out).status == "timeout"  # the named file is still written
+
+
+def test_exit_codes_as_a_subprocess(tmp_path):
+    scen = tmp_path / "enclosed.yaml"
+    mrrt.Scenario.from_dict(enclosed_goal_dict()).save(scen)
+    assert _run("plan", str(scen), "--set", "max_iterations=2000", "-q").returncode == 1
+    bad = _run("plan", "--set", "step=-3")
+    assert bad.returncode == 2
+    assert bad.stdout == ""
+    assert bad.stderr.count("\n") == 1
+    assert "step" in bad.stderr
+    assert "Traceback" not in bad.stderr
+    assert _run("plan", "--seed", "x").returncode == 2
+    assert _run("plan", "--planner", "astar").returncode == 2
+    assert _run("frobnicate").returncode == 2
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["plan", "--seed", "-1"], "--seed"),
+        (["plan", "--seed", "1.5"], "--seed"),
+        (["plan", "--set", "step"], "KEY=VALUE"),
+        (["plan", "--set", "=3"], "KEY=VALUE"),
+        (["plan", "--planner", "astar"], "planner"),
+        (["plan", "--bogus"], "--bogus"),
+        (["show", "x.json"], "-o"),
+        (["params", "astar"], "planner"),
+    ],
+)
+def test_usage_errors_are_one_line_exit_2(capsys, argv, needle):
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err.count("\n") == 1 and needle in captured.err, captured.err
+
+
+def test_unwritable_output_is_refused_before_planning(tmp_path, capsys):
+    assert main(["plan", "--out", str(tmp_path)]) == 2  # a directory
+    err = capsys.readouterr().err
+    assert "directory" in err
+    assert err.count("\n") == 1
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["plan", "--plot", str(blocker / "fig.png")]) == 2
+    assert err.count("\n") == 1
+
+
+def test_params_lists_the_declared_parameters(capsys):
+    assert main(["params"]) == 0
+    out = capsys.readouterr().out
+    for planner in mrrt.planner_names():
+        assert f"{planner}:" in out
+        for spec in mrrt.param_specs(planner):
+            assert f"  {spec['name']} = " in out
+    assert main(["params", "rrt"]) == 0
+    only = capsys.readouterr().out
+    assert only.startswith("rrt:")
+    assert "mrrt:" not in only
+    step = next(s for s in mrrt.param_specs("rrt") if s["name"] == "step")
+    assert f"step = {step['default']} m" in only
+
+
+def test_show_draws_scenario_and_result(tmp_path, capsys):
+    scen, res, fig1, fig2 = (tmp_path / n for n in ("s.json", "r.json", "a.png", "b.png"))
+    assert main(["plan", "--save-scenario", str(scen), "--out", str(res), "-q"]) == 0
+    assert main(["show", str(scen), "-o", str(fig1)]) == 0
+    assert main(["show", str(scen), str(res), "-o", str(fig2)]) == 0
+    assert fig1.stat().st_size > 10_000
+    assert fig2.stat().st_size > fig1.stat().st_size  # the tree and paths add ink
+    assert capsys.readouterr().err == ""
+
+
+def test_show_bad_result_file_exits_2(tmp_path, capsys, small):
+    scen, res = tmp_path / "s.json", tmp_path / "r.json"
+    small.save(scen)
+    res.write_text('{"format": "mrrt-result/1"}')
+    assert main(["show", str(scen), str(res), "-o", str(tmp_path / "f.png")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert "r.json" in err
+    assert not (tmp_path / "f.png").exists()
