@@ -23,9 +23,10 @@ impl Point {
     pub fn cross(self, o: Point) -> Real {
         self.x * o.y - self.y * o.x
     }
-    /// Euclidean norm.
+    /// Euclidean norm (plain square root of the sum of squares: coordinates here are far from
+    /// overflow, and `hypot` costs several times more).
     pub fn norm(self) -> Real {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
     /// Squared norm.
     pub fn norm2(self) -> Real {

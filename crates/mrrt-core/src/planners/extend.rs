@@ -17,12 +17,14 @@ pub(crate) enum Step {
     Reached(usize),
 }
 
-/// How the tree grows: step length and goal bias.
+/// How the tree grows: step length, goal bias, and whether a goal sample is followed greedily.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Growth {
     pub step: Real,
     pub goal_bias: Real,
     pub goal: Point,
+    /// On a goal sample, keep stepping toward the goal until blocked (RRT-Connect's CONNECT).
+    pub connect: bool,
 }
 
 impl Growth {
@@ -38,9 +40,28 @@ impl Growth {
         admit: impl Fn(Point) -> bool,
     ) -> Step {
         // sample random state (with goal biasing)
-        let q_rand = if rng.unit() < self.goal_bias { self.goal } else { sample(rng) };
+        let to_goal = rng.unit() < self.goal_bias;
+        let q_rand = if to_goal { self.goal } else { sample(rng) };
         // nearest neighbour in the tree
         let near = tree.nearest(q_rand);
+        let first = self.step_toward(checker, tree, near, q_rand, &admit);
+        if !(to_goal && self.connect) {
+            return first;
+        }
+        // CONNECT: march on toward the goal while each step is free.
+        let mut last = first;
+        while let Step::Added = last {
+            last = self.step_toward(checker, tree, tree.len() - 1, q_rand, &admit);
+        }
+        match (first, last) {
+            (Step::Rejected, _) => Step::Rejected,
+            (_, Step::Reached(g)) => Step::Reached(g),
+            _ => Step::Added,
+        }
+    }
+
+    /// Steer from node `near` by at most one step toward `q_rand`; add the node if admitted.
+    fn step_toward<C: CollisionChecker + ?Sized>(&self, checker: &C, tree: &mut Tree, near: usize, q_rand: Point, admit: &impl Fn(Point) -> bool) -> Step {
         let q_near = tree.points()[near];
         // New_Configuration: at most d_step from q_near toward q_rand
         let d = q_near.dist(q_rand);

@@ -12,10 +12,12 @@ declare_config! {
     /// Configuration of [`Mrrt`]. The defaults are our best configuration; [`MrrtConfig::paper`]
     /// is the paper's §4 setup, kept unchanged as the reference.
     pub struct MrrtConfig {
-        /// Step d_step: the largest distance from q_near to q_new.
-        step: Real = 3.0, unit "m", range [1e-6, 1e9];
-        /// Probability of sampling the goal instead of a random point of the area.
-        goal_bias: Real = 0.05, unit "", range [0.0, 1.0];
+        /// Step d_step: the largest distance from q_near to q_new (the paper: 3).
+        step: Real = 5.0, unit "m", range [1e-6, 1e9];
+        /// Probability of sampling the goal instead of a random point of the area (the paper: 0.05).
+        goal_bias: Real = 0.3, unit "", range [0.0, 1.0];
+        /// On a goal sample, keep stepping toward the goal while each step is free (RRT-Connect's greedy CONNECT); false is the paper's single step.
+        connect: bool = true, unit "", range [0, 1];
         /// N: RRT iterations per round before the area is widened.
         iterations_per_round: u64 = 200, unit "", range [1, 1e12];
         /// Initial half-width d_free_init of the search area: metres, or "density" for Eq. 2, [M·rho·A_static / L_d] (never below one step).
@@ -48,6 +50,7 @@ impl MrrtConfig {
         Self {
             step: 3.0,
             goal_bias: 0.05,
+            connect: false,
             iterations_per_round: 200,
             d_free_init: Derived::Given(10.0),
             density_m: 1.0,
@@ -130,7 +133,7 @@ impl Mrrt {
         }
         let s_max = if c.s_max > 0.0 { c.s_max } else { bounds.diagonal() };
 
-        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal };
+        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal, connect: c.connect };
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let mut k = 0u32;
         // 2. While no path: search the restricted area for N iterations.

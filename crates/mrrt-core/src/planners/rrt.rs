@@ -15,6 +15,8 @@ declare_config! {
         step: Real = 3.0, unit "m", range [1e-6, 1e9];
         /// Probability of sampling the goal instead of a random point.
         goal_bias: Real = 0.05, unit "", range [0.0, 1.0];
+        /// On a goal sample, keep stepping toward the goal while each step is free (RRT-Connect's greedy CONNECT); false is the §2 single step.
+        connect: bool = false, unit "", range [0, 1];
         /// Iterations (samples) before giving up with status timeout.
         max_iterations: u64 = 200_000, unit "", range [1, 1e12];
         /// Wall-clock limit of the search before giving up with status timeout.
@@ -42,7 +44,7 @@ impl Rrt {
         }
         let c = &self.config;
         let bounds = checker.bounds();
-        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal };
+        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal, connect: c.connect };
         let mut tree = Tree::new(start);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let mut sample = |r: &mut Rng| Point::new(r.range(bounds.min.x, bounds.max.x), r.range(bounds.min.y, bounds.max.y));

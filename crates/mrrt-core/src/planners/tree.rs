@@ -3,30 +3,46 @@
 use crate::geometry::{Point, Real};
 
 const NONE: u32 = u32::MAX;
+/// Balance factor of the scapegoat k-d tree: a subtree is rebuilt when one side holds more
+/// than this fraction of it and an insertion went too deep.
+const ALPHA: Real = 0.7;
+/// Trees up to this size answer nearest-neighbour queries by a linear scan, which is faster
+/// than any index at that size.
+const LINEAR_SCAN_MAX: usize = 48;
 
 /// A rooted tree of free configurations, each joined to its parent by a free segment.
 ///
-/// Nearest-neighbour queries use an incremental 2-d tree built in insertion order; RRT inserts
-/// points in random order, so the tree stays shallow (expected O(log n) per insertion and per
-/// query), and nothing is rebuilt when the tree grows across rounds.
+/// Nearest-neighbour queries use a 2-d tree kept balanced scapegoat-style: RRT inserts points
+/// next to existing ones, often in a sweep along the corridor, which would make a plain
+/// insertion k-d tree a chain; when an insertion lands deeper than `log_{1/0.7} n + 2`, the
+/// highest unbalanced subtree on its path is rebuilt around medians. Insertion is amortised
+/// O(log² n), a query O(log n) expected; nothing is rebuilt wholesale as the tree grows
+/// across rounds. Results are deterministic (ties go to the lower index).
 #[derive(Clone, Debug)]
 pub struct Tree {
     points: Vec<Point>,
     parents: Vec<u32>,
+    kd: KdTree,
+}
+
+#[derive(Clone, Debug)]
+struct KdTree {
+    root: u32,
     children: Vec<[u32; 2]>,
+    size: Vec<u32>,
 }
 
 impl Tree {
     /// A tree holding only `root`.
     pub fn new(root: Point) -> Self {
-        Self { points: vec![root], parents: vec![NONE], children: vec![[NONE, NONE]] }
+        Self { points: vec![root], parents: vec![NONE], kd: KdTree { root: 0, children: vec![[NONE, NONE]], size: vec![1] } }
     }
 
     /// Number of nodes.
     pub fn len(&self) -> usize {
         self.points.len()
     }
-    /// Never empty (the root is always there); for clippy's sake.
+    /// Never empty (the root is always there).
     pub fn is_empty(&self) -> bool {
         false
     }
@@ -49,52 +65,25 @@ impl Tree {
         let id = self.points.len() as u32;
         self.points.push(p);
         self.parents.push(parent as u32);
-        self.children.push([NONE, NONE]);
-        // Insert into the k-d tree: descend from the root, x and y splits alternating.
-        let mut node = 0usize;
-        let mut depth = 0usize;
-        loop {
-            let q = self.points[node];
-            let side = if depth % 2 == 0 { (p.x >= q.x) as usize } else { (p.y >= q.y) as usize };
-            let c = self.children[node][side];
-            if c == NONE {
-                self.children[node][side] = id;
-                return id as usize;
-            }
-            node = c as usize;
-            depth += 1;
-        }
+        self.kd.insert(&self.points, id);
+        id as usize
     }
 
-    /// The node nearest to `q` (ties: the one found first, deterministically).
+    /// The node nearest to `q` (ties: the lower index).
     pub fn nearest(&self, q: Point) -> usize {
-        let mut best = 0usize;
-        let mut best_d = self.points[0].dist2(q);
-        // Stack of (node, depth, squared distance from q to the node's region bound).
-        let mut stack: Vec<(u32, u32, Real)> = Vec::with_capacity(64);
-        stack.push((0, 0, 0.0));
-        while let Some((node, depth, bound)) = stack.pop() {
-            if bound >= best_d {
-                continue;
+        if self.points.len() <= LINEAR_SCAN_MAX {
+            let mut best = 0;
+            let mut best_d = Real::INFINITY;
+            for (i, p) in self.points.iter().enumerate() {
+                let d = p.dist2(q);
+                if d < best_d {
+                    best_d = d;
+                    best = i;
+                }
             }
-            let n = node as usize;
-            let p = self.points[n];
-            let d = p.dist2(q);
-            if d < best_d {
-                best_d = d;
-                best = n;
-            }
-            let diff = if depth % 2 == 0 { q.x - p.x } else { q.y - p.y };
-            let (near, far) = if diff >= 0.0 { (1, 0) } else { (0, 1) };
-            let [c_near, c_far] = [self.children[n][near], self.children[n][far]];
-            if c_far != NONE {
-                stack.push((c_far, depth + 1, diff * diff));
-            }
-            if c_near != NONE {
-                stack.push((c_near, depth + 1, 0.0));
-            }
+            return best;
         }
-        best
+        self.kd.nearest(&self.points, q)
     }
 
     /// The path from the root to node `i`.
@@ -110,6 +99,129 @@ impl Tree {
     }
 }
 
+fn coord(p: Point, depth: usize) -> Real {
+    if depth % 2 == 0 {
+        p.x
+    } else {
+        p.y
+    }
+}
+
+impl KdTree {
+    fn insert(&mut self, pts: &[Point], id: u32) {
+        self.children.push([NONE, NONE]);
+        self.size.push(1);
+        let p = pts[id as usize];
+        let mut path: Vec<u32> = Vec::with_capacity(32);
+        let mut node = self.root;
+        let mut depth = 0usize;
+        loop {
+            path.push(node);
+            self.size[node as usize] += 1;
+            let side = (coord(p, depth) >= coord(pts[node as usize], depth)) as usize;
+            let c = self.children[node as usize][side];
+            depth += 1;
+            if c == NONE {
+                self.children[node as usize][side] = id;
+                break;
+            }
+            node = c;
+        }
+        let n = pts.len() as Real;
+        let max_depth = (n.ln() / (1.0 / ALPHA).ln()).floor() as usize + 2;
+        if depth <= max_depth {
+            return;
+        }
+        // Find the highest ancestor on the path whose heavier child holds more than ALPHA of it.
+        path.push(id);
+        for (k, w) in path.windows(2).enumerate() {
+            let (a, child) = (w[0] as usize, w[1] as usize);
+            if self.size[child] as Real > ALPHA * self.size[a] as Real {
+                let parent = if k == 0 { None } else { Some(path[k - 1]) };
+                self.rebuild(pts, w[0], k, parent);
+                return;
+            }
+        }
+    }
+
+    fn rebuild(&mut self, pts: &[Point], top: u32, depth: usize, parent: Option<u32>) {
+        let mut ids = Vec::with_capacity(self.size[top as usize] as usize);
+        let mut stack = vec![top];
+        while let Some(n) = stack.pop() {
+            ids.push(n);
+            for c in self.children[n as usize] {
+                if c != NONE {
+                    stack.push(c);
+                }
+            }
+        }
+        ids.sort_unstable();
+        let new_top = self.build(pts, &mut ids, depth);
+        match parent {
+            None => self.root = new_top,
+            Some(par) => {
+                let slot = self.children[par as usize].iter().position(|&c| c == top).expect("parent links to the subtree");
+                self.children[par as usize][slot] = new_top;
+            }
+        }
+    }
+
+    fn build(&mut self, pts: &[Point], ids: &mut [u32], depth: usize) -> u32 {
+        if ids.is_empty() {
+            return NONE;
+        }
+        let mid = ids.len() / 2;
+        ids.select_nth_unstable_by(mid, |&a, &b| coord(pts[a as usize], depth).total_cmp(&coord(pts[b as usize], depth)).then(a.cmp(&b)));
+        let node = ids[mid];
+        // Everything at the median coordinate goes right, as insertion sends it.
+        let m = coord(pts[node as usize], depth);
+        let (left, rest) = ids.split_at_mut(mid);
+        let (_, right) = rest.split_at_mut(1);
+        let mut l: Vec<u32> = left.to_vec();
+        let mut r: Vec<u32> = right.to_vec();
+        let moved: Vec<u32> = l.iter().copied().filter(|&i| coord(pts[i as usize], depth) >= m).collect();
+        if !moved.is_empty() {
+            l.retain(|&i| coord(pts[i as usize], depth) < m);
+            r.extend(moved);
+        }
+        let lc = self.build(pts, &mut l, depth + 1);
+        let rc = self.build(pts, &mut r, depth + 1);
+        self.children[node as usize] = [lc, rc];
+        self.size[node as usize] = (l.len() + r.len() + 1) as u32;
+        node
+    }
+
+    fn nearest(&self, pts: &[Point], q: Point) -> usize {
+        let mut best = u32::MAX;
+        let mut best_d = Real::INFINITY;
+        // Stack of (node, depth, squared distance from q to the node's side of the split).
+        let mut stack: Vec<(u32, u32, Real)> = Vec::with_capacity(64);
+        stack.push((self.root, 0, 0.0));
+        while let Some((node, depth, bound)) = stack.pop() {
+            if bound > best_d {
+                continue;
+            }
+            let n = node as usize;
+            let p = pts[n];
+            let d = p.dist2(q);
+            if d < best_d || (d == best_d && node < best) {
+                best_d = d;
+                best = node;
+            }
+            let diff = coord(q, depth as usize) - coord(p, depth as usize);
+            let (near, far) = if diff >= 0.0 { (1, 0) } else { (0, 1) };
+            let [c_near, c_far] = [self.children[n][near], self.children[n][far]];
+            if c_far != NONE {
+                stack.push((c_far, depth + 1, diff * diff));
+            }
+            if c_near != NONE {
+                stack.push((c_near, depth + 1, 0.0));
+            }
+        }
+        best as usize
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,10 +231,24 @@ mod tests {
     fn nearest_matches_linear_scan() {
         let mut rng = Rng::new(11);
         let mut t = Tree::new(Point::new(50.0, 50.0));
-        for _ in 0..3000 {
-            let p = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
+        for i in 0..3000 {
+            // Random points, then a sorted sweep (the case that degenerates a plain k-d
+            // tree), then duplicates of existing coordinates.
+            let p = if i < 1000 {
+                Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0))
+            } else if i < 2000 {
+                Point::new(i as Real * 0.05, i as Real * 0.03)
+            } else {
+                let k = (rng.unit() * t.len() as Real) as usize;
+                Point::new(t.points()[k].x, rng.range(0.0, 100.0))
+            };
             let parent = t.nearest(p);
             t.add(p, parent);
+            if i % 97 == 0 {
+                let q = Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0));
+                let brute = t.points().iter().map(|p| p.dist2(q)).fold(Real::INFINITY, Real::min);
+                assert_eq!(t.points()[t.nearest(q)].dist2(q), brute);
+            }
         }
         for _ in 0..2000 {
             let q = Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0));
