@@ -5,7 +5,7 @@
 use crate::geometry::{Point, Real};
 use crate::params::{ParamSpec, ParameterError};
 use crate::path::{polyline_length, Piece};
-use crate::planners::{Density, Mrrt, MrrtConfig, Rrt, RrtConfig, SearchOutcome, Status};
+use crate::planners::{Density, Mrrt, MrrtConfig, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, SearchOutcome, Status};
 use crate::postprocess::{self, CornerReport, PostConfig, RepairReport, SmoothMode, SmoothOptions, Smoothed};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, World};
@@ -18,7 +18,7 @@ pub const RESULT_FORMAT: &str = "mrrt-result/1";
 
 /// The planners, by the names tools use.
 pub fn planner_names() -> Vec<&'static str> {
-    vec!["rrt", "mrrt"]
+    vec!["rrt", "mrrt", "rrt_connect"]
 }
 
 fn unknown_planner(name: &str) -> ParameterError {
@@ -32,11 +32,31 @@ pub enum PlannerConfig {
     Rrt(RrtConfig),
     /// M-RRT.
     Mrrt(MrrtConfig),
+    /// RRT-Connect.
+    RrtConnect(RrtConnectConfig),
+}
+
+impl PlannerConfig {
+    fn set(&mut self, k: &str, v: &Value) -> Result<(), ParameterError> {
+        match self {
+            PlannerConfig::Rrt(c) => c.set(k, v),
+            PlannerConfig::Mrrt(c) => c.set(k, v),
+            PlannerConfig::RrtConnect(c) => c.set(k, v),
+        }
+    }
+    fn to_json(&self) -> Value {
+        match self {
+            PlannerConfig::Rrt(c) => c.to_json(),
+            PlannerConfig::Mrrt(c) => c.to_json(),
+            PlannerConfig::RrtConnect(c) => c.to_json(),
+        }
+    }
 }
 
 fn default_post(planner: &str, preset: &str) -> PostConfig {
     match (planner, preset) {
-        // The §2 baseline returns its tree path as it is.
+        // The §2 baseline returns its tree path as it is (its post-processed variant is a
+        // parameter change away: prune=true tighten=true smoothing=optimal repair=true).
         ("rrt", _) => PostConfig { prune: false, tighten: false, smoothing: SmoothMode::None, repair: false, ..PostConfig::default() },
         // The paper's pipeline: greedy deletion and minimum-angle-priority smoothing only.
         ("mrrt", "paper") => PostConfig { prune: true, tighten: false, smoothing: SmoothMode::Paper, repair: false, ..PostConfig::default() },
@@ -55,7 +75,8 @@ pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerCon
     let mut post = default_post(planner, &preset);
     let mut cfg = match planner {
         "rrt" if preset == "default" => PlannerConfig::Rrt(RrtConfig::default()),
-        "rrt" => return Err(ParameterError::new("preset", "rrt has no presets")),
+        "rrt_connect" if preset == "default" => PlannerConfig::RrtConnect(RrtConnectConfig::default()),
+        "rrt" | "rrt_connect" => return Err(ParameterError::new("preset", format!("{planner} has no presets"))),
         "mrrt" => PlannerConfig::Mrrt(MrrtConfig::preset(&preset)?),
         other => return Err(unknown_planner(other)),
     };
@@ -63,11 +84,7 @@ pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerCon
         if k == "preset" {
             continue;
         }
-        let own = match &mut cfg {
-            PlannerConfig::Rrt(c) => c.set(k, v),
-            PlannerConfig::Mrrt(c) => c.set(k, v),
-        };
-        match own {
+        match cfg.set(k, v) {
             Ok(()) => {}
             Err(e) if e.message.starts_with("unknown parameter") => {
                 post.set(k, v).map_err(|pe| {
@@ -89,6 +106,7 @@ pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerCon
 pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
     let mut specs = match planner {
         "rrt" => RrtConfig::specs(),
+        "rrt_connect" => RrtConnectConfig::specs(),
         "mrrt" => {
             let mut v = vec![ParamSpec {
                 name: "preset",
@@ -155,6 +173,20 @@ pub struct TreeRecord {
     pub points: Vec<Point>,
     /// Parent of each node, -1 for the root.
     pub parents: Vec<i64>,
+}
+
+impl TreeRecord {
+    /// The start tree, followed by the goal tree of a bidirectional search (its root's parent
+    /// is -1 too, and its other parents are offset by the start tree's size).
+    fn from_trees(start: &crate::planners::Tree, goal: Option<&crate::planners::Tree>) -> Self {
+        let mut rec = TreeRecord { points: start.points().to_vec(), parents: start.parent_indices() };
+        if let Some(g) = goal {
+            let off = rec.points.len() as i64;
+            rec.points.extend_from_slice(g.points());
+            rec.parents.extend(g.parent_indices().into_iter().map(|p| if p < 0 { p } else { p + off }));
+        }
+        rec
+    }
 }
 
 /// Everything a plan produced: the `mrrt-result/1` record.
@@ -240,13 +272,11 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
             let density = Density { rho: world.coverage_density(), static_area: world.static_area() };
             Mrrt { config: c.clone(), density: Some(density) }.solve(&checker, start, goal, &mut rng)
         }
+        PlannerConfig::RrtConnect(c) => RrtConnect::new(c.clone()).solve(&checker, start, goal, &mut rng),
     };
     let t_search = t0.elapsed().as_secs_f64();
     let r_min = if post.min_turn_radius > 0.0 { post.min_turn_radius } else { world.scenario().min_turn_radius() };
-    let mut params = match cfg {
-        PlannerConfig::Rrt(c) => c.to_json(),
-        PlannerConfig::Mrrt(c) => c.to_json(),
-    };
+    let mut params = cfg.to_json();
     if let (Value::Object(m), Value::Object(p)) = (&mut params, post.to_json()) {
         m.extend(p);
     }
@@ -275,7 +305,7 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
             round_widths: search.round_widths.clone(),
             collision_checks: 0,
         },
-        tree: TreeRecord { points: search.tree.points().to_vec(), parents: search.tree.parent_indices() },
+        tree: TreeRecord::from_trees(&search.tree, search.goal_tree.as_ref()),
         areas: search.areas.clone(),
         rho: world.coverage_density(),
     };

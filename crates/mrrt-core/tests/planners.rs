@@ -147,7 +147,7 @@ fn configs() -> Vec<(&'static str, Map<String, Value>)> {
     for (k, v) in [("prune", json!(true)), ("tighten", json!(true)), ("smoothing", json!("optimal")), ("repair", json!(true))] {
         rrt_full.insert(k.into(), v);
     }
-    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("mrrt", params(lim)), ("mrrt", paper)]
+    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("rrt_connect", params(lim.clone())), ("mrrt", params(lim)), ("mrrt", paper)]
 }
 
 proptest! {

@@ -5,10 +5,12 @@
 mod extend;
 mod mrrt;
 mod rrt;
+mod rrt_connect;
 mod tree;
 
 pub use mrrt::{Density, Mrrt, MrrtConfig};
 pub use rrt::{Rrt, RrtConfig};
+pub use rrt_connect::{RrtConnect, RrtConnectConfig};
 pub use tree::Tree;
 
 use crate::geometry::{Point, Real};
@@ -47,8 +49,10 @@ pub struct SearchOutcome {
     pub status: Status,
     /// The tree path from start to goal (empty unless `status` is `Exact`).
     pub path: Vec<Point>,
-    /// The search tree.
+    /// The search tree (from the start).
     pub tree: Tree,
+    /// The tree grown from the goal, for bidirectional planners.
+    pub goal_tree: Option<Tree>,
     /// Iterations used (samples drawn).
     pub iterations: u64,
     /// Rounds of search (1 for plain RRT).
@@ -61,7 +65,7 @@ pub struct SearchOutcome {
 
 impl SearchOutcome {
     pub(crate) fn invalid(status: Status, start: Point) -> Self {
-        Self { status, path: Vec::new(), tree: Tree::new(start), iterations: 0, rounds: 0, round_widths: Vec::new(), areas: Vec::new() }
+        Self { status, path: Vec::new(), tree: Tree::new(start), goal_tree: None, iterations: 0, rounds: 0, round_widths: Vec::new(), areas: Vec::new() }
     }
 }
 

@@ -60,6 +60,6 @@ impl Rrt {
                 path = tree.path_to(g);
             }
         }
-        SearchOutcome { status, path, tree, iterations: budget.used, rounds: 1, round_widths: Vec::new(), areas: Vec::new() }
+        SearchOutcome { status, path, tree, goal_tree: None, iterations: budget.used, rounds: 1, round_widths: Vec::new(), areas: Vec::new() }
     }
 }
