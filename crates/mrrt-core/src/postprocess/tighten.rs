@@ -50,7 +50,12 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
         changed = true;
     }
     if changed {
-        cur = merge_tangents(checker, &cur);
+        // Merging moves vertices outward onto tangent-line intersections, which lengthens the
+        // polyline a little; it is kept only while the result is no longer than the input.
+        let merged = merge_tangents(checker, &cur);
+        if polyline_length(&merged) <= polyline_length(path) {
+            cur = merged;
+        }
     }
     (cur, changed)
 }
