@@ -25,8 +25,10 @@ def test_scenario_json_file_is_readable_json(tmp_path, paper):
     paper.save(path)
     text = path.read_text()
     assert json.loads(text) == paper.to_dict()
-    # points stay on one line each: a 120-node file is about 150 lines, not 600
-    assert text.count("\n") < 200
+    # each point stays on one line: no line holds a lone number
+    lines = [line.strip().rstrip(",") for line in text.splitlines()]
+    assert not [line for line in lines if line.replace(".", "").replace("-", "").isdigit()]
+    assert '"positions": [' in text
 
 
 def test_yaml_scenario_written_by_hand(tmp_path, small):

@@ -56,8 +56,12 @@ def small_worlds(draw: Any) -> dict[str, Any]:
 
 def _check_path(result: mrrt.Result, d: dict[str, Any]) -> None:
     pieces = result.to_dict()["pieces"]
-    assert pieces, "an exact result has a smoothed path"
     start, goal = np.asarray(d["start"]), np.asarray(d["goal"])
+    if np.array_equal(start, goal):
+        # Already there: the core returns no pieces and length 0.
+        assert result.length == 0.0
+        return
+    assert pieces, "an exact result has a smoothed path"
     np.testing.assert_allclose(pieces[0]["points"][0], start, atol=1e-9)
     np.testing.assert_allclose(pieces[-1]["points"][-1], goal, atol=1e-9)
     for a, b in zip(pieces, pieces[1:]):
