@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import textwrap
 from collections.abc import Sequence
@@ -52,8 +53,8 @@ def _parser() -> _Parser:
         "plan",
         help="plan a path and print a summary",
         description="Plan from the scenario's start to its goal and print a summary. Without "
-        "SCENARIO, plan on the built-in default world of the paper's section 4 "
-        "(Scenario.paper_default(seed=0)).",
+        "SCENARIO, plan on a built-in world of the paper's section 4: by default its "
+        "low-density map drawn with seed 0 (Scenario.paper_default(seed=0)).",
     )
     pl.add_argument(
         "scenario", nargs="?", metavar="SCENARIO", help="scenario file (.json, .yaml, .yml)"
@@ -79,8 +80,21 @@ def _parser() -> _Parser:
         metavar="KEY=VALUE",
         help="set a planner parameter (repeatable); 'mrrt params' lists them",
     )
+    pl.add_argument(
+        "--map",
+        metavar="NAME",
+        help="without SCENARIO: the paper world to plan on, low_density (default; Figs 15-16), "
+        "hundred (Figs 17-18) or series1 .. series5 (Figs 19-20)",
+    )
+    pl.add_argument(
+        "--world-seed",
+        type=_seed,
+        metavar="N",
+        help="without SCENARIO: the seed the paper world is drawn with (default: 0)",
+    )
     pl.add_argument("--out", metavar="RESULT.json", help="write the result file here")
     pl.add_argument("--plot", metavar="FIG.png", help="draw the scenario and the result here")
+    pl.add_argument("--dpi", type=_dpi, default=110, help="resolution of --plot (default: 110)")
     pl.add_argument("--save-scenario", metavar="FILE", help="write the scenario planned on here")
     pl.add_argument(
         "-q", "--quiet", action="store_true", help="print nothing; the exit status tells"
@@ -101,6 +115,7 @@ def _parser() -> _Parser:
         metavar="FIG.png",
         help="picture to write (.png, .svg, .pdf)",
     )
+    sh.add_argument("--dpi", type=_dpi, default=110, help="resolution (default: 110)")
     sh.set_defaults(run=_show)
 
     pa = sub.add_parser(
@@ -126,6 +141,16 @@ def _seed(text: str) -> int:
     return value
 
 
+def _dpi(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 10 <= value <= 1000:
+        raise argparse.ArgumentTypeError(f"must be a number in [10, 1000], got {text!r}")
+    return value
+
+
 def _assignment(text: str) -> tuple[str, str]:
     key, sep, value = text.partition("=")
     if not sep or not key.strip():
@@ -148,11 +173,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RuntimeError as e:
         print(f"mrrt {args.command}: {e}", file=sys.stderr)
         return EXIT_BUG
+    except BrokenPipeError:
+        # The reader went away (`mrrt params | head`): stop quietly, as other tools do.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_FOUND
 
 
 def _plan(args: argparse.Namespace) -> int:
     if args.scenario is None:
-        scenario = Scenario.paper_default(seed=0)
+        world_seed = 0 if args.world_seed is None else args.world_seed
+        scenario = Scenario.paper_default(seed=world_seed, map=args.map or "low_density")
+    elif args.map is not None or args.world_seed is not None:
+        raise ParameterError("--map/--world-seed: choose a paper world or give SCENARIO, not both")
     else:
         scenario = Scenario.load(args.scenario)
     # Refuse unwritable outputs before planning, not after.
@@ -168,7 +200,7 @@ def _plan(args: argparse.Namespace) -> int:
     if args.plot is not None:
         from . import plot
 
-        plot.save(args.plot, scenario, result)
+        plot.save(args.plot, scenario, result, dpi=args.dpi)
     if not args.quiet:
         print(summary(scenario, result))
         for label, target in (
@@ -230,11 +262,15 @@ def summary(scenario: Scenario, result: Result) -> str:
         ),
         (
             "timing",
-            f"search {t['search']:.4f} s, prune {t['prune']:.4f} s, "
-            f"smooth {t['smooth']:.4f} s, total {t['total']:.4f} s",
+            f"search {_ms(t['search'])}, prune {_ms(t['prune'])}, "
+            f"smooth {_ms(t['smooth'])}, total {_ms(t['total'])}",
         ),
     ]
     return "\n".join(f"{k:<16}{v}" for k, v in lines)
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1e3:.3g} ms" if seconds < 1.0 else f"{seconds:.3f} s"
 
 
 def _polyline(points: Any) -> float:
@@ -247,7 +283,7 @@ def _show(args: argparse.Namespace) -> int:
     result = Result.load(args.result) if args.result is not None else None
     from . import plot
 
-    plot.save(args.output, scenario, result)
+    plot.save(args.output, scenario, result, dpi=args.dpi)
     print(f"{'plot written':<16}{args.output}")
     return EXIT_FOUND
 
@@ -270,7 +306,7 @@ def _params(args: argparse.Namespace) -> int:
 
 def _spec_head(spec: dict[str, Any]) -> str:
     unit = f" {spec['unit']}" if spec.get("unit") else ""
-    head = f"{spec['name']} = {json.dumps(spec['default'])}{unit}   ({spec['kind']}"
+    head = f"{spec['name']} = {json.dumps(spec['default'])}{unit}   ({spec['kind'].strip()}"
     lo, hi = spec.get("min"), spec.get("max")
     if spec["kind"] != "bool" and (lo is not None or hi is not None):
         head += f" in [{_num(lo, '-inf')}, {_num(hi, 'inf')}]"

@@ -23,8 +23,15 @@ from matplotlib.patches import Circle, Patch, Polygon
 from . import io as _io
 from .api import PathLike, Result, Scenario, ScenarioError
 
-_DISPLAY_NAMES = {"mrrt": "M-RRT", "rrt": "RRT"}
+_DISPLAY_NAMES = {
+    "mrrt": "M-RRT",
+    "rrt": "RRT",
+    "rrt_connect": "RRT-Connect",
+    "rrt_star": "RRT*",
+    "informed_rrt_star": "Informed RRT*",
+}
 
+_RHO = "\N{GREEK SMALL LETTER RHO}"  # the coverage density of Eq. 1
 _OBSTACLE = "#9e9e9e"
 _OBSTACLE_EDGE = "#616161"
 _INFLATED = "#424242"
@@ -82,10 +89,10 @@ def _draw_areas(ax: Axes, result: Result) -> list[Any]:
     for k, area in enumerate(areas):
         color = cmap(0.35 + 0.5 * k / max(1, len(areas) - 1))
         ax.add_patch(
-            Polygon(area, closed=True, facecolor=color, alpha=0.12, edgecolor="none", zorder=1)
+            Polygon(area, closed=True, facecolor=color, alpha=0.07, edgecolor="none", zorder=1)
         )
         ax.add_patch(
-            Polygon(area, closed=True, fill=False, edgecolor=color, linewidth=1.0, zorder=1)
+            Polygon(area, closed=True, fill=False, edgecolor=color, linewidth=0.9, zorder=1)
         )
         # Label the first rounds and the last one; a legend of forty rounds reads as none.
         if k < 3 or k == len(areas) - 1:
@@ -207,67 +214,43 @@ def _draw_nodes(ax: Axes, scenario: Scenario) -> list[Any]:
 
 def _draw_paths(ax: Axes, result: Result) -> list[Any]:
     handles: list[Any] = []
-    if len(result.raw_path) >= 2:
-        raw = result.raw_path
+    raw, pr = result.raw_path, result.pruned_path
+    pruned_differs = len(pr) >= 2 and not np.array_equal(pr, raw)
+    if len(raw) >= 2:
         ax.plot(raw[:, 0], raw[:, 1], color=_RAW, linewidth=0.9, zorder=5)
-        handles.append(
-            Line2D([], [], color=_RAW, linewidth=0.9, label=f"raw tree path ({len(raw)} nodes)")
-        )
-    if len(result.pruned_path) >= 2:
-        pr = result.pruned_path
-        ax.plot(
-            pr[:, 0],
-            pr[:, 1],
-            color=_PRUNED,
-            linewidth=1.3,
-            linestyle="--",
-            marker="o",
-            markersize=2.5,
-            zorder=6,
-        )
+        note = "" if pruned_differs else ", not pruned"
         handles.append(
             Line2D(
-                [],
-                [],
-                color=_PRUNED,
-                linewidth=1.3,
-                linestyle="--",
-                marker="o",
-                markersize=2.5,
-                label=f"pruned path ({len(pr)} anchors)",
+                [], [], color=_RAW, linewidth=0.9, label=f"raw tree path ({len(raw)} nodes{note})"
             )
         )
+    if pruned_differs:
+        style = {
+            "color": _PRUNED,
+            "linewidth": 1.3,
+            "linestyle": "--",
+            "marker": "o",
+            "markersize": 2.5,
+        }
+        ax.plot(pr[:, 0], pr[:, 1], zorder=6, **style)
+        handles.append(Line2D([], [], label=f"pruned path ({len(pr)} anchors)", **style))
     if result.pieces:
-        sm = result.points(
-            step=max(1e-3, result.length / 2000) if math.isfinite(result.length) else 0.05
-        )
+        step = max(1e-3, result.length / 2000) if math.isfinite(result.length) else 0.05
+        sm = result.points(step=step)
         ax.plot(sm[:, 0], sm[:, 1], color=_SMOOTH, linewidth=2.6, solid_capstyle="round", zorder=7)
+        curved = any(p.kind != "line" for p in result.pieces)
+        what = "smoothed path" if curved else "final path, not smoothed"
         handles.append(
-            Line2D(
-                [], [], color=_SMOOTH, linewidth=2.6, label=f"smoothed path ({result.length:.2f} m)"
-            )
+            Line2D([], [], color=_SMOOTH, linewidth=2.6, label=f"{what} ({result.length:.2f} m)")
         )
         bad = [c["point"] for c in result.corners if not c.get("feasible", True)]
         if bad:
             b = np.asarray(bad, dtype=float)
-            ax.plot(
-                b[:, 0],
-                b[:, 1],
-                linestyle="none",
-                marker="X",
-                markersize=9,
-                color="black",
-                zorder=8,
-            )
+            style = {"linestyle": "none", "marker": "x", "markersize": 5, "markeredgewidth": 1.2}
+            ax.plot(b[:, 0], b[:, 1], color="black", zorder=8, **style)
             handles.append(
                 Line2D(
-                    [],
-                    [],
-                    linestyle="none",
-                    marker="X",
-                    markersize=9,
-                    color="black",
-                    label=f"corner below R_min ({len(bad)})",
+                    [], [], color="black", label=f"corner sharper than R_min ({len(bad)})", **style
                 )
             )
     return handles
@@ -306,7 +289,7 @@ def title(scenario: Scenario, result: Result | None = None) -> str:
     if result is None:
         info = scenario.world_info()
         name = scenario.name or "scenario"
-        return f"{name}\nrho = {info['rho']:.4f}, R_min = {info['min_turn_radius']:g} m"
+        return f"{name}\n{_RHO} = {info['rho']:.4f}, R_min = {info['min_turn_radius']:g} m"
     t = result.timing["total"]
     head = f"{planner_label(result.planner)} (seed {result.seed})"
     if result.ok:
@@ -315,7 +298,7 @@ def title(scenario: Scenario, result: Result | None = None) -> str:
         head += f": no path ({result.status}) after {_seconds(t)}"
     rounds = result.stats.get("rounds", 0)
     curv = "curvature ok" if result.curvature_ok else "curvature NOT ok"
-    tail = [f"{rounds} round{'s' if rounds != 1 else ''}", f"rho = {result.rho:.4f}"]
+    tail = [f"{rounds} round{'s' if rounds != 1 else ''}", f"{_RHO} = {result.rho:.4f}"]
     if result.ok:
         tail.append(f"{curv} (R_min {result.min_turn_radius:g} m)")
     return head + "\n" + ", ".join(tail)

@@ -135,6 +135,28 @@ def test_set_reaches_the_planner(tmp_path):
     assert p["tighten"] is False
 
 
+def test_paper_worlds_from_the_command_line(tmp_path, capsys):
+    scen = tmp_path / "h.json"
+    assert (
+        main(["plan", "--map", "hundred", "--world-seed", "1", "--save-scenario", str(scen), "-q"])
+        == 0
+    )
+    assert mrrt.Scenario.load(scen) == mrrt.Scenario.paper_default(seed=1, map="hundred")
+    assert main(["plan", str(scen), "--map", "hundred"]) == 2
+    assert main(["plan", "--map", "dense"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "SCENARIO" in err[0] and "map" in err[1]
+
+
+def test_dpi_sets_the_picture_size(tmp_path):
+    fig = tmp_path / "small.png"
+    assert main(["plan", "--plot", str(fig), "--dpi", "50", "-q"]) == 0
+    from matplotlib.image import imread
+
+    assert imread(fig).shape[:2] == (375, 550)  # 11 x 7.5 inches at 50 dpi
+    assert main(["plan", "--plot", str(fig), "--dpi", "0"]) == 2
+
+
 def test_no_path_exits_1(tmp_path, capsys):
     scen = tmp_path / "enclosed.json"
     mrrt.Scenario.from_dict(enclosed_goal_dict()).save(scen)
