@@ -36,7 +36,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 
 def planner_names() -> list[str]:
-    """The planners, by the names :func:`plan` takes (``["rrt", "mrrt"]``)."""
+    """The planners, by the names :func:`plan` takes (``rrt``, ``mrrt``, ...)."""
     return list(_core.planner_names())
 
 
