@@ -1,0 +1,300 @@
+"""The OMPL anchors of the benchmark (mrrt.bench.ompl_native, mrrt.bench.ompl_py).
+
+OMPL is optional: the tests that plan skip when it is missing (CI has neither Debian's
+libompl-dev nor pip's ompl). What runs everywhere: the runners import without OMPL and say
+what is missing, argument errors name the argument, and the Python grid checker agrees with a
+brute-force numpy oracle. With OMPL, every path reported as found is checked against the
+inflated disks by dense sampling (conftest's oracle, which reads the scenario dict and never
+the core), and seeds are checked to reproduce runs.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import mrrt
+from conftest import clearance, enclosed_goal_dict, inflated_disks, small_scenario_dict
+from mrrt.bench import _ompl_common, ompl_native, ompl_py
+
+REPO = Path(__file__).resolve().parents[2]
+SOURCE = REPO / "bench" / "ompl" / "mrrt_ompl_bench.cpp"
+
+
+# --- fixtures --------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="session")
+def native() -> Any:
+    """The native runner, its program built from this checkout (skip when OMPL is missing)."""
+    before = os.environ.get("MRRT_OMPL_BENCH_SRC")
+    os.environ["MRRT_OMPL_BENCH_SRC"] = str(SOURCE)
+    try:
+        ok, why = ompl_native.available()
+        if not ok:
+            pytest.skip(f"native OMPL not available: {why}")
+        yield ompl_native
+    finally:
+        if before is None:
+            os.environ.pop("MRRT_OMPL_BENCH_SRC", None)
+        else:
+            os.environ["MRRT_OMPL_BENCH_SRC"] = before
+
+
+@pytest.fixture(scope="session")
+def python_ompl() -> Any:
+    """The Python runner (skip when pip's ompl is missing or does not import)."""
+    ok, why = ompl_py.available()
+    if not ok:
+        pytest.skip(f"Python OMPL not available: {why}")
+    return ompl_py
+
+
+@pytest.fixture(scope="session", params=["native", "python"])
+def runner(request: pytest.FixtureRequest) -> Any:
+    return request.getfixturevalue("native" if request.param == "native" else "python_ompl")
+
+
+def easy_problems() -> list[dict[str, Any]]:
+    """The small three-disk wall and two paper maps (20 and 100 obstacles)."""
+    return [
+        small_scenario_dict(),
+        mrrt.Scenario.paper_default(seed=3, map="series1").to_dict(),
+        mrrt.Scenario.paper_default(seed=4, map="series5").to_dict(),
+    ]
+
+
+def dense(path: list[list[float]], step: float = 0.01) -> np.ndarray:
+    """Points along a polyline, at most ``step`` apart, vertices included."""
+    p = np.asarray(path, dtype=float)
+    out = [p[:1]]
+    for a, b in zip(p[:-1], p[1:]):
+        n = max(1, math.ceil(float(np.linalg.norm(b - a)) / step))
+        t = np.linspace(0.0, 1.0, n + 1)[1:, None]
+        out.append(a + t * (b - a))
+    return np.concatenate(out)
+
+
+def path_clearance(path: list[list[float]], d: dict[str, Any], step: float = 0.01) -> float:
+    """Smallest signed distance from points along ``path`` (at most ``step`` apart) to the
+    inflated disks and the shrunk bounds of scenario ``d``, negative on a collision; resolved
+    up to 1 m (conftest's oracle, applied chunk by chunk to the disks near each chunk so that
+    long paths in dense maps stay fast)."""
+    points = dense(path, step)
+    centres, radii = inflated_disks(d)
+    worst = clearance(points, {**d, "obstacles": [], "static_nodes": None, "mobile_nodes": None})
+    for chunk in np.array_split(points, max(1, len(points) // 256)):
+        lo, hi = chunk.min(axis=0), chunk.max(axis=0)
+        near = np.all(
+            (centres > lo - radii[:, None] - 1.0) & (centres < hi + radii[:, None] + 1.0), axis=1
+        )
+        if near.any():
+            gaps = np.linalg.norm(chunk[:, None, :] - centres[None, near], axis=2) - radii[near]
+            worst = min(worst, float(gaps.min()))
+    return worst
+
+
+def without_times(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [{k: v for k, v in r.items() if not k.startswith("time_")} for r in records]
+
+
+# --- without OMPL ----------------------------------------------------------------------------
+
+
+def test_python_runner_without_ompl_says_how_to_install(monkeypatch: pytest.MonkeyPatch) -> None:
+    # A None entry in sys.modules makes `import ompl` raise ImportError, as when it is missing.
+    for name in ("ompl", "ompl.base", "ompl.geometric", "ompl.util"):
+        monkeypatch.setitem(sys.modules, name, None)
+    ok, why = ompl_py.available()
+    assert not ok and "pip install ompl==2.0.1" in why
+    with pytest.raises(ompl_py.OmplUnavailableError, match="pip install ompl"):
+        ompl_py.run_batch([small_scenario_dict()], "RRTConnect", [0], 1.0, True)
+
+
+def test_native_runner_without_a_compiler_says_what_is_missing(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.setenv("PATH", str(tmp_path))  # no g++, no pkg-config
+    ok, why = ompl_native.available()
+    assert not ok and "is not installed" in why
+    with pytest.raises(ompl_native.OmplUnavailableError, match="unavailable"):
+        ompl_native.run_batch([small_scenario_dict()], "RRTConnect", [0], 1.0, True)
+
+
+@pytest.mark.parametrize("module", [ompl_native, ompl_py])
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"planner": "PRM"}, "planner"),
+        ({"seeds": [-1]}, "seeds"),
+        ({"seeds": [1.5]}, "seeds"),
+        ({"time_limit": 0.0}, "time_limit"),
+        ({"step": math.nan}, "step"),
+    ],
+)
+def test_bad_arguments_name_the_argument(module: Any, kwargs: dict[str, Any], field: str) -> None:
+    args = {"planner": "RRTConnect", "seeds": [0], "time_limit": 1.0, "simplify": True}
+    args.update(kwargs)
+    with pytest.raises(mrrt.ParameterError, match=f"^{field}:"):
+        module.run_batch([small_scenario_dict()], **args)
+
+
+def test_default_step_and_goal_bias_are_those_of_our_rrt() -> None:
+    specs = {s["name"]: s["default"] for s in mrrt.param_specs("rrt")}
+    assert _ompl_common.rrt_default("step") == specs["step"]
+    assert _ompl_common.rrt_default("goal_bias") == specs["goal_bias"]
+
+
+def test_world_is_the_cores_inflated_world() -> None:
+    d = small_scenario_dict()
+    w = _ompl_common.world(d)
+    rr = d["robot"]["radius"]
+    assert w["free_bounds"] == [rr, rr, 20.0 - rr, 12.0 - rr]
+    radii = sorted(r for _, _, r in w["disks"])
+    expected = sorted(
+        [o["radius"] + rr for o in d["obstacles"]]
+        + [0.1 + rr] * len(d["static_nodes"]["positions"])
+        + [0.2 + rr] * len(d["mobile_nodes"]["positions"])
+    )
+    assert radii == pytest.approx(expected)
+
+
+def test_the_path_oracle_sees_collisions() -> None:
+    d = small_scenario_dict()
+    assert path_clearance([[2.0, 5.0], [18.0, 6.0]], d) < -1.0  # straight through the wall
+    assert path_clearance([[2.0, 5.0], [2.0, 11.9]], d) < 0.0  # out of the shrunk bounds
+    assert path_clearance([[2.0, 5.0], [2.0, 11.0], [18.0, 11.0], [18.0, 6.0]], d) > 0.0
+
+
+def test_python_grid_checker_agrees_with_brute_force() -> None:
+    # The exact circle tests of ompl_py.DiskGrid against a plain numpy distance computation,
+    # on random disks of mixed sizes (the grid must not drop a disk that spans several cells).
+    rng = np.random.default_rng(7)
+    bounds = [0.2, 0.2, 39.8, 29.8]
+    centres = rng.uniform([-2, -2], [42, 32], size=(60, 2))
+    radii = np.concatenate([rng.uniform(0.3, 0.5, 40), rng.uniform(1.0, 6.0, 20)])
+    grid = ompl_py.DiskGrid(bounds, np.column_stack([centres, radii]).tolist())
+
+    def oracle_point(p: np.ndarray) -> bool:
+        inside = bounds[0] <= p[0] <= bounds[2] and bounds[1] <= p[1] <= bounds[3]
+        return inside and bool(np.all(np.linalg.norm(centres - p, axis=1) >= radii))
+
+    def oracle_segment(a: np.ndarray, b: np.ndarray) -> bool:
+        d = b - a
+        t = np.clip(((centres - a) @ d) / max(float(d @ d), 1e-300), 0.0, 1.0)
+        closest = a + t[:, None] * d
+        return bool(np.all(np.linalg.norm(closest - centres, axis=1) >= radii))
+
+    points = rng.uniform([0, 0], [40, 30], size=(3000, 2))
+    for p in points:
+        assert grid.point_free(*p) == oracle_point(p), p
+    for _ in range(3000):
+        a = rng.uniform([0.2, 0.2], [39.8, 29.8])
+        # Both ends inside the bounds, as for every motion OMPL checks (its end states are free).
+        b = np.clip(a + rng.normal(0.0, 8.0, 2), [0.2, 0.2], [39.8, 29.8])
+        assert grid.segment_free(*a, *b) == oracle_segment(a, b), (a, b)
+    # Tangent segments count as free, as in the core: a segment touching a disk from outside.
+    g = ompl_py.DiskGrid([0, 0, 10, 10], [[5.0, 5.0, 1.0]])
+    assert g.segment_free(0.0, 6.0, 10.0, 6.0)
+    assert not g.segment_free(0.0, 5.999, 10.0, 5.999)
+    assert g.point_free(5.0, 6.0) and not g.point_free(5.0, 5.9)
+
+
+# --- with OMPL -------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("planner", list(_ompl_common.PLANNERS))
+@pytest.mark.parametrize("simplify", [False, True])
+def test_found_paths_are_collision_free(runner: Any, planner: str, simplify: bool) -> None:
+    problems = easy_problems()
+    records = runner.run_batch(problems, planner, [0, 1, 2], 2.0, simplify, first_solution=True)
+    assert len(records) == len(problems) * 3
+    assert all(r["planner"] == f"ompl_{runner.BACKEND}_{planner}" for r in records)
+    for r in records:
+        d = problems[r["problem"]]
+        assert r["success"], r["status"]
+        path = np.asarray(r["path"])
+        assert r["n_vertices"] == len(path) >= 2
+        assert path[0] == pytest.approx(d["start"]) and path[-1] == pytest.approx(d["goal"])
+        assert path_clearance(r["path"], d) >= -1e-9, (r["problem"], r["seed"])
+        assert r["length"] == pytest.approx(
+            float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+        )
+        assert r["time_total"] == pytest.approx(r["time_solve"] + r["time_simplify"])
+        assert (r["time_simplify"] > 0) == simplify
+
+
+def test_anytime_rrt_star_refines_within_its_time_limit(runner: Any) -> None:
+    problems = [small_scenario_dict()]
+    records = runner.run_batch(problems, "RRTstar", [0], 0.2, False)
+    (r,) = records
+    assert r["success"] and r["time_solve"] >= 0.2
+    assert path_clearance(r["path"], problems[0]) >= -1e-9
+
+
+def test_an_unreachable_goal_is_reported_as_no_success(runner: Any) -> None:
+    (r,) = runner.run_batch([enclosed_goal_dict()], "RRTConnect", [0], 0.2, True)
+    assert not r["success"] and r["path"] == [] and r["length"] == math.inf
+
+
+def test_native_and_python_agree_on_success(native: Any, python_ompl: Any) -> None:
+    problems = easy_problems()
+    for planner in ("RRT", "RRTConnect"):
+        a = native.run_batch(problems, planner, [0, 1, 2, 3], 2.0, True)
+        b = python_ompl.run_batch(problems, planner, [0, 1, 2, 3], 2.0, True)
+        assert [r["success"] for r in a] == [r["success"] for r in b]
+        assert all(r["success"] for r in a)
+
+
+def test_equal_seeds_reproduce_native_rrt_connect_runs(native: Any) -> None:
+    # Each run re-seeds OMPL before it builds anything, so a seed gives the same run whether
+    # it is first in its process or comes after other runs.
+    problems = easy_problems()
+    first = native.run_batch(problems, "RRTConnect", [0, 1, 2], 2.0, True)
+    again = native.run_batch(problems, "RRTConnect", [0, 1, 2], 2.0, True)
+    assert without_times(first) == without_times(again)
+    alone = native.run_batch(problems[2:], "RRTConnect", [2], 2.0, True)
+    assert alone[0]["path"] == first[-1]["path"]
+    assert len({json.dumps(r["path"]) for r in first[6:]}) > 1  # seeds do matter
+
+
+def test_equal_seeds_reproduce_python_rrt_connect_runs(python_ompl: Any) -> None:
+    problems = easy_problems()[2:]
+    first = python_ompl.run_batch(problems, "RRTConnect", [0, 1], 2.0, True)
+    again = python_ompl.run_batch(problems, "RRTConnect", [1, 0], 2.0, True)
+    assert without_times(first) == without_times(again[::-1])
+
+
+@pytest.mark.parametrize("planner", ["RRT", "RRTConnect"])
+def test_pip_and_debian_ompl_give_identical_runs(
+    native: Any, python_ompl: Any, planner: str
+) -> None:
+    # OMPL 1.5.2 (Debian, C++) and 2.0.1 (pip): same seed, same samples, same exact checks,
+    # the same path to the last bit, simplified or not.
+    problems = easy_problems()
+    for simplify in (False, True):
+        a = native.run_batch(problems, planner, [0, 1, 2], 2.0, simplify)
+        b = python_ompl.run_batch(problems, planner, [0, 1, 2], 2.0, simplify)
+        keys = ("success", "path", "length", "tree_states", "seed", "problem")
+        assert [[x[k] for k in keys] for x in a] == [[y[k] for k in keys] for y in b]
+
+
+def test_native_program_reports_bad_lines_and_goes_on(native: Any) -> None:
+    w = _ompl_common.world(small_scenario_dict())
+    good = json.dumps({"id": 1, **w, "planner": "RRTConnect", "seed": 0})
+    text = "\n".join(["not json", json.dumps({"id": 0, "planner": "RRTConnect"}), good]) + "\n"
+    done = subprocess.run(
+        [str(native.binary())], input=text, capture_output=True, text=True, check=True
+    )
+    lines = [json.loads(line) for line in done.stdout.splitlines()]
+    assert "not valid JSON" in lines[0]["error"]
+    assert lines[1]["id"] == 0 and lines[1]["error"].startswith("free_bounds:")
+    assert lines[2]["id"] == 1 and lines[2]["success"] and lines[2]["ompl_seed"] == 1
