@@ -5,7 +5,7 @@
 use crate::geometry::{Point, Real};
 use crate::params::{ParamSpec, ParameterError};
 use crate::path::{polyline_length, Piece};
-use crate::planners::{Density, Mrrt, MrrtConfig, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, SearchOutcome, Status};
+use crate::planners::{Density, Mrrt, MrrtConfig, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, RrtStar, RrtStarConfig, SearchOutcome, Status};
 use crate::postprocess::{self, CornerReport, PostConfig, RepairReport, SmoothMode, SmoothOptions, Smoothed};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, World};
@@ -18,7 +18,7 @@ pub const RESULT_FORMAT: &str = "mrrt-result/1";
 
 /// The planners, by the names tools use.
 pub fn planner_names() -> Vec<&'static str> {
-    vec!["rrt", "mrrt", "rrt_connect"]
+    vec!["rrt", "mrrt", "rrt_connect", "rrt_star", "informed_rrt_star"]
 }
 
 fn unknown_planner(name: &str) -> ParameterError {
@@ -34,6 +34,8 @@ pub enum PlannerConfig {
     Mrrt(MrrtConfig),
     /// RRT-Connect.
     RrtConnect(RrtConnectConfig),
+    /// RRT* (informed when its `informed` is set).
+    RrtStar(RrtStarConfig),
 }
 
 impl PlannerConfig {
@@ -42,6 +44,7 @@ impl PlannerConfig {
             PlannerConfig::Rrt(c) => c.set(k, v),
             PlannerConfig::Mrrt(c) => c.set(k, v),
             PlannerConfig::RrtConnect(c) => c.set(k, v),
+            PlannerConfig::RrtStar(c) => c.set(k, v),
         }
     }
     fn to_json(&self) -> Value {
@@ -49,8 +52,13 @@ impl PlannerConfig {
             PlannerConfig::Rrt(c) => c.to_json(),
             PlannerConfig::Mrrt(c) => c.to_json(),
             PlannerConfig::RrtConnect(c) => c.to_json(),
+            PlannerConfig::RrtStar(c) => c.to_json(),
         }
     }
+}
+
+fn rrt_star_default(planner: &str) -> RrtStarConfig {
+    RrtStarConfig { informed: planner == "informed_rrt_star", ..RrtStarConfig::default() }
 }
 
 fn default_post(planner: &str, preset: &str) -> PostConfig {
@@ -76,7 +84,8 @@ pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerCon
     let mut cfg = match planner {
         "rrt" if preset == "default" => PlannerConfig::Rrt(RrtConfig::default()),
         "rrt_connect" if preset == "default" => PlannerConfig::RrtConnect(RrtConnectConfig::default()),
-        "rrt" | "rrt_connect" => return Err(ParameterError::new("preset", format!("{planner} has no presets"))),
+        "rrt_star" | "informed_rrt_star" if preset == "default" => PlannerConfig::RrtStar(rrt_star_default(planner)),
+        "rrt" | "rrt_connect" | "rrt_star" | "informed_rrt_star" => return Err(ParameterError::new("preset", format!("{planner} has no presets"))),
         "mrrt" => PlannerConfig::Mrrt(MrrtConfig::preset(&preset)?),
         other => return Err(unknown_planner(other)),
     };
@@ -107,6 +116,16 @@ pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
     let mut specs = match planner {
         "rrt" => RrtConfig::specs(),
         "rrt_connect" => RrtConnectConfig::specs(),
+        "rrt_star" | "informed_rrt_star" => {
+            let d = rrt_star_default(planner).to_json();
+            RrtStarConfig::specs()
+                .into_iter()
+                .map(|mut s| {
+                    s.default = d[s.name].clone();
+                    s
+                })
+                .collect()
+        }
         "mrrt" => {
             let mut v = vec![ParamSpec {
                 name: "preset",
@@ -273,6 +292,7 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
             Mrrt { config: c.clone(), density: Some(density) }.solve(&checker, start, goal, &mut rng)
         }
         PlannerConfig::RrtConnect(c) => RrtConnect::new(c.clone()).solve(&checker, start, goal, &mut rng),
+        PlannerConfig::RrtStar(c) => RrtStar::new(c.clone()).solve(&checker, start, goal, &mut rng),
     };
     let t_search = t0.elapsed().as_secs_f64();
     let r_min = if post.min_turn_radius > 0.0 { post.min_turn_radius } else { world.scenario().min_turn_radius() };

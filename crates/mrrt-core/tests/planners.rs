@@ -147,7 +147,7 @@ fn configs() -> Vec<(&'static str, Map<String, Value>)> {
     for (k, v) in [("prune", json!(true)), ("tighten", json!(true)), ("smoothing", json!("optimal")), ("repair", json!(true))] {
         rrt_full.insert(k.into(), v);
     }
-    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("rrt_connect", params(lim.clone())), ("mrrt", params(lim)), ("mrrt", paper)]
+    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("rrt_connect", params(lim.clone())), ("informed_rrt_star", params(json!({"max_iterations": 500, "step": 5.0}))), ("mrrt", params(lim)), ("mrrt", paper)]
 }
 
 proptest! {
@@ -186,7 +186,10 @@ fn mrrt_finds_paths_on_the_paper_maps() {
         for seed in 0..10 {
             let s = mrrt_core::scenarios::PaperMap::series(i).generate(seed);
             let world = World::new(s.clone()).unwrap();
-            for (name, p) in configs() {
+            for (name, mut p) in configs() {
+                if name == "informed_rrt_star" {
+                    p.insert("max_iterations".into(), json!(3000));
+                }
                 let r = api::plan(&world, name, seed, &p).unwrap();
                 assert!(r.ok(), "map {i} seed {seed} {name}: {:?}", r.status);
                 check_result(&s, &r).unwrap();

@@ -6,11 +6,13 @@ mod extend;
 mod mrrt;
 mod rrt;
 mod rrt_connect;
+mod rrt_star;
 mod tree;
 
 pub use mrrt::{Density, Mrrt, MrrtConfig};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
+pub use rrt_star::{RrtStar, RrtStarConfig};
 pub use tree::Tree;
 
 use crate::geometry::{Point, Real};
@@ -28,6 +30,8 @@ pub enum Status {
     InvalidStart,
     /// The goal is not free.
     InvalidGoal,
+    /// No free path exists (a definite answer, from an exact planner).
+    NoPath,
 }
 
 impl Status {
@@ -38,6 +42,7 @@ impl Status {
             Status::Timeout => "timeout",
             Status::InvalidStart => "invalid_start",
             Status::InvalidGoal => "invalid_goal",
+            Status::NoPath => "no_path",
         }
     }
 }

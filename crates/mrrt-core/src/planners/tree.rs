@@ -86,6 +86,23 @@ impl Tree {
         self.kd.nearest(&self.points, q)
     }
 
+    /// Every node within distance `r` of `q` (inclusive), in increasing index order.
+    pub fn within(&self, q: Point, r: Real) -> Vec<usize> {
+        let r2 = r * r;
+        let mut out: Vec<usize> = if self.points.len() <= LINEAR_SCAN_MAX {
+            (0..self.points.len()).filter(|&i| self.points[i].dist2(q) <= r2).collect()
+        } else {
+            self.kd.within(&self.points, q, r2)
+        };
+        out.sort_unstable();
+        out
+    }
+
+    /// Re-attach node `i` to a new parent (RRT* rewiring). The caller keeps the tree acyclic.
+    pub fn set_parent(&mut self, i: usize, parent: usize) {
+        self.parents[i] = parent as u32;
+    }
+
     /// The path from the root to node `i`.
     pub fn path_to(&self, i: usize) -> Vec<Point> {
         let mut out = vec![self.points[i]];
@@ -191,6 +208,28 @@ impl KdTree {
         node
     }
 
+    fn within(&self, pts: &[Point], q: Point, r2: Real) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut stack: Vec<(u32, u32)> = vec![(self.root, 0)];
+        while let Some((node, depth)) = stack.pop() {
+            let n = node as usize;
+            let p = pts[n];
+            if p.dist2(q) <= r2 {
+                out.push(n);
+            }
+            let diff = coord(q, depth as usize) - coord(p, depth as usize);
+            let [l, r] = self.children[n];
+            // Left holds coordinates below the split, right those at or above it.
+            if l != NONE && (diff < 0.0 || diff * diff <= r2) {
+                stack.push((l, depth + 1));
+            }
+            if r != NONE && (diff >= 0.0 || diff * diff <= r2) {
+                stack.push((r, depth + 1));
+            }
+        }
+        out
+    }
+
     fn nearest(&self, pts: &[Point], q: Point) -> usize {
         let mut best = u32::MAX;
         let mut best_d = Real::INFINITY;
@@ -255,6 +294,12 @@ mod tests {
             let k = t.nearest(q);
             let brute = t.points().iter().map(|p| p.dist2(q)).fold(Real::INFINITY, Real::min);
             assert_eq!(t.points()[k].dist2(q), brute);
+        }
+        for _ in 0..500 {
+            let q = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
+            let r = rng.range(0.0, 15.0);
+            let brute: Vec<usize> = (0..t.len()).filter(|&i| t.points()[i].dist2(q) <= r * r).collect();
+            assert_eq!(t.within(q, r), brute);
         }
         let path = t.path_to(2999);
         assert_eq!(path[0], Point::new(50.0, 50.0));
