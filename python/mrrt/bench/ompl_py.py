@@ -174,6 +174,7 @@ def _run(
     time_limit: float,
     simplify: bool,
     step: float,
+    goal_bias: float,
     first_solution: bool,
 ) -> dict[str, Any]:
     ob, og, ou = modules
@@ -210,7 +211,7 @@ def _run(
         objective.setCostThreshold(ob.Cost(math.inf))
     pdef.setOptimizationObjective(objective)
 
-    planner = _planner(og, si, planner_name, step, rrt_default("goal_bias"))
+    planner = _planner(og, si, planner_name, step, goal_bias)
     planner.setProblemDefinition(pdef)
     planner.setup()
     ptc = ob.timedPlannerTerminationCondition(time_limit)
@@ -266,7 +267,7 @@ def run_batch(
     ``planner`` named like ``"ompl_py_RRTConnect"``. Times are ``time.perf_counter`` around
     ``solve()`` and ``simplifyMax()``."""
     planner, seed_list, step = check_args(planner, seeds, time_limit, step)
-    first = bool(first_solution)
+    first, goal_bias = bool(first_solution), rrt_default("goal_bias")
     modules = _ompl()
     worlds = [world(p) for p in problems]
     ou = modules[2]
@@ -274,7 +275,11 @@ def run_batch(
     ou.setLogLevel(ou.LOG_WARN)  # OMPL prints its progress notes to stdout otherwise
     try:
         return [
-            record(BACKEND, i, _run(modules, w, planner, s, time_limit, simplify, step, first))
+            record(
+                BACKEND,
+                i,
+                _run(modules, w, planner, s, time_limit, simplify, step, goal_bias, first),
+            )
             for i, w in enumerate(worlds)
             for s in seed_list
         ]
