@@ -20,10 +20,11 @@
 //
 // Output: one JSON object per problem, in input order, flushed line by line:
 //   {"id", "planner", "seed", "ompl_seed", "status", "success", "exact", "time_solve",
-//    "time_simplify", "time_total", "length", "n_vertices", "tree_states", "simplified_valid",
-//    "path": [[x, y], ...], "grid_cell", "ompl_version"}
+//    "time_simplify", "time_total", "cpu_solve", "cpu_simplify", "length", "n_vertices",
+//    "tree_states", "simplified_valid", "path": [[x, y], ...], "grid_cell", "ompl_version"}
 // Times are seconds of std::chrono::steady_clock around solve() and simplifyMax() only;
-// time_total is their sum (setup, the grid and the JSON are outside). `length` and `path` are
+// time_total is their sum (setup, the grid and the JSON are outside); cpu_* are the same spans
+// in the thread's CPU time. `length` and `path` are
 // null / empty unless `success` (an exact solution). A line that cannot be read gives
 // {"id": ..., "error": "..."} and the batch goes on.
 //
@@ -61,6 +62,8 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -253,6 +256,15 @@ std::string omplVersion()
            std::to_string(OMPL_PATCH_VERSION);
 }
 
+// CPU seconds of the calling thread: with the wall clock, tells how much of a run was lost to
+// other processes on a busy machine.
+double threadCpu()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 std::string run(const Problem &p)
 {
     using Clock = std::chrono::steady_clock;
@@ -291,12 +303,14 @@ std::string run(const Problem &p)
     planner->setup();
     const ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(p.timeLimit);
 
+    const double c0 = threadCpu();
     const auto t0 = Clock::now();
     const ob::PlannerStatus status = planner->solve(ptc);
     const auto t1 = Clock::now();
+    const double cpuSolve = threadCpu() - c0;
     const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
 
-    double timeSimplify = 0.0, length = std::numeric_limits<double>::infinity();
+    double timeSimplify = 0.0, cpuSimplify = 0.0, length = std::numeric_limits<double>::infinity();
     std::string validAfter = "null";
     std::ostringstream path;
     std::size_t vertices = 0;
@@ -306,9 +320,11 @@ std::string run(const Problem &p)
         if (p.simplify)
         {
             og::PathSimplifier simplifier(si);  // no goal region: the goal is one state
+            const double c2 = threadCpu();
             const auto t2 = Clock::now();
             const bool valid = simplifier.simplifyMax(solution);
             const auto t3 = Clock::now();
+            cpuSimplify = threadCpu() - c2;
             timeSimplify = std::chrono::duration<double>(t3 - t2).count();
             validAfter = valid ? "true" : "false";
         }
@@ -329,7 +345,8 @@ std::string run(const Problem &p)
         << ",\"ompl_seed\":" << omplSeed << ",\"status\":" << jsonString(status.asString())
         << ",\"success\":" << (exact ? "true" : "false") << ",\"exact\":" << (exact ? "true" : "false")
         << ",\"time_solve\":" << jsonNumber(timeSolve) << ",\"time_simplify\":" << jsonNumber(timeSimplify)
-        << ",\"time_total\":" << jsonNumber(timeSolve + timeSimplify) << ",\"length\":" << jsonNumber(length)
+        << ",\"time_total\":" << jsonNumber(timeSolve + timeSimplify) << ",\"cpu_solve\":" << jsonNumber(cpuSolve)
+        << ",\"cpu_simplify\":" << jsonNumber(cpuSimplify) << ",\"length\":" << jsonNumber(length)
         << ",\"n_vertices\":" << vertices << ",\"tree_states\":" << data.numVertices()
         << ",\"simplified_valid\":" << validAfter << ",\"path\":[" << path.str() << "]"
         << ",\"grid_cell\":" << jsonNumber(grid->cellSize()) << ",\"ompl_version\":\"" << omplVersion()

@@ -6,7 +6,8 @@ crates/mrrt-core/examples/plan_paper_maps.rs.
                                      [--out results.json]
 
 Needs OMPL (either or both runners; a missing one is reported and left out). Prints one row per
-map and runner: successes, median solve / simplify / total milliseconds, median length.
+map and runner: successes, median wall-clock solve / simplify / total milliseconds, median
+thread-CPU solve / simplify milliseconds (what a busy machine does not inflate), median length.
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     records: list[dict[str, Any]] = []
     print(
         f"{'map':<8} {'runner':<7} {'ok':>5} {'solve_ms':>9} {'simplify_ms':>11} "
-        f"{'total_ms':>9} {'length':>8}"
+        f"{'total_ms':>9} {'cpu_solve':>9} {'cpu_simpl':>9} {'length':>8}"
     )
     for m in MAPS:
         worlds = [mrrt.Scenario.paper_default(seed=s, map=m) for s in range(args.seeds)]
@@ -83,6 +84,7 @@ def main(argv: list[str] | None = None) -> int:
             print(
                 f"{m:<8} {name:<7} {len(ok):>2}/{len(rows):<2} {med('time_solve') * 1e3:>9.3f} "
                 f"{med('time_simplify') * 1e3:>11.3f} {med('time_total') * 1e3:>9.3f} "
+                f"{med('cpu_solve') * 1e3:>9.3f} {med('cpu_simplify') * 1e3:>9.3f} "
                 f"{med('length'):>8.2f}"
             )
     if args.out:

@@ -103,7 +103,7 @@ def path_clearance(path: list[list[float]], d: dict[str, Any], step: float = 0.0
 
 
 def without_times(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    return [{k: v for k, v in r.items() if not k.startswith("time_")} for r in records]
+    return [{k: v for k, v in r.items() if not k.startswith(("time_", "cpu_"))} for r in records]
 
 
 # --- without OMPL ----------------------------------------------------------------------------

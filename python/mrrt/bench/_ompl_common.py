@@ -86,7 +86,8 @@ def record(backend: str, problem: int, raw: Mapping[str, Any]) -> dict[str, Any]
     ``time_simplify``, ``time_total`` in seconds, ``length`` in metres (``inf`` without a
     path), ``path`` as ``[[x, y], ...]``, ``n_vertices``) and what OMPL said besides
     (``status``, ``exact``, ``tree_states``, ``simplified_valid``, ``ompl_seed``,
-    ``ompl_version``)."""
+    ``ompl_version``), with ``cpu_solve`` and ``cpu_simplify``: the same spans in the thread's
+    CPU seconds, which a busy machine does not inflate."""
     length = raw.get("length")
     path = [[float(x), float(y)] for x, y in raw.get("path") or []]
     return {
@@ -99,6 +100,8 @@ def record(backend: str, problem: int, raw: Mapping[str, Any]) -> dict[str, Any]
         "time_solve": float(raw["time_solve"]),
         "time_simplify": float(raw["time_simplify"]),
         "time_total": float(raw["time_total"]),
+        "cpu_solve": float(raw["cpu_solve"]),
+        "cpu_simplify": float(raw["cpu_simplify"]),
         "length": math.inf if length is None else float(length),
         "path": path,
         "n_vertices": len(path),

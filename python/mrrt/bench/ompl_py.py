@@ -216,20 +216,20 @@ def _run(
     planner.setup()
     ptc = ob.timedPlannerTerminationCondition(time_limit)
 
-    t0 = time.perf_counter()
+    c0, t0 = time.thread_time(), time.perf_counter()
     status = planner.solve(ptc)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.thread_time()
     exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION
 
-    time_simplify, length, path, valid = 0.0, None, [], None
+    time_simplify, cpu_simplify, length, path, valid = 0.0, 0.0, None, [], None
     if exact:
         solution = og.PathGeometric(pdef.getSolutionPath())
         if simplify:
             simplifier = og.PathSimplifier(si)  # no goal region: the goal is one state
-            t2 = time.perf_counter()
+            c2, t2 = time.thread_time(), time.perf_counter()
             valid = bool(simplifier.simplifyMax(solution))
-            t3 = time.perf_counter()
-            time_simplify = t3 - t2
+            t3, c3 = time.perf_counter(), time.thread_time()
+            time_simplify, cpu_simplify = t3 - t2, c3 - c2
         length = solution.length()
         path = [[s[0], s[1]] for s in solution.getStates()]
     data = ob.PlannerData(si)
@@ -244,6 +244,8 @@ def _run(
         "time_solve": t1 - t0,
         "time_simplify": time_simplify,
         "time_total": (t1 - t0) + time_simplify,
+        "cpu_solve": c1 - c0,
+        "cpu_simplify": cpu_simplify,
         "length": length,
         "path": path,
         "tree_states": data.numVertices(),
@@ -265,7 +267,7 @@ def run_batch(
     """Run ``planner`` (one of :data:`PLANNERS`) on every problem with every seed, problem-major,
     seed-minor; arguments and records as :func:`mrrt.bench.ompl_native.run_batch`, with
     ``planner`` named like ``"ompl_py_RRTConnect"``. Times are ``time.perf_counter`` around
-    ``solve()`` and ``simplifyMax()``."""
+    ``solve()`` and ``simplifyMax()`` (``cpu_*``: ``time.thread_time``)."""
     planner, seed_list, step = check_args(planner, seeds, time_limit, step)
     first, goal_bias = bool(first_solution), rrt_default("goal_bias")
     modules = _ompl()
