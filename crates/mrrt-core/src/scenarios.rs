@@ -80,6 +80,106 @@ impl PaperMap {
     }
 }
 
+/// Hard map families of our own, beside the paper's (start (10, 50), goal (90, 50) in
+/// [0, 100]², 120 static nodes, 4 other mobile nodes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HardMap {
+    /// Two walls of overlapping disks across the start–goal line, each with one gap far from
+    /// it (near the top for the first wall, near the bottom for the second).
+    Walls,
+    /// A dense field of `n` small obstacles (radius 0.5–1.5 m), 200–400 in the benchmark.
+    Dense(usize),
+    /// A C-shaped trap of overlapping disks around the start, open away from the goal: the
+    /// corridor must widen many times before the tree can leave through the back.
+    Trap,
+}
+
+impl HardMap {
+    /// The families as the benchmark runs them.
+    pub const ALL: [HardMap; 4] = [HardMap::Walls, HardMap::Dense(200), HardMap::Dense(400), HardMap::Trap];
+
+    /// Short name (`walls`, `dense200`, `trap`).
+    pub fn name(&self) -> String {
+        match self {
+            HardMap::Walls => "walls".into(),
+            HardMap::Dense(n) => format!("dense{n}"),
+            HardMap::Trap => "trap".into(),
+        }
+    }
+
+    /// Draw the map with `seed` (the gaps, the field and the nodes move with the seed).
+    pub fn generate(&self, seed: u64) -> Scenario {
+        let mut rng = Rng::new(seed ^ 0x6861_7264_5f6d_6170);
+        let (start, goal) = (Point::new(10.0, 50.0), Point::new(90.0, 50.0));
+        let rr = DEFAULT_MOBILE_RADIUS;
+        let mut obstacles: Vec<ObstacleSpec> = Vec::new();
+        let mut circle = |c: Point, r: Real| obstacles.push(ObstacleSpec::Circle { center: c, radius: r });
+        match self {
+            HardMap::Walls => {
+                for (x, gap_at) in [(35.0, rng.range(78.0, 92.0)), (65.0, rng.range(8.0, 22.0))] {
+                    let mut y = 0.0;
+                    while y <= 100.0 {
+                        if (y - gap_at).abs() > 4.0 {
+                            circle(Point::new(x, y), 1.5);
+                        }
+                        y += 2.0;
+                    }
+                }
+            }
+            HardMap::Dense(n) => {
+                let mut k = 0;
+                while k < *n {
+                    let r = rng.range(0.5, 1.5);
+                    let c = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
+                    if c.dist(start) > r + rr + 1.0 && c.dist(goal) > r + rr + 1.0 {
+                        circle(c, r);
+                        k += 1;
+                    }
+                }
+            }
+            HardMap::Trap => {
+                let radius = 12.0;
+                let open = rng.range(50.0, 70.0).to_radians(); // half-angle of the opening
+                let mut a = -std::f64::consts::PI + open;
+                while a <= std::f64::consts::PI - open + 1e-9 {
+                    circle(start + Point::new(a.cos(), a.sin()) * radius, 1.5);
+                    a += 2.0 / radius; // 2 m apart along the arc: overlapping disks
+                }
+            }
+        }
+        let blocked = |c: Point, r: Real, obs: &[ObstacleSpec]| {
+            c.dist(start) <= r + rr + 1.0
+                || c.dist(goal) <= r + rr + 1.0
+                || obs.iter().any(|o| match o {
+                    ObstacleSpec::Circle { center, radius } => c.dist(*center) < radius + r,
+                })
+        };
+        let mut nodes = |n: usize, r: Real| {
+            let mut v = Vec::with_capacity(n);
+            while v.len() < n {
+                let c = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
+                if !blocked(c, r, &obstacles) {
+                    v.push(c);
+                }
+            }
+            v
+        };
+        let statics = nodes(120, DEFAULT_STATIC_RADIUS);
+        let mobiles = nodes(4, DEFAULT_MOBILE_RADIUS);
+        Scenario {
+            format: SCENARIO_FORMAT.to_string(),
+            name: Some(format!("{}-seed{seed}", self.name())),
+            bounds: [0.0, 0.0, 100.0, 100.0],
+            robot: Some(RobotSpec { radius: rr, speed: Some(1.0), max_angular_speed: None, min_turn_radius: None }),
+            obstacles,
+            static_nodes: Some(NodeSet { radius: DEFAULT_STATIC_RADIUS, positions: statics }),
+            mobile_nodes: Some(NodeSet { radius: DEFAULT_MOBILE_RADIUS, positions: mobiles }),
+            start,
+            goal,
+        }
+    }
+}
+
 /// The default scenario: the paper's low-density §4 map with seed 0.
 pub fn default_scenario() -> Scenario {
     PaperMap::LOW_DENSITY.generate(0)
@@ -100,5 +200,20 @@ mod tests {
             assert!(w.coverage_density() > 0.0 && w.coverage_density() < 0.5);
         }
         assert!(World::new(default_scenario()).is_ok());
+    }
+
+    #[test]
+    fn hard_maps_block_the_straight_line_and_are_valid() {
+        use crate::world::CollisionChecker;
+        for m in HardMap::ALL {
+            for seed in 0..5 {
+                let s = m.generate(seed);
+                assert_eq!(s, m.generate(seed));
+                let w = World::new(s.clone()).expect("a generated map is valid");
+                if m != HardMap::Dense(200) {
+                    assert!(!w.checker().segment_free(s.start, s.goal), "{} seed {seed}", m.name());
+                }
+            }
+        }
     }
 }
