@@ -91,20 +91,30 @@ pub(crate) struct Budget {
     pub max_iterations: u64,
     pub deadline: Instant,
     pub used: u64,
+    spent: bool,
 }
 
 impl Budget {
     pub(crate) fn new(max_iterations: u64, time_limit: Real) -> Self {
         let limit = std::time::Duration::from_secs_f64(time_limit.clamp(0.0, 1e9));
         let deadline = Instant::now().checked_add(limit).unwrap_or_else(|| Instant::now() + std::time::Duration::from_secs(1 << 30));
-        Self { max_iterations, deadline, used: 0 }
+        Self { max_iterations, deadline, used: 0, spent: false }
     }
     /// Count one iteration; false when the budget is spent. The clock is read every 64.
     pub(crate) fn tick(&mut self) -> bool {
-        if self.used >= self.max_iterations {
+        if self.spent {
+            return false;
+        }
+        if self.used >= self.max_iterations || (self.used % 64 == 63 && Instant::now() >= self.deadline) {
+            self.spent = true;
             return false;
         }
         self.used += 1;
-        !(self.used % 64 == 0 && Instant::now() >= self.deadline)
+        true
+    }
+
+    /// Whether a tick has already been refused.
+    pub(crate) fn spent(&self) -> bool {
+        self.spent
     }
 }

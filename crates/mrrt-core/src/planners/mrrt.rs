@@ -2,6 +2,8 @@
 //! baseline, sized from the obstacle coverage density and widened after each failed round.
 
 use super::extend::{Budget, Growth, Step};
+use super::rrt_connect::{BiTrees, Grown};
+use super::tree::Tree;
 use super::{check_ends, SearchOutcome, Status};
 use crate::geometry::{Aabb, Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none, Derived, ParameterError};
@@ -34,6 +36,8 @@ declare_config! {
         r_exp: Real = 20.0, unit "", range [0.0, 1e12];
         /// S: once d_free exceeds it, the whole workspace is sampled; 0 means the workspace diagonal.
         s_max: Real = 0.0, unit "m", range [0.0, 1e12];
+        /// Grow two trees, from start and goal, toward each other inside the area (RRT-Connect in the corridor) instead of one tree from the start (the paper's Fig. 8).
+        bidirectional: bool = true, unit "", range [0, 1];
         /// Try the straight segment start–goal before growing a tree.
         try_direct: bool = true, unit "", range [0, 1];
         /// Iterations (samples) in all rounds before giving up with status timeout.
@@ -60,6 +64,7 @@ impl MrrtConfig {
             r_exp: 20.0,
             s_max: 0.0,
             try_direct: false,
+            bidirectional: false,
             ..Self::default()
         }
     }
@@ -134,6 +139,7 @@ impl Mrrt {
         let s_max = if c.s_max > 0.0 { c.s_max } else { bounds.diagonal() };
 
         let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal, connect: c.connect };
+        let mut bi = c.bidirectional.then(|| BiTrees::new(start, goal));
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let mut k = 0u32;
         // 2. While no path: search the restricted area for N iterations.
@@ -144,7 +150,25 @@ impl Mrrt {
             out.round_widths.push(d_free);
             out.areas.push(area.polygon.clone());
             let mut sample = |r: &mut Rng| area.sample(r).unwrap_or(start);
-            for _ in 0..c.iterations_per_round {
+            let admit = |p: Point| area.contains(p) && bounds.contains(p);
+            if let Some(bi) = bi.as_mut() {
+                match bi.grow(checker, rng, c.step, &mut budget, c.iterations_per_round, &mut sample, &admit) {
+                    Grown::Met(path) => {
+                        out.status = Status::Exact;
+                        out.path = path;
+                    }
+                    Grown::BudgetSpent => {}
+                    Grown::RoundOver => {}
+                }
+                if out.status == Status::Exact || budget.used >= c.max_iterations || budget.spent() {
+                    out.iterations = budget.used;
+                    let [ts, tg] = std::mem::replace(&mut bi.trees, [Tree::new(start), Tree::new(goal)]);
+                    out.tree = ts;
+                    out.goal_tree = Some(tg);
+                    return out;
+                }
+            }
+            for _ in 0..(if bi.is_some() { 0 } else { c.iterations_per_round }) {
                 if !budget.tick() {
                     out.iterations = budget.used;
                     return out;

@@ -48,48 +48,91 @@ impl RrtConnect {
             out.path = vec![start, goal];
             return out;
         }
-        let mut trees = [Tree::new(start), Tree::new(goal)];
+        let mut bi = BiTrees::new(start, goal);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let inside = |p: Point| bounds.contains(p);
-        let mut a = 0usize; // the tree extended toward the sample this iteration
-        while budget.tick() {
+        let mut sample = |r: &mut Rng| Point::new(r.range(bounds.min.x, bounds.max.x), r.range(bounds.min.y, bounds.max.y));
+        if let Grown::Met(path) = bi.grow(checker, rng, c.step, &mut budget, u64::MAX, &mut sample, &|p| bounds.contains(p)) {
+            out.status = Status::Exact;
+            out.path = path;
+        }
+        out.iterations = budget.used;
+        out.rounds = 1;
+        let [ts, tg] = bi.trees;
+        out.tree = ts;
+        out.goal_tree = Some(tg);
+        out
+    }
+}
+
+/// How a bout of bidirectional growth ended.
+pub(crate) enum Grown {
+    /// The trees met: the path from start to goal.
+    Met(Vec<Point>),
+    /// The bout's iterations are used up.
+    RoundOver,
+    /// The whole budget is spent.
+    BudgetSpent,
+}
+
+/// A start tree and a goal tree grown toward each other (RRT-Connect's EXTEND and CONNECT),
+/// usable in any region: M-RRT grows them inside its corridor.
+pub(crate) struct BiTrees {
+    pub trees: [Tree; 2],
+    /// The tree extended toward the next sample.
+    a: usize,
+}
+
+impl BiTrees {
+    pub(crate) fn new(start: Point, goal: Point) -> Self {
+        Self { trees: [Tree::new(start), Tree::new(goal)], a: 0 }
+    }
+
+    /// Grow for at most `iterations` iterations (and within `budget`).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn grow<C: CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        rng: &mut Rng,
+        step: Real,
+        budget: &mut Budget,
+        iterations: u64,
+        sample: &mut impl FnMut(&mut Rng) -> Point,
+        admit: &impl Fn(Point) -> bool,
+    ) -> Grown {
+        for _ in 0..iterations {
+            if !budget.tick() {
+                return Grown::BudgetSpent;
+            }
             // sample random state
-            let q_rand = Point::new(rng.range(bounds.min.x, bounds.max.x), rng.range(bounds.min.y, bounds.max.y));
+            let q_rand = sample(rng);
             // EXTEND tree a one step toward it
-            let grow_a = Growth { step: c.step, goal_bias: 0.0, goal: q_rand, connect: false };
+            let a = self.a;
+            let grow_a = Growth { step, goal_bias: 0.0, goal: q_rand, connect: false };
             let mut fixed = |_: &mut Rng| q_rand;
-            let step = grow_a.extend(checker, &mut trees[a], rng, &mut fixed, inside);
-            let q_new = match step {
+            let q_new = match grow_a.extend(checker, &mut self.trees[a], rng, &mut fixed, admit) {
                 Step::Rejected => {
-                    a = 1 - a;
+                    self.a = 1 - a;
                     continue;
                 }
-                Step::Added | Step::Reached(_) => *trees[a].points().last().expect("a node was just added"),
+                Step::Added | Step::Reached(_) => *self.trees[a].points().last().expect("a node was just added"),
             };
             // CONNECT tree b toward q_new: step until blocked or there
             let b = 1 - a;
-            let grow_b = Growth { step: c.step, goal_bias: 1.0, goal: q_new, connect: true };
-            if let Step::Reached(joint) = grow_b.extend(checker, &mut trees[b], rng, &mut fixed, inside) {
-                let ia = trees[a].len() - 1;
+            let grow_b = Growth { step, goal_bias: 1.0, goal: q_new, connect: true };
+            if let Step::Reached(joint) = grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit) {
+                let ia = self.trees[a].len() - 1;
                 let (from_start, from_goal) = if a == 0 { (ia, joint) } else { (joint, ia) };
-                let mut path = trees[0].path_to(from_start);
-                let mut back = trees[1].path_to(from_goal);
+                let mut path = self.trees[0].path_to(from_start);
+                let mut back = self.trees[1].path_to(from_goal);
                 back.reverse();
                 // The joint is in both halves.
                 path.pop();
                 path.extend(back);
-                out.status = Status::Exact;
-                out.path = path;
-                break;
+                return Grown::Met(path);
             }
-            a = b;
+            self.a = b;
         }
-        out.iterations = budget.used;
-        out.rounds = 1;
-        let [ts, tg] = trees;
-        out.tree = ts;
-        out.goal_tree = Some(tg);
-        out
+        Grown::RoundOver
     }
 }
 
