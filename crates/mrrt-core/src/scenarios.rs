@@ -72,8 +72,8 @@ impl PaperMap {
             bounds: [0.0, 0.0, s, s],
             robot: Some(RobotSpec { radius: rr, speed: Some(1.0), max_angular_speed: None, min_turn_radius: None }),
             obstacles,
-            static_nodes: Some(NodeSet { radius: DEFAULT_STATIC_RADIUS, positions: statics }),
-            mobile_nodes: Some(NodeSet { radius: DEFAULT_MOBILE_RADIUS, positions: mobiles }),
+            static_nodes: Some(NodeSet { radius: Some(DEFAULT_STATIC_RADIUS), positions: statics }),
+            mobile_nodes: Some(NodeSet { radius: Some(DEFAULT_MOBILE_RADIUS), positions: mobiles }),
             start,
             goal,
         }
@@ -172,8 +172,8 @@ impl HardMap {
             bounds: [0.0, 0.0, 100.0, 100.0],
             robot: Some(RobotSpec { radius: rr, speed: Some(1.0), max_angular_speed: None, min_turn_radius: None }),
             obstacles,
-            static_nodes: Some(NodeSet { radius: DEFAULT_STATIC_RADIUS, positions: statics }),
-            mobile_nodes: Some(NodeSet { radius: DEFAULT_MOBILE_RADIUS, positions: mobiles }),
+            static_nodes: Some(NodeSet { radius: Some(DEFAULT_STATIC_RADIUS), positions: statics }),
+            mobile_nodes: Some(NodeSet { radius: Some(DEFAULT_MOBILE_RADIUS), positions: mobiles }),
             start,
             goal,
         }
@@ -200,6 +200,16 @@ mod tests {
             assert!(w.coverage_density() > 0.0 && w.coverage_density() < 0.5);
         }
         assert!(World::new(default_scenario()).is_ok());
+    }
+
+    // Regression: a mobile_nodes entry without a radius took the static nodes' 0.1 m default.
+    #[test]
+    fn node_radius_defaults_follow_the_kind() {
+        let text = r#"{"format": "mrrt-scenario/1", "bounds": [0, 0, 10, 10], "start": [1, 1], "goal": [9, 9],
+            "static_nodes": {"positions": [[5, 5]]}, "mobile_nodes": {"positions": [[2, 8]]}}"#;
+        let w = World::new(Scenario::from_json_str(text).unwrap()).unwrap();
+        let r: Vec<f64> = w.inflated_disks().iter().map(|d| d.radius).collect();
+        assert!((r[0] - 0.3).abs() < 1e-12 && (r[1] - 0.4).abs() < 1e-12, "{r:?}");
     }
 
     #[test]

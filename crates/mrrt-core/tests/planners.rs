@@ -19,8 +19,11 @@ fn inflated(s: &Scenario) -> Vec<(Point, Real)> {
             ObstacleSpec::Circle { center, radius } => (*center, radius + rr),
         })
         .collect();
-    for set in [&s.static_nodes, &s.mobile_nodes].into_iter().flatten() {
-        v.extend(set.positions.iter().map(|p| (*p, set.radius + rr)));
+    for (set, default) in [(&s.static_nodes, 0.1), (&s.mobile_nodes, 0.2)] {
+        if let Some(set) = set {
+            let r = set.radius.unwrap_or(default);
+            v.extend(set.positions.iter().map(|p| (*p, r + rr)));
+        }
     }
     v
 }

@@ -62,9 +62,6 @@ pub struct RobotSpec {
 fn default_mobile_radius() -> Real {
     DEFAULT_MOBILE_RADIUS
 }
-fn default_static_radius() -> Real {
-    DEFAULT_STATIC_RADIUS
-}
 
 /// An obstacle in the scenario file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,9 +80,10 @@ pub enum ObstacleSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NodeSet {
-    /// Node radius, metres (> 0).
-    #[serde(default = "default_static_radius")]
-    pub radius: Real,
+    /// Node radius, metres (> 0); when absent, 0.1 for static nodes and 0.2 for mobile nodes
+    /// (the paper's §4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<Real>,
     /// Node positions, metres.
     #[serde(default)]
     pub positions: Vec<Point>,
@@ -149,7 +147,7 @@ impl Scenario {
 
     /// The static-node radius in force, metres.
     pub fn static_radius(&self) -> Real {
-        self.static_nodes.as_ref().map_or(DEFAULT_STATIC_RADIUS, |s| s.radius)
+        self.static_nodes.as_ref().and_then(|s| s.radius).unwrap_or(DEFAULT_STATIC_RADIUS)
     }
 
     /// The smallest turning radius R_min, metres: given, or v / U_max (Eq. 10), or by default
@@ -222,7 +220,9 @@ impl Scenario {
         }
         for (name, set) in [("static_nodes", &self.static_nodes), ("mobile_nodes", &self.mobile_nodes)] {
             if let Some(s) = set {
-                positive(&format!("{name}.radius"), s.radius)?;
+                if let Some(r) = s.radius {
+                    positive(&format!("{name}.radius"), r)?;
+                }
                 for (i, p) in s.positions.iter().enumerate() {
                     finite_point(&format!("{name}.positions[{i}]"), *p)?;
                 }
@@ -284,21 +284,20 @@ impl World {
             origins.push(("obstacles", i));
             area += Disk::new(*center, *radius).area();
         }
-        for (kind, set) in [("static_nodes", &scenario.static_nodes), ("mobile_nodes", &scenario.mobile_nodes)] {
-            if let Some(s) = set {
-                for (i, p) in s.positions.iter().enumerate() {
-                    disks.push(Disk::new(*p, s.radius + rr));
-                    origins.push((kind, i));
-                    if kind == "static_nodes" {
-                        area += Disk::new(*p, s.radius).area();
-                    }
-                }
-            }
-        }
         // Eq. 1 counts obstacles and static nodes; the other mobile nodes are added to A_Obs too
         // (they are obstacles by assumption 1).
-        if let Some(m) = &scenario.mobile_nodes {
-            area += m.positions.len() as Real * Disk::new(Point::default(), m.radius).area();
+        for (kind, set, default) in [
+            ("static_nodes", &scenario.static_nodes, DEFAULT_STATIC_RADIUS),
+            ("mobile_nodes", &scenario.mobile_nodes, DEFAULT_MOBILE_RADIUS),
+        ] {
+            if let Some(s) = set {
+                let r = s.radius.unwrap_or(default);
+                for (i, p) in s.positions.iter().enumerate() {
+                    disks.push(Disk::new(*p, r + rr));
+                    origins.push((kind, i));
+                    area += Disk::new(*p, r).area();
+                }
+            }
         }
         let free = scenario.workspace().inflate(-rr);
         Ok(World { disks: DiskWorld::new(free, disks, area), origins, scenario })
