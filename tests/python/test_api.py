@@ -258,3 +258,18 @@ def test_smooth_none_keeps_the_polyline(small):
 
 def _length(p: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+
+
+def test_type_stubs_match_the_extension_module():
+    import ast
+    from pathlib import Path
+
+    from mrrt import _core
+
+    package = Path(mrrt.__file__).parent
+    assert (package / "py.typed").is_file()
+    tree = ast.parse((package / "_core.pyi").read_text())
+    stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    stubbed |= {n.target.id for n in tree.body if isinstance(n, ast.AnnAssign)}
+    public = {n for n in dir(_core) if not n.startswith("__") or n == "__version__"}
+    assert stubbed == public
