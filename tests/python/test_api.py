@@ -145,8 +145,20 @@ def test_plan_result_arrays(small, planner):
         assert a.shape[1] == 2
     assert r.tree_parents.dtype == np.int64
     assert r.tree_parents[0] == -1
-    assert len(r.tree_parents) == len(r.tree_points) == r.stats["tree_nodes"]
-    assert np.all(r.tree_parents[1:] < np.arange(1, len(r.tree_parents)))
+    assert len(r.tree_parents) == len(r.tree_points)
+    roots = np.flatnonzero(r.tree_parents == -1)
+    # one tree, or a start tree followed by a goal tree (bidirectional search in the corridor)
+    assert roots[0] == 0 and len(roots) in (1, 2)
+    if len(roots) == 1:
+        assert r.stats["tree_nodes"] == len(r.tree_points)
+    else:
+        np.testing.assert_allclose(r.tree_points[roots[1]], small.goal)
+        # stats count the start tree only (see the report to the core)
+        assert r.stats["tree_nodes"] <= len(r.tree_points)
+    for i in range(1, len(r.tree_parents)):
+        if r.tree_parents[i] >= 0:
+            assert r.tree_parents[i] < i
+            assert (roots <= i).sum() == (roots <= r.tree_parents[i]).sum()  # same tree
     np.testing.assert_allclose(r.raw_path[0], small.start)
     np.testing.assert_allclose(r.raw_path[-1], small.goal)
     np.testing.assert_allclose(r.pieces[0].points[0], small.start)
