@@ -59,6 +59,17 @@ pub trait CollisionChecker {
         lo * (1.0 - 1e-6)
     }
 
+    /// The largest cut `d` in `[0, max_cut]` for which the corner region at `apex` is free:
+    /// the closed region bounded by the legs `apex`–`apex + d·u_in`, `apex`–`apex + d·u_out`
+    /// and the corner curve `QuadBezier(apex + u_in·d, apex, apex + u_out·d)` (unit `u_in`,
+    /// `u_out`, not parallel; 0 otherwise). The region is the union of the corner curves of all
+    /// smaller cuts, so freedom is monotone in `d`, and every smaller cut's curve is free too.
+    /// This default is sound for any checker and conservative (exact legs and curve, the region
+    /// between them covered by clearance disks); implementations may answer exactly.
+    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
+        super::corner::generic_cut_limit(self, apex, u_in, u_out, max_cut)
+    }
+
     /// Whether a path piece is free.
     fn piece_free(&self, piece: &Piece) -> bool {
         match piece {
@@ -92,6 +103,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
         (**self).chamfer_limit(v, a, b)
+    }
+    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
+        (**self).corner_cut_limit(apex, u_in, u_out, max_cut)
     }
 }
 
@@ -143,5 +157,9 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
         self.bump();
         self.inner.chamfer_limit(v, a, b)
+    }
+    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
+        self.bump();
+        self.inner.corner_cut_limit(apex, u_in, u_out, max_cut)
     }
 }

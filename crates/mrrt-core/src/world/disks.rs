@@ -197,6 +197,13 @@ impl CollisionChecker for DiskWorld {
         self.area
     }
 
+    /// Exact (to a millionth, backed off for rounding at tangencies): the first cut at which the
+    /// growing corner region meets a disk, from the disks near the corner's triangle (the
+    /// argument is in `world/corner.rs`).
+    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
+        super::corner::disk_cut_limit(&self.bounds, &self.disks, &self.grid, apex, u_in, u_out, max_cut)
+    }
+
     /// Exact: a point `x = v + λ (a − v) + μ (b − v)` (λ, μ ≥ 0) is first swept at
     /// `s = λ + μ`, a linear function of `x`, so each disk is first touched at the minimum of a
     /// linear function over the disk cut by the wedge: at the disk's extreme point against the

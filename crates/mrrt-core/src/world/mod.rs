@@ -3,6 +3,7 @@
 //! file that describes it.
 
 mod checker;
+mod corner;
 mod disks;
 mod grid;
 mod scenario;
