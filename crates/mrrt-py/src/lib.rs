@@ -61,7 +61,11 @@ fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 }
 
 /// Run `f` with the GIL released (other Python threads go on meanwhile), panics guarded.
-fn detached<T: Send>(py: Python<'_>, what: &str, f: impl FnOnce() -> PyResult<T> + Send) -> PyResult<T> {
+fn detached<T: Send>(
+    py: Python<'_>,
+    what: &str,
+    f: impl FnOnce() -> PyResult<T> + Send,
+) -> PyResult<T> {
     py.detach(|| guarded(what, f))
 }
 
@@ -71,8 +75,11 @@ fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
 }
 
 fn to_json(value: &impl Serialize) -> PyResult<String> {
-    serde_json::to_string(value)
-        .map_err(|e| PyRuntimeError::new_err(format!("internal error in mrrt: a core value did not serialise: {e}")))
+    serde_json::to_string(value).map_err(|e| {
+        PyRuntimeError::new_err(format!(
+            "internal error in mrrt: a core value did not serialise: {e}"
+        ))
+    })
 }
 
 /// A scenario dict to the core's `Scenario`, naming the field path of any error.
@@ -82,7 +89,11 @@ fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
         serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             // `.` is the root, `?` a key that is not a string.
-            let field = if path == "." || path == "?" { "scenario".to_string() } else { path };
+            let field = if path == "." || path == "?" {
+                "scenario".to_string()
+            } else {
+                path
+            };
             ScenarioError::new_err(format!("{field}: {}", e.into_inner()))
         })
     })
@@ -90,8 +101,13 @@ fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
 
 fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
     obj.extract::<u64>().map_err(|_| {
-        let shown = obj.repr().map_or_else(|_| "?".to_string(), |r| r.to_string());
-        ParameterError::new_err(format!("seed: must be an integer in [0, {}], got {shown}", u64::MAX))
+        let shown = obj
+            .repr()
+            .map_or_else(|_| "?".to_string(), |r| r.to_string());
+        ParameterError::new_err(format!(
+            "seed: must be an integer in [0, {}], got {shown}",
+            u64::MAX
+        ))
     })
 }
 
@@ -101,17 +117,19 @@ fn params_from_py(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Map<String, Value>
     let Some(obj) = obj.filter(|o| !o.is_none()) else {
         return Ok(Map::new());
     };
-    let dict = obj
-        .cast::<PyDict>()
-        .map_err(|_| ParameterError::new_err("params: must be a dict of parameter name to value"))?;
+    let dict = obj.cast::<PyDict>().map_err(|_| {
+        ParameterError::new_err("params: must be a dict of parameter name to value")
+    })?;
     for (k, v) in dict.iter() {
-        let name = k
-            .cast::<PyString>()
-            .map_err(|_| ParameterError::new_err(format!("params: names must be strings, got {k}")))?;
+        let name = k.cast::<PyString>().map_err(|_| {
+            ParameterError::new_err(format!("params: names must be strings, got {k}"))
+        })?;
         if let Ok(f) = v.cast::<PyFloat>() {
             let x = f.value();
             if !x.is_finite() {
-                return Err(ParameterError::new_err(format!("{name}: must be a finite number, got {x}")));
+                return Err(ParameterError::new_err(format!(
+                    "{name}: must be a finite number, got {x}"
+                )));
             }
         }
     }
@@ -123,12 +141,15 @@ fn params_from_py(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Map<String, Value>
 
 /// A sequence of `[x, y]` pairs to points, all finite.
 fn path_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Point>> {
-    let pairs: Vec<[f64; 2]> = obj
-        .extract()
-        .map_err(|_| ParameterError::new_err("path: must be a sequence of [x, y] pairs of numbers"))?;
+    let pairs: Vec<[f64; 2]> = obj.extract().map_err(|_| {
+        ParameterError::new_err("path: must be a sequence of [x, y] pairs of numbers")
+    })?;
     for (i, p) in pairs.iter().enumerate() {
         if !(p[0].is_finite() && p[1].is_finite()) {
-            return Err(ParameterError::new_err(format!("path[{i}]: must be finite numbers, got [{}, {}]", p[0], p[1])));
+            return Err(ParameterError::new_err(format!(
+                "path[{i}]: must be finite numbers, got [{}, {}]",
+                p[0], p[1]
+            )));
         }
     }
     Ok(pairs.into_iter().map(Point::from).collect())
@@ -144,14 +165,19 @@ fn planner_names() -> Vec<&'static str> {
 /// `min`, `max`, `unit`, `doc`.
 #[pyfunction]
 fn param_specs<'py>(py: Python<'py>, planner: String) -> PyResult<Bound<'py, PyAny>> {
-    let text = guarded("listing parameters", || to_json(&api::param_specs(&planner).map_err(parameter_error)?))?;
+    let text = guarded("listing parameters", || {
+        to_json(&api::param_specs(&planner).map_err(parameter_error)?)
+    })?;
     from_json(py, &text)
 }
 
 /// Validate a scenario dict (start and goal must be free) and return it normalised: defaults
 /// filled in, numbers as floats.
 #[pyfunction]
-fn validate_scenario<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+fn validate_scenario<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
     let scenario = scenario_from_py(scenario)?;
     let text = detached(py, "validating the scenario", move || {
         let world = World::new(scenario).map_err(scenario_error)?;
@@ -196,7 +222,11 @@ fn plan<'py>(
 
 /// Greedy node deletion (§3.4) of a free polyline; returns the kept points.
 #[pyfunction]
-fn prune<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, path: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+fn prune<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    path: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
     let scenario = scenario_from_py(scenario)?;
     let path = path_from_py(path)?;
     let text = detached(py, "pruning", move || {
@@ -208,7 +238,11 @@ fn prune<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, path: &Bound<'py, P
 
 /// Tighten a free polyline toward the locally shortest path; returns the new points.
 #[pyfunction]
-fn tighten<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>, path: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+fn tighten<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    path: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
     let scenario = scenario_from_py(scenario)?;
     let path = path_from_py(path)?;
     let text = detached(py, "tightening", move || {
@@ -285,7 +319,10 @@ fn builtin_map(name: &str) -> PyResult<BuiltinMap> {
             if let Some(hard) = HardMap::ALL.iter().find(|m| m.name() == other) {
                 return Ok(BuiltinMap::Hard(*hard));
             }
-            if let Some(n) = other.strip_prefix("scaled").and_then(|d| d.parse::<usize>().ok()) {
+            if let Some(n) = other
+                .strip_prefix("scaled")
+                .and_then(|d| d.parse::<usize>().ok())
+            {
                 if (1..=MAX_SCALED_OBSTACLES).contains(&n) {
                     return Ok(BuiltinMap::Paper(scaled_map(n)));
                 }
@@ -306,10 +343,16 @@ fn builtin_map(name: &str) -> PyResult<BuiltinMap> {
 /// (side 100 m * sqrt(N / 100)), for scale studies.
 #[pyfunction]
 #[pyo3(signature = (seed, map=None))]
-fn paper_scenario<'py>(py: Python<'py>, seed: &Bound<'py, PyAny>, map: Option<String>) -> PyResult<Bound<'py, PyAny>> {
+fn paper_scenario<'py>(
+    py: Python<'py>,
+    seed: &Bound<'py, PyAny>,
+    map: Option<String>,
+) -> PyResult<Bound<'py, PyAny>> {
     let seed = seed_from_py(seed)?;
     let map = builtin_map(map.as_deref().unwrap_or("low_density"))?;
-    let text = detached(py, "drawing a built-in scenario", move || to_json(&map.generate(seed)))?;
+    let text = detached(py, "drawing a built-in scenario", move || {
+        to_json(&map.generate(seed))
+    })?;
     from_json(py, &text)
 }
 
