@@ -344,3 +344,147 @@ def save(
     except ValueError as e:
         # matplotlib names the formats it knows when the suffix is none of them.
         raise ScenarioError(f"{path}: {e}") from None
+
+
+# --- benchmark charts (mrrt.bench) ---------------------------------------------------------
+
+
+def _chart(size: Sequence[float]) -> tuple[Figure, Axes]:
+    fig = Figure(figsize=tuple(size), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig, fig.add_subplot()
+
+
+def _write(fig: Figure, path: PathLike, dpi: float) -> None:
+    try:
+        fig.savefig(_io.prepare_output(path), dpi=dpi)
+    except _io.DocumentError as e:
+        raise ScenarioError(str(e)) from None
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot write ({e.strerror or e})") from None
+
+
+def bars(
+    path: PathLike,
+    groups: Sequence[str],
+    series: dict[str, Sequence[float]],
+    *,
+    ylabel: str,
+    title: str,
+    errors: dict[str, Sequence[float]] | None = None,
+    log: bool = False,
+    dpi: float = 110,
+    size: Sequence[float] = (9.0, 5.0),
+) -> None:
+    """A grouped bar chart: one group per entry of ``groups`` (e.g. maps), one bar per series
+    (e.g. planners), each bar labelled with its value; ``errors`` draws error bars."""
+    fig, ax = _chart(size)
+    n = max(1, len(series))
+    width = 0.8 / n
+    x = np.arange(len(groups), dtype=float)
+    cmap = colormaps["tab10"]
+    for k, (name, values) in enumerate(series.items()):
+        v = np.asarray(values, dtype=float)
+        err = None if errors is None else np.asarray(errors[name], dtype=float)
+        pos = x - 0.4 + width * (k + 0.5)
+        drawn = ax.bar(pos, v, width, yerr=err, capsize=3, color=cmap(k), label=name, zorder=2)
+        ax.bar_label(drawn, labels=[_short(t) for t in v], fontsize=7.5, padding=2, rotation=90)
+    ax.set_xticks(x, list(groups))
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=11)
+    if log:
+        ax.set_yscale("log")
+    ax.margins(y=0.25)
+    ax.grid(True, axis="y", linewidth=0.3, alpha=0.6, zorder=0)
+    ax.legend(fontsize=9, frameon=False, loc="upper left")
+    _write(fig, path, dpi)
+
+
+def _short(v: float) -> str:
+    if not math.isfinite(v):
+        return "n/a"
+    return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
+
+
+def distributions(
+    path: PathLike,
+    panels: dict[str, dict[str, Sequence[float]]],
+    *,
+    xlabel: str,
+    title: str,
+    log: bool = False,
+    reference: float | None = None,
+    dpi: float = 110,
+) -> None:
+    """Horizontal box plots, one panel per entry of ``panels`` (e.g. map families), one box
+    per planner (``{planner: values}``; non-finite values are left out and counted beside the
+    box as failed runs); ``reference`` draws a vertical line (e.g. ratio 1)."""
+    names = list(panels)
+    cols = min(2, max(1, len(names)))
+    rows = math.ceil(len(names) / cols)
+    tallest = max((len(p) for p in panels.values()), default=1)
+    fig = Figure(figsize=(7.0 * cols, (0.28 * tallest + 1.3) * rows), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(rows, cols, squeeze=False)
+    for ax, name in zip(axes.flat, names):
+        labels = list(panels[name])[::-1]  # first planner on top
+        data = [np.asarray(panels[name][k], dtype=float) for k in labels]
+        finite = [d[np.isfinite(d)] for d in data]
+        ax.boxplot(
+            [f if f.size else [np.nan] for f in finite],
+            orientation="horizontal",
+            tick_labels=labels,
+            flierprops={"markersize": 3},
+            medianprops={"color": "#c62828", "linewidth": 1.4},
+        )
+        for i, (d, f) in enumerate(zip(data, finite), start=1):
+            missing = d.size - f.size
+            if missing:
+                ax.annotate(
+                    f"{missing} of {d.size} failed",
+                    (1.0, i),
+                    xycoords=("axes fraction", "data"),
+                    xytext=(-3, 0),
+                    textcoords="offset points",
+                    ha="right",
+                    va="center",
+                    fontsize=7.5,
+                    color="#c62828",
+                    bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 1},
+                )
+        if reference is not None:
+            ax.axvline(reference, color="#2e7d32", linewidth=0.8, linestyle="--")
+        if log:
+            ax.set_xscale("log")
+        ax.set_title(name, fontsize=10)
+        ax.set_xlabel(xlabel)
+        ax.tick_params(axis="y", labelsize=8)
+        ax.grid(True, axis="x", which="both", linewidth=0.3, alpha=0.6)
+    for ax in list(axes.flat)[len(names) :]:
+        ax.set_visible(False)
+    fig.suptitle(title, fontsize=11)
+    _write(fig, path, dpi)
+
+
+def scaling(
+    path: PathLike,
+    x: Sequence[float],
+    series: dict[str, Sequence[float]],
+    *,
+    xlabel: str,
+    ylabel: str,
+    title: str,
+    dpi: float = 110,
+) -> None:
+    """Lines on log-log axes, one per series, with a marker at each measured point."""
+    fig, ax = _chart((7.5, 5.0))
+    for name, y in series.items():
+        ax.plot(x, y, marker="o", label=name)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=11)
+    ax.grid(True, which="both", linewidth=0.3, alpha=0.6)
+    ax.legend(fontsize=9, frameon=False)
+    _write(fig, path, dpi)

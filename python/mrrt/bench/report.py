@@ -1,0 +1,495 @@
+"""What ``mrrt bench`` writes: the runs as CSV, a markdown summary, box plots, OMPL's
+plain-text benchmark log and an SQLite database in OMPL's benchmark schema (the one Planner
+Arena opens).
+
+OMPL's formats, as its ``Benchmark`` class writes them and ``ompl_benchmark_statistics.py``
+reads them: one log per experiment (here: one map family member, e.g. ``series5``, its runs
+over the seeds, each seed its own world of that map), and a database with the tables
+``experiments``, ``plannerConfigs``, ``enums``, ``runs`` (one row per run, one column per run
+property, named as in the log with spaces turned into underscores) and ``progress`` (empty:
+our planners report no progress samples).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import sqlite3
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import plot
+from .runner import REFERENCE, describe, spec
+
+Record = Mapping[str, Any]
+
+#: The columns of runs.csv, in order (every record has them; OMPL-only ones are blank for ours).
+CSV_COLUMNS = (
+    "planner", "backend", "algorithm", "map", "family", "seed", "world_seed", "success", "status",
+    "time_total", "time_search", "time_post", "time_prune", "time_smooth", "cpu_search", "cpu_post",
+    "length", "raw_length", "optimum", "length_ratio", "max_curvature", "min_turn_radius",
+    "curvature_ok", "curvature_ok_r1", "curvature_ok_r2", "smoothness", "clearance", "vertices",
+    "rounds", "widenings", "graph_states", "iterations", "collision", "collision_detail",
+    "time_limit", "machine", "platform", "cpu", "cores", "python", "mrrt_version", "ompl_version",
+)  # fmt: skip
+
+
+def _cell(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v) if math.isfinite(v) else ("inf" if v > 0 else "-inf" if v < 0 else "nan")
+    return str(v)
+
+
+def write_csv(records: Sequence[Record], path: Path) -> None:
+    """One row per run, :data:`CSV_COLUMNS`."""
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(CSV_COLUMNS)
+        for r in records:
+            w.writerow([_cell(r.get(c)) for c in CSV_COLUMNS])
+
+
+# --- statistics ----------------------------------------------------------------------------
+
+
+def finite(values: Sequence[float]) -> np.ndarray:
+    a = np.asarray(values, dtype=float)
+    return a[np.isfinite(a)]
+
+
+def median(values: Sequence[float]) -> float:
+    a = finite(values)
+    return float(np.median(a)) if a.size else math.nan
+
+
+def p95(values: Sequence[float]) -> float:
+    a = finite(values)
+    return float(np.percentile(a, 95)) if a.size else math.nan
+
+
+def pct(flags: Sequence[bool]) -> float:
+    return 100.0 * sum(bool(x) for x in flags) / len(flags) if flags else math.nan
+
+
+def select(
+    records: Sequence[Record], planner: str, maps: Sequence[str] | None = None
+) -> list[Record]:
+    return [r for r in records if r["planner"] == planner and (maps is None or r["map"] in maps)]
+
+
+def column(records: Sequence[Record], key: str, only_success: bool = True) -> list[float]:
+    return [float(r[key]) for r in records if r["success"] or not only_success]
+
+
+def fmt(v: float, digits: int = 3, unit: str = "") -> str:
+    if v is None or not math.isfinite(v):
+        return "n/a"
+    return f"{v:.{digits}g}{unit}" if abs(v) < 10**digits else f"{v:.0f}{unit}"
+
+
+def ms(v: float) -> str:
+    return fmt(v * 1e3, 3, " ms") if v is not None and math.isfinite(v) else "n/a"
+
+
+def ratio_of_medians(
+    records: Sequence[Record], num: str, den: str, maps: Sequence[str], key: str = "time_total"
+) -> float:
+    """median(``key`` of ``num``) / median(``key`` of ``den``) over successful runs on ``maps``."""
+    a = median(column(select(records, num, maps), key))
+    b = median(column(select(records, den, maps), key))
+    return a / b if b > 0 else math.nan
+
+
+def planners_in(records: Sequence[Record]) -> list[str]:
+    seen: dict[str, None] = {}
+    for r in records:
+        seen.setdefault(r["planner"], None)
+    return list(seen)
+
+
+def families_in(records: Sequence[Record]) -> list[str]:
+    seen: dict[str, None] = {}
+    for r in records:
+        seen.setdefault(r["family"], None)
+    return list(seen)
+
+
+def maps_of(records: Sequence[Record], fam: str) -> list[str]:
+    return sorted({r["map"] for r in records if r["family"] == fam})
+
+
+def summary_rows(records: Sequence[Record]) -> list[dict[str, Any]]:
+    """One row per (family, planner): runs, success, time and length-ratio medians and p95,
+    curvature_ok shares, widening rounds, collisions."""
+    rows = []
+    for fam in families_in(records):
+        maps = maps_of(records, fam)
+        for p in planners_in(records):
+            rs = select(records, p, maps)
+            if not rs:
+                continue
+            ok = [r for r in rs if r["success"]]
+            rows.append(
+                {
+                    "family": fam,
+                    "planner": p,
+                    "runs": len(rs),
+                    "success": pct([r["success"] for r in rs]),
+                    "time_median": median(column(rs, "time_total")),
+                    "time_p95": p95(column(rs, "time_total")),
+                    "ratio_median": median(column(rs, "length_ratio")),
+                    "ratio_p95": p95(column(rs, "length_ratio")),
+                    "curv_ok": pct([r["curvature_ok"] for r in ok]),
+                    "curv_ok_r1": pct([r.get("curvature_ok_r1", False) for r in ok]),
+                    "curv_ok_r2": pct([r.get("curvature_ok_r2", False) for r in ok]),
+                    "widenings_median": median(column(rs, "widenings")),
+                    "widenings_max": max((r["widenings"] for r in ok), default=0),
+                    "smoothness_median": median(column(rs, "smoothness")),
+                    "clearance_median": median(column(rs, "clearance")),
+                    "vertices_median": median(column(rs, "vertices")),
+                    "collisions": sum(r.get("collision") == "collision" for r in rs),
+                }
+            )
+    return rows
+
+
+def summary_table(records: Sequence[Record]) -> str:
+    """The per-family, per-planner table of :func:`summary_rows` in markdown."""
+    head = (
+        "| family | planner | runs | success | time median | time p95 | length/opt median | "
+        "length/opt p95 | curvature_ok (R_min world / 1 m / 2 m) | widenings median (max) | "
+        "smoothness median (m²) | clearance median (m) | vertices | collisions |"
+    )
+    lines = [head, "|" + " --- |" * 14]
+    for r in summary_rows(records):
+        lines.append(
+            f"| {r['family']} | {r['planner']} | {r['runs']} | {fmt(r['success'], 3, '%')} | "
+            f"{ms(r['time_median'])} | {ms(r['time_p95'])} | {fmt(r['ratio_median'], 5)} | "
+            f"{fmt(r['ratio_p95'], 5)} | {fmt(r['curv_ok'], 3, '%')} / "
+            f"{fmt(r['curv_ok_r1'], 3, '%')} / {fmt(r['curv_ok_r2'], 3, '%')} | "
+            f"{fmt(r['widenings_median'])} ({r['widenings_max']}) | "
+            f"{fmt(r['smoothness_median'], 3)} | {fmt(r['clearance_median'], 3)} | "
+            f"{fmt(r['vertices_median'])} | {r['collisions']} |"
+        )
+    return "\n".join(lines)
+
+
+def ratio_table(records: Sequence[Record], pairs: Sequence[tuple[str, str]]) -> str:
+    """Ratios of median total times, ``num / den``, per family (above 1: ``den`` is faster)."""
+    planners = set(planners_in(records))
+    pairs = [(a, b) for a, b in pairs if a in planners and b in planners]
+    if not pairs:
+        return "(no pair of planners to compare ran)"
+    fams = families_in(records)
+    lines = [
+        "| time ratio (median / median) | " + " | ".join(fams) + " |",
+        "|" + " --- |" * (len(fams) + 1),
+    ]
+    for a, b in pairs:
+        cells = [fmt(ratio_of_medians(records, a, b, maps_of(records, f)), 3) for f in fams]
+        lines.append(f"| {a} / {b} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+DEFAULT_PAIRS = (
+    ("ompl_native_RRTConnect", "mrrt_default"),
+    ("ompl_py_RRTConnect", "mrrt_default"),
+    ("ompl_native_RRTConnect", "mrrt_paper"),
+    ("rrt_post", "mrrt_default"),
+    ("rrt_connect", "mrrt_default"),
+    ("informed_rrt_star", "mrrt_default"),
+    ("mrrt_paper", "mrrt_default"),
+)
+
+
+def header(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
+    d = describe(records)
+    ompl = ", ".join(d["ompl_versions"]) or "not run"
+    optimum = (
+        "planner `visibility` on the same world"
+        if any(r["planner"] == REFERENCE for r in records)
+        else "n/a (this build of the core has no `visibility` planner)"
+    )
+    lines = [
+        f"- machine: `{d['machine']}`, {d['platform']}, {d['cpu']}, {d['cores']} cores",
+        f"- versions: mrrt {d['mrrt_version']}, Python {d['python']}, numpy {d['numpy']}, "
+        f"OMPL {ompl}",
+        f"- seeds: {_seed_range(d['seeds'])} (each seed draws the world and seeds the planner)",
+        f"- exact optimum: {optimum}",
+    ]
+    return "\n".join(lines + [f"- {n}" for n in notes])
+
+
+def _seed_range(seeds: Sequence[int]) -> str:
+    if seeds and list(seeds) == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}..{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
+    bad = [r for r in records if r.get("collision") == "collision"]
+    parts = ["# mrrt bench", "", header(records, notes), ""]
+    if bad:
+        parts += ["## COLLISIONS (independent check)", ""]
+        parts += [
+            f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}" for r in bad
+        ]
+        parts.append("")
+    parts += [
+        "## Per planner and map family",
+        "",
+        "Times are wall-clock seconds of the whole plan (search and post-processing; OMPL: "
+        "solve() + simplifyMax()), over successful runs; length/opt is the length over the "
+        "exact optimum on the same world.",
+        "",
+        summary_table(records),
+        "",
+        "## Time ratios",
+        "",
+        ratio_table(records, DEFAULT_PAIRS),
+        "",
+    ]
+    return "\n".join(parts)
+
+
+# --- plots ---------------------------------------------------------------------------------
+
+
+def write_plots(records: Sequence[Record], out: Path) -> list[Path]:
+    """``times.png`` and ``length_ratio.png``: box plots per planner, one panel per family."""
+    written = []
+    fams = families_in(records)
+    planners = planners_in(records)
+
+    def panels(
+        key: str, scale: float, skip: Sequence[str] = ()
+    ) -> dict[str, dict[str, list[float]]]:
+        return {
+            f: {
+                p: [
+                    float(r[key]) * scale if r["success"] else math.inf
+                    for r in select(records, p, maps_of(records, f))
+                ]
+                for p in planners
+                if p not in skip and select(records, p, maps_of(records, f))
+            }
+            for f in fams
+        }
+
+    plot.distributions(
+        out / "times.png", panels("time_total", 1e3), xlabel="plan time (ms, log scale)",
+        title="Plan time per run (search + post-processing), by map family", log=True,
+    )  # fmt: skip
+    written.append(out / "times.png")
+    if any(math.isfinite(float(r["length_ratio"])) for r in records):
+        plot.distributions(
+            out / "length_ratio.png", panels("length_ratio", 1.0, skip=(REFERENCE,)),
+            xlabel="length / exact optimum",
+            title="Path length over the exact optimum, by map family",
+            reference=1.0,
+        )  # fmt: skip
+        written.append(out / "length_ratio.png")
+    return written
+
+
+# --- OMPL's log and database ----------------------------------------------------------------
+
+#: OMPL's PlannerStatus names, in its enum order.
+STATUS = ("Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout",
+          "Approximate solution", "Exact solution", "Crash", "Abort", "Infeasible")  # fmt: skip
+_OUR_STATUS = {"exact": 6, "timeout": 4, "invalid_start": 1, "invalid_goal": 2}
+
+#: The run properties, as OMPL's log declares them (name words, then the type).
+RUN_PROPERTIES = (
+    ("time", "REAL"), ("solved", "BOOLEAN"), ("approximate solution", "BOOLEAN"),
+    ("correct solution", "BOOLEAN"), ("status", "ENUM"), ("graph states", "INTEGER"),
+    ("solution length", "REAL"), ("solution segments", "INTEGER"),
+    ("simplification time", "REAL"), ("simplified solution length", "REAL"),
+    ("simplified solution segments", "INTEGER"), ("simplified solution clearance", "REAL"),
+    ("total time", "REAL"), ("seed", "INTEGER"), ("length ratio", "REAL"),
+    ("max curvature", "REAL"), ("curvature ok", "BOOLEAN"), ("nav2 smoothness", "REAL"),
+    ("widening rounds", "INTEGER"),
+)  # fmt: skip
+
+
+def _status(r: Record) -> int:
+    if r["backend"] == "mrrt":
+        return _OUR_STATUS.get(str(r["status"]), 0)
+    return STATUS.index(r["status"]) if r["status"] in STATUS else 0
+
+
+def run_values(r: Record) -> list[Any]:
+    """The values of :data:`RUN_PROPERTIES` for one run (``None``: not measured). For our
+    planners the "solution" is the tree path and the "simplified solution" the final one;
+    for OMPL the solution length before simplifyMax is not reported by the runners."""
+    ok = bool(r["success"])
+    ours = r["backend"] == "mrrt"
+    fin = lambda v: float(v) if v is not None and math.isfinite(float(v)) else None  # noqa: E731
+    return [
+        fin(r["time_search"]), ok, False, r.get("collision") == "free" if ok else False, _status(r),
+        int(r["graph_states"]), fin(r["raw_length"]) if ours and ok else None, None,
+        fin(r["time_post"]), fin(r["length"]) if ok else None,
+        max(0, int(r["vertices"]) - 1) if ok else None, fin(r.get("clearance")) if ok else None,
+        fin(r["time_total"]), int(r["seed"]), fin(r["length_ratio"]), fin(r["max_curvature"]),
+        bool(r["curvature_ok"]), fin(r.get("smoothness")) if ok else None, int(r["widenings"]),
+    ]  # fmt: skip
+
+
+def _planner_name(label: str) -> str:
+    return f"geometric_{label}"
+
+
+def _settings(label: str) -> list[str]:
+    s = spec(label)
+    lines = [f"backend STRING = {s.backend}", f"algorithm STRING = {s.algorithm}"]
+    lines += [f"{k} {type(v).__name__.upper()} = {json.dumps(v)}" for k, v in s.params]
+    return lines
+
+
+def _experiments(records: Sequence[Record]) -> list[tuple[str, list[Record]]]:
+    maps: dict[str, list[Record]] = {}
+    for r in records:
+        maps.setdefault(r["map"], []).append(r)
+    return list(maps.items())
+
+
+def ompl_log(name: str, records: Sequence[Record], total_time: float) -> str:
+    """One experiment in OMPL's plain-text benchmark log format."""
+    d = describe(records)
+    seeds = d["seeds"]
+    planners = planners_in(records)
+    runs_per = max(len(select(records, p)) for p in planners)
+    out = [
+        f"mrrt version {d['mrrt_version']}",
+        f"Experiment {name}",
+        f"Running on {d['machine']}",
+        f"Starting at {time.strftime('%Y-%m-%d %H:%M:%S')}",
+        "<<<|",
+        f"mrrt benchmark map {name}: one world per seed ({_seed_range(seeds)}), "
+        "the planner seeded alike.",
+        f"OMPL {', '.join(d['ompl_versions']) or 'not run'}",
+        "|>>>",
+        "<<<|",
+        f"{d['cpu']}, {d['cores']} cores, {d['platform']}",
+        "|>>>",
+        f"{seeds[0] if seeds else 0} is the random seed",
+        f"{float(records[0]['time_limit']) if records else 0.0:g} seconds per run",
+        "0 MB per run",
+        f"{runs_per} runs per planner",
+        f"{total_time:.6g} seconds spent to collect the data",
+        "1 enum types",
+        "status|" + "|".join(STATUS),
+        f"{len(planners)} planners",
+    ]
+    for p in planners:
+        rs = select(records, p)
+        settings = _settings(p)
+        out += [_planner_name(p), f"{len(settings)} common properties", *settings]
+        out.append(f"{len(RUN_PROPERTIES)} properties for each run")
+        out += [f"{n} {t}" for n, t in RUN_PROPERTIES]
+        out.append(f"{len(rs)} runs")
+        for r in rs:
+            out.append("".join(f"{_log_value(v)}; " for v in run_values(r)))
+        out.append(".")
+    return "\n".join(out) + "\n"
+
+
+def _log_value(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "1" if v else "0"
+    return repr(v) if isinstance(v, float) else str(v)
+
+
+def write_ompl_logs(records: Sequence[Record], folder: Path, total_time: float) -> list[Path]:
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, rs in _experiments(records):
+        p = folder / f"{name}.log"
+        p.write_text(ompl_log(name, rs, total_time), encoding="utf-8")
+        paths.append(p)
+    return paths
+
+
+def write_sqlite(records: Sequence[Record], path: Path, total_time: float) -> None:
+    """The database Planner Arena opens: OMPL's benchmark schema, one experiment per map."""
+    if path.exists():
+        path.unlink()
+    con = sqlite3.connect(path)
+    try:
+        cols = ", ".join(f"{n.replace(' ', '_')} {t}" for n, t in RUN_PROPERTIES)
+        con.executescript(
+            f"""
+            CREATE TABLE experiments (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512),
+                totaltime REAL, timelimit REAL, memorylimit REAL, runcount INTEGER,
+                version VARCHAR(128), hostname VARCHAR(1024), cpuinfo TEXT, date DATETIME,
+                seed VARCHAR(24), setup TEXT);
+            CREATE TABLE plannerConfigs (id INTEGER PRIMARY KEY AUTOINCREMENT,
+                name VARCHAR(512) NOT NULL, settings TEXT);
+            CREATE TABLE enums (name VARCHAR(512), value INTEGER, description TEXT,
+                PRIMARY KEY (name, value));
+            CREATE TABLE runs (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER,
+                plannerid INTEGER, {cols},
+                FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE,
+                FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);
+            CREATE TABLE progress (runid INTEGER, time REAL, PRIMARY KEY (runid, time),
+                FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
+            """
+        )
+        con.executemany(
+            "INSERT INTO enums VALUES (?, ?, ?)", [("status", i, s) for i, s in enumerate(STATUS)]
+        )
+        planner_ids: dict[str, int] = {}
+        for p in planners_in(records):
+            cur = con.execute(
+                "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)",
+                (_planner_name(p), "".join(s + ";" for s in _settings(p))),
+            )
+            planner_ids[p] = int(cur.lastrowid or 0)
+        names = ["experimentid", "plannerid"] + [n.replace(" ", "_") for n, _ in RUN_PROPERTIES]
+        insert = f"INSERT INTO runs ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})"
+        for name, rs in _experiments(records):
+            d = describe(rs)
+            cur = con.execute(
+                "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount,"
+                " version, hostname, cpuinfo, date, seed, setup)"
+                " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                (
+                    name, total_time, float(rs[0]["time_limit"]), 0.0,
+                    max(len(select(rs, p)) for p in planners_in(rs)), f"mrrt {d['mrrt_version']}",
+                    d["machine"], f"{d['cpu']}, {d['cores']} cores, {d['platform']}",
+                    time.strftime("%Y-%m-%d %H:%M:%S"), str(d["seeds"][0] if d["seeds"] else 0),
+                    f"mrrt benchmark map {name}; OMPL {', '.join(d['ompl_versions']) or 'not run'}",
+                ),
+            )  # fmt: skip
+            eid = int(cur.lastrowid or 0)
+            con.executemany(insert, [[eid, planner_ids[r["planner"]], *run_values(r)] for r in rs])
+        con.commit()
+    finally:
+        con.close()
+
+
+def write_all(
+    records: Sequence[Record], out: Path, total_time: float, notes: Sequence[str] = ()
+) -> dict[str, Path]:
+    """Every output of ``mrrt bench`` in ``out``; returns them by kind."""
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"csv": out / "runs.csv", "summary": out / "summary.md", "sqlite": out / "benchmark.db"}
+    write_csv(records, files["csv"])
+    files["summary"].write_text(summary_markdown(records, notes), encoding="utf-8")
+    write_sqlite(records, files["sqlite"], total_time)
+    for i, p in enumerate(write_ompl_logs(records, out / "ompl_logs", total_time)):
+        files[f"log{i}"] = p
+    for p in write_plots(records, out):
+        files[p.stem] = p
+    return files
