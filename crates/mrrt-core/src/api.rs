@@ -320,7 +320,7 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
         timing: Timing { search: t_search, ..Timing::default() },
         stats: Stats {
             iterations: search.iterations,
-            tree_nodes: search.tree.len(),
+            tree_nodes: search.tree.len() + search.goal_tree.as_ref().map_or(0, |t| t.len()),
             rounds: search.rounds,
             round_widths: search.round_widths.clone(),
             collision_checks: 0,

@@ -219,7 +219,7 @@ macro_rules! declare_choice {
         }
 
         impl $crate::params::ParamValue for $name {
-            const KIND: &'static str = concat!("one of: ", $($text, " "),*);
+            const KIND: &'static str = concat!("one of:", $(" ", $text),*);
             fn from_json(v: &serde_json::Value) -> Option<Self> {
                 match v.as_str()?.trim() { $($text => Some($name::$var),)* _ => None }
             }

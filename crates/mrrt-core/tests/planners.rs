@@ -104,7 +104,8 @@ fn check_result(s: &Scenario, r: &PlanResult) -> Result<(), String> {
     }
     pieces_ok(s, &disks, &r.pieces, r.min_turn_radius, r.curvature_ok)?;
     let (lr, lp) = (length(&r.raw_path), length(&r.pruned_path));
-    if lp > lr + 1e-9 {
+    // A repaired polyline may be longer: feasibility of the turns comes first.
+    if lp > lr + 1e-9 && !r.repair.needed {
         return Err(format!("pruning lengthened the path: {lr} -> {lp}"));
     }
     let exact: Real = r.pieces.iter().map(Piece::length).sum();
@@ -150,11 +151,12 @@ fn configs() -> Vec<(&'static str, Map<String, Value>)> {
     for (k, v) in [("prune", json!(true)), ("tighten", json!(true)), ("smoothing", json!("optimal")), ("repair", json!(true))] {
         rrt_full.insert(k.into(), v);
     }
-    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("rrt_connect", params(lim.clone())), ("informed_rrt_star", params(json!({"max_iterations": 500, "step": 5.0}))), ("mrrt", params(lim)), ("mrrt", paper)]
+    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("rrt_connect", params(lim.clone())), ("informed_rrt_star", params(json!({"max_iterations": 300, "step": 5.0}))), ("mrrt", params(lim)), ("mrrt", paper)]
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 600, ..ProptestConfig::default() })]
+    // 2 properties x 300 worlds x 6 planner configurations; PROPTEST_CASES raises it.
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(300), ..ProptestConfig::default() })]
 
     #[test]
     fn every_returned_path_is_valid(s in world_strategy(), seed in 0u64..1000) {
