@@ -128,6 +128,74 @@ def _parser() -> _Parser:
         "planner", nargs="?", metavar="PLANNER", help="one of: " + ", ".join(planner_names())
     )
     pa.set_defaults(run=_params)
+
+    be = sub.add_parser(
+        "bench",
+        help="benchmark planners on the paper's maps and the hard families",
+        description="Run planners x maps x seeds with a time limit per run and write, in DIR: "
+        "runs.csv, summary.md, times.png and length_ratio.png, OMPL benchmark logs "
+        "(ompl_logs/) and benchmark.db (OMPL's schema; open it in Planner Arena). Every path "
+        "is checked for collisions independently; any collision exits with status 3. "
+        "docs/benchmarks.md says what is measured and how.",
+    )
+    be.add_argument("--out", default="out/bench", metavar="DIR", help="output folder")
+    be.add_argument("--seeds", type=_positive_int, metavar="N", help="seeds 0..N-1 (default 3)")
+    be.add_argument(
+        "--time-limit", type=float, default=2.0, metavar="S", help="seconds per run (default 2)"
+    )
+    be.add_argument(
+        "--planners",
+        type=_names,
+        metavar="A,B",
+        help="our planners (default: all the core has): "
+        "rrt, rrt_post, mrrt_paper, mrrt_default, rrt_connect, informed_rrt_star, visibility",
+    )
+    be.add_argument(
+        "--maps",
+        type=_names,
+        metavar="A,B",
+        help="maps (default: series1..series5 walls dense200 dense400 trap)",
+    )
+    be.add_argument(
+        "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
+    )
+    be.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler")
+    be.add_argument(
+        "--ompl",
+        default="native,python",
+        type=_ompl_backends,
+        metavar="native,python|none",
+        help="OMPL anchors to run when installed (default: native,python)",
+    )
+    be.add_argument(
+        "--full",
+        action="store_true",
+        help="the full run: 20 seeds (unless --seeds) and OMPL's RRTstar / InformedRRTstar "
+        "refining until the time limit instead of stopping at their first solution",
+    )
+    be.add_argument(
+        "--report",
+        metavar="FILE.md",
+        help="instead: run the documented protocol (all planners, OMPL, scale study) and "
+        "write FILE.md (docs/benchmarks.md), its figures beside it",
+    )
+    be.set_defaults(run=_bench)
+
+    rp = sub.add_parser(
+        "reproduce",
+        help="regenerate the paper's Figs 15-20 and their table",
+        description="Regenerate the paper's Figs 15-18 (paths of M-RRT and RRT), 19 (mean plan "
+        "time) and 20 (mean path length) and a table (table.md, table.csv) in DIR "
+        "(docs/reproduce.md). --reps 100 is the paper's protocol.",
+    )
+    rp.add_argument("--out", default="out/reproduce", metavar="DIR", help="output folder")
+    rp.add_argument(
+        "--reps", type=_positive_int, default=10, metavar="N", help="runs per map (default 10)"
+    )
+    rp.add_argument(
+        "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
+    )
+    rp.set_defaults(run=_reproduce)
     return p
 
 
@@ -139,6 +207,30 @@ def _seed(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
     return value
+
+
+def _positive_int(text: str) -> int:
+    value = _seed(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return value
+
+
+def _names(text: str) -> list[str]:
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
+    return names
+
+
+def _ompl_backends(text: str) -> list[str]:
+    names = _names(text)
+    if names == ["none"]:
+        return []
+    bad = [n for n in names if n not in ("native", "python")]
+    if bad:
+        raise argparse.ArgumentTypeError(f"expected native, python or none, got {bad[0]!r}")
+    return names
 
 
 def _dpi(text: str) -> float:
@@ -285,6 +377,54 @@ def _show(args: argparse.Namespace) -> int:
 
     plot.save(args.output, scenario, result, dpi=args.dpi)
     print(f"{'plot written':<16}{args.output}")
+    return EXIT_FOUND
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .bench import report, runner
+
+    if args.report is not None:
+        report.write_doc(Path(args.report), jobs=args.jobs)
+        print(f"{'report written':<16}{args.report}")
+        return EXIT_FOUND
+    seeds = args.seeds or (20 if args.full else 3)
+    records, files, notes = report.bench(
+        Path(args.out),
+        planners=args.planners or runner.default_planners(),
+        maps=args.maps or list(runner.ALL_MAPS),
+        seeds=range(seeds),
+        time_limit=args.time_limit,
+        ompl=args.ompl,
+        first_solution=not args.full,
+        jobs=args.jobs,
+        scheduler=args.scheduler,
+    )
+    for note in notes:
+        print(f"{'note':<16}{note}")
+    for path in files.values():
+        print(f"{'written':<16}{path}")
+    bad = runner.violations(records)
+    if bad:
+        for r in bad:
+            print(
+                f"mrrt bench: COLLISION: {r['planner']} on {r['map']} seed {r['seed']}: "
+                f"{r['collision_detail']}",
+                file=sys.stderr,
+            )
+        print(f"mrrt bench: {len(bad)} paths in collision (see summary.md)", file=sys.stderr)
+        return EXIT_BUG
+    return EXIT_FOUND
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .bench import reproduce
+
+    for path in reproduce.reproduce(Path(args.out), reps=args.reps, jobs=args.jobs):
+        print(f"{'written':<16}{path}")
     return EXIT_FOUND
 
 

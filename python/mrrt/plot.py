@@ -488,3 +488,32 @@ def scaling(
     ax.grid(True, which="both", linewidth=0.3, alpha=0.6)
     ax.legend(fontsize=9, frameon=False)
     _write(fig, path, dpi)
+
+
+def lines(
+    path: PathLike,
+    groups: Sequence[str],
+    series: dict[str, Sequence[float]],
+    *,
+    ylabel: str,
+    title: str,
+    dpi: float = 110,
+    size: Sequence[float] = (9.0, 5.0),
+) -> None:
+    """One line with markers per series over categorical ``groups`` (e.g. maps): for
+    quantities whose differences are small next to their size (path lengths), which bars
+    from zero would hide. The values belong in a table beside it."""
+    fig, ax = _chart(size)
+    x = np.arange(len(groups), dtype=float)
+    cmap = colormaps["tab10"]
+    for k, (name, values) in enumerate(series.items()):
+        v = np.asarray(values, dtype=float)
+        ax.plot(x, v, marker="o", color=cmap(k), label=name)
+    ax.set_xticks(x, list(groups))
+    ax.set_xlim(-0.3, len(groups) - 0.5)
+    ax.margins(y=0.12)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=11)
+    ax.grid(True, linewidth=0.3, alpha=0.6)
+    ax.legend(fontsize=9, frameon=False)
+    _write(fig, path, dpi)

@@ -225,7 +225,7 @@ def resample(pieces: Sequence[Piece], step: float = SMOOTHNESS_STEP) -> np.ndarr
     if len(dense) < 2:
         return dense
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
-    n = max(1, math.ceil(s[-1] / step))
+    n = max(1, math.ceil(s[-1] / step - 1e-9))  # 2 m at 5 cm: 40 intervals, not 41
     at = np.linspace(0.0, s[-1], n + 1)
     return np.column_stack([np.interp(at, s, dense[:, 0]), np.interp(at, s, dense[:, 1])])
 

@@ -15,6 +15,7 @@ Dask cluster (:mod:`.cluster`).
 from __future__ import annotations
 
 import concurrent.futures as cf
+import json
 import math
 import os
 import pickle
@@ -259,7 +260,9 @@ def _run_ours(task: Task, seed: int) -> dict[str, Any]:
     declared = {p["name"] for p in api.param_specs(s.algorithm)}
     if "time_limit" in declared:
         params["time_limit"] = task.time_limit
+    t0 = time.perf_counter()
     result = api.plan(scenario, planner=s.algorithm, seed=seed, **params)
+    called = time.perf_counter() - t0
     rec = _base(task, seed)
     d = result.to_dict()
     t = result.timing
@@ -268,10 +271,13 @@ def _run_ours(task: Task, seed: int) -> dict[str, Any]:
         success=result.ok,
         status=result.status,
         time_total=t["total"],
+        time_call=called,
         time_search=t["search"],
         time_post=t["prune"] + t["smooth"],
         time_prune=t["prune"],
         time_smooth=t["smooth"],
+        cpu_search=math.nan,
+        cpu_post=math.nan,
         length=result.length if result.ok else math.inf,
         raw_length=metrics.length(metrics.polyline_pieces(result.raw_path))
         if result.ok
@@ -338,6 +344,7 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
             success=ok,
             status=raw["status"],
             time_total=raw["time_total"],
+            time_call=math.nan,
             time_search=raw["time_solve"],
             time_post=raw["time_simplify"],
             time_prune=math.nan,
@@ -560,3 +567,79 @@ class BenchConfig:
     time_limit: float = 2.0
     ompl: tuple[str, ...] = ("native", "python")
     first_solution: bool = True
+
+
+# --- scale -----------------------------------------------------------------------------------
+
+
+def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict[str, Any]:
+    """M-RRT (default preset) on ``scaled<obstacles>`` worlds, one per seed: the median plan
+    time, length and time per metre, the collision verdicts, and this process's peak resident
+    memory (``getrusage`` maxrss, which sees the core's allocations too)."""
+    import resource
+
+    name = f"scaled{obstacles}"
+    recs = []
+    for seed in seeds:
+        scenario, w = world(name, seed)
+        t0 = time.perf_counter()
+        result = api.plan(
+            scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
+        )
+        called = time.perf_counter() - t0
+        pieces = result.to_dict()["pieces"] if result.ok else []
+        recs.append(
+            {
+                "success": result.ok,
+                "time_total": result.timing["total"],
+                "time_call": called,
+                "length": result.length,
+                "collision": metrics.collision(pieces, w).verdict,
+            }
+        )
+    ok = [r for r in recs if r["success"]]
+
+    def med(key: str) -> float:
+        return float(np.median([r[key] for r in ok])) if ok else math.nan
+
+    return {
+        "obstacles": obstacles,
+        "side": scenario.bounds[2] - scenario.bounds[0],
+        "runs": len(recs),
+        "success": len(ok),
+        "time_total": med("time_total"),
+        "time_call": med("time_call"),
+        "length": med("length"),
+        "time_per_metre": float(np.median([r["time_total"] / r["length"] for r in ok]))
+        if ok
+        else math.nan,
+        "collisions": sum(r["collision"] == "collision" for r in recs),
+        "maxrss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+    }
+
+
+def scale_study(
+    sizes: Sequence[int], seeds: Sequence[int], time_limit: float
+) -> list[dict[str, Any]]:
+    """:func:`scale_probe` for every size, each in a fresh process (so each peak memory is its
+    own), plus a probe with no world at all (``obstacles`` 0: the interpreter and mrrt)."""
+    out = []
+    for n in [0, *sizes]:
+        code = (
+            "import json, sys, resource; "
+            + (
+                "from mrrt.bench.runner import scale_probe; "
+                f"r = scale_probe({int(n)}, {list(map(int, seeds))}, {float(time_limit)!r}); "
+                if n
+                else "import mrrt.bench.runner; r = {'obstacles': 0, 'maxrss_mib': "
+                "resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}; "
+            )
+            + "print(json.dumps(r))"
+        )
+        done = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=False
+        )
+        if done.returncode != 0:
+            raise RuntimeError(f"scale probe {n} failed: {done.stderr.strip()}")
+        out.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    return out

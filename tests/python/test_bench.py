@@ -1,0 +1,164 @@
+"""The benchmark runner, its metrics and its outputs (mrrt.bench.runner, .metrics, .report).
+
+The collision verdict is checked against paths whose answer is known by construction, so a
+check that always said "free" would fail here.
+"""
+
+from __future__ import annotations
+
+import math
+import sqlite3
+
+import numpy as np
+import pytest
+
+import mrrt
+from mrrt.bench import metrics, report, runner
+
+PLANNERS = ["rrt", "mrrt_paper", "mrrt_default"]
+MAPS = ["series1", "walls"]
+SEEDS = [0, 1]
+TIMING = ("time_", "cpu_")
+
+
+@pytest.fixture(scope="module")
+def records() -> list[dict]:
+    return runner.run(runner.make_tasks(PLANNERS, MAPS, SEEDS, time_limit=5.0), jobs=2)
+
+
+def without_timing(r: dict) -> dict:
+    return {k: v for k, v in r.items() if not k.startswith(TIMING)}
+
+
+def test_every_run_has_every_field_and_is_free(records: list[dict]) -> None:
+    assert len(records) == len(PLANNERS) * len(MAPS) * len(SEEDS)
+    for r in records:
+        missing = [c for c in report.CSV_COLUMNS if c not in r]
+        assert not missing, missing
+        assert r["success"], r
+        assert r["collision"] == "free", r["collision_detail"]
+        assert r["clearance"] >= -metrics.TOLERANCE
+        assert r["length"] >= math.dist(*_ends(r)) - 1e-9
+        assert r["cores"] >= 1 and r["mrrt_version"] == mrrt.__version__
+    # The raw RRT path keeps its corners; the post-processed ones are much shorter.
+    by = {(r["planner"], r["map"], r["seed"]): r for r in records}
+    for m in MAPS:
+        for s in SEEDS:
+            assert by[("mrrt_default", m, s)]["length"] < by[("rrt", m, s)]["length"]
+            assert not by[("rrt", m, s)]["curvature_ok"]
+
+
+def _ends(r: dict) -> tuple[list[float], list[float]]:
+    s = mrrt.Scenario.paper_default(r["world_seed"], map=r["map"])
+    return s.start.tolist(), s.goal.tolist()
+
+
+def test_same_seeds_give_the_same_runs(records: list[dict]) -> None:
+    again = runner.run(runner.make_tasks(PLANNERS, MAPS, SEEDS, time_limit=5.0), jobs=1)
+    assert [without_timing(r) for r in again] == [without_timing(r) for r in records]
+
+
+def test_outputs_exist_and_the_database_has_ompls_tables(records: list[dict], tmp_path) -> None:
+    files = report.write_all(records, tmp_path, total_time=1.0)
+    for key in ("csv", "summary", "sqlite", "times"):
+        assert files[key].is_file() and files[key].stat().st_size > 0, key
+    assert len(list((tmp_path / "ompl_logs").glob("*.log"))) == len(MAPS)
+    lines = (tmp_path / "runs.csv").read_text().splitlines()
+    assert len(lines) == 1 + len(records)
+    assert "mrrt_default" in (tmp_path / "summary.md").read_text()
+    con = sqlite3.connect(files["sqlite"])
+    try:
+        tables = {t for (t,) in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        assert {"experiments", "plannerConfigs", "enums", "runs", "progress"} <= tables
+        assert con.execute("SELECT count(*) FROM experiments").fetchone()[0] == len(MAPS)
+        assert con.execute("SELECT count(*) FROM plannerConfigs").fetchone()[0] == len(PLANNERS)
+        assert con.execute("SELECT count(*) FROM runs").fetchone()[0] == len(records)
+        cols = {c[1] for c in con.execute("PRAGMA table_info(runs)")}
+        assert {"time", "solved", "graph_states", "solution_length", "simplification_time",
+                "simplified_solution_length", "status"} <= cols  # fmt: skip
+        solved, correct = con.execute(
+            "SELECT min(solved), min(correct_solution) FROM runs"
+        ).fetchone()
+        assert (solved, correct) == (1, 1)
+    finally:
+        con.close()
+
+
+def test_ompl_log_reads_back_as_ompl_writes_it(records: list[dict]) -> None:
+    text = report.ompl_log("walls", [r for r in records if r["map"] == "walls"], 1.0)
+    lines = text.splitlines()
+    assert lines[1] == "Experiment walls" and lines[2].startswith("Running on ")
+    assert f"{len(PLANNERS)} planners" in lines
+    n = len(report.RUN_PROPERTIES)
+    runs = [ln for ln in lines if ln.endswith("; ")]
+    assert len(runs) == len(PLANNERS) * len(SEEDS)
+    assert all(len(ln.split("; ")[:-1]) == n for ln in runs)
+    assert lines[-1] == "."
+
+
+def test_the_dask_cluster_gives_the_local_results(records: list[dict]) -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    tasks = runner.make_tasks(PLANNERS, MAPS, SEEDS, time_limit=5.0)
+    with distributed.LocalCluster(
+        processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None
+    ) as cluster:
+        remote = runner.run(tasks, scheduler=cluster.scheduler_address)
+    assert [without_timing(r) for r in remote] == [without_timing(r) for r in records]
+
+
+# --- the independent collision check ----------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def world() -> tuple[mrrt.Scenario, metrics.DiskWorld]:
+    s = mrrt.Scenario.paper_default(0, map="series5")
+    return s, metrics.DiskWorld.from_info(s.world_info())
+
+
+def test_the_check_catches_a_path_through_an_obstacle(world) -> None:
+    scenario, w = world
+    result = mrrt.plan(scenario, planner="mrrt", seed=0)
+    pieces = result.to_dict()["pieces"]
+    assert metrics.collision(pieces, w).verdict == "free"
+    # Route the path through the centre of the first obstacle: the check must say so.
+    c = np.asarray(scenario.world_info()["disks"][0]["center"])
+    bad = metrics.polyline_pieces([scenario.start, c, scenario.goal])
+    v = metrics.collision(bad, w)
+    assert v.verdict == "collision" and v.clearance.distance < -1.0, v
+    assert "enters disk" in v.detail
+
+
+def test_segments_are_checked_exactly_and_curves_densely() -> None:
+    w = metrics.DiskWorld(np.array([[5.0, 5.0]]), np.array([1.0]), (0.0, 0.0, 10.0, 10.0))
+    # A chord whose end points are far outside but which grazes 1e-6 m into the disk.
+    graze = metrics.polyline_pieces([[0.0, 6.0 - 1e-6], [10.0, 6.0 - 1e-6]])
+    assert metrics.collision(graze, w).verdict == "collision"
+    touch = metrics.polyline_pieces([[0.0, 6.0], [10.0, 6.0]])
+    assert metrics.collision(touch, w).verdict == "free"
+    # An arc on the rim is free; one 1 mm inside is not.
+    rim = [{"type": "arc", "center": [5, 5], "radius": 1.0, "start_angle": 0.0, "end_angle": 3.0}]
+    assert metrics.collision(rim, w).verdict == "free"
+    inside = [dict(rim[0], radius=0.999)]
+    assert metrics.collision(inside, w).verdict == "collision"
+    # A Bézier bulging into the disk between free end points.
+    bulge = [{"type": "quad_bezier", "points": [[3.0, 6.5], [5.0, 5.2], [7.0, 6.5]]}]
+    assert metrics.collision(bulge, w).verdict == "collision"
+    outside = metrics.polyline_pieces([[1.0, 1.0], [11.0, 1.0]])
+    assert metrics.collision(outside, w).verdict == "collision"
+
+
+def test_smoothness_is_nav2s_sum_of_squared_second_differences() -> None:
+    straight = metrics.polyline_pieces([[0, 0], [10, 0]])
+    assert metrics.smoothness(straight) == pytest.approx(0.0, abs=1e-20)
+    # A right-angle corner: one resampled point sits at the corner, its neighbours h away on
+    # either leg, so the only non-zero term is |(h, h)|² = 2 h² with h = 0.05 m.
+    corner = metrics.polyline_pieces([[0, 0], [1, 0], [1, 1]])
+    assert metrics.smoothness(corner) == pytest.approx(2 * 0.05**2, rel=1e-6)
+
+
+def test_length_is_exact_on_lines_and_arcs() -> None:
+    arc = [
+        {"type": "arc", "center": [0, 0], "radius": 2.0, "start_angle": 0.0, "end_angle": -np.pi}
+    ]
+    assert metrics.length(arc) == pytest.approx(2 * np.pi)
+    assert metrics.length(metrics.polyline_pieces([[0, 0], [3, 4]])) == 5.0
