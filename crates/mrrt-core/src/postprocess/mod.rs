@@ -40,6 +40,8 @@ declare_config! {
         smoothing: SmoothMode = SmoothMode::Optimal, unit "", range [f64::NEG_INFINITY, f64::INFINITY];
         /// When a corner cannot meet the turning radius, try to repair the path (split the corner, move it off the obstacle) before reporting it.
         repair: bool = true, unit "", range [0, 1];
+        /// Clearance kept between the planned polyline and the obstacles, as a multiple of R_min, so the smoother has room to turn (the curves may use it); falls back to 0 where no path keeps it.
+        clearance: crate::geometry::Real = 0.25, unit "x R_min", range [0.0, 100.0];
         /// Smallest turning radius R_min; 0 takes the scenario's (v / U_max, or R_move + R_static).
         min_turn_radius: crate::geometry::Real = 0.0, unit "m", range [0.0, 1e6];
     }

@@ -258,6 +258,8 @@ pub struct World {
     disks: DiskWorld,
     /// Which entry of the scenario each inflated disk came from: `(kind, index)`.
     origins: Vec<(&'static str, usize)>,
+    /// Worlds with every disk grown by a clearance margin, built on first use per margin.
+    margins: std::sync::Mutex<Vec<(Real, std::sync::Arc<DiskWorld>)>>,
 }
 
 impl World {
@@ -300,7 +302,7 @@ impl World {
             }
         }
         let free = scenario.workspace().inflate(-rr);
-        Ok(World { disks: DiskWorld::new(free, disks, area), origins, scenario })
+        Ok(World { disks: DiskWorld::new(free, disks, area), origins, scenario, margins: Default::default() })
     }
 
     fn check_endpoint(&self, name: &str, p: Point) -> Result<(), ScenarioError> {
@@ -332,6 +334,20 @@ impl World {
     pub fn checker(&self) -> &DiskWorld {
         &self.disks
     }
+    /// The checker with every inflated disk grown by a further `margin` metres (the bounds
+    /// unchanged), for planning a polyline that leaves the smoother room to turn. Built once
+    /// per margin value and kept (O(n) the first time).
+    pub fn with_margin(&self, margin: Real) -> std::sync::Arc<DiskWorld> {
+        let mut cache = self.margins.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, w)) = cache.iter().find(|(m, _)| *m == margin) {
+            return w.clone();
+        }
+        let disks = self.disks.disks().iter().map(|d| Disk::new(d.center, d.radius + margin)).collect();
+        let w = std::sync::Arc::new(DiskWorld::new(self.disks.bounds(), disks, self.disks.obstacle_area()));
+        cache.push((margin, w.clone()));
+        w
+    }
+
     /// The inflated disks, obstacles first, then static nodes, then mobile nodes.
     pub fn inflated_disks(&self) -> &[Disk] {
         self.disks.disks()
