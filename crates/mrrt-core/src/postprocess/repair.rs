@@ -1,13 +1,20 @@
 //! Repair of corners that cannot meet the turning radius: change the polyline a little where
 //! a corner is too sharp for its legs or too close to an obstacle, and smooth again.
 
-use super::smooth::{smooth, SmoothOptions, Smoothed};
+use super::smooth::{smooth, CornerReport, SmoothOptions, Smoothed};
 use super::SmoothMode;
 use crate::geometry::{Point, Real};
 use crate::world::CollisionChecker;
 
-/// Re-smoothings a repair may spend, at most.
-const MAX_ATTEMPTS: u32 = 48;
+/// Candidates a repair may try (each smoothed on its window), at most.
+const MAX_ATTEMPTS: u32 = 40;
+/// Whole-path smoothings a repair may spend on candidates that helped their window.
+const MAX_FULL: u32 = 10;
+/// Vertices either side of a corner in the window its candidates are judged on.
+const WINDOW: usize = 2;
+/// More infeasible corners than this and repair does not start: the polyline needs another
+/// shape (tightened round an obstacle no wider than the turning circle, say), not local edits.
+const MAX_BAD: usize = 12;
 
 /// What [`smooth_with_repair`] did.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -16,9 +23,10 @@ pub struct RepairReport {
     pub needed: bool,
     /// The smoothing returned is curvature-feasible (`curvature_ok`).
     pub succeeded: bool,
-    /// Modified polylines tried (each one smoothed once).
+    /// Candidate modifications tried (each smoothed once, on its window of the path).
     pub attempts: u32,
-    /// The modifications kept, in order, e.g. `"split corner 3"`, `"move corner 5 out 0.5 m"`.
+    /// The modifications kept, in order, e.g. `"split corner 3 at 1.2e0 m"`,
+    /// `"move corner 5 out 5.0e-1 m"`; or why repair did not start (`"gave up: …"`).
     pub actions: Vec<String>,
 }
 
@@ -70,27 +78,40 @@ impl Score {
 /// The repair works on one infeasible corner at a time, in path order, and tries, in this
 /// order:
 ///
+/// 0. **Merge**, for a corner with no free cut at all (the runs of vertices microns apart
+///    that tightening leaves around an obstacle): the run of such corners, or the corner and
+///    its neighbour across the shorter leg, becomes the point where the outer legs, extended,
+///    meet, when both new legs are free.
 /// 1. **Split** the corner: replace `S_i` by two points on its legs at distance `a`, joined by
 ///    a free chamfer. Each half turns by half the deflection `θ = π − α`, and the cut a turn
 ///    needs grows like `sin(θ/2)/cos²(θ/2)`, so the halves need much less than the whole
 ///    (`R sin(θ/4)/cos²(θ/4)` each). A few values of `a` are tried (a little more than the
-///    smallest that leaves room for both halves, larger ones, fractions of the shorter leg). Splitting halves again
-///    on later rounds approximates an arc. A split only ever shortens the polyline.
+///    smallest that leaves room for both halves, larger ones, fractions of the shorter leg).
+///    Splitting the halves again on later rounds approximates an arc. A split only ever
+///    shortens the polyline.
 /// 2. **Move** the vertex outward along the corner's bisector (away from the obstacle inside
-///    the turn), by `R/4 … 2R`, when both new legs are free. This lengthens the path.
+///    the turn), when both new legs are free: by multiples of the corner's shortfall
+///    (required cut − largest free cut; tiny for a path wrapped tightly round a disk of radius
+///    about `R`), then by `R/4 … R`. This lengthens the path.
 ///
-/// Each candidate is smoothed; the best one that is strictly closer to feasible (fewer
-/// infeasible corners, fewer sharp ones, or less curvature excess; then shorter) is kept, and
-/// the next round starts from it. Rounds stop when every corner is feasible, when no candidate
-/// helps, or after 48 smoothings. Start and end never move, and every new segment is checked
-/// free (so is every smoothed piece, by [`smooth`]).
+/// Candidates are judged on a window of the polyline (two vertices either side of the points
+/// they replace, smoothed as a path of its own); the best one that is strictly closer to feasible there
+/// (fewer infeasible corners, fewer sharp ones, or less curvature excess; then shorter) is
+/// smoothed in full and kept if the whole path improves too, and the next round starts from
+/// it. Rounds stop when every corner is feasible, when no candidate helps, after 40 window
+/// smoothings or after 10 full ones. Start and end never move, and every new segment is
+/// checked free (so is every smoothed piece, by [`smooth`]).
 ///
 /// The repaired path may be longer than the unrepaired smoothing: feasibility beats length.
 /// When repair cannot reach feasibility it still returns its best polyline (fewest infeasible
 /// corners), with `succeeded` false. Nothing is tried in mode `None`, or when smoothing is
 /// already feasible (then the input is returned as is).
 ///
-/// Cost: at most 48 extra smoothings, and only when a corner is infeasible.
+/// Repair takes on at most 12 infeasible corners; with more it does not start (and says so in
+/// `actions`).
+///
+/// Cost: only when a corner is infeasible; at most 40 smoothings of windows of about 5
+/// points and 10 of the whole path.
 pub fn smooth_with_repair<C: CollisionChecker + ?Sized>(
     checker: &C,
     path: &[Point],
@@ -111,34 +132,70 @@ pub fn smooth_with_repair<C: CollisionChecker + ?Sized>(
         needed: true,
         ..RepairReport::default()
     };
+    let n_bad = first.corners.iter().filter(|c| !c.feasible).count();
+    if n_bad > MAX_BAD {
+        report.actions.push(format!(
+            "gave up: {n_bad} infeasible corners, more than the {MAX_BAD} repair takes on"
+        ));
+        return (path.to_vec(), first, report);
+    }
     let mut cur: Vec<Point> = path.to_vec();
     cur.dedup();
     let mut cur_s = smooth(checker, &cur, opts);
     let mut cur_score = Score::of(&cur_s, r_min);
-    'rounds: while !cur_s.curvature_ok && report.attempts < MAX_ATTEMPTS {
-        let bad: Vec<usize> = cur_s
+    let mut full_runs = 0;
+    'rounds: while !cur_s.curvature_ok && report.attempts < MAX_ATTEMPTS && full_runs < MAX_FULL {
+        let bad: Vec<CornerReport> = cur_s
             .corners
             .iter()
             .filter(|c| !c.feasible)
-            .map(|c| c.index)
+            .cloned()
             .collect();
-        for i in bad {
-            for phase in [Action::Split, Action::Move] {
-                let mut best: Option<(Vec<Point>, Smoothed, Score, String)> = None;
-                for (cand, what) in candidates(checker, &cur, i, phase, r_min) {
+        for corner in &bad {
+            for phase in [Action::Merge, Action::Split, Action::Move] {
+                let mut best: Option<(Replace, Score, String)> = None;
+                let mut base: Option<(usize, usize, Score)> = None;
+                for (mid, what) in candidates(checker, &cur, &cur_s.corners, corner, phase, r_min) {
                     if report.attempts >= MAX_ATTEMPTS {
                         break;
                     }
                     report.attempts += 1;
-                    let s = smooth(checker, &cand, opts);
-                    let sc = Score::of(&s, r_min);
-                    let better_than_best = best.as_ref().is_none_or(|b| sc.beats(&b.2));
-                    if sc.improves_on(&cur_score) && better_than_best {
-                        best = Some((cand, s, sc, what));
+                    // Judge it on its window: the replaced points and two more either side.
+                    let (lo, hi) = (
+                        mid.first.saturating_sub(WINDOW),
+                        (mid.last + WINDOW).min(cur.len() - 1),
+                    );
+                    let base_sc = match base {
+                        Some((l, h, sc)) if (l, h) == (lo, hi) => sc,
+                        _ => {
+                            let sc = Score::of(&smooth(checker, &cur[lo..=hi], opts), r_min);
+                            base = Some((lo, hi, sc));
+                            sc
+                        }
+                    };
+                    let shifted = Replace {
+                        first: mid.first - lo,
+                        last: mid.last - lo,
+                        points: mid.points.clone(),
+                    };
+                    let sc = Score::of(
+                        &smooth(checker, &splice(&cur[lo..=hi], &shifted), opts),
+                        r_min,
+                    );
+                    if sc.improves_on(&base_sc) && best.as_ref().is_none_or(|b| sc.beats(&b.1)) {
+                        best = Some((mid, sc, what));
                     }
                 }
-                if let Some((c, s, sc, what)) = best {
-                    cur = c;
+                let Some((mid, _, what)) = best else { continue };
+                if full_runs >= MAX_FULL {
+                    break 'rounds;
+                }
+                full_runs += 1;
+                let cand = splice(&cur, &mid);
+                let s = smooth(checker, &cand, opts);
+                let sc = Score::of(&s, r_min);
+                if sc.improves_on(&cur_score) {
+                    cur = cand;
                     cur_s = s;
                     cur_score = sc;
                     report.actions.push(what);
@@ -157,21 +214,42 @@ pub fn smooth_with_repair<C: CollisionChecker + ?Sized>(
     }
 }
 
+/// A modification: the points `first..=last` replaced by `points`.
+#[derive(Clone, Debug)]
+struct Replace {
+    first: usize,
+    last: usize,
+    points: Vec<Point>,
+}
+
+/// `p` with the modification applied.
+fn splice(p: &[Point], r: &Replace) -> Vec<Point> {
+    let mut out = Vec::with_capacity(p.len() + r.points.len());
+    out.extend_from_slice(&p[..r.first]);
+    out.extend_from_slice(&r.points);
+    out.extend_from_slice(&p[r.last + 1..]);
+    out
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Action {
+    Merge,
     Split,
     Move,
 }
 
-/// The modified polylines to try for the corner at `cur[i]`, in a fixed order.
+/// The replacements to try for the corner at `cur[corner.index]`, in a fixed order, each with
+/// what it does.
 fn candidates<C: CollisionChecker + ?Sized>(
     checker: &C,
     cur: &[Point],
-    i: usize,
+    all: &[CornerReport],
+    corner: &CornerReport,
     action: Action,
     r_min: Real,
-) -> Vec<(Vec<Point>, String)> {
+) -> Vec<(Replace, String)> {
     let mut out = Vec::new();
+    let i = corner.index;
     if i == 0 || i + 1 >= cur.len() {
         return out;
     }
@@ -183,14 +261,70 @@ fn candidates<C: CollisionChecker + ?Sized>(
     let short = l_in.min(l_out);
     let sin_h = 0.5 * (u_in - u_out).norm();
     let alpha = 2.0 * sin_h.atan2(0.5 * (u_in + u_out).norm());
-    let with = |mid: &[Point]| -> Vec<Point> {
-        let mut p = Vec::with_capacity(cur.len() + 1);
-        p.extend_from_slice(&cur[..i]);
-        p.extend_from_slice(mid);
-        p.extend_from_slice(&cur[i + 1..]);
-        p
+    let mut tried: Vec<Real> = Vec::new();
+    let mut fresh = |x: Real, limit: Real| {
+        let ok = x > 0.0 && x < limit && !tried.iter().any(|t| (t - x).abs() <= 1e-9 * limit);
+        if ok {
+            tried.push(x);
+        }
+        ok
+    };
+    let one = |points: Vec<Point>| Replace {
+        first: i,
+        last: i,
+        points,
     };
     match action {
+        Action::Merge => {
+            // A corner with no free cut at all: with the run of such corners it belongs to
+            // (vertices microns apart that a tightened arc leaves), or else with its neighbour
+            // across the shorter leg, it becomes the point where the outer legs, extended, meet.
+            if corner.max_cut > 0.0 {
+                return out;
+            }
+            let stuck = |j: usize| all.iter().any(|c| c.index == j && c.max_cut <= 0.0);
+            let (mut f, mut l) = (i, i);
+            while f > 1 && stuck(f - 1) {
+                f -= 1;
+            }
+            while l + 2 < cur.len() && stuck(l + 1) {
+                l += 1;
+            }
+            if f == l {
+                if l_in <= l_out && i >= 2 {
+                    f = i - 1;
+                } else if l_out < l_in && i + 2 < cur.len() {
+                    l = i + 1;
+                } else {
+                    return out;
+                }
+            }
+            let (a, b) = (cur[f - 1], cur[l + 1]);
+            let (d1, d2) = (cur[f] - a, cur[l] - b);
+            let den = d1.cross(d2);
+            if den == 0.0 {
+                return out;
+            }
+            // a + t d1 = b + u d2, both beyond the run's ends.
+            let t = (b - a).cross(d2) / den;
+            let u = (b - a).cross(d1) / den;
+            let x = a + d1 * t;
+            if t >= 1.0
+                && u >= 1.0
+                && x.dist(cur[f]) <= a.dist(b)
+                && checker.segment_free(a, x)
+                && checker.segment_free(x, b)
+            {
+                out.push((
+                    Replace {
+                        first: f,
+                        last: l,
+                        points: vec![x],
+                    },
+                    format!("merge corners {f} to {l}"),
+                ));
+            }
+        }
         Action::Split => {
             if sin_h <= 0.0 {
                 return out;
@@ -198,25 +332,13 @@ fn candidates<C: CollisionChecker + ?Sized>(
             let q = 0.25 * (std::f64::consts::PI - alpha);
             let lo_half = r_min * q.sin() / (q.cos() * q.cos());
             let need = lo_half / sin_h;
-            let mut tried: Vec<Real> = Vec::new();
-            for a in [
-                1.05 * need,
-                1.25 * need,
-                1.6 * need,
-                2.0 * need,
-                0.25 * short,
-                0.5 * short,
-                0.75 * short,
-            ] {
-                if !(a > 0.0 && a < 0.999 * short)
-                    || tried.iter().any(|t| (t - a).abs() <= 1e-9 * short)
-                {
+            for a in [1.05 * need, 1.6 * need, 0.5 * short, 0.75 * short] {
+                if !fresh(a, 0.999 * short) {
                     continue;
                 }
-                tried.push(a);
                 let (p, q) = (s + u_in * a, s + u_out * a);
                 if checker.segment_free(p, q) {
-                    out.push((with(&[p, q]), format!("split corner {i} at {a:.3} m")));
+                    out.push((one(vec![p, q]), format!("split corner {i} at {a:.3e} m")));
                 }
             }
         }
@@ -224,12 +346,16 @@ fn candidates<C: CollisionChecker + ?Sized>(
             let Some(n) = (-(u_in + u_out)).normalized() else {
                 return out;
             };
+            let short_by = (corner.required_cut - corner.max_cut).max(0.0);
             let scale = if r_min > 0.0 { r_min } else { 0.1 * short };
-            for f in [0.25, 0.5, 1.0, 2.0] {
-                let b = f * scale;
+            let steps = [short_by, 4.0 * short_by, 0.25 * scale, scale];
+            for b in steps {
+                if !fresh(b, l_in.max(l_out)) {
+                    continue;
+                }
                 let t = s + n * b;
                 if checker.segment_free(prev, t) && checker.segment_free(t, next) {
-                    out.push((with(&[t]), format!("move corner {i} out {b:.3} m")));
+                    out.push((one(vec![t]), format!("move corner {i} out {b:.3e} m")));
                 }
             }
         }

@@ -103,8 +103,8 @@ struct Corner {
 
 /// Smooth the corners of a free polyline with quadratic Béziers.
 ///
-/// Duplicate consecutive points are dropped, and so are exactly collinear vertices (when the
-/// merged segment is free). Every corner gets the largest collision-free cut `D_i` (the first
+/// Duplicate consecutive points are dropped, and so are exactly collinear vertices and vertices
+/// with a leg too short to hold a cut (see Tolerances), when the segment skipping them is free. Every corner gets the largest collision-free cut `D_i` (the first
 /// cut at which the region between its legs and its curve touches an obstacle), capped by its
 /// legs; the mode then chooses the cuts:
 ///
@@ -157,7 +157,14 @@ pub fn smooth<C: CollisionChecker + ?Sized>(
     } else {
         0.0
     };
-    let (pts, orig) = clean(checker, path);
+    // The smallest cut, and the shortest line between cuts, worth building: below this the
+    // rounding of the control points (|coordinates| × ε) shows in the tangents at 1e-9.
+    let scale = path
+        .iter()
+        .filter(|p| p.is_finite())
+        .fold(1.0, |s: Real, p| s.max(p.x.abs()).max(p.y.abs()));
+    let d_min = MIN_PIECE * scale;
+    let (pts, orig) = clean(checker, path, d_min);
     let n = pts.len();
     if n < 2 {
         return Smoothed {
@@ -177,12 +184,6 @@ pub fn smooth<C: CollisionChecker + ?Sized>(
             (d / l, l)
         })
         .collect();
-    // The smallest cut, and the shortest line between cuts, worth building: below this the
-    // rounding of the control points (|coordinates| × ε) shows in the tangents at 1e-9.
-    let scale = pts
-        .iter()
-        .fold(1.0, |s: Real, p| s.max(p.x.abs()).max(p.y.abs()));
-    let d_min = MIN_PIECE * scale;
     let query = opts.mode != SmoothMode::None;
     let corners: Vec<Corner> = (1..n - 1)
         .map(|j| corner_at(checker, &pts, &legs, j, r_min, d_min, query))
@@ -270,9 +271,14 @@ pub fn smooth<C: CollisionChecker + ?Sized>(
     }
 }
 
-/// Drop duplicate consecutive points, and exactly collinear vertices whose merged segment is
-/// free. Returns the points and each one's index in `path`.
-fn clean<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, Vec<usize>) {
+/// Drop duplicate consecutive points, exactly collinear vertices, and vertices with a leg
+/// shorter than `d_min` (no cut fits there; tightening can leave such clusters), each only
+/// when the segment that skips it is free. Returns the points and each one's index in `path`.
+fn clean<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    path: &[Point],
+    d_min: Real,
+) -> (Vec<Point>, Vec<usize>) {
     let mut pts: Vec<Point> = Vec::with_capacity(path.len());
     let mut orig: Vec<usize> = Vec::with_capacity(path.len());
     for (i, &p) in path.iter().enumerate() {
@@ -282,7 +288,9 @@ fn clean<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Poin
         while pts.len() >= 2 {
             let (a, b) = (pts[pts.len() - 2], pts[pts.len() - 1]);
             let (d1, d2) = (b - a, p - b);
-            if d1.cross(d2) == 0.0 && d1.dot(d2) > 0.0 && checker.segment_free(a, p) {
+            let collinear = d1.cross(d2) == 0.0 && d1.dot(d2) > 0.0;
+            let tiny = d1.norm2() < d_min * d_min || d2.norm2() < d_min * d_min;
+            if (collinear || tiny) && checker.segment_free(a, p) {
                 pts.pop();
                 orig.pop();
             } else {
