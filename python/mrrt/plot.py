@@ -18,7 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Circle, Patch, Polygon
+from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
 from . import io as _io
 from .api import PathLike, Result, Scenario, ScenarioError
@@ -430,13 +430,10 @@ def distributions(
         labels = list(panels[name])[::-1]  # first planner on top
         data = [np.asarray(panels[name][k], dtype=float) for k in labels]
         finite = [d[np.isfinite(d)] for d in data]
-        ax.boxplot(
-            [f if f.size else [np.nan] for f in finite],
-            orientation="horizontal",
-            tick_labels=labels,
-            flierprops={"markersize": 3},
-            medianprops={"color": "#c62828", "linewidth": 1.4},
-        )
+        for i, f in enumerate(finite, start=1):
+            _box(ax, i, f)
+        ax.set_yticks(range(1, len(labels) + 1), labels)
+        ax.set_ylim(0.4, len(labels) + 0.6)
         for i, (d, f) in enumerate(zip(data, finite), start=1):
             missing = d.size - f.size
             if missing:
@@ -464,6 +461,31 @@ def distributions(
         ax.set_visible(False)
     fig.suptitle(title, fontsize=11)
     _write(fig, path, dpi)
+
+
+def _box(ax: Axes, y: float, values: np.ndarray) -> None:
+    """One horizontal box at height ``y``: quartiles, median, whiskers to the farthest values
+    within 1.5 IQR of the box, the rest as points. (Drawn from primitives: Axes.boxplot reads
+    every rcParam, which makes matplotlib import pyplot to resolve the backend.)"""
+    if values.size == 0:
+        return
+    q1, med, q3 = np.percentile(values, [25, 50, 75])
+    iqr = q3 - q1
+    inside = values[(values >= q1 - 1.5 * iqr) & (values <= q3 + 1.5 * iqr)]
+    lo, hi = float(inside.min()), float(inside.max())
+    h = 0.5
+    ax.add_patch(
+        Rectangle((q1, y - h / 2), q3 - q1, h, facecolor="#e3f2fd", edgecolor="black", lw=0.8)
+    )
+    ax.plot([med, med], [y - h / 2, y + h / 2], color="#c62828", linewidth=1.6)
+    ax.plot([lo, q1], [y, y], [q3, hi], [y, y], color="black", linewidth=0.8)
+    ax.plot(
+        [lo, lo], [y - h / 4, y + h / 4], [hi, hi], [y - h / 4, y + h / 4], color="black", lw=0.8
+    )
+    out = values[(values < lo) | (values > hi)]
+    if out.size:
+        ax.plot(out, np.full(out.size, y), linestyle="none", marker="o", markersize=3,
+                markerfacecolor="none", markeredgecolor="black")  # fmt: skip
 
 
 def scaling(

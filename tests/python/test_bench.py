@@ -6,6 +6,7 @@ check that always said "free" would fail here.
 
 from __future__ import annotations
 
+import doctest
 import math
 import sqlite3
 
@@ -162,3 +163,9 @@ def test_length_is_exact_on_lines_and_arcs() -> None:
     ]
     assert metrics.length(arc) == pytest.approx(2 * np.pi)
     assert metrics.length(metrics.polyline_pieces([[0, 0], [3, 4]])) == 5.0
+
+
+@pytest.mark.parametrize("module", [metrics, runner], ids=lambda m: m.__name__)
+def test_docstring_examples(module) -> None:
+    failures, tried = doctest.testmod(module)
+    assert tried > 0 and failures == 0
