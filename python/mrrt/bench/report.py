@@ -32,6 +32,7 @@ from .runner import (
     describe,
     make_tasks,
     optimum_available,
+    optimum_status,
     run,
     spec,
 )
@@ -228,7 +229,7 @@ def header(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
     optimum = (
         "planner `visibility` on the same world"
         if any(r["planner"] == REFERENCE for r in records)
-        else "n/a (this build of the core has no `visibility` planner)"
+        else f"n/a ({optimum_status()[1]})"
     )
     lines = [
         f"- machine: `{d['machine']}`, {d['platform']}, {d['cpu']}, {d['cores']} cores",
@@ -544,7 +545,7 @@ def bench(
     if optimum_available() and REFERENCE not in labels:
         labels.append(REFERENCE)  # the optimum every length is measured against
     if not optimum_available():
-        notes.append("length ratios n/a: this build of the core has no `visibility` planner")
+        notes.append(f"length ratios n/a: {optimum_status()[1]}")
     if any(spec(p).algorithm in ("RRTstar", "InformedRRTstar") for p in labels):
         notes.append(
             "OMPL RRTstar and InformedRRTstar stop at their first solution"

@@ -94,7 +94,7 @@ def table_rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def table_markdown(rows: Sequence[Mapping[str, Any]], optimum: bool) -> str:
-    na = "" if optimum else " (n/a: this build of the core has no `visibility` planner)"
+    na = "" if optimum else f" (n/a: {runner.optimum_status()[1]})"
     lines = [
         "| map | obstacles | planner | runs | success | time mean | time median | time p95 | "
         "length mean (m) | length median (m) | length p95 (m) | optimum (m) | "

@@ -123,9 +123,13 @@ def ompl_spec(backend: str, algorithm: str) -> PlannerSpec:
 
 
 def default_planners() -> list[str]:
-    """Our planners the core has here (``visibility`` only once it exists)."""
+    """Our planners the core has here (``visibility`` only once it runs from Python)."""
     names = set(api.planner_names())
-    return [k for k, s in OURS.items() if s.algorithm in names]
+    return [
+        k
+        for k, s in OURS.items()
+        if s.algorithm in names and (k != REFERENCE or optimum_available())
+    ]
 
 
 def spec(label: str) -> PlannerSpec:
@@ -535,9 +539,32 @@ def violations(records: Iterable[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
     return [r for r in records if r.get("collision") == "collision"]
 
 
+_OPTIMUM: list[tuple[bool, str]] = []
+
+
+def optimum_status() -> tuple[bool, str]:
+    """Whether the exact reference planner can be used here, and if not why: the core must
+    have it and the Python API must read its result (arcs included). Probed once."""
+    if not _OPTIMUM:
+        if REFERENCE not in api.planner_names():
+            _OPTIMUM.append((False, f"this build of the core has no {REFERENCE!r} planner"))
+        else:
+            try:
+                # A disk on the straight line: the answer wraps it with an arc.
+                probe = api.Scenario(
+                    bounds=[0, 0, 10, 10], start=[1, 5], goal=[9, 5],
+                    obstacles=[{"type": "circle", "center": [5, 5], "radius": 1.0}],
+                )  # fmt: skip
+                api.plan(probe, planner=REFERENCE, seed=0)
+                _OPTIMUM.append((True, ""))
+            except (api.ScenarioError, api.ParameterError, RuntimeError) as e:
+                _OPTIMUM.append((False, f"{REFERENCE!r} does not run from Python here ({e})"))
+    return _OPTIMUM[0]
+
+
 def optimum_available() -> bool:
-    """Whether the core has the exact reference planner."""
-    return REFERENCE in api.planner_names()
+    """Whether the exact reference planner can be used (:func:`optimum_status`)."""
+    return optimum_status()[0]
 
 
 def describe(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
