@@ -247,6 +247,11 @@ def _seed_range(seeds: Sequence[int]) -> str:
     return ", ".join(map(str, seeds))
 
 
+def shorter_than_optimum(records: Sequence[Record], tol: float = 1e-9) -> list[Record]:
+    """Runs whose path is shorter than the exact optimum (impossible unless one is wrong)."""
+    return [r for r in records if float(r["length_ratio"]) < 1.0 - tol]
+
+
 def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
     bad = [r for r in records if r.get("collision") == "collision"]
     parts = ["# mrrt bench", "", header(records, notes), ""]
@@ -254,6 +259,13 @@ def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> st
         parts += ["## COLLISIONS (independent check)", ""]
         parts += [
             f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}" for r in bad
+        ]
+        parts.append("")
+    short = shorter_than_optimum(records)
+    if short:
+        parts += ["## SHORTER THAN THE EXACT OPTIMUM (a bug in the planner or the reference)", ""]
+        parts += [
+            f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['length_ratio']!r}" for r in short
         ]
         parts.append("")
     parts += [
@@ -773,6 +785,9 @@ def write_doc(
             for r in bad))
         if bad
         else f"All {sum(r['success'] for r in records)} paths found are free of collisions.",
+        "",
+        f"Paths shorter than the exact optimum (length/opt < 1 - 1e-9, which would be a bug): "
+        f"{len(shorter_than_optimum(records))}.",
         "",
         "## Every planner and family",
         "",
