@@ -17,13 +17,22 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 fn main() {
-    let reps: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(20);
+    let reps: u64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
     let configs: Vec<(&str, Map<String, Value>)> = vec![
         ("rrt", Map::new()),
-        ("mrrt", json!({"preset": "paper"}).as_object().unwrap().clone()),
+        (
+            "mrrt",
+            json!({"preset": "paper"}).as_object().unwrap().clone(),
+        ),
         ("mrrt", Map::new()),
     ];
-    println!("{:<6} {:<12} {:>8} {:>10} {:>10} {:>10} {:>8} {:>7}", "map", "planner", "ok", "t_med_ms", "search_ms", "post_ms", "len_med", "curv_ok");
+    println!(
+        "{:<6} {:<12} {:>8} {:>10} {:>10} {:>10} {:>8} {:>7}",
+        "map", "planner", "ok", "t_med_ms", "search_ms", "post_ms", "len_med", "curv_ok"
+    );
     for i in 0..5 {
         let map = PaperMap::series(i);
         for (name, params) in &configs {
@@ -41,10 +50,24 @@ fn main() {
                     cok += r.curvature_ok as u32;
                 }
             }
-            let label = format!("{name}{}", if params.contains_key("preset") { "-paper" } else { "" });
+            let label = format!(
+                "{name}{}",
+                if params.contains_key("preset") {
+                    "-paper"
+                } else {
+                    ""
+                }
+            );
             println!(
                 "{:<6} {:<12} {:>8} {:>10.3} {:>10.3} {:>10.3} {:>8.2} {:>7}",
-                map.obstacles, label, ok, median(&mut t), median(&mut ts), median(&mut tp), median(&mut len), cok
+                map.obstacles,
+                label,
+                ok,
+                median(&mut t),
+                median(&mut ts),
+                median(&mut tp),
+                median(&mut len),
+                cok
             );
         }
     }

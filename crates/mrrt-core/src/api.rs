@@ -5,10 +5,16 @@
 use crate::geometry::{Point, Real};
 use crate::params::{ParamSpec, ParameterError};
 use crate::path::{polyline_length, Piece};
-use crate::planners::{Density, Mrrt, MrrtConfig, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, RrtStar, RrtStarConfig, SearchOutcome, Status};
-use crate::postprocess::{self, CornerReport, PostConfig, RepairReport, SmoothMode, SmoothOptions, Smoothed};
+use crate::planners::{
+    Density, Mrrt, MrrtConfig, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, RrtStar,
+    RrtStarConfig, SearchOutcome, Status,
+};
+use crate::postprocess::{
+    self, CornerReport, PostConfig, RepairReport, SmoothMode, SmoothOptions, Smoothed,
+};
+use crate::reference::{Visibility, VisibilityConfig};
 use crate::sampling::Rng;
-use crate::world::{CollisionChecker, Counting, World};
+use crate::world::{CollisionChecker, Counting, DiskWorld, World};
 use serde::{Serialize, Serializer};
 use serde_json::{Map, Value};
 use std::time::Instant;
@@ -18,11 +24,24 @@ pub const RESULT_FORMAT: &str = "mrrt-result/1";
 
 /// The planners, by the names tools use.
 pub fn planner_names() -> Vec<&'static str> {
-    vec!["rrt", "mrrt", "rrt_connect", "rrt_star", "informed_rrt_star"]
+    vec![
+        "rrt",
+        "mrrt",
+        "rrt_connect",
+        "rrt_star",
+        "informed_rrt_star",
+        "visibility",
+    ]
 }
 
 fn unknown_planner(name: &str) -> ParameterError {
-    ParameterError::new("planner", format!("unknown planner {name:?}; known: {}", planner_names().join(", ")))
+    ParameterError::new(
+        "planner",
+        format!(
+            "unknown planner {name:?}; known: {}",
+            planner_names().join(", ")
+        ),
+    )
 }
 
 /// A planner's configuration: the search and the post-processing.
@@ -36,6 +55,8 @@ pub enum PlannerConfig {
     RrtConnect(RrtConnectConfig),
     /// RRT* (informed when its `informed` is set).
     RrtStar(RrtStarConfig),
+    /// The exact shortest path over the tangent visibility graph ([`crate::reference`]).
+    Visibility(VisibilityConfig),
 }
 
 impl PlannerConfig {
@@ -45,6 +66,7 @@ impl PlannerConfig {
             PlannerConfig::Mrrt(c) => c.set(k, v),
             PlannerConfig::RrtConnect(c) => c.set(k, v),
             PlannerConfig::RrtStar(c) => c.set(k, v),
+            PlannerConfig::Visibility(c) => c.set(k, v),
         }
     }
     fn to_json(&self) -> Value {
@@ -53,39 +75,85 @@ impl PlannerConfig {
             PlannerConfig::Mrrt(c) => c.to_json(),
             PlannerConfig::RrtConnect(c) => c.to_json(),
             PlannerConfig::RrtStar(c) => c.to_json(),
+            PlannerConfig::Visibility(c) => c.to_json(),
         }
     }
 }
 
 fn rrt_star_default(planner: &str) -> RrtStarConfig {
-    RrtStarConfig { informed: planner == "informed_rrt_star", ..RrtStarConfig::default() }
+    RrtStarConfig {
+        informed: planner == "informed_rrt_star",
+        ..RrtStarConfig::default()
+    }
 }
 
 fn default_post(planner: &str, preset: &str) -> PostConfig {
     match (planner, preset) {
         // The §2 baseline returns its tree path as it is (its post-processed variant is a
         // parameter change away: prune=true tighten=true smoothing=optimal repair=true).
-        ("rrt", _) => PostConfig { prune: false, tighten: false, smoothing: SmoothMode::None, repair: false, ..PostConfig::default() },
+        ("rrt", _) => PostConfig {
+            prune: false,
+            tighten: false,
+            smoothing: SmoothMode::None,
+            repair: false,
+            clearance: 0.0,
+            ..PostConfig::default()
+        },
         // The paper's pipeline: greedy deletion and minimum-angle-priority smoothing only.
-        ("mrrt", "paper") => PostConfig { prune: true, tighten: false, smoothing: SmoothMode::Paper, repair: false, ..PostConfig::default() },
+        ("mrrt", "paper") => PostConfig {
+            prune: true,
+            tighten: false,
+            smoothing: SmoothMode::Paper,
+            repair: false,
+            clearance: 0.0,
+            ..PostConfig::default()
+        },
+        // The exact path is final: no post-processing (R_min still decides curvature_ok).
+        ("visibility", _) => PostConfig {
+            prune: false,
+            tighten: false,
+            smoothing: SmoothMode::None,
+            repair: false,
+            ..PostConfig::default()
+        },
         _ => PostConfig::default(),
     }
 }
 
 /// Resolve `params` (name → JSON value) for `planner`: a `preset` first (M-RRT: `default` or
 /// `paper`), then every other entry, each checked against its declaration.
-pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerConfig, PostConfig), ParameterError> {
+pub fn resolve(
+    planner: &str,
+    params: &Map<String, Value>,
+) -> Result<(PlannerConfig, PostConfig), ParameterError> {
     let preset = match params.get("preset") {
         None => "default".to_string(),
         Some(Value::String(s)) => s.clone(),
-        Some(v) => return Err(ParameterError::new("preset", format!("expected a preset name, got {v}"))),
+        Some(v) => {
+            return Err(ParameterError::new(
+                "preset",
+                format!("expected a preset name, got {v}"),
+            ))
+        }
     };
     let mut post = default_post(planner, &preset);
     let mut cfg = match planner {
         "rrt" if preset == "default" => PlannerConfig::Rrt(RrtConfig::default()),
-        "rrt_connect" if preset == "default" => PlannerConfig::RrtConnect(RrtConnectConfig::default()),
-        "rrt_star" | "informed_rrt_star" if preset == "default" => PlannerConfig::RrtStar(rrt_star_default(planner)),
-        "rrt" | "rrt_connect" | "rrt_star" | "informed_rrt_star" => return Err(ParameterError::new("preset", format!("{planner} has no presets"))),
+        "rrt_connect" if preset == "default" => {
+            PlannerConfig::RrtConnect(RrtConnectConfig::default())
+        }
+        "rrt_star" | "informed_rrt_star" if preset == "default" => {
+            PlannerConfig::RrtStar(rrt_star_default(planner))
+        }
+        "visibility" if preset == "default" => {
+            PlannerConfig::Visibility(VisibilityConfig::default())
+        }
+        "rrt" | "rrt_connect" | "rrt_star" | "informed_rrt_star" | "visibility" => {
+            return Err(ParameterError::new(
+                "preset",
+                format!("{planner} has no presets"),
+            ))
+        }
         "mrrt" => PlannerConfig::Mrrt(MrrtConfig::preset(&preset)?),
         other => return Err(unknown_planner(other)),
     };
@@ -96,10 +164,26 @@ pub fn resolve(planner: &str, params: &Map<String, Value>) -> Result<(PlannerCon
         match cfg.set(k, v) {
             Ok(()) => {}
             Err(e) if e.message.starts_with("unknown parameter") => {
-                post.set(k, v).map_err(|pe| {
+                let post_applies = planner != "visibility" || k == "min_turn_radius";
+                let set = if post_applies {
+                    post.set(k, v)
+                } else {
+                    Err(ParameterError::new(k.as_str(), "unknown parameter"))
+                };
+                set.map_err(|pe| {
                     if pe.message.starts_with("unknown parameter") {
-                        let names: Vec<&str> = param_specs(planner).unwrap_or_default().iter().map(|s| s.name).collect();
-                        ParameterError::new(k.as_str(), format!("unknown parameter for {planner}; known: {}", names.join(", ")))
+                        let names: Vec<&str> = param_specs(planner)
+                            .unwrap_or_default()
+                            .iter()
+                            .map(|s| s.name)
+                            .collect();
+                        ParameterError::new(
+                            k.as_str(),
+                            format!(
+                                "unknown parameter for {planner}; known: {}",
+                                names.join(", ")
+                            ),
+                        )
                     } else {
                         pe
                     }
@@ -116,6 +200,7 @@ pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
     let mut specs = match planner {
         "rrt" => RrtConfig::specs(),
         "rrt_connect" => RrtConnectConfig::specs(),
+        "visibility" => VisibilityConfig::specs(),
         "rrt_star" | "informed_rrt_star" => {
             let d = rrt_star_default(planner).to_json();
             RrtStarConfig::specs()
@@ -142,7 +227,10 @@ pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
         other => return Err(unknown_planner(other)),
     };
     let post = default_post(planner, "default").to_json();
-    for mut s in PostConfig::specs() {
+    for mut s in PostConfig::specs()
+        .into_iter()
+        .filter(|s| planner != "visibility" || s.name == "min_turn_radius")
+    {
         s.default = post[s.name].clone();
         specs.push(s);
     }
@@ -198,11 +286,18 @@ impl TreeRecord {
     /// The start tree, followed by the goal tree of a bidirectional search (its root's parent
     /// is -1 too, and its other parents are offset by the start tree's size).
     fn from_trees(start: &crate::planners::Tree, goal: Option<&crate::planners::Tree>) -> Self {
-        let mut rec = TreeRecord { points: start.points().to_vec(), parents: start.parent_indices() };
+        let mut rec = TreeRecord {
+            points: start.points().to_vec(),
+            parents: start.parent_indices(),
+        };
         if let Some(g) = goal {
             let off = rec.points.len() as i64;
             rec.points.extend_from_slice(g.points());
-            rec.parents.extend(g.parent_indices().into_iter().map(|p| if p < 0 { p } else { p + off }));
+            rec.parents.extend(
+                g.parent_indices()
+                    .into_iter()
+                    .map(|p| if p < 0 { p } else { p + off }),
+            );
         }
         rec
     }
@@ -269,33 +364,93 @@ impl PlanResult {
 }
 
 /// Plan from the scenario's start to its goal.
-pub fn plan(world: &World, planner: &str, seed: u64, params: &Map<String, Value>) -> Result<PlanResult, ParameterError> {
+pub fn plan(
+    world: &World,
+    planner: &str,
+    seed: u64,
+    params: &Map<String, Value>,
+) -> Result<PlanResult, ParameterError> {
     let s = world.scenario();
     plan_between(world, s.start, s.goal, planner, seed, params)
 }
 
 /// Plan between any two states of the world (replanning starts anywhere).
-pub fn plan_between(world: &World, start: Point, goal: Point, planner: &str, seed: u64, params: &Map<String, Value>) -> Result<PlanResult, ParameterError> {
+pub fn plan_between(
+    world: &World,
+    start: Point,
+    goal: Point,
+    planner: &str,
+    seed: u64,
+    params: &Map<String, Value>,
+) -> Result<PlanResult, ParameterError> {
     let (cfg, post) = resolve(planner, params)?;
     Ok(run(world, start, goal, planner, seed, &cfg, &post))
 }
 
 /// Run a resolved configuration.
-pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, cfg: &PlannerConfig, post: &PostConfig) -> PlanResult {
+pub fn run(
+    world: &World,
+    start: Point,
+    goal: Point,
+    planner: &str,
+    seed: u64,
+    cfg: &PlannerConfig,
+    post: &PostConfig,
+) -> PlanResult {
+    if let PlannerConfig::Visibility(c) = cfg {
+        return run_visibility(world, start, goal, planner, seed, c, post);
+    }
     let t0 = Instant::now();
-    let checker = Counting::new(world.checker());
-    let mut rng = Rng::new(seed);
-    let search: SearchOutcome = match cfg {
-        PlannerConfig::Rrt(c) => Rrt::new(c.clone()).solve(&checker, start, goal, &mut rng),
-        PlannerConfig::Mrrt(c) => {
-            let density = Density { rho: world.coverage_density(), static_area: world.static_area() };
-            Mrrt { config: c.clone(), density: Some(density) }.solve(&checker, start, goal, &mut rng)
+    let r_min = if post.min_turn_radius > 0.0 {
+        post.min_turn_radius
+    } else {
+        world.scenario().min_turn_radius()
+    };
+    // The polyline is planned `clearance · R_min` away from the obstacles (never more than the
+    // start and goal allow), so that the smoother has room to turn; the curves may use it.
+    let margin = (post.clearance * r_min)
+        .min(0.999 * world.checker().clearance(start))
+        .min(0.999 * world.checker().clearance(goal));
+    let margin_world = (margin > 0.0).then(|| world.with_margin(margin));
+    let search_in = |checker: &Counting<&DiskWorld>| -> SearchOutcome {
+        let mut rng = Rng::new(seed);
+        match cfg {
+            PlannerConfig::Rrt(c) => Rrt::new(c.clone()).solve(checker, start, goal, &mut rng),
+            PlannerConfig::Mrrt(c) => {
+                let density = Density {
+                    rho: world.coverage_density(),
+                    static_area: world.static_area(),
+                };
+                Mrrt {
+                    config: c.clone(),
+                    density: Some(density),
+                }
+                .solve(checker, start, goal, &mut rng)
+            }
+            PlannerConfig::RrtConnect(c) => {
+                RrtConnect::new(c.clone()).solve(checker, start, goal, &mut rng)
+            }
+            PlannerConfig::RrtStar(c) => {
+                RrtStar::new(c.clone()).solve(checker, start, goal, &mut rng)
+            }
+            PlannerConfig::Visibility(_) => unreachable!("run_visibility answers it"),
         }
-        PlannerConfig::RrtConnect(c) => RrtConnect::new(c.clone()).solve(&checker, start, goal, &mut rng),
-        PlannerConfig::RrtStar(c) => RrtStar::new(c.clone()).solve(&checker, start, goal, &mut rng),
+    };
+    let checker = Counting::new(world.checker());
+    let (search, plan_checker) = match &margin_world {
+        Some(mw) => {
+            let with_margin = Counting::new(&**mw);
+            let found = search_in(&with_margin);
+            if found.status == Status::Exact {
+                (found, Some(with_margin))
+            } else {
+                // No path keeps the margin (a gap narrower than it): plan without.
+                (search_in(&checker), None)
+            }
+        }
+        None => (search_in(&checker), None),
     };
     let t_search = t0.elapsed().as_secs_f64();
-    let r_min = if post.min_turn_radius > 0.0 { post.min_turn_radius } else { world.scenario().min_turn_radius() };
     let mut params = cfg.to_json();
     if let (Value::Object(m), Value::Object(p)) = (&mut params, post.to_json()) {
         m.extend(p);
@@ -317,7 +472,10 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
         curvature_ok: false,
         corners: Vec::new(),
         repair: RepairReport::default(),
-        timing: Timing { search: t_search, ..Timing::default() },
+        timing: Timing {
+            search: t_search,
+            ..Timing::default()
+        },
         stats: Stats {
             iterations: search.iterations,
             tree_nodes: search.tree.len() + search.goal_tree.as_ref().map_or(0, |t| t.len()),
@@ -331,7 +489,10 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
     };
     if search.status == Status::Exact {
         let t1 = Instant::now();
-        let pruned = simplify(&checker, &search.path, post);
+        let pruned = match &plan_checker {
+            Some(mc) => simplify(mc, &search.path, post),
+            None => simplify(&checker, &search.path, post),
+        };
         let t2 = Instant::now();
         let (polyline, smoothed, repair) = smooth_stage(&checker, &pruned, post, r_min);
         let t3 = Instant::now();
@@ -345,13 +506,83 @@ pub fn run(world: &World, start: Point, goal: Point, planner: &str, seed: u64, c
         result.timing.prune = (t2 - t1).as_secs_f64();
         result.timing.smooth = (t3 - t2).as_secs_f64();
     }
-    result.stats.collision_checks = checker.count();
+    result.stats.collision_checks =
+        checker.count() + plan_checker.as_ref().map_or(0, |c| c.count());
     result.timing.total = t0.elapsed().as_secs_f64();
     result
 }
 
+/// The exact planner's record: its lines and arcs as the pieces, the tangent polyline (start,
+/// tangent points, goal) as raw and pruned path, no tree and no post-processing.
+fn run_visibility(
+    world: &World,
+    start: Point,
+    goal: Point,
+    planner: &str,
+    seed: u64,
+    cfg: &VisibilityConfig,
+    post: &PostConfig,
+) -> PlanResult {
+    let t0 = Instant::now();
+    let exact = Visibility::new(cfg.clone()).solve(world.checker(), start, goal);
+    let r_min = if post.min_turn_radius > 0.0 {
+        post.min_turn_radius
+    } else {
+        world.scenario().min_turn_radius()
+    };
+    let mut params = cfg.to_json();
+    if let Value::Object(m) = &mut params {
+        m.insert(
+            "min_turn_radius".into(),
+            post.to_json()["min_turn_radius"].clone(),
+        );
+    }
+    let max_curvature = if exact.ok() {
+        exact.max_curvature()
+    } else {
+        Real::INFINITY
+    };
+    PlanResult {
+        format: RESULT_FORMAT,
+        planner: planner.to_string(),
+        seed,
+        status: exact.status,
+        params,
+        start,
+        goal,
+        raw_path: exact.polyline.clone(),
+        pruned_path: exact.polyline,
+        pieces: exact.pieces,
+        length: exact.length,
+        max_curvature,
+        min_turn_radius: r_min,
+        curvature_ok: exact.status == Status::Exact && max_curvature <= 1.0 / r_min,
+        corners: Vec::new(),
+        repair: RepairReport::default(),
+        timing: Timing {
+            search: exact.seconds,
+            total: t0.elapsed().as_secs_f64(),
+            ..Timing::default()
+        },
+        stats: Stats {
+            iterations: exact.stats.expanded,
+            tree_nodes: 0,
+            rounds: exact.stats.passes,
+            round_widths: Vec::new(),
+            collision_checks: exact.stats.segment_checks,
+        },
+        tree: TreeRecord::default(),
+        areas: Vec::new(),
+        rho: world.coverage_density(),
+    }
+}
+
 /// Greedy deletion then tightening, as `post` asks.
-fn simplify<C: CollisionChecker + ?Sized>(checker: &C, raw: &[Point], post: &PostConfig) -> Vec<Point> {
+fn simplify<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    raw: &[Point],
+    post: &PostConfig,
+) -> Vec<Point> {
     let mut p = raw.to_vec();
     if post.prune {
         p = postprocess::prune(checker, &p).0;
@@ -362,12 +593,24 @@ fn simplify<C: CollisionChecker + ?Sized>(checker: &C, raw: &[Point], post: &Pos
     p
 }
 
-fn smooth_stage<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point], post: &PostConfig, r_min: Real) -> (Vec<Point>, Smoothed, RepairReport) {
-    let opts = SmoothOptions { min_turn_radius: r_min, mode: post.smoothing };
+fn smooth_stage<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    path: &[Point],
+    post: &PostConfig,
+    r_min: Real,
+) -> (Vec<Point>, Smoothed, RepairReport) {
+    let opts = SmoothOptions {
+        min_turn_radius: r_min,
+        mode: post.smoothing,
+    };
     if post.repair && post.smoothing != SmoothMode::None {
         postprocess::smooth_with_repair(checker, path, &opts)
     } else {
-        (path.to_vec(), postprocess::smooth(checker, path, &opts), RepairReport::default())
+        (
+            path.to_vec(),
+            postprocess::smooth(checker, path, &opts),
+            RepairReport::default(),
+        )
     }
 }
 
@@ -406,15 +649,30 @@ pub struct SmoothOutput {
 
 /// Smooth any free polyline in `world`. `params` may hold `smoothing`, `repair` and
 /// `min_turn_radius` (the post-processing parameters; `prune`/`tighten` apply first when set).
-pub fn smooth_path(world: &World, path: &[Point], params: &Map<String, Value>) -> Result<SmoothOutput, ParameterError> {
-    let mut post = PostConfig { prune: false, tighten: false, ..PostConfig::default() };
+pub fn smooth_path(
+    world: &World,
+    path: &[Point],
+    params: &Map<String, Value>,
+) -> Result<SmoothOutput, ParameterError> {
+    let mut post = PostConfig {
+        prune: false,
+        tighten: false,
+        ..PostConfig::default()
+    };
     for (k, v) in params {
         post.set(k, v)?;
     }
     if path.len() < 2 || path.iter().any(|p| !p.is_finite()) {
-        return Err(ParameterError::new("path", "needs at least two points, all finite"));
+        return Err(ParameterError::new(
+            "path",
+            "needs at least two points, all finite",
+        ));
     }
-    let r_min = if post.min_turn_radius > 0.0 { post.min_turn_radius } else { world.scenario().min_turn_radius() };
+    let r_min = if post.min_turn_radius > 0.0 {
+        post.min_turn_radius
+    } else {
+        world.scenario().min_turn_radius()
+    };
     let simplified = simplify(world.checker(), path, &post);
     let (polyline, s, repair) = smooth_stage(world.checker(), &simplified, &post, r_min);
     Ok(SmoothOutput {
@@ -469,7 +727,12 @@ pub fn world_info(world: &World) -> WorldInfo {
             .inflated_disks()
             .iter()
             .zip(world.origins())
-            .map(|(d, &(kind, index))| DiskInfo { center: d.center, radius: d.radius, kind, index })
+            .map(|(d, &(kind, index))| DiskInfo {
+                center: d.center,
+                radius: d.radius,
+                kind,
+                index,
+            })
             .collect(),
     }
 }

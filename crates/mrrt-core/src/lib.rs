@@ -13,8 +13,9 @@ pub mod params;
 pub mod path;
 pub mod planners;
 pub mod postprocess;
-pub mod scenarios;
+pub mod reference;
 pub mod sampling;
+pub mod scenarios;
 pub mod world;
 
 pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};

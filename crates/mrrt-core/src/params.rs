@@ -19,7 +19,10 @@ pub struct ParameterError {
 impl ParameterError {
     /// An error about parameter `name`.
     pub fn new(name: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { name: name.into(), message: message.into() }
+        Self {
+            name: name.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -77,7 +80,11 @@ impl ParamValue for u64 {
     const KIND: &'static str = "int";
     fn from_json(v: &Value) -> Option<Self> {
         match v {
-            Value::Number(n) => n.as_u64().or_else(|| n.as_f64().filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f < 1.8e19).map(|f| f as u64)),
+            Value::Number(n) => n.as_u64().or_else(|| {
+                n.as_f64()
+                    .filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f < 1.8e19)
+                    .map(|f| f as u64)
+            }),
             Value::String(s) => s.trim().parse().ok(),
             _ => None,
         }
@@ -192,13 +199,32 @@ pub(crate) fn finite_or_none(x: Real) -> Option<Real> {
     x.is_finite().then_some(x)
 }
 
-pub(crate) fn check_range(name: &str, v: Option<Real>, min: Real, max: Real) -> Result<(), ParameterError> {
+pub(crate) fn check_range(
+    name: &str,
+    v: Option<Real>,
+    min: Real,
+    max: Real,
+) -> Result<(), ParameterError> {
     match v {
-        Some(x) if !x.is_finite() => Err(ParameterError::new(name, format!("must be a finite number, got {x}"))),
+        Some(x) if !x.is_finite() => Err(ParameterError::new(
+            name,
+            format!("must be a finite number, got {x}"),
+        )),
         Some(x) if x < min || x > max => {
-            let lo = if min.is_finite() { format!("{min}") } else { "-inf".into() };
-            let hi = if max.is_finite() { format!("{max}") } else { "inf".into() };
-            Err(ParameterError::new(name, format!("must be in [{lo}, {hi}], got {x}")))
+            let lo = if min.is_finite() {
+                format!("{min}")
+            } else {
+                "-inf".into()
+            };
+            let hi = if max.is_finite() {
+                format!("{max}")
+            } else {
+                "inf".into()
+            };
+            Err(ParameterError::new(
+                name,
+                format!("must be in [{lo}, {hi}], got {x}"),
+            ))
         }
         _ => Ok(()),
     }

@@ -3,7 +3,10 @@
 
 use crate::geometry::{Point, Real};
 use crate::sampling::Rng;
-use crate::world::{NodeSet, ObstacleSpec, RobotSpec, Scenario, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT};
+use crate::world::{
+    NodeSet, ObstacleSpec, RobotSpec, Scenario, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS,
+    SCENARIO_FORMAT,
+};
 
 /// Start of the paper scenarios, metres.
 pub const PAPER_START: Point = Point::new(5.0, 5.0);
@@ -27,13 +30,28 @@ pub struct PaperMap {
 
 impl PaperMap {
     /// The low-density map of Figs 15–16: 20 obstacles of radius 1.5–4 m.
-    pub const LOW_DENSITY: PaperMap = PaperMap { obstacles: 20, radius: (1.5, 4.0), static_nodes: 120, mobile_nodes: 4, side: 100.0 };
+    pub const LOW_DENSITY: PaperMap = PaperMap {
+        obstacles: 20,
+        radius: (1.5, 4.0),
+        static_nodes: 120,
+        mobile_nodes: 4,
+        side: 100.0,
+    };
     /// The 100-obstacle map of Figs 17–18: radius 1–3 m.
-    pub const HUNDRED: PaperMap = PaperMap { obstacles: 100, radius: (1.0, 3.0), static_nodes: 120, mobile_nodes: 4, side: 100.0 };
+    pub const HUNDRED: PaperMap = PaperMap {
+        obstacles: 100,
+        radius: (1.0, 3.0),
+        static_nodes: 120,
+        mobile_nodes: 4,
+        side: 100.0,
+    };
 
     /// The five maps of Figs 19–20: 20, 40, 60, 80 and 100 obstacles of radius 1–3 m.
     pub fn series(i: usize) -> PaperMap {
-        PaperMap { obstacles: 20 * (i + 1), ..Self::HUNDRED }
+        PaperMap {
+            obstacles: 20 * (i + 1),
+            ..Self::HUNDRED
+        }
     }
 
     /// Draw the map with `seed`. Obstacles and nodes are uniform in the workspace, redrawn
@@ -51,7 +69,10 @@ impl PaperMap {
             let r = rng.range(self.radius.0, self.radius.1);
             let c = Point::new(rng.range(0.0, s), rng.range(0.0, s));
             if clear(c, r) {
-                obstacles.push(ObstacleSpec::Circle { center: c, radius: r });
+                obstacles.push(ObstacleSpec::Circle {
+                    center: c,
+                    radius: r,
+                });
             }
         }
         let mut nodes = |n: usize, r: Real| {
@@ -70,10 +91,21 @@ impl PaperMap {
             format: SCENARIO_FORMAT.to_string(),
             name: Some(format!("paper-{}obs-seed{seed}", self.obstacles)),
             bounds: [0.0, 0.0, s, s],
-            robot: Some(RobotSpec { radius: rr, speed: Some(1.0), max_angular_speed: None, min_turn_radius: None }),
+            robot: Some(RobotSpec {
+                radius: rr,
+                speed: Some(1.0),
+                max_angular_speed: None,
+                min_turn_radius: None,
+            }),
             obstacles,
-            static_nodes: Some(NodeSet { radius: Some(DEFAULT_STATIC_RADIUS), positions: statics }),
-            mobile_nodes: Some(NodeSet { radius: Some(DEFAULT_MOBILE_RADIUS), positions: mobiles }),
+            static_nodes: Some(NodeSet {
+                radius: Some(DEFAULT_STATIC_RADIUS),
+                positions: statics,
+            }),
+            mobile_nodes: Some(NodeSet {
+                radius: Some(DEFAULT_MOBILE_RADIUS),
+                positions: mobiles,
+            }),
             start,
             goal,
         }
@@ -96,7 +128,12 @@ pub enum HardMap {
 
 impl HardMap {
     /// The families as the benchmark runs them.
-    pub const ALL: [HardMap; 4] = [HardMap::Walls, HardMap::Dense(200), HardMap::Dense(400), HardMap::Trap];
+    pub const ALL: [HardMap; 4] = [
+        HardMap::Walls,
+        HardMap::Dense(200),
+        HardMap::Dense(400),
+        HardMap::Trap,
+    ];
 
     /// Short name (`walls`, `dense200`, `trap`).
     pub fn name(&self) -> String {
@@ -113,7 +150,12 @@ impl HardMap {
         let (start, goal) = (Point::new(10.0, 50.0), Point::new(90.0, 50.0));
         let rr = DEFAULT_MOBILE_RADIUS;
         let mut obstacles: Vec<ObstacleSpec> = Vec::new();
-        let mut circle = |c: Point, r: Real| obstacles.push(ObstacleSpec::Circle { center: c, radius: r });
+        let mut circle = |c: Point, r: Real| {
+            obstacles.push(ObstacleSpec::Circle {
+                center: c,
+                radius: r,
+            })
+        };
         match self {
             HardMap::Walls => {
                 for (x, gap_at) in [(35.0, rng.range(78.0, 92.0)), (65.0, rng.range(8.0, 22.0))] {
@@ -170,10 +212,21 @@ impl HardMap {
             format: SCENARIO_FORMAT.to_string(),
             name: Some(format!("{}-seed{seed}", self.name())),
             bounds: [0.0, 0.0, 100.0, 100.0],
-            robot: Some(RobotSpec { radius: rr, speed: Some(1.0), max_angular_speed: None, min_turn_radius: None }),
+            robot: Some(RobotSpec {
+                radius: rr,
+                speed: Some(1.0),
+                max_angular_speed: None,
+                min_turn_radius: None,
+            }),
             obstacles,
-            static_nodes: Some(NodeSet { radius: Some(DEFAULT_STATIC_RADIUS), positions: statics }),
-            mobile_nodes: Some(NodeSet { radius: Some(DEFAULT_MOBILE_RADIUS), positions: mobiles }),
+            static_nodes: Some(NodeSet {
+                radius: Some(DEFAULT_STATIC_RADIUS),
+                positions: statics,
+            }),
+            mobile_nodes: Some(NodeSet {
+                radius: Some(DEFAULT_MOBILE_RADIUS),
+                positions: mobiles,
+            }),
             start,
             goal,
         }
@@ -209,7 +262,10 @@ mod tests {
             "static_nodes": {"positions": [[5, 5]]}, "mobile_nodes": {"positions": [[2, 8]]}}"#;
         let w = World::new(Scenario::from_json_str(text).unwrap()).unwrap();
         let r: Vec<f64> = w.inflated_disks().iter().map(|d| d.radius).collect();
-        assert!((r[0] - 0.3).abs() < 1e-12 && (r[1] - 0.4).abs() < 1e-12, "{r:?}");
+        assert!(
+            (r[0] - 0.3).abs() < 1e-12 && (r[1] - 0.4).abs() < 1e-12,
+            "{r:?}"
+        );
     }
 
     #[test]
@@ -221,7 +277,11 @@ mod tests {
                 assert_eq!(s, m.generate(seed));
                 let w = World::new(s.clone()).expect("a generated map is valid");
                 if m != HardMap::Dense(200) {
-                    assert!(!w.checker().segment_free(s.start, s.goal), "{} seed {seed}", m.name());
+                    assert!(
+                        !w.checker().segment_free(s.start, s.goal),
+                        "{} seed {seed}",
+                        m.name()
+                    );
                 }
             }
         }

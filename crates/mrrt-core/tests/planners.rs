@@ -33,7 +33,11 @@ const TOL: Real = 1e-9;
 fn point_ok(s: &Scenario, disks: &[(Point, Real)], p: Point) -> bool {
     let rr = s.robot_radius();
     let [x0, y0, x1, y1] = s.bounds;
-    p.x >= x0 + rr - TOL && p.x <= x1 - rr + TOL && p.y >= y0 + rr - TOL && p.y <= y1 - rr + TOL && disks.iter().all(|&(c, r)| p.dist(c) >= r - TOL)
+    p.x >= x0 + rr - TOL
+        && p.x <= x1 - rr + TOL
+        && p.y >= y0 + rr - TOL
+        && p.y <= y1 - rr + TOL
+        && disks.iter().all(|&(c, r)| p.dist(c) >= r - TOL)
 }
 
 fn polyline_ok(s: &Scenario, disks: &[(Point, Real)], path: &[Point]) -> Result<(), String> {
@@ -49,7 +53,13 @@ fn polyline_ok(s: &Scenario, disks: &[(Point, Real)], path: &[Point]) -> Result<
     Ok(())
 }
 
-fn pieces_ok(s: &Scenario, disks: &[(Point, Real)], pieces: &[Piece], r_min: Real, curvature_ok: bool) -> Result<(), String> {
+fn pieces_ok(
+    s: &Scenario,
+    disks: &[(Point, Real)],
+    pieces: &[Piece],
+    r_min: Real,
+    curvature_ok: bool,
+) -> Result<(), String> {
     for (i, p) in pieces.iter().enumerate() {
         let n = ((p.length() / 0.005).ceil() as usize).clamp(16, 20_000);
         for k in 0..=n {
@@ -63,7 +73,10 @@ fn pieces_ok(s: &Scenario, disks: &[(Point, Real)], pieces: &[Piece], r_min: Rea
                 for k in 0..=200 {
                     let kappa = b.curvature(k as Real / 200.0).abs();
                     if kappa > (1.0 + 1e-9) / r_min {
-                        return Err(format!("piece {i}: curvature {kappa} > 1/R_min = {}", 1.0 / r_min));
+                        return Err(format!(
+                            "piece {i}: curvature {kappa} > 1/R_min = {}",
+                            1.0 / r_min
+                        ));
                     }
                 }
             }
@@ -110,33 +123,55 @@ fn check_result(s: &Scenario, r: &PlanResult) -> Result<(), String> {
     }
     let exact: Real = r.pieces.iter().map(Piece::length).sum();
     if (exact - r.length).abs() > 1e-9 * exact.max(1.0) {
-        return Err(format!("reported length {} but pieces sum to {exact}", r.length));
+        return Err(format!(
+            "reported length {} but pieces sum to {exact}",
+            r.length
+        ));
     }
     if !r.repair.needed && r.length > lp + 1e-9 {
-        return Err(format!("smoothing lengthened the path: {lp} -> {}", r.length));
+        return Err(format!(
+            "smoothing lengthened the path: {lp} -> {}",
+            r.length
+        ));
     }
     Ok(())
 }
 
 fn world_strategy() -> impl Strategy<Value = Scenario> {
     let disk = (0.0..60.0f64, 0.0..40.0f64, 0.3..4.0f64);
-    (prop::collection::vec(disk, 0..40), 0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64, 0.0..0.4f64).prop_filter_map(
-        "start or goal blocked",
-        |(disks, sx, sy, gx, gy, rr)| {
+    (
+        prop::collection::vec(disk, 0..40),
+        0.0..1.0f64,
+        0.0..1.0f64,
+        0.0..1.0f64,
+        0.0..1.0f64,
+        0.0..0.4f64,
+    )
+        .prop_filter_map("start or goal blocked", |(disks, sx, sy, gx, gy, rr)| {
             let s = Scenario {
                 format: SCENARIO_FORMAT.into(),
                 name: None,
                 bounds: [0.0, 0.0, 60.0, 40.0],
-                robot: Some(mrrt_core::world::RobotSpec { radius: rr, speed: None, max_angular_speed: None, min_turn_radius: None }),
-                obstacles: disks.into_iter().map(|(x, y, r)| ObstacleSpec::Circle { center: Point::new(x, y), radius: r }).collect(),
+                robot: Some(mrrt_core::world::RobotSpec {
+                    radius: rr,
+                    speed: None,
+                    max_angular_speed: None,
+                    min_turn_radius: None,
+                }),
+                obstacles: disks
+                    .into_iter()
+                    .map(|(x, y, r)| ObstacleSpec::Circle {
+                        center: Point::new(x, y),
+                        radius: r,
+                    })
+                    .collect(),
                 static_nodes: None,
                 mobile_nodes: None,
                 start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
                 goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
             };
             World::new(s.clone()).ok().map(|_| s)
-        },
-    )
+        })
 }
 
 fn params(v: Value) -> Map<String, Value> {
@@ -148,10 +183,25 @@ fn configs() -> Vec<(&'static str, Map<String, Value>)> {
     let mut paper = params(lim.clone());
     paper.insert("preset".into(), "paper".into());
     let mut rrt_full = params(lim.clone());
-    for (k, v) in [("prune", json!(true)), ("tighten", json!(true)), ("smoothing", json!("optimal")), ("repair", json!(true))] {
+    for (k, v) in [
+        ("prune", json!(true)),
+        ("tighten", json!(true)),
+        ("smoothing", json!("optimal")),
+        ("repair", json!(true)),
+    ] {
         rrt_full.insert(k.into(), v);
     }
-    vec![("rrt", params(lim.clone())), ("rrt", rrt_full), ("rrt_connect", params(lim.clone())), ("informed_rrt_star", params(json!({"max_iterations": 300, "step": 5.0}))), ("mrrt", params(lim)), ("mrrt", paper)]
+    vec![
+        ("rrt", params(lim.clone())),
+        ("rrt", rrt_full),
+        ("rrt_connect", params(lim.clone())),
+        (
+            "informed_rrt_star",
+            params(json!({"max_iterations": 300, "step": 5.0})),
+        ),
+        ("mrrt", params(lim)),
+        ("mrrt", paper),
+    ]
 }
 
 proptest! {
@@ -225,7 +275,10 @@ fn a_walled_off_goal_times_out_within_budget() {
     let mut obstacles = Vec::new();
     for k in 0..40 {
         let a = k as Real * std::f64::consts::TAU / 40.0;
-        obstacles.push(ObstacleSpec::Circle { center: Point::new(30.0 + 6.0 * a.cos(), 20.0 + 6.0 * a.sin()), radius: 1.0 });
+        obstacles.push(ObstacleSpec::Circle {
+            center: Point::new(30.0 + 6.0 * a.cos(), 20.0 + 6.0 * a.sin()),
+            radius: 1.0,
+        });
     }
     let s = Scenario {
         format: SCENARIO_FORMAT.into(),
@@ -239,7 +292,18 @@ fn a_walled_off_goal_times_out_within_budget() {
         goal: Point::new(30.0, 20.0),
     };
     let world = World::new(s).unwrap();
-    for name in api::planner_names() {
+    // The exact planner proves that no path exists instead of spending a budget.
+    assert_eq!(
+        api::plan(&world, "visibility", 1, &Map::new())
+            .unwrap()
+            .status
+            .as_str(),
+        "no_path"
+    );
+    for name in api::planner_names()
+        .into_iter()
+        .filter(|&n| n != "visibility")
+    {
         let r = api::plan(&world, name, 1, &params(json!({"max_iterations": 5000}))).unwrap();
         assert_eq!(r.status.as_str(), "timeout");
         assert_eq!(r.stats.iterations, 5000);

@@ -17,7 +17,11 @@ impl Aabb {
     /// The smallest box holding all `points` (`None` when empty).
     pub fn from_points(points: &[Point]) -> Option<Self> {
         let first = *points.first()?;
-        Some(points.iter().fold(Aabb::new(first, first), |b, &p| b.include(p)))
+        Some(
+            points
+                .iter()
+                .fold(Aabb::new(first, first), |b, &p| b.include(p)),
+        )
     }
     /// This box grown to hold `p`.
     pub fn include(self, p: Point) -> Self {
@@ -52,7 +56,10 @@ impl Aabb {
     }
     /// Whether the two closed boxes share a point.
     pub fn intersects(&self, o: &Aabb) -> bool {
-        self.min.x <= o.max.x && o.min.x <= self.max.x && self.min.y <= o.max.y && o.min.y <= self.max.y
+        self.min.x <= o.max.x
+            && o.min.x <= self.max.x
+            && self.min.y <= o.max.y
+            && o.min.y <= self.max.y
     }
     /// The four corners, counter-clockwise from `min`.
     pub fn corners(&self) -> [Point; 4] {

@@ -144,7 +144,10 @@ impl QuadBezier {
         let gp = |t: Real| ((k3 * t + k2) * t + k1) * t + k0;
         let mut cuts: [Real; 4] = [0.0, 1.0, 1.0, 1.0];
         let mut n = 1;
-        for r in quadratic_roots(3.0 * k3, 2.0 * k2, k1).into_iter().flatten() {
+        for r in quadratic_roots(3.0 * k3, 2.0 * k2, k1)
+            .into_iter()
+            .flatten()
+        {
             if r > 0.0 && r < 1.0 {
                 cuts[n] = r;
                 n += 1;
@@ -228,26 +231,57 @@ mod tests {
     #[test]
     fn length_matches_numerical_integration() {
         let cases = [
-            QuadBezier::new(Point::new(0.0, 0.0), Point::new(1.0, 2.0), Point::new(3.0, 0.0)),
-            QuadBezier::new(Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(1.0, 1.0)),
-            QuadBezier::new(Point::new(0.0, 0.0), Point::new(5.0, 0.001), Point::new(10.0, 0.0)),
-            QuadBezier::new(Point::new(-2.0, 1.0), Point::new(4.0, -3.0), Point::new(0.5, 7.0)),
+            QuadBezier::new(
+                Point::new(0.0, 0.0),
+                Point::new(1.0, 2.0),
+                Point::new(3.0, 0.0),
+            ),
+            QuadBezier::new(
+                Point::new(0.0, 0.0),
+                Point::new(1.0, 0.0),
+                Point::new(1.0, 1.0),
+            ),
+            QuadBezier::new(
+                Point::new(0.0, 0.0),
+                Point::new(5.0, 0.001),
+                Point::new(10.0, 0.0),
+            ),
+            QuadBezier::new(
+                Point::new(-2.0, 1.0),
+                Point::new(4.0, -3.0),
+                Point::new(0.5, 7.0),
+            ),
             // A nearly folded piece: the control point far beyond the chord.
-            QuadBezier::new(Point::new(0.0, 0.0), Point::new(10.0, 0.1), Point::new(0.0, 0.2)),
+            QuadBezier::new(
+                Point::new(0.0, 0.0),
+                Point::new(10.0, 0.1),
+                Point::new(0.0, 0.2),
+            ),
         ];
         for q in cases {
             let exact = q.length();
             let num = simpson_length(&q, 200_000);
-            assert!((exact - num).abs() < 1e-7 * num.max(1.0), "{q:?}: {exact} vs {num}");
+            assert!(
+                (exact - num).abs() < 1e-7 * num.max(1.0),
+                "{q:?}: {exact} vs {num}"
+            );
         }
     }
 
     #[test]
     fn straight_and_collinear_lengths() {
-        let q = QuadBezier::new(Point::new(0.0, 0.0), Point::new(1.0, 0.0), Point::new(2.0, 0.0));
+        let q = QuadBezier::new(
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(2.0, 0.0),
+        );
         assert!((q.length() - 2.0).abs() < 1e-12);
         // Collinear with a reversal: goes out to x = 2.5 and back to 1 (length 2.5 + 1.5 = 4).
-        let q = QuadBezier::new(Point::new(0.0, 0.0), Point::new(5.0, 0.0), Point::new(1.0, 0.0));
+        let q = QuadBezier::new(
+            Point::new(0.0, 0.0),
+            Point::new(5.0, 0.0),
+            Point::new(1.0, 0.0),
+        );
         let num = simpson_length(&q, 400_000);
         assert!((q.length() - num).abs() < 1e-6, "{} vs {num}", q.length());
         let far = q.eval(5.0 / 9.0).x;
@@ -278,12 +312,20 @@ mod tests {
 
     #[test]
     fn closest_param_matches_dense_search() {
-        let q = QuadBezier::new(Point::new(0.0, 0.0), Point::new(2.0, 4.0), Point::new(4.0, 0.0));
+        let q = QuadBezier::new(
+            Point::new(0.0, 0.0),
+            Point::new(2.0, 4.0),
+            Point::new(4.0, 0.0),
+        );
         let mut state = 12345u64;
         for _ in 0..2000 {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let x = (state >> 11) as Real / (1u64 << 53) as Real * 8.0 - 2.0;
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let y = (state >> 11) as Real / (1u64 << 53) as Real * 8.0 - 2.0;
             let p = Point::new(x, y);
             let exact = q.dist_to_point(p);
@@ -297,7 +339,11 @@ mod tests {
 
     #[test]
     fn aabb_holds_the_curve() {
-        let q = QuadBezier::new(Point::new(0.0, 0.0), Point::new(3.0, 5.0), Point::new(-1.0, 1.0));
+        let q = QuadBezier::new(
+            Point::new(0.0, 0.0),
+            Point::new(3.0, 5.0),
+            Point::new(-1.0, 1.0),
+        );
         let b = q.aabb();
         for i in 0..=1000 {
             let p = q.eval(i as Real / 1000.0);

@@ -1,12 +1,14 @@
-//! Plane geometry: points, segments, axis-aligned boxes, disks and quadratic Bézier pieces,
-//! with the exact closest-distance queries the collision layer is built on.
+//! Plane geometry: points, segments, axis-aligned boxes, disks, circular arcs and quadratic
+//! Bézier pieces, with the exact closest-distance queries the collision layer is built on.
 
 mod aabb;
+mod arc;
 mod bezier;
 mod point;
 mod segment;
 
 pub use aabb::Aabb;
+pub use arc::CircleArc;
 pub use bezier::QuadBezier;
 pub use point::Point;
 pub use segment::Segment;

@@ -61,14 +61,25 @@ impl Growth {
     }
 
     /// Steer from node `near` by at most one step toward `q_rand`; add the node if admitted.
-    fn step_toward<C: CollisionChecker + ?Sized>(&self, checker: &C, tree: &mut Tree, near: usize, q_rand: Point, admit: &impl Fn(Point) -> bool) -> Step {
+    fn step_toward<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        tree: &mut Tree,
+        near: usize,
+        q_rand: Point,
+        admit: &impl Fn(Point) -> bool,
+    ) -> Step {
         let q_near = tree.points()[near];
         // New_Configuration: at most d_step from q_near toward q_rand
         let d = q_near.dist(q_rand);
         if d == 0.0 {
             return Step::Rejected;
         }
-        let q_new = if d <= self.step { q_rand } else { q_near + (q_rand - q_near) * (self.step / d) };
+        let q_new = if d <= self.step {
+            q_rand
+        } else {
+            q_near + (q_rand - q_near) * (self.step / d)
+        };
         // Collision(q_new, tree) and Collision_Border(q_new, d_free)
         if !admit(q_new) || !checker.segment_free(q_near, q_new) {
             return Step::Rejected;
@@ -97,15 +108,24 @@ pub(crate) struct Budget {
 impl Budget {
     pub(crate) fn new(max_iterations: u64, time_limit: Real) -> Self {
         let limit = std::time::Duration::from_secs_f64(time_limit.clamp(0.0, 1e9));
-        let deadline = Instant::now().checked_add(limit).unwrap_or_else(|| Instant::now() + std::time::Duration::from_secs(1 << 30));
-        Self { max_iterations, deadline, used: 0, spent: false }
+        let deadline = Instant::now()
+            .checked_add(limit)
+            .unwrap_or_else(|| Instant::now() + std::time::Duration::from_secs(1 << 30));
+        Self {
+            max_iterations,
+            deadline,
+            used: 0,
+            spent: false,
+        }
     }
     /// Count one iteration; false when the budget is spent. The clock is read every 64.
     pub(crate) fn tick(&mut self) -> bool {
         if self.spent {
             return false;
         }
-        if self.used >= self.max_iterations || (self.used % 64 == 63 && Instant::now() >= self.deadline) {
+        if self.used >= self.max_iterations
+            || (self.used % 64 == 63 && Instant::now() >= self.deadline)
+        {
             self.spent = true;
             return false;
         }

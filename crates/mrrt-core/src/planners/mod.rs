@@ -70,12 +70,25 @@ pub struct SearchOutcome {
 
 impl SearchOutcome {
     pub(crate) fn invalid(status: Status, start: Point) -> Self {
-        Self { status, path: Vec::new(), tree: Tree::new(start), goal_tree: None, iterations: 0, rounds: 0, round_widths: Vec::new(), areas: Vec::new() }
+        Self {
+            status,
+            path: Vec::new(),
+            tree: Tree::new(start),
+            goal_tree: None,
+            iterations: 0,
+            rounds: 0,
+            round_widths: Vec::new(),
+            areas: Vec::new(),
+        }
     }
 }
 
 /// The common check every planner makes first.
-pub(crate) fn check_ends<C: crate::world::CollisionChecker + ?Sized>(checker: &C, start: Point, goal: Point) -> Option<Status> {
+pub(crate) fn check_ends<C: crate::world::CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point,
+    goal: Point,
+) -> Option<Status> {
     if !checker.point_free(start) {
         Some(Status::InvalidStart)
     } else if !checker.point_free(goal) {

@@ -74,7 +74,10 @@ impl MrrtConfig {
         match name {
             "default" => Ok(Self::default()),
             "paper" => Ok(Self::paper()),
-            other => Err(ParameterError::new("preset", format!("unknown preset {other:?}; known: default, paper"))),
+            other => Err(ParameterError::new(
+                "preset",
+                format!("unknown preset {other:?}; known: default, paper"),
+            )),
         }
     }
 }
@@ -101,11 +104,20 @@ pub struct Mrrt {
 impl Mrrt {
     /// A planner with configuration `config`.
     pub fn new(config: MrrtConfig) -> Self {
-        Self { config, density: None }
+        Self {
+            config,
+            density: None,
+        }
     }
 
     /// Search from `start` to `goal` (any free states: replanning starts anywhere).
-    pub fn solve<C: CollisionChecker + ?Sized>(&self, checker: &C, start: Point, goal: Point, rng: &mut Rng) -> SearchOutcome {
+    pub fn solve<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        start: Point,
+        goal: Point,
+        rng: &mut Rng,
+    ) -> SearchOutcome {
         if let Some(bad) = check_ends(checker, start, goal) {
             return SearchOutcome::invalid(bad, start);
         }
@@ -136,23 +148,49 @@ impl Mrrt {
             // Eq. 5: the area must be wide enough to pass the obstacle on its shorter side.
             d_free = d_free.max(obs_cross + c.cross_margin);
         }
-        let s_max = if c.s_max > 0.0 { c.s_max } else { bounds.diagonal() };
+        let s_max = if c.s_max > 0.0 {
+            c.s_max
+        } else {
+            bounds.diagonal()
+        };
 
-        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal, connect: c.connect };
+        let growth = Growth {
+            step: c.step,
+            goal_bias: c.goal_bias,
+            goal,
+            connect: c.connect,
+        };
         let mut bi = c.bidirectional.then(|| BiTrees::new(start, goal));
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let mut k = 0u32;
         // 2. While no path: search the restricted area for N iterations.
         loop {
             let whole = d_free > s_max;
-            let area = Corridor::new(start, goal, if whole { 2.0 * bounds.diagonal() } else { d_free }, bounds);
+            let area = Corridor::new(
+                start,
+                goal,
+                if whole {
+                    2.0 * bounds.diagonal()
+                } else {
+                    d_free
+                },
+                bounds,
+            );
             out.rounds += 1;
             out.round_widths.push(d_free);
             out.areas.push(area.polygon.clone());
             let mut sample = |r: &mut Rng| area.sample(r).unwrap_or(start);
             let admit = |p: Point| area.contains(p) && bounds.contains(p);
             if let Some(bi) = bi.as_mut() {
-                match bi.grow(checker, rng, c.step, &mut budget, c.iterations_per_round, &mut sample, &admit) {
+                match bi.grow(
+                    checker,
+                    rng,
+                    c.step,
+                    &mut budget,
+                    c.iterations_per_round,
+                    &mut sample,
+                    &admit,
+                ) {
                     Grown::Met(path) => {
                         out.status = Status::Exact;
                         out.path = path;
@@ -160,21 +198,29 @@ impl Mrrt {
                     Grown::BudgetSpent => {}
                     Grown::RoundOver => {}
                 }
-                if out.status == Status::Exact || budget.used >= c.max_iterations || budget.spent() {
+                if out.status == Status::Exact || budget.used >= c.max_iterations || budget.spent()
+                {
                     out.iterations = budget.used;
-                    let [ts, tg] = std::mem::replace(&mut bi.trees, [Tree::new(start), Tree::new(goal)]);
+                    let [ts, tg] =
+                        std::mem::replace(&mut bi.trees, [Tree::new(start), Tree::new(goal)]);
                     out.tree = ts;
                     out.goal_tree = Some(tg);
                     return out;
                 }
             }
-            for _ in 0..(if bi.is_some() { 0 } else { c.iterations_per_round }) {
+            for _ in 0..(if bi.is_some() {
+                0
+            } else {
+                c.iterations_per_round
+            }) {
                 if !budget.tick() {
                     out.iterations = budget.used;
                     return out;
                 }
                 // Extend_Tree of Fig. 8: Collision_Border keeps every node inside the area.
-                let step = growth.extend(checker, &mut out.tree, rng, &mut sample, |p| area.contains(p) && bounds.contains(p));
+                let step = growth.extend(checker, &mut out.tree, rng, &mut sample, |p| {
+                    area.contains(p) && bounds.contains(p)
+                });
                 if let Step::Reached(g) = step {
                     out.status = Status::Exact;
                     out.path = out.tree.path_to(g);
@@ -195,7 +241,8 @@ impl Mrrt {
             d_free += d_exp.max(1e-9 * d_free.max(1.0));
             // Eq. 8: an obstacle across the widened border is taken in whole, so the tree can
             // pass around its far side.
-            if let Some(far) = border_extent(checker, start, goal, d_free, bounds, c.merge_touching) {
+            if let Some(far) = border_extent(checker, start, goal, d_free, bounds, c.merge_touching)
+            {
                 d_free = d_free.max(far + c.cross_margin);
             }
         }
@@ -204,7 +251,12 @@ impl Mrrt {
 
 /// Eqs. 3–4: for each obstacle crossing the baseline, Obs_i is the smaller of its two
 /// perpendicular extents across it; Obs_cross is their maximum (`None` when nothing crosses).
-pub(crate) fn obs_cross<C: CollisionChecker + ?Sized>(checker: &C, start: Point, goal: Point, merge: bool) -> Option<Real> {
+pub(crate) fn obs_cross<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point,
+    goal: Point,
+    merge: bool,
+) -> Option<Real> {
     checker
         .crossing_extents(start, goal, merge)
         .into_iter()
@@ -214,17 +266,30 @@ pub(crate) fn obs_cross<C: CollisionChecker + ?Sized>(checker: &C, start: Point,
 
 /// The farthest offset from the baseline reached by an obstacle that meets either long border
 /// of the area of half-width `d_free` (`None` when none does).
-fn border_extent<C: CollisionChecker + ?Sized>(checker: &C, start: Point, goal: Point, d_free: Real, bounds: Aabb, merge: bool) -> Option<Real> {
+fn border_extent<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point,
+    goal: Point,
+    d_free: Real,
+    bounds: Aabb,
+    merge: bool,
+) -> Option<Real> {
     let dir = (goal - start).normalized()?;
     let n = dir.perp();
     let mut far: Option<Real> = None;
     for side in [1.0, -1.0] {
         let a = start - dir * d_free + n * (side * d_free);
         let b = goal + dir * d_free + n * (side * d_free);
-        let Some((a, b)) = clip_segment(a, b, bounds) else { continue };
+        let Some((a, b)) = clip_segment(a, b, bounds) else {
+            continue;
+        };
         for iv in checker.crossing_extents(a, b, merge) {
             // Offsets are relative to the border line; the outer side is away from the baseline.
-            let outer = if side > 0.0 { d_free + iv.hi } else { d_free - iv.lo };
+            let outer = if side > 0.0 {
+                d_free + iv.hi
+            } else {
+                d_free - iv.lo
+            };
             far = Some(far.map_or(outer, |f: Real| f.max(outer)));
         }
     }
@@ -235,7 +300,12 @@ fn border_extent<C: CollisionChecker + ?Sized>(checker: &C, start: Point, goal: 
 fn clip_segment(a: Point, b: Point, bx: Aabb) -> Option<(Point, Point)> {
     let d = b - a;
     let (mut t0, mut t1) = (0.0, 1.0);
-    for (p, q) in [(-d.x, a.x - bx.min.x), (d.x, bx.max.x - a.x), (-d.y, a.y - bx.min.y), (d.y, bx.max.y - a.y)] {
+    for (p, q) in [
+        (-d.x, a.x - bx.min.x),
+        (d.x, bx.max.x - a.x),
+        (-d.y, a.y - bx.min.y),
+        (d.y, bx.max.y - a.y),
+    ] {
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -278,7 +348,9 @@ mod tests {
     fn finds_a_path_around_a_wall_by_widening() {
         // A wall of overlapping disks across the baseline, open only far from it.
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
-        let disks = (0..30).map(|i| Disk::new(Point::new(50.0, 12.0 + 2.5 * i as Real), 1.6)).collect();
+        let disks = (0..30)
+            .map(|i| Disk::new(Point::new(50.0, 12.0 + 2.5 * i as Real), 1.6))
+            .collect();
         let w = DiskWorld::new(bounds, disks, 0.0);
         let (s, g) = (Point::new(10.0, 50.0), Point::new(90.0, 50.0));
         for cfg in [MrrtConfig::default(), MrrtConfig::paper()] {

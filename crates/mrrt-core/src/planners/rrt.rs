@@ -38,16 +38,32 @@ impl Rrt {
     }
 
     /// Search from `start` to `goal`.
-    pub fn solve<C: CollisionChecker + ?Sized>(&self, checker: &C, start: Point, goal: Point, rng: &mut Rng) -> SearchOutcome {
+    pub fn solve<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        start: Point,
+        goal: Point,
+        rng: &mut Rng,
+    ) -> SearchOutcome {
         if let Some(bad) = check_ends(checker, start, goal) {
             return SearchOutcome::invalid(bad, start);
         }
         let c = &self.config;
         let bounds = checker.bounds();
-        let growth = Growth { step: c.step, goal_bias: c.goal_bias, goal, connect: c.connect };
+        let growth = Growth {
+            step: c.step,
+            goal_bias: c.goal_bias,
+            goal,
+            connect: c.connect,
+        };
         let mut tree = Tree::new(start);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let mut sample = |r: &mut Rng| Point::new(r.range(bounds.min.x, bounds.max.x), r.range(bounds.min.y, bounds.max.y));
+        let mut sample = |r: &mut Rng| {
+            Point::new(
+                r.range(bounds.min.x, bounds.max.x),
+                r.range(bounds.min.y, bounds.max.y),
+            )
+        };
         let mut status = Status::Timeout;
         let mut path = Vec::new();
         if start == goal {
@@ -55,11 +71,22 @@ impl Rrt {
             path = vec![start, goal];
         }
         while status != Status::Exact && budget.tick() {
-            if let Step::Reached(g) = growth.extend(checker, &mut tree, rng, &mut sample, |p| bounds.contains(p)) {
+            if let Step::Reached(g) =
+                growth.extend(checker, &mut tree, rng, &mut sample, |p| bounds.contains(p))
+            {
                 status = Status::Exact;
                 path = tree.path_to(g);
             }
         }
-        SearchOutcome { status, path, tree, goal_tree: None, iterations: budget.used, rounds: 1, round_widths: Vec::new(), areas: Vec::new() }
+        SearchOutcome {
+            status,
+            path,
+            tree,
+            goal_tree: None,
+            iterations: budget.used,
+            rounds: 1,
+            round_widths: Vec::new(),
+            areas: Vec::new(),
+        }
     }
 }

@@ -36,7 +36,13 @@ impl RrtConnect {
 
     /// Search from `start` to `goal`. The returned `tree` is the start tree; the goal tree is
     /// in `goal_tree`.
-    pub fn solve<C: CollisionChecker + ?Sized>(&self, checker: &C, start: Point, goal: Point, rng: &mut Rng) -> SearchOutcome {
+    pub fn solve<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        start: Point,
+        goal: Point,
+        rng: &mut Rng,
+    ) -> SearchOutcome {
         if let Some(bad) = check_ends(checker, start, goal) {
             return SearchOutcome::invalid(bad, start);
         }
@@ -50,8 +56,21 @@ impl RrtConnect {
         }
         let mut bi = BiTrees::new(start, goal);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let mut sample = |r: &mut Rng| Point::new(r.range(bounds.min.x, bounds.max.x), r.range(bounds.min.y, bounds.max.y));
-        if let Grown::Met(path) = bi.grow(checker, rng, c.step, &mut budget, u64::MAX, &mut sample, &|p| bounds.contains(p)) {
+        let mut sample = |r: &mut Rng| {
+            Point::new(
+                r.range(bounds.min.x, bounds.max.x),
+                r.range(bounds.min.y, bounds.max.y),
+            )
+        };
+        if let Grown::Met(path) = bi.grow(
+            checker,
+            rng,
+            c.step,
+            &mut budget,
+            u64::MAX,
+            &mut sample,
+            &|p| bounds.contains(p),
+        ) {
             out.status = Status::Exact;
             out.path = path;
         }
@@ -84,7 +103,10 @@ pub(crate) struct BiTrees {
 
 impl BiTrees {
     pub(crate) fn new(start: Point, goal: Point) -> Self {
-        Self { trees: [Tree::new(start), Tree::new(goal)], a: 0 }
+        Self {
+            trees: [Tree::new(start), Tree::new(goal)],
+            a: 0,
+        }
     }
 
     /// Grow for at most `iterations` iterations (and within `budget`).
@@ -107,19 +129,34 @@ impl BiTrees {
             let q_rand = sample(rng);
             // EXTEND tree a one step toward it
             let a = self.a;
-            let grow_a = Growth { step, goal_bias: 0.0, goal: q_rand, connect: false };
+            let grow_a = Growth {
+                step,
+                goal_bias: 0.0,
+                goal: q_rand,
+                connect: false,
+            };
             let mut fixed = |_: &mut Rng| q_rand;
             let q_new = match grow_a.extend(checker, &mut self.trees[a], rng, &mut fixed, admit) {
                 Step::Rejected => {
                     self.a = 1 - a;
                     continue;
                 }
-                Step::Added | Step::Reached(_) => *self.trees[a].points().last().expect("a node was just added"),
+                Step::Added | Step::Reached(_) => *self.trees[a]
+                    .points()
+                    .last()
+                    .expect("a node was just added"),
             };
             // CONNECT tree b toward q_new: step until blocked or there
             let b = 1 - a;
-            let grow_b = Growth { step, goal_bias: 1.0, goal: q_new, connect: true };
-            if let Step::Reached(joint) = grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit) {
+            let grow_b = Growth {
+                step,
+                goal_bias: 1.0,
+                goal: q_new,
+                connect: true,
+            };
+            if let Step::Reached(joint) =
+                grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit)
+            {
                 let ia = self.trees[a].len() - 1;
                 let (from_start, from_goal) = if a == 0 { (ia, joint) } else { (joint, ia) };
                 let mut path = self.trees[0].path_to(from_start);
@@ -145,7 +182,9 @@ mod tests {
     #[test]
     fn joins_the_two_trees_into_one_free_path() {
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
-        let disks = (0..30).map(|i| Disk::new(Point::new(50.0, 3.0 * i as Real), 2.0)).collect();
+        let disks = (0..30)
+            .map(|i| Disk::new(Point::new(50.0, 3.0 * i as Real), 2.0))
+            .collect();
         let w = DiskWorld::new(bounds, disks, 0.0);
         let (s, g) = (Point::new(10.0, 50.0), Point::new(90.0, 50.0));
         for seed in 0..20 {

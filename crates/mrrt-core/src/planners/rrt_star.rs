@@ -43,7 +43,13 @@ impl RrtStar {
 
     /// Search from `start` to `goal`; every iteration is used, and the cheapest path found is
     /// returned (status `timeout` when none was).
-    pub fn solve<C: CollisionChecker + ?Sized>(&self, checker: &C, start: Point, goal: Point, rng: &mut Rng) -> SearchOutcome {
+    pub fn solve<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        start: Point,
+        goal: Point,
+        rng: &mut Rng,
+    ) -> SearchOutcome {
         if let Some(bad) = check_ends(checker, start, goal) {
             return SearchOutcome::invalid(bad, start);
         }
@@ -57,7 +63,8 @@ impl RrtStar {
         }
         let free_area = (bounds.area() - checker.obstacle_area()).max(bounds.area() * 0.01);
         // gamma* of RRT* in the plane: 2 (1 + 1/2)^(1/2) (measure / pi)^(1/2).
-        let gamma_of = |area: Real| c.rewire_factor * 2.0 * (1.5 * area / std::f64::consts::PI).sqrt();
+        let gamma_of =
+            |area: Real| c.rewire_factor * 2.0 * (1.5 * area / std::f64::consts::PI).sqrt();
         let mut tree = Tree::new(start);
         let mut cost: Vec<Real> = vec![0.0];
         let mut children: Vec<Vec<u32>> = vec![Vec::new()];
@@ -77,7 +84,10 @@ impl RrtStar {
                     None => continue,
                 },
                 _ if rng.unit() < c.goal_bias => goal,
-                _ => Point::new(rng.range(bounds.min.x, bounds.max.x), rng.range(bounds.min.y, bounds.max.y)),
+                _ => Point::new(
+                    rng.range(bounds.min.x, bounds.max.x),
+                    rng.range(bounds.min.y, bounds.max.y),
+                ),
             };
             let near = tree.nearest(q_rand);
             let q_near = tree.points()[near];
@@ -85,7 +95,11 @@ impl RrtStar {
             if d == 0.0 {
                 continue;
             }
-            let q_new = if d <= c.step { q_rand } else { q_near + (q_rand - q_near) * (c.step / d) };
+            let q_new = if d <= c.step {
+                q_rand
+            } else {
+                q_near + (q_rand - q_near) * (c.step / d)
+            };
             if !bounds.contains(q_new) || !checker.segment_free(q_near, q_new) {
                 continue;
             }
@@ -100,7 +114,11 @@ impl RrtStar {
             let radius = (gamma_of(measure) * ((n + 1.0).ln() / (n + 1.0)).sqrt()).min(c.step);
             let mut neighbours = tree.within(q_new, radius);
             // choose the parent that makes q_new cheapest (cheapest candidates checked first)
-            neighbours.sort_by(|&a, &b| (cost[a] + tree.points()[a].dist(q_new)).total_cmp(&(cost[b] + tree.points()[b].dist(q_new))).then(a.cmp(&b)));
+            neighbours.sort_by(|&a, &b| {
+                (cost[a] + tree.points()[a].dist(q_new))
+                    .total_cmp(&(cost[b] + tree.points()[b].dist(q_new)))
+                    .then(a.cmp(&b))
+            });
             let mut parent = near;
             let mut best = cost[near] + d.min(c.step);
             for &x in &neighbours {
@@ -157,17 +175,28 @@ impl RrtStar {
 
 /// Area of the ellipse with focal distance `c_min` and major axis `c_best`.
 fn ellipse_area(c_min: Real, c_best: Real) -> Real {
-    std::f64::consts::PI * (c_best / 2.0) * ((c_best * c_best - c_min * c_min).max(0.0)).sqrt() / 2.0
+    std::f64::consts::PI * (c_best / 2.0) * ((c_best * c_best - c_min * c_min).max(0.0)).sqrt()
+        / 2.0
 }
 
 /// The node through which the goal is cheapest, and that cost.
 fn best_goal(tree: &Tree, cost: &[Real], links: &[usize], goal: Point) -> Option<(usize, Real)> {
-    links.iter().map(|&i| (i, cost[i] + tree.points()[i].dist(goal))).min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+    links
+        .iter()
+        .map(|&i| (i, cost[i] + tree.points()[i].dist(goal)))
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
 }
 
 /// A uniform point of the ellipse with foci `s`, `g` and major axis `c_best`, inside the
 /// bounds (`None` when the draw fell outside them: the caller draws again next iteration).
-fn sample_ellipse(rng: &mut Rng, s: Point, g: Point, c_min: Real, c_best: Real, bounds: &crate::geometry::Aabb) -> Option<Point> {
+fn sample_ellipse(
+    rng: &mut Rng,
+    s: Point,
+    g: Point,
+    c_min: Real,
+    c_best: Real,
+    bounds: &crate::geometry::Aabb,
+) -> Option<Point> {
     let a = c_best / 2.0;
     let b = ((c_best * c_best - c_min * c_min).max(0.0)).sqrt() / 2.0;
     let (r, t) = (rng.unit().sqrt(), rng.unit() * std::f64::consts::TAU);
@@ -186,13 +215,20 @@ mod tests {
     #[test]
     fn costs_stay_consistent_and_more_iterations_do_not_hurt() {
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
-        let disks = vec![Disk::new(Point::new(25.0, 25.0), 8.0), Disk::new(Point::new(10.0, 30.0), 3.0)];
+        let disks = vec![
+            Disk::new(Point::new(25.0, 25.0), 8.0),
+            Disk::new(Point::new(10.0, 30.0), 3.0),
+        ];
         let w = DiskWorld::new(bounds, disks, 0.0);
         let (s, g) = (Point::new(5.0, 5.0), Point::new(45.0, 45.0));
         for informed in [false, true] {
             let mut lens = Vec::new();
             for iters in [1500u64, 6000] {
-                let cfg = RrtStarConfig { informed, max_iterations: iters, ..RrtStarConfig::default() };
+                let cfg = RrtStarConfig {
+                    informed,
+                    max_iterations: iters,
+                    ..RrtStarConfig::default()
+                };
                 let out = RrtStar::new(cfg).solve(&w, s, g, &mut Rng::new(3));
                 assert_eq!(out.status, Status::Exact);
                 for seg in out.path.windows(2) {

@@ -35,7 +35,15 @@ struct KdTree {
 impl Tree {
     /// A tree holding only `root`.
     pub fn new(root: Point) -> Self {
-        Self { points: vec![root], parents: vec![NONE], kd: KdTree { root: 0, children: vec![[NONE, NONE]], size: vec![1] } }
+        Self {
+            points: vec![root],
+            parents: vec![NONE],
+            kd: KdTree {
+                root: 0,
+                children: vec![[NONE, NONE]],
+                size: vec![1],
+            },
+        }
     }
 
     /// Number of nodes.
@@ -57,7 +65,10 @@ impl Tree {
     }
     /// Parents as signed indices, -1 for the root (the result file's form).
     pub fn parent_indices(&self) -> Vec<i64> {
-        self.parents.iter().map(|&p| if p == NONE { -1 } else { p as i64 }).collect()
+        self.parents
+            .iter()
+            .map(|&p| if p == NONE { -1 } else { p as i64 })
+            .collect()
     }
 
     /// Add `p` as a child of node `parent`; returns its index.
@@ -90,7 +101,9 @@ impl Tree {
     pub fn within(&self, q: Point, r: Real) -> Vec<usize> {
         let r2 = r * r;
         let mut out: Vec<usize> = if self.points.len() <= LINEAR_SCAN_MAX {
-            (0..self.points.len()).filter(|&i| self.points[i].dist2(q) <= r2).collect()
+            (0..self.points.len())
+                .filter(|&i| self.points[i].dist2(q) <= r2)
+                .collect()
         } else {
             self.kd.within(&self.points, q, r2)
         };
@@ -177,7 +190,10 @@ impl KdTree {
         match parent {
             None => self.root = new_top,
             Some(par) => {
-                let slot = self.children[par as usize].iter().position(|&c| c == top).expect("parent links to the subtree");
+                let slot = self.children[par as usize]
+                    .iter()
+                    .position(|&c| c == top)
+                    .expect("parent links to the subtree");
                 self.children[par as usize][slot] = new_top;
             }
         }
@@ -188,7 +204,11 @@ impl KdTree {
             return NONE;
         }
         let mid = ids.len() / 2;
-        ids.select_nth_unstable_by(mid, |&a, &b| coord(pts[a as usize], depth).total_cmp(&coord(pts[b as usize], depth)).then(a.cmp(&b)));
+        ids.select_nth_unstable_by(mid, |&a, &b| {
+            coord(pts[a as usize], depth)
+                .total_cmp(&coord(pts[b as usize], depth))
+                .then(a.cmp(&b))
+        });
         let node = ids[mid];
         // Everything at the median coordinate goes right, as insertion sends it.
         let m = coord(pts[node as usize], depth);
@@ -196,7 +216,11 @@ impl KdTree {
         let (_, right) = rest.split_at_mut(1);
         let mut l: Vec<u32> = left.to_vec();
         let mut r: Vec<u32> = right.to_vec();
-        let moved: Vec<u32> = l.iter().copied().filter(|&i| coord(pts[i as usize], depth) >= m).collect();
+        let moved: Vec<u32> = l
+            .iter()
+            .copied()
+            .filter(|&i| coord(pts[i as usize], depth) >= m)
+            .collect();
         if !moved.is_empty() {
             l.retain(|&i| coord(pts[i as usize], depth) < m);
             r.extend(moved);
@@ -285,20 +309,30 @@ mod tests {
             t.add(p, parent);
             if i % 97 == 0 {
                 let q = Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0));
-                let brute = t.points().iter().map(|p| p.dist2(q)).fold(Real::INFINITY, Real::min);
+                let brute = t
+                    .points()
+                    .iter()
+                    .map(|p| p.dist2(q))
+                    .fold(Real::INFINITY, Real::min);
                 assert_eq!(t.points()[t.nearest(q)].dist2(q), brute);
             }
         }
         for _ in 0..2000 {
             let q = Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0));
             let k = t.nearest(q);
-            let brute = t.points().iter().map(|p| p.dist2(q)).fold(Real::INFINITY, Real::min);
+            let brute = t
+                .points()
+                .iter()
+                .map(|p| p.dist2(q))
+                .fold(Real::INFINITY, Real::min);
             assert_eq!(t.points()[k].dist2(q), brute);
         }
         for _ in 0..500 {
             let q = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
             let r = rng.range(0.0, 15.0);
-            let brute: Vec<usize> = (0..t.len()).filter(|&i| t.points()[i].dist2(q) <= r * r).collect();
+            let brute: Vec<usize> = (0..t.len())
+                .filter(|&i| t.points()[i].dist2(q) <= r * r)
+                .collect();
             assert_eq!(t.within(q, r), brute);
         }
         let path = t.path_to(2999);

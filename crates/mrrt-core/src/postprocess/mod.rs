@@ -13,8 +13,8 @@ pub use repair::{smooth_with_repair, RepairReport};
 pub use smooth::{smooth, CornerReport, SmoothOptions, Smoothed};
 pub use tighten::tighten;
 
-use crate::params::{declare_choice, declare_config};
 use crate::params::{check_range, finite_or_none};
+use crate::params::{declare_choice, declare_config};
 
 declare_choice! {
     /// How corners are smoothed.

@@ -10,7 +10,6 @@ const MAX_ROUNDS: usize = 8;
 /// fourfold; past this point the smoother, not more vertices, is what shortens the path.
 const REL_TOL: Real = 1e-5;
 
-
 /// Tighten a free polyline toward the locally shortest path in its homotopy class.
 ///
 /// Greedy node deletion leaves every vertex on a tree node, up to a step length away from
@@ -106,7 +105,11 @@ fn cut_corners<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Po
     for i in 1..n - 1 {
         let a = *out.last().expect("out starts with the first point");
         let v = p[i];
-        let b = if i + 2 == n { p[i + 1] } else { v.lerp(p[i + 1], 0.5) };
+        let b = if i + 2 == n {
+            p[i + 1]
+        } else {
+            v.lerp(p[i + 1], 0.5)
+        };
         let s = checker.chamfer_limit(v, a, b);
         if s <= 0.0 {
             out.push(v);
@@ -139,16 +142,26 @@ mod tests {
         let w = DiskWorld::new(bounds, vec![Disk::new(Point::new(0.0, 0.0), r)], 0.0);
         let (s, g) = (Point::new(-10.0, 0.0), Point::new(10.0, 0.0));
         let d: Real = 10.0;
-        let exact = 2.0 * (d * d - r * r).sqrt() + r * (std::f64::consts::PI - 2.0 * (r / d).acos());
+        let exact =
+            2.0 * (d * d - r * r).sqrt() + r * (std::f64::consts::PI - 2.0 * (r / d).acos());
         // A loose path over the top.
-        let loose = [s, Point::new(-6.0, 6.0), Point::new(0.0, 7.0), Point::new(6.0, 6.0), g];
+        let loose = [
+            s,
+            Point::new(-6.0, 6.0),
+            Point::new(0.0, 7.0),
+            Point::new(6.0, 6.0),
+            g,
+        ];
         for q in loose.windows(2) {
             assert!(w.segment_free(q[0], q[1]));
         }
         let (t, changed) = tighten(&w, &loose);
         assert!(changed);
         let lt = polyline_length(&t);
-        assert!(lt >= exact - 1e-9, "shorter than the exact optimum: {lt} < {exact}");
+        assert!(
+            lt >= exact - 1e-9,
+            "shorter than the exact optimum: {lt} < {exact}"
+        );
         // The sides lie on the tangents of the exact path; merging leaves about one vertex per
         // wrapped obstacle (the circumscribed corner), within half a percent of the arc.
         assert!(lt <= exact * 1.005, "not tight: {lt} vs {exact}");

@@ -37,10 +37,20 @@ impl Corridor {
         let mut cumulative = Vec::with_capacity(polygon.len());
         let mut total = 0.0;
         for i in 1..polygon.len().saturating_sub(1) {
-            total += 0.5 * (polygon[i] - polygon[0]).cross(polygon[i + 1] - polygon[0]).abs();
+            total += 0.5
+                * (polygon[i] - polygon[0])
+                    .cross(polygon[i + 1] - polygon[0])
+                    .abs();
             cumulative.push(total);
         }
-        Self { start, dir, length, half_width, polygon, cumulative }
+        Self {
+            start,
+            dir,
+            length,
+            half_width,
+            polygon,
+            cumulative,
+        }
     }
 
     /// Area, square metres.
@@ -63,7 +73,10 @@ impl Corridor {
             return None;
         }
         let x = rng.unit() * total;
-        let k = self.cumulative.partition_point(|&c| c <= x).min(self.cumulative.len() - 1);
+        let k = self
+            .cumulative
+            .partition_point(|&c| c <= x)
+            .min(self.cumulative.len() - 1);
         let (p0, p1, p2) = (self.polygon[0], self.polygon[k + 1], self.polygon[k + 2]);
         let (mut s, mut t) = (rng.unit(), rng.unit());
         if s + t > 1.0 {
@@ -120,10 +133,12 @@ mod tests {
         let mut near_start = 0;
         for _ in 0..n {
             let p = c.sample(&mut rng).unwrap();
-            assert!(c.contains(p) || {
-                let v = p - c.start;
-                (v.dot(c.dir.perp()).abs() - c.half_width).abs() < 1e-9
-            });
+            assert!(
+                c.contains(p) || {
+                    let v = p - c.start;
+                    (v.dot(c.dir.perp()).abs() - c.half_width).abs() < 1e-9
+                }
+            );
             assert!(bounds.inflate(1e-9).contains(p));
             if p.dist(Point::new(5.0, 5.0)) < 5.0 {
                 near_start += 1;
@@ -151,7 +166,12 @@ mod tests {
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
         let c = Corridor::new(Point::new(10.0, 0.0), Point::new(50.0, 0.0), 4.0, bounds);
         assert!((c.area() - 48.0 * 4.0).abs() < 1e-9, "{}", c.area());
-        let whole = Corridor::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0), 200.0, bounds);
+        let whole = Corridor::new(
+            Point::new(0.0, 0.0),
+            Point::new(100.0, 100.0),
+            200.0,
+            bounds,
+        );
         assert!((whole.area() - 10_000.0).abs() < 1e-6);
     }
 }

@@ -1,4 +1,4 @@
-use crate::geometry::{Aabb, Point, QuadBezier, Real};
+use crate::geometry::{Aabb, CircleArc, Point, QuadBezier, Real};
 use crate::path::Piece;
 use std::cell::Cell;
 
@@ -27,6 +27,25 @@ pub trait CollisionChecker {
     fn segment_free(&self, a: Point, b: Point) -> bool;
     /// Whether the whole quadratic Bézier piece is free (exact closest distance, not sampled).
     fn bezier_free(&self, q: &QuadBezier) -> bool;
+    /// Whether the whole circular arc is free. This default is sound for any checker but
+    /// conservative: it walks the arc in steps no longer than the clearance where it stands
+    /// (the free disk of that radius holds the next step), so an arc that touches an obstacle is
+    /// reported as not free. Implementations should answer exactly, as
+    /// [`DiskWorld`](super::DiskWorld) does in O(disks near the arc).
+    fn arc_free(&self, arc: &CircleArc) -> bool {
+        let len = arc.length();
+        let mut s = 0.0;
+        loop {
+            let c = self.clearance(arc.eval(if len > 0.0 { s / len } else { 0.0 }));
+            if c <= 1e-9 * len.max(1.0) {
+                return false;
+            }
+            s += c;
+            if s >= len {
+                return true;
+            }
+        }
+    }
     /// Distance from `p` to the nearest obstacle boundary or workspace edge (negative inside an
     /// obstacle or outside the bounds).
     fn clearance(&self, p: Point) -> Real;
@@ -75,6 +94,7 @@ pub trait CollisionChecker {
         match piece {
             Piece::Line { a, b } => self.segment_free(*a, *b),
             Piece::QuadBezier(q) => self.bezier_free(q),
+            Piece::Arc { .. } => piece.as_arc().is_some_and(|a| self.arc_free(&a)),
         }
     }
 }
@@ -91,6 +111,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn bezier_free(&self, q: &QuadBezier) -> bool {
         (**self).bezier_free(q)
+    }
+    fn arc_free(&self, arc: &CircleArc) -> bool {
+        (**self).arc_free(arc)
     }
     fn clearance(&self, p: Point) -> Real {
         (**self).clearance(p)
@@ -118,7 +141,10 @@ pub struct Counting<C> {
 impl<C: CollisionChecker> Counting<C> {
     /// Wrap `inner`, starting the count at zero.
     pub fn new(inner: C) -> Self {
-        Self { inner, count: Cell::new(0) }
+        Self {
+            inner,
+            count: Cell::new(0),
+        }
     }
     /// The number of point, segment and curve queries so far.
     pub fn count(&self) -> u64 {
@@ -144,6 +170,10 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     fn bezier_free(&self, q: &QuadBezier) -> bool {
         self.bump();
         self.inner.bezier_free(q)
+    }
+    fn arc_free(&self, arc: &CircleArc) -> bool {
+        self.bump();
+        self.inner.arc_free(arc)
     }
     fn clearance(&self, p: Point) -> Real {
         self.inner.clearance(p)

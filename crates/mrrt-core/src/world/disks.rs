@@ -1,6 +1,6 @@
 use super::checker::{CollisionChecker, Interval};
 use super::grid::Grid;
-use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
+use crate::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real, Segment};
 use std::ops::ControlFlow;
 
 /// Free space among closed disks inside a rectangle, with a grid index.
@@ -20,7 +20,12 @@ impl DiskWorld {
     /// `obstacle_area` is the area Eq. 1 counts (the raw, un-inflated obstacles).
     pub fn new(bounds: Aabb, disks: Vec<Disk>, obstacle_area: Real) -> Self {
         let grid = Grid::build(bounds, &disks);
-        Self { bounds, disks, grid, area: obstacle_area }
+        Self {
+            bounds,
+            disks,
+            grid,
+            area: obstacle_area,
+        }
     }
 
     /// The inflated disks, in the order given.
@@ -31,6 +36,28 @@ impl DiskWorld {
     /// The grid's cell side, metres.
     pub fn cell_size(&self) -> Real {
         self.grid.cell_size()
+    }
+
+    /// Calls `f` with the id (index into [`disks`](Self::disks)) of every disk that may meet
+    /// the segment `a`–`b`, a superset in which ids may repeat, until `f` breaks.
+    /// O(cells crossed × disks per cell).
+    pub(crate) fn visit_near_segment(
+        &self,
+        a: Point,
+        b: Point,
+        f: impl FnMut(u32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.grid.visit_segment(a, b, f)
+    }
+
+    /// Calls `f` with the id of every disk that may meet the box `b`, a superset in which ids
+    /// may repeat, until `f` breaks. O(cells overlapped × disks per cell).
+    pub(crate) fn visit_near_box(
+        &self,
+        b: &Aabb,
+        f: impl FnMut(u32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.grid.visit_box(b, f)
     }
 
     fn any_in_segment(&self, a: Point, b: Point) -> bool {
@@ -130,9 +157,31 @@ impl CollisionChecker for DiskWorld {
             .is_continue()
     }
 
+    /// Exact: the arc's exact box must lie in the bounds, and no disk listed in the cells of
+    /// that box may come nearer to the arc than its radius ([`CircleArc::dist_to_point`]).
+    fn arc_free(&self, arc: &CircleArc) -> bool {
+        let bx = arc.aabb();
+        if !(self.bounds.contains(bx.min) && self.bounds.contains(bx.max)) {
+            return false;
+        }
+        self.grid
+            .visit_box(&bx, |id| {
+                let d = &self.disks[id as usize];
+                if arc.dist_to_point(d.center) < d.radius {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
+    }
+
     fn clearance(&self, p: Point) -> Real {
         let b = self.bounds;
-        let wall = (p.x - b.min.x).min(b.max.x - p.x).min(p.y - b.min.y).min(b.max.y - p.y);
+        let wall = (p.x - b.min.x)
+            .min(b.max.x - p.x)
+            .min(p.y - b.min.y)
+            .min(b.max.y - p.y);
         if wall < 0.0 {
             return wall;
         }
@@ -152,15 +201,23 @@ impl CollisionChecker for DiskWorld {
     }
 
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
-        let Some(dir) = (b - a).normalized() else { return Vec::new() };
+        let Some(dir) = (b - a).normalized() else {
+            return Vec::new();
+        };
         let normal = dir.perp();
         let extent = |d: &Disk| {
             let v = (d.center - a).dot(normal);
-            Interval { lo: v - d.radius, hi: v + d.radius }
+            Interval {
+                lo: v - d.radius,
+                hi: v + d.radius,
+            }
         };
         let hits = self.ids_on_segment(a, b);
         if !merge_touching {
-            return hits.iter().map(|&id| extent(&self.disks[id as usize])).collect();
+            return hits
+                .iter()
+                .map(|&id| extent(&self.disks[id as usize]))
+                .collect();
         }
         // Flood each hit's cluster of mutually overlapping disks; a cluster counts once.
         let mut cluster_of: std::collections::HashMap<u32, usize> = Default::default();
@@ -201,7 +258,15 @@ impl CollisionChecker for DiskWorld {
     /// growing corner region meets a disk, from the disks near the corner's triangle (the
     /// argument is in `world/corner.rs`).
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
-        super::corner::disk_cut_limit(&self.bounds, &self.disks, &self.grid, apex, u_in, u_out, max_cut)
+        super::corner::disk_cut_limit(
+            &self.bounds,
+            &self.disks,
+            &self.grid,
+            apex,
+            u_in,
+            u_out,
+            max_cut,
+        )
     }
 
     /// Exact: a point `x = v + λ (a − v) + μ (b − v)` (λ, μ ≥ 0) is first swept at
@@ -274,7 +339,10 @@ mod tests {
     struct Lcg(u64);
     impl Lcg {
         fn next(&mut self) -> Real {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (self.0 >> 11) as Real / (1u64 << 53) as Real
         }
     }
@@ -282,9 +350,18 @@ mod tests {
     fn random_world(seed: u64, n: usize) -> DiskWorld {
         let mut r = Lcg(seed);
         let disks = (0..n)
-            .map(|_| Disk::new(Point::new(r.next() * 100.0, r.next() * 100.0), 0.2 + r.next() * 4.0))
+            .map(|_| {
+                Disk::new(
+                    Point::new(r.next() * 100.0, r.next() * 100.0),
+                    0.2 + r.next() * 4.0,
+                )
+            })
             .collect();
-        DiskWorld::new(Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0)), disks, 0.0)
+        DiskWorld::new(
+            Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0)),
+            disks,
+            0.0,
+        )
     }
 
     // The index against a linear scan over every disk (the kiddo habit: 1,000+ random queries).
@@ -300,14 +377,24 @@ mod tests {
                 let b = a + Point::new(ang.cos(), ang.sin()) * (len * r.next());
                 let b = Point::new(b.x.clamp(0.0, 100.0), b.y.clamp(0.0, 100.0));
                 let s = Segment::new(a, b);
-                let brute_seg = w.disks.iter().all(|d| s.dist_to_point(d.center) >= d.radius);
-                assert_eq!(w.segment_free(a, b), brute_seg, "seed {seed} segment {a:?} {b:?}");
+                let brute_seg = w
+                    .disks
+                    .iter()
+                    .all(|d| s.dist_to_point(d.center) >= d.radius);
+                assert_eq!(
+                    w.segment_free(a, b),
+                    brute_seg,
+                    "seed {seed} segment {a:?} {b:?}"
+                );
                 let brute_pt = w.disks.iter().all(|d| a.dist(d.center) >= d.radius);
                 assert_eq!(w.point_free(a), brute_pt);
                 let c = a.lerp(b, 0.5) + Point::new(r.next() - 0.5, r.next() - 0.5) * 6.0;
                 let q = QuadBezier::new(a, c, b);
                 if w.bounds().contains(q.aabb().min) && w.bounds().contains(q.aabb().max) {
-                    let brute_q = w.disks.iter().all(|d| q.dist_to_point(d.center) >= d.radius);
+                    let brute_q = w
+                        .disks
+                        .iter()
+                        .all(|d| q.dist_to_point(d.center) >= d.radius);
                     assert_eq!(w.bezier_free(&q), brute_q);
                 }
                 let brute_cl = w
@@ -315,7 +402,10 @@ mod tests {
                     .iter()
                     .map(|d| a.dist(d.center) - d.radius)
                     .fold(a.x.min(100.0 - a.x).min(a.y).min(100.0 - a.y), Real::min);
-                assert!((w.clearance(a) - brute_cl).abs() < 1e-9, "clearance at {a:?}");
+                assert!(
+                    (w.clearance(a) - brute_cl).abs() < 1e-9,
+                    "clearance at {a:?}"
+                );
             }
         }
     }
@@ -363,12 +453,19 @@ mod tests {
             // Bisection assumes monotonicity and may jump past a disk lying wholly inside the
             // triangle; the exact answer stops at the first touch.
             let inside = |c: Point| {
-                let (p, q, o) = ((a - v).cross(c - v), (b - a).cross(c - a), (v - b).cross(c - b));
+                let (p, q, o) = (
+                    (a - v).cross(c - v),
+                    (b - a).cross(c - a),
+                    (v - b).cross(c - b),
+                );
                 (p >= 0.0 && q >= 0.0 && o >= 0.0) || (p <= 0.0 && q <= 0.0 && o <= 0.0)
             };
             let enclosed = w.disks.iter().any(|d| inside(d.center));
             assert!(exact <= bisect + 1e-5, "{exact} vs {bisect}");
-            assert!(enclosed || (exact - bisect).abs() < 1e-5, "{exact} vs {bisect} at {v:?} {a:?} {b:?}");
+            assert!(
+                enclosed || (exact - bisect).abs() < 1e-5,
+                "{exact} vs {bisect} at {v:?} {a:?} {b:?}"
+            );
         }
     }
 
@@ -383,7 +480,11 @@ mod tests {
             Disk::new(Point::new(5.0, 5.4), 1.0),
             Disk::new(Point::new(5.0, 7.2), 1.0),
         ];
-        let w = DiskWorld::new(Aabb::new(Point::new(0.0, -10.0), Point::new(10.0, 10.0)), disks, 0.0);
+        let w = DiskWorld::new(
+            Aabb::new(Point::new(0.0, -10.0), Point::new(10.0, 10.0)),
+            disks,
+            0.0,
+        );
         let single = w.crossing_extents(Point::new(0.0, 0.0), Point::new(10.0, 0.0), false);
         assert_eq!(single.len(), 1);
         assert!((single[0].lo + 1.0).abs() < 1e-12 && (single[0].hi - 1.0).abs() < 1e-12);

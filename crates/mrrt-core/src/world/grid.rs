@@ -37,7 +37,14 @@ impl Grid {
         let nx = ((w / cell).ceil() as usize).clamp(1, 1 << 15);
         let ny = ((h / cell).ceil() as usize).clamp(1, 1 << 15);
         let cell = (w / nx as Real).max(h / ny as Real);
-        let mut g = Grid { origin: area.min, cell, nx, ny, offsets: vec![0; nx * ny + 1], ids: Vec::new() };
+        let mut g = Grid {
+            origin: area.min,
+            cell,
+            nx,
+            ny,
+            offsets: vec![0; nx * ny + 1],
+            ids: Vec::new(),
+        };
         // Two passes: count, then fill (CSR layout).
         for d in disks {
             let (x0, y0, x1, y1) = g.cell_range(&d.aabb());
@@ -88,7 +95,12 @@ impl Grid {
 
     /// Inclusive cell index range covering a box (clamped to the grid).
     pub(crate) fn cell_range(&self, b: &Aabb) -> (usize, usize, usize, usize) {
-        (self.clamp_ix(b.min.x), self.clamp_iy(b.min.y), self.clamp_ix(b.max.x), self.clamp_iy(b.max.y))
+        (
+            self.clamp_ix(b.min.x),
+            self.clamp_iy(b.min.y),
+            self.clamp_ix(b.max.x),
+            self.clamp_iy(b.max.y),
+        )
     }
 
     fn cell_ids(&self, ix: usize, iy: usize) -> &[u32] {
@@ -98,7 +110,11 @@ impl Grid {
 
     /// Calls `f` with every id listed in the cells overlapping `b` (an id may come more than
     /// once, from several cells) until `f` breaks.
-    pub(crate) fn visit_box(&self, b: &Aabb, mut f: impl FnMut(u32) -> ControlFlow<()>) -> ControlFlow<()> {
+    pub(crate) fn visit_box(
+        &self,
+        b: &Aabb,
+        mut f: impl FnMut(u32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let (x0, y0, x1, y1) = self.cell_range(b);
         for iy in y0..=y1 {
             for ix in x0..=x1 {
@@ -113,7 +129,12 @@ impl Grid {
     /// Calls `f` with every id listed in the cells the segment `a`–`b` passes through
     /// (Amanatides–Woo traversal). Any disk that meets the segment is listed in one of them:
     /// a common point lies in a visited cell, and the disk is listed in every cell it overlaps.
-    pub(crate) fn visit_segment(&self, a: Point, b: Point, mut f: impl FnMut(u32) -> ControlFlow<()>) -> ControlFlow<()> {
+    pub(crate) fn visit_segment(
+        &self,
+        a: Point,
+        b: Point,
+        mut f: impl FnMut(u32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let (mut ix, mut iy) = (self.clamp_ix(a.x), self.clamp_iy(a.y));
         let (ex, ey) = (self.clamp_ix(b.x), self.clamp_iy(b.y));
         let d = b - a;
@@ -123,10 +144,26 @@ impl Grid {
             let k = if step > 0 { i as Real + 1.0 } else { i as Real };
             o + k * self.cell
         };
-        let mut t_max_x = if d.x != 0.0 { (next_boundary(ix, step_x, self.origin.x) - a.x) / d.x } else { Real::INFINITY };
-        let mut t_max_y = if d.y != 0.0 { (next_boundary(iy, step_y, self.origin.y) - a.y) / d.y } else { Real::INFINITY };
-        let t_dx = if d.x != 0.0 { self.cell / d.x.abs() } else { Real::INFINITY };
-        let t_dy = if d.y != 0.0 { self.cell / d.y.abs() } else { Real::INFINITY };
+        let mut t_max_x = if d.x != 0.0 {
+            (next_boundary(ix, step_x, self.origin.x) - a.x) / d.x
+        } else {
+            Real::INFINITY
+        };
+        let mut t_max_y = if d.y != 0.0 {
+            (next_boundary(iy, step_y, self.origin.y) - a.y) / d.y
+        } else {
+            Real::INFINITY
+        };
+        let t_dx = if d.x != 0.0 {
+            self.cell / d.x.abs()
+        } else {
+            Real::INFINITY
+        };
+        let t_dy = if d.y != 0.0 {
+            self.cell / d.y.abs()
+        } else {
+            Real::INFINITY
+        };
         // The walk ends at the end cell; the bound guards against rounding at cell edges.
         let max_steps = self.nx + self.ny + 2;
         for _ in 0..=max_steps {
@@ -170,7 +207,11 @@ impl Grid {
                     continue;
                 }
                 let on_edge_row = iy == cy - k || iy == cy + k;
-                let xs: Vec<isize> = if on_edge_row { ((cx - k)..=(cx + k)).collect() } else { vec![cx - k, cx + k] };
+                let xs: Vec<isize> = if on_edge_row {
+                    ((cx - k)..=(cx + k)).collect()
+                } else {
+                    vec![cx - k, cx + k]
+                };
                 for ix in xs {
                     if ix < 0 || ix >= self.nx as isize {
                         continue;

@@ -102,7 +102,10 @@ pub struct ScenarioError {
 impl ScenarioError {
     /// An error about `field`.
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { field: field.into(), message: message.into() }
+        Self {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -110,7 +113,10 @@ fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(ScenarioError::new(field, format!("must be a finite number, got {v}")))
+        Err(ScenarioError::new(
+            field,
+            format!("must be a finite number, got {v}"),
+        ))
     }
 }
 fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
@@ -133,7 +139,11 @@ impl Scenario {
         let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
-            let field = if path == "." { "scenario".to_string() } else { path };
+            let field = if path == "." {
+                "scenario".to_string()
+            } else {
+                path
+            };
             ScenarioError::new(field, inner.to_string())
         })?;
         s.validate()?;
@@ -142,12 +152,17 @@ impl Scenario {
 
     /// The robot radius, metres.
     pub fn robot_radius(&self) -> Real {
-        self.robot.as_ref().map_or(DEFAULT_MOBILE_RADIUS, |r| r.radius)
+        self.robot
+            .as_ref()
+            .map_or(DEFAULT_MOBILE_RADIUS, |r| r.radius)
     }
 
     /// The static-node radius in force, metres.
     pub fn static_radius(&self) -> Real {
-        self.static_nodes.as_ref().and_then(|s| s.radius).unwrap_or(DEFAULT_STATIC_RADIUS)
+        self.static_nodes
+            .as_ref()
+            .and_then(|s| s.radius)
+            .unwrap_or(DEFAULT_STATIC_RADIUS)
     }
 
     /// The smallest turning radius R_min, metres: given, or v / U_max (Eq. 10), or by default
@@ -174,7 +189,10 @@ impl Scenario {
     /// returned, naming its field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         if self.format != SCENARIO_FORMAT {
-            return Err(ScenarioError::new("format", format!("must be \"{SCENARIO_FORMAT}\", got {:?}", self.format)));
+            return Err(ScenarioError::new(
+                "format",
+                format!("must be \"{SCENARIO_FORMAT}\", got {:?}", self.format),
+            ));
         }
         for (i, v) in self.bounds.iter().enumerate() {
             finite(&format!("bounds[{i}]"), *v)?;
@@ -183,13 +201,19 @@ impl Scenario {
         if x1 <= x0 || y1 <= y0 {
             return Err(ScenarioError::new(
                 "bounds",
-                format!("must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax, got {:?}", self.bounds),
+                format!(
+                    "must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax, got {:?}",
+                    self.bounds
+                ),
             ));
         }
         if let Some(r) = &self.robot {
             finite("robot.radius", r.radius)?;
             if r.radius < 0.0 {
-                return Err(ScenarioError::new("robot.radius", format!("must be >= 0 (0 is a point robot), got {}", r.radius)));
+                return Err(ScenarioError::new(
+                    "robot.radius",
+                    format!("must be >= 0 (0 is a point robot), got {}", r.radius),
+                ));
             }
             if let Some(v) = r.speed {
                 positive("robot.speed", v)?;
@@ -207,7 +231,10 @@ impl Scenario {
                 }
             }
             if r.max_angular_speed.is_some() && r.speed.is_none() {
-                return Err(ScenarioError::new("robot.speed", "is needed with max_angular_speed (R_min = speed / max_angular_speed)"));
+                return Err(ScenarioError::new(
+                    "robot.speed",
+                    "is needed with max_angular_speed (R_min = speed / max_angular_speed)",
+                ));
             }
         }
         for (i, o) in self.obstacles.iter().enumerate() {
@@ -218,7 +245,10 @@ impl Scenario {
                 }
             }
         }
-        for (name, set) in [("static_nodes", &self.static_nodes), ("mobile_nodes", &self.mobile_nodes)] {
+        for (name, set) in [
+            ("static_nodes", &self.static_nodes),
+            ("mobile_nodes", &self.mobile_nodes),
+        ] {
             if let Some(s) = set {
                 if let Some(r) = s.radius {
                     positive(&format!("{name}.radius"), r)?;
@@ -230,7 +260,10 @@ impl Scenario {
         }
         let free = self.workspace().inflate(-self.robot_radius());
         if free.width() < 0.0 || free.height() < 0.0 {
-            return Err(ScenarioError::new("robot.radius", "is larger than half the workspace: nothing is free"));
+            return Err(ScenarioError::new(
+                "robot.radius",
+                "is larger than half the workspace: nothing is free",
+            ));
         }
         for (name, p) in [("start", self.start), ("goal", self.goal)] {
             finite_point(name, p)?;
@@ -289,8 +322,16 @@ impl World {
         // Eq. 1 counts obstacles and static nodes; the other mobile nodes are added to A_Obs too
         // (they are obstacles by assumption 1).
         for (kind, set, default) in [
-            ("static_nodes", &scenario.static_nodes, DEFAULT_STATIC_RADIUS),
-            ("mobile_nodes", &scenario.mobile_nodes, DEFAULT_MOBILE_RADIUS),
+            (
+                "static_nodes",
+                &scenario.static_nodes,
+                DEFAULT_STATIC_RADIUS,
+            ),
+            (
+                "mobile_nodes",
+                &scenario.mobile_nodes,
+                DEFAULT_MOBILE_RADIUS,
+            ),
         ] {
             if let Some(s) = set {
                 let r = s.radius.unwrap_or(default);
@@ -302,11 +343,21 @@ impl World {
             }
         }
         let free = scenario.workspace().inflate(-rr);
-        Ok(World { disks: DiskWorld::new(free, disks, area), origins, scenario, margins: Default::default() })
+        Ok(World {
+            disks: DiskWorld::new(free, disks, area),
+            origins,
+            scenario,
+            margins: Default::default(),
+        })
     }
 
     fn check_endpoint(&self, name: &str, p: Point) -> Result<(), ScenarioError> {
-        if let Some(k) = self.disks.disks().iter().position(|d| p.dist2(d.center) < d.radius * d.radius) {
+        if let Some(k) = self
+            .disks
+            .disks()
+            .iter()
+            .position(|d| p.dist2(d.center) < d.radius * d.radius)
+        {
             let (kind, i) = self.origins[k];
             return Err(ScenarioError::new(
                 name,
@@ -342,8 +393,17 @@ impl World {
         if let Some((_, w)) = cache.iter().find(|(m, _)| *m == margin) {
             return w.clone();
         }
-        let disks = self.disks.disks().iter().map(|d| Disk::new(d.center, d.radius + margin)).collect();
-        let w = std::sync::Arc::new(DiskWorld::new(self.disks.bounds(), disks, self.disks.obstacle_area()));
+        let disks = self
+            .disks
+            .disks()
+            .iter()
+            .map(|d| Disk::new(d.center, d.radius + margin))
+            .collect();
+        let w = std::sync::Arc::new(DiskWorld::new(
+            self.disks.bounds(),
+            disks,
+            self.disks.obstacle_area(),
+        ));
         cache.push((margin, w.clone()));
         w
     }
@@ -358,7 +418,10 @@ impl World {
     }
     /// Number of static nodes.
     pub fn static_count(&self) -> usize {
-        self.scenario.static_nodes.as_ref().map_or(0, |s| s.positions.len())
+        self.scenario
+            .static_nodes
+            .as_ref()
+            .map_or(0, |s| s.positions.len())
     }
     /// Area of one static node, A_Static, square metres.
     pub fn static_area(&self) -> Real {

@@ -1,0 +1,247 @@
+//! The exact reference planner `visibility`: the true shortest collision-free path of a point
+//! among closed disks (the inflated obstacles) inside the rectangle of the bounds. It is the
+//! oracle the sampling planners' lengths are measured against.
+//!
+//! # Method
+//!
+//! A shortest path in the plane among convex obstacles is taut: straight where it is free of
+//! the obstacles, wrapped around them where it touches. Among disks it is a chain of segments
+//! tangent to the disks (or ending at the start and goal) and arcs of disk boundaries, each
+//! arc continued by a tangent that keeps its turning direction. The search is A* over that
+//! tangent visibility graph (see `search.rs`): start and goal tangents, outer and inner
+//! bitangents, and arcs between the tangent points of one disk, all generated when their tail
+//! is reached and collision-checked only when popped, with the grid index of the
+//! [`DiskWorld`].
+//!
+//! # Overlapping disks
+//!
+//! Where disks overlap, each covers part of the others' boundaries. Every disk's boundary is
+//! cut into free arcs (circle–circle intersection, as angle intervals); a tangent point on a
+//! covered part is discarded, and an arc may not pass from one free arc into the next through a
+//! covered part. Overlapping disks have no inner bitangents; a disk inside another has none
+//! at all, and disks that only touch pass the path through their contact point (touching is
+//! free).
+//!
+//! # The bounds
+//!
+//! The path stays in the closed rectangle of the bounds. Tangent points and arcs outside it
+//! are cut away exactly like the parts of a boundary covered by another disk; a segment between
+//! two points of the rectangle lies in it (it is convex). No rectangle corner or wall point is
+//! needed as a node: a shortest path only bends where it wraps an obstacle, and the free space
+//! is convex at every point of the walls (flat along them, 90° at the corners, less than 180°
+//! where a disk crosses a wall), so a path that meets a wall runs straight along it, as part of
+//! one of the tangent segments (a corridor between the wall and a row of disks tangent to it is
+//! such a segment). The search is therefore exact with the walls too.
+//!
+//! # Tolerance
+//!
+//! Tangent paths touch the disks, so rounding matters: a segment or arc counts as free when it
+//! enters no disk deeper than [`TOLERANCE`] (10⁻⁹ m) and leaves the bounds by no more. Exact
+//! point checks (start and goal) are strict, as in every planner.
+//!
+//! # Cost
+//!
+//! The first time a path reaches a disk its departure table is built: O(n log n) for n disks
+//! (a tangent to every disk, sorted along the rim). Each node popped costs O(log N) heap work
+//! and one segment check of O(cells crossed × disks per cell). A* with the Euclidean heuristic
+//! reaches only the disks near the ellipse of paths no longer than the answer, so the total is
+//! O(k n log n) for the k disks reached, not the O(n³) of building the whole graph.
+//!
+//! ```
+//! use mrrt_core::geometry::{Aabb, Disk, Point};
+//! use mrrt_core::reference::{Visibility, VisibilityConfig};
+//! use mrrt_core::world::DiskWorld;
+//! let w = DiskWorld::new(Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0)), vec![Disk::new(Point::new(5.0, 5.0), 1.0)], 0.0);
+//! let p = Visibility::new(VisibilityConfig::default()).solve(&w, Point::new(1.0, 5.0), Point::new(9.0, 5.0));
+//! let expected = 2.0 * 15f64.sqrt() + (std::f64::consts::PI - 2.0 * (0.25f64).acos());
+//! assert!((p.length - expected).abs() < 1e-12);
+//! ```
+
+mod node;
+mod rail;
+mod rim;
+mod search;
+mod tangent;
+#[cfg(test)]
+mod tests;
+
+use crate::geometry::{CircleArc, Point, Real};
+use crate::params::{check_range, declare_config, finite_or_none};
+use crate::path::{pieces_length, Piece};
+// The status vocabulary is shared with the planners (a plain enum, no planning code).
+use crate::planners::Status;
+use crate::world::{CollisionChecker, DiskWorld};
+use node::Ending;
+use search::Search;
+use serde::Serialize;
+use std::time::Instant;
+use tangent::Turn;
+
+/// How deep (metres) a segment or arc of the reference path may enter a disk, or leave the
+/// bounds, and still count as free: tangent paths touch the disks, and rounding must not
+/// block them.
+pub const TOLERANCE: Real = 1e-9;
+
+declare_config! {
+    /// Configuration of [`Visibility`].
+    pub struct VisibilityConfig {
+        /// Wall-clock limit of the search before giving up with status timeout.
+        time_limit: Real = 10.0, unit "s", range [1e-6, 1e9];
+    }
+}
+
+/// Counters of one search.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct SearchStats {
+    /// Nodes reached and expanded (start, arrivals, departures, goal).
+    pub expanded: u64,
+    /// Segment collision checks made.
+    pub segment_checks: u64,
+    /// Disks whose departure table was built (disks the search reached), over all passes.
+    pub disks_reached: u64,
+    /// Bounded passes run (see the module doc of `search.rs`).
+    pub passes: u32,
+}
+
+/// The exact shortest path, as [`Visibility::solve`] returns it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ShortestPath {
+    /// `Exact`, `NoPath` (no free path exists), `Timeout`, `InvalidStart` or `InvalidGoal`.
+    pub status: Status,
+    /// Lines and arcs, end to end from start to goal (empty unless `Exact`).
+    pub pieces: Vec<Piece>,
+    /// Exact length of `pieces`, metres (infinite unless `Exact`).
+    pub length: Real,
+    /// Start, the tangent points in order, goal (empty unless `Exact`). Not itself free: its
+    /// chords cut across the arcs.
+    pub polyline: Vec<Point>,
+    /// Counters.
+    pub stats: SearchStats,
+    /// Seconds spent.
+    pub seconds: Real,
+}
+
+impl ShortestPath {
+    /// Whether a path was found.
+    pub fn ok(&self) -> bool {
+        self.status == Status::Exact
+    }
+    /// The largest curvature along the path: 1 / the smallest arc radius, 0 when straight.
+    pub fn max_curvature(&self) -> Real {
+        self.pieces
+            .iter()
+            .map(Piece::max_curvature)
+            .fold(0.0, Real::max)
+    }
+}
+
+/// The exact shortest-path planner over the tangent visibility graph (see the module doc).
+#[derive(Clone, Debug, Default)]
+pub struct Visibility {
+    /// Its configuration.
+    pub config: VisibilityConfig,
+}
+
+impl Visibility {
+    /// A planner with configuration `config`.
+    pub fn new(config: VisibilityConfig) -> Self {
+        Self { config }
+    }
+
+    /// The shortest free path from `start` to `goal` in `world`. Cost: see the module doc
+    /// (O(k n log n) for the k of n disks the search reaches).
+    pub fn solve(&self, world: &DiskWorld, start: Point, goal: Point) -> ShortestPath {
+        let t0 = Instant::now();
+        let mut out = ShortestPath {
+            status: Status::Exact,
+            pieces: Vec::new(),
+            length: Real::INFINITY,
+            polyline: Vec::new(),
+            stats: SearchStats::default(),
+            seconds: 0.0,
+        };
+        // Both ends must be free (strictly, as for every planner).
+        if !world.point_free(start) {
+            out.status = Status::InvalidStart;
+        } else if !world.point_free(goal) {
+            out.status = Status::InvalidGoal;
+        } else if start == goal {
+            out.pieces = vec![Piece::Line { a: start, b: goal }];
+        } else {
+            let mut search = Search::new(world, start, goal);
+            match search.run(self.config.time_limit) {
+                Ending::Found(last, to_goal) => out.pieces = chain(&search, last, to_goal),
+                Ending::Exhausted => out.status = Status::NoPath,
+                Ending::Timeout => out.status = Status::Timeout,
+            }
+            out.stats = search.stats;
+        }
+        if out.ok() {
+            out.length = pieces_length(&out.pieces);
+            out.polyline = vec![start];
+            for p in &out.pieces {
+                if out.polyline.last() != Some(&p.end()) {
+                    out.polyline.push(p.end());
+                }
+            }
+            if out.polyline.len() == 1 {
+                out.polyline.push(goal);
+            }
+        }
+        out.seconds = t0.elapsed().as_secs_f64();
+        out
+    }
+}
+
+/// The shortest path with the default configuration.
+pub fn shortest_path(world: &DiskWorld, start: Point, goal: Point) -> ShortestPath {
+    Visibility::default().solve(world, start, goal)
+}
+
+/// The pieces of the path that reaches the goal from arrival `last` by departure `to_goal`:
+/// per disk visited an arc from where the path arrives to where it leaves, and the tangent
+/// segments between, each piece starting exactly where the previous one ends. O(path nodes).
+fn chain(search: &Search<'_>, last: u32, to_goal: (u32, Turn, u32)) -> Vec<Piece> {
+    let mut hops = vec![(last, to_goal)];
+    let mut i = last;
+    while search.arrivals[i as usize].parent != node::NONE {
+        let a = &search.arrivals[i as usize];
+        hops.push((a.parent, a.via));
+        i = a.parent;
+    }
+    hops.reverse();
+    let mut pieces = Vec::new();
+    let mut at = search.start;
+    for (from, (disk, turn, k)) in hops {
+        let a = &search.arrivals[from as usize];
+        let d = search.departure(disk, turn, k);
+        if !search.is_start(a) {
+            let rim = search.rim(a.disk);
+            let theta = a.normal.y.atan2(a.normal.x);
+            let sweep = search.sweep(a, d, d.tau < a.tau - 1e-12);
+            if sweep > 0.0 {
+                let arc =
+                    CircleArc::new(rim.center, rim.radius, theta, theta + turn.sign() * sweep);
+                at = arc.end();
+                pieces.push(Piece::Arc {
+                    center: arc.center,
+                    radius: arc.radius,
+                    start_angle: arc.start_angle,
+                    end_angle: arc.end_angle,
+                });
+            }
+        }
+        let to = if d.target == node::NONE {
+            search.goal
+        } else {
+            let rim = search.rim(d.target);
+            let theta = d.to_normal.y.atan2(d.to_normal.x);
+            CircleArc::new(rim.center, rim.radius, theta, theta).start()
+        };
+        if to != at {
+            pieces.push(Piece::Line { a: at, b: to });
+        }
+        at = to;
+    }
+    pieces
+}

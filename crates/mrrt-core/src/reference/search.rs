@@ -1,0 +1,405 @@
+//! A* over the tangent visibility graph, generating each node's edges best first.
+//!
+//! A node is an *arrival*: the start, or a point where a tangent segment reaches a disk and the
+//! path goes on around it turning one way. From an arrival at travel angle `α_a` with cost
+//! `g_a`, the path follows the free rim ahead and leaves along a tangent that continues the arc
+//! (a shortest path never leaves against its turn, which halves the tangents). Departure `k`
+//! of that rim reaches its head at estimated total
+//! `f = g_a + r (α_k − α_a) + len_k + h(head_k) = (g_a − r α_a) + key_k`,
+//! where `key_k = r α_k + len_k + h(head_k)` does not depend on the arrival. So the
+//! departures of each rim are sorted along it with a range-minimum tree over their keys, and an
+//! arrival enumerates the departures in its free window in increasing `f` (pop the window's
+//! minimum, push the two sub-windows on either side). The heuristic `h` is the distance to the
+//! goal (consistent: a segment is as long as its chord, an arc longer), entries pop in `f`
+//! order with ties to the earliest pushed, and an entry's tangent segment is collision-checked
+//! only when it pops, so the first free segment to the goal ends the search with a shortest
+//! path. A departure is taken once (the first time is the cheapest), and an arrival that
+//! another arrival on the same rim reaches more cheaply along a free arc is dropped.
+//!
+//! Each pass is bounded by a length U: a disk no path of length ≤ U can touch (outside the
+//! ellipse |s − x| + |x − g| ≤ U) gets no tangents, and a tangent or entry whose lower bound
+//! (distance from the start + its own length + distance to the goal) exceeds U is dropped.
+//! Every node of a path no longer than U passes these tests, so a pass with U ≥ the optimum
+//! finds the optimum; a pass that finds nothing is repeated with a larger U, at least the
+//! smallest lower bound it dropped. A pass that dropped nothing and found nothing proves that
+//! no path exists. The first U is 0.5 % above the straight-line distance and the slack grows
+//! fourfold per pass, so the last pass dominates the cost.
+
+use super::node::{Arrival, Ending, Entry, NONE};
+use super::rail::{build_rails, start_rail, Departure, Rail};
+use super::rim::{advance, arc_sweep, diamond, travel, travel_angle, Rim, PERIOD};
+use super::tangent::Turn;
+use super::{SearchStats, TOLERANCE};
+use crate::geometry::{Point, Real, Segment};
+use crate::world::DiskWorld;
+use std::collections::BinaryHeap;
+use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+/// The rails of one disk (per turn) and the arrivals kept on each.
+struct DiskRails {
+    rails: [Rail; 2],
+    kept: [Vec<u32>; 2],
+}
+
+/// The search state: rims and rails of the disks reached, the open list and the arrivals.
+pub(crate) struct Search<'w> {
+    world: &'w DiskWorld,
+    /// Where the path starts.
+    pub start: Point,
+    /// Where it ends.
+    pub goal: Point,
+    rims: Vec<Option<Rim>>,
+    /// Rails per disk (index n: the start's) and the arrivals kept on each, per turn.
+    rails: Vec<Option<DiskRails>>,
+    heap: BinaryHeap<Entry>,
+    seq: u32,
+    /// This pass's bound U on the length, metres.
+    bound: Real,
+    /// The disks a path no longer than `bound` may touch, in id order.
+    candidates: Vec<u32>,
+    /// The smallest lower bound dropped in this pass (∞ when nothing was).
+    dropped: Real,
+    /// Every arrival reached, in the order reached.
+    pub arrivals: Vec<Arrival>,
+    /// Counters.
+    pub stats: SearchStats,
+}
+
+impl<'w> Search<'w> {
+    /// A search from `start` to `goal` (both free) in `world`.
+    pub(crate) fn new(world: &'w DiskWorld, start: Point, goal: Point) -> Self {
+        let n = world.disks().len();
+        let mut rims = Vec::new();
+        rims.resize_with(n, || None);
+        let mut rails = Vec::new();
+        rails.resize_with(n + 1, || None);
+        Search {
+            world,
+            start,
+            goal,
+            rims,
+            rails,
+            heap: BinaryHeap::new(),
+            seq: 0,
+            bound: Real::INFINITY,
+            candidates: Vec::new(),
+            dropped: Real::INFINITY,
+            arrivals: Vec::new(),
+            stats: SearchStats::default(),
+        }
+    }
+
+    /// The id of the start's rail.
+    fn start_id(&self) -> u32 {
+        self.world.disks().len() as u32
+    }
+
+    /// Whether `a` is the start.
+    pub(crate) fn is_start(&self, a: &Arrival) -> bool {
+        a.disk == self.start_id()
+    }
+
+    /// The rim of a disk the search has reached.
+    pub(crate) fn rim(&self, disk: u32) -> &Rim {
+        self.rims[disk as usize]
+            .as_ref()
+            .expect("a reached disk has a rim")
+    }
+
+    fn rail(&self, disk: u32, turn: Turn) -> &Rail {
+        &self.rails[disk as usize]
+            .as_ref()
+            .expect("a reached disk has rails")
+            .rails[turn.index()]
+    }
+
+    /// Departure `k` of the rail of `disk` (or the start) for `turn`.
+    pub(crate) fn departure(&self, disk: u32, turn: Turn, k: u32) -> &Departure {
+        &self.rail(disk, turn).dep[k as usize]
+    }
+
+    /// Where departure `d` of `src` leaves, and where its segment ends.
+    pub(crate) fn ends(&self, src: u32, d: &Departure) -> (Point, Point) {
+        let point = |id: u32, n: Point| {
+            let disk = self.world.disks()[id as usize];
+            disk.center + n * disk.radius
+        };
+        let from = if src == self.start_id() {
+            self.start
+        } else {
+            point(src, d.normal)
+        };
+        let to = if d.target == NONE {
+            self.goal
+        } else {
+            point(d.target, d.to_normal)
+        };
+        (from, to)
+    }
+
+    /// The swept angle (radians) from arrival `a` to departure `d` of its rail, `wrap` when
+    /// past the rail's origin.
+    pub(crate) fn sweep(&self, a: &Arrival, d: &Departure, wrap: bool) -> Real {
+        if self.is_start(a) {
+            0.0
+        } else {
+            (d.alpha + if wrap { TAU } else { 0.0 } - a.alpha).max(0.0)
+        }
+    }
+
+    /// Whether something with lower bound `lb` may lie on a path within this pass's bound
+    /// (otherwise `lb` is noted as dropped).
+    fn within(&mut self, lb: Real) -> bool {
+        if lb <= self.bound {
+            true
+        } else {
+            self.dropped = self.dropped.min(lb);
+            false
+        }
+    }
+
+    /// Whether the segment `a`–`b` enters no disk deeper than the tolerance, ignoring the
+    /// disks `skip` it is tangent to. O(cells crossed × disks per cell).
+    fn segment_clear(&mut self, a: Point, b: Point, skip: [u32; 2]) -> bool {
+        self.stats.segment_checks += 1;
+        let s = Segment::new(a, b);
+        let disks = self.world.disks();
+        self.world
+            .visit_near_segment(a, b, |id| {
+                let d = &disks[id as usize];
+                let r = d.radius - TOLERANCE;
+                if id != skip[0] && id != skip[1] && r > 0.0 && s.dist2_to_point(d.center) < r * r {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
+    }
+
+    fn ensure_rim(&mut self, disk: u32) -> &Rim {
+        if self.rims[disk as usize].is_none() {
+            self.rims[disk as usize] = Some(Rim::new(self.world, disk));
+        }
+        self.rim(disk)
+    }
+
+    fn ensure_rails(&mut self, disk: u32) {
+        if self.rails[disk as usize].is_none() {
+            self.stats.disks_reached += 1;
+            self.ensure_rim(disk);
+            let rim = self.rims[disk as usize].as_ref().expect("just built");
+            let mut dropped = self.dropped;
+            let rails = build_rails(
+                self.world,
+                rim,
+                disk,
+                &self.candidates,
+                (self.start, self.goal),
+                self.bound,
+                &mut dropped,
+            );
+            self.dropped = dropped;
+            self.rails[disk as usize] = Some(DiskRails {
+                rails,
+                kept: Default::default(),
+            });
+        }
+    }
+
+    /// Run passes with a growing bound until the goal is reached, a pass that dropped nothing
+    /// is exhausted, or `time_limit` seconds pass.
+    pub(crate) fn run(&mut self, time_limit: Real) -> Ending {
+        let t0 = Instant::now();
+        let straight = self.start.dist(self.goal);
+        let mut bound = straight * 1.005 + TOLERANCE;
+        loop {
+            match self.pass(bound, t0, time_limit) {
+                Ending::Exhausted if self.dropped.is_finite() => {
+                    bound = self.dropped.max(straight + 4.0 * (bound - straight))
+                }
+                end => return end,
+            }
+        }
+    }
+
+    /// One pass bounded by `bound` (see the module doc).
+    fn pass(&mut self, bound: Real, t0: Instant, time_limit: Real) -> Ending {
+        self.stats.passes += 1;
+        let (start, goal, sid) = (self.start, self.goal, self.start_id());
+        self.bound = bound;
+        self.dropped = Real::INFINITY;
+        self.heap.clear();
+        self.arrivals.clear();
+        self.rails.iter_mut().for_each(|r| *r = None);
+        let mut candidates = Vec::new();
+        for (j, d) in self.world.disks().iter().enumerate() {
+            if self.within(super::node::through_disk(start, goal, d)) {
+                candidates.push(j as u32);
+            }
+        }
+        self.candidates = candidates;
+        let mut dropped = self.dropped;
+        let rail = start_rail(
+            self.world,
+            &self.candidates,
+            (start, goal),
+            bound,
+            &mut dropped,
+        );
+        self.dropped = dropped;
+        let none = Rail::new(Vec::new(), Vec::new());
+        self.rails[sid as usize] = Some(DiskRails {
+            rails: [rail, none],
+            kept: Default::default(),
+        });
+        let at_start = Arrival {
+            disk: sid,
+            turn: Turn::Ccw,
+            normal: Point::default(),
+            tau: 0.0,
+            alpha: 0.0,
+            room: 0.0,
+            g: 0.0,
+            radius: 0.0,
+            parent: NONE,
+            via: (NONE, Turn::Ccw, 0),
+        };
+        self.arrivals.push(at_start);
+        self.open(0);
+        let mut pops = 0u64;
+        while let Some(e) = self.heap.pop() {
+            pops += 1;
+            if pops % 512 == 0 && t0.elapsed().as_secs_f64() > time_limit {
+                return Ending::Timeout;
+            }
+            if let Some(end) = self.take(&e) {
+                return end;
+            }
+        }
+        Ending::Exhausted
+    }
+
+    /// Queue the free window ahead of arrival `a` on its rail (the whole rail for the start).
+    fn open(&mut self, a: u32) {
+        let arr = self.arrivals[a as usize];
+        let rail = self.rail(arr.disk, arr.turn);
+        let m = rail.dep.len() as u32;
+        if self.is_start(&arr) {
+            return self.push_window(a, 0, m, false);
+        }
+        let lo = rail.dep.partition_point(|d| d.tau < arr.tau - 1e-12) as u32;
+        let end = arr.tau + arr.room + 1e-12;
+        if end < PERIOD {
+            let hi = rail.dep.partition_point(|d| d.tau <= end) as u32;
+            self.push_window(a, lo, hi, false);
+        } else {
+            let hi = (rail.dep.partition_point(|d| d.tau <= end - PERIOD) as u32).min(lo);
+            self.push_window(a, lo, m, false);
+            self.push_window(a, 0, hi, true);
+        }
+    }
+
+    /// Queue departures `lo..hi` of arrival `a`'s rail at the smallest estimate among them.
+    fn push_window(&mut self, a: u32, lo: u32, hi: u32, wrap: bool) {
+        if lo >= hi {
+            return;
+        }
+        let arr = self.arrivals[a as usize];
+        let rail = self.rail(arr.disk, arr.turn);
+        let k = rail
+            .argmin(lo as usize, hi as usize)
+            .expect("a non-empty window");
+        // g + r (α_k − α) + len + h = (g − r α) + key_k, a full turn more when wrapped.
+        let r = arr.radius;
+        let f = arr.g - r * arr.alpha + rail.key(k) + if wrap { TAU * r } else { 0.0 };
+        if self.within(f) {
+            self.seq += 1;
+            self.heap.push(Entry {
+                f,
+                seq: self.seq,
+                from: a,
+                lo,
+                hi,
+                k,
+                wrap,
+            });
+        }
+    }
+
+    /// An entry popped: its sub-windows queued, then its departure taken (once): the segment
+    /// checked, the goal reached or a new arrival opened.
+    fn take(&mut self, e: &Entry) -> Option<Ending> {
+        self.push_window(e.from, e.lo, e.k, e.wrap);
+        self.push_window(e.from, e.k + 1, e.hi, e.wrap);
+        let arr = self.arrivals[e.from as usize];
+        let (disk, turn) = (arr.disk, arr.turn);
+        let rails = &mut self.rails[disk as usize]
+            .as_mut()
+            .expect("a reached disk has rails")
+            .rails[turn.index()];
+        if rails.taken[e.k as usize] {
+            return None;
+        }
+        rails.taken[e.k as usize] = true;
+        self.stats.expanded += 1;
+        let d = self.departure(disk, turn, e.k);
+        let (target, to_turn, n, len) = (d.target, d.to_turn, d.to_normal, d.len);
+        let (from, to) = self.ends(disk, d);
+        let g = arr.g + arr.radius * self.sweep(&arr, d, e.wrap) + len;
+        let skip = if self.is_start(&arr) { NONE } else { disk };
+        if target == NONE {
+            return self
+                .segment_clear(from, to, [skip, NONE])
+                .then_some(Ending::Found(e.from, (disk, turn, e.k)));
+        }
+        let p = diamond(n);
+        let rim = self.ensure_rim(target);
+        if !rim.is_free(p) {
+            return None;
+        }
+        let (room, rt) = (rim.room(p, to_turn), rim.radius);
+        if !self.segment_clear(from, to, [skip, target]) {
+            return None;
+        }
+        self.ensure_rails(target);
+        let tau = travel(n, to_turn);
+        let alpha = travel_angle(n, to_turn, tau);
+        let new = Arrival {
+            disk: target,
+            turn: to_turn,
+            normal: n,
+            tau,
+            alpha,
+            room,
+            g,
+            radius: rt,
+            parent: e.from,
+            via: (disk, turn, e.k),
+        };
+        // Dropped when an arrival kept on this rim reaches it more cheaply along a free arc.
+        let kept = &self.rails[target as usize]
+            .as_ref()
+            .expect("just built")
+            .kept[to_turn.index()];
+        let dominated = kept.iter().any(|&i| {
+            let old = &self.arrivals[i as usize];
+            let forward = advance(old.tau, tau);
+            forward <= old.room + 1e-12
+                && old.g + rt * arc_sweep(old.normal, n, to_turn, forward) <= g
+        });
+        if !dominated {
+            let id = self.arrivals.len() as u32;
+            self.arrivals.push(new);
+            self.rails[target as usize]
+                .as_mut()
+                .expect("just built")
+                .kept[to_turn.index()]
+            .push(id);
+            self.open(id);
+        }
+        None
+    }
+}
