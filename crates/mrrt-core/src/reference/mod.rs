@@ -9,9 +9,12 @@
 //! tangent to the disks (or ending at the start and goal) and arcs of disk boundaries, each
 //! arc continued by a tangent that keeps its turning direction. The search is A* over that
 //! tangent visibility graph (see `search.rs`): start and goal tangents, outer and inner
-//! bitangents, and arcs between the tangent points of one disk, all generated when their tail
-//! is reached and collision-checked only when popped, with the grid index of the
-//! [`DiskWorld`].
+//! bitangents, and arcs between the tangent points of one disk. A node's edges are generated
+//! when it is reached, and handed out best first (a range-minimum tree over the tangents of each
+//! disk), each tangent segment collision-checked with the grid index of the [`DiskWorld`] only
+//! when it pops. Passes bounded by a growing length limit drop every disk and tangent that
+//! cannot lie on a path within the limit; a pass that drops nothing and finds nothing proves
+//! that there is no path.
 //!
 //! # Overlapping disks
 //!
@@ -41,11 +44,15 @@
 //!
 //! # Cost
 //!
-//! The first time a path reaches a disk its departure table is built: O(n log n) for n disks
-//! (a tangent to every disk, sorted along the rim). Each node popped costs O(log N) heap work
-//! and one segment check of O(cells crossed × disks per cell). A* with the Euclidean heuristic
-//! reaches only the disks near the ellipse of paths no longer than the answer, so the total is
-//! O(k n log n) for the k disks reached, not the O(n³) of building the whole graph.
+//! The first time a pass reaches a disk, the disk's tangents are built: O(m log m) for the m
+//! disks inside the pass's ellipse (a tangent to each, sorted along the rim, with the
+//! range-minimum tree). Each entry popped costs O(log m + log N) and at most one segment check
+//! of O(cells crossed × disks per cell). A* with the Euclidean heuristic reaches only disks near
+//! the ellipse of paths no longer than the answer, so a pass costs O(k m log m) for the k disks
+//! reached, not the O(n³) of building the whole graph; the passes grow geometrically, so the
+//! last one dominates. Measured by `examples/visibility_paper_maps.rs` on a shared 2-core Xeon:
+//! a median of 0.05–0.5 ms on the paper's five maps (144–224 disks), about 20 ms with 1,656
+//! disks and 0.6 s with 6,624.
 //!
 //! ```
 //! use mrrt_core::geometry::{Aabb, Disk, Point};
