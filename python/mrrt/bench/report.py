@@ -682,8 +682,8 @@ def scale_section(rows: Sequence[Mapping[str, Any]], figure: str) -> str:
     base = rows[0]["maxrss_mib"]
     lines = [
         "| obstacles | side (m) | runs | success | plan time median | Python call median | "
-        "length median (m) | time per metre | peak RSS (MiB) | over an empty process (MiB) | "
-        "collisions |",
+        "length median (m) | time per metre | peak memory (MiB, VmHWM) | "
+        "over an empty process (MiB) | collisions |",
         "|" + " --- |" * 11,
     ]
     for r in rows[1:]:
@@ -697,7 +697,9 @@ def scale_section(rows: Sequence[Mapping[str, Any]], figure: str) -> str:
     text = [
         "\n".join(lines),
         "",
-        f"An empty process (Python, numpy, mrrt imported) peaks at {base:.0f} MiB.",
+        f"An empty process (Python, numpy, mrrt imported) peaks at {base:.0f} MiB. Each size "
+        "runs in a process of its own; its peak is VmHWM, not getrusage's maxrss, which on "
+        "Linux carries the starting process's peak over exec into the child.",
     ]
     if 100 in by and 10000 in by:
         k = by[10000]["time_per_metre"] / by[100]["time_per_metre"]

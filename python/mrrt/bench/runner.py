@@ -24,7 +24,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
@@ -363,7 +363,7 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
             graph_states=raw["tree_states"],
             iterations=-1,
             max_curvature=kappa,
-            min_turn_radius=w_min_turn_radius(scenario),
+            min_turn_radius=float(scenario.world_info()["min_turn_radius"]),
             curvature_ok=ok and kappa == 0.0,
             ompl_version=raw["ompl_version"],
         )
@@ -373,10 +373,6 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
                 rec[f"curvature_ok_r{r_min:g}"] = rec["curvature_ok"]
         out.append(rec)
     return out
-
-
-def w_min_turn_radius(scenario: api.Scenario) -> float:
-    return float(scenario.world_info()["min_turn_radius"])
 
 
 def run_task(task: Task) -> list[dict[str, Any]]:
@@ -584,28 +580,17 @@ def describe(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     }
 
 
-@dataclass
-class BenchConfig:
-    """What ``mrrt bench`` runs (the defaults are the quick run)."""
-
-    planners: list[str] = field(default_factory=default_planners)
-    maps: list[str] = field(default_factory=lambda: list(ALL_MAPS))
-    seeds: int = 3
-    time_limit: float = 2.0
-    ompl: tuple[str, ...] = ("native", "python")
-    first_solution: bool = True
-
-
 # --- scale -----------------------------------------------------------------------------------
 
 
 def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict[str, Any]:
     """M-RRT (default preset) on ``scaled<obstacles>`` worlds, one per seed: the median plan
     time, length and time per metre, the collision verdicts, and this process's peak resident
-    memory (``getrusage`` maxrss, which sees the core's allocations too)."""
-    import resource
-
+    memory (:func:`peak_rss_mib`, which sees the core's allocations too). One untimed plan on
+    the first world comes first, so no run pays for the process's first call."""
     name = f"scaled{obstacles}"
+    warm, _ = world(name, seeds[0])
+    api.plan(warm, planner="mrrt", seed=seeds[0], preset="default", time_limit=time_limit)
     recs = []
     for seed in seeds:
         scenario, w = world(name, seed)
@@ -641,8 +626,25 @@ def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict
         if ok
         else math.nan,
         "collisions": sum(r["collision"] == "collision" for r in recs),
-        "maxrss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        "maxrss_mib": peak_rss_mib(),
     }
+
+
+def peak_rss_mib() -> float:
+    """This process's peak resident memory, MiB: ``VmHWM`` of /proc/self/status, where Linux
+    has it, else ``getrusage`` maxrss. (maxrss would not do in a child process on Linux: exec
+    carries the parent's peak over into it, so every probe would read at least the peak of
+    the process that started it.)"""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return float(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def scale_study(
@@ -653,13 +655,13 @@ def scale_study(
     out = []
     for n in [0, *sizes]:
         code = (
-            "import json, sys, resource; "
+            "import json; "
             + (
                 "from mrrt.bench.runner import scale_probe; "
                 f"r = scale_probe({int(n)}, {list(map(int, seeds))}, {float(time_limit)!r}); "
                 if n
-                else "import mrrt.bench.runner; r = {'obstacles': 0, 'maxrss_mib': "
-                "resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}; "
+                else "from mrrt.bench.runner import peak_rss_mib; "
+                "r = {'obstacles': 0, 'maxrss_mib': peak_rss_mib()}; "
             )
             + "print(json.dumps(r))"
         )
