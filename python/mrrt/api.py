@@ -242,26 +242,57 @@ def _scenario_dict(scenario: Scenario | Mapping[str, Any] | PathLike) -> dict[st
 
 
 class Piece(NamedTuple):
-    """One piece of a smoothed path: ``kind`` is ``"line"`` (2 points) or ``"quad_bezier"``
-    (3 control points); ``points`` is a (2, 2) or (3, 2) array."""
+    """One piece of a path: ``kind`` is ``"line"`` (2 points), ``"quad_bezier"`` (3 control
+    points) or ``"arc"`` (the exact planner's circle arcs: ``arc`` holds ``(cx, cy, radius,
+    start_angle, end_angle)``, counter-clockwise positive, and ``points`` its two ends)."""
 
     kind: str
     points: np.ndarray
+    arc: tuple[float, float, float, float, float] | None = None
 
     def eval(self, t: Any) -> np.ndarray:
         """Points at parameters ``t`` in [0, 1] (an (n, 2) array for n parameters)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
         p = self.points
+        if self.kind == "arc" and self.arc is not None:
+            cx, cy, r, a0, a1 = self.arc
+            a = a0 + (a1 - a0) * t[:, 0]
+            return np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)])
         if self.kind == "line":
             return (1.0 - t) * p[0] + t * p[1]
         return (1.0 - t) ** 2 * p[0] + 2.0 * (1.0 - t) * t * p[1] + t**2 * p[2]
 
+    def span(self) -> float:
+        """An upper bound of the piece's length (its control polygon; an arc's own length)."""
+        if self.kind == "arc" and self.arc is not None:
+            return abs(self.arc[2] * (self.arc[4] - self.arc[3]))
+        return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
+
     def to_dict(self) -> dict[str, Any]:
+        if self.kind == "arc" and self.arc is not None:
+            cx, cy, r, a0, a1 = self.arc
+            return {
+                "type": "arc",
+                "center": [cx, cy],
+                "radius": r,
+                "start_angle": a0,
+                "end_angle": a1,
+            }
         return {"type": self.kind, "points": self.points.tolist()}
 
 
+def _piece(r: Mapping[str, Any]) -> Piece:
+    if r["type"] == "arc":
+        (cx, cy), radius = r["center"], float(r["radius"])
+        a0, a1 = float(r["start_angle"]), float(r["end_angle"])
+        arc = (float(cx), float(cy), radius, a0, a1)
+        ends = np.array([[cx + radius * math.cos(a), cy + radius * math.sin(a)] for a in (a0, a1)])
+        return Piece("arc", ends, arc)
+    return Piece(str(r["type"]), _array(r["points"]))
+
+
 def _pieces(records: Sequence[Mapping[str, Any]]) -> list[Piece]:
-    return [Piece(str(r["type"]), _array(r["points"])) for r in records]
+    return [_piece(r) for r in records]
 
 
 def _dense(pieces: Sequence[Piece], step: float) -> np.ndarray:
@@ -270,8 +301,7 @@ def _dense(pieces: Sequence[Piece], step: float) -> np.ndarray:
     chunks = [pieces[0].points[:1]]
     for p in pieces:
         # The control polygon is at least as long as the curve, so chords stay <= step.
-        span = float(np.sum(np.linalg.norm(np.diff(p.points, axis=0), axis=1)))
-        n = max(1, math.ceil(span / step))
+        n = max(1, math.ceil(p.span() / step))
         chunks.append(p.eval(np.linspace(0.0, 1.0, n + 1)[1:]))
     return np.concatenate(chunks)
 
@@ -301,9 +331,7 @@ class _Piecewise:
         return np.column_stack([np.interp(at, s, dense[:, 0]), np.interp(at, s, dense[:, 1])])
 
     def _span(self) -> float:
-        return float(
-            sum(np.sum(np.linalg.norm(np.diff(p.points, axis=0), axis=1)) for p in self.pieces)
-        )
+        return float(sum(p.span() for p in self.pieces))
 
 
 def _real(value: float | None) -> float:
