@@ -87,28 +87,15 @@ impl PaperMap {
         };
         let statics = nodes(self.static_nodes, DEFAULT_STATIC_RADIUS);
         let mobiles = nodes(self.mobile_nodes, DEFAULT_MOBILE_RADIUS);
-        Scenario {
-            format: SCENARIO_FORMAT.to_string(),
-            name: Some(format!("paper-{}obs-seed{seed}", self.obstacles)),
-            bounds: [0.0, 0.0, s, s],
-            robot: Some(RobotSpec {
-                radius: rr,
-                speed: Some(1.0),
-                max_angular_speed: None,
-                min_turn_radius: None,
-            }),
+        assemble(
+            format!("paper-{}obs-seed{seed}", self.obstacles),
+            s,
             obstacles,
-            static_nodes: Some(NodeSet {
-                radius: Some(DEFAULT_STATIC_RADIUS),
-                positions: statics,
-            }),
-            mobile_nodes: Some(NodeSet {
-                radius: Some(DEFAULT_MOBILE_RADIUS),
-                positions: mobiles,
-            }),
+            statics,
+            mobiles,
             start,
             goal,
-        }
+        )
     }
 }
 
@@ -208,28 +195,49 @@ impl HardMap {
         };
         let statics = nodes(120, DEFAULT_STATIC_RADIUS);
         let mobiles = nodes(4, DEFAULT_MOBILE_RADIUS);
-        Scenario {
-            format: SCENARIO_FORMAT.to_string(),
-            name: Some(format!("{}-seed{seed}", self.name())),
-            bounds: [0.0, 0.0, 100.0, 100.0],
-            robot: Some(RobotSpec {
-                radius: rr,
-                speed: Some(1.0),
-                max_angular_speed: None,
-                min_turn_radius: None,
-            }),
+        assemble(
+            format!("{}-seed{seed}", self.name()),
+            100.0,
             obstacles,
-            static_nodes: Some(NodeSet {
-                radius: Some(DEFAULT_STATIC_RADIUS),
-                positions: statics,
-            }),
-            mobile_nodes: Some(NodeSet {
-                radius: Some(DEFAULT_MOBILE_RADIUS),
-                positions: mobiles,
-            }),
+            statics,
+            mobiles,
             start,
             goal,
-        }
+        )
+    }
+}
+
+/// A built-in scenario on `[0, side]²` with the paper's robot and node radii.
+fn assemble(
+    name: String,
+    side: Real,
+    obstacles: Vec<ObstacleSpec>,
+    statics: Vec<Point>,
+    mobiles: Vec<Point>,
+    start: Point,
+    goal: Point,
+) -> Scenario {
+    Scenario {
+        format: SCENARIO_FORMAT.to_string(),
+        name: Some(name),
+        bounds: [0.0, 0.0, side, side],
+        robot: Some(RobotSpec {
+            radius: DEFAULT_MOBILE_RADIUS,
+            speed: Some(1.0),
+            max_angular_speed: None,
+            min_turn_radius: None,
+        }),
+        obstacles,
+        static_nodes: Some(NodeSet {
+            radius: Some(DEFAULT_STATIC_RADIUS),
+            positions: statics,
+        }),
+        mobile_nodes: Some(NodeSet {
+            radius: Some(DEFAULT_MOBILE_RADIUS),
+            positions: mobiles,
+        }),
+        start,
+        goal,
     }
 }
 
