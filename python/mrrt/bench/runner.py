@@ -306,7 +306,8 @@ def _run_ours(task: Task, seed: int) -> dict[str, Any]:
         if not result.ok:
             rec[key] = False
         elif smoothing == "none":
-            rec[key] = metrics.polyline_max_curvature(result.pruned_path) == 0.0
+            # Nothing to smooth again: the path as it is (sharp corners: unbounded curvature).
+            rec[key] = result.max_curvature <= 1.0 / r_min
         else:
             # The same polyline smoothed again with another R_min (same mode, same repair).
             again = api.smooth(
