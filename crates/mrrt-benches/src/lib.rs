@@ -11,17 +11,9 @@ pub fn paper_worlds() -> Vec<World> {
         .collect()
 }
 
-/// A square world of side `side` with `n` obstacles at the paper's 100-obstacle density.
+/// The paper's 100-obstacle density on a square holding `n` obstacles (`PaperMap::scaled`).
 pub fn scaled_world(n: usize, seed: u64) -> World {
-    let side = 100.0 * (n as f64 / 100.0).sqrt();
-    let map = PaperMap {
-        obstacles: n,
-        static_nodes: (120.0 * n as f64 / 100.0) as usize,
-        mobile_nodes: 4,
-        side,
-        ..PaperMap::HUNDRED
-    };
-    World::new(map.generate(seed)).expect("generated maps are valid")
+    World::new(PaperMap::scaled(n).generate(seed)).expect("generated maps are valid")
 }
 
 /// `n` random segments of length up to `len` inside `[0, side]²`.

@@ -207,6 +207,75 @@ impl HardMap {
     }
 }
 
+/// A built-in map, by the name tools use: one of the paper's, or one of our hard families.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Builtin {
+    /// A paper-style map.
+    Paper(PaperMap),
+    /// A hard family.
+    Hard(HardMap),
+}
+
+/// The largest obstacle count of a `scaled<N>` map.
+pub const MAX_SCALED_OBSTACLES: usize = 1_000_000;
+
+impl PaperMap {
+    /// `scaled<N>`: the 100-obstacle map of Figs 17–18 grown to `n` obstacles at the same
+    /// density: the side grows as 100 m · sqrt(n / 100) and the static nodes with the area;
+    /// the other mobile nodes stay 4; start and goal stay 5% in from opposite corners.
+    pub fn scaled(n: usize) -> PaperMap {
+        let area_factor = n as Real / PaperMap::HUNDRED.obstacles as Real;
+        PaperMap {
+            obstacles: n,
+            side: PaperMap::HUNDRED.side * area_factor.sqrt(),
+            static_nodes: (PaperMap::HUNDRED.static_nodes as Real * area_factor).round() as usize,
+            ..PaperMap::HUNDRED
+        }
+    }
+}
+
+impl Builtin {
+    /// `low_density` (Figs 15–16), `hundred` (Figs 17–18), `series1` .. `series5` (Figs
+    /// 19–20), `walls`, `dense200`, `dense400`, `trap` (hard families), `scaled<N>`.
+    pub fn by_name(name: &str) -> Result<Builtin, String> {
+        let series = |i: usize| Builtin::Paper(PaperMap::series(i));
+        match name {
+            "low_density" => Ok(Builtin::Paper(PaperMap::LOW_DENSITY)),
+            "hundred" => Ok(Builtin::Paper(PaperMap::HUNDRED)),
+            "series1" => Ok(series(0)),
+            "series2" => Ok(series(1)),
+            "series3" => Ok(series(2)),
+            "series4" => Ok(series(3)),
+            "series5" => Ok(series(4)),
+            other => {
+                if let Some(hard) = HardMap::ALL.iter().find(|m| m.name() == other) {
+                    return Ok(Builtin::Hard(*hard));
+                }
+                if let Some(n) = other
+                    .strip_prefix("scaled")
+                    .and_then(|d| d.parse::<usize>().ok())
+                {
+                    if (1..=MAX_SCALED_OBSTACLES).contains(&n) {
+                        return Ok(Builtin::Paper(PaperMap::scaled(n)));
+                    }
+                }
+                Err(format!(
+                    "unknown map {other:?}; known: low_density (Figs 15-16), hundred (Figs 17-18), series1 .. series5 (Figs 19-20), \
+                     walls, dense200, dense400, trap (hard families), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
+                ))
+            }
+        }
+    }
+
+    /// Draw the map with `seed`.
+    pub fn generate(&self, seed: u64) -> Scenario {
+        match self {
+            Builtin::Paper(m) => m.generate(seed),
+            Builtin::Hard(m) => m.generate(seed),
+        }
+    }
+}
+
 /// A built-in scenario on `[0, side]²` with the paper's robot and node radii.
 fn assemble(
     name: String,

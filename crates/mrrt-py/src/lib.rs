@@ -14,7 +14,7 @@
 
 use mrrt_core::api;
 use mrrt_core::params::ParameterError as CoreParameterError;
-use mrrt_core::scenarios::{HardMap, PaperMap};
+use mrrt_core::scenarios::Builtin;
 use mrrt_core::{Point, Scenario, ScenarioError as CoreScenarioError, World};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -273,68 +273,6 @@ fn smooth<'py>(
     from_json(py, &text)
 }
 
-/// A built-in map: one of the paper's, or one of our hard families.
-enum BuiltinMap {
-    Paper(PaperMap),
-    Hard(HardMap),
-}
-
-impl BuiltinMap {
-    fn generate(&self, seed: u64) -> Scenario {
-        match self {
-            BuiltinMap::Paper(m) => m.generate(seed),
-            BuiltinMap::Hard(m) => m.generate(seed),
-        }
-    }
-}
-
-/// The largest obstacle count of a `scaled<N>` map.
-const MAX_SCALED_OBSTACLES: usize = 1_000_000;
-
-/// `scaled<N>`: the 100-obstacle map of Figs 17-18 grown to N obstacles at the same density.
-/// The side grows as 100 m * sqrt(N / 100) and the static nodes with the area; the other
-/// mobile nodes stay 4. The start and goal stay 5% in from opposite corners.
-fn scaled_map(n: usize) -> PaperMap {
-    let area_factor = n as f64 / PaperMap::HUNDRED.obstacles as f64;
-    PaperMap {
-        obstacles: n,
-        side: PaperMap::HUNDRED.side * area_factor.sqrt(),
-        static_nodes: (PaperMap::HUNDRED.static_nodes as f64 * area_factor).round() as usize,
-        ..PaperMap::HUNDRED
-    }
-}
-
-/// The names `paper_scenario` takes, with the core's map each stands for.
-fn builtin_map(name: &str) -> PyResult<BuiltinMap> {
-    let series = |i: usize| BuiltinMap::Paper(PaperMap::series(i));
-    match name {
-        "low_density" => Ok(BuiltinMap::Paper(PaperMap::LOW_DENSITY)),
-        "hundred" => Ok(BuiltinMap::Paper(PaperMap::HUNDRED)),
-        "series1" => Ok(series(0)),
-        "series2" => Ok(series(1)),
-        "series3" => Ok(series(2)),
-        "series4" => Ok(series(3)),
-        "series5" => Ok(series(4)),
-        other => {
-            if let Some(hard) = HardMap::ALL.iter().find(|m| m.name() == other) {
-                return Ok(BuiltinMap::Hard(*hard));
-            }
-            if let Some(n) = other
-                .strip_prefix("scaled")
-                .and_then(|d| d.parse::<usize>().ok())
-            {
-                if (1..=MAX_SCALED_OBSTACLES).contains(&n) {
-                    return Ok(BuiltinMap::Paper(scaled_map(n)));
-                }
-            }
-            Err(ParameterError::new_err(format!(
-                "map: unknown map {other:?}; known: low_density (Figs 15-16), hundred (Figs 17-18), series1 .. series5 (Figs 19-20), \
-                 walls, dense200, dense400, trap (hard families), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
-            )))
-        }
-    }
-}
-
 /// A built-in scenario drawn with `seed`, as a scenario dict. `map` is one of the paper's
 /// section 4 worlds: `low_density` (Figs 15-16, the default), `hundred` (Figs 17-18) or
 /// `series1` .. `series5` (the 20 to 100 obstacle maps of Figs 19-20); one of the hard
@@ -349,7 +287,8 @@ fn paper_scenario<'py>(
     map: Option<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let seed = seed_from_py(seed)?;
-    let map = builtin_map(map.as_deref().unwrap_or("low_density"))?;
+    let map = Builtin::by_name(map.as_deref().unwrap_or("low_density"))
+        .map_err(|e| ParameterError::new_err(format!("map: {e}")))?;
     let text = detached(py, "drawing a built-in scenario", move || {
         to_json(&map.generate(seed))
     })?;
