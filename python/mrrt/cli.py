@@ -383,10 +383,10 @@ def _show(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .bench import report, runner
+    from .bench import doc, report, runner
 
     if args.report is not None:
-        report.write_doc(Path(args.report), jobs=args.jobs)
+        doc.write_doc(Path(args.report), jobs=args.jobs)
         print(f"{'report written':<16}{args.report}")
         return EXIT_FOUND
     seeds = args.seeds or (20 if args.full else 3)

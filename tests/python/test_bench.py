@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import mrrt
-from mrrt.bench import metrics, report, runner
+from mrrt.bench import metrics, ompl_format, report, runner
 
 PLANNERS = ["rrt", "mrrt_paper", "mrrt_default"]
 MAPS = ["series1", "walls"]
@@ -86,11 +86,11 @@ def test_outputs_exist_and_the_database_has_ompls_tables(records: list[dict], tm
 
 
 def test_ompl_log_reads_back_as_ompl_writes_it(records: list[dict]) -> None:
-    text = report.ompl_log("walls", [r for r in records if r["map"] == "walls"], 1.0)
+    text = ompl_format.ompl_log("walls", [r for r in records if r["map"] == "walls"], 1.0)
     lines = text.splitlines()
     assert lines[1] == "Experiment walls" and lines[2].startswith("Running on ")
     assert f"{len(PLANNERS)} planners" in lines
-    n = len(report.RUN_PROPERTIES)
+    n = len(ompl_format.RUN_PROPERTIES)
     runs = [ln for ln in lines if ln.endswith("; ")]
     assert len(runs) == len(PLANNERS) * len(SEEDS)
     assert all(len(ln.split("; ")[:-1]) == n for ln in runs)

@@ -1,0 +1,302 @@
+"""docs/benchmarks.md: the documented protocol (``mrrt bench --report FILE.md``): every
+planner on the paper maps and the hard families with both OMPL anchors, the issue's floors
+judged on the numbers of that one run, and the scale study (:mod:`.scale`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from .. import plot
+from .report import (
+    DEFAULT_PAIRS,
+    Record,
+    bench,
+    column,
+    families_in,
+    fmt,
+    header,
+    maps_of,
+    median,
+    ms,
+    p95,
+    pct,
+    planners_in,
+    ratio_table,
+    select,
+    shorter_than_optimum,
+    summary_table,
+    write_plots,
+)
+from .runner import HARD_MAPS, PAPER_MAPS, REFERENCE, default_planners, spec
+from .scale import scale_study
+
+DOC_SEEDS = 20
+DOC_TIME_LIMIT = 2.0
+SCALE_SIZES = (100, 300, 1000, 3000, 10000, 30000, 100000)
+SCALE_SEEDS = (0, 1, 2)
+SCALE_TIME_LIMIT = 60.0
+MRRT = "mrrt_default"
+NATIVE = "ompl_native_RRTConnect"
+PYTHON = "ompl_py_RRTConnect"
+
+
+def _met(ok: bool | None) -> str:
+    return "n/a" if ok is None else ("**met**" if ok else "**not met**")
+
+
+def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
+    """(floor, what was measured, met / not met / n/a) for the issue's four floors, on the
+    paper maps."""
+    maps = list(PAPER_MAPS)
+    mine = select(records, MRRT, maps)
+    t_call = median(column(mine, "time_call"))
+    t_core = median(column(mine, "time_total"))
+    out = []
+    for other, floor in ((NATIVE, 5.0), (PYTHON, 100.0)):
+        t = median(column(select(records, other, maps), "time_total"))
+        r_call, r_core = t / t_call, t / t_core
+        out.append(
+            (
+                f"M-RRT complete at least {floor:g}x faster than {other} (+ simplifyMax)",
+                f"median {ms(t)} vs {ms(t_call)} called from Python ({ms(t_core)} in the core): "
+                f"{fmt(r_call)}x ({fmt(r_core)}x)",
+                _met(r_call >= floor if math.isfinite(r_call) else None),
+            )
+        )
+    ratio = column(mine, "length_ratio")
+    m, p = median(ratio), p95(ratio)
+    out.append(
+        (
+            "M-RRT median length / exact optimum <= 1.005 on the paper maps",
+            f"median {fmt(m, 5)}, p95 {fmt(p, 5)}",
+            _met(m <= 1.005 if math.isfinite(m) else None),
+        )
+    )
+    ref = column(select(records, NATIVE, maps), "length_ratio")
+    rm, rp = median(ref), p95(ref)
+    ok = None if not (math.isfinite(m) and math.isfinite(rm)) else (m <= rm and p <= rp)
+    out.append(
+        (
+            f"M-RRT no longer than {NATIVE} + simplifyMax at median and p95",
+            f"M-RRT {fmt(m, 5)} / {fmt(p, 5)} vs OMPL {fmt(rm, 5)} / {fmt(rp, 5)}",
+            _met(ok),
+        )
+    )
+    return out
+
+
+def key_table(records: Sequence[Record], maps: Sequence[str]) -> str:
+    lines = [
+        "| planner | runs | success | time median | time p95 | time median, Python call | "
+        "length/opt median | length/opt p95 | curvature_ok R_min world / 1 m / 2 m |",
+        "|" + " --- |" * 9,
+    ]
+    for p in planners_in(records):
+        rs = select(records, p, maps)
+        ok = [r for r in rs if r["success"]]
+        lines.append(
+            f"| {p} | {len(rs)} | {fmt(pct([r['success'] for r in rs]), 3, '%')} | "
+            f"{ms(median(column(rs, 'time_total')))} | {ms(p95(column(rs, 'time_total')))} | "
+            f"{ms(median(column(rs, 'time_call')))} | "
+            f"{fmt(median(column(rs, 'length_ratio')), 5)} | "
+            f"{fmt(p95(column(rs, 'length_ratio')), 5)} | "
+            + " / ".join(
+                fmt(pct([r.get(k, False) for r in ok]), 3, "%")
+                for k in ("curvature_ok", "curvature_ok_r1", "curvature_ok_r2")
+            )
+            + " |"
+        )
+    return "\n".join(lines)
+
+
+def hard_table(records: Sequence[Record]) -> str:
+    fams = [f for f in families_in(records) if f != "paper"]
+    ours = [p for p in planners_in(records) if spec(p).ours and p != REFERENCE]
+    lines = [
+        "| planner | " + " | ".join(f"{f}: success, widenings median (max)" for f in fams) + " |",
+        "|" + " --- |" * (len(fams) + 1),
+    ]
+    for p in ours:
+        cells = []
+        for f in fams:
+            rs = select(records, p, maps_of(records, f))
+            ok = [r["widenings"] for r in rs if r["success"]]
+            cells.append(
+                f"{fmt(pct([r['success'] for r in rs]), 3, '%')}, "
+                f"{fmt(median(ok))} ({max(ok, default=0)})"
+            )
+        lines.append(f"| {p} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def scale_section(rows: Sequence[Mapping[str, Any]], figure: str) -> str:
+    base = rows[0]["maxrss_mib"]
+    lines = [
+        "| obstacles | side (m) | runs | success | plan time median | Python call median | "
+        "length median (m) | time per metre | peak memory (MiB, VmHWM) | "
+        "over an empty process (MiB) | collisions |",
+        "|" + " --- |" * 11,
+    ]
+    for r in rows[1:]:
+        lines.append(
+            f"| {r['obstacles']} | {r['side']:.0f} | {r['runs']} | {r['success']} | "
+            f"{ms(r['time_total'])} | {ms(r['time_call'])} | {fmt(r['length'], 5)} | "
+            f"{fmt(r['time_per_metre'] * 1e6, 3, ' µs/m')} | {r['maxrss_mib']:.0f} | "
+            f"{r['maxrss_mib'] - base:.0f} | {r['collisions']} |"
+        )
+    by = {r["obstacles"]: r for r in rows}
+    text = [
+        "\n".join(lines),
+        "",
+        f"An empty process (Python, numpy, mrrt imported) peaks at {base:.0f} MiB. Each size "
+        "runs in a process of its own; its peak is VmHWM, not getrusage's maxrss, which on "
+        "Linux carries the starting process's peak over exec into the child.",
+    ]
+    if 100 in by and 10000 in by:
+        k = by[10000]["time_per_metre"] / by[100]["time_per_metre"]
+        text.append(
+            f"On the 1000 m x 1000 m world with 10,000 obstacles M-RRT takes "
+            f"{fmt(by[10000]['time_per_metre'] * 1e6, 3, ' µs')} per metre of path against "
+            f"{fmt(by[100]['time_per_metre'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(k)}x."
+        )
+    text += ["", f"![plan time against obstacle count]({figure})"]
+    return "\n".join(text)
+
+
+def write_doc(
+    path: Path, *, jobs: int | None = None, seeds: int = DOC_SEEDS, scale: bool = True
+) -> Path:
+    """Run the documented protocol and write ``path`` (docs/benchmarks.md) with its figures in
+    ``<path stem>/`` beside it; the raw outputs of the run go to ``out/benchmarks``."""
+    jobs = jobs or 1
+    raw = Path("out/benchmarks")
+    records, _, notes = bench(
+        raw, planners=default_planners(), maps=list(PAPER_MAPS + HARD_MAPS), seeds=range(seeds),
+        time_limit=DOC_TIME_LIMIT, ompl=("native", "python"), first_solution=True, jobs=jobs,
+        scheduler=None,
+    )  # fmt: skip
+    figs = path.parent / path.stem
+    figs.mkdir(parents=True, exist_ok=True)
+    pictures = write_plots(records, figs)
+    rows = []
+    if scale:
+        sizes = SCALE_SIZES
+        rows = scale_study(sizes[:-1], SCALE_SEEDS, SCALE_TIME_LIMIT)
+        rows += scale_study(sizes[-1:], SCALE_SEEDS[:1], SCALE_TIME_LIMIT)[1:]
+        ok = [r for r in rows[1:] if r["success"]]
+        plot.scaling(
+            figs / "scale.png", [r["obstacles"] for r in ok],
+            {"M-RRT (default), plan time in the core": [r["time_total"] * 1e3 for r in ok],
+             "the same, Python call (world built, result converted)":
+                 [r["time_call"] * 1e3 for r in ok]},
+            xlabel="obstacles (the 100-obstacle map's density, side grown to match)",
+            ylabel="median time (ms)", title="Plan time against obstacle count",
+        )  # fmt: skip
+    vis = column(select(records, REFERENCE), "time_total")
+    bad = [r for r in records if r.get("collision") == "collision"]
+    rel = lambda p: p.relative_to(path.parent).as_posix()  # noqa: E731
+    parts = [
+        "# Benchmarks",
+        "",
+        "<!-- Generated by `mrrt bench --report docs/benchmarks.md`: every number below comes "
+        "from one run of that command. Do not edit by hand. -->",
+        "",
+        f"Generated {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by "
+        "`mrrt bench --report docs/benchmarks.md`; raw runs in `out/benchmarks/` "
+        "(runs.csv, benchmark.db for Planner Arena, ompl_logs/).",
+        "",
+        header(records, notes),
+        "",
+        "The machine is shared and has 2 cores: absolute times move from run to run by tens of "
+        "percent; medians and ratios from one run are what to read.",
+        "",
+        "## Floors (paper maps, series1 .. series5)",
+        "",
+        "| floor | measured | verdict |",
+        "| --- | --- | --- |",
+        *[f"| {a} | {b} | {c} |" for a, b, c in floors(records)],
+        "",
+        "## Paper maps: time and length per planner",
+        "",
+        key_table(records, PAPER_MAPS),
+        "",
+        "## Hard families: success and widening rounds",
+        "",
+        hard_table(records),
+        "",
+        f"Exact reference planner `visibility`: median time {ms(median(vis))}, p95 "
+        f"{ms(p95(vis))} over {len(vis)} worlds."
+        if vis
+        else "Exact reference planner `visibility`: n/a (not in this build of the core).",
+        "",
+        "## Independent collision check",
+        "",
+        (f"{len(bad)} paths in collision:\n\n" + "\n".join(
+            f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}"
+            for r in bad))
+        if bad
+        else f"All {sum(r['success'] for r in records)} paths found are free of collisions.",
+        "",
+        f"Paths shorter than the exact optimum (length/opt < 1 - 1e-9, which would be a bug): "
+        f"{len(shorter_than_optimum(records))}.",
+        "",
+        "## Every planner and family",
+        "",
+        summary_table(records),
+        "",
+        ratio_table(records, DEFAULT_PAIRS),
+        "",
+        *[f"![{p.stem}]({rel(p)})" for p in pictures],
+        "",
+    ]  # fmt: skip
+    if rows:
+        parts += ["## Scale", "", scale_section(rows, rel(figs / "scale.png")), ""]
+    parts += [DEFINITIONS]
+    path.write_text("\n".join(parts), encoding="utf-8")
+    return path
+
+
+DEFINITIONS = """## What is measured
+
+- **time**: wall-clock seconds of one plan. Ours: `timing.total` as the core reports it (search,
+  pruning and tightening, smoothing and repair); "Python call" adds building the world from the
+  scenario and converting the result, i.e. `mrrt.plan()` timed around. OMPL: `solve()` plus
+  `simplifyMax()` (setup excluded), in C++ (native) or from Python (collision checks in Python).
+  Medians and p95 are over the successful runs.
+- **length/opt**: path length over the exact shortest path of the same world (planner
+  `visibility`).
+- **curvature_ok**: every corner of the path meets the turning radius R_min (the world's own,
+  then R_min = 1 m and 2 m by smoothing the same polyline again with `min_turn_radius`). A
+  path with sharp corners (no smoothing: rrt, OMPL) has unbounded curvature and is never ok.
+- **smoothness** (Nav2's smoother benchmark): the path resampled at equal arc-length spacing
+  h = L / ceil(L / 0.05 m), then the sum over interior points of |p[i+1] - 2 p[i] + p[i-1]|²,
+  in m²; 0 for a straight line, only comparable between paths resampled alike.
+- **clearance**: the smallest distance from the path to the boundary of any inflated disk
+  (obstacles and nodes grown by the robot radius); 0 for a path that touches one.
+- **collision**: the independent check in `mrrt.bench.metrics` (numpy, never the core): exact
+  point-to-segment distances for straight pieces, samples at most 1 cm apart on curves and
+  arcs, against the inflated disks of `Scenario.world_info()`, and the free bounds; a path is
+  free when it enters no disk deeper than 1e-9 m.
+- **widening rounds**: M-RRT's search rounds after the first (each widens the corridor).
+- **vertices**: points of the polyline that was smoothed (OMPL: of the simplified path).
+"""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m mrrt.bench.doc [FILE.md]``: the same as ``mrrt bench --report``."""
+    import sys
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    target = Path(args[0] if args else "docs/benchmarks.md")
+    write_doc(target)
+    print(f"report written  {target}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

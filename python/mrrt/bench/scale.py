@@ -1,0 +1,111 @@
+"""The scale study of docs/benchmarks.md: M-RRT on the 100-obstacle map's density grown to
+hundreds of thousands of obstacles (``scaled<N>`` worlds), each size in a process of its own
+so that its peak memory is its own.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .. import api
+from . import metrics
+from .runner import world
+
+
+def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict[str, Any]:
+    """M-RRT (default preset) on ``scaled<obstacles>`` worlds, one per seed: the median plan
+    time, length and time per metre, the collision verdicts, and this process's peak resident
+    memory (:func:`peak_rss_mib`, which sees the core's allocations too). One untimed plan on
+    the first world comes first, so no run pays for the process's first call."""
+    name = f"scaled{obstacles}"
+    warm, _ = world(name, seeds[0])
+    api.plan(warm, planner="mrrt", seed=seeds[0], preset="default", time_limit=time_limit)
+    recs = []
+    for seed in seeds:
+        scenario, w = world(name, seed)
+        t0 = time.perf_counter()
+        result = api.plan(
+            scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
+        )
+        called = time.perf_counter() - t0
+        pieces = result.to_dict()["pieces"] if result.ok else []
+        recs.append(
+            {
+                "success": result.ok,
+                "time_total": result.timing["total"],
+                "time_call": called,
+                "length": result.length,
+                "collision": metrics.collision(pieces, w).verdict,
+            }
+        )
+    ok = [r for r in recs if r["success"]]
+
+    def med(key: str) -> float:
+        return float(np.median([r[key] for r in ok])) if ok else math.nan
+
+    return {
+        "obstacles": obstacles,
+        "side": scenario.bounds[2] - scenario.bounds[0],
+        "runs": len(recs),
+        "success": len(ok),
+        "time_total": med("time_total"),
+        "time_call": med("time_call"),
+        "length": med("length"),
+        "time_per_metre": float(np.median([r["time_total"] / r["length"] for r in ok]))
+        if ok
+        else math.nan,
+        "collisions": sum(r["collision"] == "collision" for r in recs),
+        "maxrss_mib": peak_rss_mib(),
+    }
+
+
+def peak_rss_mib() -> float:
+    """This process's peak resident memory, MiB: ``VmHWM`` of /proc/self/status, where Linux
+    has it, else ``getrusage`` maxrss. (maxrss would not do in a child process on Linux: exec
+    carries the parent's peak over into it, so every probe would read at least the peak of
+    the process that started it.)"""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return float(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def scale_study(
+    sizes: Sequence[int], seeds: Sequence[int], time_limit: float
+) -> list[dict[str, Any]]:
+    """:func:`scale_probe` for every size, each in a fresh process (so each peak memory is its
+    own), plus a probe with no world at all (``obstacles`` 0: the interpreter and mrrt)."""
+    out = []
+    for n in [0, *sizes]:
+        code = (
+            "import json; "
+            + (
+                "from mrrt.bench.scale import scale_probe; "
+                f"r = scale_probe({int(n)}, {list(map(int, seeds))}, {float(time_limit)!r}); "
+                if n
+                else "from mrrt.bench.scale import peak_rss_mib; "
+                "r = {'obstacles': 0, 'maxrss_mib': peak_rss_mib()}; "
+            )
+            + "print(json.dumps(r))"
+        )
+        done = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=False
+        )
+        if done.returncode != 0:
+            raise RuntimeError(f"scale probe {n} failed: {done.stderr.strip()}")
+        out.append(json.loads(done.stdout.strip().splitlines()[-1]))
+    return out
