@@ -239,9 +239,14 @@ def shorter_than_optimum(records: Sequence[Record], tol: float = 1e-9) -> list[R
     return [r for r in records if float(r["length_ratio"]) < 1.0 - tol]
 
 
+def planners_legend(records: Sequence[Record]) -> str:
+    """What each planner label of the records stands for."""
+    return "\n".join(f"- `{p}`: {spec(p).about}" for p in planners_in(records))
+
+
 def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
     bad = [r for r in records if r.get("collision") == "collision"]
-    parts = ["# mrrt bench", "", header(records, notes), ""]
+    parts = ["# mrrt bench", "", header(records, notes), "", planners_legend(records), ""]
     if bad:
         parts += ["## COLLISIONS (independent check)", ""]
         parts += [
@@ -265,6 +270,9 @@ def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> st
         summary_table(records),
         "",
         "## Time ratios",
+        "",
+        "Median time of one planner over the median time of another, per family (above 1: the "
+        "second is faster).",
         "",
         ratio_table(records, DEFAULT_PAIRS),
         "",
@@ -379,7 +387,13 @@ def bench(
     total = time.monotonic() - t0
     notes.append(
         f"{len(records)} runs in {total:.1f} s, "
-        + (f"on the Dask cluster at {scheduler}" if scheduler else f"{jobs or 'all'} jobs")
+        + (
+            f"on the Dask cluster at {scheduler}"
+            if scheduler
+            else f"{jobs} at a time"
+            if jobs
+            else "on every core"
+        )
         + f", time limit {time_limit:g} s per run"
     )
     files = write_all(records, out, total, notes)

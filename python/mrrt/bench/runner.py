@@ -82,14 +82,14 @@ OURS = {
             "mrrt",
             "mrrt",
             (("preset", "paper"),),
-            "M-RRT, paper preset (paper smoothing)",
+            "M-RRT, paper preset (greedy deletion, paper smoothing)",
         ),
         PlannerSpec(
             "mrrt_default",
             "mrrt",
             "mrrt",
             (("preset", "default"),),
-            "M-RRT, default preset (optimal smoothing)",
+            "M-RRT complete, default preset (prune, tighten, optimal smoothing, repair)",
         ),
         PlannerSpec(
             "rrt_connect", "mrrt", "rrt_connect", (), "RRT-Connect, default post-processing"
