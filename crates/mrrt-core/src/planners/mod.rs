@@ -83,8 +83,24 @@ impl SearchOutcome {
     }
 }
 
-/// The common check every planner makes first.
-pub(crate) fn check_ends<C: crate::world::CollisionChecker + ?Sized>(
+/// What every planner answers before it searches: a start or goal that is not free, or a
+/// start that already is the goal (`None`: search).
+pub(crate) fn settled<C: crate::world::CollisionChecker + ?Sized>(
+    checker: &C,
+    start: Point,
+    goal: Point,
+) -> Option<SearchOutcome> {
+    if let Some(bad) = check_ends(checker, start, goal) {
+        return Some(SearchOutcome::invalid(bad, start));
+    }
+    (start == goal).then(|| SearchOutcome {
+        path: vec![start, goal],
+        ..SearchOutcome::invalid(Status::Exact, start)
+    })
+}
+
+/// The check of the two ends.
+fn check_ends<C: crate::world::CollisionChecker + ?Sized>(
     checker: &C,
     start: Point,
     goal: Point,

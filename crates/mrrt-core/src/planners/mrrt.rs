@@ -4,7 +4,7 @@
 use super::extend::{Budget, Growth, Step};
 use super::rrt_connect::{BiTrees, Grown};
 use super::tree::Tree;
-use super::{check_ends, SearchOutcome, Status};
+use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Aabb, Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none, Derived, ParameterError};
 use crate::sampling::{Corridor, Rng};
@@ -118,13 +118,13 @@ impl Mrrt {
         goal: Point,
         rng: &mut Rng,
     ) -> SearchOutcome {
-        if let Some(bad) = check_ends(checker, start, goal) {
-            return SearchOutcome::invalid(bad, start);
+        if let Some(done) = settled(checker, start, goal) {
+            return done;
         }
         let c = &self.config;
         let bounds = checker.bounds();
         let mut out = SearchOutcome::invalid(Status::Timeout, start);
-        if start == goal || (c.try_direct && checker.segment_free(start, goal)) {
+        if c.try_direct && checker.segment_free(start, goal) {
             out.status = Status::Exact;
             out.path = vec![start, goal];
             out.tree.add(goal, 0);

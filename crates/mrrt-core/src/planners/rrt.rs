@@ -2,7 +2,7 @@
 
 use super::extend::{Budget, Growth, Step};
 use super::tree::Tree;
-use super::{check_ends, SearchOutcome, Status};
+use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
@@ -45,8 +45,8 @@ impl Rrt {
         goal: Point,
         rng: &mut Rng,
     ) -> SearchOutcome {
-        if let Some(bad) = check_ends(checker, start, goal) {
-            return SearchOutcome::invalid(bad, start);
+        if let Some(done) = settled(checker, start, goal) {
+            return done;
         }
         let c = &self.config;
         let bounds = checker.bounds();
@@ -66,10 +66,6 @@ impl Rrt {
         };
         let mut status = Status::Timeout;
         let mut path = Vec::new();
-        if start == goal {
-            status = Status::Exact;
-            path = vec![start, goal];
-        }
         while status != Status::Exact && budget.tick() {
             if let Step::Reached(g) =
                 growth.extend(checker, &mut tree, rng, &mut sample, |p| bounds.contains(p))

@@ -3,7 +3,7 @@
 
 use super::extend::{Budget, Growth, Step};
 use super::tree::Tree;
-use super::{check_ends, SearchOutcome, Status};
+use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
@@ -43,17 +43,12 @@ impl RrtConnect {
         goal: Point,
         rng: &mut Rng,
     ) -> SearchOutcome {
-        if let Some(bad) = check_ends(checker, start, goal) {
-            return SearchOutcome::invalid(bad, start);
+        if let Some(done) = settled(checker, start, goal) {
+            return done;
         }
         let c = &self.config;
         let bounds = checker.bounds();
         let mut out = SearchOutcome::invalid(Status::Timeout, start);
-        if start == goal {
-            out.status = Status::Exact;
-            out.path = vec![start, goal];
-            return out;
-        }
         let mut bi = BiTrees::new(start, goal);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let mut sample = |r: &mut Rng| {

@@ -4,7 +4,7 @@
 
 use super::extend::Budget;
 use super::tree::Tree;
-use super::{check_ends, SearchOutcome, Status};
+use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
@@ -50,17 +50,12 @@ impl RrtStar {
         goal: Point,
         rng: &mut Rng,
     ) -> SearchOutcome {
-        if let Some(bad) = check_ends(checker, start, goal) {
-            return SearchOutcome::invalid(bad, start);
+        if let Some(done) = settled(checker, start, goal) {
+            return done;
         }
         let c = &self.config;
         let bounds = checker.bounds();
         let mut out = SearchOutcome::invalid(Status::Timeout, start);
-        if start == goal {
-            out.status = Status::Exact;
-            out.path = vec![start, goal];
-            return out;
-        }
         let free_area = (bounds.area() - checker.obstacle_area()).max(bounds.area() * 0.01);
         // gamma* of RRT* in the plane: 2 (1 + 1/2)^(1/2) (measure / pi)^(1/2).
         let gamma_of =
