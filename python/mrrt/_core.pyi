@@ -40,3 +40,20 @@ def smooth(
     path: Sequence[_Point],
     params: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]: ...
+
+class World:
+    """A scenario built for planning (inflated, indexed) and kept in the core; immutable and
+    safe to plan in from several threads."""
+
+    def __init__(self, scenario: Mapping[str, Any]) -> None: ...
+    def plan(
+        self, planner: str, seed: int, params: Mapping[str, Any] | None = None
+    ) -> Plan: ...
+
+class Plan:
+    """A finished plan held by the core."""
+
+    def summary(self) -> dict[str, Any]:
+        """The result record without ``raw_path``, ``tree`` and ``areas``."""
+    def record(self) -> dict[str, Any]:
+        """The whole ``mrrt-result/1`` record."""

@@ -15,6 +15,7 @@ to lists, result records to arrays) and turns file problems into :class:`Scenari
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import math
 import os
@@ -91,7 +92,7 @@ class Scenario:
     True
     """
 
-    __slots__ = ("_data",)
+    __slots__ = ("_data", "_world")
 
     def __init__(
         self,
@@ -119,6 +120,7 @@ class Scenario:
         data["start"] = start
         data["goal"] = goal
         self._data = _core.validate_scenario(_plain(data))
+        self._world: Any = None
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
@@ -130,6 +132,7 @@ class Scenario:
             )
         obj = cls.__new__(cls)
         obj._data = _core.validate_scenario(_plain(data))
+        obj._world = None
         return obj
 
     @classmethod
@@ -158,6 +161,13 @@ class Scenario:
     def to_json(self) -> str:
         """The scenario as the JSON text of its file."""
         return _io.scenario_text(self._data, "scenario.json")
+
+    def _compiled(self) -> Any:
+        """The core's built world for this scenario (built on first use, then reused: a
+        scenario never changes after construction)."""
+        if self._world is None:
+            self._world = _core.World(self._data)
+        return self._world
 
     def world_info(self) -> dict[str, Any]:
         """What the planner sees: ``rho`` (Eq. 1), ``robot_radius``, ``min_turn_radius``,
@@ -376,24 +386,64 @@ class Result(_Piecewise):
         missing = [k for k in _RESULT_KEYS if k not in record]
         if missing:
             raise ScenarioError(f"{missing[0]}: missing from the result record")
-        self._record = dict(record)
+        self._plan: Any = None
+        self._record: dict[str, Any] | None = dict(record)
+        self._meta: dict[str, Any] = self._record
         try:
-            self.raw_path = _array(record["raw_path"])
-            self.pruned_path = _array(record["pruned_path"])
-            self.pieces = _pieces(record["pieces"])
-            tree = record["tree"]
-            self.tree_points = _array(tree["points"])
-            self.tree_parents = np.asarray(tree["parents"], dtype=np.int64)
-            self.areas = [_array(a) for a in record["areas"]]
-            self.start = np.asarray(record["start"], dtype=float)
-            self.goal = np.asarray(record["goal"], dtype=float)
+            self._read_meta()
+            # A file is read whole, so that a malformed one fails here and not later.
+            _ = (self.raw_path, self.tree_points, self.tree_parents, self.areas)
         except (KeyError, TypeError, ValueError) as e:
             raise ScenarioError(f"result: malformed record ({e})") from None
+
+    @classmethod
+    def _from_plan(cls, plan: Any) -> Result:
+        """A result held by the core: the summary now, the tree and areas when first read."""
+        obj = cls.__new__(cls)
+        obj._plan = plan
+        obj._record = None
+        obj._meta = plan.summary()
+        obj._read_meta()
+        return obj
+
+    def _read_meta(self) -> None:
+        m = self._meta
+        self.pruned_path = _array(m["pruned_path"])
+        self.pieces = _pieces(m["pieces"])
+        self.start = np.asarray(m["start"], dtype=float)
+        self.goal = np.asarray(m["goal"], dtype=float)
+
+    def _full(self) -> dict[str, Any]:
+        """The whole record (fetched from the core on first use)."""
+        if self._record is None:
+            self._record = self._plan.record()
+            self._meta = self._record
+        return self._record
+
+    @functools.cached_property
+    def raw_path(self) -> np.ndarray:
+        """The tree path, an (n, 2) array."""
+        return _array(self._full()["raw_path"])
+
+    @functools.cached_property
+    def tree_points(self) -> np.ndarray:
+        """The search tree's nodes (start tree, then any goal tree), an (n, 2) array."""
+        return _array(self._full()["tree"]["points"])
+
+    @functools.cached_property
+    def tree_parents(self) -> np.ndarray:
+        """Each tree node's parent index (-1 for a root)."""
+        return np.asarray(self._full()["tree"]["parents"], dtype=np.int64)
+
+    @functools.cached_property
+    def areas(self) -> list[np.ndarray]:
+        """The search-area polygon of each round."""
+        return [_array(a) for a in self._full()["areas"]]
 
     @property
     def status(self) -> str:
         """``exact``, ``timeout``, ``invalid_start`` or ``invalid_goal``."""
-        return self._record["status"]
+        return self._meta["status"]
 
     @property
     def ok(self) -> bool:
@@ -402,66 +452,66 @@ class Result(_Piecewise):
 
     @property
     def planner(self) -> str:
-        return self._record["planner"]
+        return self._meta["planner"]
 
     @property
     def seed(self) -> int:
-        return self._record["seed"]
+        return self._meta["seed"]
 
     @property
     def params(self) -> dict[str, Any]:
         """The resolved parameters (every declared one, defaults included)."""
-        return copy.deepcopy(self._record["params"])
+        return copy.deepcopy(self._meta["params"])
 
     @property
     def length(self) -> float:
         """Exact length of the smoothed path, metres (``inf`` when there is none)."""
-        return _real(self._record["length"])
+        return _real(self._meta["length"])
 
     @property
     def max_curvature(self) -> float:
         """Largest curvature along the smoothed path, 1/m (``inf`` at a sharp corner)."""
-        return _real(self._record.get("max_curvature"))
+        return _real(self._meta.get("max_curvature"))
 
     @property
     def min_turn_radius(self) -> float:
-        return float(self._record.get("min_turn_radius", math.nan))
+        return float(self._meta.get("min_turn_radius", math.nan))
 
     @property
     def curvature_ok(self) -> bool:
         """Whether every corner meets the turning radius and is collision-free."""
-        return bool(self._record.get("curvature_ok", False))
+        return bool(self._meta.get("curvature_ok", False))
 
     @property
     def corners(self) -> list[dict[str, Any]]:
-        return copy.deepcopy(self._record.get("corners", []))
+        return copy.deepcopy(self._meta.get("corners", []))
 
     @property
     def repair(self) -> dict[str, Any]:
-        return copy.deepcopy(self._record.get("repair", {}))
+        return copy.deepcopy(self._meta.get("repair", {}))
 
     @property
     def timing(self) -> dict[str, float]:
         """Seconds: ``search``, ``prune``, ``smooth``, ``total``."""
-        return dict(self._record["timing"])
+        return dict(self._meta["timing"])
 
     @property
     def stats(self) -> dict[str, Any]:
         """``iterations``, ``tree_nodes``, ``rounds``, ``round_widths``, ``collision_checks``."""
-        return copy.deepcopy(self._record["stats"])
+        return copy.deepcopy(self._meta["stats"])
 
     @property
     def rho(self) -> float:
         """The obstacle coverage density of Eq. 1."""
-        return float(self._record.get("rho", math.nan))
+        return float(self._meta.get("rho", math.nan))
 
     def to_dict(self) -> dict[str, Any]:
         """The result record as plain Python values."""
-        return copy.deepcopy(self._record)
+        return copy.deepcopy(self._full())
 
     def to_json(self) -> str:
         """The text of the result file."""
-        return json.dumps(self._record, separators=(",", ":"), allow_nan=False)
+        return json.dumps(self._full(), separators=(",", ":"), allow_nan=False)
 
     def save(self, path: PathLike) -> None:
         """Write the result file (JSON) to ``path``."""
@@ -485,7 +535,7 @@ class Result(_Piecewise):
             raise ScenarioError(f"{os.fspath(path)}: {e}") from None
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, Result) and self._record == other._record
+        return isinstance(other, Result) and self._full() == other._full()
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -538,7 +588,9 @@ def plan(
     planner, seed and parameters give the same result (``time_limit`` aside). The GIL is
     released while the core plans, so threads plan in parallel.
     """
-    return Result(_core.plan(_scenario_dict(scenario), planner, seed, _plain(params)))
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.from_dict(_scenario_dict(scenario))
+    return Result._from_plan(scenario._compiled().plan(planner, seed, _plain(params)))
 
 
 def prune(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any) -> np.ndarray:

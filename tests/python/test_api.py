@@ -285,3 +285,25 @@ def test_type_stubs_match_the_extension_module():
     stubbed |= {n.target.id for n in tree.body if isinstance(n, ast.AnnAssign)}
     public = {n for n in dir(_core) if not n.startswith("__") or n == "__version__"}
     assert stubbed == public
+
+
+def test_a_scenario_keeps_its_built_world_and_results_match_a_fresh_build(small):
+    # The first plan builds the core's world and keeps it; later plans reuse it. A dict (built
+    # afresh on every call) must give the same record, timings aside.
+    a = mrrt.plan(small, planner="mrrt", seed=3)
+    assert small._world is not None
+    b = mrrt.plan(small, planner="mrrt", seed=3)
+    c = mrrt.plan(small.to_dict(), planner="mrrt", seed=3)
+
+    def untimed(r):
+        d = r.to_dict()
+        d.pop("timing")
+        return d
+
+    assert untimed(a) == untimed(b) == untimed(c)
+    # The summary read at once agrees with the whole record fetched later.
+    d = a.to_dict()
+    assert a.length == (d["length"] if d["length"] is not None else math.inf)
+    assert a.status == d["status"] and a.curvature_ok == d["curvature_ok"]
+    np.testing.assert_array_equal(a.tree_points, np.asarray(d["tree"]["points"]).reshape(-1, 2))
+    np.testing.assert_array_equal(a.raw_path, np.asarray(d["raw_path"]).reshape(-1, 2))

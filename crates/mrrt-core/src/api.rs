@@ -363,6 +363,77 @@ impl PlanResult {
     }
 }
 
+/// The record without its bulk (the tree, the search areas and the raw tree path): what a
+/// caller needs at once, serialised exactly as those fields of the full record are. A binding
+/// hands this over eagerly and the rest only when asked.
+#[derive(Debug, Serialize)]
+pub struct PlanSummary<'a> {
+    /// Always `"mrrt-result/1"`.
+    pub format: &'static str,
+    /// Planner name.
+    pub planner: &'a str,
+    /// Seed used.
+    pub seed: u64,
+    /// How the search ended.
+    pub status: Status,
+    /// The resolved parameters.
+    pub params: &'a Value,
+    /// Start.
+    pub start: Point,
+    /// Goal.
+    pub goal: Point,
+    /// The polyline smoothed.
+    pub pruned_path: &'a [Point],
+    /// The final path.
+    pub pieces: &'a [Piece],
+    /// Exact arc length of `pieces` (null when no path).
+    #[serde(serialize_with = "ser_finite")]
+    pub length: Real,
+    /// Largest curvature along `pieces` (null when unbounded).
+    #[serde(serialize_with = "ser_finite")]
+    pub max_curvature: Real,
+    /// R_min used, metres.
+    pub min_turn_radius: Real,
+    /// Whether every corner meets R_min and is collision-free.
+    pub curvature_ok: bool,
+    /// Each smoothed corner.
+    pub corners: &'a [CornerReport],
+    /// What the repair step did.
+    pub repair: &'a RepairReport,
+    /// Seconds per phase.
+    pub timing: Timing,
+    /// Statistics.
+    pub stats: &'a Stats,
+    /// rho, the obstacle coverage density of Eq. 1.
+    pub rho: Real,
+}
+
+impl PlanResult {
+    /// The record without the tree, the areas and the raw path.
+    pub fn summary(&self) -> PlanSummary<'_> {
+        PlanSummary {
+            format: self.format,
+            planner: &self.planner,
+            seed: self.seed,
+            status: self.status,
+            params: &self.params,
+            start: self.start,
+            goal: self.goal,
+            pruned_path: &self.pruned_path,
+            pieces: &self.pieces,
+            length: self.length,
+            max_curvature: self.max_curvature,
+            min_turn_radius: self.min_turn_radius,
+            curvature_ok: self.curvature_ok,
+            corners: &self.corners,
+            repair: &self.repair,
+            timing: self.timing,
+            stats: &self.stats,
+            rho: self.rho,
+        }
+    }
+}
+
 /// Plan from the scenario's start to its goal.
 pub fn plan(
     world: &World,

@@ -24,6 +24,8 @@ use serde::Serialize;
 use serde_json::{Map, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+mod handle;
+
 create_exception!(
     mrrt,
     ScenarioError,
@@ -310,5 +312,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(prune, m)?)?;
     m.add_function(wrap_pyfunction!(tighten, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
+    m.add_class::<handle::PyWorld>()?;
+    m.add_class::<handle::PyPlan>()?;
     Ok(())
 }

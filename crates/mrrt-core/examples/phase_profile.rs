@@ -1,0 +1,61 @@
+//! Per-phase medians of one configuration on the five paper maps (series 1..5).
+//!
+//! `cargo run --release -p mrrt-core --example phase_profile [REPS] [PARAMS_JSON]`
+
+use mrrt_core::api;
+use mrrt_core::scenarios::PaperMap;
+use mrrt_core::World;
+use serde_json::{Map, Value};
+use std::time::Instant;
+
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+fn main() {
+    let reps: u64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
+    let params: Map<String, Value> = std::env::args()
+        .nth(2)
+        .map(|s| serde_json::from_str(&s).expect("PARAMS_JSON: a JSON object"))
+        .unwrap_or_default();
+    let (mut build, mut total, mut search, mut prune, mut smooth) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    let (mut cok, mut n, mut repaired) = (0, 0, 0);
+    for i in 0..5 {
+        for seed in 0..reps {
+            let scenario = PaperMap::series(i).generate(seed);
+            let tb = Instant::now();
+            let world = World::new(scenario).expect("valid");
+            build.push(tb.elapsed().as_secs_f64() * 1e3);
+            // warm the margin cache once, as a persistent handle would
+            let _ = api::plan(&world, "mrrt", seed + 1000, &params).unwrap();
+            let r = api::plan(&world, "mrrt", seed, &params).unwrap();
+            n += 1;
+            cok += r.curvature_ok as usize;
+            repaired += r.repair.needed as usize;
+            total.push(r.timing.total * 1e3);
+            search.push(r.timing.search * 1e3);
+            prune.push(r.timing.prune * 1e3);
+            smooth.push(r.timing.smooth * 1e3);
+        }
+    }
+    for (name, v) in [
+        ("world build", &mut build),
+        ("total", &mut total),
+        ("search", &mut search),
+        ("prune+tighten", &mut prune),
+        ("smooth+repair", &mut smooth),
+    ] {
+        println!(
+            "{name:<14} median {:8.4} ms  p95 {:8.4} ms  mean {:8.4} ms",
+            quantile(v, 0.5),
+            quantile(v, 0.95),
+            v.iter().sum::<f64>() / v.len() as f64
+        );
+    }
+    println!("curvature_ok {cok}/{n}, repair needed {repaired}");
+}

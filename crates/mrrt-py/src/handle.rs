@@ -1,0 +1,86 @@
+//! Handles that stay on the Rust side between calls: a built world (`World`), planned in as
+//! often as wanted without converting and indexing the scenario again, and a finished plan
+//! (`Plan`), whose bulk (the tree, the search areas) crosses to Python only when asked.
+
+use crate::{detached, from_json, guarded, parameter_error, params_from_py, scenario_error};
+use crate::{scenario_from_py, seed_from_py};
+use mrrt_core::api::{self, PlanResult};
+use mrrt_core::World;
+use pyo3::prelude::*;
+use std::sync::Arc;
+
+/// A scenario built for planning: obstacles and nodes inflated and indexed once. Immutable;
+/// safe to plan in from several threads at once.
+#[pyclass(frozen, module = "mrrt._core", name = "World")]
+pub struct PyWorld {
+    world: Arc<World>,
+}
+
+#[pymethods]
+impl PyWorld {
+    /// Validate and build the world of a scenario dict (raises `ScenarioError`).
+    #[new]
+    fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let scenario = scenario_from_py(scenario)?;
+        let world = detached(py, "building the world", move || {
+            World::new(scenario).map_err(scenario_error)
+        })?;
+        Ok(PyWorld {
+            world: Arc::new(world),
+        })
+    }
+
+    /// Plan from the scenario's start to its goal; the GIL is released while the core plans.
+    #[pyo3(signature = (planner, seed, params=None))]
+    fn plan(
+        &self,
+        py: Python<'_>,
+        planner: String,
+        seed: &Bound<'_, PyAny>,
+        params: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyPlan> {
+        let seed = seed_from_py(seed)?;
+        let params = params_from_py(params)?;
+        let world = Arc::clone(&self.world);
+        let result = detached(py, "planning", move || {
+            api::plan(&world, &planner, seed, &params).map_err(parameter_error)
+        })?;
+        Ok(PyPlan { result })
+    }
+}
+
+/// One finished plan, held by the core.
+#[pyclass(frozen, module = "mrrt._core", name = "Plan")]
+pub struct PyPlan {
+    result: PlanResult,
+}
+
+#[pymethods]
+impl PyPlan {
+    /// The record without `raw_path`, `tree` and `areas`, as plain Python values shaped like
+    /// the result file.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        guarded("converting a result", || to_py(py, &self.result.summary()))
+    }
+
+    /// The whole `mrrt-result/1` record as plain Python values, keys in the file's order.
+    fn record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = guarded("converting a result", || Ok(self.result.to_json()))?;
+        from_json(py, &text)
+    }
+}
+
+/// A core value to Python values through `serde_json::Value`, so that a non-finite number
+/// becomes `None` exactly as it becomes `null` in a result file (keys in sorted order).
+fn to_py<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let v = serde_json::to_value(value).map_err(|e| {
+        pyo3::exceptions::PyRuntimeError::new_err(format!(
+            "internal error in mrrt: a core value did not convert: {e}"
+        ))
+    })?;
+    pythonize::pythonize(py, &v).map_err(|e| {
+        pyo3::exceptions::PyRuntimeError::new_err(format!(
+            "internal error in mrrt: a core value did not convert: {e}"
+        ))
+    })
+}
