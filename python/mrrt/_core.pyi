@@ -46,9 +46,7 @@ class World:
     safe to plan in from several threads."""
 
     def __init__(self, scenario: Mapping[str, Any]) -> None: ...
-    def plan(
-        self, planner: str, seed: int, params: Mapping[str, Any] | None = None
-    ) -> Plan: ...
+    def plan(self, planner: str, seed: int, params: Mapping[str, Any] | None = None) -> Plan: ...
 
 class Plan:
     """A finished plan held by the core."""
