@@ -24,6 +24,7 @@ fn main() {
         .unwrap_or_default();
     let (mut build, mut total, mut search, mut prune, mut smooth) =
         (vec![], vec![], vec![], vec![], vec![]);
+    let mut ratio = vec![];
     let (mut cok, mut n, mut repaired) = (0, 0, 0);
     for i in 0..5 {
         for seed in 0..reps {
@@ -35,6 +36,10 @@ fn main() {
             let _ = api::plan(&world, "mrrt", seed + 1000, &params).unwrap();
             let r = api::plan(&world, "mrrt", seed, &params).unwrap();
             n += 1;
+            let opt = api::plan(&world, "visibility", 0, &Map::new()).unwrap();
+            if r.ok() && opt.ok() {
+                ratio.push(r.length / opt.length);
+            }
             cok += r.curvature_ok as usize;
             repaired += r.repair.needed as usize;
             total.push(r.timing.total * 1e3);
@@ -58,4 +63,10 @@ fn main() {
         );
     }
     println!("curvature_ok {cok}/{n}, repair needed {repaired}");
+    println!(
+        "length/opt median {:.5}  p95 {:.5}  max {:.5}",
+        quantile(&mut ratio, 0.5),
+        quantile(&mut ratio, 0.95),
+        quantile(&mut ratio, 1.0)
+    );
 }

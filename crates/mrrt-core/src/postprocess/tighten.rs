@@ -3,30 +3,126 @@ use crate::geometry::{Point, Real};
 use crate::path::polyline_length;
 use crate::world::CollisionChecker;
 
-/// Rounds of corner cutting at most.
+/// Rounds of corner cutting at most (checkers that cannot relax corners).
 const MAX_ROUNDS: usize = 8;
 /// Stop when a round shortens the path by less than this fraction of its length. Each round
 /// near an obstacle doubles the vertices that approximate its arc while the gain falls about
 /// fourfold; past this point the smoother, not more vertices, is what shortens the path.
 const REL_TOL: Real = 1e-5;
 
+/// Passes of corner relaxation at most.
+const MAX_PASSES: usize = 40;
+/// Stop relaxing when a pass shortens the path by less than this fraction of its length.
+const RELAX_TOL: Real = 1e-9;
+
 /// Tighten a free polyline toward the locally shortest path in its homotopy class.
 ///
 /// Greedy node deletion leaves every vertex on a tree node, up to a step length away from
-/// where the shortest path bends. Each round cuts every corner `v` (between `a` and `b`) by
-/// the chamfer `p`–`q`, `p = v + s (a − v)`, `q = v + s (m − v)`, with `m` the midpoint of
-/// `v`–`b` (or `b` itself on the last leg, so neighbouring cuts never overlap), and `s` the
-/// largest value in `[0, 1]` for which `p`–`q` is free
-/// ([`CollisionChecker::chamfer_limit`]); the chamfer then touches the obstacle the true
-/// shortest path wraps around. After each round the path is pruned again (§3.4), which
-/// removes the vertices that the cuts made redundant. Rounds stop when the length improves by
-/// less than 1e-5 of itself, or after 8.
+/// where the shortest path bends. When the checker can relax corners exactly
+/// ([`CollisionChecker::relax_corner`], as the disk world does), each corner in turn moves to
+/// where its two legs are tangent to the obstacles it goes around, and a corner whose legs see
+/// each other is deleted; passes repeat until a pass gains less than 1e-9 of the length. A
+/// corner that then turns by more than a right angle is split in two (the chamfer that
+/// touches the obstacle, [`CollisionChecker::chamfer_limit`]) and relaxed again, so the
+/// smoother never has to round one very sharp corner; a last greedy deletion (§3.4) takes any
+/// long shortcut the moves opened. The result is the polygon circumscribing the arcs of the
+/// locally shortest path, about one vertex per obstacle wrapped.
 ///
-/// Never lengthens the path (each cut replaces two sides of a triangle by the third), keeps
-/// the end points, and only ever adds free segments. Returns the path and whether it changed.
+/// A checker that cannot relax corners gets rounds of corner cutting instead: each corner `v`
+/// (between `a` and `b`) is cut by the largest free chamfer toward `a` and the midpoint of
+/// `v`–`b`, the path is pruned again, rounds stop when the length improves by less than 1e-5
+/// of itself or after 8, and consecutive corners turning the same way are merged where their
+/// tangent lines meet.
 ///
-/// Cost per round: one chamfer query per corner (exact and local for the disk world).
+/// Never lengthens the path, keeps the end points, leaves every obstacle on the side it was,
+/// and only ever adds free segments. Returns the path and whether it changed.
+///
+/// Cost: a few passes of one triangle query per corner (exact, local).
 pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
+    let len0 = polyline_length(path);
+    let mut cur = path.to_vec();
+    let relaxed = relax(checker, &mut cur);
+    if !relaxed {
+        return cut_rounds(checker, path);
+    }
+    // Corners that share an obstacle stall the passes (each is optimal given the other):
+    // merge them where their outer legs meet, relax again.
+    let merged = merge_tangents(checker, &cur);
+    if merged.len() < cur.len() {
+        cur = merged;
+        relax(checker, &mut cur);
+    }
+    if split_wide(checker, &mut cur) {
+        relax(checker, &mut cur);
+    }
+    let (cur, _) = prune(checker, &cur);
+    if polyline_length(&cur) < len0 {
+        (cur, true)
+    } else {
+        (path.to_vec(), false)
+    }
+}
+
+/// Relaxation passes over the corners of `p` (see [`tighten`]); whether any corner moved or
+/// went.
+fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
+    let mut changed = false;
+    for _ in 0..MAX_PASSES {
+        let before = polyline_length(p);
+        let mut i = 1;
+        while i + 1 < p.len() {
+            match checker.relax_corner(p[i - 1], p[i], p[i + 1]) {
+                Some(x) => {
+                    p[i] = x;
+                    changed = true;
+                    i += 1;
+                }
+                None if checker.segment_free(p[i - 1], p[i + 1]) => {
+                    p.remove(i);
+                    changed = true;
+                }
+                None => i += 1,
+            }
+        }
+        if before - polyline_length(p) <= RELAX_TOL * before {
+            break;
+        }
+    }
+    changed
+}
+
+/// Split every corner that turns by more than a right angle by its largest free chamfer;
+/// whether any was split.
+fn split_wide<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
+    let mut out = Vec::with_capacity(p.len() + 4);
+    let mut split = false;
+    out.push(p[0]);
+    for i in 1..p.len().saturating_sub(1) {
+        let (a, v, b) = (p[i - 1], p[i], p[i + 1]);
+        let (d1, d2) = (v - a, b - v);
+        let turn = d1.cross(d2).atan2(d1.dot(d2)).abs();
+        if turn > MAX_MERGED_TURN {
+            // Toward the midpoints, so neighbouring chamfers never overlap.
+            let (ma, mb) = (v.lerp(a, 0.5), v.lerp(b, 0.5));
+            let s = checker.chamfer_limit(v, ma, mb);
+            if s > 1e-6 {
+                out.push(v.lerp(ma, s));
+                out.push(v.lerp(mb, s));
+                split = true;
+                continue;
+            }
+        }
+        out.push(v);
+    }
+    if p.len() > 1 {
+        out.push(p[p.len() - 1]);
+    }
+    *p = out;
+    split
+}
+
+/// Corner cutting for checkers without [`CollisionChecker::relax_corner`].
+fn cut_rounds<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
     let mut cur = path.to_vec();
     let mut len = polyline_length(&cur);
     let mut changed = false;

@@ -89,6 +89,16 @@ pub trait CollisionChecker {
         super::corner::generic_cut_limit(self, apex, u_in, u_out, max_cut)
     }
 
+    /// A better corner between `a` and `b` for the free legs `a`–`v`–`b`: a point `v'` in the
+    /// triangle `a v b`, with free legs `a`–`v'`–`b`, shorter, and leaving every obstacle on
+    /// the side it was (the region between the two corners is free), as close to `a`–`b` as the
+    /// obstacles allow (the legs tangent to them). `None` when there is none to offer; this
+    /// default offers none, and implementations may answer exactly.
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        let _ = (a, v, b);
+        None
+    }
+
     /// Whether a path piece is free.
     fn piece_free(&self, piece: &Piece) -> bool {
         match piece {
@@ -129,6 +139,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
         (**self).corner_cut_limit(apex, u_in, u_out, max_cut)
+    }
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        (**self).relax_corner(a, v, b)
     }
 }
 
@@ -191,5 +204,9 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
         self.bump();
         self.inner.corner_cut_limit(apex, u_in, u_out, max_cut)
+    }
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        self.bump();
+        self.inner.relax_corner(a, v, b)
     }
 }

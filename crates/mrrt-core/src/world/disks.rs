@@ -257,6 +257,11 @@ impl CollisionChecker for DiskWorld {
     /// Exact (to a millionth, backed off for rounding at tangencies): the first cut at which the
     /// growing corner region meets a disk, from the disks near the corner's triangle (the
     /// argument is in `world/corner.rs`).
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        let x = super::relax::relax_corner(&self.disks, &self.grid, a, v, b)?;
+        (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
+    }
+
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
         super::corner::disk_cut_limit(
             &self.bounds,

@@ -6,6 +6,7 @@ mod checker;
 mod corner;
 mod disks;
 mod grid;
+mod relax;
 mod scenario;
 
 pub use checker::{CollisionChecker, Counting, Interval};

@@ -1,0 +1,217 @@
+//! Relaxing one corner of a free polyline toward tangency, exactly, for the disk world.
+//!
+//! The corner `v` between `a` and `b` exists because obstacles block `a`–`b`; those that
+//! matter lie in the triangle `a v b`. Seen from `a`, each such disk covers an interval of
+//! directions; turned toward `v` from the direction of `b`, its far edge is the tangent from
+//! `a` on `v`'s side. The ray from `a` along the largest of these angles, and the same ray
+//! from `b`, meet at `v'`: the corner of the shortest path `a`–`v'`–`b` that keeps every one of
+//! those disks on the same side as before. The region between the old and the new corner
+//! holds no disk (a disk's directions from `a` and from `b` are all within the two rays), so
+//! the path keeps its homotopy class, and the new legs only touch the disks they are tangent
+//! to.
+
+use super::grid::Grid;
+use crate::geometry::{Aabb, Disk, Point, Real};
+use std::ops::ControlFlow;
+
+/// Angle of `w` turned from `e`, positive toward the side `side` (+1 left, -1 right).
+fn turned(e: Point, w: Point, side: Real) -> Real {
+    (side * e.cross(w)).atan2(e.dot(w))
+}
+
+/// Whether the closed disk meets the triangle `a b c` (any orientation).
+fn disk_meets_triangle(d: &Disk, a: Point, b: Point, c: Point) -> bool {
+    let p = d.center;
+    let s1 = (b - a).cross(p - a);
+    let s2 = (c - b).cross(p - b);
+    let s3 = (a - c).cross(p - c);
+    let inside = (s1 >= 0.0 && s2 >= 0.0 && s3 >= 0.0) || (s1 <= 0.0 && s2 <= 0.0 && s3 <= 0.0);
+    if inside {
+        return true;
+    }
+    let r2 = d.radius * d.radius;
+    [(a, b), (b, c), (c, a)].iter().any(|&(u, w)| {
+        let e = w - u;
+        let t = ((p - u).dot(e) / e.norm2()).clamp(0.0, 1.0);
+        (u + e * t - p).norm2() < r2
+    })
+}
+
+/// The relaxed corner `v'` (see the module text), or `None` when nothing in the triangle
+/// blocks `a`–`b` (the corner can simply be deleted), the corner is straight, or rounding
+/// leaves no strict improvement. The caller checks the new legs (the construction makes them
+/// free; the check guards rounding).
+pub(crate) fn relax_corner(
+    disks: &[Disk],
+    grid: &Grid,
+    a: Point,
+    v: Point,
+    b: Point,
+) -> Option<Point> {
+    let e = b - a;
+    let turn = e.cross(v - a);
+    if turn.abs() <= 1e-12 * e.norm2().max(1e-300) {
+        return None;
+    }
+    let side = turn.signum();
+    // The triangle's own angles at a and at b: the rays never leave it.
+    let max_a = turned(e, v - a, side);
+    let max_b = turned(-e, v - b, -side);
+    let (mut th_a, mut th_b): (Real, Real) = (0.0, 0.0);
+    let mut any = false;
+    let tri = Aabb::new(a, a).include(v).include(b);
+    let _ = grid.visit_box(&tri, |id| {
+        let d = &disks[id as usize];
+        if !disk_meets_triangle(d, a, v, b) {
+            return ControlFlow::Continue(());
+        }
+        for (from, dir, sd, th) in [(a, e, side, &mut th_a), (b, -e, -side, &mut th_b)] {
+            let w = d.center - from;
+            let dist = w.norm();
+            if dist <= d.radius {
+                // The end touches this disk (it lies on its boundary): the leg from that end
+                // must stay where it is.
+                *th = Real::INFINITY;
+                continue;
+            }
+            // A nanoradian past the tangent, so that rounding never leaves the leg a hair
+            // inside the disk it touches.
+            let far = turned(dir, w, sd) + (d.radius / dist).asin() + 1e-9;
+            *th = th.max(far);
+        }
+        any = true;
+        ControlFlow::Continue(())
+    });
+    if !any {
+        return None;
+    }
+    let th_a = th_a.min(max_a);
+    let th_b = th_b.min(max_b);
+    if th_a <= 0.0 || th_b <= 0.0 || th_a + th_b >= std::f64::consts::PI {
+        return None;
+    }
+    // Rays a + s·ua and b + t·ub, turned by th_a (th_b) toward v's side.
+    let rot = |u: Point, ang: Real, sd: Real| {
+        let (s, c) = (sd * ang).sin_cos();
+        Point::new(c * u.x - s * u.y, s * u.x + c * u.y)
+    };
+    let ua = rot(e, th_a, side);
+    let ub = rot(-e, th_b, -side);
+    let det = ua.cross(ub);
+    if det.abs() <= 1e-300 {
+        return None;
+    }
+    let s = (b - a).cross(ub) / det;
+    let x = a + ua * s;
+    if !x.is_finite() || s <= 0.0 {
+        return None;
+    }
+    let gain = (v - a).norm() + (b - v).norm() - (x - a).norm() - (b - x).norm();
+    (gain > 1e-12 * e.norm()).then_some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::geometry::{Aabb, Disk, Point, Real, Segment};
+    use crate::sampling::Rng;
+    use crate::world::{CollisionChecker, DiskWorld};
+
+    fn inside_triangle(p: Point, a: Point, b: Point, c: Point) -> bool {
+        let s1 = (b - a).cross(p - a);
+        let s2 = (c - b).cross(p - b);
+        let s3 = (a - c).cross(p - c);
+        (s1 >= 0.0 && s2 >= 0.0 && s3 >= 0.0) || (s1 <= 0.0 && s2 <= 0.0 && s3 <= 0.0)
+    }
+
+    #[test]
+    fn one_disk_gives_the_corner_of_the_two_tangents() {
+        // a and b 10 m either side of a 3 m disk; the tangents from both meet above its centre
+        // at height 10 tan(asin 0.3).
+        let bounds = Aabb::new(Point::new(-20.0, -20.0), Point::new(20.0, 20.0));
+        let w = DiskWorld::new(bounds, vec![Disk::new(Point::new(0.0, 0.0), 3.0)], 0.0);
+        let (a, v, b) = (
+            Point::new(-10.0, 0.0),
+            Point::new(1.0, 8.0),
+            Point::new(10.0, 0.0),
+        );
+        let x = w.relax_corner(a, v, b).expect("the corner can move");
+        let h = 10.0 * (0.3_f64).asin().tan();
+        assert!(
+            (x.x).abs() < 1e-6 && (x.y - h).abs() < 1e-6,
+            "{x:?} vs (0, {h})"
+        );
+        // Both legs touch the disk (tangent) and are free.
+        for (p, q) in [(a, x), (x, b)] {
+            let d = Segment::new(p, q)
+                .dist2_to_point(Point::new(0.0, 0.0))
+                .sqrt();
+            assert!(
+                (d - 3.0).abs() < 1e-6 && d >= 3.0,
+                "leg at {d} from the centre"
+            );
+            assert!(w.segment_free(p, q));
+        }
+        // Nothing in the way: no corner to offer (the caller deletes it).
+        let empty = DiskWorld::new(bounds, vec![], 0.0);
+        assert!(empty.relax_corner(a, v, b).is_none());
+    }
+
+    #[test]
+    fn the_relaxed_corner_is_free_shorter_and_sweeps_no_obstacle() {
+        // Random disks and random free corners; judged by brute force: legs sampled densely
+        // against every disk, and points of the swept region (in the old triangle, outside
+        // the new one) tested against every disk.
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
+        let mut rng = Rng::new(7);
+        let mut moved = 0;
+        for _ in 0..2000 {
+            let n = 1 + (rng.range(0.0, 12.0) as usize);
+            let disks: Vec<Disk> = (0..n)
+                .map(|_| {
+                    Disk::new(
+                        Point::new(rng.range(5.0, 45.0), rng.range(5.0, 45.0)),
+                        rng.range(0.5, 5.0),
+                    )
+                })
+                .collect();
+            let w = DiskWorld::new(bounds, disks.clone(), 0.0);
+            let pick = |rng: &mut Rng| Point::new(rng.range(1.0, 49.0), rng.range(1.0, 49.0));
+            let (a, v, b) = (pick(&mut rng), pick(&mut rng), pick(&mut rng));
+            if !(w.segment_free(a, v) && w.segment_free(v, b)) {
+                continue;
+            }
+            let Some(x) = w.relax_corner(a, v, b) else {
+                continue;
+            };
+            moved += 1;
+            let outside = |p: Point| {
+                disks
+                    .iter()
+                    .all(|d| (p - d.center).norm() >= d.radius - 1e-7)
+            };
+            for (p, q) in [(a, x), (x, b)] {
+                for k in 0..=400 {
+                    assert!(outside(p.lerp(q, k as Real / 400.0)), "leg enters a disk");
+                }
+            }
+            let len = |p: Point| (p - a).norm() + (b - p).norm();
+            assert!(len(x) < len(v));
+            assert!(inside_triangle(x, a, v, b));
+            for _ in 0..400 {
+                // A uniform point of the old triangle.
+                let (mut s, mut t) = (rng.range(0.0, 1.0), rng.range(0.0, 1.0));
+                if s + t > 1.0 {
+                    (s, t) = (1.0 - s, 1.0 - t);
+                }
+                let p = a + (v - a) * s + (b - a) * t;
+                if !inside_triangle(p, a, x, b) {
+                    assert!(outside(p), "the move swept over an obstacle at {p:?}");
+                }
+            }
+        }
+        assert!(
+            moved > 150,
+            "only {moved} corners moved: the test checks too little"
+        );
+    }
+}
