@@ -52,6 +52,7 @@ class Plan:
     """A finished plan held by the core."""
 
     def summary(self) -> dict[str, Any]:
-        """The result record without ``raw_path``, ``tree`` and ``areas``."""
+        """The result record without ``raw_path``, ``tree``, ``areas``, ``params`` and
+        ``corners``."""
     def record(self) -> dict[str, Any]:
         """The whole ``mrrt-result/1`` record."""

@@ -398,7 +398,8 @@ class Result(_Piecewise):
 
     @classmethod
     def _from_plan(cls, plan: Any) -> Result:
-        """A result held by the core: the summary now, the tree and areas when first read."""
+        """A result held by the core: the summary now; the tree, areas, raw path, parameters and
+        corner reports when first read."""
         obj = cls.__new__(cls)
         obj._plan = plan
         obj._record = None
@@ -461,7 +462,7 @@ class Result(_Piecewise):
     @property
     def params(self) -> dict[str, Any]:
         """The resolved parameters (every declared one, defaults included)."""
-        return copy.deepcopy(self._meta["params"])
+        return copy.deepcopy(self._full()["params"])
 
     @property
     def length(self) -> float:
@@ -484,7 +485,7 @@ class Result(_Piecewise):
 
     @property
     def corners(self) -> list[dict[str, Any]]:
-        return copy.deepcopy(self._meta.get("corners", []))
+        return copy.deepcopy(self._full().get("corners", []))
 
     @property
     def repair(self) -> dict[str, Any]:

@@ -25,6 +25,7 @@ fn main() {
     let (mut build, mut total, mut search, mut prune, mut smooth) =
         (vec![], vec![], vec![], vec![], vec![]);
     let mut ratio = vec![];
+    let mut wall = vec![];
     let (mut cok, mut n, mut repaired) = (0, 0, 0);
     for i in 0..5 {
         for seed in 0..reps {
@@ -34,7 +35,9 @@ fn main() {
             build.push(tb.elapsed().as_secs_f64() * 1e3);
             // warm the margin cache once, as a persistent handle would
             let _ = api::plan(&world, "mrrt", seed + 1000, &params).unwrap();
+            let tw = Instant::now();
             let r = api::plan(&world, "mrrt", seed, &params).unwrap();
+            wall.push(tw.elapsed().as_secs_f64() * 1e3);
             n += 1;
             let opt = api::plan(&world, "visibility", 0, &Map::new()).unwrap();
             if r.ok() && opt.ok() {
@@ -50,6 +53,7 @@ fn main() {
     }
     for (name, v) in [
         ("world build", &mut build),
+        ("api::plan wall", &mut wall),
         ("total", &mut total),
         ("search", &mut search),
         ("prune+tighten", &mut prune),

@@ -363,8 +363,9 @@ impl PlanResult {
     }
 }
 
-/// The record without its bulk (the tree, the search areas and the raw tree path): what a
-/// caller needs at once, serialised exactly as those fields of the full record are. A binding
+/// The record without its bulk (the tree, the search areas, the raw tree path, the resolved
+/// parameters and the per-corner reports): what a caller needs at once, serialised exactly as
+/// those fields of the full record are. A binding
 /// hands this over eagerly and the rest only when asked.
 #[derive(Debug, Serialize)]
 pub struct PlanSummary<'a> {
@@ -376,8 +377,6 @@ pub struct PlanSummary<'a> {
     pub seed: u64,
     /// How the search ended.
     pub status: Status,
-    /// The resolved parameters.
-    pub params: &'a Value,
     /// Start.
     pub start: Point,
     /// Goal.
@@ -396,8 +395,6 @@ pub struct PlanSummary<'a> {
     pub min_turn_radius: Real,
     /// Whether every corner meets R_min and is collision-free.
     pub curvature_ok: bool,
-    /// Each smoothed corner.
-    pub corners: &'a [CornerReport],
     /// What the repair step did.
     pub repair: &'a RepairReport,
     /// Seconds per phase.
@@ -409,14 +406,13 @@ pub struct PlanSummary<'a> {
 }
 
 impl PlanResult {
-    /// The record without the tree, the areas and the raw path.
+    /// The record without the tree, the areas, the raw path, the parameters and the corners.
     pub fn summary(&self) -> PlanSummary<'_> {
         PlanSummary {
             format: self.format,
             planner: &self.planner,
             seed: self.seed,
             status: self.status,
-            params: &self.params,
             start: self.start,
             goal: self.goal,
             pruned_path: &self.pruned_path,
@@ -425,7 +421,6 @@ impl PlanResult {
             max_curvature: self.max_curvature,
             min_turn_radius: self.min_turn_radius,
             curvature_ok: self.curvature_ok,
-            corners: &self.corners,
             repair: &self.repair,
             timing: self.timing,
             stats: &self.stats,

@@ -57,8 +57,8 @@ pub struct PyPlan {
 
 #[pymethods]
 impl PyPlan {
-    /// The record without `raw_path`, `tree` and `areas`, as plain Python values shaped like
-    /// the result file.
+    /// The record without `raw_path`, `tree`, `areas`, `params` and `corners`, as plain Python
+    /// values shaped like the result file.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guarded("converting a result", || to_py(py, &self.result.summary()))
     }
