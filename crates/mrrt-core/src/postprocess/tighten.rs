@@ -12,6 +12,8 @@ const REL_TOL: Real = 1e-5;
 
 /// Passes of corner relaxation at most.
 const MAX_PASSES: usize = 40;
+/// Rounds of flipping corners to the other side of their obstacle at most.
+const MAX_FLIPS: usize = 4;
 /// Stop relaxing when a pass shortens the path by less than this fraction of its length.
 const RELAX_TOL: Real = 1e-9;
 
@@ -24,7 +26,10 @@ const RELAX_TOL: Real = 1e-9;
 /// each other is deleted; passes repeat until a pass gains less than 1e-9 of the length. A
 /// corner that then turns by more than a right angle is split in two (the chamfer that
 /// touches the obstacle, [`CollisionChecker::chamfer_limit`]) and relaxed again, so the
-/// smoother never has to round one very sharp corner; a last greedy deletion (§3.4) takes any
+/// smoother never has to round one very sharp corner. Before that, each corner tries the other
+/// side of the obstacles in its triangle ([`CollisionChecker::flip_corner`]: a change of
+/// homotopy class, kept when its legs are free and it is shorter), relaxing again after each
+/// round of flips. A last greedy deletion (§3.4) takes any
 /// long shortcut the moves opened. The result is the polygon circumscribing the arcs of the
 /// locally shortest path, about one vertex per obstacle wrapped.
 ///
@@ -34,8 +39,8 @@ const RELAX_TOL: Real = 1e-9;
 /// of itself or after 8, and consecutive corners turning the same way are merged where their
 /// tangent lines meet.
 ///
-/// Never lengthens the path, keeps the end points, leaves every obstacle on the side it was,
-/// and only ever adds free segments. Returns the path and whether it changed.
+/// Never lengthens the path, keeps the end points, and only ever adds free segments; only the
+/// flips change the side on which an obstacle is passed. Returns the path and whether it changed.
 ///
 /// Cost: a few passes of one triangle query per corner (exact, local).
 pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
@@ -50,6 +55,20 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
     let merged = merge_tangents(checker, &cur);
     if merged.len() < cur.len() {
         cur = merged;
+        relax(checker, &mut cur);
+    }
+    // A corner around one obstacle may be shorter on its other side: flip, relax, again.
+    for _ in 0..MAX_FLIPS {
+        let mut flipped = false;
+        for i in 1..cur.len().saturating_sub(1) {
+            if let Some(x) = checker.flip_corner(cur[i - 1], cur[i], cur[i + 1]) {
+                cur[i] = x;
+                flipped = true;
+            }
+        }
+        if !flipped {
+            break;
+        }
         relax(checker, &mut cur);
     }
     if split_wide(checker, &mut cur) {

@@ -99,6 +99,14 @@ pub trait CollisionChecker {
         None
     }
 
+    /// The corner on the other side of the single obstacle that the corner `a`–`v`–`b` goes
+    /// around, when that is shorter and its legs are free (a change of homotopy class that
+    /// [`relax_corner`](Self::relax_corner) never makes). This default offers none.
+    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        let _ = (a, v, b);
+        None
+    }
+
     /// Whether a path piece is free.
     fn piece_free(&self, piece: &Piece) -> bool {
         match piece {
@@ -142,6 +150,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         (**self).relax_corner(a, v, b)
+    }
+    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        (**self).flip_corner(a, v, b)
     }
 }
 
@@ -208,5 +219,9 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         self.bump();
         self.inner.relax_corner(a, v, b)
+    }
+    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        self.bump();
+        self.inner.flip_corner(a, v, b)
     }
 }

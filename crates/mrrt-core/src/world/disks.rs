@@ -257,6 +257,11 @@ impl CollisionChecker for DiskWorld {
     /// Exact (to a millionth, backed off for rounding at tangencies): the first cut at which the
     /// growing corner region meets a disk, from the disks near the corner's triangle (the
     /// argument is in `world/corner.rs`).
+    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        let x = super::relax::flip_corner(&self.disks, &self.grid, a, v, b)?;
+        (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
+    }
+
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         let x = super::relax::relax_corner(&self.disks, &self.grid, a, v, b)?;
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)

@@ -110,6 +110,69 @@ pub(crate) fn relax_corner(
     (gain > 1e-12 * e.norm()).then_some(x)
 }
 
+/// The corner that passes every disk in the triangle `a v b` on the other side: the meeting
+/// point of the rays from `a` and from `b` just below the lowest near edge of those disks (seen
+/// from each end, turned toward `v`), when that path is shorter than `a`–`v`–`b`. This changes
+/// the homotopy class; the caller checks the new legs, which may meet disks outside the
+/// triangle.
+pub(crate) fn flip_corner(
+    disks: &[Disk],
+    grid: &Grid,
+    a: Point,
+    v: Point,
+    b: Point,
+) -> Option<Point> {
+    let e = b - a;
+    let turn = e.cross(v - a);
+    if turn.abs() <= 1e-12 * e.norm2().max(1e-300) {
+        return None;
+    }
+    let side = turn.signum();
+    let (mut th_a, mut th_b) = (Real::INFINITY, Real::INFINITY);
+    let mut any = false;
+    let mut blocked = false;
+    let tri = Aabb::new(a, a).include(v).include(b);
+    let _ = grid.visit_box(&tri, |id| {
+        let d = &disks[id as usize];
+        if !disk_meets_triangle(d, a, v, b) {
+            return ControlFlow::Continue(());
+        }
+        any = true;
+        for (from, dir, sd, th) in [(a, e, side, &mut th_a), (b, -e, -side, &mut th_b)] {
+            let w = d.center - from;
+            let dist = w.norm();
+            if dist <= d.radius {
+                blocked = true;
+                return ControlFlow::Break(());
+            }
+            // A nanoradian beyond the near edge.
+            *th = th.min(turned(dir, w, sd) - (d.radius / dist).asin() - 1e-9);
+        }
+        ControlFlow::Continue(())
+    });
+    if !any || blocked || th_a >= 0.0 && th_b >= 0.0 {
+        // Nothing to pass, or the rays stay on v's side (relaxing covers that).
+        return None;
+    }
+    let rot = |u: Point, ang: Real, sd: Real| {
+        let (s, c) = (sd * ang).sin_cos();
+        Point::new(c * u.x - s * u.y, s * u.x + c * u.y)
+    };
+    let ua = rot(e, th_a, side);
+    let ub = rot(-e, th_b, -side);
+    let det = ua.cross(ub);
+    if det.abs() <= 1e-300 {
+        return None;
+    }
+    let s = (b - a).cross(ub) / det;
+    let x = a + ua * s;
+    if !x.is_finite() || s <= 0.0 || (x - a).dot(e) <= 0.0 || (x - b).dot(e) >= 0.0 {
+        return None;
+    }
+    let len = |p: Point| (p - a).norm() + (b - p).norm();
+    (len(x) < len(v) - 1e-12 * e.norm()).then_some(x)
+}
+
 #[cfg(test)]
 mod tests {
     use crate::geometry::{Aabb, Disk, Point, Real, Segment};
@@ -157,13 +220,13 @@ mod tests {
     }
 
     #[test]
-    fn the_relaxed_corner_is_free_shorter_and_sweeps_no_obstacle() {
+    fn relaxed_and_flipped_corners_are_free_and_shorter_and_relaxing_sweeps_no_obstacle() {
         // Random disks and random free corners; judged by brute force: legs sampled densely
         // against every disk, and points of the swept region (in the old triangle, outside
         // the new one) tested against every disk.
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
         let mut rng = Rng::new(7);
-        let mut moved = 0;
+        let (mut moved, mut flipped) = (0, 0);
         for _ in 0..2000 {
             let n = 1 + (rng.range(0.0, 12.0) as usize);
             let disks: Vec<Disk> = (0..n)
@@ -179,6 +242,25 @@ mod tests {
             let (a, v, b) = (pick(&mut rng), pick(&mut rng), pick(&mut rng));
             if !(w.segment_free(a, v) && w.segment_free(v, b)) {
                 continue;
+            }
+            if let Some(y) = w.flip_corner(a, v, b) {
+                // The other side: free legs (brute force) and shorter; on the other side of a-b
+                // or below every disk of the triangle.
+                flipped += 1;
+                let outside = |p: Point| {
+                    disks
+                        .iter()
+                        .all(|d| (p - d.center).norm() >= d.radius - 1e-7)
+                };
+                for (p, q) in [(a, y), (y, b)] {
+                    for k in 0..=400 {
+                        assert!(
+                            outside(p.lerp(q, k as Real / 400.0)),
+                            "flipped leg enters a disk"
+                        );
+                    }
+                }
+                assert!((y - a).norm() + (b - y).norm() < (v - a).norm() + (b - v).norm());
             }
             let Some(x) = w.relax_corner(a, v, b) else {
                 continue;
@@ -212,6 +294,10 @@ mod tests {
         assert!(
             moved > 150,
             "only {moved} corners moved: the test checks too little"
+        );
+        assert!(
+            flipped > 20,
+            "only {flipped} corners flipped: the test checks too little"
         );
     }
 }
