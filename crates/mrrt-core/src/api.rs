@@ -741,3 +741,17 @@ pub fn world_info(world: &World) -> WorldInfo {
 pub fn path_length(path: &[Point]) -> Real {
     polyline_length(path)
 }
+
+/// Run a sensor-network mission (`mrrt wsn`, docs/wsn.md): coverage before and after the
+/// scenario's failures, targets, assignment, reservations, the `mrrt-wsn/1` report.
+pub fn wsn_mission(
+    scenario: &crate::world::Scenario,
+    params: &Map<String, Value>,
+) -> Result<crate::wsn::WsnReport, crate::wsn::WsnError> {
+    crate::wsn::wsn_mission(scenario, params)
+}
+
+/// Every parameter of a mission: its own, then the M-RRT planner's.
+pub fn wsn_param_specs() -> Vec<ParamSpec> {
+    crate::wsn::mission::wsn_param_specs()
+}

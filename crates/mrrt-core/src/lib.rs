@@ -17,6 +17,7 @@ pub mod reference;
 pub mod sampling;
 pub mod scenarios;
 pub mod world;
+pub mod wsn;
 
 pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 pub use path::Piece;

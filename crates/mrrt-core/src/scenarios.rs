@@ -214,6 +214,8 @@ pub enum Builtin {
     Paper(PaperMap),
     /// A hard family.
     Hard(HardMap),
+    /// The sensor-network mission of `mrrt wsn` ([`wsn_scenario`]).
+    Wsn,
 }
 
 /// The largest obstacle count of a `scaled<N>` map.
@@ -247,6 +249,7 @@ impl Builtin {
             "series3" => Ok(series(2)),
             "series4" => Ok(series(3)),
             "series5" => Ok(series(4)),
+            "wsn" => Ok(Builtin::Wsn),
             other => {
                 if let Some(hard) = HardMap::ALL.iter().find(|m| m.name() == other) {
                     return Ok(Builtin::Hard(*hard));
@@ -261,7 +264,7 @@ impl Builtin {
                 }
                 Err(format!(
                     "unknown map {other:?}; known: low_density (Figs 15-16), hundred (Figs 17-18), series1 .. series5 (Figs 19-20), \
-                     walls, dense200, dense400, trap (hard families), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
+                     walls, dense200, dense400, trap (hard families), wsn (the sensor-network mission), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
                 ))
             }
         }
@@ -272,8 +275,61 @@ impl Builtin {
         match self {
             Builtin::Paper(m) => m.generate(seed),
             Builtin::Hard(m) => m.generate(seed),
+            Builtin::Wsn => wsn_scenario(seed),
         }
     }
+}
+
+/// Sensing radius of the static nodes in [`wsn_scenario`], metres.
+pub const WSN_SENSING_RADIUS: Real = 8.0;
+/// Number of static nodes that fail in [`wsn_scenario`].
+pub const WSN_FAILURES: usize = 12;
+
+/// The sensor-network mission of `mrrt wsn`: the paper's low-density §4 map drawn with
+/// `seed` (20 obstacles, 120 static nodes) with a sensing radius of 8 m on the static nodes,
+/// 5 redundant mobile nodes (R = 0.2 m, 1 m/s) drawn in free space at least 1 m clear of
+/// every obstacle and node, and 12 static nodes failing (drawn with the same seed).
+pub fn wsn_scenario(seed: u64) -> Scenario {
+    let mut s = PaperMap::LOW_DENSITY.generate(seed);
+    let mut rng = Rng::new(seed ^ 0x7773_6e5f_6d6f_6269);
+    let side = PaperMap::LOW_DENSITY.side;
+    let statics = s
+        .static_nodes
+        .as_ref()
+        .map_or(Vec::new(), |n| n.positions.clone());
+    let clear = |c: Point, placed: &[Point]| {
+        let margin = DEFAULT_MOBILE_RADIUS + 1.0;
+        s.obstacles.iter().all(|o| match o {
+            ObstacleSpec::Circle { center, radius } => c.dist(*center) > radius + margin,
+        }) && statics
+            .iter()
+            .all(|p| c.dist(*p) > DEFAULT_STATIC_RADIUS + margin)
+            && placed
+                .iter()
+                .all(|p| c.dist(*p) > DEFAULT_MOBILE_RADIUS + margin)
+    };
+    let mut mobiles: Vec<Point> = Vec::with_capacity(5);
+    while mobiles.len() < 5 {
+        let c = Point::new(rng.range(2.0, side - 2.0), rng.range(2.0, side - 2.0));
+        if clear(c, &mobiles) {
+            mobiles.push(c);
+        }
+    }
+    if let Some(n) = s.static_nodes.as_mut() {
+        n.sensing_radius = Some(WSN_SENSING_RADIUS);
+    }
+    s.mobile_nodes = Some(NodeSet {
+        radius: Some(DEFAULT_MOBILE_RADIUS),
+        positions: mobiles,
+        sensing_radius: None,
+    });
+    s.failures = Some(crate::world::Failures {
+        nodes: None,
+        count: Some(WSN_FAILURES),
+        seed: Some(seed),
+    });
+    s.name = Some(format!("wsn-seed{seed}"));
+    s
 }
 
 /// A built-in scenario on `[0, side]²` with the paper's robot and node radii.
@@ -300,13 +356,16 @@ fn assemble(
         static_nodes: Some(NodeSet {
             radius: Some(DEFAULT_STATIC_RADIUS),
             positions: statics,
+            sensing_radius: None,
         }),
         mobile_nodes: Some(NodeSet {
             radius: Some(DEFAULT_MOBILE_RADIUS),
             positions: mobiles,
+            sensing_radius: None,
         }),
         start,
         goal,
+        failures: None,
     }
 }
 

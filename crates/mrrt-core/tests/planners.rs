@@ -169,6 +169,7 @@ fn world_strategy() -> impl Strategy<Value = Scenario> {
                 mobile_nodes: None,
                 start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
                 goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
+                failures: None,
             };
             World::new(s.clone()).ok().map(|_| s)
         })
@@ -290,6 +291,7 @@ fn a_walled_off_goal_times_out_within_budget() {
         mobile_nodes: None,
         start: Point::new(2.0, 2.0),
         goal: Point::new(30.0, 20.0),
+        failures: None,
     };
     let world = World::new(s).unwrap();
     // The exact planner proves that no path exists instead of spending a budget.

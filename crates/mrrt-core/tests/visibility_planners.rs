@@ -134,6 +134,7 @@ fn world_strategy() -> impl Strategy<Value = Scenario> {
                 mobile_nodes: None,
                 start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
                 goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
+                failures: None,
             };
             World::new(s.clone()).ok().map(|_| s)
         })

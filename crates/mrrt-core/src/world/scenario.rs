@@ -39,6 +39,9 @@ pub struct Scenario {
     pub start: Point,
     /// Goal, metres.
     pub goal: Point,
+    /// Static nodes that have failed (sensor-network missions, `mrrt wsn`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failures: Option<Failures>,
 }
 
 /// The robot: its radius and its turning limit.
@@ -87,6 +90,10 @@ pub struct NodeSet {
     /// Node positions, metres.
     #[serde(default)]
     pub positions: Vec<Point>,
+    /// Sensing radius, metres (> 0): required on the static nodes by `mrrt wsn`; on the mobile
+    /// nodes it defaults to the static nodes' one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensing_radius: Option<Real>,
 }
 
 /// A bad scenario: which field, and what is wrong with it.
@@ -253,10 +260,16 @@ impl Scenario {
                 if let Some(r) = s.radius {
                     positive(&format!("{name}.radius"), r)?;
                 }
+                if let Some(r) = s.sensing_radius {
+                    positive(&format!("{name}.sensing_radius"), r)?;
+                }
                 for (i, p) in s.positions.iter().enumerate() {
                     finite_point(&format!("{name}.positions[{i}]"), *p)?;
                 }
             }
+        }
+        if let Some(f) = &self.failures {
+            f.validate(self.static_nodes.as_ref().map_or(0, |s| s.positions.len()))?;
         }
         let free = self.workspace().inflate(-self.robot_radius());
         if free.width() < 0.0 || free.height() < 0.0 {
@@ -426,5 +439,85 @@ impl World {
     /// Area of one static node, A_Static, square metres.
     pub fn static_area(&self) -> Real {
         Disk::new(Point::default(), self.scenario.static_radius()).area()
+    }
+}
+
+/// Which static nodes have failed: listed, or drawn at random with a seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Failures {
+    /// Indices into `static_nodes.positions` (distinct, in range).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nodes: Option<Vec<usize>>,
+    /// How many static nodes fail, drawn uniformly without replacement (with `seed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<usize>,
+    /// Seed of the draw (with `count`; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+}
+
+impl Failures {
+    fn validate(&self, n_static: usize) -> Result<(), ScenarioError> {
+        match (&self.nodes, self.count) {
+            (Some(_), Some(_)) => Err(ScenarioError::new(
+                "failures",
+                "give either nodes (a list of indices) or count (with a seed), not both",
+            )),
+            (None, None) => Err(ScenarioError::new(
+                "failures",
+                "needs nodes (a list of static-node indices) or count (with a seed)",
+            )),
+            (Some(nodes), None) => {
+                if self.seed.is_some() {
+                    return Err(ScenarioError::new(
+                        "failures.seed",
+                        "only applies with count (the listed nodes are not drawn)",
+                    ));
+                }
+                for (k, &i) in nodes.iter().enumerate() {
+                    if i >= n_static {
+                        return Err(ScenarioError::new(
+                            format!("failures.nodes[{k}]"),
+                            format!("static node {i} does not exist: there are {n_static} static nodes (indices 0..{n_static})"),
+                        ));
+                    }
+                    if nodes[..k].contains(&i) {
+                        return Err(ScenarioError::new(
+                            format!("failures.nodes[{k}]"),
+                            format!("static node {i} is listed twice"),
+                        ));
+                    }
+                }
+                Ok(())
+            }
+            (None, Some(c)) if c > n_static => Err(ScenarioError::new(
+                "failures.count",
+                format!("{c} failures but only {n_static} static nodes"),
+            )),
+            (None, Some(_)) => Ok(()),
+        }
+    }
+
+    /// The failed static nodes, ascending: the listed ones, or `count` drawn without
+    /// replacement from `n_static` with `seed` (a partial Fisher–Yates shuffle; the same seed
+    /// gives the same nodes). Assumes the scenario was validated.
+    pub fn resolve(&self, n_static: usize) -> Vec<usize> {
+        let mut out = match (&self.nodes, self.count) {
+            (Some(nodes), _) => nodes.clone(),
+            (None, Some(c)) => {
+                let mut rng = crate::sampling::Rng::new(self.seed.unwrap_or(0) ^ 0x6661_696c);
+                let mut idx: Vec<usize> = (0..n_static).collect();
+                for k in 0..c.min(n_static) {
+                    let j = k + (rng.next_u64() % (n_static - k) as u64) as usize;
+                    idx.swap(k, j);
+                }
+                idx.truncate(c.min(n_static));
+                idx
+            }
+            (None, None) => Vec::new(),
+        };
+        out.sort_unstable();
+        out
     }
 }

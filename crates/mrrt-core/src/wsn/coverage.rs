@@ -1,0 +1,457 @@
+//! Coverage: the area of the workspace rectangle inside the union of sensing discs.
+//!
+//! [`covered_area`] is exact up to round-off. By Green's theorem the area of a region is
+//! `½ ∮ (x dy − y dx)` over its boundary, and the boundary of (union of discs) ∩ rectangle is
+//! made of circle arcs (the parts of each circle inside the rectangle and outside every other
+//! disc) and rectangle-edge segments (the parts of each edge inside some disc). Each arc and
+//! segment has a closed-form contribution, so the only error is floating-point: a few ulps per
+//! arc, about `1e-13` relative for the maps of `mrrt wsn` (checked in the tests against the
+//! closed forms of a disc, half and quarter discs, the lens of two discs and disjoint discs).
+//! Obstacles cast no sensing shadow: coverage is of the workspace area, obstacles included.
+//!
+//! [`Raster`] is the fast approximate measure target selection works on: one bit per square
+//! cell, set when the cell's centre is covered.
+//!
+//! Complexity: `covered_area` is O(n² log n) for n discs (every pair is tested; the covered
+//! angles of each circle are sorted).
+
+use crate::geometry::{Aabb, Disk, Point, Real};
+use std::f64::consts::{PI, TAU};
+
+/// The area of `rect` covered by the union of `discs`, square metres (exact up to round-off).
+///
+/// ```
+/// use mrrt_core::{Aabb, Disk, Point};
+/// use mrrt_core::wsn::covered_area;
+/// let rect = Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0));
+/// // A disc of radius 2 centred on a corner: a quarter of it lies inside.
+/// let a = covered_area(&[Disk::new(Point::new(0.0, 0.0), 2.0)], rect);
+/// assert!((a - std::f64::consts::PI).abs() < 1e-12);
+/// ```
+pub fn covered_area(discs: &[Disk], rect: Aabb) -> Real {
+    let discs: Vec<Disk> = discs
+        .iter()
+        .copied()
+        .filter(|d| d.radius > 0.0 && d.aabb().intersects(&rect))
+        .collect();
+    let mut twice_area = 0.0;
+    for (i, d) in discs.iter().enumerate() {
+        for (a, b) in free_arcs(i, &discs, rect) {
+            // ½ ∫ (x dy − y dx) along c + r (cos θ, sin θ), θ from a to b.
+            twice_area += d.radius * d.radius * (b - a)
+                + d.radius * d.center.x * (b.sin() - a.sin())
+                - d.radius * d.center.y * (b.cos() - a.cos());
+        }
+    }
+    // The edges, counter-clockwise: bottom (+x), right (+y), top (−x), left (−y).
+    let (x0, y0, x1, y1) = (rect.min.x, rect.min.y, rect.max.x, rect.max.y);
+    for (u, v) in chords(&discs, y0, true, x0, x1) {
+        twice_area += y0 * (u - v);
+    }
+    for (u, v) in chords(&discs, x1, false, y0, y1) {
+        twice_area += x1 * (v - u);
+    }
+    for (u, v) in chords(&discs, y1, true, x0, x1) {
+        twice_area += y1 * (v - u);
+    }
+    for (u, v) in chords(&discs, x0, false, y0, y1) {
+        twice_area += x0 * (u - v);
+    }
+    0.5 * twice_area
+}
+
+/// The fraction of `rect` covered by the union of `discs`, in `[0, 1]`.
+pub fn coverage_fraction(discs: &[Disk], rect: Aabb) -> Real {
+    (covered_area(discs, rect) / rect.area()).clamp(0.0, 1.0)
+}
+
+/// The angle intervals (a < b, within [0, 2π)) of circle `i` that bound the covered region:
+/// inside `rect` and outside every other disc (of identical discs, the first one counts).
+fn free_arcs(i: usize, discs: &[Disk], rect: Aabb) -> Vec<(Real, Real)> {
+    let d = discs[i];
+    let (c, r) = (d.center, d.radius);
+    let mut hidden: Vec<(Real, Real)> = Vec::new();
+    for (j, e) in discs.iter().enumerate() {
+        if j == i {
+            continue;
+        }
+        let dist = c.dist(e.center);
+        if dist == 0.0 && e.radius == r {
+            if j < i {
+                return Vec::new();
+            }
+            continue;
+        }
+        if dist >= r + e.radius || dist + e.radius <= r {
+            continue; // apart, or e inside this disc
+        }
+        if dist + r <= e.radius {
+            return Vec::new(); // this circle lies inside e
+        }
+        let phi = (e.center.y - c.y).atan2(e.center.x - c.x);
+        let cos_half =
+            ((r * r + dist * dist - e.radius * e.radius) / (2.0 * r * dist)).clamp(-1.0, 1.0);
+        let half = cos_half.acos();
+        hidden.push((phi - half, phi + half));
+    }
+    // Outside the rectangle: beyond each edge line. With `n` the unit vector at angle `dir`
+    // pointing out through the edge, the point c + r (cos θ, sin θ) is beyond the edge when
+    // r cos(θ − dir) > `beyond` (the distance from the centre to the edge line, signed), that
+    // is when |θ − dir| < acos(beyond / r).
+    for (beyond, dir) in [
+        (c.x - rect.min.x, PI),        // x < xmin
+        (rect.max.x - c.x, 0.0),       // x > xmax
+        (c.y - rect.min.y, -PI / 2.0), // y < ymin
+        (rect.max.y - c.y, PI / 2.0),  // y > ymax
+    ] {
+        let u = beyond / r;
+        if u >= 1.0 {
+            continue;
+        }
+        if u <= -1.0 {
+            return Vec::new();
+        }
+        let half = u.acos();
+        hidden.push((dir - half, dir + half));
+    }
+    complement(hidden)
+}
+
+/// The complement in [0, 2π) of a union of angle intervals (each of length < 2π, any offset).
+fn complement(hidden: Vec<(Real, Real)>) -> Vec<(Real, Real)> {
+    let mut iv: Vec<(Real, Real)> = Vec::with_capacity(hidden.len() + 2);
+    for (a, b) in hidden {
+        let a0 = a.rem_euclid(TAU);
+        let b0 = a0 + (b - a);
+        if b0 <= TAU {
+            iv.push((a0, b0));
+        } else {
+            iv.push((a0, TAU));
+            iv.push((0.0, b0 - TAU));
+        }
+    }
+    iv.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let mut free = Vec::new();
+    let mut at = 0.0;
+    for (a, b) in iv {
+        if a > at {
+            free.push((at, a));
+        }
+        at = at.max(b);
+    }
+    if at < TAU {
+        free.push((at, TAU));
+    }
+    free
+}
+
+/// The merged intervals, clipped to `[lo, hi]`, where the line `y = at` (`horizontal`) or
+/// `x = at` crosses the discs.
+fn chords(discs: &[Disk], at: Real, horizontal: bool, lo: Real, hi: Real) -> Vec<(Real, Real)> {
+    let mut iv: Vec<(Real, Real)> = discs
+        .iter()
+        .filter_map(|d| {
+            let (along, across) = if horizontal {
+                (d.center.x, d.center.y)
+            } else {
+                (d.center.y, d.center.x)
+            };
+            let h2 = d.radius * d.radius - (at - across) * (at - across);
+            (h2 > 0.0).then(|| {
+                let h = h2.sqrt();
+                ((along - h).max(lo), (along + h).min(hi))
+            })
+        })
+        .filter(|(a, b)| b > a)
+        .collect();
+    merge(&mut iv)
+}
+
+/// Merge overlapping intervals (sorted on the way).
+fn merge(iv: &mut [(Real, Real)]) -> Vec<(Real, Real)> {
+    iv.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let mut out: Vec<(Real, Real)> = Vec::with_capacity(iv.len());
+    for &(a, b) in iv.iter() {
+        match out.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => out.push((a, b)),
+        }
+    }
+    out
+}
+
+/// A raster of the workspace: square cells of side `cell`, one bit each (row-major, rows of
+/// whole 64-bit words), set when the cell's centre is covered.
+#[derive(Clone, Debug)]
+pub struct Raster {
+    /// The rectangle rastered.
+    pub rect: Aabb,
+    /// Cell side, metres.
+    pub cell: Real,
+    /// Cells across.
+    pub nx: usize,
+    /// Cells up.
+    pub ny: usize,
+    words_per_row: usize,
+    bits: Vec<u64>,
+}
+
+impl Raster {
+    /// An empty raster of `rect` with cells of about `cell` metres (rounded so whole cells
+    /// tile the rectangle).
+    pub fn new(rect: Aabb, cell: Real) -> Raster {
+        let nx = ((rect.width() / cell).ceil() as usize).max(1);
+        let ny = ((rect.height() / cell).ceil() as usize).max(1);
+        let words_per_row = nx.div_ceil(64);
+        Raster {
+            rect,
+            cell: rect.width() / nx as Real,
+            nx,
+            ny,
+            words_per_row,
+            bits: vec![0; words_per_row * ny],
+        }
+    }
+    fn cell_h(&self) -> Real {
+        self.rect.height() / self.ny as Real
+    }
+    /// The centre of cell `(ix, iy)`.
+    pub fn center(&self, ix: usize, iy: usize) -> Point {
+        Point::new(
+            self.rect.min.x + (ix as Real + 0.5) * self.cell,
+            self.rect.min.y + (iy as Real + 0.5) * self.cell_h(),
+        )
+    }
+    /// Whether cell `(ix, iy)` is set.
+    pub fn get(&self, ix: usize, iy: usize) -> bool {
+        self.bits[iy * self.words_per_row + ix / 64] >> (ix % 64) & 1 == 1
+    }
+    /// Set cell `(ix, iy)`.
+    pub fn set(&mut self, ix: usize, iy: usize) {
+        self.bits[iy * self.words_per_row + ix / 64] |= 1 << (ix % 64);
+    }
+    /// For each row the disc meets, the columns `[i0, i1)` whose centres lie inside it.
+    fn rows(&self, d: &Disk) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        let h = self.cell_h();
+        let y_lo = ((d.center.y - d.radius - self.rect.min.y) / h - 0.5)
+            .ceil()
+            .max(0.0) as usize;
+        let y_hi = ((d.center.y + d.radius - self.rect.min.y) / h - 0.5).floor();
+        let y_hi = if y_hi < 0.0 {
+            0
+        } else {
+            (y_hi as usize + 1).min(self.ny)
+        };
+        let d = *d;
+        (y_lo..y_hi).filter_map(move |iy| {
+            let y = self.rect.min.y + (iy as Real + 0.5) * h;
+            let w2 = d.radius * d.radius - (y - d.center.y) * (y - d.center.y);
+            if w2 < 0.0 {
+                return None;
+            }
+            let w = w2.sqrt();
+            let lo = ((d.center.x - w - self.rect.min.x) / self.cell - 0.5)
+                .ceil()
+                .max(0.0);
+            let hi = ((d.center.x + w - self.rect.min.x) / self.cell - 0.5).floor();
+            if hi < lo || hi < 0.0 {
+                return None;
+            }
+            Some((iy, lo as usize, (hi as usize + 1).min(self.nx)))
+        })
+    }
+    /// Set every cell whose centre lies in `d`.
+    pub fn paint(&mut self, d: &Disk) {
+        let rows: Vec<_> = self.rows(d).collect();
+        for (iy, i0, i1) in rows {
+            for ix in i0..i1 {
+                self.set(ix, iy);
+            }
+        }
+    }
+    /// How many cells with their centre in `d` are not set.
+    pub fn unset_in(&self, d: &Disk) -> usize {
+        let mut n = 0;
+        for (iy, i0, i1) in self.rows(d) {
+            let row = &self.bits[iy * self.words_per_row..(iy + 1) * self.words_per_row];
+            n += count_zeros(row, i0, i1);
+        }
+        n
+    }
+    /// Cells set.
+    pub fn count(&self) -> usize {
+        self.bits.iter().map(|w| w.count_ones() as usize).sum()
+    }
+    /// Fraction of cells set.
+    pub fn fraction(&self) -> Real {
+        self.count() as Real / (self.nx * self.ny) as Real
+    }
+}
+
+/// Zero bits in columns `[i0, i1)` of a row.
+fn count_zeros(row: &[u64], i0: usize, i1: usize) -> usize {
+    let mut n = 0;
+    let mut i = i0;
+    while i < i1 {
+        let w = i / 64;
+        let lo = i % 64;
+        let hi = (i1 - w * 64).min(64);
+        let mask = if hi - lo == 64 {
+            u64::MAX
+        } else {
+            ((1u64 << (hi - lo)) - 1) << lo
+        };
+        n += (!row[w] & mask).count_ones() as usize;
+        i = w * 64 + hi;
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::Rng;
+
+    fn rect(x0: Real, y0: Real, x1: Real, y1: Real) -> Aabb {
+        Aabb::new(Point::new(x0, y0), Point::new(x1, y1))
+    }
+    fn disc(x: Real, y: Real, r: Real) -> Disk {
+        Disk::new(Point::new(x, y), r)
+    }
+    fn close(a: Real, b: Real) {
+        assert!((a - b).abs() <= 1e-11 * b.abs().max(1.0), "{a} vs {b}");
+    }
+    /// The lens of two discs of radii r1, r2 at distance d (the closed form).
+    fn lens(r1: Real, r2: Real, d: Real) -> Real {
+        let a1 = ((d * d + r1 * r1 - r2 * r2) / (2.0 * d * r1)).acos();
+        let a2 = ((d * d + r2 * r2 - r1 * r1) / (2.0 * d * r2)).acos();
+        r1 * r1 * a1 + r2 * r2 * a2
+            - 0.5 * ((-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)).sqrt()
+    }
+
+    #[test]
+    fn one_disc_inside_is_pi_r_squared() {
+        let r = rect(0.0, 0.0, 20.0, 10.0);
+        close(covered_area(&[disc(7.0, 4.0, 3.0)], r), PI * 9.0);
+        close(
+            coverage_fraction(&[disc(7.0, 4.0, 3.0)], r),
+            PI * 9.0 / 200.0,
+        );
+    }
+
+    #[test]
+    fn discs_cut_by_the_boundary_are_half_and_quarter_discs() {
+        let r = rect(0.0, 0.0, 20.0, 10.0);
+        for d in [
+            disc(0.0, 5.0, 2.0),
+            disc(20.0, 5.0, 2.0),
+            disc(8.0, 0.0, 2.0),
+            disc(8.0, 10.0, 2.0),
+        ] {
+            close(covered_area(&[d], r), PI * 2.0);
+        }
+        for d in [
+            disc(0.0, 0.0, 3.0),
+            disc(20.0, 0.0, 3.0),
+            disc(20.0, 10.0, 3.0),
+            disc(0.0, 10.0, 3.0),
+        ] {
+            close(covered_area(&[d], r), PI * 9.0 / 4.0);
+        }
+        // A disc covering the whole rectangle.
+        close(covered_area(&[disc(10.0, 5.0, 50.0)], r), 200.0);
+        // A segment of a disc: the part above the chord at distance h from the centre.
+        let (rad, h): (Real, Real) = (3.0, 1.0);
+        let segment = rad * rad * (h / rad).acos() - h * (rad * rad - h * h).sqrt();
+        close(covered_area(&[disc(10.0, -1.0, 3.0)], r), segment);
+    }
+
+    #[test]
+    fn two_overlapping_discs_follow_the_lens_formula() {
+        let r = rect(-10.0, -10.0, 10.0, 10.0);
+        for (r1, r2, d) in [
+            (2.0, 2.0, 1.0),
+            (3.0, 1.5, 2.5),
+            (1.0, 4.0, 3.5),
+            (2.0, 2.0, 3.99),
+        ] {
+            let union = PI * (r1 * r1 + r2 * r2) - lens(r1, r2, d);
+            close(
+                covered_area(&[disc(-1.0, 0.5, r1), disc(-1.0 + d, 0.5, r2)], r),
+                union,
+            );
+        }
+        // One inside the other, identical ones, and disjoint ones that add up.
+        close(
+            covered_area(&[disc(0.0, 0.0, 4.0), disc(1.0, 1.0, 1.0)], r),
+            PI * 16.0,
+        );
+        close(
+            covered_area(
+                &[
+                    disc(1.0, 1.0, 2.0),
+                    disc(1.0, 1.0, 2.0),
+                    disc(1.0, 1.0, 2.0),
+                ],
+                r,
+            ),
+            PI * 4.0,
+        );
+        close(
+            covered_area(
+                &[
+                    disc(-5.0, -5.0, 1.0),
+                    disc(5.0, 5.0, 2.0),
+                    disc(5.0, -5.0, 3.0),
+                ],
+                r,
+            ),
+            PI * 14.0,
+        );
+    }
+
+    #[test]
+    fn exact_area_agrees_with_a_fine_raster_on_random_layouts() {
+        let mut rng = Rng::new(3);
+        for _ in 0..5 {
+            let r = rect(0.0, 0.0, 30.0, 20.0);
+            let discs: Vec<Disk> = (0..25)
+                .map(|_| {
+                    disc(
+                        rng.range(-3.0, 33.0),
+                        rng.range(-3.0, 23.0),
+                        rng.range(0.5, 5.0),
+                    )
+                })
+                .collect();
+            let exact = covered_area(&discs, r);
+            let mut ras = Raster::new(r, 0.02);
+            for d in &discs {
+                ras.paint(d);
+            }
+            // A cell's centre decides it: the error is at most the cells the boundary crosses,
+            // about (total perimeter / cell) cells of area cell².
+            let perimeter: Real = discs.iter().map(|d| TAU * d.radius).sum::<Real>() + 100.0;
+            let bound = perimeter * 2.0 * ras.cell;
+            let approx = ras.fraction() * r.area();
+            assert!(
+                (exact - approx).abs() < bound,
+                "{exact} vs {approx} (bound {bound})"
+            );
+            assert!((exact - approx).abs() < 0.01 * exact, "{exact} vs {approx}");
+        }
+    }
+
+    #[test]
+    fn raster_counts_unset_cells_in_a_disc() {
+        let r = rect(0.0, 0.0, 100.0, 50.0);
+        let mut ras = Raster::new(r, 0.5);
+        let d = disc(30.0, 20.0, 8.0);
+        let n = ras.unset_in(&d);
+        assert!((n as Real * 0.25 - PI * 64.0).abs() < 4.0, "{n}");
+        ras.paint(&d);
+        assert_eq!(ras.unset_in(&d), 0);
+        assert_eq!(ras.count(), n);
+        assert_eq!(ras.unset_in(&disc(70.0, 20.0, 8.0)), n);
+    }
+}
