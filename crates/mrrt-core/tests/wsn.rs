@@ -1,0 +1,122 @@
+//! The sensor-network mission on the built-in `wsn` map, checked against its own promises
+//! with geometry that does not use the mission's code: paths free of the grown obstacles,
+//! nodes never closer than their radii plus the gap at any step, steps no longer than the
+//! speed allows, and coverage that the repair raises.
+
+use mrrt_core::api;
+use mrrt_core::scenarios::wsn_scenario;
+use mrrt_core::wsn::{coverage_fraction, WsnError};
+use mrrt_core::{Disk, Point, Scenario};
+use serde_json::{json, Map, Value};
+
+fn params(v: Value) -> Map<String, Value> {
+    v.as_object().unwrap().clone()
+}
+
+#[test]
+fn the_default_mission_repairs_coverage_without_contact() {
+    let s = wsn_scenario(0);
+    let r = api::wsn_mission(&s, &Map::new()).expect("the built-in mission runs");
+    println!(
+        "before {:.4} after failure {:.4} after repair {:.4}, length {:.1}, {:.2} s",
+        r.coverage_before,
+        r.coverage_after_failure,
+        r.coverage_after_repair,
+        r.total_length,
+        r.timing.total
+    );
+    assert_eq!(r.failed.len(), 12);
+    assert!(r.coverage_after_failure < r.coverage_before);
+    assert!(r.coverage_after_repair > r.coverage_after_failure + 0.01);
+    let moved: Vec<_> = r.nodes.iter().filter(|n| n.status == "moved").collect();
+    assert_eq!(
+        moved.len(),
+        5,
+        "{:?}",
+        r.nodes.iter().map(|n| n.status).collect::<Vec<_>>()
+    );
+    // Steps at most speed x time_step; every trajectory starts at its node and ends at its target.
+    let vdt = r.speed * r.time_step;
+    for (i, tr) in r.trajectories.iter().enumerate() {
+        assert_eq!(Point::new(tr[0][1], tr[0][2]), r.nodes[i].start);
+        if let Some(j) = r.assignment[i] {
+            let last = tr.last().unwrap();
+            assert!(Point::new(last[1], last[2]).dist(r.targets[j]) < 1e-9);
+        }
+        for w in tr.windows(2) {
+            assert!((w[1][0] - w[0][0] - r.time_step).abs() < 1e-9);
+            assert!(Point::new(w[0][1], w[0][2]).dist(Point::new(w[1][1], w[1][2])) <= vdt);
+        }
+    }
+    // Pairwise separation at every common step (held at the ends).
+    let at = |tr: &Vec<[f64; 3]>, k: usize| {
+        let p = tr[k.min(tr.len() - 1)];
+        Point::new(p[1], p[2])
+    };
+    let steps = r.trajectories.iter().map(Vec::len).max().unwrap();
+    for a in 0..5 {
+        for b in a + 1..5 {
+            for k in 0..steps {
+                let d = at(&r.trajectories[a], k).dist(at(&r.trajectories[b], k));
+                assert!(
+                    d >= 2.0 * r.node_radius + vdt,
+                    "nodes {a} {b} at step {k}: {d}"
+                );
+            }
+        }
+    }
+    // Every sampled position clear of the obstacles and static nodes by the node radius.
+    for tr in &r.trajectories {
+        for p in tr {
+            let q = Point::new(p[1], p[2]);
+            for o in &s.obstacles {
+                let mrrt_core::world::ObstacleSpec::Circle { center, radius } = o;
+                assert!(q.dist(*center) >= radius + r.node_radius);
+            }
+            for c in &s.static_nodes.as_ref().unwrap().positions {
+                assert!(q.dist(*c) >= 0.1 + r.node_radius);
+            }
+        }
+    }
+    // The report's coverage is the exact area of its own discs.
+    let statics = &s.static_nodes.as_ref().unwrap().positions;
+    let mut discs: Vec<Disk> = statics
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !r.failed.contains(i))
+        .map(|(_, p)| Disk::new(*p, 8.0))
+        .collect();
+    assert!((coverage_fraction(&discs, s.workspace()) - r.coverage_after_failure).abs() < 1e-12);
+    discs.extend(
+        r.assignment
+            .iter()
+            .flatten()
+            .map(|&j| Disk::new(r.targets[j], 8.0)),
+    );
+    assert!((coverage_fraction(&discs, s.workspace()) - r.coverage_after_repair).abs() < 1e-12);
+    // Same seed, same mission.
+    let again = api::wsn_mission(&s, &Map::new()).unwrap();
+    assert_eq!(again.trajectories, r.trajectories);
+    assert_eq!(again.cost_matrix, r.cost_matrix);
+}
+
+#[test]
+fn missing_sensing_radius_and_bad_parameters_are_named() {
+    let mut s: Scenario = wsn_scenario(1);
+    s.static_nodes.as_mut().unwrap().sensing_radius = None;
+    match api::wsn_mission(&s, &Map::new()) {
+        Err(WsnError::Scenario(e)) => assert_eq!(e.field, "static_nodes.sensing_radius"),
+        other => panic!("{other:?}"),
+    }
+    let s = wsn_scenario(1);
+    for (k, v) in [
+        ("time_step", json!(0.5)),
+        ("no_such", json!(1)),
+        ("step", json!(-1)),
+    ] {
+        match api::wsn_mission(&s, &params(json!({ k: v }))) {
+            Err(WsnError::Parameter(e)) => assert_eq!(e.name, k),
+            other => panic!("{k}: {other:?}"),
+        }
+    }
+}
