@@ -28,6 +28,8 @@ from .api import (
     smooth,
     tighten,
 )
+from .api import assign, coverage, wsn_param_specs
+from .wsn import WsnReport, wsn_mission
 
 __all__ = [
     "RESULT_FORMAT",
@@ -45,4 +47,9 @@ __all__ = [
     "prune",
     "smooth",
     "tighten",
+    "WsnReport",
+    "assign",
+    "coverage",
+    "wsn_mission",
+    "wsn_param_specs",
 ]

@@ -40,3 +40,15 @@ def smooth(
     path: Sequence[_Point],
     params: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]: ...
+
+# Sensor-network missions (mrrt wsn).
+def wsn(scenario: Mapping[str, Any], params: Mapping[str, Any] | None = None) -> str:
+    """Run a mission; the ``mrrt-wsn/1`` report as JSON text."""
+
+def coverage(discs: Sequence[Sequence[float]], bounds: Sequence[float]) -> float:
+    """Fraction of ``bounds`` covered by the union of ``[x, y, r]`` discs (exact)."""
+
+def assign(cost: Sequence[Sequence[float | None]]) -> list[int | None]:
+    """Minimum-cost assignment of rows to distinct columns (``None``/``inf``: infeasible)."""
+
+def wsn_param_specs() -> list[dict[str, Any]]: ...

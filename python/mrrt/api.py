@@ -556,3 +556,41 @@ def smooth(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any, **param
     post-processing parameters (``smoothing``, ``repair``, ``min_turn_radius``, ``prune``,
     ``tighten``)."""
     return Smoothed(_core.smooth(_scenario_dict(scenario), _points_arg(path), _plain(params)))
+
+
+# --- Sensor-network missions (mrrt.wsn builds on these) ----------------------------------------
+
+
+def wsn_record(scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any) -> dict[str, Any]:
+    """Run a sensor-network mission in the core; the ``mrrt-wsn/1`` report as a dict
+    (:func:`mrrt.wsn_mission` wraps it)."""
+    return json.loads(_core.wsn(_scenario_dict(scenario), _plain(params)))
+
+
+def wsn_param_specs() -> list[dict[str, Any]]:
+    """The declared parameters of a mission (its own, then the M-RRT planner's)."""
+    return _core.wsn_param_specs()
+
+
+def coverage(discs: Any, bounds: Sequence[float]) -> float:
+    """The fraction of ``bounds`` (``[xmin, ymin, xmax, ymax]``) covered by the union of
+    ``discs`` (an (n, 3) array of ``[x, y, r]``), exact up to round-off (Green's theorem over
+    the union's boundary; docs/wsn.md).
+
+    >>> round(coverage([[0.0, 0.0, 2.0]], [0, 0, 10, 10]) * 100 / math.pi, 12)  # a quarter disc
+    1.0
+    """
+    arr = np.asarray(discs, dtype=float).reshape(-1, 3)
+    return _core.coverage(arr.tolist(), [float(b) for b in bounds])
+
+
+def assign(cost: Any) -> list[int | None]:
+    """Minimum-cost assignment (the Hungarian algorithm) of the rows of ``cost`` to distinct
+    columns; ``None``, ``nan``-free ``inf`` entries mark infeasible pairs. Returns each row's
+    column or ``None``; as many rows as feasible pairs allow are assigned.
+
+    >>> assign([[4.0, 1.0], [2.0, None]])
+    [1, 0]
+    """
+    rows = [[None if c is None else float(c) for c in row] for row in cost]
+    return list(_core.assign(rows))

@@ -125,7 +125,10 @@ def _parser() -> _Parser:
         "default, range, unit and meaning.",
     )
     pa.add_argument(
-        "planner", nargs="?", metavar="PLANNER", help="one of: " + ", ".join(planner_names())
+        "planner",
+        nargs="?",
+        metavar="PLANNER",
+        help="one of: " + ", ".join(planner_names()) + " (or wsn: the mission's parameters)",
     )
     pa.set_defaults(run=_params)
 
@@ -196,6 +199,7 @@ def _parser() -> _Parser:
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
     )
     rp.set_defaults(run=_reproduce)
+    _add_wsn(sub)
     return p
 
 
@@ -432,7 +436,7 @@ def _params(args: argparse.Namespace) -> int:
     names = [args.planner] if args.planner is not None else planner_names()
     blocks = []
     for name in names:
-        specs = param_specs(name)
+        specs = _wsn_param_specs() if name == "wsn" else param_specs(name)
         lines = [f"{name}: set with --set NAME=VALUE, or mrrt.plan(..., NAME=VALUE)"]
         for s in specs:
             lines.append("  " + _spec_head(s))
@@ -457,6 +461,127 @@ def _num(x: float | None, missing: str) -> str:
     if x is None:
         return missing
     return f"{int(x)}" if float(x).is_integer() and abs(x) < 1e15 else f"{x:g}"
+
+
+# --- mrrt wsn: sensor-network missions (docs/wsn.md) ------------------------------------------
+
+
+def _wsn_param_specs() -> list[dict[str, Any]]:
+    from .api import wsn_param_specs
+
+    return wsn_param_specs()
+
+
+def _add_wsn(sub: Any) -> None:
+    ws = sub.add_parser(
+        "wsn",
+        help="send the mobile nodes to repair the coverage holes of failed sensors",
+        description="Run a sensor-network mission: static nodes fail (the scenario's failures), "
+        "greedy targets restore the most coverage, the Hungarian algorithm assigns the mobile "
+        "nodes to them by planned M-RRT length, and time-indexed reservations let them move "
+        "at once without touching. Without SCENARIO: the built-in wsn map (the paper's "
+        "low-density world, 120 static nodes with an 8 m sensing radius, 5 mobile nodes, 12 "
+        "failures). Prints the coverage before, after the failures and after the repair, the "
+        "assignment, and each node's length, time and energy. Exit status 0 when every target "
+        "was reached, 1 when some was not, 2 on bad input. docs/wsn.md says how.",
+    )
+    ws.add_argument(
+        "scenario", nargs="?", metavar="SCENARIO", help="scenario file (.json, .yaml, .yml)"
+    )
+    ws.add_argument(
+        "--world-seed",
+        type=_seed,
+        metavar="N",
+        help="without SCENARIO: the seed the built-in wsn map is drawn with (default: 0)",
+    )
+    ws.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        type=_assignment,
+        metavar="KEY=VALUE",
+        help="set a mission or M-RRT parameter (repeatable); 'mrrt params wsn' lists them",
+    )
+    ws.add_argument("--out", metavar="REPORT.json", help="write the mrrt-wsn/1 report here")
+    ws.add_argument("--plot", metavar="FIG.png", help="draw the coverage and the paths here")
+    ws.add_argument("--dpi", type=_dpi, default=110, help="resolution of --plot (default: 110)")
+    ws.add_argument("--check", action="store_true", help="re-check the report independently")
+    ws.add_argument(
+        "-q", "--quiet", action="store_true", help="print nothing; the exit status tells"
+    )
+    ws.set_defaults(run=_wsn)
+
+
+def _wsn(args: argparse.Namespace) -> int:
+    from .wsn import wsn_mission
+
+    if args.scenario is None:
+        world_seed = 0 if args.world_seed is None else args.world_seed
+        scenario = Scenario.paper_default(seed=world_seed, map="wsn")
+    elif args.world_seed is not None:
+        raise ParameterError("--world-seed: only applies to the built-in map; give it or SCENARIO")
+    else:
+        scenario = Scenario.load(args.scenario)
+    for target in (args.out, args.plot):
+        if target is not None:
+            _io.prepare_output(target)
+    report = wsn_mission(scenario, **dict(args.set))
+    if args.out is not None:
+        report.save(args.out)
+    if args.plot is not None:
+        from . import plot_wsn
+
+        plot_wsn.save(args.plot, report, dpi=args.dpi)
+    problems: list[str] = report.check().problems if args.check else []
+    if not args.quiet:
+        print(wsn_summary(report))
+        if args.check:
+            print(f"{'check':<16}" + ("passed" if not problems else f"{len(problems)} problems"))
+        for label, target in (("report", args.out), ("plot", args.plot)):
+            if target is not None:
+                print(f"{label + ' written':<16}{target}")
+    for p in problems:
+        print(f"mrrt wsn: check: {p}", file=sys.stderr)
+    if problems:
+        return EXIT_BUG
+    reached = sum(1 for n in report.nodes if n["status"] == "moved")
+    return EXIT_FOUND if reached == len(report.targets) else EXIT_NOT_FOUND
+
+
+def wsn_summary(report: Any) -> str:
+    """A few lines on what a mission did."""
+    lines = [
+        ("scenario", report.scenario.get("name") or "unnamed"),
+        ("failed", f"{len(report.failed)} static nodes: {report.failed}"),
+        (
+            "coverage",
+            f"before {100 * report.coverage_before:.3f}%, after failure "
+            f"{100 * report.coverage_after_failure:.3f}%, after repair "
+            f"{100 * report.coverage_after_repair:.3f}% (of the workspace area, exact)",
+        ),
+        ("targets", ", ".join(f"T{j} ({x:.2f}, {y:.2f})" for j, (x, y) in enumerate(report.targets))),
+    ]
+    for n in report.nodes:
+        if n["status"] == "moved":
+            text = (
+                f"-> T{n['target']}: length {n['length']:.2f} m, time {n['time']:.2f} s "
+                f"(wait {n['wait']:.2f} s), energy {n['energy']:.2f}, "
+                f"turning {n['turning']:.2f} rad"
+            )
+        else:
+            text = f"stays ({n['status']})"
+        lines.append((f"node {n['index']}", text))
+    rec = report.to_dict()
+    k = report.params.get("turn_weight")
+    lines += [
+        (
+            "total",
+            f"length {rec['total_length']:.2f} m, energy {rec['total_energy']:.2f} "
+            f"(e = L + {k} m/rad x turning), last arrival {rec['makespan']:.2f} s",
+        ),
+        ("timing", f"{_ms(report.timing.get('total', 0.0))}"),
+    ]
+    return "\n".join(f"{a:<16}{b}" for a, b in lines)
 
 
 if __name__ == "__main__":  # pragma: no cover - `python -m mrrt.cli`

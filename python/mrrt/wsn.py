@@ -1,0 +1,307 @@
+"""Sensor-network missions: static nodes fail, the redundant mobile nodes move to restore the
+coverage, all at once and without touching (docs/wsn.md).
+
+>>> import mrrt
+>>> report = mrrt.wsn_mission(mrrt.Scenario.paper_default(0, map="wsn"))
+>>> report.coverage_after_repair > report.coverage_after_failure
+True
+>>> report.check().ok
+True
+
+:meth:`WsnReport.check` re-checks a report from its file alone, sharing no code with the core:
+the coverage with a rigorous numpy bracket, the joint execution with :mod:`mrrt.timecheck`.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import io as _io
+from . import timecheck
+from .api import PathLike, Piece, Scenario, ScenarioError, _pieces, wsn_record
+
+WSN_FORMAT = "mrrt-wsn/1"
+
+_KEYS = (
+    "params",
+    "failed",
+    "coverage_before",
+    "coverage_after_failure",
+    "coverage_after_repair",
+    "targets",
+    "assignment",
+    "nodes",
+    "trajectories",
+    "scenario",
+)
+
+
+class WsnReport:
+    """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field)."""
+
+    def __init__(self, record: Mapping[str, Any]) -> None:
+        if not isinstance(record, Mapping) or record.get("format") != WSN_FORMAT:
+            got = record.get("format") if isinstance(record, Mapping) else type(record).__name__
+            raise ScenarioError(f"format: a mission report must have format {WSN_FORMAT!r}, got {got!r}")
+        missing = [k for k in _KEYS if k not in record]
+        if missing:
+            raise ScenarioError(f"{missing[0]}: missing from the mission report")
+        self._record = dict(record)
+
+    # Plain fields.
+    @property
+    def scenario(self) -> dict[str, Any]:
+        """The scenario the mission ran on (a scenario dict)."""
+        return copy.deepcopy(self._record["scenario"])
+
+    @property
+    def coverage_before(self) -> float:
+        return float(self._record["coverage_before"])
+
+    @property
+    def coverage_after_failure(self) -> float:
+        return float(self._record["coverage_after_failure"])
+
+    @property
+    def coverage_after_repair(self) -> float:
+        return float(self._record["coverage_after_repair"])
+
+    @property
+    def failed(self) -> list[int]:
+        return list(self._record["failed"])
+
+    @property
+    def targets(self) -> np.ndarray:
+        """The targets, an (m, 2) array."""
+        return np.asarray(self._record["targets"], dtype=float).reshape(-1, 2)
+
+    @property
+    def assignment(self) -> list[int | None]:
+        """For each mobile node, its target index (``None``: it stays)."""
+        return list(self._record["assignment"])
+
+    @property
+    def nodes(self) -> list[dict[str, Any]]:
+        """Per mobile node: ``status``, ``start``, ``target``, ``pieces``, ``length``,
+        ``turning``, ``energy``, ``time``, ``wait``, ``priority``."""
+        return copy.deepcopy(self._record["nodes"])
+
+    @property
+    def params(self) -> dict[str, Any]:
+        return copy.deepcopy(self._record["params"])
+
+    @property
+    def timing(self) -> dict[str, float]:
+        return dict(self._record.get("timing", {}))
+
+    def pieces(self, i: int) -> list[Piece]:
+        """The planned path of mobile node ``i``."""
+        return _pieces(self._record["nodes"][i]["pieces"])
+
+    def trajectory(self, i: int) -> np.ndarray:
+        """Mobile node ``i``'s timed trajectory, an (n, 3) array of ``[t, x, y]``."""
+        return np.asarray(self._record["trajectories"][i], dtype=float).reshape(-1, 3)
+
+    def to_dict(self) -> dict[str, Any]:
+        return copy.deepcopy(self._record)
+
+    def to_json(self) -> str:
+        return json.dumps(self._record, separators=(",", ":"), allow_nan=False)
+
+    def save(self, path: PathLike) -> None:
+        """Write the report (JSON) to ``path``."""
+        try:
+            _io.write_text(path, self.to_json() + "\n")
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    @classmethod
+    def load(cls, path: PathLike) -> WsnReport:
+        """Read a report written by :meth:`save` or ``mrrt wsn --out``."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        try:
+            return cls(data)
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+    def check(self, strips: int = 20000) -> WsnCheck:
+        """Re-check the report from its own contents (see :func:`check_report`)."""
+        return check_report(self._record, strips=strips)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, WsnReport) and self._record == other._record
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        moved = sum(1 for n in self._record["nodes"] if n["status"] == "moved")
+        return (
+            f"WsnReport(coverage {self.coverage_before:.4f} -> {self.coverage_after_failure:.4f}"
+            f" -> {self.coverage_after_repair:.4f}, {moved} nodes moved)"
+        )
+
+
+def wsn_mission(scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any) -> WsnReport:
+    """Run a sensor-network mission. ``scenario`` needs static nodes with a
+    ``sensing_radius`` and mobile nodes; its ``failures`` say which static nodes fail.
+    ``params`` are the mission's parameters and any M-RRT parameter (``mrrt params wsn``
+    lists the mission's). The same scenario and parameters give the same report (timing
+    aside). The GIL is released while the core works."""
+    return WsnReport(wsn_record(scenario, **params))
+
+
+# --- the independent re-check -------------------------------------------------------------------
+
+
+@dataclass
+class WsnCheck:
+    """What :func:`check_report` found: ``problems`` is empty when everything holds.
+
+    ``coverage`` maps each reported coverage name to ``(reported, lower, upper)``, the rigorous
+    bracket the check computed; ``contacts`` are :class:`mrrt.timecheck.Contact` records."""
+
+    problems: list[str] = field(default_factory=list)
+    coverage: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    contacts: list[timecheck.Contact] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def coverage_bracket(discs: np.ndarray, bounds: Any, strips: int = 20000) -> tuple[float, float]:
+    """A rigorous bracket ``(lower, upper)`` of the fraction of ``bounds`` covered by the union
+    of ``discs`` ((n, 3) ``[x, y, r]``), by horizontal strips: a strip's covered area is at
+    least its height times the union of the chords every point of the strip's height is in,
+    and at most its height times the union of the chords that meet the strip anywhere. The
+    bracket narrows about linearly with the strip height (numpy, no core code)."""
+    x0, y0, x1, y1 = (float(b) for b in bounds)
+    d = np.asarray(discs, dtype=float).reshape(-1, 3)
+    if len(d) == 0:
+        return 0.0, 0.0
+    edges = np.linspace(y0, y1, strips + 1)
+    totals = [0.0, 0.0]
+    for start in range(0, strips, 1000):  # chunks of strips keep the arrays small
+        e = edges[start : min(strips, start + 1000) + 1]
+        for k, area in enumerate(_strip_areas(d, e, x0, x1)):
+            totals[k] += area
+    whole = (x1 - x0) * (y1 - y0)
+    return totals[0] / whole, totals[1] / whole
+
+
+def _strip_areas(d: np.ndarray, edges: np.ndarray, x0: float, x1: float) -> tuple[float, float]:
+    """The (lower, upper) covered area of the strips between consecutive ``edges``."""
+    lo_y, hi_y = edges[:-1, None], edges[1:, None]
+    cy, r = d[None, :, 1], d[None, :, 2]
+    # Farthest and nearest |y - cy| within each strip.
+    far = np.maximum(np.abs(lo_y - cy), np.abs(hi_y - cy))
+    inside = (lo_y <= cy) & (cy <= hi_y)
+    near = np.where(inside, 0.0, np.minimum(np.abs(lo_y - cy), np.abs(hi_y - cy)))
+    out = []
+    for dy in (far, near):
+        h2 = r**2 - dy**2
+        w = np.sqrt(np.maximum(h2, 0.0))
+        a = np.clip(d[None, :, 0] - w, x0, x1)
+        b = np.clip(d[None, :, 0] + w, x0, x1)
+        b = np.where(h2 > 0, b, a)  # empty chords
+        order = np.argsort(a, axis=1)
+        a = np.take_along_axis(a, order, axis=1)
+        b = np.take_along_axis(b, order, axis=1)
+        reach = np.maximum.accumulate(b, axis=1)
+        prev = np.concatenate([np.full((len(a), 1), -np.inf), reach[:, :-1]], axis=1)
+        length = np.sum(np.maximum(0.0, b - np.maximum(a, prev)), axis=1)
+        out.append(float(np.sum(length * np.diff(edges))))
+    return out[0], out[1]
+
+
+def _discs(points: Any, radius: float) -> np.ndarray:
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    return np.column_stack([p, np.full(len(p), float(radius))])
+
+
+def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
+    """Re-check a mission report from its contents alone, with no core code:
+
+    - each coverage value lies in the rigorous bracket of :func:`coverage_bracket` computed from
+      the scenario's nodes, the failures and the reached targets;
+    - every trajectory starts at its node, steps at most ``speed * time_step`` per
+      ``time_step`` (<= 0.1 s), and a moved node ends at its assigned target (distinct targets);
+    - the joint execution passes :func:`mrrt.timecheck.check_tracks`: no two nodes, no node and
+      an obstacle or static node, no node and the walls may touch at any time (conservative
+      between samples).
+    """
+    out = WsnCheck()
+    s = record["scenario"]
+    statics = np.asarray((s.get("static_nodes") or {}).get("positions", []), float).reshape(-1, 2)
+    r_static = float((s.get("static_nodes") or {}).get("sensing_radius", math.nan))
+    mobile = s.get("mobile_nodes") or {}
+    r_mobile = float(mobile.get("sensing_radius", r_static))
+    failed = set(record["failed"])
+    working = np.array([i not in failed for i in range(len(statics))], dtype=bool)
+    targets = np.asarray(record["targets"], float).reshape(-1, 2)
+    reached = [j for j in record["assignment"] if j is not None]
+    if len(set(reached)) != len(reached):
+        out.problems.append(f"assignment: a target is used twice: {record['assignment']}")
+    layouts = {
+        "coverage_before": _discs(statics, r_static),
+        "coverage_after_failure": _discs(statics[working], r_static),
+        "coverage_after_repair": np.concatenate(
+            [_discs(statics[working], r_static), _discs(targets[reached], r_mobile)]
+        ),
+    }
+    for name, discs in layouts.items():
+        lo, hi = coverage_bracket(discs, s["bounds"], strips)
+        got = float(record[name])
+        out.coverage[name] = (got, lo, hi)
+        if not (lo - 1e-12 <= got <= hi + 1e-12):
+            out.problems.append(f"{name}: {got} is outside the bracket [{lo}, {hi}]")
+
+    dt = float(record["time_step"])
+    speed = float(record["speed"])
+    radius = float(record["node_radius"])
+    if not 0 < dt <= 0.1:
+        out.problems.append(f"time_step: {dt} s is not in (0, 0.1]")
+    tracks = []
+    starts = np.asarray(mobile.get("positions", []), float).reshape(-1, 2)
+    for i, (node, traj) in enumerate(zip(record["nodes"], record["trajectories"])):
+        tr = np.asarray(traj, float).reshape(-1, 3)
+        if len(tr) == 0 or np.linalg.norm(tr[0, 1:] - starts[i]) > 1e-9 or tr[0, 0] != 0.0:
+            out.problems.append(f"trajectories[{i}]: does not start at mobile node {i} at t = 0")
+            continue
+        if len(tr) > 1:
+            steps = np.diff(tr[:, 0])
+            if np.any(steps > dt * (1 + 1e-9)) or np.any(steps <= 0):
+                out.problems.append(f"trajectories[{i}]: samples are not {dt} s apart")
+            far = np.linalg.norm(np.diff(tr[:, 1:], axis=0), axis=1) > speed * steps * (1 + 1e-9)
+            if np.any(far):
+                out.problems.append(f"trajectories[{i}]: moves faster than {speed} m/s")
+        j = record["assignment"][i]
+        if node["status"] == "moved" and (
+            j is None or np.linalg.norm(tr[-1, 1:] - targets[j]) > 1e-9
+        ):
+            out.problems.append(f"trajectories[{i}]: does not end at its target {j}")
+        tracks.append((tr[:, 0], tr[:, 1:], radius, speed))
+    obstacles_only = {k: v for k, v in s.items() if k != "mobile_nodes"}
+    out.contacts = timecheck.check_tracks(
+        tracks,
+        static_disks=timecheck.static_disks(obstacles_only),
+        bounds=tuple(s["bounds"]),
+        pairs="all",
+    )
+    for c in out.contacts:
+        out.problems.append(
+            f"contact: {c.kind} {c.i}-{c.j} in [{c.t0:.2f}, {c.t1:.2f}] s "
+            f"(clearance bound {c.lower_bound_clearance:.4f} m)"
+        )
+    return out
