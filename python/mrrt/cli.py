@@ -480,7 +480,7 @@ def _add_wsn(sub: Any) -> None:
         "greedy targets restore the most coverage, the Hungarian algorithm assigns the mobile "
         "nodes to them by planned M-RRT length, and time-indexed reservations let them move "
         "at once without touching. Without SCENARIO: the built-in wsn map (the paper's "
-        "low-density world, 120 static nodes with an 8 m sensing radius, 5 mobile nodes, 12 "
+        "low-density world, 120 static nodes with an 8 m sensing radius, 5 mobile nodes, 20 "
         "failures). Prints the coverage before, after the failures and after the repair, the "
         "assignment, and each node's length, time and energy. Exit status 0 when every target "
         "was reached, 1 when some was not, 2 on bad input. docs/wsn.md says how.",

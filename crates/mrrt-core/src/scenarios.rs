@@ -283,12 +283,12 @@ impl Builtin {
 /// Sensing radius of the static nodes in [`wsn_scenario`], metres.
 pub const WSN_SENSING_RADIUS: Real = 8.0;
 /// Number of static nodes that fail in [`wsn_scenario`].
-pub const WSN_FAILURES: usize = 12;
+pub const WSN_FAILURES: usize = 20;
 
 /// The sensor-network mission of `mrrt wsn`: the paper's low-density §4 map drawn with
 /// `seed` (20 obstacles, 120 static nodes) with a sensing radius of 8 m on the static nodes,
 /// 5 redundant mobile nodes (R = 0.2 m, 1 m/s) drawn in free space at least 1 m clear of
-/// every obstacle and node, and 12 static nodes failing (drawn with the same seed).
+/// every obstacle and node, and 20 static nodes failing (drawn with the same seed).
 pub fn wsn_scenario(seed: u64) -> Scenario {
     let mut s = PaperMap::LOW_DENSITY.generate(seed);
     let mut rng = Rng::new(seed ^ 0x7773_6e5f_6d6f_6269);

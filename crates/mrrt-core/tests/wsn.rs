@@ -25,7 +25,7 @@ fn the_default_mission_repairs_coverage_without_contact() {
         r.total_length,
         r.timing.total
     );
-    assert_eq!(r.failed.len(), 12);
+    assert_eq!(r.failed.len(), 20);
     assert!(r.coverage_after_failure < r.coverage_before);
     assert!(r.coverage_after_repair > r.coverage_after_failure + 0.01);
     let moved: Vec<_> = r.nodes.iter().filter(|n| n.status == "moved").collect();

@@ -39,7 +39,7 @@ pub fn assign(cost: &[Vec<Option<Real>>]) -> Vec<Option<usize>> {
     let feasible =
         |i: usize, j: usize| matches!(cost[i].get(j).copied().flatten(), Some(c) if c.is_finite());
     if n <= m {
-        let cols = hungarian(n, m, |i, j| at(i, j));
+        let cols = hungarian(n, m, at);
         cols.into_iter()
             .enumerate()
             .map(|(i, j)| j.filter(|&j| feasible(i, j)))

@@ -136,7 +136,7 @@ fn node_scenario(
         max_angular_speed: None,
         min_turn_radius: Some(su.r_min),
     });
-    s.mobile_nodes = (!others.is_empty()).then(|| NodeSet {
+    s.mobile_nodes = (!others.is_empty()).then_some(NodeSet {
         radius: Some(su.node_radius),
         positions: others,
         sensing_radius: None,

@@ -10,8 +10,8 @@
 //! Candidates: a square grid of spacing `candidate_spacing`, plus the centroid of each
 //! connected hole (uncovered cells, 4-connected). A candidate is kept when a mobile node can
 //! park there (outside every obstacle and node grown by the node's radius and margin) and
-//! reach it: it must connect to the cells flood-filled from some mobile node's start through
-//! cells that are wholly free. Chosen targets keep apart so that parked nodes do not touch.
+//! reach it: it must connect to the grid of centres flood-filled from some mobile node's
+//! start along free segments. Chosen targets keep apart so that parked nodes do not touch.
 
 use super::coverage::Raster;
 use crate::geometry::{Disk, Point, Real};
@@ -49,7 +49,7 @@ pub struct TargetProblem<'a> {
 
 /// The greedy targets (at most `count`), and how many candidates were considered.
 pub fn choose_targets(p: &TargetProblem) -> (Vec<Target>, usize) {
-    let reach = Reach::flood(p.pass, p.starts, (p.spacing * 0.5).max(0.2));
+    let reach = Reach::flood(p.pass, p.starts, (p.spacing * 0.25).clamp(0.1, 0.25));
     let rect = p.covered.rect;
     let mut cands: Vec<Point> = Vec::new();
     let nx = (rect.width() / p.spacing).floor() as usize;
@@ -133,9 +133,9 @@ fn hole_centroids(r: &Raster) -> Vec<Point> {
     out
 }
 
-/// Cells reachable from the starts through wholly free cells (a cell is wholly free when its
-/// centre is farther than half its diagonal from every grown obstacle, so the segment between
-/// the centres of two neighbours is free).
+/// Cell centres reachable from the starts: a flood fill over the grid of cell centres in which
+/// two neighbouring centres connect when the segment between them is free (checked exactly),
+/// so every centre reached has a free polyline to some start.
 struct Reach {
     origin: Point,
     cell: Real,
@@ -156,13 +156,9 @@ impl Reach {
             ny,
             reached: vec![false; nx * ny],
         };
-        let half_diag = cell * std::f64::consts::FRAC_1_SQRT_2;
-        let mut free = vec![false; nx * ny];
-        for iy in 0..ny {
-            for ix in 0..nx {
-                free[iy * nx + ix] = world.clearance(r.center(ix, iy)) > half_diag;
-            }
-        }
+        let free: Vec<bool> = (0..nx * ny)
+            .map(|k| world.point_free(r.center(k % nx, k / nx)))
+            .collect();
         let mut stack: Vec<(usize, usize)> = Vec::new();
         for &s in starts {
             for (ix, iy) in r.around(s) {
@@ -174,6 +170,7 @@ impl Reach {
             }
         }
         while let Some((x, y)) = stack.pop() {
+            let here = r.center(x, y);
             let mut next = Vec::with_capacity(4);
             if x > 0 {
                 next.push((x - 1, y));
@@ -189,7 +186,7 @@ impl Reach {
             }
             for (a, b) in next {
                 let k = b * nx + a;
-                if free[k] && !r.reached[k] {
+                if free[k] && !r.reached[k] && world.segment_free(here, r.center(a, b)) {
                     r.reached[k] = true;
                     stack.push((a, b));
                 }
