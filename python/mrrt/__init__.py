@@ -21,14 +21,16 @@ from .api import (
     Scenario,
     ScenarioError,
     Smoothed,
+    assign,
+    coverage,
     param_specs,
     plan,
     planner_names,
     prune,
     smooth,
     tighten,
+    wsn_param_specs,
 )
-from .api import assign, coverage, wsn_param_specs
 from .wsn import WsnReport, wsn_mission
 
 __all__ = [
@@ -40,16 +42,16 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Smoothed",
+    "WsnReport",
     "__version__",
+    "assign",
+    "coverage",
     "param_specs",
     "plan",
     "planner_names",
     "prune",
     "smooth",
     "tighten",
-    "WsnReport",
-    "assign",
-    "coverage",
     "wsn_mission",
     "wsn_param_specs",
 ]

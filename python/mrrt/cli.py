@@ -559,7 +559,10 @@ def wsn_summary(report: Any) -> str:
             f"{100 * report.coverage_after_failure:.3f}%, after repair "
             f"{100 * report.coverage_after_repair:.3f}% (of the workspace area, exact)",
         ),
-        ("targets", ", ".join(f"T{j} ({x:.2f}, {y:.2f})" for j, (x, y) in enumerate(report.targets))),
+        (
+            "targets",
+            ", ".join(f"T{j} ({x:.2f}, {y:.2f})" for j, (x, y) in enumerate(report.targets)),
+        ),
     ]
     for n in report.nodes:
         if n["status"] == "moved":

@@ -90,8 +90,13 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
             j = node["target"]
             wait = f", waits {node['wait']:.1f} s" if node["wait"] > 0 else ""
             handles.append(
-                Line2D([], [], color=color, lw=1.8, label=f"node {i} -> target {j}"
-                       f" ({node['length']:.1f} m{wait})")
+                Line2D(
+                    [],
+                    [],
+                    color=color,
+                    lw=1.8,
+                    label=f"node {i} -> target {j} ({node['length']:.1f} m{wait})",
+                )
             )
             ax.add_patch(Circle(targets[j], rm, fill=False, ec=color, lw=0.8, ls="--"))
     ax.plot(*starts.T, "s", color=_MOBILE, ms=5, zorder=6)

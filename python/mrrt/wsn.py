@@ -50,7 +50,9 @@ class WsnReport:
     def __init__(self, record: Mapping[str, Any]) -> None:
         if not isinstance(record, Mapping) or record.get("format") != WSN_FORMAT:
             got = record.get("format") if isinstance(record, Mapping) else type(record).__name__
-            raise ScenarioError(f"format: a mission report must have format {WSN_FORMAT!r}, got {got!r}")
+            raise ScenarioError(
+                f"format: a mission report must have format {WSN_FORMAT!r}, got {got!r}"
+            )
         missing = [k for k in _KEYS if k not in record]
         if missing:
             raise ScenarioError(f"{missing[0]}: missing from the mission report")
@@ -161,7 +163,7 @@ def wsn_mission(scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any
     return WsnReport(wsn_record(scenario, **params))
 
 
-# --- the independent re-check -------------------------------------------------------------------
+# --- the independent re-check --------------------------------------------------------------------
 
 
 @dataclass

@@ -1,0 +1,277 @@
+"""Sensor-network missions (mrrt wsn) against oracles that share no code with the core:
+brute-force assignment, hand-computed coverage, mrrt.timecheck for the joint execution and the
+numpy clearance check of conftest for every path."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import mrrt
+from conftest import clearance, dense_points
+from mrrt import cli, timecheck
+from mrrt.wsn import WsnReport, check_report, coverage_bracket
+
+# --- assignment ----------------------------------------------------------------------------------
+
+
+def _brute(cost):
+    """(pairs matched, least total) over every way of matching rows to distinct columns."""
+    n, m = len(cost), len(cost[0])
+    best = (0, 0.0)
+    for cols in itertools.product([None, *range(m)], repeat=n):
+        used = [c for c in cols if c is not None]
+        if len(set(used)) != len(used):
+            continue
+        if any(c is not None and cost[i][c] is None for i, c in enumerate(cols)):
+            continue
+        score = (len(used), sum(cost[i][c] for i, c in enumerate(cols) if c is not None))
+        if score[0] > best[0] or (score[0] == best[0] and score[1] < best[1]):
+            best = score
+    return best
+
+
+@given(
+    st.integers(1, 4).flatmap(
+        lambda n: st.integers(1, 4).flatmap(
+            lambda m: st.lists(
+                st.lists(st.one_of(st.none(), st.floats(0, 100)), min_size=m, max_size=m),
+                min_size=n,
+                max_size=n,
+            )
+        )
+    )
+)
+def test_assignment_equals_brute_force(cost):
+    got = mrrt.assign(cost)
+    assert len(got) == len(cost)
+    used = [c for c in got if c is not None]
+    assert len(set(used)) == len(used)
+    total = sum(cost[i][c] for i, c in enumerate(got) if c is not None)
+    pairs, best = _brute(cost)
+    assert len(used) == pairs
+    assert total == pytest.approx(best, abs=1e-9)
+
+
+# --- coverage ------------------------------------------------------------------------------------
+
+BOX = [0.0, 0.0, 20.0, 10.0]
+
+
+def _lens(r1, r2, d):
+    a1 = math.acos((d * d + r1 * r1 - r2 * r2) / (2 * d * r1))
+    a2 = math.acos((d * d + r2 * r2 - r1 * r1) / (2 * d * r2))
+    k = (-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)
+    return r1 * r1 * a1 + r2 * r2 * a2 - 0.5 * math.sqrt(k)
+
+
+@pytest.mark.parametrize(
+    ("discs", "area"),
+    [
+        ([[6, 5, 3]], math.pi * 9),  # inside
+        ([[0, 5, 2]], math.pi * 2),  # half, left edge
+        ([[12, 10, 2]], math.pi * 2),  # half, top edge
+        ([[20, 0, 3]], math.pi * 9 / 4),  # quarter, corner
+        ([[0, 10, 1.5]], math.pi * 2.25 / 4),  # quarter, corner
+        ([[5, 5, 2], [7, 5, 2]], 2 * math.pi * 4 - _lens(2, 2, 2)),  # lens
+        ([[5, 5, 3], [7.5, 4, 1.5]], math.pi * (9 + 2.25) - _lens(3, 1.5, math.hypot(2.5, 1))),
+        ([[3, 3, 1], [10, 5, 2], [16, 6, 1.5]], math.pi * (1 + 4 + 2.25)),  # disjoint
+        ([[10, 5, 100]], 200.0),  # covers everything
+    ],
+)
+def test_coverage_equals_hand_computed_values(discs, area):
+    assert mrrt.coverage(discs, BOX) == pytest.approx(area / 200.0, rel=1e-12, abs=1e-15)
+    lo, hi = coverage_bracket(np.asarray(discs, float), BOX, strips=4000)
+    assert lo <= area / 200.0 <= hi + 1e-12
+
+
+@given(st.lists(st.tuples(st.floats(-3, 23), st.floats(-3, 13), st.floats(0.2, 6)), max_size=12))
+def test_exact_coverage_lies_in_the_independent_bracket(discs):
+    exact = mrrt.coverage(discs, BOX)
+    lo, hi = coverage_bracket(np.asarray(discs, float).reshape(-1, 3), BOX, strips=2000)
+    assert lo - 1e-12 <= exact <= hi + 1e-12
+    assert hi - lo < 0.02
+
+
+# --- two nodes, one gap --------------------------------------------------------------------------
+
+
+def gap_scenario() -> dict:
+    """A 40 m x 20 m field cut by a wall at x = 20 with a single 1 m gap at y = 10 (one node at a
+    time: two side by side need about 1.0 m between the edges plus their margins), static nodes
+    covering the left half only, and two mobile nodes the same distance from the gap."""
+    wall = [*np.arange(11.5, 21.0, 1.8), *np.arange(8.5, -1.0, -1.8)]
+    return {
+        "format": "mrrt-scenario/1",
+        "name": "gap",
+        "bounds": [0, 0, 40, 20],
+        "robot": {"radius": 0.2, "speed": 1.0},
+        "obstacles": [{"type": "circle", "center": [20.0, float(y)], "radius": 1.0} for y in wall],
+        "static_nodes": {
+            "radius": 0.1,
+            "sensing_radius": 4.0,
+            "positions": [[x, y] for x in (3.0, 9.0, 15.0) for y in (3.0, 10.0, 17.0)],
+        },
+        "mobile_nodes": {"radius": 0.2, "sensing_radius": 4.0, "positions": [[14, 6], [14, 14]]},
+        "start": [1, 1],
+        "goal": [2, 2],
+    }
+
+
+@pytest.fixture(scope="module")
+def gap_report() -> WsnReport:
+    return mrrt.wsn_mission(gap_scenario())
+
+
+def test_two_nodes_through_one_gap_do_not_collide_and_one_waits(gap_report):
+    r = gap_report.to_dict()
+    assert all(n["status"] == "moved" for n in r["nodes"])
+    assert all(x > 21 for x, _ in r["targets"]), "both targets lie beyond the wall"
+    waits = [n["wait"] for n in r["nodes"]]
+    assert max(waits) > 0 and min(waits) == 0.0, waits
+    tracks = [
+        (np.asarray(tr)[:, 0], np.asarray(tr)[:, 1:], r["node_radius"], r["speed"])
+        for tr in r["trajectories"]
+    ]
+    assert timecheck.check_tracks(tracks, pairs="all") == []
+    # Without the wait the same paths would collide: the check can fail.
+    waiting = int(np.argmax(waits))
+    xy = np.asarray(r["trajectories"][waiting])[:, 1:]
+    moving = xy[np.r_[True, np.any(np.diff(xy, axis=0) != 0, axis=1)]]
+    t = np.arange(len(moving)) * r["time_step"]
+    rushed = list(tracks)
+    rushed[waiting] = (t, moving, r["node_radius"], r["speed"])
+    assert [c.kind for c in timecheck.check_tracks(rushed, pairs="all")] == ["pair"]
+    assert gap_report.check().ok, gap_report.check().problems
+
+
+# --- the default mission -------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def default_report() -> WsnReport:
+    return mrrt.wsn_mission(mrrt.Scenario.paper_default(0, map="wsn"))
+
+
+def test_default_mission_passes_the_independent_checks(default_report):
+    r = default_report.to_dict()
+    assert r["coverage_before"] > r["coverage_after_failure"]
+    assert r["coverage_after_repair"] > r["coverage_after_failure"]
+    check = default_report.check()
+    assert check.ok, check.problems
+    for lo_hi in check.coverage.values():
+        assert lo_hi[2] - lo_hi[1] < 1e-3
+    # Every path clear of the obstacles, the static nodes and the other mobile nodes at their
+    # starts and targets (assumption 1), by conftest's numpy check.
+    s = r["scenario"]
+    starts = s["mobile_nodes"]["positions"]
+    for i, node in enumerate(r["nodes"]):
+        assert node["status"] == "moved"
+        others = [p for k, p in enumerate(starts) if k != i]
+        others += [p for k, p in enumerate(r["targets"]) if k != node["target"]]
+        world = dict(s, robot={"radius": r["node_radius"]})
+        world["mobile_nodes"] = {"radius": r["node_radius"], "positions": others}
+        assert clearance(dense_points(node["pieces"]), world) > 0
+        assert node["energy"] == pytest.approx(
+            node["length"] + r["params"]["turn_weight"] * node["turning"]
+        )
+        assert node["length"] == pytest.approx(r["cost_matrix"][i][node["target"]])
+
+
+def test_report_round_trips_and_is_seeded(tmp_path, default_report):
+    path = tmp_path / "report.json"
+    default_report.save(path)
+    back = WsnReport.load(path)
+    assert back == default_report
+    assert check_report(json.loads(path.read_text())).ok
+    again = mrrt.wsn_mission(mrrt.Scenario.paper_default(0, map="wsn")).to_dict()
+    mine = default_report.to_dict()
+    for key in ("timing",):
+        again.pop(key)
+        mine.pop(key)
+    assert again == mine
+
+
+def test_a_tampered_report_fails_the_check(default_report):
+    rec = default_report.to_dict()
+    rec["coverage_after_repair"] += 0.01
+    assert any("coverage_after_repair" in p for p in check_report(rec).problems)
+    rec = default_report.to_dict()
+    tr = rec["trajectories"][1]
+    rec["trajectories"][1] = [tr[0], *rec["trajectories"][0][1:]]  # jump onto node 0's path
+    assert not check_report(rec).ok
+
+
+# --- scenario fields and the command line --------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("edit", "field"),
+    [
+        (lambda d: d["static_nodes"].pop("sensing_radius"), "static_nodes.sensing_radius"),
+        (lambda d: d.update(failures={"nodes": [3, 300]}), "failures.nodes[1]"),
+        (lambda d: d.update(failures={"nodes": [3, 3]}), "failures.nodes[1]"),
+        (lambda d: d.update(failures={"count": 500, "seed": 1}), "failures.count"),
+        (lambda d: d.update(failures={"count": 2, "nodes": [1]}), "failures"),
+        (lambda d: d["static_nodes"].update(sensing_radius=-1), "static_nodes.sensing_radius"),
+        (lambda d: d["mobile_nodes"].update(positions=[]), "mobile_nodes.positions"),
+    ],
+)
+def test_bad_mission_input_exits_2_naming_the_field(tmp_path, capsys, edit, field):
+    d = mrrt.Scenario.paper_default(0, map="wsn").to_dict()
+    edit(d)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(d))
+    assert cli.main(["wsn", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and field + ":" in err[0], err
+
+
+def test_bad_parameter_exits_2(capsys):
+    assert cli.main(["wsn", "--set", "time_step=0.5"]) == 2
+    assert "time_step" in capsys.readouterr().err
+    assert cli.main(["wsn", "--set", "nonsense=1"]) == 2
+    assert "unknown parameter for wsn" in capsys.readouterr().err
+
+
+def test_failures_drawn_with_a_seed_are_seeded():
+    d = mrrt.Scenario.paper_default(0, map="wsn").to_dict()
+    d["failures"] = {"count": 5, "seed": 9}
+    a = mrrt.wsn_mission(d, candidate_spacing=4.0).failed
+    assert a == mrrt.wsn_mission(d, candidate_spacing=4.0).failed and len(set(a)) == 5
+    d["failures"] = {"nodes": [7, 2]}
+    assert mrrt.wsn_mission(d, candidate_spacing=4.0).failed == [2, 7]
+
+
+def test_cli_prints_the_mission_and_writes_files(tmp_path):
+    out, fig = tmp_path / "r.json", tmp_path / "f.png"
+    p = subprocess.run(
+        [sys.executable, "-m", "mrrt", "wsn", "--out", str(out), "--plot", str(fig), "--check"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert p.returncode == 0, p.stderr
+    for needle in ("after failure", "after repair", "node 4", "energy", "check           passed"):
+        assert needle in p.stdout
+    assert WsnReport.load(out).coverage_after_repair > 0
+    assert fig.stat().st_size > 10_000
+    specs = {s["name"] for s in mrrt.wsn_param_specs()}
+    assert {"candidate_spacing", "turn_weight", "priority", "step"} <= specs
+
+
+def test_docstring_examples():
+    import doctest
+
+    import mrrt.wsn
+
+    failures, tried = doctest.testmod(mrrt.wsn, optionflags=doctest.ELLIPSIS)
+    assert tried > 0 and failures == 0
