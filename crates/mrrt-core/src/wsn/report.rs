@@ -15,8 +15,8 @@ pub const WSN_FORMAT: &str = "mrrt-wsn/1";
 pub struct NodeReport {
     /// Index in `mobile_nodes.positions`.
     pub index: usize,
-    /// `moved` (reached its target), `idle` (no target for it), `no_path` (its assigned target
-    /// could not be planned to) or `unscheduled` (no wait schedule kept it clear; it stayed).
+    /// `moved` (reached its target), `idle` (no target for it, or no feasible pair) or
+    /// `unscheduled` (no wait schedule kept it clear; it stayed).
     pub status: &'static str,
     /// Start, metres.
     pub start: Point,
