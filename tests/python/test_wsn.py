@@ -281,8 +281,9 @@ def test_docs_list_every_mission_parameter():
     from pathlib import Path
 
     doc = (Path(__file__).resolve().parents[2] / "docs" / "wsn.md").read_text()
-    own = [s for s in mrrt.wsn_param_specs() if s["name"] not in mrrt.param_specs("mrrt")[0]]
-    mission = {s["name"] for s in own} - {s["name"] for s in mrrt.param_specs("mrrt")}
+    mission = {s["name"] for s in mrrt.wsn_param_specs()} - {
+        s["name"] for s in mrrt.param_specs("mrrt")
+    }
     assert mission >= {"candidate_spacing", "turn_weight", "priority", "time_step"}
     for name in mission:
         assert f"| `{name}` |" in doc, name

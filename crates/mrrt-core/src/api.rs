@@ -753,5 +753,5 @@ pub fn wsn_mission(
 
 /// Every parameter of a mission: its own, then the M-RRT planner's.
 pub fn wsn_param_specs() -> Vec<ParamSpec> {
-    crate::wsn::mission::wsn_param_specs()
+    crate::wsn::wsn_param_specs()
 }

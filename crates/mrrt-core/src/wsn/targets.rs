@@ -13,7 +13,7 @@
 //! reach it: it must connect to the grid of centres flood-filled from some mobile node's
 //! start along free segments. Chosen targets keep apart so that parked nodes do not touch.
 
-use super::coverage::Raster;
+use super::raster::Raster;
 use crate::geometry::{Disk, Point, Real};
 use crate::world::{CollisionChecker, DiskWorld};
 use serde::Serialize;

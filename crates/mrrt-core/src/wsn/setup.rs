@@ -1,0 +1,133 @@
+//! What a mission reads before it starts: its parameters (its own, the rest for M-RRT), what
+//! it needs of the scenario (sensing radii, mobile nodes, failures), and the world each node
+//! plans in (assumption 1: the other mobile nodes are obstacles).
+
+use super::WsnConfig;
+use crate::api;
+use crate::geometry::{Point, Real};
+use crate::params::{ParamSpec, ParameterError};
+use crate::world::{NodeSet, RobotSpec, Scenario, ScenarioError, DEFAULT_MOBILE_RADIUS};
+use serde_json::{Map, Value};
+
+/// Every parameter of a mission: its own, then the M-RRT planner's.
+pub fn wsn_param_specs() -> Vec<ParamSpec> {
+    let mut v = WsnConfig::specs();
+    v.extend(api::param_specs("mrrt").expect("mrrt is a planner"));
+    v
+}
+
+/// Split `params` into the mission's configuration and the planner's parameters (checked).
+pub(super) fn resolve(
+    params: &Map<String, Value>,
+) -> Result<(WsnConfig, Map<String, Value>), ParameterError> {
+    let mut cfg = WsnConfig::default();
+    let mut planner = Map::new();
+    for (k, v) in params {
+        match cfg.set(k, v) {
+            Ok(()) => {}
+            Err(e) if e.message.starts_with("unknown parameter") => {
+                planner.insert(k.clone(), v.clone());
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    api::resolve("mrrt", &planner).map_err(|e| {
+        if e.message.starts_with("unknown parameter") {
+            let own: Vec<&str> = WsnConfig::specs().iter().map(|s| s.name).collect();
+            ParameterError::new(
+                e.name,
+                format!(
+                    "unknown parameter for wsn; known: {} and the M-RRT parameters ('mrrt params mrrt')",
+                    own.join(", ")
+                ),
+            )
+        } else {
+            e
+        }
+    })?;
+    Ok((cfg, planner))
+}
+
+/// What the mission reads from the scenario.
+pub(super) struct Setup {
+    pub(super) starts: Vec<Point>,
+    pub(super) statics: Vec<Point>,
+    pub(super) static_sensing: Real,
+    pub(super) mobile_sensing: Real,
+    pub(super) node_radius: Real,
+    pub(super) speed: Real,
+    pub(super) r_min: Real,
+    pub(super) failed: Vec<usize>,
+}
+
+pub(super) fn setup(s: &Scenario, cfg: &WsnConfig) -> Result<Setup, ScenarioError> {
+    s.validate()?;
+    let Some(st) = &s.static_nodes else {
+        return Err(ScenarioError::new(
+            "static_nodes",
+            "mrrt wsn needs static nodes with a sensing_radius",
+        ));
+    };
+    let static_sensing = st.sensing_radius.ok_or_else(|| {
+        ScenarioError::new(
+            "static_nodes.sensing_radius",
+            "is required by mrrt wsn: the sensing range of every static node, metres (e.g. 8)",
+        )
+    })?;
+    let mobile = s
+        .mobile_nodes
+        .as_ref()
+        .filter(|m| !m.positions.is_empty())
+        .ok_or_else(|| {
+            ScenarioError::new(
+                "mobile_nodes.positions",
+                "mrrt wsn needs at least one mobile node (the nodes that move to repair coverage)",
+            )
+        })?;
+    let speed = if cfg.speed > 0.0 {
+        cfg.speed
+    } else {
+        s.robot.as_ref().and_then(|r| r.speed).unwrap_or(1.0)
+    };
+    Ok(Setup {
+        starts: mobile.positions.clone(),
+        statics: st.positions.clone(),
+        static_sensing,
+        mobile_sensing: mobile.sensing_radius.unwrap_or(static_sensing),
+        node_radius: mobile.radius.unwrap_or(DEFAULT_MOBILE_RADIUS),
+        speed,
+        r_min: s.min_turn_radius(),
+        failed: s
+            .failures
+            .as_ref()
+            .map_or(Vec::new(), |f| f.resolve(st.positions.len())),
+    })
+}
+
+/// The scenario node `i` plans in: the robot is the mobile node grown by `gap`, every other
+/// mobile position in `others` is an obstacle (assumption 1), start and goal its own.
+pub(super) fn node_scenario(
+    base: &Scenario,
+    su: &Setup,
+    gap: Real,
+    start: Point,
+    goal: Point,
+    others: Vec<Point>,
+) -> Scenario {
+    let mut s = base.clone();
+    s.robot = Some(RobotSpec {
+        radius: su.node_radius + gap,
+        speed: Some(su.speed),
+        max_angular_speed: None,
+        min_turn_radius: Some(su.r_min),
+    });
+    s.mobile_nodes = (!others.is_empty()).then_some(NodeSet {
+        radius: Some(su.node_radius),
+        positions: others,
+        sensing_radius: None,
+    });
+    s.start = start;
+    s.goal = goal;
+    s.failures = None;
+    s
+}
