@@ -586,8 +586,9 @@ def coverage(discs: Any, bounds: Sequence[float]) -> float:
 
 def assign(cost: Any) -> list[int | None]:
     """Minimum-cost assignment (the Hungarian algorithm) of the rows of ``cost`` to distinct
-    columns; ``None``, ``nan``-free ``inf`` entries mark infeasible pairs. Returns each row's
-    column or ``None``; as many rows as feasible pairs allow are assigned.
+    columns; ``None`` or ``inf`` entries mark infeasible pairs (``nan`` is refused). Returns
+    each row's column or ``None``; as many rows as feasible pairs allow are assigned, at the
+    least total cost among such matchings.
 
     >>> assign([[4.0, 1.0], [2.0, None]])
     [1, 0]

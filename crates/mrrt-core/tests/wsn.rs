@@ -120,3 +120,46 @@ fn missing_sensing_radius_and_bad_parameters_are_named() {
         }
     }
 }
+
+#[test]
+fn failures_are_validated_by_field_and_drawn_by_seed() {
+    let base = wsn_scenario(2);
+    let n = base.static_nodes.as_ref().unwrap().positions.len();
+    let with = |f: Value| {
+        let mut v = serde_json::to_value(&base).unwrap();
+        v["failures"] = f;
+        Scenario::from_json_str(&v.to_string())
+    };
+    for (f, field) in [
+        (json!({"nodes": [1, n]}), "failures.nodes[1]"),
+        (json!({"nodes": [4, 2, 4]}), "failures.nodes[2]"),
+        (json!({"count": n + 1}), "failures.count"),
+        (json!({"count": 2, "nodes": [1]}), "failures"),
+        (json!({"nodes": [1], "seed": 3}), "failures.seed"),
+        (json!({"cont": 2}), "failures"),
+    ] {
+        let e = with(f.clone()).expect_err(&f.to_string());
+        assert!(e.field.starts_with(field), "{f}: {e}");
+    }
+    let a = with(json!({"count": 7, "seed": 5})).unwrap();
+    let drawn = a.failures.as_ref().unwrap().resolve(n);
+    assert_eq!(
+        drawn,
+        with(json!({"count": 7, "seed": 5}))
+            .unwrap()
+            .failures
+            .unwrap()
+            .resolve(n)
+    );
+    assert_ne!(
+        drawn,
+        with(json!({"count": 7, "seed": 6}))
+            .unwrap()
+            .failures
+            .unwrap()
+            .resolve(n)
+    );
+    assert!(drawn.windows(2).all(|w| w[0] < w[1]) && drawn.len() == 7 && drawn[6] < n);
+    let listed = with(json!({"nodes": [9, 3]})).unwrap();
+    assert_eq!(listed.failures.unwrap().resolve(n), vec![3, 9]);
+}
