@@ -437,7 +437,8 @@ def _params(args: argparse.Namespace) -> int:
     blocks = []
     for name in names:
         specs = _wsn_param_specs() if name == "wsn" else param_specs(name)
-        lines = [f"{name}: set with --set NAME=VALUE, or mrrt.plan(..., NAME=VALUE)"]
+        call = "mrrt.wsn_mission" if name == "wsn" else "mrrt.plan"
+        lines = [f"{name}: set with --set NAME=VALUE, or {call}(..., NAME=VALUE)"]
         for s in specs:
             lines.append("  " + _spec_head(s))
             lines += textwrap.wrap(

@@ -26,7 +26,7 @@ import numpy as np
 
 from . import io as _io
 from . import timecheck
-from .api import PathLike, Piece, Scenario, ScenarioError, _pieces, wsn_record
+from .api import PathLike, Piece, Scenario, ScenarioError, _dense, _pieces, wsn_record
 
 WSN_FORMAT = "mrrt-wsn/1"
 
@@ -194,9 +194,12 @@ def coverage_bracket(discs: np.ndarray, bounds: Any, strips: int = 20000) -> tup
         return 0.0, 0.0
     edges = np.linspace(y0, y1, strips + 1)
     totals = [0.0, 0.0]
-    for start in range(0, strips, 1000):  # chunks of strips keep the arrays small
-        e = edges[start : min(strips, start + 1000) + 1]
-        for k, area in enumerate(_strip_areas(d, e, x0, x1)):
+    for start in range(0, strips, 500):  # chunks of strips, each with the discs that reach it
+        e = edges[start : min(strips, start + 500) + 1]
+        near = d[(d[:, 1] + d[:, 2] > e[0]) & (d[:, 1] - d[:, 2] < e[-1])]
+        if len(near) == 0:
+            continue
+        for k, area in enumerate(_strip_areas(near, e, x0, x1)):
             totals[k] += area
     whole = (x1 - x0) * (y1 - y0)
     return totals[0] / whole, totals[1] / whole
@@ -232,13 +235,38 @@ def _discs(points: Any, radius: float) -> np.ndarray:
     return np.column_stack([p, np.full(len(p), float(radius))])
 
 
+def _on_path(xy: np.ndarray, pieces: list[Piece], tol: float = 1e-3) -> bool:
+    """Whether every point of ``xy``, in order along the path, is within ``tol`` of it (the path
+    sampled 0.5 mm apart, searched forward from the last match)."""
+    step = 5e-4
+    dense = _dense(pieces, step)
+    if len(dense) == 0:
+        return False
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+    j = 0
+    for k, p in enumerate(xy):
+        hop = np.linalg.norm(p - xy[k - 1]) if k else 0.0
+        # The next sample is at most `hop` (plus the chord error) further along the path.
+        end = int(np.searchsorted(along, along[j] + 1.01 * hop + 10 * step, side="right"))
+        window = dense[j : max(end, j + 1)]
+        d2 = np.sum((window - p) ** 2, axis=1)
+        best = int(np.argmin(d2))
+        if d2[best] > tol * tol:
+            return False
+        j += best
+    return True
+
+
 def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
     """Re-check a mission report from its contents alone, with no core code:
 
     - each coverage value lies in the rigorous bracket of :func:`coverage_bracket` computed from
       the scenario's nodes, the failures and the reached targets;
+    - the same for the coverage of the free area (``free_coverage``: the workspace minus the
+      obstacles);
     - every trajectory starts at its node, steps at most ``speed * time_step`` per
-      ``time_step`` (<= 0.1 s), and a moved node ends at its assigned target (distinct targets);
+      ``time_step`` (<= 0.1 s), stays on its planned path (within 1 mm), and a moved node ends
+      at its assigned target (distinct targets);
     - the joint execution passes :func:`mrrt.timecheck.check_tracks`: no two nodes, no node and
       an obstacle or static node, no node and the walls may touch at any time (conservative
       between samples).
@@ -262,12 +290,27 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
             [_discs(statics[working], r_static), _discs(targets[reached], r_mobile)]
         ),
     }
-    for name, discs in layouts.items():
+    obstacles = np.asarray(
+        [[*o["center"], o["radius"]] for o in s.get("obstacles", []) if o["type"] == "circle"],
+        dtype=float,
+    ).reshape(-1, 3)
+    b_lo, b_hi = coverage_bracket(obstacles, s["bounds"], strips)
+    free = record.get("free_coverage", [None] * 3)
+    for k, (name, discs) in enumerate(layouts.items()):
         lo, hi = coverage_bracket(discs, s["bounds"], strips)
         got = float(record[name])
         out.coverage[name] = (got, lo, hi)
         if not (lo - 1e-12 <= got <= hi + 1e-12):
             out.problems.append(f"{name}: {got} is outside the bracket [{lo}, {hi}]")
+        # Of the free area: (|U + O| - |O|) / (1 - |O|), increasing in |U + O|, decreasing in |O|.
+        a_lo, a_hi = coverage_bracket(np.concatenate([discs, obstacles]), s["bounds"], strips)
+        f_lo = (a_lo - b_hi) / (1.0 - b_hi) if b_hi < 1 else 0.0
+        f_hi = (a_hi - b_lo) / (1.0 - b_lo) if b_lo < 1 else 1.0
+        label = f"free_coverage[{k}]"
+        if free[k] is None or not (f_lo - 1e-12 <= float(free[k]) <= f_hi + 1e-12):
+            out.problems.append(f"{label}: {free[k]} is outside the bracket [{f_lo}, {f_hi}]")
+        else:
+            out.coverage[label] = (float(free[k]), f_lo, f_hi)
 
     dt = float(record["time_step"])
     speed = float(record["speed"])
@@ -293,6 +336,8 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
             j is None or np.linalg.norm(tr[-1, 1:] - targets[j]) > 1e-9
         ):
             out.problems.append(f"trajectories[{i}]: does not end at its target {j}")
+        if node["status"] == "moved" and not _on_path(tr[:, 1:], _pieces(node["pieces"])):
+            out.problems.append(f"trajectories[{i}]: leaves its planned path (by more than 1 mm)")
         tracks.append((tr[:, 0], tr[:, 1:], radius, speed))
     obstacles_only = {k: v for k, v in s.items() if k != "mobile_nodes"}
     out.contacts = timecheck.check_tracks(

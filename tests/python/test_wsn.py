@@ -251,21 +251,23 @@ def test_failures_drawn_with_a_seed_are_seeded():
     assert mrrt.wsn_mission(d, candidate_spacing=4.0).failed == [2, 7]
 
 
-def test_cli_prints_the_mission_and_writes_files(tmp_path):
+def test_cli_prints_the_mission_and_writes_files(tmp_path, capsys):
     out, fig = tmp_path / "r.json", tmp_path / "f.png"
-    p = subprocess.run(
-        [sys.executable, "-m", "mrrt", "wsn", "--out", str(out), "--plot", str(fig), "--check"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert p.returncode == 0, p.stderr
+    assert cli.main(["wsn", "--out", str(out), "--plot", str(fig), "--check"]) == 0
+    printed = capsys.readouterr().out
     for needle in ("after failure", "after repair", "node 4", "energy", "check           passed"):
-        assert needle in p.stdout
+        assert needle in printed
     assert WsnReport.load(out).coverage_after_repair > 0
     assert fig.stat().st_size > 10_000
     specs = {s["name"] for s in mrrt.wsn_param_specs()}
     assert {"candidate_spacing", "turn_weight", "priority", "step"} <= specs
+
+
+def test_cli_is_the_installed_command():
+    p = subprocess.run(
+        [sys.executable, "-m", "mrrt", "wsn", "--help"], capture_output=True, text=True, timeout=60
+    )
+    assert p.returncode == 0 and "--world-seed" in p.stdout
 
 
 def test_docstring_examples():

@@ -2,7 +2,7 @@
 //! assignment, reservations, and the report.
 
 use super::assign::assign;
-use super::coverage::coverage_fraction;
+use super::coverage::{coverage_fraction, covered_area};
 use super::raster::Raster;
 use super::report::{NodeReport, WsnReport, WsnTiming, WSN_FORMAT};
 use super::schedule::{sample_path, schedule, Reservation};
@@ -81,6 +81,21 @@ pub fn wsn_mission(
     let working = static_discs(true);
     let coverage_before = coverage_fraction(&static_discs(false), rect);
     let coverage_after_failure = coverage_fraction(&working, rect);
+    // Of the free area: |(U ∪ O) ∩ R| − |O ∩ R| over |R| − |O ∩ R|, O the obstacles.
+    let obstacles: Vec<Disk> = scenario
+        .obstacles
+        .iter()
+        .map(|o| {
+            let crate::world::ObstacleSpec::Circle { center, radius } = o;
+            Disk::new(*center, *radius)
+        })
+        .collect();
+    let blocked = covered_area(&obstacles, rect);
+    let free_fraction = |discs: &[Disk]| {
+        let mut all = discs.to_vec();
+        all.extend_from_slice(&obstacles);
+        ((covered_area(&all, rect) - blocked) / (rect.area() - blocked)).clamp(0.0, 1.0)
+    };
 
     // Every start must be free of the obstacles, the static nodes and the other mobile nodes.
     for i in 0..n {
@@ -268,6 +283,11 @@ pub fn wsn_mission(
         coverage_before,
         coverage_after_failure,
         coverage_after_repair: coverage_fraction(&repaired, rect),
+        free_coverage: [
+            free_fraction(&static_discs(false)),
+            free_fraction(&working),
+            free_fraction(&repaired),
+        ],
         target_gains: chosen.iter().map(|t| t.gain).collect(),
         targets,
         candidates,

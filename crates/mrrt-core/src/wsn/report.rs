@@ -72,6 +72,9 @@ pub struct WsnReport {
     pub coverage_after_failure: Real,
     /// Fraction covered by the working static nodes and the mobile nodes parked at targets.
     pub coverage_after_repair: Real,
+    /// The same three, as fractions of the free area (the workspace minus the obstacles):
+    /// `[before, after_failure, after_repair]`.
+    pub free_coverage: [Real; 3],
     /// The target positions, in the order chosen.
     pub targets: Vec<Point>,
     /// Area each target added when chosen, on the raster, square metres.
