@@ -23,7 +23,8 @@ def param_specs(planner: str) -> list[dict[str, Any]]: ...
 def paper_scenario(seed: int, map: str | None = None) -> dict[str, Any]:
     """A built-in scenario drawn with ``seed``: ``low_density`` (default), ``hundred``,
     ``series1`` .. ``series5``, the hard families ``walls``, ``dense200``, ``dense400``,
-    ``trap``, or ``scaled<N>`` (the ``hundred`` map's density with N obstacles)."""
+    ``trap``, ``wsn`` (the mission of ``mrrt wsn``), or ``scaled<N>`` (the ``hundred`` map's
+    density with N obstacles)."""
 
 def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
 def world_info(scenario: Mapping[str, Any]) -> dict[str, Any]: ...

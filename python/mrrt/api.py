@@ -104,6 +104,7 @@ class Scenario:
         mobile_nodes: Mapping[str, Any] | None = None,
         robot: Mapping[str, Any] | None = None,
         name: str | None = None,
+        failures: Mapping[str, Any] | None = None,
     ) -> None:
         data: dict[str, Any] = {"format": SCENARIO_FORMAT}
         if name is not None:
@@ -118,6 +119,8 @@ class Scenario:
             data["mobile_nodes"] = mobile_nodes
         data["start"] = start
         data["goal"] = goal
+        if failures is not None:
+            data["failures"] = failures
         self._data = _core.validate_scenario(_plain(data))
 
     @classmethod
@@ -211,6 +214,11 @@ class Scenario:
     @property
     def mobile_nodes(self) -> dict[str, Any] | None:
         return copy.deepcopy(self._data.get("mobile_nodes"))
+
+    @property
+    def failures(self) -> dict[str, Any] | None:
+        """The failed static nodes of a sensor-network mission (docs/wsn.md), if any."""
+        return copy.deepcopy(self._data.get("failures"))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scenario) and self._data == other._data

@@ -526,7 +526,12 @@ def _wsn(args: argparse.Namespace) -> int:
     for target in (args.out, args.plot):
         if target is not None:
             _io.prepare_output(target)
-    report = wsn_mission(scenario, **dict(args.set))
+    try:
+        report = wsn_mission(scenario, **dict(args.set))
+    except ScenarioError as e:
+        if args.scenario is None:
+            raise
+        raise ScenarioError(f"{args.scenario}: {e}") from None
     if args.out is not None:
         report.save(args.out)
     if args.plot is not None:

@@ -289,3 +289,29 @@ def test_docs_list_every_mission_parameter():
     assert mission >= {"candidate_spacing", "turn_weight", "priority", "time_step"}
     for name in mission:
         assert f"| `{name}` |" in doc, name
+
+
+def test_scenario_keyword_constructor_takes_the_mission_fields():
+    s = mrrt.Scenario(
+        bounds=[0, 0, 10, 10],
+        start=[1, 1],
+        goal=[9, 9],
+        static_nodes={"sensing_radius": 3, "positions": [[2, 2], [8, 8]]},
+        mobile_nodes={"positions": [[5, 5]]},
+        failures={"nodes": [1]},
+    )
+    assert s.failures == {"nodes": [1]}
+    assert s.static_nodes["sensing_radius"] == 3.0
+    r = mrrt.wsn_mission(s, candidate_spacing=0.5)
+    assert r.failed == [1]
+    # One disc of radius 3 at (2, 2) inside [0, 10]^2 (it pokes out on two sides).
+    assert r.coverage_after_failure == pytest.approx(mrrt.coverage([[2, 2, 3]], [0, 0, 10, 10]))
+    assert r.coverage_after_repair > r.coverage_after_failure
+    with pytest.raises(mrrt.ScenarioError, match=r"failures\.nodes\[0\]"):
+        mrrt.Scenario(
+            bounds=[0, 0, 10, 10],
+            start=[1, 1],
+            goal=[9, 9],
+            static_nodes={"positions": [[2, 2]]},
+            failures={"nodes": [4]},
+        )

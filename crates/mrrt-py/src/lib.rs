@@ -276,7 +276,8 @@ fn smooth<'py>(
 /// A built-in scenario drawn with `seed`, as a scenario dict. `map` is one of the paper's
 /// section 4 worlds: `low_density` (Figs 15-16, the default), `hundred` (Figs 17-18) or
 /// `series1` .. `series5` (the 20 to 100 obstacle maps of Figs 19-20); one of the hard
-/// families `walls`, `dense200`, `dense400`, `trap`; or `scaled<N>` (e.g. `scaled10000`): the
+/// families `walls`, `dense200`, `dense400`, `trap`; `wsn` (the sensor-network mission of
+/// `mrrt wsn`); or `scaled<N>` (e.g. `scaled10000`): the
 /// `hundred` map's density of obstacles and static nodes on a square holding N obstacles
 /// (side 100 m * sqrt(N / 100)), for scale studies.
 #[pyfunction]
