@@ -223,6 +223,10 @@ def test_a_tampered_report_fails_the_check(default_report):
         (lambda d: d.update(failures={"count": 2, "nodes": [1]}), "failures"),
         (lambda d: d["static_nodes"].update(sensing_radius=-1), "static_nodes.sensing_radius"),
         (lambda d: d["mobile_nodes"].update(positions=[]), "mobile_nodes.positions"),
+        (
+            lambda d: d["mobile_nodes"]["positions"].__setitem__(1, d["obstacles"][0]["center"]),
+            "mobile_nodes.positions[1]",
+        ),
     ],
 )
 def test_bad_mission_input_exits_2_naming_the_field(tmp_path, capsys, edit, field):
