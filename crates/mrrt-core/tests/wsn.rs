@@ -163,3 +163,46 @@ fn failures_are_validated_by_field_and_drawn_by_seed() {
     let listed = with(json!({"nodes": [9, 3]})).unwrap();
     assert_eq!(listed.failures.unwrap().resolve(n), vec![3, 9]);
 }
+
+// Two nodes the same distance from a 1 m gap in a wall, both sent beyond it: one waits.
+#[test]
+fn two_nodes_sent_through_one_gap_keep_apart_and_one_waits() {
+    let mut wall: Vec<f64> = (0..6).map(|k| 11.5 + 1.8 * k as f64).collect();
+    wall.extend((0..6).map(|k| 8.5 - 1.8 * k as f64));
+    let statics: Vec<[f64; 2]> = [3.0, 9.0, 15.0]
+        .iter()
+        .flat_map(|&x| [3.0, 10.0, 17.0].map(|y| [x, y]))
+        .collect();
+    let obstacles: Vec<Value> = wall
+        .iter()
+        .map(|y| json!({"type": "circle", "center": [20.0, y], "radius": 1.0}))
+        .collect();
+    let text = json!({
+        "format": "mrrt-scenario/1", "bounds": [0, 0, 40, 20],
+        "robot": {"radius": 0.2, "speed": 1.0},
+        "obstacles": obstacles,
+        "static_nodes": {"radius": 0.1, "sensing_radius": 4.0, "positions": statics},
+        "mobile_nodes": {"radius": 0.2, "positions": [[14, 6], [14, 14]]},
+        "start": [1, 1], "goal": [2, 2]
+    })
+    .to_string();
+    let s = Scenario::from_json_str(&text).unwrap();
+    let r = api::wsn_mission(&s, &Map::new()).unwrap();
+    assert!(r.targets.iter().all(|t| t.x > 21.0), "{:?}", r.targets);
+    assert!(r.nodes.iter().all(|n| n.status == "moved"));
+    let waits: Vec<f64> = r.nodes.iter().map(|n| n.wait).collect();
+    assert!(
+        waits.iter().any(|&w| w > 0.0) && waits.contains(&0.0),
+        "{waits:?}"
+    );
+    let (a, b) = (&r.trajectories[0], &r.trajectories[1]);
+    for k in 0..a.len().max(b.len()) {
+        let p = a[k.min(a.len() - 1)];
+        let q = b[k.min(b.len() - 1)];
+        let d = Point::new(p[1], p[2]).dist(Point::new(q[1], q[2]));
+        assert!(
+            d >= 2.0 * r.node_radius + r.speed * r.time_step,
+            "step {k}: {d}"
+        );
+    }
+}
