@@ -230,6 +230,10 @@ pub fn wsn_mission(
         if status != "moved" {
             assignment[i] = None;
         }
+        let curvature_ok = status == "moved"
+            && assignment[i]
+                .and_then(|j| plans[i][j].as_ref())
+                .is_some_and(|p| p.curvature_ok);
         let length: Real = pieces.iter().map(Piece::length).sum();
         let turn = turning(&pieces);
         let time = (positions[i].len() - 1) as Real * cfg.time_step;
@@ -239,6 +243,7 @@ pub fn wsn_mission(
             start: su.starts[i],
             target: assignment[i],
             length,
+            curvature_ok,
             turning: turn,
             energy: length + cfg.turn_weight * turn,
             time,

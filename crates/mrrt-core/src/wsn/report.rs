@@ -26,6 +26,8 @@ pub struct NodeReport {
     pub pieces: Vec<Piece>,
     /// Exact length of `pieces`, metres.
     pub length: Real,
+    /// Whether every smoothed corner of the path meets the turning radius R_min.
+    pub curvature_ok: bool,
     /// Total absolute turning angle along the path, corners between pieces included, radians.
     pub turning: Real,
     /// Energy e = length + turn_weight * turning, metres.
