@@ -1,9 +1,10 @@
 """The picture of a sensor-network mission: coverage after the failures and after the repair.
 
-Left: what the failures left (covered area shaded, holes white), the working static nodes,
-the failed ones (red crosses), the mobile nodes at their starts and the chosen targets. Right:
-the coverage after the repair, each mobile node's path to its target (the assignment), and the
-waits. Drawn on a bare Agg figure (no display needed), like :mod:`mrrt.plot`.
+Left: the coverage the failures leave (green), what they took away (orange), the holes
+(white), the working static nodes, the failed ones (red crosses), the mobile nodes at their
+starts and the chosen targets. Right: the coverage after the repair (blue: added by the mobile
+nodes), each mobile node's path to its target (the assignment), and the waits. Drawn on a
+bare Agg figure (no display needed), like :mod:`mrrt.plot`.
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ from .api import PathLike, ScenarioError, _dense
 from .wsn import WsnReport
 
 _COVERED = "#c8e6c9"
+_LOST = "#ffcc80"
+_ADDED = "#90caf9"
 _HOLE = "#ffffff"
 _OBSTACLE = "#9e9e9e"
 _STATIC = "#2e7d32"
@@ -29,6 +32,10 @@ _FAILED = "#d32f2f"
 _MOBILE = "#6a1b9a"
 _TARGET = "#f9a825"
 _PATHS = ["#1565c0", "#c62828", "#ef6c00", "#00838f", "#6a1b9a", "#558b2f", "#ad1457"]
+
+
+def _rgb(color: str) -> np.ndarray:
+    return np.array([int(color[k : k + 2], 16) for k in (1, 3, 5)]) / 255.0
 
 
 def _raster(discs: np.ndarray, bounds: Any, n: int = 500) -> np.ndarray:
@@ -54,18 +61,19 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
     starts = np.asarray(mob.get("positions", []), float).reshape(-1, 2)
     failed = np.zeros(len(statics), dtype=bool)
     failed[report.failed] = True
-    discs = [[x, y, rs] for x, y in statics[~failed]]
+    box = (x0, y0, x1, y1)
+    working = _raster(np.asarray([[x, y, rs] for x, y in statics[~failed]]).reshape(-1, 3), box)
     targets = report.targets
     reached = [j for j in report.assignment if j is not None]
+    picture = np.ones((*working.shape, 3))
+    picture[working] = _rgb(_COVERED)
     if repaired:
-        discs += [[x, y, rm] for x, y in targets[reached]]
-    cov = _raster(np.asarray(discs, float).reshape(-1, 3), (x0, y0, x1, y1))
-    ax.imshow(
-        np.where(cov[..., None], np.array([200, 230, 201]) / 255, np.ones(3)),
-        origin="lower",
-        extent=(x0, x1, y0, y1),
-        interpolation="nearest",
-    )
+        added = _raster(np.asarray([[x, y, rm] for x, y in targets[reached]]).reshape(-1, 3), box)
+        picture[added & ~working] = _rgb(_ADDED)
+    else:
+        before = _raster(np.asarray([[x, y, rs] for x, y in statics]).reshape(-1, 3), box)
+        picture[before & ~working] = _rgb(_LOST)
+    ax.imshow(picture, origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest")
     obstacles = [
         Circle(o["center"], o["radius"]) for o in s.get("obstacles", []) if o["type"] == "circle"
     ]
@@ -73,7 +81,9 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
     ax.plot(*statics[~failed].T, "o", color=_STATIC, ms=2.5, zorder=3)
     ax.plot(*statics[failed].T, "x", color=_FAILED, ms=6, mew=1.8, zorder=4)
     handles: list[Any] = [
-        Patch(facecolor=_COVERED, edgecolor="#9e9e9e", label="covered"),
+        Patch(facecolor=_COVERED, edgecolor="#9e9e9e", label="covered by working static nodes"),
+        Patch(facecolor=_LOST, edgecolor="#9e9e9e", label="lost to the failures"),
+        Patch(facecolor=_ADDED, edgecolor="#9e9e9e", label="added by the mobile nodes"),
         Patch(facecolor=_HOLE, edgecolor="#9e9e9e", label="hole"),
         Line2D([], [], ls="", marker="o", color=_STATIC, ms=4, label="static node"),
         Line2D([], [], ls="", marker="x", color=_FAILED, ms=6, mew=1.8, label="failed node"),
