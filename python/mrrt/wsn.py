@@ -260,6 +260,7 @@ def _on_path(xy: np.ndarray, pieces: list[Piece], tol: float = 1e-3) -> bool:
 def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
     """Re-check a mission report from its contents alone, with no core code:
 
+    - the failed nodes are the scenario's (the listed ones, or as many distinct ones as drawn);
     - each coverage value lies in the rigorous bracket of :func:`coverage_bracket` computed from
       the scenario's nodes, the failures and the reached targets;
     - the same for the coverage of the free area (``free_coverage``: the workspace minus the
@@ -278,6 +279,13 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
     mobile = s.get("mobile_nodes") or {}
     r_mobile = float(mobile.get("sensing_radius", r_static))
     failed = set(record["failed"])
+    spec = s.get("failures") or {}
+    if "nodes" in spec and sorted(spec["nodes"]) != list(record["failed"]):
+        out.problems.append(f"failed: {record['failed']} are not the listed {spec['nodes']}")
+    if "count" in spec and (len(failed) != spec["count"] or len(record["failed"]) != len(failed)):
+        out.problems.append(f"failed: {record['failed']} are not {spec['count']} distinct nodes")
+    if any(not 0 <= i < len(statics) for i in failed):
+        out.problems.append(f"failed: {record['failed']} holds a node that does not exist")
     working = np.array([i not in failed for i in range(len(statics))], dtype=bool)
     targets = np.asarray(record["targets"], float).reshape(-1, 2)
     reached = [j for j in record["assignment"] if j is not None]

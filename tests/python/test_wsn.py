@@ -205,6 +205,9 @@ def test_a_tampered_report_fails_the_check(default_report):
     rec["coverage_after_repair"] += 0.01
     assert any("coverage_after_repair" in p for p in check_report(rec).problems)
     rec = default_report.to_dict()
+    rec["failed"] = rec["failed"][1:]
+    assert any(p.startswith("failed:") for p in check_report(rec).problems)
+    rec = default_report.to_dict()
     tr = rec["trajectories"][1]
     rec["trajectories"][1] = [tr[0], *rec["trajectories"][0][1:]]  # jump onto node 0's path
     assert not check_report(rec).ok

@@ -65,7 +65,8 @@ pub fn coverage_fraction(discs: &[Disk], rect: Aabb) -> Real {
 }
 
 /// The angle intervals (a < b, within [0, 2π)) of circle `i` that bound the covered region:
-/// inside `rect` and outside every other disc (of identical discs, the first one counts).
+/// inside `rect` and outside every other disc (of discs identical to round-off, the first
+/// one counts).
 fn free_arcs(i: usize, discs: &[Disk], rect: Aabb) -> Vec<(Real, Real)> {
     let d = discs[i];
     let (c, r) = (d.center, d.radius);
@@ -75,16 +76,19 @@ fn free_arcs(i: usize, discs: &[Disk], rect: Aabb) -> Vec<(Real, Real)> {
             continue;
         }
         let dist = c.dist(e.center);
-        if dist == 0.0 && e.radius == r {
+        let inside_e = dist + r <= e.radius;
+        let e_inside = dist + e.radius <= r;
+        if inside_e && e_inside {
+            // The same disc, to round-off: the first one counts.
             if j < i {
                 return Vec::new();
             }
             continue;
         }
-        if dist >= r + e.radius || dist + e.radius <= r {
+        if dist >= r + e.radius || e_inside {
             continue; // apart, or e inside this disc
         }
-        if dist + r <= e.radius {
+        if inside_e {
             return Vec::new(); // this circle lies inside e
         }
         let phi = (e.center.y - c.y).atan2(e.center.x - c.x);
@@ -281,6 +285,19 @@ mod tests {
             ),
             PI * 14.0,
         );
+    }
+
+    // Regression: two discs whose centres differ by 1e-128 each counted the other as inside
+    // itself (dist + r rounds to r) and both kept their arcs: the area came out doubled.
+    #[test]
+    fn nearly_identical_discs_count_once() {
+        let r = rect(0.0, 0.0, 20.0, 10.0);
+        for eps in [2.4e-128, 1e-17, 1e-15] {
+            let a = covered_area(&[disc(0.0, 0.0, 1.0), disc(0.0, eps, 1.0)], r);
+            close(a, PI / 4.0);
+            let b = covered_area(&[disc(5.0, 5.0, 1.0), disc(5.0 + eps, 5.0, 1.0 + eps)], r);
+            close(b, PI);
+        }
     }
 
     #[test]
