@@ -43,10 +43,12 @@ def _raster(discs: np.ndarray, bounds: Any, n: int = 500) -> np.ndarray:
     x0, y0, x1, y1 = bounds
     xs = np.linspace(x0, x1, n)
     ys = np.linspace(y0, y1, n)
-    gx, gy = np.meshgrid(xs, ys)
-    cov = np.zeros_like(gx, dtype=bool)
+    cov = np.zeros((n, n), dtype=bool)
     for x, y, r in discs:
-        cov |= (gx - x) ** 2 + (gy - y) ** 2 <= r * r
+        i0, i1 = np.searchsorted(xs, [x - r, x + r])
+        j0, j1 = np.searchsorted(ys, [y - r, y + r])
+        gx, gy = np.meshgrid(xs[i0:i1], ys[j0:j1])
+        cov[j0:j1, i0:i1] |= (gx - x) ** 2 + (gy - y) ** 2 <= r * r
     return cov
 
 

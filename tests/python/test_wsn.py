@@ -191,7 +191,7 @@ def test_report_round_trips_and_is_seeded(tmp_path, default_report):
     default_report.save(path)
     back = WsnReport.load(path)
     assert back == default_report
-    assert check_report(json.loads(path.read_text())).ok
+    assert check_report(json.loads(path.read_text()), strips=2000).ok
     again = mrrt.wsn_mission(mrrt.Scenario.paper_default(0, map="wsn")).to_dict()
     mine = default_report.to_dict()
     for key in ("timing",):
@@ -203,14 +203,14 @@ def test_report_round_trips_and_is_seeded(tmp_path, default_report):
 def test_a_tampered_report_fails_the_check(default_report):
     rec = default_report.to_dict()
     rec["coverage_after_repair"] += 0.01
-    assert any("coverage_after_repair" in p for p in check_report(rec).problems)
+    assert any("coverage_after_repair" in p for p in check_report(rec, strips=2000).problems)
     rec = default_report.to_dict()
     rec["failed"] = rec["failed"][1:]
-    assert any(p.startswith("failed:") for p in check_report(rec).problems)
+    assert any(p.startswith("failed:") for p in check_report(rec, strips=2000).problems)
     rec = default_report.to_dict()
     tr = rec["trajectories"][1]
     rec["trajectories"][1] = [tr[0], *rec["trajectories"][0][1:]]  # jump onto node 0's path
-    assert not check_report(rec).ok
+    assert not check_report(rec, strips=2000).ok
 
 
 # --- scenario fields and the command line --------------------------------------------------------
