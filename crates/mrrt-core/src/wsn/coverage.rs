@@ -5,8 +5,9 @@
 //! made of circle arcs (the parts of each circle inside the rectangle and outside every other
 //! disc) and rectangle-edge segments (the parts of each edge inside some disc). Each arc and
 //! segment has a closed-form contribution, so the only error is floating-point: a few ulps per
-//! arc, about `1e-13` relative for the maps of `mrrt wsn` (checked in the tests against the
-//! closed forms of a disc, half and quarter discs, the lens of two discs and disjoint discs).
+//! arc, about `1e-15` relative on the maps of `mrrt wsn` (coordinates are taken relative to the
+//! rectangle's centre; checked in the tests against the closed forms of a disc, half and
+//! quarter discs, the lens of two discs and disjoint discs, and against translated copies).
 //! Obstacles cast no sensing shadow: coverage is of the workspace area, obstacles included.
 //!
 //! [`super::Raster`] is the fast approximate measure target selection works on.
@@ -28,9 +29,13 @@ use std::f64::consts::{PI, TAU};
 /// assert!((a - std::f64::consts::PI).abs() < 1e-12);
 /// ```
 pub fn covered_area(discs: &[Disk], rect: Aabb) -> Real {
+    // Work relative to the rectangle's centre: the terms of Green's formula grow with the
+    // coordinates, and so would their round-off.
+    let o = (rect.min + rect.max) * 0.5;
+    let rect = Aabb::new(rect.min - o, rect.max - o);
     let discs: Vec<Disk> = discs
         .iter()
-        .copied()
+        .map(|d| Disk::new(d.center - o, d.radius))
         .filter(|d| d.radius > 0.0 && d.aabb().intersects(&rect))
         .collect();
     let mut twice_area = 0.0;
@@ -285,6 +290,24 @@ mod tests {
             ),
             PI * 14.0,
         );
+    }
+
+    #[test]
+    fn round_off_does_not_grow_with_the_coordinates() {
+        let mut rng = Rng::new(11);
+        let discs: Vec<Disk> = (0..120)
+            .map(|_| disc(rng.range(0.0, 100.0), rng.range(0.0, 100.0), 8.0))
+            .collect();
+        let a = covered_area(&discs, rect(0.0, 0.0, 100.0, 100.0));
+        for (dx, dy) in [(0.3, 0.7), (1e3, -5e2), (-1e5, 1e5)] {
+            let moved: Vec<Disk> = discs
+                .iter()
+                .map(|d| disc(d.center.x + dx, d.center.y + dy, d.radius))
+                .collect();
+            let b = covered_area(&moved, rect(dx, dy, 100.0 + dx, 100.0 + dy));
+            // (Before the centring, 1e-10 at 1e5 m; the inputs themselves round at 1e-11 m.)
+            assert!((a - b).abs() < 1e-13 * a, "{a} vs {b} at ({dx}, {dy})");
+        }
     }
 
     // Regression: two discs whose centres differ by 1e-128 each counted the other as inside
