@@ -21,13 +21,17 @@ from .api import (
     Scenario,
     ScenarioError,
     Smoothed,
+    assign,
+    coverage,
     param_specs,
     plan,
     planner_names,
     prune,
     smooth,
     tighten,
+    wsn_param_specs,
 )
+from .wsn import WsnReport, wsn_mission
 
 __all__ = [
     "RESULT_FORMAT",
@@ -38,11 +42,16 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "Smoothed",
+    "WsnReport",
     "__version__",
+    "assign",
+    "coverage",
     "param_specs",
     "plan",
     "planner_names",
     "prune",
     "smooth",
     "tighten",
+    "wsn_mission",
+    "wsn_param_specs",
 ]

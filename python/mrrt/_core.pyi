@@ -23,7 +23,8 @@ def param_specs(planner: str) -> list[dict[str, Any]]: ...
 def paper_scenario(seed: int, map: str | None = None) -> dict[str, Any]:
     """A built-in scenario drawn with ``seed``: ``low_density`` (default), ``hundred``,
     ``series1`` .. ``series5``, the hard families ``walls``, ``dense200``, ``dense400``,
-    ``trap``, or ``scaled<N>`` (the ``hundred`` map's density with N obstacles)."""
+    ``trap``, ``wsn`` (the mission of ``mrrt wsn``), or ``scaled<N>`` (the ``hundred`` map's
+    density with N obstacles)."""
 
 def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
 def world_info(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
@@ -56,3 +57,15 @@ class Plan:
         ``corners``."""
     def record(self) -> dict[str, Any]:
         """The whole ``mrrt-result/1`` record."""
+
+# Sensor-network missions (mrrt wsn).
+def wsn(scenario: Mapping[str, Any], params: Mapping[str, Any] | None = None) -> str:
+    """Run a mission; the ``mrrt-wsn/1`` report as JSON text."""
+
+def coverage(discs: Sequence[Sequence[float]], bounds: Sequence[float]) -> float:
+    """Fraction of ``bounds`` covered by the union of ``[x, y, r]`` discs (exact)."""
+
+def assign(cost: Sequence[Sequence[float | None]]) -> list[int | None]:
+    """Minimum-cost assignment of rows to distinct columns (``None``/``inf``: infeasible)."""
+
+def wsn_param_specs() -> list[dict[str, Any]]: ...
