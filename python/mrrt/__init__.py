@@ -28,21 +28,35 @@ from .api import (
     smooth,
     tighten,
 )
+from .sim import (
+    SIM_FORMAT,
+    SimCheck,
+    SimLog,
+    dynamic_scenario,
+    sim_param_specs,
+    simulate,
+)
 
 __all__ = [
     "RESULT_FORMAT",
     "SCENARIO_FORMAT",
+    "SIM_FORMAT",
     "ParameterError",
     "Piece",
     "Result",
     "Scenario",
     "ScenarioError",
+    "SimCheck",
+    "SimLog",
     "Smoothed",
     "__version__",
+    "dynamic_scenario",
     "param_specs",
     "plan",
     "planner_names",
     "prune",
+    "sim_param_specs",
+    "simulate",
     "smooth",
     "tighten",
 ]

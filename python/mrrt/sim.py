@@ -1,0 +1,401 @@
+"""Closed-loop simulation: a mobile node drives its plan among moving obstacles and replans.
+
+The API half of ``mrrt simulate`` (docs/simulate.md). Like :mod:`mrrt.api`, this module talks
+to the Rust core, which does all the work (the unicycle tracker of Eqs. 9-10, the obstacle
+prediction, the replanning); here the ``mrrt-sim/1`` log it returns becomes a :class:`SimLog`
+of numpy arrays, and :meth:`SimLog.check` re-checks the driven trajectory with the
+independent :mod:`mrrt.timecheck`.
+
+>>> import mrrt
+>>> scenario = mrrt.dynamic_scenario(n_moving=5, seed=1)      # doctest: +SKIP
+>>> log = mrrt.simulate(scenario, planner="mrrt", seed=0)      # doctest: +SKIP
+>>> log.outcome, log.check(scenario).ok                        # doctest: +SKIP
+('reached', True)
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core, timecheck
+from . import io as _io
+from .api import (
+    ParameterError,
+    PathLike,
+    Piece,
+    Scenario,
+    ScenarioError,
+    _pieces,
+    _plain,
+    _scenario_dict,
+)
+
+SIM_FORMAT = "mrrt-sim/1"
+OUTCOMES = ("reached", "collision", "timeout", "stuck")
+_REQUIRED = ("samples", "obstacle_positions", "replans", "outcome", "min_clearance")
+_SAMPLE_KEYS = ("t", "x", "y", "theta", "u")
+
+
+def sim_param_specs() -> list[dict[str, Any]]:
+    """The simulator's declared parameters (control rate, horizon, margins, ...): one dict
+    per parameter with ``name``, ``kind``, ``default``, ``min``, ``max``, ``unit``, ``doc``."""
+    return list(_core.sim_param_specs())
+
+
+def dynamic_scenario(
+    map: str = "low_density", n_moving: int = 10, max_speed: float = 1.0, seed: int = 0
+) -> Scenario:
+    """One of the paper's worlds (``map`` as in :meth:`Scenario.paper_default`) with
+    ``n_moving`` moving obstacles at speeds up to ``max_speed`` m/s, drawn by the core with
+    ``seed`` (the same seed gives the same world everywhere)."""
+    data = _core.dynamic_scenario(map, n_moving, max_speed, seed)
+    if isinstance(data, str):
+        data = json.loads(data)
+    return Scenario.from_dict(data)
+
+
+def simulate(
+    scenario: Scenario | Mapping[str, Any] | PathLike,
+    planner: str = "mrrt",
+    seed: int = 0,
+    **params: Any,
+) -> SimLog:
+    """Drive the scenario's robot from start to goal among its moving obstacles, replanning
+    with ``planner`` (``mrrt`` or ``rrt``) whenever a collision is predicted inside the
+    horizon. ``params`` are the simulator's and the planner's declared parameters
+    (``mrrt params simulate`` lists the simulator's). The GIL is released while the core runs.
+
+    The log keeps the scenario it ran on (``SimLog.scenario``), so a saved log can be
+    re-checked from the file alone.
+    """
+    data = _scenario_dict(scenario)
+    text = _core.simulate(data, planner, seed, _plain(params))
+    record = json.loads(text) if isinstance(text, str) else dict(text)
+    record.setdefault("scenario", copy.deepcopy(data))
+    return SimLog(record)
+
+
+# --- The independent check ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SimCheck:
+    """What :meth:`SimLog.check` found: every :class:`~mrrt.timecheck.Contact` of the node
+    (track 0) with a moving obstacle (``pair``, ``j`` = 1 + obstacle index), a static disk or
+    the walls, split into ``avoidable`` ones and ``unavoidable`` ones (a moving obstacle
+    reaching the node while it stood still for the whole contact); and
+    ``obstacle_deviation``, the largest distance (m) between the obstacle positions in the log
+    and the ones recomputed here from the scenario's motion spec."""
+
+    avoidable: list[timecheck.Contact] = field(default_factory=list)
+    unavoidable: list[timecheck.Contact] = field(default_factory=list)
+    obstacle_deviation: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """No avoidable contact, and the log's obstacles where the scenario puts them."""
+        return not self.avoidable and self.obstacle_deviation <= 1e-6
+
+    def verdict(self) -> str:
+        """One line: ``ok`` or ``FAIL`` and why."""
+        parts = []
+        if self.avoidable:
+            c = self.avoidable[0]
+            parts.append(
+                f"{len(self.avoidable)} avoidable contact(s), first {_what(c)} in "
+                f"[{c.t0:.2f}, {c.t1:.2f}] s (clearance >= {c.lower_bound_clearance:.3f} m)"
+            )
+        if self.obstacle_deviation > 1e-6:
+            parts.append(f"logged obstacles off by up to {self.obstacle_deviation:.3g} m")
+        if parts:
+            return "FAIL: " + "; ".join(parts)
+        extra = f", {len(self.unavoidable)} unavoidable (node stopped)" if self.unavoidable else ""
+        return "ok: no avoidable contact" + extra
+
+
+def _what(c: timecheck.Contact) -> str:
+    if c.kind == "pair":
+        return f"with moving obstacle {c.j - 1}"
+    if c.kind == "static":
+        return f"with static disk {c.j}"
+    return "with the walls"
+
+
+# --- The log --------------------------------------------------------------------------------
+
+
+def _bad(message: str) -> ScenarioError:
+    return ScenarioError(message)
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise _bad(f"{where}: must be a finite number, got {value!r}")
+    return float(value)
+
+
+class SimLog:
+    """A ``mrrt-sim/1`` log (docs/simulate.md) with its samples as numpy arrays.
+
+    ``t`` (n,), ``xy`` (n, 2), ``theta`` (n,), ``u`` (n,) are the driven trajectory;
+    ``obstacles`` (n, k, 2) the moving obstacles at each sample; ``replans`` a list of
+    ``{"t", "latency_s", "reason"}``; ``plans`` a list of ``(t, pieces)``, the plan in force
+    from time ``t`` on; ``outcome`` one of ``reached``, ``collision``, ``timeout``,
+    ``stuck``. Construction validates the record and raises :class:`mrrt.ScenarioError`
+    naming the bad field.
+    """
+
+    def __init__(self, record: Mapping[str, Any]) -> None:
+        if not isinstance(record, Mapping):
+            raise _bad(f"log: must be a JSON object, got {type(record).__name__}")
+        if record.get("format") != SIM_FORMAT:
+            raise _bad(
+                f"format: a log must have format {SIM_FORMAT!r}, got {record.get('format')!r}"
+            )
+        missing = [k for k in _REQUIRED if k not in record]
+        if missing:
+            raise _bad(f"{missing[0]}: missing from the log")
+        self._record = copy.deepcopy(dict(record))
+        samples = record["samples"]
+        if not isinstance(samples, list) or not samples:
+            raise _bad("samples: must be a non-empty list of {t, x, y, theta, u}")
+        cols = np.empty((len(samples), 5))
+        for i, s in enumerate(samples):
+            if not isinstance(s, Mapping):
+                raise _bad(f"samples[{i}]: must be an object with t, x, y, theta, u")
+            for c, key in enumerate(_SAMPLE_KEYS):
+                if key not in s:
+                    raise _bad(f"samples[{i}].{key}: missing")
+                cols[i, c] = _number(s[key], f"samples[{i}].{key}")
+        if np.any(np.diff(cols[:, 0]) <= 0):
+            k = int(np.flatnonzero(np.diff(cols[:, 0]) <= 0)[0]) + 1
+            raise _bad(f"samples[{k}].t: times must increase strictly")
+        self.t, self.theta, self.u = cols[:, 0], cols[:, 3], cols[:, 4]
+        self.xy = cols[:, 1:3].copy()
+        self.obstacles = self._obstacle_array(record["obstacle_positions"], len(samples))
+        if record["outcome"] not in OUTCOMES:
+            raise _bad(f"outcome: must be one of {', '.join(OUTCOMES)}, got {record['outcome']!r}")
+        if not isinstance(record["replans"], list):
+            raise _bad("replans: must be a list of {t, latency_s, reason}")
+        for i, r in enumerate(record["replans"]):
+            if not isinstance(r, Mapping):
+                raise _bad(f"replans[{i}]: must be an object with t, latency_s, reason")
+            for key in ("t", "latency_s"):
+                _number(r.get(key), f"replans[{i}].{key}")
+            if not isinstance(r.get("reason"), str):
+                raise _bad(f"replans[{i}].reason: must be a string")
+        mc = record["min_clearance"]
+        if mc is not None:
+            _number(mc, "min_clearance")
+        try:
+            self.plans = [(float(p["t"]), _pieces(p["pieces"])) for p in record.get("plans") or []]
+        except (KeyError, TypeError, ValueError) as e:
+            raise _bad(f"plans: malformed ({e})") from None
+
+    @staticmethod
+    def _obstacle_array(positions: Any, n: int) -> np.ndarray:
+        if not isinstance(positions, list) or len(positions) != n:
+            got = len(positions) if isinstance(positions, list) else type(positions).__name__
+            raise _bad(f"obstacle_positions: must hold one list per sample ({n}), got {got}")
+        k = len(positions[0]) if isinstance(positions[0], list) else -1
+        message = f"obstacle_positions: every sample must list the same {k} [x, y] points"
+        if k == 0:
+            if any(p != [] for p in positions):
+                raise _bad(message)
+            return np.zeros((n, 0, 2))
+        try:
+            arr = np.asarray(positions, dtype=float)
+        except (TypeError, ValueError):
+            raise _bad(message) from None
+        if arr.shape != (n, k, 2):
+            raise _bad(message)
+        if not np.all(np.isfinite(arr)):
+            raise _bad("obstacle_positions: must be finite numbers")
+        return arr
+
+    # Fields.
+    @property
+    def outcome(self) -> str:
+        return self._record["outcome"]
+
+    @property
+    def reached(self) -> bool:
+        return self.outcome == "reached"
+
+    @property
+    def replans(self) -> list[dict[str, Any]]:
+        return copy.deepcopy(self._record["replans"])
+
+    @property
+    def latencies(self) -> np.ndarray:
+        """Seconds each replan took, in order."""
+        return np.array([r["latency_s"] for r in self._record["replans"]], dtype=float)
+
+    @property
+    def min_clearance(self) -> float:
+        """Smallest clearance to any obstacle over the run, metres (``inf`` with nothing near)."""
+        mc = self._record["min_clearance"]
+        return math.inf if mc is None else float(mc)
+
+    @property
+    def contacts(self) -> list[dict[str, Any]]:
+        return copy.deepcopy(self._record.get("contacts") or [])
+
+    @property
+    def stops(self) -> list[Any]:
+        return copy.deepcopy(self._record.get("stops") or [])
+
+    @property
+    def config(self) -> dict[str, Any]:
+        return copy.deepcopy(self._record.get("config") or {})
+
+    @property
+    def planner(self) -> str | None:
+        return self._record.get("planner")
+
+    @property
+    def seed(self) -> int | None:
+        return self._record.get("seed")
+
+    @property
+    def scenario(self) -> Scenario | None:
+        """The scenario the log was made on, when the log holds it."""
+        data = self._record.get("scenario")
+        return None if data is None else Scenario.from_dict(data)
+
+    @property
+    def driven_length(self) -> float:
+        """Metres driven (the log's own figure, else the chord length of the samples)."""
+        value = self._record.get("driven_length")
+        if value is not None:
+            return float(value)
+        return float(np.sum(np.linalg.norm(np.diff(self.xy, axis=0), axis=1)))
+
+    @property
+    def time_to_goal(self) -> float:
+        """Seconds from start to goal (``nan`` unless the goal was reached)."""
+        value = self._record.get("time_to_goal")
+        if value is None:
+            return float(self.t[-1]) if self.reached else math.nan
+        return float(value)
+
+    def position_at(self, t: float) -> np.ndarray:
+        """The node's position at time ``t`` (linear between samples)."""
+        return np.array([np.interp(t, self.t, self.xy[:, 0]), np.interp(t, self.t, self.xy[:, 1])])
+
+    def plan_at(self, t: float) -> list[Piece]:
+        """The pieces of the plan in force at time ``t`` (empty before the first)."""
+        current: list[Piece] = []
+        for start, pieces in self.plans:
+            if start <= t:
+                current = pieces
+        return current
+
+    def stats(self) -> dict[str, float]:
+        """The figures a summary or a benchmark reports: ``time_to_goal``, ``driven_length``,
+        ``replans``, ``latency_median``, ``latency_p99`` (seconds; ``nan`` with no replan),
+        ``min_clearance``, ``max_abs_u``."""
+        lat = self.latencies
+        return {
+            "time_to_goal": self.time_to_goal,
+            "driven_length": self.driven_length,
+            "replans": float(len(lat)),
+            "latency_median": float(np.median(lat)) if lat.size else math.nan,
+            "latency_p99": float(np.percentile(lat, 99)) if lat.size else math.nan,
+            "min_clearance": self.min_clearance,
+            "max_abs_u": float(np.max(np.abs(self.u))),
+        }
+
+    def check(self, scenario: Scenario | Mapping[str, Any] | None = None) -> SimCheck:
+        """Re-check the driven trajectory with :mod:`mrrt.timecheck`, which shares no code
+        with the core: the node (radius and speed of the scenario's robot) against the moving
+        obstacles recomputed from the scenario's motion spec at the log's sample times, the
+        static obstacles and nodes, and the walls; conservative between samples.
+
+        ``scenario`` defaults to the one the log holds."""
+        if scenario is None:
+            if "scenario" not in self._record:
+                raise ParameterError("scenario: this log holds none; pass the scenario")
+            data: Mapping[str, Any] = self._record["scenario"]
+        else:
+            data = _scenario_dict(scenario)
+        robot = data.get("robot") or {}
+        radius = float(robot.get("radius", 0.2))
+        chord = np.linalg.norm(np.diff(self.xy, axis=0), axis=1) / np.diff(self.t)
+        speed = max(float(robot.get("speed", 1.0)), float(chord.max()) if chord.size else 0.0)
+        try:
+            moving = timecheck.moving_obstacle_tracks(data, self.t)
+        except ValueError as e:
+            raise ScenarioError(str(e)) from None
+        recomputed = np.stack([m[1] for m in moving], axis=1) if moving else self.obstacles
+        if recomputed.shape != self.obstacles.shape:
+            raise ScenarioError(
+                f"obstacle_positions: the log has {self.obstacles.shape[1]} moving obstacles, "
+                f"the scenario {len(moving)}"
+            )
+        deviation = float(np.max(np.abs(recomputed - self.obstacles), initial=0.0))
+        contacts = timecheck.check_tracks(
+            [(self.t, self.xy, radius, speed), *moving],
+            static_disks=timecheck.static_disks(data),
+            bounds=data["bounds"],
+            pairs="first",
+            static_for=[0],
+            bounds_for=[0],
+        )
+        avoidable, unavoidable = [], []
+        for c in contacts:
+            (unavoidable if c.kind == "pair" and self._still(c.t0, c.t1) else avoidable).append(c)
+        return SimCheck(avoidable, unavoidable, deviation)
+
+    def _still(self, t0: float, t1: float) -> bool:
+        """Whether the node did not move during [t0, t1] (all samples there, and the ones
+        bounding the span, at one place)."""
+        lo = max(int(np.searchsorted(self.t, t0, side="right")) - 1, 0)
+        hi = min(int(np.searchsorted(self.t, t1, side="left")), len(self.t) - 1)
+        span = self.xy[lo : hi + 1]
+        return bool(np.all(np.abs(span - span[0]) <= 1e-9))
+
+    # Files.
+    def to_dict(self) -> dict[str, Any]:
+        return copy.deepcopy(self._record)
+
+    def to_json(self) -> str:
+        return json.dumps(self._record, separators=(",", ":"), allow_nan=False)
+
+    def save(self, path: PathLike) -> None:
+        """Write the log (JSON) to ``path``."""
+        try:
+            _io.write_text(path, self.to_json() + "\n")
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    @classmethod
+    def load(cls, path: PathLike) -> SimLog:
+        """Read a log written by :meth:`save` or ``mrrt simulate --out``."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        try:
+            return cls(data)
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, SimLog) and self._record == other._record
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"SimLog(planner={self.planner!r}, seed={self.seed}, outcome={self.outcome!r}, "
+            f"samples={len(self.t)}, replans={len(self._record['replans'])})"
+        )
