@@ -27,6 +27,7 @@ from .api import (
     plan,
     planner_names,
 )
+from .sim import sim_param_specs
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
 
@@ -125,7 +126,10 @@ def _parser() -> _Parser:
         "default, range, unit and meaning.",
     )
     pa.add_argument(
-        "planner", nargs="?", metavar="PLANNER", help="one of: " + ", ".join(planner_names())
+        "planner",
+        nargs="?",
+        metavar="PLANNER",
+        help="one of: " + ", ".join(planner_names()) + "; or simulate (the simulator's)",
     )
     pa.set_defaults(run=_params)
 
@@ -179,6 +183,15 @@ def _parser() -> _Parser:
         help="instead: run the documented protocol (all planners, OMPL, scale study) and "
         "write FILE.md (docs/benchmarks.md), its figures beside it",
     )
+    be.add_argument(
+        "--dynamic",
+        action="store_true",
+        help="instead: closed-loop runs among moving obstacles, M-RRT against RRT replanning "
+        "(docs/dynamic.md); with --report FILE.md, write that document",
+    )
+    be.add_argument(
+        "--reps", type=_positive_int, metavar="N", help="with --dynamic: runs per map (100)"
+    )
     be.set_defaults(run=_bench)
 
     rp = sub.add_parser(
@@ -196,6 +209,11 @@ def _parser() -> _Parser:
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
     )
     rp.set_defaults(run=_reproduce)
+
+    # mrrt simulate (docs/simulate.md): its arguments and its run live in cli_simulate.py.
+    from . import cli_simulate
+
+    cli_simulate.add(sub, seed=_seed, assignment=_assignment, dpi=_dpi)
     return p
 
 
@@ -385,6 +403,10 @@ def _bench(args: argparse.Namespace) -> int:
 
     from .bench import doc, report, runner
 
+    if args.dynamic:
+        from .bench import dynamic
+
+        return dynamic.cli(args)
     if args.report is not None:
         doc.write_doc(Path(args.report), jobs=args.jobs)
         print(f"{'report written':<16}{args.report}")
@@ -429,11 +451,13 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _params(args: argparse.Namespace) -> int:
-    names = [args.planner] if args.planner is not None else planner_names()
+    names = [args.planner] if args.planner is not None else [*planner_names(), "simulate"]
     blocks = []
     for name in names:
-        specs = param_specs(name)
-        lines = [f"{name}: set with --set NAME=VALUE, or mrrt.plan(..., NAME=VALUE)"]
+        # "simulate": the simulator's own parameters (mrrt simulate --set, mrrt.simulate).
+        specs = sim_param_specs() if name == "simulate" else param_specs(name)
+        call = "simulate" if name == "simulate" else "plan"
+        lines = [f"{name}: set with --set NAME=VALUE, or mrrt.{call}(..., NAME=VALUE)"]
         for s in specs:
             lines.append("  " + _spec_head(s))
             lines += textwrap.wrap(
