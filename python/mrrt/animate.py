@@ -85,7 +85,7 @@ class _Scene:
             )
         )
         self.disc_coll = coll
-        self.horizon = float(log.config.get("horizon", 3.0))
+        self.horizon = float(log.config.get("horizon_s", 3.0))
         self.ahead = LineCollection([], colors=_MOVING, linewidths=1.0, alpha=0.35, zorder=5)
         ax.add_collection(self.ahead)
         robot = scenario.get("robot") or {}

@@ -257,6 +257,25 @@ class SimLog:
     def config(self) -> dict[str, Any]:
         return copy.deepcopy(self._record.get("config") or {})
 
+    def _real_field(self, key: str) -> float:
+        value = self._record.get(key)
+        return math.nan if value is None else float(value)
+
+    @property
+    def speed(self) -> float:
+        """Forward speed v the node drove with, m/s (``nan`` if the log does not say)."""
+        return self._real_field("speed")
+
+    @property
+    def max_angular_speed(self) -> float:
+        """U_max the tracker had to respect, rad/s (``nan`` if the log does not say)."""
+        return self._real_field("max_angular_speed")
+
+    @property
+    def max_cross_track(self) -> float:
+        """The simulator's own largest cross-track error while driving, metres."""
+        return self._real_field("max_cross_track")
+
     @property
     def planner(self) -> str | None:
         return self._record.get("planner")
@@ -330,7 +349,10 @@ class SimLog:
         robot = data.get("robot") or {}
         radius = float(robot.get("radius", 0.2))
         chord = np.linalg.norm(np.diff(self.xy, axis=0), axis=1) / np.diff(self.t)
-        speed = max(float(robot.get("speed", 1.0)), float(chord.max()) if chord.size else 0.0)
+        # Any bound the node's speed could have: the scenario's, the log's, what it shows.
+        speeds = [float(robot.get("speed", 1.0)), float(chord.max()) if chord.size else 0.0]
+        speeds += [self.speed] if math.isfinite(self.speed) else []
+        speed = max(speeds)
         try:
             moving = timecheck.moving_obstacle_tracks(data, self.t)
         except ValueError as e:

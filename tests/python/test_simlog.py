@@ -50,7 +50,7 @@ def handmade_log(xs: np.ndarray, t: np.ndarray, outcome: str = "reached") -> dic
         "format": "mrrt-sim/1",
         "planner": "mrrt",
         "seed": 0,
-        "config": {"control_rate": 10.0, "horizon": 3.0},
+        "config": {"control_hz": 10.0, "horizon_s": 3.0},
         "samples": [
             {"t": float(a), "x": float(x), "y": 6.0, "theta": 0.0, "u": float(w)}
             for a, x, w in zip(t, xs, u)
@@ -70,6 +70,8 @@ def handmade_log(xs: np.ndarray, t: np.ndarray, outcome: str = "reached") -> dic
         ],
         "contacts": [],
         "stops": [],
+        "speed": 1.0,
+        "max_angular_speed": 2.0,
         "outcome": outcome,
         "min_clearance": 1.8,
         "driven_length": float(xs[-1] - xs[0]),
