@@ -47,16 +47,18 @@ def has_ffmpeg() -> bool:
 
 def frame_times(log: SimLog, max_frames: int = 200) -> np.ndarray:
     """The sample times drawn: at most ``max_frames``, evenly spread, the last one included,
-    and the sample at each replan kept so that every replan is seen when it happens."""
+    and the sample at each replan kept so that every replan is seen when it happens (when
+    there are more replans than frames, an evenly spread share of them)."""
     n = len(log.t)
     picks = np.linspace(0, n - 1, min(max_frames, n)).round().astype(int)
-    at_replans = np.searchsorted(log.t, [r["t"] for r in log.replans]).clip(0, n - 1)
-    keep = np.unique(np.concatenate([picks, at_replans]))
-    if len(keep) > max_frames:  # many replans: thin the evenly spread ones, not the replans
-        spare = np.setdiff1d(picks, at_replans)
-        room = max(max_frames - len(np.unique(at_replans)), 2)
-        spare = spare[np.linspace(0, len(spare) - 1, min(room, len(spare))).round().astype(int)]
-        keep = np.unique(np.concatenate([spare, at_replans, [n - 1]]))[:max_frames]
+    at_replans = np.unique(np.searchsorted(log.t, [r["t"] for r in log.replans]).clip(0, n - 1))
+    keep = np.union1d(picks, at_replans)
+    if len(keep) > max_frames:  # make room: fewer evenly spread frames (and replans if need be)
+        if len(at_replans) > max_frames - 2:
+            thin = np.linspace(0, len(at_replans) - 1, max_frames - 2).round().astype(int)
+            at_replans = at_replans[thin]
+        picks = np.linspace(0, n - 1, max_frames - len(at_replans)).round().astype(int)
+        keep = np.union1d(picks, at_replans)
     return log.t[keep]
 
 
