@@ -40,3 +40,17 @@ def smooth(
     path: Sequence[_Point],
     params: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]: ...
+
+# --- Moving obstacles and the closed-loop simulation (issue 4) ---
+def simulate(
+    scenario: Mapping[str, Any],
+    planner: str,
+    seed: int,
+    params: Mapping[str, Any] | None = None,
+) -> str:
+    """The ``mrrt-sim/1`` log as JSON text; ``params`` mixes simulation parameters
+    (``sim_param_specs``) and planner parameters."""
+
+def sim_param_specs() -> list[dict[str, Any]]: ...
+def dynamic_scenario(map: str, n_moving: int, max_speed: float, seed: int) -> dict[str, Any]:
+    """A built-in map plus ``n_moving`` moving obstacles (speed up to ``max_speed`` m/s)."""

@@ -8,6 +8,7 @@
 #![deny(missing_docs)]
 
 pub mod api;
+pub mod dynamic;
 pub mod geometry;
 pub mod params;
 pub mod path;

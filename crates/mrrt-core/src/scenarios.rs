@@ -1,6 +1,10 @@
 //! Built-in, seeded scenarios: the paper's §4 setups (the paper leaves obstacle radii, start and
 //! goal open; the choices are documented in `docs/scenarios.md`).
 
+mod dynamic;
+
+pub use dynamic::{dynamic_scenario, DynamicMap, MAX_MOVING};
+
 use crate::geometry::{Point, Real};
 use crate::sampling::Rng;
 use crate::world::{
@@ -214,6 +218,8 @@ pub enum Builtin {
     Paper(PaperMap),
     /// A hard family.
     Hard(HardMap),
+    /// A paper map plus moving obstacles (issue 4).
+    Dynamic(PaperMap, DynamicMap),
 }
 
 /// The largest obstacle count of a `scaled<N>` map.
@@ -236,7 +242,8 @@ impl PaperMap {
 
 impl Builtin {
     /// `low_density` (Figs 15–16), `hundred` (Figs 17–18), `series1` .. `series5` (Figs
-    /// 19–20), `walls`, `dense200`, `dense400`, `trap` (hard families), `scaled<N>`.
+    /// 19–20), `walls`, `dense200`, `dense400`, `trap` (hard families), `dynamic` and
+    /// `dynamic_hundred` (those maps plus 10 moving obstacles), `scaled<N>`.
     pub fn by_name(name: &str) -> Result<Builtin, String> {
         let series = |i: usize| Builtin::Paper(PaperMap::series(i));
         match name {
@@ -247,6 +254,8 @@ impl Builtin {
             "series3" => Ok(series(2)),
             "series4" => Ok(series(3)),
             "series5" => Ok(series(4)),
+            "dynamic" => Ok(Builtin::Dynamic(PaperMap::LOW_DENSITY, DynamicMap::DEFAULT)),
+            "dynamic_hundred" => Ok(Builtin::Dynamic(PaperMap::HUNDRED, DynamicMap::DEFAULT)),
             other => {
                 if let Some(hard) = HardMap::ALL.iter().find(|m| m.name() == other) {
                     return Ok(Builtin::Hard(*hard));
@@ -261,7 +270,7 @@ impl Builtin {
                 }
                 Err(format!(
                     "unknown map {other:?}; known: low_density (Figs 15-16), hundred (Figs 17-18), series1 .. series5 (Figs 19-20), \
-                     walls, dense200, dense400, trap (hard families), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
+                     walls, dense200, dense400, trap (hard families), dynamic, dynamic_hundred (low_density / hundred plus 10 moving obstacles), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
                 ))
             }
         }
@@ -272,6 +281,7 @@ impl Builtin {
         match self {
             Builtin::Paper(m) => m.generate(seed),
             Builtin::Hard(m) => m.generate(seed),
+            Builtin::Dynamic(base, d) => d.add_to(base.generate(seed), seed),
         }
     }
 }
@@ -307,6 +317,7 @@ fn assemble(
         }),
         start,
         goal,
+        moving_obstacles: Vec::new(),
     }
 }
 

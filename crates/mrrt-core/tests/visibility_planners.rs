@@ -132,6 +132,7 @@ fn world_strategy() -> impl Strategy<Value = Scenario> {
                     .collect(),
                 static_nodes: None,
                 mobile_nodes: None,
+                moving_obstacles: Vec::new(),
                 start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
                 goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
             };

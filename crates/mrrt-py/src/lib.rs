@@ -295,6 +295,71 @@ fn paper_scenario<'py>(
     from_json(py, &text)
 }
 
+// --- Moving obstacles and the closed-loop simulation (issue 4, branch dyn-core) ---
+
+/// Simulate the node among the scenario's moving obstacles (track, predict, replan with
+/// `planner`, stop when no plan is safe); returns the `mrrt-sim/1` log as JSON text. `params`
+/// holds simulation parameters (see `sim_param_specs`) and planner parameters together. The
+/// GIL is released while it runs.
+#[pyfunction]
+#[pyo3(signature = (scenario, planner, seed, params=None))]
+fn simulate(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    planner: String,
+    seed: &Bound<'_, PyAny>,
+    params: Option<&Bound<'_, PyAny>>,
+) -> PyResult<String> {
+    let scenario = scenario_from_py(scenario)?;
+    let seed = seed_from_py(seed)?;
+    let params = params_from_py(params)?;
+    detached(py, "simulating", move || {
+        scenario.validate().map_err(scenario_error)?;
+        match mrrt_core::dynamic::simulate(&scenario, &planner, seed, &params) {
+            Ok(log) => Ok(log.to_json()),
+            Err(mrrt_core::dynamic::SimError::Scenario(e)) => Err(scenario_error(e)),
+            Err(mrrt_core::dynamic::SimError::Parameter(e)) => Err(parameter_error(e)),
+        }
+    })
+}
+
+/// The declared simulation parameters: a list of dicts like `param_specs`.
+#[pyfunction]
+fn sim_param_specs<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    let text = guarded("listing simulation parameters", || {
+        to_json(&mrrt_core::dynamic::sim_param_specs())
+    })?;
+    from_json(py, &text)
+}
+
+/// A built-in map (`low_density`, `hundred`, ... as `paper_scenario`) plus `n_moving` moving
+/// obstacles of speed up to `max_speed` m/s, drawn with `seed`, as a scenario dict.
+#[pyfunction]
+fn dynamic_scenario<'py>(
+    py: Python<'py>,
+    map: String,
+    n_moving: usize,
+    max_speed: f64,
+    seed: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let seed = seed_from_py(seed)?;
+    let text = detached(py, "drawing a dynamic scenario", move || {
+        let s = mrrt_core::scenarios::dynamic_scenario(&map, n_moving, max_speed, seed)
+            .map_err(ParameterError::new_err)?;
+        to_json(&s)
+    })?;
+    from_json(py, &text)
+}
+
+fn add_dynamic(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sim_param_specs, m)?)?;
+    m.add_function(wrap_pyfunction!(dynamic_scenario, m)?)?;
+    Ok(())
+}
+
+// --- end of the issue 4 dyn-core block ---
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -310,5 +375,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(prune, m)?)?;
     m.add_function(wrap_pyfunction!(tighten, m)?)?;
     m.add_function(wrap_pyfunction!(smooth, m)?)?;
+    add_dynamic(m)?;
     Ok(())
 }

@@ -11,6 +11,6 @@ mod scenario;
 pub use checker::{CollisionChecker, Counting, Interval};
 pub use disks::DiskWorld;
 pub use scenario::{
-    NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World, DEFAULT_MOBILE_RADIUS,
-    DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
+    MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World,
+    DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
 };

@@ -39,6 +39,9 @@ pub struct Scenario {
     pub start: Point,
     /// Goal, metres.
     pub goal: Point,
+    /// Obstacles that move (issue 4): the planners never see them; `crate::dynamic` does.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub moving_obstacles: Vec<MovingObstacleSpec>,
 }
 
 /// The robot: its radius and its turning limit.
@@ -245,6 +248,9 @@ impl Scenario {
                 }
             }
         }
+        for (i, m) in self.moving_obstacles.iter().enumerate() {
+            m.validate(&format!("moving_obstacles[{i}]"), self.workspace())?;
+        }
         for (name, set) in [
             ("static_nodes", &self.static_nodes),
             ("mobile_nodes", &self.mobile_nodes),
@@ -281,6 +287,93 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+}
+
+/// An obstacle that moves: either `center` + `velocity` (constant velocity, reflecting at the
+/// workspace walls so that the whole disk stays inside) or `waypoints` + `speed` (a closed loop
+/// through the waypoints at constant speed, at the first waypoint at t = 0).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingObstacleSpec {
+    /// Radius, metres (> 0).
+    pub radius: Real,
+    /// Position at t = 0, metres (constant-velocity kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<Point>,
+    /// Velocity, m/s (constant-velocity kind; `[0, 0]` stands still).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Point>,
+    /// Loop vertices, metres (waypoint kind; at least 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waypoints: Option<Vec<Point>>,
+    /// Speed along the loop, m/s (waypoint kind; > 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<Real>,
+}
+
+impl MovingObstacleSpec {
+    fn validate(&self, field: &str, workspace: Aabb) -> Result<(), ScenarioError> {
+        positive(&format!("{field}.radius"), self.radius)?;
+        let inside = workspace.inflate(-self.radius);
+        if inside.width() < 0.0 || inside.height() < 0.0 {
+            return Err(ScenarioError::new(
+                format!("{field}.radius"),
+                "is larger than half the workspace",
+            ));
+        }
+        let check_inside = |name: String, p: Point| -> Result<(), ScenarioError> {
+            finite_point(&name, p)?;
+            if inside.contains(p) {
+                Ok(())
+            } else {
+                Err(ScenarioError::new(
+                    name,
+                    format!(
+                        "({}, {}) puts the disk of radius {} outside the bounds (it must lie in the bounds shrunk by the radius)",
+                        p.x, p.y, self.radius
+                    ),
+                ))
+            }
+        };
+        match (self.center, self.velocity, &self.waypoints, self.speed) {
+            (Some(c), Some(v), None, None) => {
+                check_inside(format!("{field}.center"), c)?;
+                finite_point(&format!("{field}.velocity"), v)
+            }
+            (None, None, Some(w), Some(s)) => {
+                positive(&format!("{field}.speed"), s)?;
+                if w.len() < 2 {
+                    return Err(ScenarioError::new(
+                        format!("{field}.waypoints"),
+                        format!("needs at least 2 points, got {}", w.len()),
+                    ));
+                }
+                for (k, p) in w.iter().enumerate() {
+                    check_inside(format!("{field}.waypoints[{k}]"), *p)?;
+                }
+                if w.iter().all(|p| *p == w[0]) {
+                    return Err(ScenarioError::new(
+                        format!("{field}.waypoints"),
+                        "are all the same point: the loop has no length",
+                    ));
+                }
+                Ok(())
+            }
+            _ => Err(ScenarioError::new(
+                field,
+                "give either center and velocity (constant velocity) or waypoints and speed (a loop), with radius",
+            )),
+        }
+    }
+
+    /// The largest speed the obstacle ever moves at, m/s.
+    pub fn max_speed(&self) -> Real {
+        match (self.velocity, self.speed) {
+            (Some(v), _) => v.norm(),
+            (None, Some(s)) => s,
+            (None, None) => 0.0,
+        }
     }
 }
 

@@ -1,0 +1,43 @@
+//! The simulation's parameters, declared once (CLI `--set`, Python kwargs and docs read this).
+
+use crate::params::{check_range, declare_config, finite_or_none};
+
+declare_config! {
+    /// The closed-loop simulation: control, prediction, replanning and stopping.
+    pub struct SimConfig {
+        /// Control rate: the tracker, the prediction and the replanning decision run once per period.
+        control_hz: crate::geometry::Real = 10.0, unit "Hz", range [1.0, 1000.0];
+        /// Prediction horizon: the rest of the plan is checked against the moving obstacles this far ahead (obstacles that do not move are checked along the whole rest of the plan).
+        horizon_s: crate::geometry::Real = 3.0, unit "s", range [0.1, 120.0];
+        /// Margin kept around a moving obstacle at prediction time 0 (covers the tracking error and the motion between control steps).
+        margin0: crate::geometry::Real = 0.3, unit "m", range [0.0, 10.0];
+        /// Growth of the margin with prediction time: margin0 + margin_growth * (t - now).
+        margin_growth: crate::geometry::Real = 0.1, unit "m/s", range [0.0, 10.0];
+        /// Forward speed v; 0 takes the scenario's robot.speed (1 m/s when it gives none).
+        speed: crate::geometry::Real = 0.0, unit "m/s", range [0.0, 100.0];
+        /// Simulated time after which the run ends as timeout.
+        t_max: crate::geometry::Real = 600.0, unit "s", range [0.1, 1e6];
+        /// The goal counts as reached within this distance.
+        goal_tolerance: crate::geometry::Real = 0.3, unit "m", range [0.001, 100.0];
+        /// While stopped (no safe plan), try to replan again every retry_s.
+        retry_s: crate::geometry::Real = 0.5, unit "s", range [0.0, 60.0];
+        /// Stopped this long in a row without a safe plan ends the run as stuck.
+        stuck_s: crate::geometry::Real = 60.0, unit "s", range [0.0, 1e6];
+        /// Natural frequency of the tracker's error dynamics (heading gain 2w, cross-track gain w^2/v).
+        track_gain: crate::geometry::Real = 1.5, unit "rad/s", range [0.01, 100.0];
+        /// Extra clearance from static obstacles and walls when planning, beyond the robot radius, so that the tracking error cannot touch them (reduced near a start or goal that has less).
+        track_margin: crate::geometry::Real = 0.2, unit "m", range [0.0, 10.0];
+        /// Plans are smoothed with turning radius R_min * turn_headroom, leaving U_max (1 - 1/turn_headroom) for feedback.
+        turn_headroom: crate::geometry::Real = 1.25, unit "", range [1.0, 10.0];
+        /// Plan, check in time, add the conflicting obstacle's predicted disks: at most this many rounds per replan.
+        conflict_rounds: u64 = 5, unit "", range [1, 50];
+        /// Predicted positions of a conflicting obstacle are added from t_c - predict_window_s to t_c + predict_window_s ...
+        predict_window_s: crate::geometry::Real = 1.5, unit "s", range [0.0, 60.0];
+        /// ... every predict_step_s (each disk grown by speed * predict_step_s / 2 to cover the motion between them).
+        predict_step_s: crate::geometry::Real = 0.25, unit "s", range [0.01, 10.0];
+        /// Before a full replan, try a local detour: replan only to a vertex of the current plan past the conflict and keep the rest.
+        detour: bool = true, unit "", range [0, 1];
+        /// Sampling of the plan for tracking and timing: at most this far apart along curves.
+        table_spacing: crate::geometry::Real = 0.05, unit "m", range [0.001, 10.0];
+    }
+}

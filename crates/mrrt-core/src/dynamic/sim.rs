@@ -1,0 +1,542 @@
+//! The closed loop: track the plan, predict, check in time, replan or stop; the log.
+
+use super::config::SimConfig;
+use super::motion::MovingObstacle;
+use super::replan::{Plan, Replanner};
+use super::timed::{clearance, Margin};
+use super::tracker::{Pose, Sample, Tracker};
+use crate::api::{self, PlanResult};
+use crate::geometry::{Point, Real};
+use crate::params::ParameterError;
+use crate::path::Piece;
+use crate::world::{CollisionChecker, Scenario, ScenarioError, World};
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::time::Instant;
+
+/// The `format` string of a simulation log.
+pub const SIM_FORMAT: &str = "mrrt-sim/1";
+
+/// A simulation that could not start: a bad scenario or a bad parameter.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A planner or simulation parameter is invalid.
+    #[error(transparent)]
+    Parameter(#[from] ParameterError),
+}
+
+/// One replan: when, how long it took (wall clock), why, and what came of it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ReplanRecord {
+    /// Simulated time, seconds.
+    pub t: Real,
+    /// Wall-clock time the replan took, seconds.
+    pub latency_s: Real,
+    /// Why it was needed.
+    pub reason: String,
+    /// `detour` (a local detour rejoining the plan), `full` (to the goal) or `none` (no safe
+    /// plan: the node stops or stays stopped).
+    pub result: &'static str,
+    /// Planner calls made.
+    pub planner_calls: u32,
+    /// Rounds of conflict-driven predicted disks.
+    pub rounds: u32,
+}
+
+/// A plan in force from `t`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlanRecord {
+    /// From when, seconds.
+    pub t: Real,
+    /// Its pieces (the `mrrt-result/1` piece format).
+    pub pieces: Vec<Piece>,
+}
+
+/// The node's disk touched an obstacle.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Contact {
+    /// When (first sample of the contact), seconds.
+    pub t: Real,
+    /// `moving` (then `obstacle` indexes `moving_obstacles`) or `static` (any static obstacle,
+    /// node or wall; `obstacle` is null).
+    pub kind: &'static str,
+    /// Index in `moving_obstacles`.
+    pub obstacle: Option<usize>,
+    /// The node was stopped: the obstacle rammed it (not counted as a collision).
+    pub unavoidable: bool,
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SimOutcome {
+    /// Within `goal_tolerance` of the goal.
+    Reached,
+    /// The moving node touched an obstacle.
+    Collision,
+    /// `t_max` passed.
+    Timeout,
+    /// No safe plan for `stuck_s` in a row (or none at all at the start).
+    Stuck,
+}
+
+/// The `mrrt-sim/1` log.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimLog {
+    /// Always `"mrrt-sim/1"`.
+    pub format: &'static str,
+    /// One per control step: the state at `t` and the angular speed applied from `t`.
+    pub samples: Vec<Sample>,
+    /// Per sample, the centre of each moving obstacle (scenario order).
+    pub obstacle_positions: Vec<Vec<Point>>,
+    /// Every replan.
+    pub replans: Vec<ReplanRecord>,
+    /// How it ended.
+    pub outcome: SimOutcome,
+    /// Smallest clearance at any sample between the node's disk and any obstacle (static or
+    /// moving) or wall, metres (negative: overlap).
+    pub min_clearance: Real,
+    /// The plans in force, the first from t = 0.
+    pub plans: Vec<PlanRecord>,
+    /// Contacts.
+    pub contacts: Vec<Contact>,
+    /// Intervals `[t0, t1]` during which the node stood still.
+    pub stops: Vec<[Real; 2]>,
+    /// The simulation parameters in force.
+    pub config: Value,
+    /// The planner's resolved parameters.
+    pub planner_params: Value,
+    /// Planner name.
+    pub planner: String,
+    /// Seed.
+    pub seed: u64,
+    /// Length driven, metres.
+    pub driven_length: Real,
+    /// Time of arrival, seconds (null unless reached).
+    pub time_to_goal: Option<Real>,
+    /// Forward speed v, m/s.
+    pub speed: Real,
+    /// U_max, rad/s.
+    pub max_angular_speed: Real,
+    /// R_min = v / U_max, metres.
+    pub min_turn_radius: Real,
+    /// Turning radius the plans were smoothed with, metres.
+    pub plan_turn_radius: Real,
+    /// Node radius, metres.
+    pub robot_radius: Real,
+    /// Control period, seconds.
+    pub dt: Real,
+    /// Wall-clock seconds of the first plan.
+    pub initial_plan_latency_s: Real,
+    /// Largest |cross-track error| at a control step while driving, metres.
+    pub max_cross_track: Real,
+}
+
+impl SimLog {
+    /// The log as JSON text.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a log always serialises")
+    }
+}
+
+/// The declared simulation parameters.
+pub fn sim_param_specs() -> Vec<crate::params::ParamSpec> {
+    SimConfig::specs()
+}
+
+/// Split `params` into the simulation's and the planner's, and resolve both. The planner's
+/// post-processing for the simulation: smoothing on (optimal, with pruning and repair, unless
+/// given) and `min_turn_radius` R_min · turn_headroom unless given.
+fn resolve(
+    planner: &str,
+    params: &Map<String, Value>,
+    r_min: Real,
+) -> Result<
+    (
+        SimConfig,
+        api::PlannerConfig,
+        crate::postprocess::PostConfig,
+        Real,
+    ),
+    ParameterError,
+> {
+    let mut sim = SimConfig::default();
+    let names: Vec<&str> = SimConfig::specs().iter().map(|s| s.name).collect();
+    let mut rest = Map::new();
+    for (k, v) in params {
+        if names.contains(&k.as_str()) {
+            sim.set(k, v)?;
+        } else {
+            rest.insert(k.clone(), v.clone());
+        }
+    }
+    if planner == "rrt" {
+        for (k, v) in [
+            ("prune", Value::Bool(true)),
+            ("smoothing", Value::String("optimal".into())),
+            ("repair", Value::Bool(true)),
+        ] {
+            rest.entry(k).or_insert(v);
+        }
+    }
+    let r_plan = r_min * sim.turn_headroom;
+    rest.entry("min_turn_radius")
+        .or_insert(serde_json::json!(r_plan));
+    let (cfg, post) = api::resolve(planner, &rest)?;
+    if matches!(cfg, api::PlannerConfig::Visibility(_)) {
+        return Err(ParameterError::new(
+            "planner",
+            "simulate replans with a sampling planner: mrrt or rrt (or rrt_connect, rrt_star)",
+        ));
+    }
+    let r_plan = post.min_turn_radius.max(r_min);
+    Ok((sim, cfg, post, r_plan))
+}
+
+struct Run<'a> {
+    log: SimLog,
+    rp: Replanner<'a>,
+    plan: Option<Plan>,
+    s: Real,
+    stopped_since: Option<Real>,
+    next_retry: Real,
+}
+
+/// Simulate the node driving from the scenario's start to its goal among its moving
+/// obstacles. `params` holds simulation parameters ([`SimConfig`]) and planner parameters
+/// (passed to the planner). Deterministic for a seed, wall-clock latencies aside.
+pub fn simulate(
+    scenario: &Scenario,
+    planner: &str,
+    seed: u64,
+    params: &Map<String, Value>,
+) -> Result<SimLog, SimError> {
+    let world = World::new(scenario.clone())?;
+    let obstacles = MovingObstacle::all(scenario);
+    let rr = scenario.robot_radius();
+    for (j, o) in obstacles.iter().enumerate() {
+        if clearance(scenario.start, rr, o, 0.0) < 0.0 {
+            return Err(ScenarioError::new(
+                format!("moving_obstacles[{j}]"),
+                "overlaps the robot at the start at t = 0",
+            )
+            .into());
+        }
+    }
+    // Speed, U_max and R_min (Eq. 10).
+    let robot = scenario.robot.clone().unwrap_or(crate::world::RobotSpec {
+        radius: rr,
+        speed: None,
+        max_angular_speed: None,
+        min_turn_radius: None,
+    });
+    let probe = SimConfig::default();
+    let mut speed_param = probe.speed;
+    if let Some(v) = params.get("speed") {
+        let mut c = SimConfig::default();
+        c.set("speed", v)?;
+        speed_param = c.speed;
+    }
+    let speed = if speed_param > 0.0 {
+        speed_param
+    } else {
+        robot.speed.unwrap_or(1.0)
+    };
+    let u_max = robot
+        .max_angular_speed
+        .unwrap_or(speed / scenario.min_turn_radius());
+    let r_min = speed / u_max;
+    let (cfg, pcfg, post, r_plan) = resolve(planner, params, r_min)?;
+    // The planning scenario: static obstacles only, the robot grown by the tracking margin
+    // (no more than the start and the goal allow).
+    let checker = world.checker();
+    let tm = cfg
+        .track_margin
+        .min(0.9 * checker.clearance(scenario.start))
+        .min(0.9 * checker.clearance(scenario.goal))
+        .max(0.0);
+    let mut base = scenario.clone();
+    base.moving_obstacles.clear();
+    base.robot = Some(crate::world::RobotSpec {
+        radius: rr + tm,
+        ..robot
+    });
+    let dt = 1.0 / cfg.control_hz;
+    let rp = Replanner {
+        base,
+        obstacles: &obstacles,
+        planner: planner.to_string(),
+        cfg: pcfg,
+        post: post.clone(),
+        r_plan,
+        r_min,
+        robot_radius: rr,
+        speed,
+        horizon: cfg.horizon_s,
+        margin: Margin {
+            base: cfg.margin0,
+            growth: cfg.margin_growth,
+        },
+        rounds: cfg.conflict_rounds as usize,
+        window: cfg.predict_window_s,
+        step: cfg.predict_step_s,
+        spacing: cfg.table_spacing,
+        detour: cfg.detour,
+    };
+    let mut run = Run {
+        log: SimLog {
+            format: SIM_FORMAT,
+            samples: Vec::new(),
+            obstacle_positions: Vec::new(),
+            replans: Vec::new(),
+            outcome: SimOutcome::Stuck,
+            min_clearance: Real::INFINITY,
+            plans: Vec::new(),
+            contacts: Vec::new(),
+            stops: Vec::new(),
+            config: cfg.to_json(),
+            planner_params: Value::Null,
+            planner: planner.to_string(),
+            seed,
+            driven_length: 0.0,
+            time_to_goal: None,
+            speed,
+            max_angular_speed: u_max,
+            min_turn_radius: r_min,
+            plan_turn_radius: r_plan,
+            robot_radius: rr,
+            dt,
+            initial_plan_latency_s: 0.0,
+            max_cross_track: 0.0,
+        },
+        rp,
+        plan: None,
+        s: 0.0,
+        stopped_since: None,
+        next_retry: 0.0,
+    };
+    // The first plan: static, its heading the node's initial heading, then checked in time
+    // like any other (conflict-driven rounds from the start pose).
+    let t0 = Instant::now();
+    let first: PlanResult = api::run(
+        &world_for(&run.rp),
+        scenario.start,
+        scenario.goal,
+        planner,
+        seed,
+        &run.rp.cfg,
+        &run.rp.post,
+    );
+    run.log.planner_params = first.params.clone();
+    let mut pose = Pose {
+        p: scenario.start,
+        theta: first
+            .pieces
+            .first()
+            .and_then(|p| p.start_tangent())
+            .map_or(0.0, |t| t.y.atan2(t.x)),
+    };
+    if first.ok() {
+        let out = run.rp.replan(&pose, 0.0, None, None, seed);
+        run.log.initial_plan_latency_s = t0.elapsed().as_secs_f64();
+        if let Some(p) = out.plan {
+            run.adopt(p, 0.0);
+        }
+    }
+    if run.plan.is_none() {
+        run.log.initial_plan_latency_s = t0.elapsed().as_secs_f64();
+        if !first.ok() {
+            run.log.outcome = SimOutcome::Stuck;
+            run.record(&pose, 0.0, 0.0);
+            return Ok(run.log);
+        }
+        run.stopped_since = Some(0.0);
+        run.next_retry = cfg.retry_s;
+    }
+    let tracker = Tracker {
+        speed,
+        max_angular_speed: u_max,
+        dt,
+        gain: cfg.track_gain,
+    };
+    let mut in_contact = vec![false; obstacles.len()];
+    let mut in_static_contact = false;
+    let mut k: u64 = 0;
+    loop {
+        let t = k as Real * dt;
+        let stopped = run.stopped_since.is_some();
+        // Contacts at this sample.
+        let static_clear = checker.clearance(pose.p);
+        let mut clear = static_clear;
+        let mut hit = false;
+        for (j, o) in obstacles.iter().enumerate() {
+            let c = clearance(pose.p, rr, o, t);
+            clear = clear.min(c);
+            let touching = c < 0.0;
+            if touching && !in_contact[j] {
+                run.log.contacts.push(Contact {
+                    t,
+                    kind: "moving",
+                    obstacle: Some(j),
+                    unavoidable: stopped,
+                });
+                hit |= !stopped;
+            }
+            in_contact[j] = touching;
+        }
+        if static_clear < 0.0 && !in_static_contact {
+            run.log.contacts.push(Contact {
+                t,
+                kind: "static",
+                obstacle: None,
+                unavoidable: false,
+            });
+            hit = true;
+        }
+        in_static_contact = static_clear < 0.0;
+        run.log.min_clearance = run.log.min_clearance.min(clear);
+        let end = if hit {
+            Some(SimOutcome::Collision)
+        } else if pose.p.dist(scenario.goal) <= cfg.goal_tolerance {
+            run.log.time_to_goal = Some(t);
+            Some(SimOutcome::Reached)
+        } else if t >= cfg.t_max {
+            Some(SimOutcome::Timeout)
+        } else if stopped && t - run.stopped_since.unwrap_or(t) >= cfg.stuck_s {
+            Some(SimOutcome::Stuck)
+        } else {
+            None
+        };
+        if let Some(o) = end {
+            run.log.outcome = o;
+            run.record(&pose, t, 0.0);
+            break;
+        }
+        // Decide: keep the plan while its rest is conflict-free; else replan; else stop.
+        match &run.plan {
+            Some(plan) if run.stopped_since.is_none() => {
+                if let Some(c) = run.rp.check(&plan.table, run.s, t) {
+                    let reason = format!(
+                        "conflict with moving_obstacles[{}] predicted at t = {:.2} s",
+                        c.obstacle, c.t
+                    );
+                    run.replan(&pose, t, Some(c), reason, seed, k, cfg.retry_s);
+                }
+            }
+            _ => {
+                if t + 1e-9 >= run.next_retry {
+                    run.replan(
+                        &pose,
+                        t,
+                        None,
+                        "retry after stopping".into(),
+                        seed,
+                        k,
+                        cfg.retry_s,
+                    );
+                }
+            }
+        }
+        // Act.
+        let u = match (&run.plan, run.stopped_since) {
+            (Some(plan), None) => {
+                let (u, pr) = tracker.control(&plan.table, &pose, run.s);
+                run.s = pr.s;
+                run.log.max_cross_track = run.log.max_cross_track.max(pr.cross_track.abs());
+                u
+            }
+            _ => 0.0,
+        };
+        run.record(&pose, t, u);
+        if run.stopped_since.is_none() {
+            pose = pose.step(speed, u, dt);
+            run.log.driven_length += speed * dt;
+        }
+        k += 1;
+    }
+    if let Some(t0) = run.stopped_since {
+        let t1 = run.log.samples.last().map_or(t0, |s| s.t);
+        run.log.stops.push([t0, t1]);
+    }
+    Ok(run.log)
+}
+
+fn world_for(rp: &Replanner<'_>) -> World {
+    World::build(rp.base.clone()).expect("the base scenario is valid")
+}
+
+impl Run<'_> {
+    fn record(&mut self, pose: &Pose, t: Real, u: Real) {
+        self.log.samples.push(Sample {
+            t,
+            x: pose.p.x,
+            y: pose.p.y,
+            theta: pose.theta,
+            u,
+        });
+        self.log
+            .obstacle_positions
+            .push(self.rp.obstacles.iter().map(|o| o.position(t)).collect());
+    }
+
+    fn adopt(&mut self, plan: Plan, t: Real) {
+        self.log.plans.push(PlanRecord {
+            t,
+            pieces: plan.pieces().to_vec(),
+        });
+        self.plan = Some(plan);
+        self.s = 0.0;
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn replan(
+        &mut self,
+        pose: &Pose,
+        t: Real,
+        conflict: Option<super::timed::Conflict>,
+        reason: String,
+        seed: u64,
+        k: u64,
+        retry: Real,
+    ) {
+        let t0 = Instant::now();
+        let old = self
+            .plan
+            .as_ref()
+            .filter(|_| self.stopped_since.is_none())
+            .map(|p| (p, self.s));
+        let out = self.rp.replan(
+            pose,
+            t,
+            old,
+            conflict,
+            seed.wrapping_add(k.wrapping_mul(0x9e37_79b9)),
+        );
+        let latency = t0.elapsed().as_secs_f64();
+        self.log.replans.push(ReplanRecord {
+            t,
+            latency_s: latency,
+            reason,
+            result: out.kind,
+            planner_calls: out.planner_calls,
+            rounds: out.rounds,
+        });
+        match out.plan {
+            Some(p) => {
+                self.adopt(p, t);
+                if let Some(t0) = self.stopped_since.take() {
+                    self.log.stops.push([t0, t]);
+                }
+            }
+            None => {
+                if self.stopped_since.is_none() {
+                    self.stopped_since = Some(t);
+                }
+                self.next_retry = t + retry;
+            }
+        }
+    }
+}
