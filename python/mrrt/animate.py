@@ -7,24 +7,26 @@ current velocity (what the node predicts), the node as a disk with a heading arr
 it drove, the plan in force, a cross where each replan happened (with a caption, reason and
 latency, for a second after it), the time in the corner and the outcome at the end.
 
-GIFs are written with Pillow (always there, matplotlib needs it); MP4 needs ffmpeg on PATH.
+Frames are rendered by blitting (the static map drawn once); GIFs are written with Pillow
+(always there, matplotlib needs it), MP4s by piping the frames to ffmpeg (needs it on PATH).
 """
 
 from __future__ import annotations
 
 import math
 import shutil
-from collections.abc import Mapping, Sequence
+import subprocess
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.animation import FFMpegWriter, PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch
+from PIL import Image
 
 from . import io as _io
 from . import plot
@@ -37,6 +39,7 @@ _TRAIL = "#5d4037"
 _PLAN = "#c62828"
 _REPLAN = "#ff6f00"
 _OUTCOME_COLOR = {"reached": "#2e7d32", "collision": "#b71c1c", "timeout": "#e65100"}
+_CAPTION = "#ffe0b2"
 _FLASH_S = 1.0  # seconds a replan caption stays up
 
 
@@ -111,7 +114,7 @@ class _Scene:
         )  # fmt: skip
         self.caption = ax.text(
             0.5, 0.02, "", transform=ax.transAxes, va="bottom", ha="center", fontsize=9,
-            zorder=12, bbox={"facecolor": "#ffe0b2", "edgecolor": _REPLAN, "alpha": 0.95},
+            zorder=12, bbox={"facecolor": _CAPTION, "edgecolor": _REPLAN, "alpha": 0.95},
         )  # fmt: skip
         self.banner = ax.text(
             0.5, 0.5, "", transform=ax.transAxes, va="center", ha="center", fontsize=18,
@@ -132,6 +135,10 @@ class _Scene:
             loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5, frameon=False,
         )  # fmt: skip
         ax.set_title(_title(log), fontsize=10)
+        self.moving = [
+            self.ahead, self.disc_coll, self.trail, self.plan, self.marks, self.node,
+            self.arrow, self.clock, self.caption, self.banner,
+        ]  # fmt: skip
 
     def update(self, t: float, final: bool) -> None:
         log = self.log
@@ -167,8 +174,9 @@ class _Scene:
         recent = np.flatnonzero(done & (self.replan_t > log.t[i] - _FLASH_S))
         if recent.size:
             r = log.replans[int(recent[-1])]
+            result = f", {r['result']}" if r.get("result") else ""
             self.caption.set_text(
-                f"replan at {r['t']:.1f} s: {r['reason']} ({r['latency_s'] * 1e3:.2f} ms)"
+                f"replan at {r['t']:.1f} s: {r['reason']}\n({r['latency_s'] * 1e3:.2f} ms{result})"
             )
             self.caption.set_visible(True)
         else:
@@ -232,16 +240,81 @@ def animate(
     except _io.DocumentError as e:
         raise ScenarioError(str(e)) from None
     fig, scene = _figure(log, _scenario_of(log, scenario), size)
-    writer = PillowWriter(fps=fps) if suffix == ".gif" else FFMpegWriter(fps=fps)
     times = frame_times(log, max_frames)
-    with writer.saving(fig, str(target), dpi):
-        for t in times:
-            scene.update(float(t), final=False)
-            writer.grab_frame()
-        scene.update(float(times[-1]), final=True)
-        for _ in range(max(hold, 1)):
-            writer.grab_frame()
+    frames = _frames(fig, scene, times, max(hold, 1), dpi)
+    if suffix == ".gif":
+        first = next(frames)
+        palette = _palette(first)
+        # One palette for every frame: mapping to it is fast, an adaptive one per frame is not.
+        images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in (first, *frames)]
+        images[0].save(
+            target,
+            save_all=True,
+            append_images=images[1:],
+            duration=round(1000.0 / fps),
+            loop=0,
+            optimize=False,
+        )
+    else:
+        _ffmpeg(target, frames, fps)
     return target
+
+
+def _frames(
+    fig: Figure, scene: _Scene, times: np.ndarray, hold: int, dpi: float
+) -> Iterator[Image.Image]:
+    """The frames as RGB images: the static map is drawn once (layout included), each frame
+    restores it and draws only the artists that move (blitting)."""
+    fig.set_dpi(dpi)
+    for a in scene.moving:
+        a.set_animated(True)
+    canvas = fig.canvas
+    canvas.draw()
+    fig.set_layout_engine("none")
+    background = canvas.copy_from_bbox(fig.bbox)
+    size = canvas.get_width_height()
+    last = len(times) - 1
+    for k in range(len(times) + hold):
+        if k <= last:
+            scene.update(float(times[k]), final=False)
+        elif k == last + 1:
+            scene.update(float(times[last]), final=True)
+        canvas.restore_region(background)
+        for a in scene.moving:
+            fig.draw_artist(a)
+        yield Image.frombuffer("RGBA", size, bytes(canvas.buffer_rgba())).convert("RGB")
+
+
+def _palette(first: Image.Image) -> Image.Image:
+    """A 255-colour palette from the first frame and swatches of every colour that may appear
+    only later (captions, banners)."""
+    colors = [_MOVING, _NODE, _TRAIL, _PLAN, _REPLAN, _CAPTION, *_OUTCOME_COLOR.values()]
+    swatch = Image.new("RGB", (first.width, first.height + 12), "white")
+    swatch.paste(first, (0, 0))
+    for k, c in enumerate(colors):
+        swatch.paste(c, (12 * k, first.height, 12 * k + 12, first.height + 12))
+    return swatch.quantize(colors=255, method=Image.Quantize.MEDIANCUT)
+
+
+def _ffmpeg(target: Path, frames: Iterator[Image.Image], fps: float) -> None:
+    first = next(frames)
+    w, h = first.size
+    cmd = [
+        "ffmpeg", "-v", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
+        "-r", f"{fps:g}", "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+        "-pix_fmt", "yuv420p", str(target),
+    ]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdin is not None
+    try:
+        for im in (first, *frames):
+            proc.stdin.write(im.tobytes())
+        proc.stdin.close()
+    except BrokenPipeError:
+        pass
+    err = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
+    if proc.wait() != 0:
+        raise ScenarioError(f"{target}: ffmpeg failed: {err.strip().splitlines()[-1:]}")
 
 
 def snapshot(

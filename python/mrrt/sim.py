@@ -7,9 +7,9 @@ of numpy arrays, and :meth:`SimLog.check` re-checks the driven trajectory with t
 independent :mod:`mrrt.timecheck`.
 
 >>> import mrrt
->>> scenario = mrrt.dynamic_scenario(n_moving=5, seed=1)      # doctest: +SKIP
->>> log = mrrt.simulate(scenario, planner="mrrt", seed=0)      # doctest: +SKIP
->>> log.outcome, log.check(scenario).ok                        # doctest: +SKIP
+>>> scenario = mrrt.dynamic_scenario("series1", n_moving=5, max_speed=1.0, seed=1)
+>>> log = mrrt.simulate(scenario, planner="mrrt", seed=0)
+>>> log.outcome, log.check(scenario).ok
 ('reached', True)
 """
 

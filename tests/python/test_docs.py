@@ -11,11 +11,15 @@ import pytest
 
 import mrrt
 import mrrt.api
+import mrrt.sim
+import mrrt.timecheck
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.py"))
 
 
-@pytest.mark.parametrize("module", [mrrt, mrrt.api], ids=lambda m: m.__name__)
+@pytest.mark.parametrize(
+    "module", [mrrt, mrrt.api, mrrt.sim, mrrt.timecheck], ids=lambda m: m.__name__
+)
 def test_docstring_examples(module):
     failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert tried > 0 and failures == 0

@@ -44,11 +44,19 @@ STILL = [
 # straight at 1 m/s from x = 2 would be there too.
 CROSSER = {"center": [15.0, 1.45], "radius": 1.0, "velocity": [0.0, 0.35]}
 STATIC = [{"type": "circle", "center": [8.0, 4.0], "radius": 1.0}]
+# Three big disks across the room: the way round them turns at about the plan's radius.
+SLALOM = [
+    {"type": "circle", "center": [8.0, 4.5], "radius": 2.5},
+    {"type": "circle", "center": [14.0, 7.5], "radius": 2.5},
+    {"type": "circle", "center": [20.0, 4.5], "radius": 2.5},
+]
 
 
 def distance_to_polyline(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     a, b = poly[:-1], poly[1:]
     ab = b - a
+    keep = np.sum(ab * ab, axis=1) > 0  # pieces share their ends: drop zero-length segments
+    a, ab = a[keep], ab[keep]
     t = np.clip(
         np.einsum("pkd,kd->pk", points[:, None, :] - a[None], ab) / np.sum(ab * ab, axis=1),
         0.0,
@@ -76,11 +84,13 @@ def test_obstacles_that_stand_still_give_one_plan_and_no_replan():
 
 
 def test_the_tracker_respects_u_max_and_stays_on_the_plan():
-    scenario = corridor(moving=[CROSSER], obstacles=STATIC)
-    log = mrrt.simulate(scenario, planner="mrrt", seed=1)
+    scenario = corridor(moving=[CROSSER], obstacles=SLALOM)
+    log = mrrt.simulate(scenario, planner="mrrt", seed=0)
+    assert log.outcome == "reached"
     u_max = ROBOT["max_angular_speed"]
     assert log.max_angular_speed == pytest.approx(u_max)
     assert np.max(np.abs(log.u)) <= u_max + 1e-9
+    assert np.max(np.abs(log.u)) > 0.5 * u_max  # it did turn hard: the bound was tested
     # Heading changes between samples agree with the logged u (theta' = u, Eq. 9).
     dtheta = np.angle(np.exp(1j * np.diff(log.theta)))
     assert np.all(np.abs(dtheta) <= u_max * np.diff(log.t) + 1e-9)
@@ -89,7 +99,7 @@ def test_the_tracker_respects_u_max_and_stays_on_the_plan():
     for (t0, pieces), t1 in zip(log.plans, [p[0] for p in log.plans[1:]] + [np.inf]):
         if not pieces:
             continue
-        mine = (log.t >= t0 + 1.0) & (log.t < t1)  # a second to settle onto a new plan
+        mine = (log.t >= t0) & (log.t < t1)
         if mine.any():
             off = distance_to_polyline(log.xy[mine], plan_polyline(pieces))
             assert off.max() <= tol, (t0, off.max(), tol)
