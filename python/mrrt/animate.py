@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import shutil
 import subprocess
+import textwrap
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -94,8 +95,9 @@ class _Scene:
         self.ahead = LineCollection([], colors=_MOVING, linewidths=1.0, alpha=0.35, zorder=5)
         ax.add_collection(self.ahead)
         robot = scenario.get("robot") or {}
-        self.node = Circle((0, 0), max(float(robot.get("radius", 0.2)), 0.006 * self.size))
-        self.node.set(facecolor=_NODE, edgecolor="black", linewidth=0.6, zorder=9)
+        # To scale, but never smaller than a readable dot.
+        self.node = Circle((0, 0), max(float(robot.get("radius", 0.2)), 0.008 * self.size))
+        self.node.set(facecolor=_NODE, edgecolor="black", linewidth=0.6, zorder=10)
         ax.add_patch(self.node)
         self.arrow = FancyArrowPatch(
             (0, 0), (1, 1), arrowstyle="-|>", mutation_scale=9, color=_NODE, zorder=9
@@ -104,7 +106,7 @@ class _Scene:
         (self.trail,) = ax.plot([], [], color=_TRAIL, linewidth=1.2, zorder=7)
         (self.plan,) = ax.plot([], [], color=_PLAN, linewidth=1.4, linestyle="--", zorder=7)
         (self.marks,) = ax.plot(
-            [], [], linestyle="none", marker="X", markersize=7, color=_REPLAN, zorder=8,
+            [], [], linestyle="none", marker="X", markersize=6, color=_REPLAN, zorder=8,
             markeredgecolor="black", markeredgewidth=0.5,
         )  # fmt: skip
         self.clock = ax.text(
@@ -112,8 +114,9 @@ class _Scene:
             family="monospace", bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none"},
             zorder=12,
         )  # fmt: skip
+        # Beside the map, under the legend, so that it hides nothing.
         self.caption = ax.text(
-            0.5, 0.02, "", transform=ax.transAxes, va="bottom", ha="center", fontsize=9,
+            1.03, 0.05, "", transform=ax.transAxes, va="bottom", ha="left", fontsize=8,
             zorder=12, bbox={"facecolor": _CAPTION, "edgecolor": _REPLAN, "alpha": 0.95},
         )  # fmt: skip
         self.banner = ax.text(
@@ -127,7 +130,7 @@ class _Scene:
             handles=[
                 Line2D([], [], marker="o", ls="none", color=_MOVING, label="moving obstacle"),
                 Line2D([], [], color=_MOVING, alpha=0.35, label=f"its next {self.horizon:g} s"),
-                Line2D([], [], marker="o", linestyle="none", color=_NODE, label="mobile node"),
+                Line2D([], [], marker="o", linestyle="none", color=_NODE, label="robot"),
                 Line2D([], [], color=_TRAIL, label="driven"),
                 Line2D([], [], color=_PLAN, linestyle="--", label="current plan"),
                 Line2D([], [], marker="X", linestyle="none", color=_REPLAN, label="replan"),
@@ -174,9 +177,10 @@ class _Scene:
         recent = np.flatnonzero(done & (self.replan_t > log.t[i] - _FLASH_S))
         if recent.size:
             r = log.replans[int(recent[-1])]
-            result = f", {r['result']}" if r.get("result") else ""
+            result = f"\nresult: {r['result']}" if r.get("result") else ""
             self.caption.set_text(
-                f"replan at {r['t']:.1f} s: {r['reason']}\n({r['latency_s'] * 1e3:.2f} ms{result})"
+                f"replan at {r['t']:.1f} s\n{textwrap.fill(r['reason'], 30)}\n"
+                f"latency {r['latency_s'] * 1e3:.2f} ms{result}"
             )
             self.caption.set_visible(True)
         else:
