@@ -167,7 +167,7 @@ def summary(scenario: Scenario, log: SimLog, report: SimCheck) -> str:
         ("driven length", f"{st['driven_length']:.2f} m over {log.t[-1]:.1f} s"),
         ("replans", f"{int(st['replans'])}" + _latency(st)),
         ("min clearance", _metres(st["min_clearance"])),
-        ("max |u|", f"{st['max_abs_u']:.3f} rad/s"),
+        ("max |u|", f"{st['max_abs_u']:.3f} rad/s (U_max {log.max_angular_speed:.3f})"),
         ("stops", f"{len(log.stops)}"),
         ("contacts", f"{len(log.contacts)} logged ({unavoidable} unavoidable)"),
         ("check", report.verdict() + " (independent: mrrt.timecheck)"),

@@ -272,6 +272,11 @@ class SimLog:
         return self._real_field("max_angular_speed")
 
     @property
+    def dt(self) -> float:
+        """The control period, seconds (``nan`` if the log does not say)."""
+        return self._real_field("dt")
+
+    @property
     def max_cross_track(self) -> float:
         """The simulator's own largest cross-track error while driving, metres."""
         return self._real_field("max_cross_track")

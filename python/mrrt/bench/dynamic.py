@@ -42,7 +42,7 @@ CSV_COLUMNS = (
     "map", "run", "world_seed", "n_moving", "max_speed", "planner", "seed", "outcome",
     "success", "collisions_avoidable", "collisions_unavoidable", "time_to_goal",
     "driven_length", "sim_time", "replans", "latency_median", "latency_p99", "latency_max",
-    "min_clearance", "max_abs_u", "stops", "check_ok", "check_avoidable", "check_unavoidable",
+    "min_clearance", "max_abs_u", "dt", "stops", "check_ok", "check_avoidable", "check_unavoidable",
     "check_obstacle_deviation", "check_verdict", "wall_time", "error",
 )  # fmt: skip
 
@@ -79,6 +79,7 @@ def one_run(map_name: str, run: int, planner: str, params: Mapping[str, Any]) ->
         latency_p99=st["latency_p99"],
         latency_max=float(log.latencies.max()) if log.latencies.size else math.nan,
         min_clearance=st["min_clearance"],
+        dt=log.dt,
         max_abs_u=st["max_abs_u"],
         stops=len(log.stops),
         check_ok=report.ok,
@@ -162,7 +163,7 @@ def _row(label: str, rs: Sequence[Record]) -> str:
         + (f" ({outcomes['error']} errors)" if outcomes["error"] else ""),
         fmt(_median([r["time_to_goal"] for r in ok]), 4, " s"),
         fmt(_median([r["driven_length"] for r in ok]), 4, " m"),
-        fmt(_median([float(r.get("replans", math.nan)) for r in rs]), 3),
+        fmt(_median([float(r.get("replans", math.nan)) for r in rs]), 3) + f" ({len(lat)})",
         ms(_pct(lat, 50)),
         ms(_pct(lat, 99)),
         f"{len(rs) - failed_checks} / {len(rs)}",
@@ -172,7 +173,7 @@ def _row(label: str, rs: Sequence[Record]) -> str:
 
 _HEAD = (
     "| | runs | reached | collisions (avoidable) | collisions (unavoidable) | timeout / stuck "
-    "| time to goal (median) | driven length (median) | replans (median) "
+    "| time to goal (median) | driven length (median) | replans: median (total) "
     "| replan latency median | replan latency p99 | independent check ok |\n"
     "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
 )
@@ -182,7 +183,15 @@ def summary_markdown(records: Sequence[Record]) -> str:
     """The tables: per planner, then per planner and number of moving obstacles, then per
     planner and map. Latency percentiles pool every replan of the group."""
     planners = list(dict.fromkeys(r["planner"] for r in records))
-    parts = ["### All runs\n", _HEAD]
+    periods = sorted({r["dt"] for r in records if math.isfinite(r.get("dt", math.nan))})
+    period = f"{periods[0] * 1e3:g} ms" if len(periods) == 1 else "see runs.csv"
+    parts = [
+        "Replan latency is wall-clock time on this machine, with the runs sharing its cores "
+        f"(the control period is {period}). Time to goal and driven length: runs that reached "
+        "the goal.\n",
+        "### All runs\n",
+        _HEAD,
+    ]
     parts += [
         _row(plot.planner_label(p), [r for r in records if r["planner"] == p]) for p in planners
     ]
