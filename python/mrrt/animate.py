@@ -126,7 +126,7 @@ class _Scene:
         )  # fmt: skip
         self.replan_t = np.array([r["t"] for r in log.replans], dtype=float)
         self.replan_xy = np.array([log.position_at(t) for t in self.replan_t]).reshape(-1, 2)
-        ax.legend(
+        fig.legend(
             handles=[
                 Line2D([], [], marker="o", ls="none", color=_MOVING, label="moving obstacle"),
                 Line2D([], [], color=_MOVING, alpha=0.35, label=f"its next {self.horizon:g} s"),
@@ -135,7 +135,7 @@ class _Scene:
                 Line2D([], [], color=_PLAN, linestyle="--", label="current plan"),
                 Line2D([], [], marker="X", linestyle="none", color=_REPLAN, label="replan"),
             ],
-            loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5, frameon=False,
+            loc="outside right upper", fontsize=7.5, frameon=False,
         )  # fmt: skip
         ax.set_title(_title(log), fontsize=10)
         self.moving = [
@@ -201,8 +201,11 @@ def _title(log: SimLog) -> str:
 
 
 def _figure(
-    log: SimLog, scenario: Mapping[str, Any], size: Sequence[float]
+    log: SimLog, scenario: Mapping[str, Any], size: Sequence[float] | None
 ) -> tuple[Figure, _Scene]:
+    if size is None:  # 8.4 inches wide (the legend on the right), as tall as the map needs
+        x0, y0, x1, y1 = (float(b) for b in scenario["bounds"])
+        size = (8.4, min(max(5.2 * (y1 - y0) / (x1 - x0) + 1.2, 3.4), 7.5))
     fig = Figure(figsize=tuple(size), layout="constrained")
     FigureCanvasAgg(fig)
     return fig, _Scene(fig, log, scenario)
@@ -225,7 +228,7 @@ def animate(
     max_frames: int = 200,
     fps: float = 10.0,
     dpi: float = 72,
-    size: Sequence[float] = (8.0, 6.0),
+    size: Sequence[float] | None = None,
     hold: int = 10,
 ) -> Path:
     """Write the animation of ``log`` to ``path``: GIF by a ``.gif`` suffix, MP4 by
@@ -328,7 +331,7 @@ def snapshot(
     scenario: Scenario | Mapping[str, Any] | None = None,
     *,
     dpi: float = 72,
-    size: Sequence[float] = (8.0, 6.0),
+    size: Sequence[float] | None = None,
 ) -> Path:
     """One frame of the animation, at time ``t``, as a picture (png, svg, pdf)."""
     fig, scene = _figure(log, _scenario_of(log, scenario), size)
