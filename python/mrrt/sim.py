@@ -20,12 +20,11 @@ import json
 import math
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from . import _core, timecheck
+from . import _core, simcheck
 from . import io as _io
 from .api import (
     ParameterError,
@@ -37,6 +36,8 @@ from .api import (
     _plain,
     _scenario_dict,
 )
+
+SimCheck = simcheck.SimCheck
 
 SIM_FORMAT = "mrrt-sim/1"
 OUTCOMES = ("reached", "collision", "timeout", "stuck")
@@ -81,52 +82,6 @@ def simulate(
     record = json.loads(text) if isinstance(text, str) else dict(text)
     record.setdefault("scenario", copy.deepcopy(data))
     return SimLog(record)
-
-
-# --- The independent check ------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class SimCheck:
-    """What :meth:`SimLog.check` found: every :class:`~mrrt.timecheck.Contact` of the node
-    (track 0) with a moving obstacle (``pair``, ``j`` = 1 + obstacle index), a static disk or
-    the walls, split into ``avoidable`` ones and ``unavoidable`` ones (a moving obstacle
-    reaching the node while it stood still for the whole contact); and
-    ``obstacle_deviation``, the largest distance (m) between the obstacle positions in the log
-    and the ones recomputed here from the scenario's motion spec."""
-
-    avoidable: list[timecheck.Contact] = field(default_factory=list)
-    unavoidable: list[timecheck.Contact] = field(default_factory=list)
-    obstacle_deviation: float = 0.0
-
-    @property
-    def ok(self) -> bool:
-        """No avoidable contact, and the log's obstacles where the scenario puts them."""
-        return not self.avoidable and self.obstacle_deviation <= 1e-6
-
-    def verdict(self) -> str:
-        """One line: ``ok`` or ``FAIL`` and why."""
-        parts = []
-        if self.avoidable:
-            c = self.avoidable[0]
-            parts.append(
-                f"{len(self.avoidable)} avoidable contact(s), first {_what(c)} in "
-                f"[{c.t0:.2f}, {c.t1:.2f}] s (clearance >= {c.lower_bound_clearance:.3f} m)"
-            )
-        if self.obstacle_deviation > 1e-6:
-            parts.append(f"logged obstacles off by up to {self.obstacle_deviation:.3g} m")
-        if parts:
-            return "FAIL: " + "; ".join(parts)
-        extra = f", {len(self.unavoidable)} unavoidable (node stopped)" if self.unavoidable else ""
-        return "ok: no avoidable contact" + extra
-
-
-def _what(c: timecheck.Contact) -> str:
-    if c.kind == "pair":
-        return f"with moving obstacle {c.j - 1}"
-    if c.kind == "static":
-        return f"with static disk {c.j}"
-    return "with the walls"
 
 
 # --- The log --------------------------------------------------------------------------------
@@ -338,57 +293,17 @@ class SimLog:
             "max_abs_u": float(np.max(np.abs(self.u))),
         }
 
-    def check(self, scenario: Scenario | Mapping[str, Any] | None = None) -> SimCheck:
+    def check(self, scenario: Scenario | Mapping[str, Any] | None = None) -> simcheck.SimCheck:
         """Re-check the driven trajectory with :mod:`mrrt.timecheck`, which shares no code
-        with the core: the node (radius and speed of the scenario's robot) against the moving
-        obstacles recomputed from the scenario's motion spec at the log's sample times, the
-        static obstacles and nodes, and the walls; conservative between samples.
-
-        ``scenario`` defaults to the one the log holds."""
+        with the core (:func:`mrrt.simcheck.check_log` says how). ``scenario`` defaults to the
+        one the log holds."""
         if scenario is None:
             if "scenario" not in self._record:
                 raise ParameterError("scenario: this log holds none; pass the scenario")
             data: Mapping[str, Any] = self._record["scenario"]
         else:
             data = _scenario_dict(scenario)
-        robot = data.get("robot") or {}
-        radius = float(robot.get("radius", 0.2))
-        chord = np.linalg.norm(np.diff(self.xy, axis=0), axis=1) / np.diff(self.t)
-        # Any bound the node's speed could have: the scenario's, the log's, what it shows.
-        speeds = [float(robot.get("speed", 1.0)), float(chord.max()) if chord.size else 0.0]
-        speeds += [self.speed] if math.isfinite(self.speed) else []
-        speed = max(speeds)
-        try:
-            moving = timecheck.moving_obstacle_tracks(data, self.t)
-        except ValueError as e:
-            raise ScenarioError(str(e)) from None
-        recomputed = np.stack([m[1] for m in moving], axis=1) if moving else self.obstacles
-        if recomputed.shape != self.obstacles.shape:
-            raise ScenarioError(
-                f"obstacle_positions: the log has {self.obstacles.shape[1]} moving obstacles, "
-                f"the scenario {len(moving)}"
-            )
-        deviation = float(np.max(np.abs(recomputed - self.obstacles), initial=0.0))
-        contacts = timecheck.check_tracks(
-            [(self.t, self.xy, radius, speed), *moving],
-            static_disks=timecheck.static_disks(data),
-            bounds=data["bounds"],
-            pairs="first",
-            static_for=[0],
-            bounds_for=[0],
-        )
-        avoidable, unavoidable = [], []
-        for c in contacts:
-            (unavoidable if c.kind == "pair" and self._still(c.t0, c.t1) else avoidable).append(c)
-        return SimCheck(avoidable, unavoidable, deviation)
-
-    def _still(self, t0: float, t1: float) -> bool:
-        """Whether the node did not move during [t0, t1] (all samples there, and the ones
-        bounding the span, at one place)."""
-        lo = max(int(np.searchsorted(self.t, t0, side="right")) - 1, 0)
-        hi = min(int(np.searchsorted(self.t, t1, side="left")), len(self.t) - 1)
-        span = self.xy[lo : hi + 1]
-        return bool(np.all(np.abs(span - span[0]) <= 1e-9))
+        return simcheck.check_log(self.t, self.xy, self.obstacles, self.speed, data)
 
     # Files.
     def to_dict(self) -> dict[str, Any]:

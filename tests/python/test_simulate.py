@@ -247,3 +247,15 @@ def test_cli_params_simulate_lists_the_simulator_parameters(capsys):
     text = capsys.readouterr().out
     for name in ("control_hz", "horizon_s", "margin0"):
         assert name in text
+
+
+@pytest.mark.cli
+def test_cli_mp4_without_ffmpeg_is_refused_before_running(crossing_file, tmp_path, capsys):
+    from mrrt import animate
+
+    if animate.has_ffmpeg():
+        pytest.skip("ffmpeg is installed here: MP4s are written")
+    assert cli.main(["simulate", str(crossing_file), "--mp4", str(tmp_path / "a.mp4")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--mp4" in err and "ffmpeg" in err
+    assert not (tmp_path / "a.mp4").exists()
