@@ -160,20 +160,18 @@ impl Replanner<'_> {
         let r = self.r_plan;
         let to_target = target - pose.p;
         let side = if h.cross(to_target) >= 0.0 { 1.0 } else { -1.0 };
-        let turn = |l: Real, sgn: Real| {
-            let p1 = pose.p + h * l;
-            vec![
-                pose.p,
-                p1,
-                p1 + rot(h, sgn * std::f64::consts::FRAC_PI_2) * l,
-            ]
-        };
-        let mut leads = vec![vec![pose.p, pose.p + h * (2.0 * r)]];
-        if h.dot(to_target) < 0.3 * to_target.norm() {
-            leads.push(turn(3.0 * r, side));
+        let ahead = h.dot(to_target) >= 0.3 * to_target.norm();
+        let mut leads: Vec<Lead> = vec![Lead::straight(pose, 2.0 * r)];
+        if !ahead {
+            leads.push(Lead::turn(pose, 3.0 * r, side));
         }
-        leads.push(vec![pose.p, pose.p + h * (6.0 * r)]);
-        leads.push(turn(3.0 * r, -side));
+        leads.push(Lead::arc(pose, r, side, std::f64::consts::FRAC_PI_4));
+        leads.push(Lead::arc(pose, r, side, std::f64::consts::FRAC_PI_2));
+        leads.push(Lead::straight(pose, 6.0 * r));
+        leads.push(Lead::arc(pose, r, -side, std::f64::consts::FRAC_PI_4));
+        leads.push(Lead::arc(pose, r, -side, std::f64::consts::FRAC_PI_2));
+        leads.push(Lead::arc(pose, r, side, std::f64::consts::PI));
+        leads.push(Lead::arc(pose, r, -side, std::f64::consts::PI));
         let checker = world.checker();
         let opts = SmoothOptions {
             min_turn_radius: r,
@@ -184,10 +182,15 @@ impl Replanner<'_> {
             },
         };
         for lead in leads {
-            if lead.windows(2).any(|w| !checker.segment_free(w[0], w[1])) {
+            if !lead.prefix.iter().all(|p| checker.piece_free(p))
+                || lead
+                    .poly
+                    .windows(2)
+                    .any(|w| !checker.segment_free(w[0], w[1]))
+            {
                 continue;
             }
-            let from = *lead.last().expect("a lead-in has points");
+            let from = *lead.poly.last().expect("a lead-in has points");
             *calls += 1;
             let res = api::run(
                 world,
@@ -201,21 +204,30 @@ impl Replanner<'_> {
             if res.status != Status::Exact || res.pruned_path.len() < 2 {
                 continue;
             }
-            let mut poly = lead.clone();
+            let mut poly = lead.poly.clone();
             poly.extend_from_slice(&res.pruned_path[1..]);
             poly.extend_from_slice(tail);
             let sm = smooth(checker, &poly, &opts);
-            let leaves_tangent = sm
-                .pieces
-                .first()
-                .and_then(|p| p.start_tangent())
-                .is_some_and(|t| wrap(t.y.atan2(t.x) - pose.theta).abs() < 1e-6)
-                && sm.pieces[0].start().dist(pose.p) < 1e-9;
+            // Verify the junction, do not assume it: the smoothed part leaves where the lead-in
+            // prefix ends, along its heading; every curvature within R_min.
+            let leaves_tangent = sm.pieces.first().is_some_and(|p| {
+                p.start().dist(lead.poly[0]) < 1e-9
+                    && p.start_tangent()
+                        .is_some_and(|t| wrap(t.y.atan2(t.x) - lead.heading).abs() < 1e-6)
+            });
             if sm.curvature_ok && sm.max_curvature <= (1.0 + 1e-9) / self.r_min && leaves_tangent {
-                let table = PathTable::new(&sm.pieces, self.spacing);
-                let vertex_s = vertex_arc_lengths(&table, &poly);
+                let mut pieces = lead.prefix.clone();
+                pieces.extend(sm.pieces);
+                let table = PathTable::new(&pieces, self.spacing);
+                let mut polyline = lead
+                    .prefix
+                    .first()
+                    .map(|_| vec![pose.p])
+                    .unwrap_or_default();
+                polyline.extend(poly);
+                let vertex_s = vertex_arc_lengths(&table, &polyline);
                 return Some(Plan {
-                    polyline: poly,
+                    polyline,
                     vertex_s,
                     table,
                 });
@@ -270,7 +282,9 @@ impl Replanner<'_> {
                 }
             }
         }
+        let mut rounds = 0;
         for round in 0..self.rounds {
+            rounds = round as u32 + 1;
             let world = self.world(&disks, &[pose.p, goal]);
             let Some(p) = self.plan_once(
                 &world,
@@ -298,7 +312,60 @@ impl Replanner<'_> {
             plan: None,
             kind: "none",
             planner_calls: calls,
-            rounds: self.rounds as u32,
+            rounds,
+        }
+    }
+}
+
+/// A lead-in: pieces driven first (an arc at the planning radius, or nothing), then the start
+/// of the polyline that is smoothed with the plan (its first leg along `heading`).
+struct Lead {
+    prefix: Vec<Piece>,
+    poly: Vec<Point>,
+    heading: Real,
+}
+
+impl Lead {
+    /// Straight ahead for `l` metres.
+    fn straight(pose: &Pose, l: Real) -> Lead {
+        let h = Point::new(pose.theta.cos(), pose.theta.sin());
+        Lead {
+            prefix: Vec::new(),
+            poly: vec![pose.p, pose.p + h * l],
+            heading: pose.theta,
+        }
+    }
+    /// Ahead `l`, then a right-angle corner to side `sgn` (+1 left) and `l` more.
+    fn turn(pose: &Pose, l: Real, sgn: Real) -> Lead {
+        let h = Point::new(pose.theta.cos(), pose.theta.sin());
+        let p1 = pose.p + h * l;
+        Lead {
+            prefix: Vec::new(),
+            poly: vec![
+                pose.p,
+                p1,
+                p1 + rot(h, sgn * std::f64::consts::FRAC_PI_2) * l,
+            ],
+            heading: pose.theta,
+        }
+    }
+    /// An arc of radius `r` turning `angle` to side `sgn` (+1 left), then `2 r` straight.
+    fn arc(pose: &Pose, r: Real, sgn: Real, angle: Real) -> Lead {
+        let h = Point::new(pose.theta.cos(), pose.theta.sin());
+        let center = pose.p + h.perp() * (sgn * r);
+        let a0 = (pose.p - center).y.atan2((pose.p - center).x);
+        let arc = Piece::Arc {
+            center,
+            radius: r,
+            start_angle: a0,
+            end_angle: a0 + sgn * angle,
+        };
+        let q = arc.end();
+        let heading = pose.theta + sgn * angle;
+        Lead {
+            prefix: vec![arc],
+            poly: vec![q, q + Point::new(heading.cos(), heading.sin()) * (2.0 * r)],
+            heading,
         }
     }
 }
