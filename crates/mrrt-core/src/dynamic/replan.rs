@@ -38,6 +38,10 @@ pub struct Replanner<'a> {
     /// The static planning scenario: the robot radius grown by the tracking margin, no moving
     /// obstacles.
     pub base: Scenario,
+    /// The static world with the true robot radius (for the node's clearance).
+    pub real: World,
+    /// The tracking margin in `base`, metres.
+    pub track_margin: Real,
     /// Moving obstacles.
     pub obstacles: &'a [MovingObstacle],
     /// Planner name.
@@ -129,9 +133,17 @@ impl Replanner<'_> {
     }
 
     /// The planning world: the static scenario plus the predicted disks (those covering the
-    /// node or the goal left out: the time check still sees them).
+    /// node or the goal left out: the time check still sees them). `keep_free[0]` is the node.
     fn world(&self, disks: &[(Point, Real)], keep_free: &[Point]) -> World {
         let mut s = self.base.clone();
+        // The tracking error may have taken the node a little into the margin: plan with the
+        // margin it still has (a little less), so that it can leave.
+        let have = self.real.checker().clearance(keep_free[0]);
+        if have < self.track_margin + 1e-3 {
+            if let Some(robot) = &mut s.robot {
+                robot.radius = self.robot_radius + (0.9 * have).clamp(0.0, self.track_margin);
+            }
+        }
         let rr = s.robot_radius();
         for &(c, r) in disks {
             if keep_free.iter().all(|p| p.dist(c) >= r + rr) {

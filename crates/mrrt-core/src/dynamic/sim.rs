@@ -267,6 +267,8 @@ pub fn simulate(
     let dt = 1.0 / cfg.control_hz;
     let rp = Replanner {
         base,
+        real: World::new(scenario.clone())?,
+        track_margin: tm,
         obstacles: &obstacles,
         planner: planner.to_string(),
         cfg: pcfg,

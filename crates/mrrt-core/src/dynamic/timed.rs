@@ -10,7 +10,7 @@ use crate::geometry::{Point, Real};
 pub const GAP_EPS: Real = 1e-3;
 
 /// A path driven in time: the node waits at arc length `s0` until `depart`, then drives the
-/// sampled path at `speed`, and stays at its end.
+/// sampled path at `speed` to its end, where it arrives (and the run ends).
 #[derive(Clone, Copy, Debug)]
 pub struct TimedPath<'a> {
     /// The path.
@@ -77,8 +77,8 @@ pub fn overlapping(
         .collect()
 }
 
-/// The first time in `[now, now + horizon]` (for an obstacle that does not move: until the
-/// node reaches the end of the path) at which the node driving `path` comes within the
+/// The first time in `[now, now + horizon]` (for an obstacle that does not move: any time), and
+/// before the node reaches the end of the path (where the run ends), at which the node driving `path` comes within the
 /// margin of a moving obstacle (clearance at most `margin.at(t - now)` plus the table's chord
 /// slack), if any.
 ///
@@ -106,10 +106,11 @@ pub fn first_conflict(
     for (j, o) in obstacles.iter().enumerate() {
         // An obstacle that does not move is predicted exactly: the whole rest of the path, and
         // no growth of the margin.
+        // The run ends on arrival: nothing after it counts.
         let (end, growth) = if o.max_speed == 0.0 {
-            ((now + horizon).max(arrive.min(now + 1e7)), 0.0)
+            (arrive.min(now + 1e7), 0.0)
         } else {
-            (now + horizon, margin.growth)
+            ((now + horizon).min(arrive), margin.growth)
         };
         let m = Margin {
             base: margin.base,
