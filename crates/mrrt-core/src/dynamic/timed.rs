@@ -182,14 +182,6 @@ mod tests {
         let (mut hits, mut misses) = (0, 0);
         for _ in 0..300 {
             let r = rng.range(0.2, 1.0);
-            let spec = MovingObstacleSpec {
-                radius: r,
-                center: Some(Point::new(rng.range(r, 20.0 - r), rng.range(r, 20.0 - r))),
-                velocity: Some(Point::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))),
-                waypoints: None,
-                speed: None,
-            };
-            let obs = vec![MovingObstacle::new(&spec, world())];
             let path = TimedPath {
                 table: &table,
                 s0: rng.range(0.0, 5.0),
@@ -198,6 +190,23 @@ mod tests {
             };
             let now = 0.3;
             let horizon = 4.0;
+            let v = Point::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+            // Half the obstacles aimed near where the node will be at a random time.
+            let c = if rng.unit() < 0.5 {
+                let tau = rng.range(now, now + horizon);
+                path.position(tau) - v * tau
+                    + Point::new(rng.range(-1.5, 1.5), rng.range(-1.5, 1.5))
+            } else {
+                Point::new(rng.range(0.0, 20.0), rng.range(0.0, 20.0))
+            };
+            let spec = MovingObstacleSpec {
+                radius: r,
+                center: Some(Point::new(c.x.clamp(r, 20.0 - r), c.y.clamp(r, 20.0 - r))),
+                velocity: Some(v),
+                waypoints: None,
+                speed: None,
+            };
+            let obs = vec![MovingObstacle::new(&spec, world())];
             let got = first_conflict(&path, 0.2, &obs, now, horizon, margin);
             // Brute force: 1 ms steps, the same gap without the conservative step.
             let mut brute = None;
@@ -231,6 +240,6 @@ mod tests {
                 }
             }
         }
-        assert!(hits > 20 && misses > 20, "hits {hits} misses {misses}");
+        assert!(hits > 50 && misses > 50, "hits {hits} misses {misses}");
     }
 }

@@ -39,7 +39,8 @@ impl DynamicMap {
         {
             tries += 1;
             let r = rng.range(0.3, 1.0);
-            let inside = ws.inflate(-r);
+            // A hair inside, so that the file's decimal numbers read back inside too.
+            let inside = ws.inflate(-r - 1e-9);
             let pick = |rng: &mut Rng| {
                 Point::new(
                     rng.range(inside.min.x, inside.max.x),
