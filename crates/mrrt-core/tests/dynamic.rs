@@ -12,7 +12,7 @@ use serde_json::{json, Map, Value};
 
 /// The cross-track tolerance the tracker meets on curvature-feasible plans (smoothed with
 /// R_min · 1.25, the simulation's default headroom), at 10 Hz and v = 1 m/s.
-const TRACK_TOLERANCE: Real = 0.1;
+const TRACK_TOLERANCE: Real = 0.05;
 
 fn params(v: Value) -> Map<String, Value> {
     v.as_object().cloned().unwrap_or_default()
@@ -181,6 +181,12 @@ fn a_crossing_obstacle_causes_a_replan_before_contact() {
     );
     assert_eq!(log.outcome, SimOutcome::Reached, "{:?}", log.replans);
     assert!(judge(&s, &log).is_empty());
+    assert!(
+        plans_join_the_state(&log).is_empty(),
+        "{:?}",
+        plans_join_the_state(&log)
+    );
+    assert!(log.plans.len() >= 2 && log.contacts.is_empty());
     assert!(log.replans.iter().all(|r| r.latency_s < 0.1));
 }
 
@@ -275,6 +281,41 @@ fn judge(s: &Scenario, log: &SimLog) -> Vec<String> {
     bad
 }
 
+/// Every plan in force leaves from the node's state at its time (same point, tangent to the
+/// heading) and bends no tighter than R_min (exact piece curvatures, not the planner's word).
+fn plans_join_the_state(log: &SimLog) -> Vec<String> {
+    let mut bad = Vec::new();
+    for p in &log.plans {
+        let k = (p.t / log.dt).round() as usize;
+        let x = &log.samples[k];
+        let first = &p.pieces[0];
+        let tan = first.start_tangent().unwrap();
+        let dth = (tan.y.atan2(tan.x) - x.theta + std::f64::consts::PI)
+            .rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        if first.start().dist(Point::new(x.x, x.y)) > 1e-9 || dth.abs() > 1e-6 {
+            bad.push(format!(
+                "plan at t = {} does not leave from the state (heading off by {dth})",
+                p.t
+            ));
+        }
+        for w in p.pieces.windows(2) {
+            if w[0].end().dist(w[1].start()) > 1e-9 {
+                bad.push(format!("plan at t = {}: pieces do not join", p.t));
+            }
+        }
+        let kmax = p
+            .pieces
+            .iter()
+            .map(|q| q.max_curvature())
+            .fold(0.0, Real::max);
+        if kmax > (1.0 + 1e-9) / log.min_turn_radius {
+            bad.push(format!("plan at t = {}: curvature {kmax} > 1/R_min", p.t));
+        }
+    }
+    bad
+}
+
 fn zero_latency(mut log: SimLog) -> SimLog {
     for r in &mut log.replans {
         r.latency_s = 0.0;
@@ -318,7 +359,7 @@ fn small_world() -> impl Strategy<Value = Scenario> {
     );
     (
         prop::collection::vec(disk, 0..6),
-        prop::collection::vec(mover, 1..5),
+        prop::collection::vec(mover, 1..7),
     )
         .prop_filter_map("start or goal blocked", |(disks, movers)| {
             let start = Point::new(1.5, 10.0);
@@ -381,7 +422,88 @@ proptest! {
         let log = simulate(&s, planner, seed, &params(json!({"t_max": 120.0}))).unwrap();
         let bad = judge(&s, &log);
         prop_assert!(bad.is_empty(), "{planner} seed {seed}: {:?}; replans {:?}", bad, log.replans);
+        let joins = plans_join_the_state(&log);
+        prop_assert!(joins.is_empty(), "{planner} seed {seed}: {:?}", joins);
         prop_assert!(log.outcome != SimOutcome::Collision || log.contacts.iter().all(|c| c.unavoidable));
         prop_assert!(log.samples.iter().all(|x| x.u.abs() <= log.max_angular_speed + 1e-12));
     }
+}
+
+#[test]
+fn bad_moving_obstacles_name_the_field() {
+    let base = r#"{"format": "mrrt-scenario/1", "bounds": [0, 0, 20, 10], "start": [1, 1], "goal": [19, 9], "moving_obstacles": [{"center": [5, 5], "radius": 1, "velocity": [1, 0]}, MO]}"#;
+    let cases = [
+        (
+            r#"{"radius": 0.5, "waypoints": [[3, 3], [6, 3]], "speed": 0}"#,
+            "moving_obstacles[1].speed: must be > 0",
+        ),
+        (
+            r#"{"radius": 0.5, "waypoints": [[3, 3]], "speed": 1}"#,
+            "moving_obstacles[1].waypoints: needs at least 2",
+        ),
+        (
+            r#"{"radius": 0, "center": [3, 3], "velocity": [0, 0]}"#,
+            "moving_obstacles[1].radius: must be > 0",
+        ),
+        (
+            r#"{"radius": 1, "center": [0.5, 3], "velocity": [0, 0]}"#,
+            "moving_obstacles[1].center: (0.5, 3)",
+        ),
+        (
+            r#"{"radius": 1, "waypoints": [[3, 3], [25, 3]], "speed": 1}"#,
+            "moving_obstacles[1].waypoints[1]",
+        ),
+        (
+            r#"{"radius": 1, "center": [3, 3], "speed": 1}"#,
+            "moving_obstacles[1]: give either center and velocity",
+        ),
+        (
+            r#"{"radius": 1, "center": [3, 3], "velocity": [1, 0], "colour": "red"}"#,
+            "moving_obstacles[1]",
+        ),
+        (
+            r#"{"radius": 0.5, "waypoints": [[3, 3], [3, 3]], "speed": 1}"#,
+            "moving_obstacles[1].waypoints: are all the same point",
+        ),
+    ];
+    for (mo, want) in cases {
+        let err = Scenario::from_json_str(&base.replace("MO", mo))
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with(want), "{mo}: {err}");
+    }
+    let ok = Scenario::from_json_str(&base.replace(
+        "MO",
+        r#"{"radius": 0.5, "waypoints": [[3, 3], [6, 3]], "speed": 2}"#,
+    ))
+    .unwrap();
+    // Round trip: the file reads back as it was written, without keys of the other kind.
+    let text = serde_json::to_string(&ok).unwrap();
+    assert!(!text.contains("null"));
+    assert_eq!(Scenario::from_json_str(&text).unwrap(), ok);
+    // A moving obstacle on the start at t = 0 is refused by simulate, by name.
+    let on_start = Scenario::from_json_str(&base.replace(
+        "MO",
+        r#"{"radius": 0.5, "center": [1.2, 1.2], "velocity": [1, 0]}"#,
+    ))
+    .unwrap();
+    let e = simulate(&on_start, "mrrt", 0, &Map::new())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("moving_obstacles[1]: overlaps the robot"),
+        "{e}"
+    );
+    let e = simulate(&ok, "mrrt", 0, &params(json!({"horizon_s": -1})))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("horizon_s: must be in"), "{e}");
+    let e = simulate(&ok, "visibility", 0, &Map::new())
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("planner:"), "{e}");
+    let e = simulate(&ok, "mrrt", 0, &params(json!({"bogus": 1})))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("bogus: unknown parameter"), "{e}");
 }
