@@ -13,6 +13,7 @@
 //!   stops and retries.
 
 mod config;
+mod log;
 pub mod motion;
 pub mod path_table;
 pub mod replan;
@@ -21,10 +22,8 @@ pub mod timed;
 pub mod tracker;
 
 pub use config::SimConfig;
+pub use log::{Contact, PlanRecord, ReplanRecord, SimError, SimLog, SimOutcome, SIM_FORMAT};
 pub use motion::MovingObstacle;
 pub use path_table::PathTable;
-pub use sim::{
-    sim_param_specs, simulate, Contact, PlanRecord, ReplanRecord, SimError, SimLog, SimOutcome,
-    SIM_FORMAT,
-};
+pub use sim::{sim_param_specs, simulate};
 pub use tracker::{Pose, Sample, Tracker};
