@@ -14,6 +14,7 @@ fn main() {
     for n in [5, 20, 50] {
         for planner in ["mrrt", "rrt"] {
             let mut lat = Vec::new();
+            let mut slowest: Option<(f64, String)> = None;
             let mut counts = [0usize; 4];
             let (mut unavoidable, mut time, mut replans) = (0, 0.0, 0);
             for seed in 0..seeds {
@@ -32,6 +33,15 @@ fn main() {
                 time += log.time_to_goal.unwrap_or(0.0);
                 replans += log.replans.len();
                 lat.extend(log.replans.iter().map(|r| r.latency_s));
+                for r in &log.replans {
+                    if slowest.as_ref().is_none_or(|(l, _)| r.latency_s > *l) {
+                        let what = format!(
+                            "seed {seed} t {:.1}: {} planner calls, {} rounds, {}",
+                            r.t, r.planner_calls, r.rounds, r.result
+                        );
+                        slowest = Some((r.latency_s, what));
+                    }
+                }
             }
             lat.sort_by(f64::total_cmp);
             let q = |f: f64| {
@@ -45,6 +55,9 @@ fn main() {
                 time / counts[0].max(1) as f64,
                 q(0.5) * 1e3, q(0.99) * 1e3, lat.last().copied().unwrap_or(f64::NAN) * 1e3
             );
+            if let Some((_, what)) = slowest {
+                println!("    slowest replan: {what}");
+            }
         }
     }
 }
