@@ -18,22 +18,9 @@ pub fn sim_param_specs() -> Vec<crate::params::ParamSpec> {
     SimConfig::specs()
 }
 
-/// Split `params` into the simulation's and the planner's, and resolve both. The planner's
-/// post-processing for the simulation: smoothing on (optimal, with pruning and repair, unless
-/// given) and `min_turn_radius` R_min · turn_headroom unless given.
-fn resolve(
-    planner: &str,
-    params: &Map<String, Value>,
-    r_min: Real,
-) -> Result<
-    (
-        SimConfig,
-        api::PlannerConfig,
-        crate::postprocess::PostConfig,
-        Real,
-    ),
-    ParameterError,
-> {
+/// Split `params` into the simulation's (checked against their declaration) and the rest
+/// (the planner's).
+fn split(params: &Map<String, Value>) -> Result<(SimConfig, Map<String, Value>), ParameterError> {
     let mut sim = SimConfig::default();
     let names: Vec<&str> = SimConfig::specs().iter().map(|s| s.name).collect();
     let mut rest = Map::new();
@@ -44,6 +31,18 @@ fn resolve(
             rest.insert(k.clone(), v.clone());
         }
     }
+    Ok((sim, rest))
+}
+
+/// Resolve the planner's parameters for the simulation: smoothing on (optimal, with pruning
+/// and repair, unless given) and `min_turn_radius` R_min · headroom unless given. Returns the
+/// configuration and the planning turning radius.
+fn planner_config(
+    planner: &str,
+    mut rest: Map<String, Value>,
+    r_min: Real,
+    headroom: Real,
+) -> Result<(api::PlannerConfig, crate::postprocess::PostConfig, Real), ParameterError> {
     if planner == "rrt" {
         for (k, v) in [
             ("prune", Value::Bool(true)),
@@ -53,11 +52,11 @@ fn resolve(
             rest.entry(k).or_insert(v);
         }
     }
-    let r_plan = r_min * sim.turn_headroom;
     rest.entry("min_turn_radius")
-        .or_insert(serde_json::json!(r_plan));
+        .or_insert(serde_json::json!(r_min * headroom));
     let (cfg, post) = api::resolve(planner, &rest).map_err(|mut e| {
         if e.message.starts_with("unknown parameter") {
+            let names: Vec<&str> = SimConfig::specs().iter().map(|s| s.name).collect();
             e.message = format!("{}; simulation: {}", e.message, names.join(", "));
         }
         e
@@ -69,7 +68,7 @@ fn resolve(
         ));
     }
     let r_plan = post.min_turn_radius.max(r_min);
-    Ok((sim, cfg, post, r_plan))
+    Ok((cfg, post, r_plan))
 }
 
 struct Run<'a> {
@@ -79,11 +78,29 @@ struct Run<'a> {
     s: Real,
     stopped_since: Option<Real>,
     next_retry: Real,
+    seed: u64,
+    retry: Real,
 }
 
 /// Simulate the node driving from the scenario's start to its goal among its moving
 /// obstacles. `params` holds simulation parameters ([`SimConfig`]) and planner parameters
 /// (passed to the planner). Deterministic for a seed, wall-clock latencies aside.
+///
+/// ```
+/// use mrrt_core::dynamic::{simulate, SimOutcome};
+/// use mrrt_core::Scenario;
+/// // One obstacle crosses the straight line y = 10 at x = 20 when the node gets there (t = 18).
+/// let s = Scenario::from_json_str(r#"{"format": "mrrt-scenario/1", "bounds": [0, 0, 40, 20],
+///     "start": [2, 10], "goal": [38, 10],
+///     "moving_obstacles": [{"center": [20, 1], "radius": 0.6, "velocity": [0, 0.5]}]}"#).unwrap();
+/// let log = simulate(&s, "mrrt", 1, &serde_json::Map::new()).unwrap();
+/// assert_eq!(log.outcome, SimOutcome::Reached);
+/// assert!(log.replans[0].t < 18.0 && log.contacts.is_empty());
+/// ```
+///
+/// Cost per control step: one in-time check of the rest of the plan (see
+/// [`super::timed::first_conflict`]); per replan, a few planner calls (one per lead-in tried,
+/// per round) and one smoothing each.
 pub fn simulate(
     scenario: &Scenario,
     planner: &str,
@@ -109,15 +126,9 @@ pub fn simulate(
         max_angular_speed: None,
         min_turn_radius: None,
     });
-    let probe = SimConfig::default();
-    let mut speed_param = probe.speed;
-    if let Some(v) = params.get("speed") {
-        let mut c = SimConfig::default();
-        c.set("speed", v)?;
-        speed_param = c.speed;
-    }
-    let speed = if speed_param > 0.0 {
-        speed_param
+    let (cfg, rest) = split(params)?;
+    let speed = if cfg.speed > 0.0 {
+        cfg.speed
     } else {
         robot.speed.unwrap_or(1.0)
     };
@@ -125,7 +136,7 @@ pub fn simulate(
         .max_angular_speed
         .unwrap_or(speed / scenario.min_turn_radius());
     let r_min = speed / u_max;
-    let (cfg, pcfg, post, r_plan) = resolve(planner, params, r_min)?;
+    let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
     // The planning scenario: static obstacles only, the robot grown by the tracking margin
     // (no more than the start and the goal allow).
     let checker = world.checker();
@@ -195,6 +206,8 @@ pub fn simulate(
         s: 0.0,
         stopped_since: None,
         next_retry: 0.0,
+        seed,
+        retry: cfg.retry_s,
     };
     // The first plan: static, its heading the node's initial heading, then checked in time
     // like any other (conflict-driven rounds from the start pose).
@@ -301,20 +314,12 @@ pub fn simulate(
                         "conflict with moving_obstacles[{}] predicted at t = {:.2} s",
                         c.obstacle, c.t
                     );
-                    run.replan(&pose, t, Some(c), reason, seed, k, cfg.retry_s);
+                    run.replan(&pose, t, k, Some(c), reason);
                 }
             }
             _ => {
                 if t + 1e-9 >= run.next_retry {
-                    run.replan(
-                        &pose,
-                        t,
-                        None,
-                        "retry after stopping".into(),
-                        seed,
-                        k,
-                        cfg.retry_s,
-                    );
+                    run.replan(&pose, t, k, None, "retry after stopping".into());
                 }
             }
         }
@@ -369,17 +374,16 @@ impl Run<'_> {
         self.s = 0.0;
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Replan at control step `k` (time `t`); adopt the plan or stop.
     fn replan(
         &mut self,
         pose: &Pose,
         t: Real,
+        k: u64,
         conflict: Option<super::timed::Conflict>,
         reason: String,
-        seed: u64,
-        k: u64,
-        retry: Real,
     ) {
+        let (seed, retry) = (self.seed, self.retry);
         let t0 = Instant::now();
         let old = self
             .plan
