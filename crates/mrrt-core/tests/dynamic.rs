@@ -1,61 +1,20 @@
-//! The closed loop of issue 4: tracking, replanning among moving obstacles, and an
-//! independent brute-force judge of every logged run.
+//! The closed loop of issue 4: tracking within tolerance, still obstacles, a scripted
+//! encounter, bad input.
+
+mod dynamic_common;
+
+use dynamic_common::{bouncing, judge, params, plans_join_the_state, scenario};
 
 use mrrt_core::api;
-use mrrt_core::dynamic::{simulate, tracker, PathTable, SimLog, SimOutcome, Tracker};
+use mrrt_core::dynamic::{simulate, tracker, PathTable, SimOutcome, Tracker};
 use mrrt_core::geometry::{Point, Real};
 use mrrt_core::scenarios::PaperMap;
-use mrrt_core::world::{MovingObstacleSpec, ObstacleSpec, RobotSpec, SCENARIO_FORMAT};
 use mrrt_core::{Scenario, World};
-use proptest::prelude::*;
-use serde_json::{json, Map, Value};
+use serde_json::{json, Map};
 
 /// The cross-track tolerance the tracker meets on curvature-feasible plans (smoothed with
 /// R_min · 1.25, the simulation's default headroom), at 10 Hz and v = 1 m/s.
-const TRACK_TOLERANCE: Real = 0.1;
-
-fn params(v: Value) -> Map<String, Value> {
-    v.as_object().cloned().unwrap_or_default()
-}
-
-fn scenario(
-    bounds: [Real; 4],
-    start: Point,
-    goal: Point,
-    obstacles: Vec<(Point, Real)>,
-    moving: Vec<MovingObstacleSpec>,
-) -> Scenario {
-    Scenario {
-        format: SCENARIO_FORMAT.into(),
-        name: None,
-        bounds,
-        robot: Some(RobotSpec {
-            radius: 0.2,
-            speed: Some(1.0),
-            max_angular_speed: None,
-            min_turn_radius: None,
-        }),
-        obstacles: obstacles
-            .into_iter()
-            .map(|(center, radius)| ObstacleSpec::Circle { center, radius })
-            .collect(),
-        static_nodes: None,
-        mobile_nodes: None,
-        start,
-        goal,
-        moving_obstacles: moving,
-    }
-}
-
-fn bouncing(c: (Real, Real), v: (Real, Real), r: Real) -> MovingObstacleSpec {
-    MovingObstacleSpec {
-        radius: r,
-        center: Some(Point::new(c.0, c.1)),
-        velocity: Some(Point::new(v.0, v.1)),
-        waypoints: None,
-        speed: None,
-    }
-}
+const TRACK_TOLERANCE: Real = 0.05;
 
 #[test]
 fn tracker_stays_within_tolerance_and_u_max_on_feasible_paper_plans() {
@@ -181,207 +140,90 @@ fn a_crossing_obstacle_causes_a_replan_before_contact() {
     );
     assert_eq!(log.outcome, SimOutcome::Reached, "{:?}", log.replans);
     assert!(judge(&s, &log).is_empty());
+    assert!(
+        plans_join_the_state(&log).is_empty(),
+        "{:?}",
+        plans_join_the_state(&log)
+    );
+    assert!(log.plans.len() >= 2 && log.contacts.is_empty());
     assert!(log.replans.iter().all(|r| r.latency_s < 0.1));
 }
 
-/// The independent judge: obstacle centres recomputed by stepping their motion (1 ms steps,
-/// flipping the velocity at the walls), the node's positions from the log, and between two
-/// samples the conservative lower bound on the clearance `(d_k + d_{k+1} - (v + v_j) dt) / 2
-/// - (r + r_j)`. Returns the avoidable collisions: intervals with a possible contact while
-/// the node moved (static obstacles too, with `v` alone).
-fn judge(s: &Scenario, log: &SimLog) -> Vec<String> {
-    let rr = s.robot_radius();
-    let [x0, y0, x1, y1] = s.bounds;
-    let mut bad = Vec::new();
-    let stepped = |m: &MovingObstacleSpec, t: Real| -> Point {
-        if let Some(w) = &m.waypoints {
-            // Walk the loop leg by leg.
-            let mut pts = w.clone();
-            pts.push(w[0]);
-            let total: Real = pts.windows(2).map(|p| p[0].dist(p[1])).sum();
-            let mut d = (m.speed.unwrap() * t) % total;
-            for p in pts.windows(2) {
-                let l = p[0].dist(p[1]);
-                if d <= l {
-                    return p[0] + (p[1] - p[0]) * (if l > 0.0 { d / l } else { 0.0 });
-                }
-                d -= l;
-            }
-            return w[0];
-        }
-        let (mut p, mut v) = (m.center.unwrap(), m.velocity.unwrap());
-        let r = m.radius;
-        let n = (t / 1e-3).round() as usize;
-        let h = if n > 0 { t / n as Real } else { 0.0 };
-        for _ in 0..n {
-            p += v * h;
-            for (c, vc, lo, hi) in [
-                (&mut p.x, &mut v.x, x0 + r, x1 - r),
-                (&mut p.y, &mut v.y, y0 + r, y1 - r),
-            ] {
-                if *c < lo {
-                    *c = 2.0 * lo - *c;
-                    *vc = -*vc;
-                }
-                if *c > hi {
-                    *c = 2.0 * hi - *c;
-                    *vc = -*vc;
-                }
-            }
-        }
-        p
-    };
-    let v = log.speed;
-    let static_disks: Vec<(Point, Real)> = World::new(s.clone())
-        .unwrap()
-        .inflated_disks()
-        .iter()
-        .map(|d| (d.center, d.radius))
-        .collect();
-    let pos: Vec<Point> = log.samples.iter().map(|x| Point::new(x.x, x.y)).collect();
-    for (j, m) in s.moving_obstacles.iter().enumerate() {
-        let vj = m.max_speed();
-        let op: Vec<Point> = log.samples.iter().map(|x| stepped(m, x.t)).collect();
-        for k in 0..pos.len().saturating_sub(1) {
-            let dt = log.samples[k + 1].t - log.samples[k].t;
-            let moved = pos[k] != pos[k + 1];
-            let lb = (pos[k].dist(op[k]) + pos[k + 1].dist(op[k + 1]) - (v + vj) * dt) / 2.0
-                - (rr + m.radius);
-            if lb < 0.0 && moved {
-                bad.push(format!(
-                    "moving_obstacles[{j}] at t = {}: bound {lb}",
-                    log.samples[k].t
-                ));
-            }
-        }
-    }
-    for k in 0..pos.len().saturating_sub(1) {
-        let dt = log.samples[k + 1].t - log.samples[k].t;
-        for &(c, r) in &static_disks {
-            let lb = (pos[k].dist(c) + pos[k + 1].dist(c) - v * dt) / 2.0 - r;
-            if lb < -1e-9 {
-                bad.push(format!(
-                    "static disk at {c:?} at t = {}: bound {lb}",
-                    log.samples[k].t
-                ));
-            }
-        }
-        for p in [pos[k], pos[k + 1]] {
-            if p.x < x0 + rr || p.x > x1 - rr || p.y < y0 + rr || p.y > y1 - rr {
-                bad.push(format!("outside the bounds at t = {}", log.samples[k].t));
-            }
-        }
-    }
-    bad
-}
-
-fn zero_latency(mut log: SimLog) -> SimLog {
-    for r in &mut log.replans {
-        r.latency_s = 0.0;
-    }
-    log.initial_plan_latency_s = 0.0;
-    log
-}
-
 #[test]
-fn same_seed_same_log() {
-    let moving = vec![
-        bouncing((20.0, 1.0), (0.3, 0.5), 0.6),
-        bouncing((30.0, 15.0), (-0.7, -0.2), 0.8),
+fn bad_moving_obstacles_name_the_field() {
+    let base = r#"{"format": "mrrt-scenario/1", "bounds": [0, 0, 20, 10], "start": [1, 1], "goal": [19, 9], "moving_obstacles": [{"center": [5, 5], "radius": 1, "velocity": [1, 0]}, MO]}"#;
+    let cases = [
+        (
+            r#"{"radius": 0.5, "waypoints": [[3, 3], [6, 3]], "speed": 0}"#,
+            "moving_obstacles[1].speed: must be > 0",
+        ),
+        (
+            r#"{"radius": 0.5, "waypoints": [[3, 3]], "speed": 1}"#,
+            "moving_obstacles[1].waypoints: needs at least 2",
+        ),
+        (
+            r#"{"radius": 0, "center": [3, 3], "velocity": [0, 0]}"#,
+            "moving_obstacles[1].radius: must be > 0",
+        ),
+        (
+            r#"{"radius": 1, "center": [0.5, 3], "velocity": [0, 0]}"#,
+            "moving_obstacles[1].center: (0.5, 3)",
+        ),
+        (
+            r#"{"radius": 1, "waypoints": [[3, 3], [25, 3]], "speed": 1}"#,
+            "moving_obstacles[1].waypoints[1]",
+        ),
+        (
+            r#"{"radius": 1, "center": [3, 3], "speed": 1}"#,
+            "moving_obstacles[1]: give either center and velocity",
+        ),
+        (
+            r#"{"radius": 1, "center": [3, 3], "velocity": [1, 0], "colour": "red"}"#,
+            "moving_obstacles[1]",
+        ),
+        (
+            r#"{"radius": 0.5, "waypoints": [[3, 3], [3, 3]], "speed": 1}"#,
+            "moving_obstacles[1].waypoints: are all the same point",
+        ),
     ];
-    let s = scenario(
-        [0.0, 0.0, 40.0, 20.0],
-        Point::new(2.0, 10.0),
-        Point::new(38.0, 10.0),
-        vec![(Point::new(10.0, 10.0), 1.5)],
-        moving,
-    );
-    let a = zero_latency(simulate(&s, "mrrt", 9, &Map::new()).unwrap());
-    let b = zero_latency(simulate(&s, "mrrt", 9, &Map::new()).unwrap());
-    assert_eq!(a.to_json(), b.to_json());
-    let c = zero_latency(simulate(&s, "rrt", 9, &Map::new()).unwrap());
-    assert_eq!(
-        c.to_json(),
-        zero_latency(simulate(&s, "rrt", 9, &Map::new()).unwrap()).to_json()
-    );
-}
-
-fn small_world() -> impl Strategy<Value = Scenario> {
-    let disk = (4.0..26.0f64, 2.0..18.0f64, 0.3..1.5f64);
-    let mover = (
-        1.0..29.0f64,
-        1.0..19.0f64,
-        -1.0..1.0f64,
-        -1.0..1.0f64,
-        0.3..0.8f64,
-        any::<bool>(),
-    );
-    (
-        prop::collection::vec(disk, 0..6),
-        prop::collection::vec(mover, 1..5),
-    )
-        .prop_filter_map("start or goal blocked", |(disks, movers)| {
-            let start = Point::new(1.5, 10.0);
-            let goal = Point::new(28.5, 10.0);
-            let moving = movers
-                .into_iter()
-                .map(|(x, y, vx, vy, r, looped)| {
-                    let c = Point::new(x.clamp(r, 30.0 - r), y.clamp(r, 20.0 - r));
-                    if looped {
-                        MovingObstacleSpec {
-                            radius: r,
-                            center: None,
-                            velocity: None,
-                            waypoints: Some(vec![
-                                c,
-                                Point::new(
-                                    (c.x + 8.0 * vx).clamp(r, 30.0 - r),
-                                    (c.y + 8.0 * vy).clamp(r, 20.0 - r),
-                                ),
-                                Point::new(15.0, (c.y + 5.0).clamp(r, 20.0 - r)),
-                            ]),
-                            speed: Some(0.2 + vx.abs() * 0.8),
-                        }
-                    } else {
-                        bouncing((c.x, c.y), (vx, vy), r)
-                    }
-                })
-                .filter(|m| {
-                    // Nothing starts on the node.
-                    let c = m.center.unwrap_or_else(|| m.waypoints.as_ref().unwrap()[0]);
-                    c.dist(start) > m.radius + 2.0
-                })
-                .collect::<Vec<_>>();
-            let s = scenario(
-                [0.0, 0.0, 30.0, 20.0],
-                start,
-                goal,
-                disks
-                    .into_iter()
-                    .map(|(x, y, r)| (Point::new(x, y), r))
-                    .collect(),
-                moving,
-            );
-            (World::new(s.clone()).is_ok()
-                && s.moving_obstacles.iter().all(|m| {
-                    m.waypoints
-                        .as_ref()
-                        .is_none_or(|w| w.iter().any(|p| *p != w[0]))
-                }))
-            .then_some(s)
-        })
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
-
-    #[test]
-    fn no_avoidable_collision_in_random_dynamic_worlds(s in small_world(), seed in 0u64..1000, rrt in any::<bool>()) {
-        let planner = if rrt { "rrt" } else { "mrrt" };
-        let log = simulate(&s, planner, seed, &params(json!({"t_max": 120.0}))).unwrap();
-        let bad = judge(&s, &log);
-        prop_assert!(bad.is_empty(), "{planner} seed {seed}: {:?}; replans {:?}", bad, log.replans);
-        prop_assert!(log.outcome != SimOutcome::Collision || log.contacts.iter().all(|c| c.unavoidable));
-        prop_assert!(log.samples.iter().all(|x| x.u.abs() <= log.max_angular_speed + 1e-12));
+    for (mo, want) in cases {
+        let err = Scenario::from_json_str(&base.replace("MO", mo))
+            .unwrap_err()
+            .to_string();
+        assert!(err.starts_with(want), "{mo}: {err}");
     }
+    let ok = Scenario::from_json_str(&base.replace(
+        "MO",
+        r#"{"radius": 0.5, "waypoints": [[3, 3], [6, 3]], "speed": 2}"#,
+    ))
+    .unwrap();
+    // Round trip: the file reads back as it was written, without keys of the other kind.
+    let text = serde_json::to_string(&ok).unwrap();
+    assert!(!text.contains("null"));
+    assert_eq!(Scenario::from_json_str(&text).unwrap(), ok);
+    // A moving obstacle on the start at t = 0 is refused by simulate, by name.
+    let on_start = Scenario::from_json_str(&base.replace(
+        "MO",
+        r#"{"radius": 0.5, "center": [1.2, 1.2], "velocity": [1, 0]}"#,
+    ))
+    .unwrap();
+    let e = simulate(&on_start, "mrrt", 0, &Map::new())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("moving_obstacles[1]: overlaps the robot"),
+        "{e}"
+    );
+    let e = simulate(&ok, "mrrt", 0, &params(json!({"horizon_s": -1})))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("horizon_s: must be in"), "{e}");
+    let e = simulate(&ok, "visibility", 0, &Map::new())
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("planner:"), "{e}");
+    let e = simulate(&ok, "mrrt", 0, &params(json!({"bogus": 1})))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("bogus: unknown parameter"), "{e}");
 }

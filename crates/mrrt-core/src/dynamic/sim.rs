@@ -1,168 +1,26 @@
-//! The closed loop: track the plan, predict, check in time, replan or stop; the log.
+//! The closed loop: track the plan, predict, check in time, replan or stop.
 
 use super::config::SimConfig;
+use super::log::{Contact, PlanRecord, ReplanRecord, SimError, SimLog, SimOutcome, SIM_FORMAT};
 use super::motion::MovingObstacle;
 use super::replan::{Plan, Replanner};
 use super::timed::{clearance, Margin};
 use super::tracker::{Pose, Sample, Tracker};
 use crate::api::{self, PlanResult};
-use crate::geometry::{Point, Real};
+use crate::geometry::Real;
 use crate::params::ParameterError;
-use crate::path::Piece;
 use crate::world::{CollisionChecker, Scenario, ScenarioError, World};
-use serde::Serialize;
 use serde_json::{Map, Value};
 use std::time::Instant;
-
-/// The `format` string of a simulation log.
-pub const SIM_FORMAT: &str = "mrrt-sim/1";
-
-/// A simulation that could not start: a bad scenario or a bad parameter.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum SimError {
-    /// The scenario is invalid.
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// A planner or simulation parameter is invalid.
-    #[error(transparent)]
-    Parameter(#[from] ParameterError),
-}
-
-/// One replan: when, how long it took (wall clock), why, and what came of it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ReplanRecord {
-    /// Simulated time, seconds.
-    pub t: Real,
-    /// Wall-clock time the replan took, seconds.
-    pub latency_s: Real,
-    /// Why it was needed.
-    pub reason: String,
-    /// `detour` (a local detour rejoining the plan), `full` (to the goal) or `none` (no safe
-    /// plan: the node stops or stays stopped).
-    pub result: &'static str,
-    /// Planner calls made.
-    pub planner_calls: u32,
-    /// Rounds of conflict-driven predicted disks.
-    pub rounds: u32,
-}
-
-/// A plan in force from `t`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PlanRecord {
-    /// From when, seconds.
-    pub t: Real,
-    /// Its pieces (the `mrrt-result/1` piece format).
-    pub pieces: Vec<Piece>,
-}
-
-/// The node's disk touched an obstacle.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Contact {
-    /// When (first sample of the contact), seconds.
-    pub t: Real,
-    /// `moving` (then `obstacle` indexes `moving_obstacles`) or `static` (any static obstacle,
-    /// node or wall; `obstacle` is null).
-    pub kind: &'static str,
-    /// Index in `moving_obstacles`.
-    pub obstacle: Option<usize>,
-    /// The node was stopped: the obstacle rammed it (not counted as a collision).
-    pub unavoidable: bool,
-}
-
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SimOutcome {
-    /// Within `goal_tolerance` of the goal.
-    Reached,
-    /// The moving node touched an obstacle.
-    Collision,
-    /// `t_max` passed.
-    Timeout,
-    /// No safe plan for `stuck_s` in a row (or none at all at the start).
-    Stuck,
-}
-
-/// The `mrrt-sim/1` log.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SimLog {
-    /// Always `"mrrt-sim/1"`.
-    pub format: &'static str,
-    /// One per control step: the state at `t` and the angular speed applied from `t`.
-    pub samples: Vec<Sample>,
-    /// Per sample, the centre of each moving obstacle (scenario order).
-    pub obstacle_positions: Vec<Vec<Point>>,
-    /// Every replan.
-    pub replans: Vec<ReplanRecord>,
-    /// How it ended.
-    pub outcome: SimOutcome,
-    /// Smallest clearance at any sample between the node's disk and any obstacle (static or
-    /// moving) or wall, metres (negative: overlap).
-    pub min_clearance: Real,
-    /// The plans in force, the first from t = 0.
-    pub plans: Vec<PlanRecord>,
-    /// Contacts.
-    pub contacts: Vec<Contact>,
-    /// Intervals `[t0, t1]` during which the node stood still.
-    pub stops: Vec<[Real; 2]>,
-    /// The simulation parameters in force.
-    pub config: Value,
-    /// The planner's resolved parameters.
-    pub planner_params: Value,
-    /// Planner name.
-    pub planner: String,
-    /// Seed.
-    pub seed: u64,
-    /// Length driven, metres.
-    pub driven_length: Real,
-    /// Time of arrival, seconds (null unless reached).
-    pub time_to_goal: Option<Real>,
-    /// Forward speed v, m/s.
-    pub speed: Real,
-    /// U_max, rad/s.
-    pub max_angular_speed: Real,
-    /// R_min = v / U_max, metres.
-    pub min_turn_radius: Real,
-    /// Turning radius the plans were smoothed with, metres.
-    pub plan_turn_radius: Real,
-    /// Node radius, metres.
-    pub robot_radius: Real,
-    /// Control period, seconds.
-    pub dt: Real,
-    /// Wall-clock seconds of the first plan.
-    pub initial_plan_latency_s: Real,
-    /// Largest |cross-track error| at a control step while driving, metres.
-    pub max_cross_track: Real,
-}
-
-impl SimLog {
-    /// The log as JSON text.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string(self).expect("a log always serialises")
-    }
-}
 
 /// The declared simulation parameters.
 pub fn sim_param_specs() -> Vec<crate::params::ParamSpec> {
     SimConfig::specs()
 }
 
-/// Split `params` into the simulation's and the planner's, and resolve both. The planner's
-/// post-processing for the simulation: smoothing on (optimal, with pruning and repair, unless
-/// given) and `min_turn_radius` R_min · turn_headroom unless given.
-fn resolve(
-    planner: &str,
-    params: &Map<String, Value>,
-    r_min: Real,
-) -> Result<
-    (
-        SimConfig,
-        api::PlannerConfig,
-        crate::postprocess::PostConfig,
-        Real,
-    ),
-    ParameterError,
-> {
+/// Split `params` into the simulation's (checked against their declaration) and the rest
+/// (the planner's).
+fn split(params: &Map<String, Value>) -> Result<(SimConfig, Map<String, Value>), ParameterError> {
     let mut sim = SimConfig::default();
     let names: Vec<&str> = SimConfig::specs().iter().map(|s| s.name).collect();
     let mut rest = Map::new();
@@ -173,6 +31,18 @@ fn resolve(
             rest.insert(k.clone(), v.clone());
         }
     }
+    Ok((sim, rest))
+}
+
+/// Resolve the planner's parameters for the simulation: smoothing on (optimal, with pruning
+/// and repair, unless given) and `min_turn_radius` R_min · headroom unless given. Returns the
+/// configuration and the planning turning radius.
+fn planner_config(
+    planner: &str,
+    mut rest: Map<String, Value>,
+    r_min: Real,
+    headroom: Real,
+) -> Result<(api::PlannerConfig, crate::postprocess::PostConfig, Real), ParameterError> {
     if planner == "rrt" {
         for (k, v) in [
             ("prune", Value::Bool(true)),
@@ -182,10 +52,15 @@ fn resolve(
             rest.entry(k).or_insert(v);
         }
     }
-    let r_plan = r_min * sim.turn_headroom;
     rest.entry("min_turn_radius")
-        .or_insert(serde_json::json!(r_plan));
-    let (cfg, post) = api::resolve(planner, &rest)?;
+        .or_insert(serde_json::json!(r_min * headroom));
+    let (cfg, post) = api::resolve(planner, &rest).map_err(|mut e| {
+        if e.message.starts_with("unknown parameter") {
+            let names: Vec<&str> = SimConfig::specs().iter().map(|s| s.name).collect();
+            e.message = format!("{}; simulation: {}", e.message, names.join(", "));
+        }
+        e
+    })?;
     if matches!(cfg, api::PlannerConfig::Visibility(_)) {
         return Err(ParameterError::new(
             "planner",
@@ -193,7 +68,7 @@ fn resolve(
         ));
     }
     let r_plan = post.min_turn_radius.max(r_min);
-    Ok((sim, cfg, post, r_plan))
+    Ok((cfg, post, r_plan))
 }
 
 struct Run<'a> {
@@ -203,11 +78,29 @@ struct Run<'a> {
     s: Real,
     stopped_since: Option<Real>,
     next_retry: Real,
+    seed: u64,
+    retry: Real,
 }
 
 /// Simulate the node driving from the scenario's start to its goal among its moving
 /// obstacles. `params` holds simulation parameters ([`SimConfig`]) and planner parameters
 /// (passed to the planner). Deterministic for a seed, wall-clock latencies aside.
+///
+/// ```
+/// use mrrt_core::dynamic::{simulate, SimOutcome};
+/// use mrrt_core::Scenario;
+/// // One obstacle crosses the straight line y = 10 at x = 20 when the node gets there (t = 18).
+/// let s = Scenario::from_json_str(r#"{"format": "mrrt-scenario/1", "bounds": [0, 0, 40, 20],
+///     "start": [2, 10], "goal": [38, 10],
+///     "moving_obstacles": [{"center": [20, 1], "radius": 0.6, "velocity": [0, 0.5]}]}"#).unwrap();
+/// let log = simulate(&s, "mrrt", 1, &serde_json::Map::new()).unwrap();
+/// assert_eq!(log.outcome, SimOutcome::Reached);
+/// assert!(log.replans[0].t < 18.0 && log.contacts.is_empty());
+/// ```
+///
+/// Cost per control step: one in-time check of the rest of the plan (see
+/// [`super::timed::first_conflict`]); per replan, a few planner calls (one per lead-in tried,
+/// per round) and one smoothing each.
 pub fn simulate(
     scenario: &Scenario,
     planner: &str,
@@ -233,15 +126,9 @@ pub fn simulate(
         max_angular_speed: None,
         min_turn_radius: None,
     });
-    let probe = SimConfig::default();
-    let mut speed_param = probe.speed;
-    if let Some(v) = params.get("speed") {
-        let mut c = SimConfig::default();
-        c.set("speed", v)?;
-        speed_param = c.speed;
-    }
-    let speed = if speed_param > 0.0 {
-        speed_param
+    let (cfg, rest) = split(params)?;
+    let speed = if cfg.speed > 0.0 {
+        cfg.speed
     } else {
         robot.speed.unwrap_or(1.0)
     };
@@ -249,7 +136,7 @@ pub fn simulate(
         .max_angular_speed
         .unwrap_or(speed / scenario.min_turn_radius());
     let r_min = speed / u_max;
-    let (cfg, pcfg, post, r_plan) = resolve(planner, params, r_min)?;
+    let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
     // The planning scenario: static obstacles only, the robot grown by the tracking margin
     // (no more than the start and the goal allow).
     let checker = world.checker();
@@ -267,6 +154,8 @@ pub fn simulate(
     let dt = 1.0 / cfg.control_hz;
     let rp = Replanner {
         base,
+        real: World::new(scenario.clone())?,
+        track_margin: tm,
         obstacles: &obstacles,
         planner: planner.to_string(),
         cfg: pcfg,
@@ -317,6 +206,8 @@ pub fn simulate(
         s: 0.0,
         stopped_since: None,
         next_retry: 0.0,
+        seed,
+        retry: cfg.retry_s,
     };
     // The first plan: static, its heading the node's initial heading, then checked in time
     // like any other (conflict-driven rounds from the start pose).
@@ -423,20 +314,12 @@ pub fn simulate(
                         "conflict with moving_obstacles[{}] predicted at t = {:.2} s",
                         c.obstacle, c.t
                     );
-                    run.replan(&pose, t, Some(c), reason, seed, k, cfg.retry_s);
+                    run.replan(&pose, t, k, Some(c), reason);
                 }
             }
             _ => {
                 if t + 1e-9 >= run.next_retry {
-                    run.replan(
-                        &pose,
-                        t,
-                        None,
-                        "retry after stopping".into(),
-                        seed,
-                        k,
-                        cfg.retry_s,
-                    );
+                    run.replan(&pose, t, k, None, "retry after stopping".into());
                 }
             }
         }
@@ -491,17 +374,16 @@ impl Run<'_> {
         self.s = 0.0;
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Replan at control step `k` (time `t`); adopt the plan or stop.
     fn replan(
         &mut self,
         pose: &Pose,
         t: Real,
+        k: u64,
         conflict: Option<super::timed::Conflict>,
         reason: String,
-        seed: u64,
-        k: u64,
-        retry: Real,
     ) {
+        let (seed, retry) = (self.seed, self.retry);
         let t0 = Instant::now();
         let old = self
             .plan

@@ -10,7 +10,7 @@ use crate::geometry::{Point, Real};
 pub const GAP_EPS: Real = 1e-3;
 
 /// A path driven in time: the node waits at arc length `s0` until `depart`, then drives the
-/// sampled path at `speed`, and stays at its end.
+/// sampled path at `speed` to its end, where it arrives (and the run ends).
 #[derive(Clone, Copy, Debug)]
 pub struct TimedPath<'a> {
     /// The path.
@@ -77,8 +77,8 @@ pub fn overlapping(
         .collect()
 }
 
-/// The first time in `[now, now + horizon]` (for an obstacle that does not move: until the
-/// node reaches the end of the path) at which the node driving `path` comes within the
+/// The first time in `[now, now + horizon]` (for an obstacle that does not move: any time), and
+/// before the node reaches the end of the path (where the run ends), at which the node driving `path` comes within the
 /// margin of a moving obstacle (clearance at most `margin.at(t - now)` plus the table's chord
 /// slack), if any.
 ///
@@ -106,10 +106,11 @@ pub fn first_conflict(
     for (j, o) in obstacles.iter().enumerate() {
         // An obstacle that does not move is predicted exactly: the whole rest of the path, and
         // no growth of the margin.
+        // The run ends on arrival: nothing after it counts.
         let (end, growth) = if o.max_speed == 0.0 {
-            ((now + horizon).max(arrive.min(now + 1e7)), 0.0)
+            (arrive.min(now + 1e7), 0.0)
         } else {
-            (now + horizon, margin.growth)
+            ((now + horizon).min(arrive), margin.growth)
         };
         let m = Margin {
             base: margin.base,
@@ -181,14 +182,6 @@ mod tests {
         let (mut hits, mut misses) = (0, 0);
         for _ in 0..300 {
             let r = rng.range(0.2, 1.0);
-            let spec = MovingObstacleSpec {
-                radius: r,
-                center: Some(Point::new(rng.range(r, 20.0 - r), rng.range(r, 20.0 - r))),
-                velocity: Some(Point::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))),
-                waypoints: None,
-                speed: None,
-            };
-            let obs = vec![MovingObstacle::new(&spec, world())];
             let path = TimedPath {
                 table: &table,
                 s0: rng.range(0.0, 5.0),
@@ -197,6 +190,23 @@ mod tests {
             };
             let now = 0.3;
             let horizon = 4.0;
+            let v = Point::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+            // Half the obstacles aimed near where the node will be at a random time.
+            let c = if rng.unit() < 0.5 {
+                let tau = rng.range(now, now + horizon);
+                path.position(tau) - v * tau
+                    + Point::new(rng.range(-1.5, 1.5), rng.range(-1.5, 1.5))
+            } else {
+                Point::new(rng.range(0.0, 20.0), rng.range(0.0, 20.0))
+            };
+            let spec = MovingObstacleSpec {
+                radius: r,
+                center: Some(Point::new(c.x.clamp(r, 20.0 - r), c.y.clamp(r, 20.0 - r))),
+                velocity: Some(v),
+                waypoints: None,
+                speed: None,
+            };
+            let obs = vec![MovingObstacle::new(&spec, world())];
             let got = first_conflict(&path, 0.2, &obs, now, horizon, margin);
             // Brute force: 1 ms steps, the same gap without the conservative step.
             let mut brute = None;
@@ -230,6 +240,6 @@ mod tests {
                 }
             }
         }
-        assert!(hits > 20 && misses > 20, "hits {hits} misses {misses}");
+        assert!(hits > 50 && misses > 50, "hits {hits} misses {misses}");
     }
 }
