@@ -237,3 +237,45 @@ def test_bad_motion_specs_name_the_field():
             },
             [0.0],
         )
+
+
+def test_never_misses_a_contact_that_dense_sampling_finds():
+    # Oracle: the true motions, sampled every millisecond. Track a runs round a circle at
+    # constant speed (so it is off the chord between its samples), track b on a straight line;
+    # each is given to the check only at its own sparse, unaligned sample times. Whenever the
+    # true motions overlap, the check must say so (soundness); and it must not cry wolf when
+    # they stay apart by more than its stated slack.
+    rng = np.random.default_rng(7)
+    dense = np.linspace(0.0, 10.0, 10001)
+    missed, false_alarms, contacts = [], [], 0
+    for case in range(300):
+        c, rad, w = rng.uniform(-2, 2, 2), rng.uniform(1, 3), rng.uniform(0.2, 1.0)
+        phase = rng.uniform(0, 2 * np.pi)
+
+        def circle(t, c=c, rad=rad, w=w, phase=phase):
+            a = phase + w * t
+            return np.column_stack([c[0] + rad * np.cos(a), c[1] + rad * np.sin(a)])
+
+        p0, vel = rng.uniform(-4, 4, 2), rng.uniform(-1, 1, 2)
+
+        def line(t, p0=p0, vel=vel):
+            return p0 + t[:, None] * vel
+
+        ra, rb = rng.uniform(0.1, 0.5), rng.uniform(0.1, 0.5)
+        ta = np.sort(np.concatenate([[0.0, 10.0], rng.uniform(0, 10, rng.integers(5, 30))]))
+        tb = np.sort(np.concatenate([[0.0, 10.0], rng.uniform(0, 10, rng.integers(5, 30))]))
+        ta, tb = np.unique(ta), np.unique(tb)
+        va, vb = rad * w, float(np.hypot(*vel))
+        got = tc.check_tracks([(ta, circle(ta), ra, va), (tb, line(tb), rb, vb)])
+        gap = np.linalg.norm(circle(dense) - line(dense), axis=1) - ra - rb
+        contacts += bool(gap.min() < 0)
+        if gap.min() < 0 and not got:
+            missed.append(case)
+        # Slack: half the distance both could travel in the longest interval, plus the
+        # interpolation error bound of the union grid.
+        slack = (va + vb) * max(np.diff(ta).max(), np.diff(tb).max())
+        if gap.min() > slack and got:
+            false_alarms.append(case)
+    assert contacts > 30  # the cases do exercise contacts
+    assert missed == []
+    assert false_alarms == []
