@@ -107,7 +107,14 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         return Scenario.load(args.scenario)
     if args.max_speed is not None and not (args.max_speed >= 0 and math.isfinite(args.max_speed)):
         raise ParameterError(f"--max-speed: must be a finite number >= 0, got {args.max_speed}")
-    return dynamic_scenario(**{k: v for k, v in world.items() if v is not None})
+    try:
+        return dynamic_scenario(**{k: v for k, v in world.items() if v is not None})
+    except ParameterError as e:  # the core names its arguments; say which flag that is
+        field, sep, rest = str(e).partition(":")
+        flag = {"map": "--map", "n_moving": "--moving", "max_speed": "--max-speed"}.get(field)
+        if flag is None or not sep:
+            raise
+        raise ParameterError(f"{flag}:{rest}") from None
 
 
 def run(args: argparse.Namespace) -> int:
