@@ -259,3 +259,18 @@ def test_cli_mp4_without_ffmpeg_is_refused_before_running(crossing_file, tmp_pat
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--mp4" in err and "ffmpeg" in err
     assert not (tmp_path / "a.mp4").exists()
+
+
+@pytest.mark.cli
+@pytest.mark.parametrize(
+    ("argv", "field"),
+    [
+        (["--map", "nope"], "--map"),
+        (["--moving", "5000"], "--moving"),
+        (["--max-speed", "-1"], "--max-speed"),
+    ],
+)
+def test_cli_bad_built_in_world_names_the_flag(capsys, argv, field):
+    assert cli.main(["simulate", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"error: {field}:" in err, err
