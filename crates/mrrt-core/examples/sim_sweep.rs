@@ -36,8 +36,8 @@ fn main() {
                 for r in &log.replans {
                     if slowest.as_ref().is_none_or(|(l, _)| r.latency_s > *l) {
                         let what = format!(
-                            "seed {seed} t {:.1}: {} planner calls, {} rounds, {}",
-                            r.t, r.planner_calls, r.rounds, r.result
+                            "seed {seed} t {:.1}: {:.2} ms, {} planner calls ({:.2} ms in the planner), {} rounds, {}",
+                            r.t, r.latency_s * 1e3, r.planner_calls, r.planner_s * 1e3, r.rounds, r.result
                         );
                         slowest = Some((r.latency_s, what));
                     }

@@ -37,6 +37,8 @@ declare_config! {
         predict_step_s: crate::geometry::Real = 0.25, unit "s", range [0.01, 10.0];
         /// Before a full replan, try a local detour: replan only to a vertex of the current plan past the conflict and keep the rest.
         detour: bool = true, unit "", range [0, 1];
+        /// Tighten replans too (the planner's tightening step has rare slow cases, ~20 ms on the 100-obstacle map); the first plan follows the planner's own setting, and an explicit tighten parameter applies to both.
+        replan_tighten: bool = false, unit "", range [0, 1];
         /// Sampling of the plan for tracking and timing: at most this far apart along curves.
         table_spacing: crate::geometry::Real = 0.05, unit "m", range [0.001, 10.0];
     }

@@ -36,6 +36,8 @@ pub struct ReplanRecord {
     pub result: &'static str,
     /// Planner calls made.
     pub planner_calls: u32,
+    /// Seconds of `latency_s` spent inside the planner (search and post-processing).
+    pub planner_s: Real,
     /// Rounds of conflict-driven predicted disks.
     pub rounds: u32,
 }

@@ -85,6 +85,8 @@ pub struct Outcome {
     pub planner_calls: u32,
     /// Rounds of conflict-driven disks.
     pub rounds: u32,
+    /// Seconds spent inside the planner (search and its post-processing), of the total.
+    pub planner_s: Real,
 }
 
 fn wrap(a: Real) -> Real {
@@ -166,7 +168,7 @@ impl Replanner<'_> {
         target: Point,
         tail: &[Point],
         seed: u64,
-        calls: &mut u32,
+        calls: &mut (u32, Real),
     ) -> Option<Plan> {
         let h = Point::new(pose.theta.cos(), pose.theta.sin());
         let r = self.r_plan;
@@ -203,16 +205,17 @@ impl Replanner<'_> {
                 continue;
             }
             let from = *lead.poly.last().expect("a lead-in has points");
-            *calls += 1;
+            calls.0 += 1;
             let res = api::run(
                 world,
                 from,
                 target,
                 &self.planner,
-                seed.wrapping_add(*calls as u64),
+                seed.wrapping_add(calls.0 as u64),
                 &self.cfg,
                 &self.post,
             );
+            calls.1 += res.timing.total;
             if res.status != Status::Exact || res.pruned_path.len() < 2 {
                 continue;
             }
@@ -259,7 +262,7 @@ impl Replanner<'_> {
         seed: u64,
     ) -> Outcome {
         let goal = self.base.goal;
-        let mut calls = 0;
+        let mut calls = (0, 0.0);
         let mut disks: Vec<(Point, Real)> = Vec::new();
         if let Some(c) = conflict {
             disks.extend(self.predicted(c.obstacle, c.t, now));
@@ -286,7 +289,8 @@ impl Replanner<'_> {
                             return Outcome {
                                 plan: Some(p),
                                 kind: "detour",
-                                planner_calls: calls,
+                                planner_calls: calls.0,
+                                planner_s: calls.1,
                                 rounds: 1,
                             };
                         }
@@ -313,7 +317,8 @@ impl Replanner<'_> {
                     return Outcome {
                         plan: Some(p),
                         kind: "full",
-                        planner_calls: calls,
+                        planner_calls: calls.0,
+                        planner_s: calls.1,
                         rounds: round as u32 + 1,
                     }
                 }
@@ -323,7 +328,8 @@ impl Replanner<'_> {
         Outcome {
             plan: None,
             kind: "none",
-            planner_calls: calls,
+            planner_calls: calls.0,
+            planner_s: calls.1,
             rounds,
         }
     }

@@ -136,7 +136,12 @@ pub fn simulate(
         .max_angular_speed
         .unwrap_or(speed / scenario.min_turn_radius());
     let r_min = speed / u_max;
+    let tighten_given = rest.contains_key("tighten");
     let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
+    let mut post_replan = post.clone();
+    if !tighten_given && !cfg.replan_tighten {
+        post_replan.tighten = false;
+    }
     // The planning scenario: static obstacles only, the robot grown by the tracking margin
     // (no more than the start and the goal allow).
     let checker = world.checker();
@@ -237,6 +242,7 @@ pub fn simulate(
             run.adopt(p, 0.0);
         }
     }
+    run.rp.post = post_replan;
     if run.plan.is_none() {
         run.log.initial_plan_latency_s = t0.elapsed().as_secs_f64();
         if !first.ok() {
@@ -404,6 +410,7 @@ impl Run<'_> {
             reason,
             result: out.kind,
             planner_calls: out.planner_calls,
+            planner_s: out.planner_s,
             rounds: out.rounds,
         });
         match out.plan {
