@@ -181,6 +181,7 @@ pub fn plans_join_the_state(log: &SimLog) -> Vec<String> {
 pub fn zero_latency(mut log: SimLog) -> SimLog {
     for r in &mut log.replans {
         r.latency_s = 0.0;
+        r.planner_s = 0.0;
     }
     log.initial_plan_latency_s = 0.0;
     log
