@@ -26,9 +26,10 @@ impl DynamicMap {
 
     /// Add the moving obstacles to `base`, drawn with `seed`. Radii are uniform in 0.3–1 m;
     /// even-numbered obstacles move at constant velocity (a uniform direction) and reflect at
-    /// the walls, odd-numbered ones run a closed loop of 3 or 4 waypoints within 40 m of a
-    /// uniform point. Nothing starts within `r + 0.2 + 3` m of the start or the goal, and no loop
-    /// passes within `r + 0.2 + 1` m of them (a constant-velocity obstacle may cross them later).
+    /// the walls, odd-numbered ones run a closed loop of 3 or 4 waypoints within 20 m (per
+    /// axis) of a uniform first one. Nothing starts within `r + 0.2 + 3` m of the start or the
+    /// goal, and no loop passes within `r + 0.2 + 1` m of them (a constant-velocity obstacle may
+    /// cross them later).
     pub fn add_to(&self, mut base: Scenario, seed: u64) -> Scenario {
         let mut rng = Rng::new(seed ^ 0x6479_6e61_6d69_6373);
         let ws = base.workspace();
