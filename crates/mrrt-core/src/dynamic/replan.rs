@@ -64,6 +64,8 @@ pub struct Replanner<'a> {
     pub margin: Margin,
     /// Rounds of plan / check / add disks.
     pub rounds: usize,
+    /// Planner calls allowed per replan.
+    pub max_calls: u32,
     /// Predicted disks span `t_c ± window` ...
     pub window: Real,
     /// ... every `step` seconds.
@@ -203,6 +205,9 @@ impl Replanner<'_> {
                     .any(|w| !checker.segment_free(w[0], w[1]))
             {
                 continue;
+            }
+            if calls.0 >= self.max_calls {
+                return None;
             }
             let from = *lead.poly.last().expect("a lead-in has points");
             calls.0 += 1;

@@ -175,6 +175,7 @@ pub fn simulate(
             growth: cfg.margin_growth,
         },
         rounds: cfg.conflict_rounds as usize,
+        max_calls: cfg.max_planner_calls.min(u32::MAX as u64) as u32,
         window: cfg.predict_window_s,
         step: cfg.predict_step_s,
         spacing: cfg.table_spacing,
