@@ -32,24 +32,38 @@ from .api import (
     wsn_param_specs,
 )
 from .wsn import WsnReport, wsn_mission
+from .sim import (
+    SIM_FORMAT,
+    SimCheck,
+    SimLog,
+    dynamic_scenario,
+    sim_param_specs,
+    simulate,
+)
 
 __all__ = [
     "RESULT_FORMAT",
     "SCENARIO_FORMAT",
+    "SIM_FORMAT",
     "ParameterError",
     "Piece",
     "Result",
     "Scenario",
     "ScenarioError",
+    "SimCheck",
+    "SimLog",
     "Smoothed",
     "WsnReport",
     "__version__",
     "assign",
     "coverage",
+    "dynamic_scenario",
     "param_specs",
     "plan",
     "planner_names",
     "prune",
+    "sim_param_specs",
+    "simulate",
     "smooth",
     "tighten",
     "wsn_mission",

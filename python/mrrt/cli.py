@@ -27,6 +27,7 @@ from .api import (
     plan,
     planner_names,
 )
+from .sim import sim_param_specs
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
 
@@ -128,7 +129,9 @@ def _parser() -> _Parser:
         "planner",
         nargs="?",
         metavar="PLANNER",
-        help="one of: " + ", ".join(planner_names()) + " (or wsn: the mission's parameters)",
+        help="one of: "
+        + ", ".join(planner_names())
+        + "; or wsn (the mission's), simulate (the simulator's)",
     )
     pa.set_defaults(run=_params)
 
@@ -182,6 +185,15 @@ def _parser() -> _Parser:
         help="instead: run the documented protocol (all planners, OMPL, scale study) and "
         "write FILE.md (docs/benchmarks.md), its figures beside it",
     )
+    be.add_argument(
+        "--dynamic",
+        action="store_true",
+        help="instead: closed-loop runs among moving obstacles, M-RRT against RRT replanning "
+        "(docs/dynamic.md); with --report FILE.md, write that document",
+    )
+    be.add_argument(
+        "--reps", type=_positive_int, metavar="N", help="with --dynamic: runs per map (100)"
+    )
     be.set_defaults(run=_bench)
 
     rp = sub.add_parser(
@@ -200,6 +212,11 @@ def _parser() -> _Parser:
     )
     rp.set_defaults(run=_reproduce)
     _add_wsn(sub)
+
+    # mrrt simulate (docs/simulate.md): its arguments and its run live in cli_simulate.py.
+    from . import cli_simulate
+
+    cli_simulate.add(sub, seed=_seed, assignment=_assignment, dpi=_dpi)
     return p
 
 
@@ -389,6 +406,10 @@ def _bench(args: argparse.Namespace) -> int:
 
     from .bench import doc, report, runner
 
+    if args.dynamic:
+        from .bench import dynamic
+
+        return dynamic.cli(args)
     if args.report is not None:
         doc.write_doc(Path(args.report), jobs=args.jobs)
         print(f"{'report written':<16}{args.report}")
@@ -433,11 +454,16 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _params(args: argparse.Namespace) -> int:
-    names = [args.planner] if args.planner is not None else planner_names()
+    names = [args.planner] if args.planner is not None else [*planner_names(), "simulate", "wsn"]
     blocks = []
     for name in names:
-        specs = _wsn_param_specs() if name == "wsn" else param_specs(name)
-        call = "mrrt.wsn_mission" if name == "wsn" else "mrrt.plan"
+        if name == "wsn":
+            specs, call = _wsn_param_specs(), "mrrt.wsn_mission"
+        elif name == "simulate":
+            # The simulator's own parameters (mrrt simulate --set, mrrt.simulate).
+            specs, call = sim_param_specs(), "mrrt.simulate"
+        else:
+            specs, call = param_specs(name), "mrrt.plan"
         lines = [f"{name}: set with --set NAME=VALUE, or {call}(..., NAME=VALUE)"]
         for s in specs:
             lines.append("  " + _spec_head(s))
