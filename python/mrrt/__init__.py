@@ -31,7 +31,6 @@ from .api import (
     tighten,
     wsn_param_specs,
 )
-from .wsn import WsnReport, wsn_mission
 from .sim import (
     SIM_FORMAT,
     SimCheck,
@@ -40,6 +39,7 @@ from .sim import (
     sim_param_specs,
     simulate,
 )
+from .wsn import WsnReport, wsn_mission
 
 __all__ = [
     "RESULT_FORMAT",
