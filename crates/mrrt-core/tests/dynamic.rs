@@ -227,3 +227,31 @@ fn bad_moving_obstacles_name_the_field() {
         .to_string();
     assert!(e.starts_with("bogus: unknown parameter"), "{e}");
 }
+
+#[test]
+fn an_obstacle_ramming_a_stopped_node_is_unavoidable_not_a_collision() {
+    // A corridor 4 m high and a disk of radius 1.5 coming head-on along it: no way round, so the
+    // node stops (it may not back up) and is rammed.
+    let moving = vec![bouncing((25.0, 2.0), (-1.0, 0.0), 1.5)];
+    let s = scenario(
+        [0.0, 0.0, 40.0, 4.0],
+        Point::new(2.0, 2.0),
+        Point::new(38.0, 2.0),
+        vec![],
+        moving,
+    );
+    let log = simulate(&s, "mrrt", 2, &params(json!({"t_max": 40.0}))).unwrap();
+    assert_ne!(log.outcome, SimOutcome::Collision, "{:?}", log.contacts);
+    assert!(!log.contacts.is_empty() && log.contacts.iter().all(|c| c.unavoidable));
+    assert!(!log.stops.is_empty());
+    // Each contact falls inside a stop.
+    for c in &log.contacts {
+        assert!(
+            log.stops.iter().any(|st| st[0] <= c.t && c.t <= st[1]),
+            "contact at {} outside every stop {:?}",
+            c.t,
+            log.stops
+        );
+    }
+    assert!(judge(&s, &log).is_empty(), "{:?}", judge(&s, &log));
+}

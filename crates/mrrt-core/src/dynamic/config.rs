@@ -31,6 +31,8 @@ declare_config! {
         turn_headroom: crate::geometry::Real = 1.25, unit "", range [1.0, 10.0];
         /// Plan, check in time, add the conflicting obstacle's predicted disks: at most this many rounds per replan.
         conflict_rounds: u64 = 5, unit "", range [1, 50];
+        /// Search budget of a replan's planner call (its max_iterations, unless that is given): a search that cannot succeed (the goal cut off by predicted obstacles) would otherwise run to the planner's own budget, seconds.
+        replan_max_iterations: u64 = 5000, unit "", range [1, 1e12];
         /// At most this many planner calls per replan (lead-ins times rounds), bounding its latency; past it the replan reports no plan (the node stops and retries).
         max_planner_calls: u64 = 10, unit "", range [1, 1000];
         /// Predicted positions of a conflicting obstacle are added from t_c - predict_window_s to t_c + predict_window_s ...

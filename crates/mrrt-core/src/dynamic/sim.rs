@@ -136,12 +136,18 @@ pub fn simulate(
         .max_angular_speed
         .unwrap_or(speed / scenario.min_turn_radius());
     let r_min = speed / u_max;
-    let tighten_given = rest.contains_key("tighten");
-    let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
-    let mut post_replan = post.clone();
-    if !tighten_given && !cfg.replan_tighten {
-        post_replan.tighten = false;
+    // Replans: a search budget (a failing search would otherwise run to the planner's own
+    // budget, seconds) and no tightening, unless given.
+    let mut rest_replan = rest.clone();
+    rest_replan
+        .entry("max_iterations")
+        .or_insert(Value::from(cfg.replan_max_iterations));
+    if !cfg.replan_tighten {
+        rest_replan.entry("tighten").or_insert(Value::Bool(false));
     }
+    let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
+    let (pcfg_replan, post_replan, _) =
+        planner_config(planner, rest_replan, r_min, cfg.turn_headroom)?;
     // The planning scenario: static obstacles only, the robot grown by the tracking margin
     // (no more than the start and the goal allow).
     let checker = world.checker();
@@ -243,6 +249,7 @@ pub fn simulate(
             run.adopt(p, 0.0);
         }
     }
+    run.rp.cfg = pcfg_replan;
     run.rp.post = post_replan;
     if run.plan.is_none() {
         run.log.initial_plan_latency_s = t0.elapsed().as_secs_f64();
