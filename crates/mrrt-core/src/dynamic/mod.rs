@@ -13,6 +13,7 @@
 //!   stops and retries.
 
 mod config;
+mod lead;
 mod log;
 pub mod motion;
 pub mod path_table;

@@ -4,6 +4,7 @@
 //! moving obstacles, and the conflicting obstacle's predicted positions added as inflated disks
 //! until the plan is conflict-free (or the rounds run out).
 
+use super::lead::Lead;
 use super::motion::MovingObstacle;
 use super::path_table::PathTable;
 use super::timed::{first_conflict, Conflict, Margin, TimedPath};
@@ -93,11 +94,6 @@ pub struct Outcome {
 
 fn wrap(a: Real) -> Real {
     (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
-}
-
-fn rot(v: Point, a: Real) -> Point {
-    let (s, c) = a.sin_cos();
-    Point::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
 impl Replanner<'_> {
@@ -336,59 +332,6 @@ impl Replanner<'_> {
             planner_calls: calls.0,
             planner_s: calls.1,
             rounds,
-        }
-    }
-}
-
-/// A lead-in: pieces driven first (an arc at the planning radius, or nothing), then the start
-/// of the polyline that is smoothed with the plan (its first leg along `heading`).
-struct Lead {
-    prefix: Vec<Piece>,
-    poly: Vec<Point>,
-    heading: Real,
-}
-
-impl Lead {
-    /// Straight ahead for `l` metres.
-    fn straight(pose: &Pose, l: Real) -> Lead {
-        let h = Point::new(pose.theta.cos(), pose.theta.sin());
-        Lead {
-            prefix: Vec::new(),
-            poly: vec![pose.p, pose.p + h * l],
-            heading: pose.theta,
-        }
-    }
-    /// Ahead `l`, then a right-angle corner to side `sgn` (+1 left) and `l` more.
-    fn turn(pose: &Pose, l: Real, sgn: Real) -> Lead {
-        let h = Point::new(pose.theta.cos(), pose.theta.sin());
-        let p1 = pose.p + h * l;
-        Lead {
-            prefix: Vec::new(),
-            poly: vec![
-                pose.p,
-                p1,
-                p1 + rot(h, sgn * std::f64::consts::FRAC_PI_2) * l,
-            ],
-            heading: pose.theta,
-        }
-    }
-    /// An arc of radius `r` turning `angle` to side `sgn` (+1 left), then `2 r` straight.
-    fn arc(pose: &Pose, r: Real, sgn: Real, angle: Real) -> Lead {
-        let h = Point::new(pose.theta.cos(), pose.theta.sin());
-        let center = pose.p + h.perp() * (sgn * r);
-        let a0 = (pose.p - center).y.atan2((pose.p - center).x);
-        let arc = Piece::Arc {
-            center,
-            radius: r,
-            start_angle: a0,
-            end_angle: a0 + sgn * angle,
-        };
-        let q = arc.end();
-        let heading = pose.theta + sgn * angle;
-        Lead {
-            prefix: vec![arc],
-            poly: vec![q, q + Point::new(heading.cos(), heading.sin()) * (2.0 * r)],
-            heading,
         }
     }
 }
