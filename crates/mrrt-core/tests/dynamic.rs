@@ -12,9 +12,9 @@ use mrrt_core::scenarios::PaperMap;
 use mrrt_core::{Scenario, World};
 use serde_json::{json, Map};
 
-/// The cross-track tolerance the tracker meets on curvature-feasible plans (smoothed with
-/// R_min · 1.25, the simulation's default headroom), at 10 Hz and v = 1 m/s.
-const TRACK_TOLERANCE: Real = 0.05;
+// The cross-track tolerance the tracker meets on curvature-feasible plans (smoothed with
+// R_min · 1.25, the simulation's default headroom), at 10 Hz and v = 1 m/s.
+use mrrt_core::dynamic::TRACK_TOLERANCE;
 
 #[test]
 fn tracker_stays_within_tolerance_and_u_max_on_feasible_paper_plans() {
@@ -147,6 +147,17 @@ fn a_crossing_obstacle_causes_a_replan_before_contact() {
     );
     assert!(log.plans.len() >= 2 && log.contacts.is_empty());
     assert!(log.replans.iter().all(|r| r.latency_s < 0.1));
+    // At a slower control rate the margin grows with the motion between steps: still no
+    // possible contact between samples.
+    for hz in [4.0, 2.0] {
+        let slow = simulate(&s, "mrrt", 1, &params(json!({"control_hz": hz}))).unwrap();
+        assert_eq!(slow.outcome, SimOutcome::Reached);
+        assert!(
+            judge(&s, &slow).is_empty(),
+            "{hz} Hz: {:?}",
+            judge(&s, &slow)
+        );
+    }
 }
 
 #[test]

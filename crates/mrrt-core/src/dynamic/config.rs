@@ -9,7 +9,7 @@ declare_config! {
         control_hz: crate::geometry::Real = 10.0, unit "Hz", range [1.0, 1000.0];
         /// Prediction horizon: the rest of the plan is checked against the moving obstacles this far ahead (obstacles that do not move are checked along the whole rest of the plan).
         horizon_s: crate::geometry::Real = 3.0, unit "s", range [0.1, 120.0];
-        /// Margin kept around a moving obstacle at prediction time 0 (covers the tracking error and the motion between control steps).
+        /// Margin kept around a moving obstacle at prediction time 0 (covers the tracking error and the motion between control steps; raised, when smaller, to (v + fastest obstacle speed) / control_hz / 2 + 0.05 m).
         margin0: crate::geometry::Real = 0.3, unit "m", range [0.0, 10.0];
         /// Growth of the margin with prediction time: margin0 + margin_growth * (t - now).
         margin_growth: crate::geometry::Real = 0.1, unit "m/s", range [0.0, 10.0];

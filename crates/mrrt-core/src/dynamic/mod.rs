@@ -26,5 +26,5 @@ pub use config::SimConfig;
 pub use log::{Contact, PlanRecord, ReplanRecord, SimError, SimLog, SimOutcome, SIM_FORMAT};
 pub use motion::MovingObstacle;
 pub use path_table::PathTable;
-pub use sim::{sim_param_specs, simulate};
+pub use sim::{sim_param_specs, simulate, TRACK_TOLERANCE};
 pub use tracker::{Pose, Sample, Tracker};

@@ -13,6 +13,10 @@ use crate::world::{CollisionChecker, Scenario, ScenarioError, World};
 use serde_json::{Map, Value};
 use std::time::Instant;
 
+/// The cross-track tolerance the tracker meets on curvature-feasible plans at the default
+/// rate and gains, metres (tested in `tests/dynamic.rs`).
+pub const TRACK_TOLERANCE: Real = 0.05;
+
 /// The declared simulation parameters.
 pub fn sim_param_specs() -> Vec<crate::params::ParamSpec> {
     SimConfig::specs()
@@ -163,6 +167,11 @@ pub fn simulate(
         ..robot
     });
     let dt = 1.0 / cfg.control_hz;
+    // Between two control steps the node and an obstacle close in by at most (v + v_j) dt; half
+    // of that, plus the tracking tolerance, is the least margin that keeps contact from
+    // happening between steps.
+    let fastest = obstacles.iter().map(|o| o.max_speed).fold(0.0, Real::max);
+    let between_steps = (speed + fastest) * dt / 2.0 + TRACK_TOLERANCE;
     let rp = Replanner {
         base,
         real: World::new(scenario.clone())?,
@@ -177,7 +186,7 @@ pub fn simulate(
         speed,
         horizon: cfg.horizon_s,
         margin: Margin {
-            base: cfg.margin0,
+            base: cfg.margin0.max(between_steps),
             growth: cfg.margin_growth,
         },
         rounds: cfg.conflict_rounds as usize,
