@@ -12,9 +12,9 @@ use mrrt_core::scenarios::PaperMap;
 use mrrt_core::{Scenario, World};
 use serde_json::{json, Map};
 
-/// The cross-track tolerance the tracker meets on curvature-feasible plans (smoothed with
-/// R_min · 1.25, the simulation's default headroom), at 10 Hz and v = 1 m/s.
-const TRACK_TOLERANCE: Real = 0.05;
+// The cross-track tolerance the tracker meets on curvature-feasible plans (smoothed with
+// R_min · 1.25, the simulation's default headroom), at 10 Hz and v = 1 m/s.
+use mrrt_core::dynamic::TRACK_TOLERANCE;
 
 #[test]
 fn tracker_stays_within_tolerance_and_u_max_on_feasible_paper_plans() {
@@ -147,6 +147,17 @@ fn a_crossing_obstacle_causes_a_replan_before_contact() {
     );
     assert!(log.plans.len() >= 2 && log.contacts.is_empty());
     assert!(log.replans.iter().all(|r| r.latency_s < 0.1));
+    // At a slower control rate the margin grows with the motion between steps: still no
+    // possible contact between samples.
+    for hz in [4.0, 2.0] {
+        let slow = simulate(&s, "mrrt", 1, &params(json!({"control_hz": hz}))).unwrap();
+        assert_eq!(slow.outcome, SimOutcome::Reached);
+        assert!(
+            judge(&s, &slow).is_empty(),
+            "{hz} Hz: {:?}",
+            judge(&s, &slow)
+        );
+    }
 }
 
 #[test]
@@ -226,4 +237,32 @@ fn bad_moving_obstacles_name_the_field() {
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("bogus: unknown parameter"), "{e}");
+}
+
+#[test]
+fn an_obstacle_ramming_a_stopped_node_is_unavoidable_not_a_collision() {
+    // A corridor 4 m high and a disk of radius 1.5 coming head-on along it: no way round, so the
+    // node stops (it may not back up) and is rammed.
+    let moving = vec![bouncing((25.0, 2.0), (-1.0, 0.0), 1.5)];
+    let s = scenario(
+        [0.0, 0.0, 40.0, 4.0],
+        Point::new(2.0, 2.0),
+        Point::new(38.0, 2.0),
+        vec![],
+        moving,
+    );
+    let log = simulate(&s, "mrrt", 2, &params(json!({"t_max": 40.0}))).unwrap();
+    assert_ne!(log.outcome, SimOutcome::Collision, "{:?}", log.contacts);
+    assert!(!log.contacts.is_empty() && log.contacts.iter().all(|c| c.unavoidable));
+    assert!(!log.stops.is_empty());
+    // Each contact falls inside a stop.
+    for c in &log.contacts {
+        assert!(
+            log.stops.iter().any(|st| st[0] <= c.t && c.t <= st[1]),
+            "contact at {} outside every stop {:?}",
+            c.t,
+            log.stops
+        );
+    }
+    assert!(judge(&s, &log).is_empty(), "{:?}", judge(&s, &log));
 }

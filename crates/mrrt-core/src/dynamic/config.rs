@@ -9,7 +9,7 @@ declare_config! {
         control_hz: crate::geometry::Real = 10.0, unit "Hz", range [1.0, 1000.0];
         /// Prediction horizon: the rest of the plan is checked against the moving obstacles this far ahead (obstacles that do not move are checked along the whole rest of the plan).
         horizon_s: crate::geometry::Real = 3.0, unit "s", range [0.1, 120.0];
-        /// Margin kept around a moving obstacle at prediction time 0 (covers the tracking error and the motion between control steps).
+        /// Margin kept around a moving obstacle at prediction time 0 (covers the tracking error and the motion between control steps; raised, when smaller, to (v + fastest obstacle speed) / control_hz / 2 + 0.05 m).
         margin0: crate::geometry::Real = 0.3, unit "m", range [0.0, 10.0];
         /// Growth of the margin with prediction time: margin0 + margin_growth * (t - now).
         margin_growth: crate::geometry::Real = 0.1, unit "m/s", range [0.0, 10.0];
@@ -31,6 +31,8 @@ declare_config! {
         turn_headroom: crate::geometry::Real = 1.25, unit "", range [1.0, 10.0];
         /// Plan, check in time, add the conflicting obstacle's predicted disks: at most this many rounds per replan.
         conflict_rounds: u64 = 5, unit "", range [1, 50];
+        /// Search budget of a replan's planner call (its max_iterations, unless that is given): a search that cannot succeed (the goal cut off by predicted obstacles) would otherwise run to the planner's own budget, seconds.
+        replan_max_iterations: u64 = 5000, unit "", range [1, 1e12];
         /// At most this many planner calls per replan (lead-ins times rounds), bounding its latency; past it the replan reports no plan (the node stops and retries).
         max_planner_calls: u64 = 10, unit "", range [1, 1000];
         /// Predicted positions of a conflicting obstacle are added from t_c - predict_window_s to t_c + predict_window_s ...

@@ -13,6 +13,10 @@ use crate::world::{CollisionChecker, Scenario, ScenarioError, World};
 use serde_json::{Map, Value};
 use std::time::Instant;
 
+/// The cross-track tolerance the tracker meets on curvature-feasible plans at the default
+/// rate and gains, metres (tested in `tests/dynamic.rs`).
+pub const TRACK_TOLERANCE: Real = 0.05;
+
 /// The declared simulation parameters.
 pub fn sim_param_specs() -> Vec<crate::params::ParamSpec> {
     SimConfig::specs()
@@ -136,12 +140,18 @@ pub fn simulate(
         .max_angular_speed
         .unwrap_or(speed / scenario.min_turn_radius());
     let r_min = speed / u_max;
-    let tighten_given = rest.contains_key("tighten");
-    let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
-    let mut post_replan = post.clone();
-    if !tighten_given && !cfg.replan_tighten {
-        post_replan.tighten = false;
+    // Replans: a search budget (a failing search would otherwise run to the planner's own
+    // budget, seconds) and no tightening, unless given.
+    let mut rest_replan = rest.clone();
+    rest_replan
+        .entry("max_iterations")
+        .or_insert(Value::from(cfg.replan_max_iterations));
+    if !cfg.replan_tighten {
+        rest_replan.entry("tighten").or_insert(Value::Bool(false));
     }
+    let (pcfg, post, r_plan) = planner_config(planner, rest, r_min, cfg.turn_headroom)?;
+    let (pcfg_replan, post_replan, _) =
+        planner_config(planner, rest_replan, r_min, cfg.turn_headroom)?;
     // The planning scenario: static obstacles only, the robot grown by the tracking margin
     // (no more than the start and the goal allow).
     let checker = world.checker();
@@ -157,6 +167,11 @@ pub fn simulate(
         ..robot
     });
     let dt = 1.0 / cfg.control_hz;
+    // Between two control steps the node and an obstacle close in by at most (v + v_j) dt; half
+    // of that, plus the tracking tolerance, is the least margin that keeps contact from
+    // happening between steps.
+    let fastest = obstacles.iter().map(|o| o.max_speed).fold(0.0, Real::max);
+    let between_steps = (speed + fastest) * dt / 2.0 + TRACK_TOLERANCE;
     let rp = Replanner {
         base,
         real: World::new(scenario.clone())?,
@@ -171,7 +186,7 @@ pub fn simulate(
         speed,
         horizon: cfg.horizon_s,
         margin: Margin {
-            base: cfg.margin0,
+            base: cfg.margin0.max(between_steps),
             growth: cfg.margin_growth,
         },
         rounds: cfg.conflict_rounds as usize,
@@ -243,6 +258,7 @@ pub fn simulate(
             run.adopt(p, 0.0);
         }
     }
+    run.rp.cfg = pcfg_replan;
     run.rp.post = post_replan;
     if run.plan.is_none() {
         run.log.initial_plan_latency_s = t0.elapsed().as_secs_f64();
