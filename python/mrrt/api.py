@@ -106,6 +106,7 @@ class Scenario:
         robot: Mapping[str, Any] | None = None,
         name: str | None = None,
         failures: Mapping[str, Any] | None = None,
+        moving_obstacles: Sequence[Mapping[str, Any]] = (),
     ) -> None:
         data: dict[str, Any] = {"format": SCENARIO_FORMAT}
         if name is not None:
@@ -122,6 +123,8 @@ class Scenario:
         data["goal"] = goal
         if failures is not None:
             data["failures"] = failures
+        if len(moving_obstacles) > 0:
+            data["moving_obstacles"] = moving_obstacles
         self._data = _core.validate_scenario(_plain(data))
         self._world: Any = None
 
@@ -229,6 +232,11 @@ class Scenario:
     def failures(self) -> dict[str, Any] | None:
         """The failed static nodes of a sensor-network mission (docs/wsn.md), if any."""
         return copy.deepcopy(self._data.get("failures"))
+
+    @property
+    def moving_obstacles(self) -> list[dict[str, Any]]:
+        """The obstacles that move (docs/closed-loop.md); the planners never see them."""
+        return copy.deepcopy(self._data.get("moving_obstacles", []))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Scenario) and self._data == other._data

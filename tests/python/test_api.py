@@ -307,3 +307,21 @@ def test_a_scenario_keeps_its_built_world_and_results_match_a_fresh_build(small)
     assert a.status == d["status"] and a.curvature_ok == d["curvature_ok"]
     np.testing.assert_array_equal(a.tree_points, np.asarray(d["tree"]["points"]).reshape(-1, 2))
     np.testing.assert_array_equal(a.raw_path, np.asarray(d["raw_path"]).reshape(-1, 2))
+
+
+def test_scenario_takes_moving_obstacles_and_keeps_them():
+    moving = [
+        {"center": [5.0, 5.0], "radius": 0.5, "velocity": [1.0, 0.0]},
+        {"radius": 0.4, "waypoints": [[2.0, 2.0], [8.0, 2.0]], "speed": 0.5},
+    ]
+    s = mrrt.Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[9, 9], moving_obstacles=moving)
+    assert [m["radius"] for m in s.moving_obstacles] == [0.5, 0.4]
+    assert mrrt.Scenario.from_dict(s.to_dict()) == s
+    assert mrrt.Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[9, 9]).moving_obstacles == []
+    with pytest.raises(mrrt.ScenarioError, match=r"moving_obstacles\[0\]"):
+        mrrt.Scenario(
+            bounds=[0, 0, 10, 10],
+            start=[1, 1],
+            goal=[9, 9],
+            moving_obstacles=[{"center": [5.0, 5.0], "radius": -1.0, "velocity": [0, 0]}],
+        )
