@@ -193,7 +193,7 @@ def write_doc(
         plot.scaling(
             figs / "scale.png", [r["obstacles"] for r in ok],
             {"M-RRT (default), plan time in the core": [r["time_total"] * 1e3 for r in ok],
-             "the same, Python call (world built, result converted)":
+             "the same, Python call (result summary converted)":
                  [r["time_call"] * 1e3 for r in ok]},
             xlabel="obstacles (the 100-obstacle map's density, side grown to match)",
             ylabel="median time (ms)", title="Plan time against obstacle count",
@@ -274,8 +274,11 @@ def write_doc(
 DEFINITIONS = """## What is measured
 
 - **time**: wall-clock seconds of one plan. Ours: `timing.total` as the core reports it (search,
-  pruning and tightening, smoothing and repair); "Python call" adds building the world from the
-  scenario and converting the result, i.e. `mrrt.plan()` timed around. OMPL: `solve()` plus
+  pruning and tightening, smoothing and repair); "Python call" is `mrrt.plan()` timed around: the
+  core's plan plus the crossing to Python and the result's summary (status, length, curvature,
+  pieces, pruned path, timing, stats) converted; the world is built once per scenario before
+  any timing (a `Scenario` keeps it), as OMPL's checker is set up before it solves, and the
+  tree, areas, parameters and corner reports convert when first read. OMPL: `solve()` plus
   `simplifyMax()` (setup excluded), in C++ (native) or from Python (collision checks in Python).
   Medians and p95 are over the successful runs.
 - **length/opt**: path length over the exact shortest path of the same world (planner

@@ -228,6 +228,9 @@ def world(map_name: str, seed: int) -> tuple[api.Scenario, metrics.DiskWorld]:
     key = (map_name, seed)
     if key not in _WORLDS:
         s = api.Scenario.paper_default(seed, map=map_name)
+        # Built once here, outside any timing, as OMPL's checker is built before it solves:
+        # every planner then plans in the same built world.
+        s._compiled()
         _WORLDS[key] = (s, metrics.DiskWorld.from_info(s.world_info()))
         if len(_WORLDS) > 256:
             _WORLDS.pop(next(iter(_WORLDS)))
