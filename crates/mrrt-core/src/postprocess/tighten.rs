@@ -27,7 +27,7 @@ const RELAX_TOL: Real = 1e-9;
 /// corner that then turns by more than a right angle is split in two (the chamfer that
 /// touches the obstacle, [`CollisionChecker::chamfer_limit`]) and relaxed again, so the
 /// smoother never has to round one very sharp corner. Before that, each corner tries the other
-/// side of the obstacles in its triangle ([`CollisionChecker::flip_corner`]: a change of
+/// side of the obstacles in its triangle ([`CollisionChecker::flip_chain`], also for two corners at once: a change of
 /// homotopy class, kept when its legs are free and it is shorter), relaxing again after each
 /// round of flips. A last greedy deletion (§3.4) takes any
 /// long shortcut the moves opened. The result is the polygon circumscribing the arcs of the
@@ -60,10 +60,15 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
     // A corner around one obstacle may be shorter on its other side: flip, relax, again.
     for _ in 0..MAX_FLIPS {
         let mut flipped = false;
-        for i in 1..cur.len().saturating_sub(1) {
-            if let Some(x) = checker.flip_corner(cur[i - 1], cur[i], cur[i + 1]) {
-                cur[i] = x;
-                flipped = true;
+        // Chains of one, then two corners (a cluster wrapped by two corners flips whole).
+        for k in 1..=2 {
+            let mut i = 1;
+            while i + k < cur.len() {
+                if let Some(x) = checker.flip_chain(cur[i - 1], &cur[i..i + k], cur[i + k]) {
+                    cur.splice(i..i + k, [x]);
+                    flipped = true;
+                }
+                i += 1;
             }
         }
         if !flipped {

@@ -99,11 +99,12 @@ pub trait CollisionChecker {
         None
     }
 
-    /// The corner on the other side of the single obstacle that the corner `a`–`v`–`b` goes
-    /// around, when that is shorter and its legs are free (a change of homotopy class that
-    /// [`relax_corner`](Self::relax_corner) never makes). This default offers none.
-    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        let _ = (a, v, b);
+    /// One corner replacing the chain `a`–`vs`–`b` that passes the obstacles inside the chain's
+    /// polygon on the other side, when that is shorter and its legs are free (a change of
+    /// homotopy class that [`relax_corner`](Self::relax_corner) never makes). This default
+    /// offers none.
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
+        let _ = (a, vs, b);
         None
     }
 
@@ -151,8 +152,8 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         (**self).relax_corner(a, v, b)
     }
-    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        (**self).flip_corner(a, v, b)
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
+        (**self).flip_chain(a, vs, b)
     }
 }
 
@@ -220,8 +221,8 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
         self.bump();
         self.inner.relax_corner(a, v, b)
     }
-    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
         self.bump();
-        self.inner.flip_corner(a, v, b)
+        self.inner.flip_chain(a, vs, b)
     }
 }

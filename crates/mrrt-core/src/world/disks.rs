@@ -257,8 +257,8 @@ impl CollisionChecker for DiskWorld {
     /// Exact (to a millionth, backed off for rounding at tangencies): the first cut at which the
     /// growing corner region meets a disk, from the disks near the corner's triangle (the
     /// argument is in `world/corner.rs`).
-    fn flip_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        let x = super::relax::flip_corner(&self.disks, &self.grid, a, v, b)?;
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
+        let x = super::relax::flip_chain(&self.disks, &self.grid, a, vs, b)?;
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
     }
 

@@ -110,31 +110,37 @@ pub(crate) fn relax_corner(
     (gain > 1e-12 * e.norm()).then_some(x)
 }
 
-/// The corner that passes every disk in the triangle `a v b` on the other side: the meeting
-/// point of the rays from `a` and from `b` just below the lowest near edge of those disks (seen
-/// from each end, turned toward `v`), when that path is shorter than `a`–`v`–`b`. This changes
+/// The single corner that replaces the chain `a`–`vs`–`b` (every `vs` strictly on one side of
+/// `a`–`b`) and passes every disk in the polygon `a vs b` on the other side: the meeting point
+/// of the rays from `a` and from `b` just below the lowest near edge of those disks (seen from
+/// each end, turned toward the chain), when that path is shorter than the chain. This changes
 /// the homotopy class; the caller checks the new legs, which may meet disks outside the
-/// triangle.
-pub(crate) fn flip_corner(
+/// polygon.
+pub(crate) fn flip_chain(
     disks: &[Disk],
     grid: &Grid,
     a: Point,
-    v: Point,
+    vs: &[Point],
     b: Point,
 ) -> Option<Point> {
     let e = b - a;
-    let turn = e.cross(v - a);
-    if turn.abs() <= 1e-12 * e.norm2().max(1e-300) {
+    let tiny = 1e-12 * e.norm2().max(1e-300);
+    let side = vs.first().map(|&v| e.cross(v - a).signum())?;
+    if vs.iter().any(|&v| side * e.cross(v - a) <= tiny) {
         return None;
     }
-    let side = turn.signum();
+    let mut poly = Vec::with_capacity(vs.len() + 2);
+    poly.push(a);
+    poly.extend_from_slice(vs);
+    poly.push(b);
+    let chain_len: Real = poly.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let bbox = poly.iter().fold(Aabb::new(a, a), |bx, &p| bx.include(p));
     let (mut th_a, mut th_b) = (Real::INFINITY, Real::INFINITY);
     let mut any = false;
     let mut blocked = false;
-    let tri = Aabb::new(a, a).include(v).include(b);
-    let _ = grid.visit_box(&tri, |id| {
+    let _ = grid.visit_box(&bbox, |id| {
         let d = &disks[id as usize];
-        if !disk_meets_triangle(d, a, v, b) {
+        if !disk_meets_polygon(d, &poly) {
             return ControlFlow::Continue(());
         }
         any = true;
@@ -169,8 +175,29 @@ pub(crate) fn flip_corner(
     if !x.is_finite() || s <= 0.0 || (x - a).dot(e) <= 0.0 || (x - b).dot(e) >= 0.0 {
         return None;
     }
-    let len = |p: Point| (p - a).norm() + (b - p).norm();
-    (len(x) < len(v) - 1e-12 * e.norm()).then_some(x)
+    let len = (x - a).norm() + (b - x).norm();
+    (len < chain_len - 1e-12 * e.norm()).then_some(x)
+}
+
+/// Whether the closed disk meets the simple polygon `poly` (its interior or its edges).
+fn disk_meets_polygon(d: &Disk, poly: &[Point]) -> bool {
+    let p = d.center;
+    let r2 = d.radius * d.radius;
+    let n = poly.len();
+    let mut inside = false;
+    for k in 0..n {
+        let (u, w) = (poly[k], poly[(k + 1) % n]);
+        let e = w - u;
+        let t = ((p - u).dot(e) / e.norm2().max(1e-300)).clamp(0.0, 1.0);
+        if (u + e * t - p).norm2() < r2 {
+            return true;
+        }
+        // Crossing number: the edge crosses the horizontal ray from p to +x.
+        if (u.y > p.y) != (w.y > p.y) && p.x < u.x + (p.y - u.y) / (w.y - u.y) * (w.x - u.x) {
+            inside = !inside;
+        }
+    }
+    inside
 }
 
 #[cfg(test)]
@@ -243,7 +270,7 @@ mod tests {
             if !(w.segment_free(a, v) && w.segment_free(v, b)) {
                 continue;
             }
-            if let Some(y) = w.flip_corner(a, v, b) {
+            if let Some(y) = w.flip_chain(a, &[v], b) {
                 // The other side: free legs (brute force) and shorter; on the other side of a-b
                 // or below every disk of the triangle.
                 flipped += 1;
@@ -261,6 +288,26 @@ mod tests {
                     }
                 }
                 assert!((y - a).norm() + (b - y).norm() < (v - a).norm() + (b - v).norm());
+            }
+            // A chain of two corners (a, v, u, b) flipped into one.
+            let u = pick(&mut rng);
+            if w.segment_free(v, u) && w.segment_free(u, b) {
+                if let Some(y) = w.flip_chain(a, &[v, u], b) {
+                    flipped += 1;
+                    for (p, q) in [(a, y), (y, b)] {
+                        for k in 0..=400 {
+                            let z = p.lerp(q, k as Real / 400.0);
+                            assert!(
+                                disks
+                                    .iter()
+                                    .all(|d| (z - d.center).norm() >= d.radius - 1e-7),
+                                "flipped chain leg enters a disk"
+                            );
+                        }
+                    }
+                    let chain = (v - a).norm() + (u - v).norm() + (b - u).norm();
+                    assert!((y - a).norm() + (b - y).norm() < chain);
+                }
             }
             let Some(x) = w.relax_corner(a, v, b) else {
                 continue;
