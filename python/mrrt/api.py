@@ -332,6 +332,47 @@ def _dense(pieces: Sequence[Piece], step: float) -> np.ndarray:
     return np.concatenate(chunks)
 
 
+class _RecordFile:
+    """``to_dict``, ``to_json``, ``save`` and ``load`` of a record class kept as one JSON object
+    (:class:`Result`, :class:`~mrrt.SimLog`, :class:`~mrrt.WsnReport`). A subclass is built
+    from the record's dict (raising :class:`ScenarioError` naming the field) and keeps it in
+    ``_record``, or overrides :meth:`_file_record`."""
+
+    _record: Any
+
+    def _file_record(self) -> dict[str, Any]:
+        return self._record
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record as plain Python values."""
+        return copy.deepcopy(self._file_record())
+
+    def to_json(self) -> str:
+        """The text of the record's file."""
+        return json.dumps(self._file_record(), separators=(",", ":"), allow_nan=False)
+
+    def save(self, path: PathLike) -> None:
+        """Write the record's file (JSON) to ``path``."""
+        try:
+            _io.write_text(path, self.to_json() + "\n")
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    @classmethod
+    def load(cls, path: PathLike) -> Any:
+        """Read a file written by :meth:`save` (or the command's ``--out``)."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        if not isinstance(data, Mapping):
+            raise ScenarioError(f"{os.fspath(path)}: the file must hold a JSON object")
+        try:
+            return cls(data)  # type: ignore[call-arg]
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+
 class _Piecewise:
     """Dense sampling of a chain of pieces (shared by :class:`Result` and :class:`Smoothed`)."""
 
@@ -386,7 +427,7 @@ _RESULT_KEYS = (
 )
 
 
-class Result(_Piecewise):
+class Result(_Piecewise, _RecordFile):
     """What :func:`plan` produced: the ``mrrt-result/1`` record (docs/result-format.md) with
     its paths as numpy arrays.
 
@@ -522,34 +563,8 @@ class Result(_Piecewise):
         """The obstacle coverage density of Eq. 1."""
         return float(self._meta.get("rho", math.nan))
 
-    def to_dict(self) -> dict[str, Any]:
-        """The result record as plain Python values."""
-        return copy.deepcopy(self._full())
-
-    def to_json(self) -> str:
-        """The text of the result file."""
-        return json.dumps(self._full(), separators=(",", ":"), allow_nan=False)
-
-    def save(self, path: PathLike) -> None:
-        """Write the result file (JSON) to ``path``."""
-        try:
-            _io.write_text(path, self.to_json() + "\n")
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-
-    @classmethod
-    def load(cls, path: PathLike) -> Result:
-        """Read a result file written by :meth:`save` or ``mrrt plan --out``."""
-        try:
-            data = _io.read_document(path)
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-        if not isinstance(data, Mapping):
-            raise ScenarioError(f"{os.fspath(path)}: a result file holds a JSON object")
-        try:
-            return cls(data)
-        except ScenarioError as e:
-            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+    def _file_record(self) -> dict[str, Any]:
+        return self._full()
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Result) and self._full() == other._full()

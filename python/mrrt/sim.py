@@ -18,14 +18,12 @@ from __future__ import annotations
 import copy
 import json
 import math
-import os
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from . import _core, simcheck
-from . import io as _io
 from .api import (
     ParameterError,
     PathLike,
@@ -34,6 +32,7 @@ from .api import (
     ScenarioError,
     _pieces,
     _plain,
+    _RecordFile,
     _scenario_dict,
 )
 
@@ -97,7 +96,7 @@ def _number(value: Any, where: str) -> float:
     return float(value)
 
 
-class SimLog:
+class SimLog(_RecordFile):
     """A ``mrrt-sim/1`` log (docs/simulate.md) with its samples as numpy arrays.
 
     ``t`` (n,), ``xy`` (n, 2), ``theta`` (n,), ``u`` (n,) are the driven trajectory;
@@ -305,31 +304,7 @@ class SimLog:
             data = _scenario_dict(scenario)
         return simcheck.check_log(self.t, self.xy, self.obstacles, self.speed, data)
 
-    # Files.
-    def to_dict(self) -> dict[str, Any]:
-        return copy.deepcopy(self._record)
-
-    def to_json(self) -> str:
-        return json.dumps(self._record, separators=(",", ":"), allow_nan=False)
-
-    def save(self, path: PathLike) -> None:
-        """Write the log (JSON) to ``path``."""
-        try:
-            _io.write_text(path, self.to_json() + "\n")
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-
-    @classmethod
-    def load(cls, path: PathLike) -> SimLog:
-        """Read a log written by :meth:`save` or ``mrrt simulate --out``."""
-        try:
-            data = _io.read_document(path)
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-        try:
-            return cls(data)
-        except ScenarioError as e:
-            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+    # Files: to_dict, to_json, save and load come from _RecordFile.
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, SimLog) and self._record == other._record

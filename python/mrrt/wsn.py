@@ -15,18 +15,24 @@ the coverage with a rigorous numpy bracket, the joint execution with :mod:`mrrt.
 from __future__ import annotations
 
 import copy
-import json
 import math
-import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from . import io as _io
 from . import timecheck
-from .api import PathLike, Piece, Scenario, ScenarioError, _dense, _pieces, wsn_record
+from .api import (
+    PathLike,
+    Piece,
+    Scenario,
+    ScenarioError,
+    _dense,
+    _pieces,
+    _RecordFile,
+    wsn_record,
+)
 
 WSN_FORMAT = "mrrt-wsn/1"
 
@@ -44,7 +50,7 @@ _KEYS = (
 )
 
 
-class WsnReport:
+class WsnReport(_RecordFile):
     """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field)."""
 
     def __init__(self, record: Mapping[str, Any]) -> None:
@@ -111,31 +117,6 @@ class WsnReport:
     def trajectory(self, i: int) -> np.ndarray:
         """Mobile node ``i``'s timed trajectory, an (n, 3) array of ``[t, x, y]``."""
         return np.asarray(self._record["trajectories"][i], dtype=float).reshape(-1, 3)
-
-    def to_dict(self) -> dict[str, Any]:
-        return copy.deepcopy(self._record)
-
-    def to_json(self) -> str:
-        return json.dumps(self._record, separators=(",", ":"), allow_nan=False)
-
-    def save(self, path: PathLike) -> None:
-        """Write the report (JSON) to ``path``."""
-        try:
-            _io.write_text(path, self.to_json() + "\n")
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-
-    @classmethod
-    def load(cls, path: PathLike) -> WsnReport:
-        """Read a report written by :meth:`save` or ``mrrt wsn --out``."""
-        try:
-            data = _io.read_document(path)
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-        try:
-            return cls(data)
-        except ScenarioError as e:
-            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
 
     def check(self, strips: int = 20000) -> WsnCheck:
         """Re-check the report from its own contents (see :func:`check_report`)."""

@@ -44,11 +44,13 @@ STILL = [
 # straight at 1 m/s from x = 2 would be there too.
 CROSSER = {"center": [15.0, 1.45], "radius": 1.0, "velocity": [0.0, 0.35]}
 STATIC = [{"type": "circle", "center": [8.0, 4.0], "radius": 1.0}]
-# Three big disks across the room: the way round them turns at about the plan's radius.
+# Three big disks across the room, the outer two on the floor and the middle one on the
+# ceiling, so that every way through is an S that turns at about the plan's radius (a shorter
+# way round on one side, which tightening would find, does not exist).
 SLALOM = [
-    {"type": "circle", "center": [8.0, 4.5], "radius": 2.5},
-    {"type": "circle", "center": [14.0, 7.5], "radius": 2.5},
-    {"type": "circle", "center": [20.0, 4.5], "radius": 2.5},
+    {"type": "circle", "center": [6.0, 2.5], "radius": 4.5},
+    {"type": "circle", "center": [14.0, 9.5], "radius": 4.5},
+    {"type": "circle", "center": [22.0, 2.5], "radius": 4.5},
 ]
 
 
