@@ -91,21 +91,7 @@ pub(crate) fn relax_corner(
         return None;
     }
     // Rays a + s·ua and b + t·ub, turned by th_a (th_b) toward v's side.
-    let rot = |u: Point, ang: Real, sd: Real| {
-        let (s, c) = (sd * ang).sin_cos();
-        Point::new(c * u.x - s * u.y, s * u.x + c * u.y)
-    };
-    let ua = rot(e, th_a, side);
-    let ub = rot(-e, th_b, -side);
-    let det = ua.cross(ub);
-    if det.abs() <= 1e-300 {
-        return None;
-    }
-    let s = (b - a).cross(ub) / det;
-    let x = a + ua * s;
-    if !x.is_finite() || s <= 0.0 {
-        return None;
-    }
+    let x = rays_meet(a, b, side, th_a, th_b)?;
     let gain = (v - a).norm() + (b - v).norm() - (x - a).norm() - (b - x).norm();
     (gain > 1e-12 * e.norm()).then_some(x)
 }
@@ -160,23 +146,32 @@ pub(crate) fn flip_chain(
         // Nothing to pass, or the rays stay on v's side (relaxing covers that).
         return None;
     }
-    let rot = |u: Point, ang: Real, sd: Real| {
-        let (s, c) = (sd * ang).sin_cos();
-        Point::new(c * u.x - s * u.y, s * u.x + c * u.y)
-    };
-    let ua = rot(e, th_a, side);
-    let ub = rot(-e, th_b, -side);
-    let det = ua.cross(ub);
-    if det.abs() <= 1e-300 {
-        return None;
-    }
-    let s = (b - a).cross(ub) / det;
-    let x = a + ua * s;
-    if !x.is_finite() || s <= 0.0 || (x - a).dot(e) <= 0.0 || (x - b).dot(e) >= 0.0 {
+    let x = rays_meet(a, b, side, th_a, th_b)?;
+    if (x - a).dot(e) <= 0.0 || (x - b).dot(e) >= 0.0 {
         return None;
     }
     let len = (x - a).norm() + (b - x).norm();
     (len < chain_len - 1e-12 * e.norm()).then_some(x)
+}
+
+/// Where the ray from `a`, turned by `th_a` from the direction of `b` toward `side` (+1 left,
+/// -1 right; a negative angle turns the other way), meets the ray from `b` turned by `th_b`
+/// from the direction of `a` toward the same side; `None` when they do not meet ahead of `a`.
+fn rays_meet(a: Point, b: Point, side: Real, th_a: Real, th_b: Real) -> Option<Point> {
+    let e = b - a;
+    let rot = |u: Point, ang: Real| {
+        let (s, c) = ang.sin_cos();
+        Point::new(c * u.x - s * u.y, s * u.x + c * u.y)
+    };
+    let ua = rot(e, side * th_a);
+    let ub = rot(-e, -side * th_b);
+    let det = ua.cross(ub);
+    if det.abs() <= 1e-300 {
+        return None;
+    }
+    let s = e.cross(ub) / det;
+    let x = a + ua * s;
+    (x.is_finite() && s > 0.0).then_some(x)
 }
 
 /// Whether the closed disk meets the simple polygon `poly` (its interior or its edges).
