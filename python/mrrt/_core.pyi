@@ -47,6 +47,8 @@ class World:
     safe to plan in from several threads."""
 
     def __init__(self, scenario: Mapping[str, Any]) -> None: ...
+    def prepare(self, planner: str, params: Mapping[str, Any] | None = None) -> None:
+        """Build what a plan with these parameters would build on its first call."""
     def plan(self, planner: str, seed: int, params: Mapping[str, Any] | None = None) -> Plan: ...
 
 class Plan:

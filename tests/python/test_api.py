@@ -325,3 +325,16 @@ def test_scenario_takes_moving_obstacles_and_keeps_them():
             goal=[9, 9],
             moving_obstacles=[{"center": [5.0, 5.0], "radius": -1.0, "velocity": [0, 0]}],
         )
+
+
+def test_preparing_a_world_changes_no_result(small):
+    # prepare() only builds ahead what the first plan would build (the margin world).
+    fresh = mrrt.Scenario.from_dict(small.to_dict())
+    fresh._compiled().prepare("mrrt", {"clearance": 0.3})
+    a = mrrt.plan(fresh, planner="mrrt", seed=4, clearance=0.3).to_dict()
+    b = mrrt.plan(small.to_dict(), planner="mrrt", seed=4, clearance=0.3).to_dict()
+    a.pop("timing")
+    b.pop("timing")
+    assert a == b
+    with pytest.raises(mrrt.ParameterError, match="no_such"):
+        fresh._compiled().prepare("mrrt", {"no_such": 1})

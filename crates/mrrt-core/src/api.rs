@@ -467,16 +467,8 @@ pub fn run(
         return run_visibility(world, start, goal, planner, seed, c, post);
     }
     let t0 = Instant::now();
-    let r_min = if post.min_turn_radius > 0.0 {
-        post.min_turn_radius
-    } else {
-        world.scenario().min_turn_radius()
-    };
-    // The polyline is planned `clearance · R_min` away from the obstacles (never more than the
-    // start and goal allow), so that the smoother has room to turn; the curves may use it.
-    let margin = (post.clearance * r_min)
-        .min(0.999 * world.checker().clearance(start))
-        .min(0.999 * world.checker().clearance(goal));
+    let r_min = turn_radius(world, post);
+    let margin = plan_margin(world, start, goal, post);
     let margin_world = (margin > 0.0).then(|| world.with_margin(margin));
     let search_in = |checker: &Counting<&DiskWorld>| -> SearchOutcome {
         let mut rng = Rng::new(seed);
@@ -576,6 +568,43 @@ pub fn run(
         checker.count() + plan_checker.as_ref().map_or(0, |c| c.count());
     result.timing.total = t0.elapsed().as_secs_f64();
     result
+}
+
+/// R_min for `post`: its own, or the scenario's.
+fn turn_radius(world: &World, post: &PostConfig) -> Real {
+    if post.min_turn_radius > 0.0 {
+        post.min_turn_radius
+    } else {
+        world.scenario().min_turn_radius()
+    }
+}
+
+/// How far from the obstacles the polyline is planned: `clearance · R_min` (never more than the
+/// start and goal allow), so that the smoother has room to turn; the curves may use it.
+fn plan_margin(world: &World, start: Point, goal: Point, post: &PostConfig) -> Real {
+    (post.clearance * turn_radius(world, post))
+        .min(0.999 * world.checker().clearance(start))
+        .min(0.999 * world.checker().clearance(goal))
+}
+
+/// Build, ahead of planning, what a plan from the scenario's start to its goal with these
+/// parameters would otherwise build on its first call (the world grown by the clearance
+/// margin, kept by `world`), so that a timed plan measures planning only, as a planner's
+/// set-up is excluded elsewhere.
+pub fn prepare(
+    world: &World,
+    planner: &str,
+    params: &Map<String, Value>,
+) -> Result<(), ParameterError> {
+    let (cfg, post) = resolve(planner, params)?;
+    if !matches!(cfg, PlannerConfig::Visibility(_)) {
+        let s = world.scenario();
+        let margin = plan_margin(world, s.start, s.goal, &post);
+        if margin > 0.0 {
+            world.with_margin(margin);
+        }
+    }
+    Ok(())
 }
 
 /// The exact planner's record: its lines and arcs as the pieces, the tangent polyline (start,

@@ -30,6 +30,22 @@ impl PyWorld {
         })
     }
 
+    /// Build now what a plan with these parameters would build on its first call (the world
+    /// grown by the clearance margin), so that timed plans measure planning only.
+    #[pyo3(signature = (planner, params=None))]
+    fn prepare(
+        &self,
+        py: Python<'_>,
+        planner: String,
+        params: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let params = params_from_py(params)?;
+        let world = Arc::clone(&self.world);
+        detached(py, "preparing", move || {
+            api::prepare(&world, &planner, &params).map_err(parameter_error)
+        })
+    }
+
     /// Plan from the scenario's start to its goal; the GIL is released while the core plans.
     #[pyo3(signature = (planner, seed, params=None))]
     fn plan(

@@ -276,8 +276,9 @@ DEFINITIONS = """## What is measured
 - **time**: wall-clock seconds of one plan. Ours: `timing.total` as the core reports it (search,
   pruning and tightening, smoothing and repair); "Python call" is `mrrt.plan()` timed around: the
   core's plan plus the crossing to Python and the result's summary (status, length, curvature,
-  pieces, pruned path, timing, stats) converted; the world is built once per scenario before
-  any timing (a `Scenario` keeps it), as OMPL's checker is set up before it solves, and the
+  pieces, pruned path, timing, stats) converted; the world (and the world grown by the
+  configuration's clearance margin) is built once per scenario before any timing (a
+  `Scenario` keeps it), as OMPL's checker is set up before it solves, and the
   tree, areas, parameters and corner reports convert when first read. OMPL: `solve()` plus
   `simplifyMax()` (setup excluded), in C++ (native) or from Python (collision checks in Python).
   Medians and p95 are over the successful runs.

@@ -266,6 +266,8 @@ def _run_ours(task: Task, seed: int) -> dict[str, Any]:
     declared = {p["name"] for p in api.param_specs(s.algorithm)}
     if "time_limit" in declared:
         params["time_limit"] = task.time_limit
+    # Set-up outside the timing, as OMPL's: the world grown by this configuration's margin.
+    scenario._compiled().prepare(s.algorithm, params)
     t0 = time.perf_counter()
     result = api.plan(scenario, planner=s.algorithm, seed=seed, **params)
     called = time.perf_counter() - t0

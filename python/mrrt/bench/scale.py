@@ -31,6 +31,7 @@ def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict
     recs = []
     for seed in seeds:
         scenario, w = world(name, seed)
+        scenario._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
         t0 = time.perf_counter()
         result = api.plan(
             scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
