@@ -253,6 +253,15 @@ class Scenario:
         )
 
 
+def _as_scenario(scenario: Scenario | Mapping[str, Any] | PathLike) -> Scenario:
+    """A :class:`Scenario` (which keeps its built world) from any accepted form."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, (str, os.PathLike)):
+        return Scenario.load(scenario)
+    return Scenario.from_dict(_scenario_dict(scenario))
+
+
 def _scenario_dict(scenario: Scenario | Mapping[str, Any] | PathLike) -> dict[str, Any]:
     if isinstance(scenario, Scenario):
         return scenario._data
@@ -620,9 +629,7 @@ def plan(
     planner, seed and parameters give the same result (``time_limit`` aside). The GIL is
     released while the core plans, so threads plan in parallel.
     """
-    if not isinstance(scenario, Scenario):
-        scenario = Scenario.from_dict(_scenario_dict(scenario))
-    return Result._from_plan(scenario._compiled().plan(planner, seed, _plain(params)))
+    return Result._from_plan(_as_scenario(scenario)._compiled().plan(planner, seed, _plain(params)))
 
 
 def prune(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any) -> np.ndarray:

@@ -16,40 +16,52 @@ const MAX_PASSES: usize = 40;
 const MAX_FLIPS: usize = 4;
 /// Stop relaxing when a pass shortens the path by less than this fraction of its length.
 const RELAX_TOL: Real = 1e-9;
+/// A corner that moves less than this (metres) does not wake its neighbours.
+const MOVE_TOL: Real = 1e-6;
 
-/// Tighten a free polyline toward the locally shortest path in its homotopy class.
+/// Tighten a free polyline toward the locally shortest path.
 ///
 /// Greedy node deletion leaves every vertex on a tree node, up to a step length away from
-/// where the shortest path bends. When the checker can relax corners exactly
-/// ([`CollisionChecker::relax_corner`], as the disk world does), each corner in turn moves to
-/// where its two legs are tangent to the obstacles it goes around, and a corner whose legs see
-/// each other is deleted; passes repeat until a pass gains less than 1e-9 of the length. A
-/// corner that then turns by more than a right angle is split in two (the chamfer that
-/// touches the obstacle, [`CollisionChecker::chamfer_limit`]) and relaxed again, so the
-/// smoother never has to round one very sharp corner. Before that, each corner tries the other
-/// side of the obstacles in its triangle ([`CollisionChecker::flip_chain`], also for two corners at once: a change of
-/// homotopy class, kept when its legs are free and it is shorter), relaxing again after each
-/// round of flips. A last greedy deletion (§3.4) takes any
-/// long shortcut the moves opened. The result is the polygon circumscribing the arcs of the
-/// locally shortest path, about one vertex per obstacle wrapped.
+/// where the shortest path bends. When the checker relaxes corners exactly
+/// ([`CollisionChecker::relaxes_corners`], as the disk world does):
 ///
-/// A checker that cannot relax corners gets rounds of corner cutting instead: each corner `v`
-/// (between `a` and `b`) is cut by the largest free chamfer toward `a` and the midpoint of
-/// `v`–`b`, the path is pruned again, rounds stop when the length improves by less than 1e-5
-/// of itself or after 8, and consecutive corners turning the same way are merged where their
-/// tangent lines meet.
+/// 1. each corner in turn moves to where its two legs are tangent to the obstacles it goes
+///    around ([`CollisionChecker::relax_corner`]), and a corner whose neighbours see each other
+///    is deleted; passes repeat until one gains less than 1e-9 of the length;
+/// 2. consecutive corners that wrap the same obstacle (which stall those passes) are merged
+///    where their outer legs meet, and relaxed again;
+/// 3. each corner, and each pair of consecutive corners, tries one corner on the other side of
+///    the obstacles inside its polygon ([`CollisionChecker::flip_chain`]: a change of homotopy
+///    class, kept when its legs are free and the path shorter), relaxing after each round;
+/// 4. a corner that still turns by more than a right angle is split by the chamfer that
+///    touches its obstacle ([`CollisionChecker::chamfer_limit`]) and relaxed again, so the
+///    smoother never rounds one very sharp corner;
+/// 5. a last greedy deletion (§3.4) takes any long shortcut the moves opened.
+///
+/// The result circumscribes the arcs of the locally shortest path, about one vertex per
+/// obstacle wrapped.
+///
+/// Other checkers get rounds of corner cutting instead: each corner `v` (between `a` and `b`)
+/// is cut by the largest free chamfer toward `a` and the midpoint of `v`–`b`, the path is
+/// pruned again, rounds stop when the length improves by less than 1e-5 of itself or after 8,
+/// and consecutive corners turning the same way are merged where their tangent lines meet.
 ///
 /// Never lengthens the path, keeps the end points, and only ever adds free segments; only the
-/// flips change the side on which an obstacle is passed. Returns the path and whether it changed.
+/// flips change the side on which an obstacle is passed. Returns the path and whether it
+/// changed.
 ///
-/// Cost: a few passes of one triangle query per corner (exact, local).
+/// Cost: a few passes of one local, exact query per corner.
 pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
-    let len0 = polyline_length(path);
-    let mut cur = path.to_vec();
-    let relaxed = relax(checker, &mut cur);
-    if !relaxed {
+    if path.len() <= 2 {
+        // No corner: nothing to tighten (an empty or one-point path included).
+        return (path.to_vec(), false);
+    }
+    if !checker.relaxes_corners() {
         return cut_rounds(checker, path);
     }
+    let len0 = polyline_length(path);
+    let mut cur = path.to_vec();
+    relax(checker, &mut cur);
     // Corners that share an obstacle stall the passes (each is optimal given the other):
     // merge them where their outer legs meet, relax again.
     let merged = merge_tangents(checker, &cur);
@@ -88,27 +100,43 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
 }
 
 /// Relaxation passes over the corners of `p` (see [`tighten`]); whether any corner moved or
-/// went.
+/// went. A pass visits only the corners next to one that moved (by more than a micrometre) or
+/// went in the pass before, so converged stretches of a long path cost nothing.
 fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
     let mut changed = false;
+    let mut dirty = vec![true; p.len()];
     for _ in 0..MAX_PASSES {
         let before = polyline_length(p);
+        let mut next = vec![false; p.len()];
         let mut i = 1;
         while i + 1 < p.len() {
+            if !dirty[i] {
+                i += 1;
+                continue;
+            }
             match checker.relax_corner(p[i - 1], p[i], p[i + 1]) {
                 Some(x) => {
+                    if (x - p[i]).norm() > MOVE_TOL {
+                        next[i - 1] = true;
+                        next[i + 1] = true;
+                    }
                     p[i] = x;
                     changed = true;
                     i += 1;
                 }
                 None if checker.segment_free(p[i - 1], p[i + 1]) => {
                     p.remove(i);
+                    dirty.remove(i);
+                    next.remove(i);
+                    next[i - 1] = true;
+                    next[i] = true;
                     changed = true;
                 }
                 None => i += 1,
             }
         }
-        if before - polyline_length(p) <= RELAX_TOL * before {
+        dirty = next;
+        if !dirty.iter().any(|&d| d) || before - polyline_length(p) <= RELAX_TOL * before {
             break;
         }
     }

@@ -99,6 +99,12 @@ pub trait CollisionChecker {
         None
     }
 
+    /// Whether [`relax_corner`](Self::relax_corner) and [`flip_chain`](Self::flip_chain) answer
+    /// exactly (the tightening then relaxes; otherwise it cuts corners). This default: no.
+    fn relaxes_corners(&self) -> bool {
+        false
+    }
+
     /// One corner replacing the chain `a`–`vs`–`b` that passes the obstacles inside the chain's
     /// polygon on the other side, when that is shorter and its legs are free (a change of
     /// homotopy class that [`relax_corner`](Self::relax_corner) never makes). This default
@@ -151,6 +157,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         (**self).relax_corner(a, v, b)
+    }
+    fn relaxes_corners(&self) -> bool {
+        (**self).relaxes_corners()
     }
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
         (**self).flip_chain(a, vs, b)
@@ -220,6 +229,9 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         self.bump();
         self.inner.relax_corner(a, v, b)
+    }
+    fn relaxes_corners(&self) -> bool {
+        self.inner.relaxes_corners()
     }
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
         self.bump();

@@ -262,6 +262,10 @@ impl CollisionChecker for DiskWorld {
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
     }
 
+    fn relaxes_corners(&self) -> bool {
+        true
+    }
+
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         let x = super::relax::relax_corner(&self.disks, &self.grid, a, v, b)?;
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
