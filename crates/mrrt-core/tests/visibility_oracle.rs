@@ -6,10 +6,10 @@
 mod common;
 
 use common::{check_path, Lcg};
-use mrrt_core::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real, Segment};
+use mrrt_core::geometry::{Aabb, CircleArc, Disk, Point, Real, Segment};
 use mrrt_core::planners::Status;
 use mrrt_core::reference::shortest_path;
-use mrrt_core::world::{CollisionChecker, DiskWorld, Interval};
+use mrrt_core::world::{CollisionChecker, DiskWorld, RequiredOnly};
 use mrrt_core::Piece;
 use std::f64::consts::{PI, TAU};
 
@@ -180,32 +180,6 @@ fn a_rim_with_two_free_parts_for_the_same_turn() {
     );
 }
 
-/// A forwarder that keeps the trait's default (conservative) arc check.
-struct Defaults<'a>(&'a DiskWorld);
-impl CollisionChecker for Defaults<'_> {
-    fn bounds(&self) -> Aabb {
-        self.0.bounds()
-    }
-    fn point_free(&self, p: Point) -> bool {
-        self.0.point_free(p)
-    }
-    fn segment_free(&self, a: Point, b: Point) -> bool {
-        self.0.segment_free(a, b)
-    }
-    fn bezier_free(&self, q: &QuadBezier) -> bool {
-        self.0.bezier_free(q)
-    }
-    fn clearance(&self, p: Point) -> Real {
-        self.0.clearance(p)
-    }
-    fn crossing_extents(&self, a: Point, b: Point, m: bool) -> Vec<Interval> {
-        self.0.crossing_extents(a, b, m)
-    }
-    fn obstacle_area(&self) -> Real {
-        0.0
-    }
-}
-
 #[test]
 fn exact_arc_check_matches_dense_sampling() {
     let mut r = Lcg(99);
@@ -254,7 +228,7 @@ fn exact_arc_check_matches_dense_sampling() {
             blocked += 1;
         }
         // The default is sound: it never calls a colliding arc free.
-        if Defaults(&w).arc_free(&arc) {
+        if RequiredOnly(&w).arc_free(&arc) {
             assert!(exact, "{arc:?}: the default check passed a colliding arc");
         }
         let piece = Piece::Arc {

@@ -45,7 +45,7 @@ pub enum Motion {
     },
 }
 
-/// One axis of a bouncing motion (opaque: use [`Motion::position`]).
+/// One axis of a bouncing motion (opaque: use [`MovingObstacle::position`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BounceAxis(Bounce);
 

@@ -166,6 +166,38 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
 }
 
+/// A checker that forwards only the required queries to `C`, so that every optional one
+/// ([`arc_free`](CollisionChecker::arc_free), [`chamfer_limit`](CollisionChecker::chamfer_limit),
+/// [`corner_cut_limit`](CollisionChecker::corner_cut_limit), corner relaxation) takes the trait's
+/// generic default: for checking an exact implementation against the defaults, and for seeing
+/// what a new checker gets before it answers them itself.
+#[derive(Clone, Copy, Debug)]
+pub struct RequiredOnly<C>(pub C);
+
+impl<C: CollisionChecker> CollisionChecker for RequiredOnly<C> {
+    fn bounds(&self) -> Aabb {
+        self.0.bounds()
+    }
+    fn point_free(&self, p: Point) -> bool {
+        self.0.point_free(p)
+    }
+    fn segment_free(&self, a: Point, b: Point) -> bool {
+        self.0.segment_free(a, b)
+    }
+    fn bezier_free(&self, q: &QuadBezier) -> bool {
+        self.0.bezier_free(q)
+    }
+    fn clearance(&self, p: Point) -> Real {
+        self.0.clearance(p)
+    }
+    fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
+        self.0.crossing_extents(a, b, merge_touching)
+    }
+    fn obstacle_area(&self) -> Real {
+        self.0.obstacle_area()
+    }
+}
+
 /// A checker that counts the queries made through it (the `collision_checks` statistic).
 pub struct Counting<C> {
     inner: C,

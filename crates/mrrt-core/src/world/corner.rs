@@ -460,36 +460,7 @@ mod tests {
                 );
             }
             // The generic default is sound and never claims more.
-            struct Generic<'a>(&'a DiskWorld);
-            impl CollisionChecker for Generic<'_> {
-                fn bounds(&self) -> Aabb {
-                    self.0.bounds()
-                }
-                fn point_free(&self, p: Point) -> bool {
-                    self.0.point_free(p)
-                }
-                fn segment_free(&self, a: Point, b: Point) -> bool {
-                    self.0.segment_free(a, b)
-                }
-                fn bezier_free(&self, q: &QuadBezier) -> bool {
-                    self.0.bezier_free(q)
-                }
-                fn clearance(&self, p: Point) -> Real {
-                    self.0.clearance(p)
-                }
-                fn crossing_extents(
-                    &self,
-                    a: Point,
-                    b: Point,
-                    m: bool,
-                ) -> Vec<super::super::Interval> {
-                    self.0.crossing_extents(a, b, m)
-                }
-                fn obstacle_area(&self) -> Real {
-                    0.0
-                }
-            }
-            let g = Generic(&w).corner_cut_limit(apex, u_in, u_out, cap);
+            let g = super::super::RequiredOnly(&w).corner_cut_limit(apex, u_in, u_out, cap);
             assert!(g <= d + 1e-9, "generic {g} > exact {d}");
             assert!(!brute_region_hits(apex, u_in, u_out, g, &disks));
         }

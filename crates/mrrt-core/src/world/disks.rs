@@ -426,30 +426,6 @@ mod tests {
 
     #[test]
     fn exact_chamfer_limit_matches_bisection() {
-        struct Generic<'a>(&'a DiskWorld);
-        impl CollisionChecker for Generic<'_> {
-            fn bounds(&self) -> Aabb {
-                self.0.bounds()
-            }
-            fn point_free(&self, p: Point) -> bool {
-                self.0.point_free(p)
-            }
-            fn segment_free(&self, a: Point, b: Point) -> bool {
-                self.0.segment_free(a, b)
-            }
-            fn bezier_free(&self, q: &QuadBezier) -> bool {
-                self.0.bezier_free(q)
-            }
-            fn clearance(&self, p: Point) -> Real {
-                self.0.clearance(p)
-            }
-            fn crossing_extents(&self, a: Point, b: Point, m: bool) -> Vec<Interval> {
-                self.0.crossing_extents(a, b, m)
-            }
-            fn obstacle_area(&self) -> Real {
-                0.0
-            }
-        }
         let w = random_world(21, 300);
         let mut r = Lcg(5);
         let mut tested = 0;
@@ -462,7 +438,7 @@ mod tests {
             }
             tested += 1;
             let exact = w.chamfer_limit(v, a, b);
-            let bisect = Generic(&w).chamfer_limit(v, a, b);
+            let bisect = super::super::RequiredOnly(&w).chamfer_limit(v, a, b);
             assert!(w.segment_free(v.lerp(a, exact), v.lerp(b, exact)));
             // Bisection assumes monotonicity and may jump past a disk lying wholly inside the
             // triangle; the exact answer stops at the first touch.

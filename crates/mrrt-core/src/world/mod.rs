@@ -9,7 +9,7 @@ mod grid;
 mod relax;
 mod scenario;
 
-pub use checker::{CollisionChecker, Counting, Interval};
+pub use checker::{CollisionChecker, Counting, Interval, RequiredOnly};
 pub use disks::DiskWorld;
 pub use scenario::{
     Failures, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World,
