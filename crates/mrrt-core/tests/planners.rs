@@ -2,6 +2,9 @@
 //! nothing with the planner's fast path: a linear scan over every disk (no spatial index) with
 //! exact point–segment distances for polylines and dense sampling for curves.
 
+mod common;
+
+use common::world_strategy;
 use mrrt_core::api::{self, PlanResult};
 use mrrt_core::geometry::{Point, Real, Segment};
 use mrrt_core::world::{ObstacleSpec, Scenario, World, SCENARIO_FORMAT};
@@ -135,45 +138,6 @@ fn check_result(s: &Scenario, r: &PlanResult) -> Result<(), String> {
         ));
     }
     Ok(())
-}
-
-fn world_strategy() -> impl Strategy<Value = Scenario> {
-    let disk = (0.0..60.0f64, 0.0..40.0f64, 0.3..4.0f64);
-    (
-        prop::collection::vec(disk, 0..40),
-        0.0..1.0f64,
-        0.0..1.0f64,
-        0.0..1.0f64,
-        0.0..1.0f64,
-        0.0..0.4f64,
-    )
-        .prop_filter_map("start or goal blocked", |(disks, sx, sy, gx, gy, rr)| {
-            let s = Scenario {
-                format: SCENARIO_FORMAT.into(),
-                name: None,
-                bounds: [0.0, 0.0, 60.0, 40.0],
-                robot: Some(mrrt_core::world::RobotSpec {
-                    radius: rr,
-                    speed: None,
-                    max_angular_speed: None,
-                    min_turn_radius: None,
-                }),
-                obstacles: disks
-                    .into_iter()
-                    .map(|(x, y, r)| ObstacleSpec::Circle {
-                        center: Point::new(x, y),
-                        radius: r,
-                    })
-                    .collect(),
-                static_nodes: None,
-                mobile_nodes: None,
-                moving_obstacles: Vec::new(),
-                start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
-                goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
-                failures: None,
-            };
-            World::new(s.clone()).ok().map(|_| s)
-        })
 }
 
 fn params(v: Value) -> Map<String, Value> {

@@ -3,14 +3,13 @@
 
 mod common;
 
-use common::check_path;
+use common::{check_path, world_strategy};
 use mrrt_core::api::{self, PlanResult};
 use mrrt_core::geometry::{Aabb, Disk, Point, Real, Segment};
 use mrrt_core::planners::Status;
 use mrrt_core::reference::ShortestPath;
 use mrrt_core::world::{
-    ObstacleSpec, RobotSpec, Scenario, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS,
-    SCENARIO_FORMAT,
+    ObstacleSpec, Scenario, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS,
 };
 use mrrt_core::Piece;
 use proptest::prelude::*;
@@ -100,45 +99,6 @@ fn compare(s: &Scenario, exact: &PlanResult, others: &[PlanResult]) -> Result<()
 
 fn params(v: Value) -> Map<String, Value> {
     v.as_object().unwrap().clone()
-}
-
-fn world_strategy() -> impl Strategy<Value = Scenario> {
-    let disk = (0.0..60.0f64, 0.0..40.0f64, 0.3..4.0f64);
-    (
-        prop::collection::vec(disk, 0..40),
-        0.0..1.0f64,
-        0.0..1.0f64,
-        0.0..1.0f64,
-        0.0..1.0f64,
-        0.0..0.4f64,
-    )
-        .prop_filter_map("start or goal blocked", |(disks, sx, sy, gx, gy, rr)| {
-            let s = Scenario {
-                format: SCENARIO_FORMAT.into(),
-                name: None,
-                bounds: [0.0, 0.0, 60.0, 40.0],
-                robot: Some(RobotSpec {
-                    radius: rr,
-                    speed: None,
-                    max_angular_speed: None,
-                    min_turn_radius: None,
-                }),
-                obstacles: disks
-                    .into_iter()
-                    .map(|(x, y, r)| ObstacleSpec::Circle {
-                        center: Point::new(x, y),
-                        radius: r,
-                    })
-                    .collect(),
-                static_nodes: None,
-                mobile_nodes: None,
-                moving_obstacles: Vec::new(),
-                start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
-                goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
-                failures: None,
-            };
-            World::new(s.clone()).ok().map(|_| s)
-        })
 }
 
 proptest! {

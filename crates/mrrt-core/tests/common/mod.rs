@@ -1,11 +1,13 @@
-//! Helpers shared by the integration tests of the exact planner.
+//! Helpers shared by the integration tests.
 
 // Each test crate that includes this module uses only part of it.
 #![allow(dead_code)]
 
 use mrrt_core::geometry::{Aabb, Disk, Point, Real};
 use mrrt_core::reference::ShortestPath;
+use mrrt_core::world::{ObstacleSpec, RobotSpec, Scenario, World, SCENARIO_FORMAT};
 use mrrt_core::Piece;
+use proptest::prelude::*;
 
 /// A small deterministic generator (no dependency on the crate's own).
 pub struct Lcg(pub u64);
@@ -63,4 +65,45 @@ pub fn check_path(
         }
     }
     Ok(())
+}
+
+/// Random worlds of 0-40 disks on 60 x 40 m, a robot radius up to 0.4 m, start and goal
+/// anywhere free (worlds where either is blocked are filtered out).
+pub fn world_strategy() -> impl Strategy<Value = Scenario> {
+    let disk = (0.0..60.0f64, 0.0..40.0f64, 0.3..4.0f64);
+    (
+        prop::collection::vec(disk, 0..40),
+        0.0..1.0f64,
+        0.0..1.0f64,
+        0.0..1.0f64,
+        0.0..1.0f64,
+        0.0..0.4f64,
+    )
+        .prop_filter_map("start or goal blocked", |(disks, sx, sy, gx, gy, rr)| {
+            let s = Scenario {
+                format: SCENARIO_FORMAT.into(),
+                name: None,
+                bounds: [0.0, 0.0, 60.0, 40.0],
+                robot: Some(RobotSpec {
+                    radius: rr,
+                    speed: None,
+                    max_angular_speed: None,
+                    min_turn_radius: None,
+                }),
+                obstacles: disks
+                    .into_iter()
+                    .map(|(x, y, r)| ObstacleSpec::Circle {
+                        center: Point::new(x, y),
+                        radius: r,
+                    })
+                    .collect(),
+                static_nodes: None,
+                mobile_nodes: None,
+                moving_obstacles: Vec::new(),
+                start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
+                goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
+                failures: None,
+            };
+            World::new(s.clone()).ok().map(|_| s)
+        })
 }
