@@ -23,7 +23,9 @@ impl Grid {
         let h = area.height().max(1e-9);
         let n = disks.len();
         // Cell side: about one typical disk diameter, but never so small that the grid has
-        // far more cells than disks.
+        // more cells than disks: the corner queries visit wide triangles, where empty cells
+        // cost more than a few extra candidates per cell (one cell per disk measured best on
+        // the paper maps, whose many small sensor nodes make the median radius small).
         let mut radii: Vec<Real> = disks.iter().map(|d| d.radius).collect();
         let median = if radii.is_empty() {
             w.max(h)
@@ -31,7 +33,7 @@ impl Grid {
             let mid = radii.len() / 2;
             *radii.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
         };
-        let max_cells = (4 * n).max(64) as Real;
+        let max_cells = n.max(64) as Real;
         let min_side = (w * h / max_cells).sqrt();
         let cell = (2.0 * median).max(min_side).max(1e-6);
         let nx = ((w / cell).ceil() as usize).clamp(1, 1 << 15);
@@ -76,20 +78,22 @@ impl Grid {
         self.cell
     }
 
+    // Truncation is the floor for the non-negative offsets that reach it (negative ones and
+    // NaN clamp to 0), and unlike `floor` it is one instruction on every x86-64.
     fn clamp_ix(&self, x: Real) -> usize {
-        let f = ((x - self.origin.x) / self.cell).floor();
-        if f.is_nan() || f < 0.0 {
-            0
-        } else {
+        let f = (x - self.origin.x) / self.cell;
+        if f >= 0.0 {
             (f as usize).min(self.nx - 1)
+        } else {
+            0
         }
     }
     fn clamp_iy(&self, y: Real) -> usize {
-        let f = ((y - self.origin.y) / self.cell).floor();
-        if f.is_nan() || f < 0.0 {
-            0
-        } else {
+        let f = (y - self.origin.y) / self.cell;
+        if f >= 0.0 {
             (f as usize).min(self.ny - 1)
+        } else {
+            0
         }
     }
 
@@ -117,6 +121,88 @@ impl Grid {
     ) -> ControlFlow<()> {
         let (x0, y0, x1, y1) = self.cell_range(b);
         for iy in y0..=y1 {
+            for ix in x0..=x1 {
+                for &id in self.cell_ids(ix, iy) {
+                    f(id)?;
+                }
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Calls `f` with every id listed in the cells the closed polygon `poly` (any simple
+    /// polygon, vertices in order) overlaps, row by row (an id may come more than once), until
+    /// `f` breaks. A thin triangle across the map overlaps a small part of its bounding box;
+    /// any disk that meets the polygon is listed in the cell of a common point.
+    pub(crate) fn visit_polygon(
+        &self,
+        poly: &[Point],
+        mut f: impl FnMut(u32) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let Some(bx) = Aabb::from_points(poly) else {
+            return ControlFlow::Continue(());
+        };
+        let (_, y0, _, y1) = self.cell_range(&bx);
+        // The polygon's x-extent on the horizontal line at `y`: its edges' crossings (an
+        // edge's slope dx/dy computed once).
+        let mut edges = [(Point::default(), 0.0, 0.0, 0.0); 8];
+        let mut heap;
+        let edges: &mut [(Point, Real, Real, Real)] = if poly.len() <= edges.len() {
+            &mut edges[..poly.len()]
+        } else {
+            heap = vec![(Point::default(), 0.0, 0.0, 0.0); poly.len()];
+            &mut heap
+        };
+        for (k, e) in edges.iter_mut().enumerate() {
+            let (u, w) = (poly[k], poly[(k + 1) % poly.len()]);
+            let slope = if w.y != u.y {
+                (w.x - u.x) / (w.y - u.y)
+            } else {
+                0.0
+            };
+            *e = (u, slope, u.y.min(w.y), u.y.max(w.y));
+        }
+        let crossings = |y: Real| -> (Real, Real) {
+            let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
+            for &(u, slope, ymin, ymax) in edges.iter() {
+                if ymin <= y && y <= ymax && ymin < ymax {
+                    let x = u.x + (y - u.y) * slope;
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                }
+            }
+            (lo, hi)
+        };
+        // Rounding at a crossing: widen by a hair (an extra cell only costs time).
+        let pad = 1e-9 * self.cell;
+        let mut below = (Real::INFINITY, Real::NEG_INFINITY);
+        for iy in y0..=y1 {
+            // The strip of this row; the first and last rows reach to the polygon, so that
+            // clamping at the grid's edges loses nothing. Its x-extent: the crossings of its
+            // two lines (the lower one is the row below's upper one) and the vertices inside.
+            let hi_y = if iy == y1 {
+                bx.max.y
+            } else {
+                self.origin.y + (iy + 1) as Real * self.cell
+            };
+            let lo_y = if iy == y0 {
+                bx.min.y
+            } else {
+                self.origin.y + iy as Real * self.cell
+            };
+            let above = crossings(hi_y);
+            let (mut xmin, mut xmax) = (below.0.min(above.0), below.1.max(above.1));
+            for &p in poly {
+                if p.y >= lo_y && p.y <= hi_y {
+                    xmin = xmin.min(p.x);
+                    xmax = xmax.max(p.x);
+                }
+            }
+            below = above;
+            if xmin > xmax {
+                continue;
+            }
+            let (x0, x1) = (self.clamp_ix(xmin - pad), self.clamp_ix(xmax + pad));
             for ix in x0..=x1 {
                 for &id in self.cell_ids(ix, iy) {
                     f(id)?;
@@ -225,5 +311,94 @@ impl Grid {
                 return;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::Rng;
+
+    /// Crossing number (the test's own, independent of the grid).
+    fn in_polygon(p: Point, poly: &[Point]) -> bool {
+        let mut inside = false;
+        for k in 0..poly.len() {
+            let (u, w) = (poly[k], poly[(k + 1) % poly.len()]);
+            if (u.y > p.y) != (w.y > p.y) && p.x < u.x + (p.y - u.y) / (w.y - u.y) * (w.x - u.x) {
+                inside = !inside;
+            }
+        }
+        inside
+    }
+
+    #[test]
+    fn polygon_visits_every_disk_that_meets_it() {
+        // Judged by sampling: a lattice of points inside the polygon (triangles, and simple
+        // quadrilaterals, convex or not) and points along its edges; a disk containing any of
+        // them must be visited.
+        let area = Aabb::new(Point::new(0.0, 0.0), Point::new(60.0, 40.0));
+        let mut rng = Rng::new(11);
+        let mut checked = 0;
+        for round in 0..300 {
+            let n = 1 + (rng.range(0.0, 80.0) as usize);
+            let disks: Vec<Disk> = (0..n)
+                .map(|_| {
+                    Disk::new(
+                        Point::new(rng.range(-5.0, 65.0), rng.range(-5.0, 45.0)),
+                        rng.range(0.1, 4.0),
+                    )
+                })
+                .collect();
+            let grid = Grid::build(area, &disks);
+            let k = 3 + round % 2;
+            // Vertices may lie outside the grid (clamping must lose nothing); ordered by angle
+            // around a centre, so the polygon is simple (star-shaped).
+            let c = Point::new(rng.range(0.0, 60.0), rng.range(0.0, 40.0));
+            let mut angles: Vec<Real> = (0..k)
+                .map(|_| rng.range(0.0, std::f64::consts::TAU))
+                .collect();
+            angles.sort_by(|a, b| a.total_cmp(b));
+            let poly: Vec<Point> = angles
+                .iter()
+                .map(|&t| c + Point::new(t.cos(), t.sin()) * rng.range(0.5, 40.0))
+                .collect();
+            let mut seen = vec![false; n];
+            let _ = grid.visit_polygon(&poly, |id| {
+                seen[id as usize] = true;
+                ControlFlow::Continue(())
+            });
+            let bx = Aabb::from_points(&poly).expect("points");
+            let mut samples = Vec::new();
+            for i in 0..=150 {
+                for j in 0..=150 {
+                    let p = Point::new(
+                        bx.min.x + bx.width() * i as Real / 150.0,
+                        bx.min.y + bx.height() * j as Real / 150.0,
+                    );
+                    if in_polygon(p, &poly) {
+                        samples.push(p);
+                    }
+                }
+            }
+            for i in 0..k {
+                let (u, w) = (poly[i], poly[(i + 1) % k]);
+                samples.extend((0..=300).map(|j| u.lerp(w, j as Real / 300.0)));
+            }
+            for (id, d) in disks.iter().enumerate() {
+                // Only the parts of the polygon inside the grid are promised (a world's disks
+                // all lie inside it).
+                let meets = samples
+                    .iter()
+                    .any(|&p| area.contains(p) && (p - d.center).norm2() < d.radius * d.radius);
+                if meets {
+                    checked += 1;
+                    assert!(
+                        seen[id],
+                        "round {round}: disk {id} meets {poly:?} but was not visited"
+                    );
+                }
+            }
+        }
+        assert!(checked > 1000, "only {checked} disks met a polygon");
     }
 }

@@ -11,7 +11,7 @@
 //! to.
 
 use super::grid::Grid;
-use crate::geometry::{Aabb, Disk, Point, Real};
+use crate::geometry::{Disk, Point, Real};
 use std::ops::ControlFlow;
 
 /// Angle of `w` turned from `e`, positive toward the side `side` (+1 left, -1 right).
@@ -57,36 +57,32 @@ pub(crate) fn relax_corner(
     // The triangle's own angles at a and at b: the rays never leave it.
     let max_a = turned(e, v - a, side);
     let max_b = turned(-e, v - b, -side);
-    let (mut th_a, mut th_b): (Real, Real) = (0.0, 0.0);
+    let mut ext_a = Extreme::new(e, side, 1.0);
+    let mut ext_b = Extreme::new(-e, -side, 1.0);
     let mut any = false;
-    let tri = Aabb::new(a, a).include(v).include(b);
-    let _ = grid.visit_box(&tri, |id| {
+    let _ = grid.visit_polygon(&[a, v, b], |id| {
         let d = &disks[id as usize];
         if !disk_meets_triangle(d, a, v, b) {
             return ControlFlow::Continue(());
         }
-        for (from, dir, sd, th) in [(a, e, side, &mut th_a), (b, -e, -side, &mut th_b)] {
-            let w = d.center - from;
-            let dist = w.norm();
-            if dist <= d.radius {
-                // The end touches this disk (it lies on its boundary): the leg from that end
-                // must stay where it is.
-                *th = Real::INFINITY;
-                continue;
-            }
-            // A nanoradian past the tangent, so that rounding never leaves the leg a hair
-            // inside the disk it touches.
-            let far = turned(dir, w, sd) + (d.radius / dist).asin() + 1e-9;
-            *th = th.max(far);
-        }
+        ext_a.add(d, a);
+        ext_b.add(d, b);
         any = true;
         ControlFlow::Continue(())
     });
     if !any {
         return None;
     }
-    let th_a = th_a.min(max_a);
-    let th_b = th_b.min(max_b);
+    // A nanoradian past the tangent, so that rounding never leaves the leg a hair inside the
+    // disk it touches; an end on a disk's boundary (saturated) keeps its leg where it is.
+    let th_a = ext_a
+        .angle()
+        .map_or(0.0, |t| (t + 1e-9).max(0.0))
+        .min(max_a);
+    let th_b = ext_b
+        .angle()
+        .map_or(0.0, |t| (t + 1e-9).max(0.0))
+        .min(max_b);
     if th_a <= 0.0 || th_b <= 0.0 || th_a + th_b >= std::f64::consts::PI {
         return None;
     }
@@ -120,28 +116,28 @@ pub(crate) fn flip_chain(
     poly.extend_from_slice(vs);
     poly.push(b);
     let chain_len: Real = poly.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
-    let bbox = poly.iter().fold(Aabb::new(a, a), |bx, &p| bx.include(p));
-    let (mut th_a, mut th_b) = (Real::INFINITY, Real::INFINITY);
+    let mut ext_a = Extreme::new(e, side, -1.0);
+    let mut ext_b = Extreme::new(-e, -side, -1.0);
     let mut any = false;
     let mut blocked = false;
-    let _ = grid.visit_box(&bbox, |id| {
+    let _ = grid.visit_polygon(&poly, |id| {
         let d = &disks[id as usize];
         if !disk_meets_polygon(d, &poly) {
             return ControlFlow::Continue(());
         }
         any = true;
-        for (from, dir, sd, th) in [(a, e, side, &mut th_a), (b, -e, -side, &mut th_b)] {
-            let w = d.center - from;
-            let dist = w.norm();
-            if dist <= d.radius {
-                blocked = true;
-                return ControlFlow::Break(());
-            }
-            // A nanoradian beyond the near edge.
-            *th = th.min(turned(dir, w, sd) - (d.radius / dist).asin() - 1e-9);
+        ext_a.add(d, a);
+        ext_b.add(d, b);
+        if ext_a.saturated || ext_b.saturated {
+            // An end on the disk, or a near edge behind the end: no flip.
+            blocked = true;
+            return ControlFlow::Break(());
         }
         ControlFlow::Continue(())
     });
+    // A nanoradian beyond the near edge.
+    let th_a = ext_a.angle().map_or(Real::INFINITY, |t| t - 1e-9);
+    let th_b = ext_b.angle().map_or(Real::INFINITY, |t| t - 1e-9);
     if !any || blocked || th_a >= 0.0 && th_b >= 0.0 {
         // Nothing to pass, or the rays stay on v's side (relaxing covers that).
         return None;
@@ -152,6 +148,78 @@ pub(crate) fn flip_chain(
     }
     let len = (x - a).norm() + (b - x).norm();
     (len < chain_len - 1e-12 * e.norm()).then_some(x)
+}
+
+/// The extreme tangent over a set of disks seen from one end: the largest angle of a far
+/// tangent (`edge` +1) or the smallest of a near tangent (`edge` -1), turned from `dir` toward
+/// `side`. Kept as a direction compared by pseudo-angle, so a disk costs a square root and no
+/// trigonometry; [`Extreme::angle`] turns the winner into radians once.
+struct Extreme {
+    dir: Point,
+    side: Real,
+    edge: Real,
+    best: Option<(Real, Point)>,
+    /// An end lies on a disk, or a tangent turned past ±π: the extreme is unbounded.
+    saturated: bool,
+}
+
+impl Extreme {
+    fn new(dir: Point, side: Real, edge: Real) -> Extreme {
+        Extreme {
+            dir,
+            side,
+            edge,
+            best: None,
+            saturated: false,
+        }
+    }
+
+    fn add(&mut self, d: &Disk, from: Point) {
+        if self.saturated {
+            return;
+        }
+        let w = d.center - from;
+        let dist2 = w.norm2();
+        if dist2 <= d.radius * d.radius {
+            self.saturated = true;
+            return;
+        }
+        // The centre's direction in the frame of `dir` (x along it, y toward `side`), then
+        // turned by asin(r / dist) toward the tangent.
+        let (x, y) = (self.dir.dot(w), self.side * self.dir.cross(w));
+        let s = d.radius / dist2.sqrt();
+        let c = (1.0 - s * s).sqrt();
+        let se = self.edge * s;
+        let u = Point::new(c * x - se * y, se * x + c * y);
+        // Past ±π: a far tangent from a centre on `side` (y >= 0) that ends below, or a near
+        // one from a centre off `side` that ends above.
+        if (self.edge > 0.0 && y >= 0.0 && u.y < 0.0) || (self.edge < 0.0 && y < 0.0 && u.y > 0.0) {
+            self.saturated = true;
+            return;
+        }
+        let key = self.edge * pseudo_angle(u);
+        if self.best.is_none_or(|(k, _)| key > k) {
+            self.best = Some((key, u));
+        }
+    }
+
+    /// The extreme angle in radians: `None` with no disk, ±infinity when saturated.
+    fn angle(&self) -> Option<Real> {
+        if self.saturated {
+            return Some(self.edge * Real::INFINITY);
+        }
+        self.best.map(|(_, u)| u.y.atan2(u.x))
+    }
+}
+
+/// A number in (-2, 2] that grows with the angle of `u` in (-π, π] (`u` not zero).
+fn pseudo_angle(u: Point) -> Real {
+    let l1 = u.x.abs() + u.y.abs();
+    if u.y >= 0.0 {
+        1.0 - u.x / l1
+    } else {
+        u.x / l1 - 1.0
+    }
 }
 
 /// Where the ray from `a`, turned by `th_a` from the direction of `b` toward `side` (+1 left,

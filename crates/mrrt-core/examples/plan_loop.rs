@@ -1,0 +1,42 @@
+//! Plans one planner (M-RRT, default preset, unless named) on the five paper maps over and
+//! over: a steady load for a profiler (`perf record`, `valgrind --tool=callgrind`).
+//!
+//! `cargo run --release -p mrrt-core --example plan_loop [SEEDS] [LOOPS] [PLANNER]`
+
+use mrrt_core::api;
+use mrrt_core::scenarios::PaperMap;
+use mrrt_core::World;
+use serde_json::Map;
+use std::time::Instant;
+
+fn main() {
+    let arg = |i: usize, d: u64| {
+        std::env::args()
+            .nth(i)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
+    };
+    let (seeds, loops) = (arg(1, 20), arg(2, 20));
+    let planner = std::env::args().nth(3).unwrap_or_else(|| "mrrt".into());
+    let params = Map::new();
+    let worlds: Vec<(u64, World)> = (0..5)
+        .flat_map(|i| (0..seeds).map(move |s| (s, i)))
+        .map(|(s, i)| {
+            let w = World::new(PaperMap::series(i).generate(s)).expect("valid");
+            api::prepare(&w, &planner, &params).expect("known planner");
+            (s, w)
+        })
+        .collect();
+    let t = Instant::now();
+    let mut length = 0.0;
+    for _ in 0..loops {
+        for (s, w) in &worlds {
+            length += api::plan(w, &planner, *s, &params).expect("valid").length;
+        }
+    }
+    let n = loops * worlds.len() as u64;
+    println!(
+        "{n} plans, mean {:.4} ms, sum of lengths {length:.3}",
+        t.elapsed().as_secs_f64() * 1e3 / n as f64
+    );
+}
