@@ -330,6 +330,24 @@ def _pieces(records: Sequence[Mapping[str, Any]]) -> list[Piece]:
     return [_piece(r) for r in records]
 
 
+def _pieces_flat(kinds: Sequence[str], xy: Sequence[float], arcs: Sequence[float]) -> list[Piece]:
+    """Pieces from the core's flat form (``Plan.pieces_flat``): one array of all the points,
+    each piece's points a slice of it (the slices do not overlap)."""
+    pts = np.array(xy, dtype=float).reshape(-1, 2)
+    out: list[Piece] = []
+    i = k = 0
+    for kind in kinds:
+        n = 3 if kind == "quad_bezier" else 2
+        arc = None
+        if kind == "arc":
+            cx, cy, r, a0, a1 = arcs[5 * k : 5 * k + 5]
+            arc = (cx, cy, r, a0, a1)
+            k += 1
+        out.append(Piece(kind, pts[i : i + n], arc))
+        i += n
+    return out
+
+
 def _dense(pieces: Sequence[Piece], step: float) -> np.ndarray:
     if not pieces:
         return np.empty((0, 2))
@@ -453,39 +471,71 @@ class Result(_Piecewise, _RecordFile):
         if missing:
             raise ScenarioError(f"{missing[0]}: missing from the result record")
         self._plan: Any = None
+        self._summary: dict[str, Any] | None = None
         self._record: dict[str, Any] | None = dict(record)
-        self._meta: dict[str, Any] = self._record
         try:
-            self._read_meta()
             # A file is read whole, so that a malformed one fails here and not later.
+            _ = (self.pruned_path, self.pieces, self.start, self.goal)
             _ = (self.raw_path, self.tree_points, self.tree_parents, self.areas)
         except (KeyError, TypeError, ValueError) as e:
             raise ScenarioError(f"result: malformed record ({e})") from None
 
     @classmethod
     def _from_plan(cls, plan: Any) -> Result:
-        """A result held by the core: the summary now; the tree, areas, raw path, parameters and
-        corner reports when first read."""
+        """A result held by the core. Nothing converts until it is read: the scalars come
+        straight from the core's plan, the paths, pieces, timing and statistics with its
+        summary, and the tree, areas, raw path, parameters and corner reports with the whole
+        record."""
         obj = cls.__new__(cls)
         obj._plan = plan
+        obj._summary = None
         obj._record = None
-        obj._meta = plan.summary()
-        obj._read_meta()
         return obj
 
-    def _read_meta(self) -> None:
-        m = self._meta
-        self.pruned_path = _array(m["pruned_path"])
-        self.pieces = _pieces(m["pieces"])
-        self.start = np.asarray(m["start"], dtype=float)
-        self.goal = np.asarray(m["goal"], dtype=float)
+    @property
+    def _meta(self) -> dict[str, Any]:
+        """The record if fetched (or read from a file), else the core's summary."""
+        if self._record is not None:
+            return self._record
+        if self._summary is None:
+            self._summary = self._plan.summary()
+        return self._summary
+
+    def _held(self) -> bool:
+        """Whether the scalars can be read from the core's plan directly."""
+        return self._record is None
 
     def _full(self) -> dict[str, Any]:
         """The whole record (fetched from the core on first use)."""
         if self._record is None:
             self._record = self._plan.record()
-            self._meta = self._record
         return self._record
+
+    @functools.cached_property
+    def pruned_path(self) -> np.ndarray:
+        """The polyline the smoother rounded (pruned, and tightened when on), an (k, 2) array."""
+        if self._held():
+            return np.array(self._plan.pruned_xy, dtype=float).reshape(-1, 2)
+        return _array(self._meta["pruned_path"])
+
+    @functools.cached_property
+    def pieces(self) -> list[Piece]:
+        """The smoothed path: lines, quadratic Béziers (and arcs, from ``visibility``)."""
+        if self._held():
+            return _pieces_flat(*self._plan.pieces_flat)
+        return _pieces(self._meta["pieces"])
+
+    @functools.cached_property
+    def start(self) -> np.ndarray:
+        if self._held():
+            return np.array(self._plan.ends_xy[:2], dtype=float)
+        return np.asarray(self._meta["start"], dtype=float)
+
+    @functools.cached_property
+    def goal(self) -> np.ndarray:
+        if self._held():
+            return np.array(self._plan.ends_xy[2:], dtype=float)
+        return np.asarray(self._meta["goal"], dtype=float)
 
     @functools.cached_property
     def raw_path(self) -> np.ndarray:
@@ -510,7 +560,7 @@ class Result(_Piecewise, _RecordFile):
     @property
     def status(self) -> str:
         """``exact``, ``timeout``, ``invalid_start`` or ``invalid_goal``."""
-        return self._meta["status"]
+        return self._plan.status if self._held() else self._meta["status"]
 
     @property
     def ok(self) -> bool:
@@ -519,11 +569,11 @@ class Result(_Piecewise, _RecordFile):
 
     @property
     def planner(self) -> str:
-        return self._meta["planner"]
+        return self._plan.planner if self._held() else self._meta["planner"]
 
     @property
     def seed(self) -> int:
-        return self._meta["seed"]
+        return self._plan.seed if self._held() else self._meta["seed"]
 
     @property
     def params(self) -> dict[str, Any]:
@@ -533,20 +583,26 @@ class Result(_Piecewise, _RecordFile):
     @property
     def length(self) -> float:
         """Exact length of the smoothed path, metres (``inf`` when there is none)."""
-        return _real(self._meta["length"])
+        return self._plan.length if self._held() else _real(self._meta["length"])
 
     @property
     def max_curvature(self) -> float:
         """Largest curvature along the smoothed path, 1/m (``inf`` at a sharp corner)."""
+        if self._held():
+            return self._plan.max_curvature
         return _real(self._meta.get("max_curvature"))
 
     @property
     def min_turn_radius(self) -> float:
+        if self._held():
+            return self._plan.min_turn_radius
         return float(self._meta.get("min_turn_radius", math.nan))
 
     @property
     def curvature_ok(self) -> bool:
         """Whether every corner meets the turning radius and is collision-free."""
+        if self._held():
+            return self._plan.curvature_ok
         return bool(self._meta.get("curvature_ok", False))
 
     @property
@@ -560,6 +616,8 @@ class Result(_Piecewise, _RecordFile):
     @property
     def timing(self) -> dict[str, float]:
         """Seconds: ``search``, ``prune``, ``smooth``, ``total``."""
+        if self._held():
+            return dict(zip(("search", "prune", "smooth", "total"), self._plan.timing))
         return dict(self._meta["timing"])
 
     @property
@@ -570,6 +628,8 @@ class Result(_Piecewise, _RecordFile):
     @property
     def rho(self) -> float:
         """The obstacle coverage density of Eq. 1."""
+        if self._held():
+            return self._plan.rho
         return float(self._meta.get("rho", math.nan))
 
     def _file_record(self) -> dict[str, Any]:

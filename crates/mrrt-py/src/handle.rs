@@ -5,6 +5,7 @@
 use crate::{detached, from_json, guarded, parameter_error, params_from_py, scenario_error};
 use crate::{scenario_from_py, seed_from_py};
 use mrrt_core::api::{self, PlanResult};
+use mrrt_core::path::Piece;
 use mrrt_core::World;
 use pyo3::prelude::*;
 use std::sync::Arc;
@@ -77,6 +78,113 @@ impl PyPlan {
     /// values shaped like the result file.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guarded("converting a result", || to_py(py, &self.result.summary()))
+    }
+
+    /// How the search ended (`exact`, `timeout`, ...).
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.result.status.as_str()
+    }
+
+    /// Length of the smoothed path, metres (`inf` when there is none).
+    #[getter]
+    fn length(&self) -> f64 {
+        self.result.length
+    }
+
+    /// Largest curvature along the smoothed path, 1/m (`inf` when unbounded or no path).
+    #[getter]
+    fn max_curvature(&self) -> f64 {
+        self.result.max_curvature
+    }
+
+    /// R_min used, metres.
+    #[getter]
+    fn min_turn_radius(&self) -> f64 {
+        self.result.min_turn_radius
+    }
+
+    /// Whether every corner meets R_min and is collision-free.
+    #[getter]
+    fn curvature_ok(&self) -> bool {
+        self.result.curvature_ok
+    }
+
+    /// The planner's name.
+    #[getter]
+    fn planner(&self) -> &str {
+        &self.result.planner
+    }
+
+    /// The seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.result.seed
+    }
+
+    /// rho, the obstacle coverage density of Eq. 1.
+    #[getter]
+    fn rho(&self) -> f64 {
+        self.result.rho
+    }
+
+    /// The pruned (and tightened) polyline, flat: `[x0, y0, x1, y1, ...]`.
+    #[getter]
+    fn pruned_xy(&self) -> Vec<f64> {
+        self.result
+            .pruned_path
+            .iter()
+            .flat_map(|p| [p.x, p.y])
+            .collect()
+    }
+
+    /// The smoothed path's pieces, flat: their kinds (`line`, `quad_bezier`, `arc`), all their
+    /// points `[x, y, ...]` one piece after another (2, 3 and 2 points: an arc's two ends), and
+    /// each arc's `(cx, cy, radius, start_angle, end_angle)`, flat, in order.
+    #[getter]
+    fn pieces_flat(&self) -> (Vec<&'static str>, Vec<f64>, Vec<f64>) {
+        let n = self.result.pieces.len();
+        let (mut kinds, mut xy, mut arcs) =
+            (Vec::with_capacity(n), Vec::with_capacity(6 * n), vec![]);
+        for piece in &self.result.pieces {
+            match *piece {
+                Piece::Line { a, b } => {
+                    kinds.push("line");
+                    xy.extend([a.x, a.y, b.x, b.y]);
+                }
+                Piece::QuadBezier(q) => {
+                    kinds.push("quad_bezier");
+                    xy.extend([q.p0.x, q.p0.y, q.p1.x, q.p1.y, q.p2.x, q.p2.y]);
+                }
+                Piece::Arc {
+                    center,
+                    radius,
+                    start_angle,
+                    end_angle,
+                } => {
+                    kinds.push("arc");
+                    for a in [start_angle, end_angle] {
+                        xy.extend([center.x + radius * a.cos(), center.y + radius * a.sin()]);
+                    }
+                    arcs.extend([center.x, center.y, radius, start_angle, end_angle]);
+                }
+            }
+        }
+        (kinds, xy, arcs)
+    }
+
+    /// Start and goal, flat: `[sx, sy, gx, gy]`.
+    #[getter]
+    fn ends_xy(&self) -> [f64; 4] {
+        let (s, g) = (self.result.start, self.result.goal);
+        [s.x, s.y, g.x, g.y]
+    }
+
+    /// Seconds per phase: `(search, prune, smooth, total)`.
+    #[getter]
+    fn timing(&self) -> (f64, f64, f64, f64) {
+        let t = &self.result.timing;
+        (t.search, t.prune, t.smooth, t.total)
     }
 
     /// The whole `mrrt-result/1` record as plain Python values, keys in the file's order.

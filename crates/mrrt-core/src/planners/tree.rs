@@ -25,11 +25,15 @@ pub struct Tree {
     kd: KdTree,
 }
 
+/// Built only once the tree outgrows [`LINEAR_SCAN_MAX`] (then from all its points at once);
+/// most searches on small maps finish before that.
 #[derive(Clone, Debug)]
 struct KdTree {
     root: u32,
     children: Vec<[u32; 2]>,
     size: Vec<u32>,
+    /// Scratch: the insertion path (kept to spare an allocation per insertion).
+    path: Vec<u32>,
 }
 
 impl Tree {
@@ -39,9 +43,10 @@ impl Tree {
             points: vec![root],
             parents: vec![NONE],
             kd: KdTree {
-                root: 0,
-                children: vec![[NONE, NONE]],
-                size: vec![1],
+                root: NONE,
+                children: Vec::new(),
+                size: Vec::new(),
+                path: Vec::new(),
             },
         }
     }
@@ -76,7 +81,11 @@ impl Tree {
         let id = self.points.len() as u32;
         self.points.push(p);
         self.parents.push(parent as u32);
-        self.kd.insert(&self.points, id);
+        match self.points.len() {
+            n if n <= LINEAR_SCAN_MAX => {}
+            n if n == LINEAR_SCAN_MAX + 1 => self.kd.build_all(&self.points),
+            _ => self.kd.insert(&self.points, id),
+        }
         id as usize
     }
 
@@ -138,11 +147,20 @@ fn coord(p: Point, depth: usize) -> Real {
 }
 
 impl KdTree {
+    /// Index every point of `pts` (balanced, around medians).
+    fn build_all(&mut self, pts: &[Point]) {
+        self.children = vec![[NONE, NONE]; pts.len()];
+        self.size = vec![1; pts.len()];
+        let mut ids: Vec<u32> = (0..pts.len() as u32).collect();
+        self.root = self.build(pts, &mut ids, 0);
+    }
+
     fn insert(&mut self, pts: &[Point], id: u32) {
         self.children.push([NONE, NONE]);
         self.size.push(1);
         let p = pts[id as usize];
-        let mut path: Vec<u32> = Vec::with_capacity(32);
+        let mut path = std::mem::take(&mut self.path);
+        path.clear();
         let mut node = self.root;
         let mut depth = 0usize;
         loop {
@@ -159,19 +177,19 @@ impl KdTree {
         }
         let n = pts.len() as Real;
         let max_depth = (n.ln() / (1.0 / ALPHA).ln()).floor() as usize + 2;
-        if depth <= max_depth {
-            return;
-        }
-        // Find the highest ancestor on the path whose heavier child holds more than ALPHA of it.
-        path.push(id);
-        for (k, w) in path.windows(2).enumerate() {
-            let (a, child) = (w[0] as usize, w[1] as usize);
-            if self.size[child] as Real > ALPHA * self.size[a] as Real {
-                let parent = if k == 0 { None } else { Some(path[k - 1]) };
-                self.rebuild(pts, w[0], k, parent);
-                return;
+        if depth > max_depth {
+            // The highest ancestor on the path whose heavier child holds more than ALPHA of it.
+            path.push(id);
+            for (k, w) in path.windows(2).enumerate() {
+                let (a, child) = (w[0] as usize, w[1] as usize);
+                if self.size[child] as Real > ALPHA * self.size[a] as Real {
+                    let parent = if k == 0 { None } else { Some(path[k - 1]) };
+                    self.rebuild(pts, w[0], k, parent);
+                    break;
+                }
             }
         }
+        self.path = path;
     }
 
     fn rebuild(&mut self, pts: &[Point], top: u32, depth: usize, parent: Option<u32>) {
