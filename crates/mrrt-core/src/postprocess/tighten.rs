@@ -1,7 +1,7 @@
 use super::prune::prune;
 use crate::geometry::{Point, Real};
 use crate::path::polyline_length;
-use crate::world::CollisionChecker;
+use crate::world::{CollisionChecker, CornerScope};
 
 /// Rounds of corner cutting at most (checkers that cannot relax corners).
 const MAX_ROUNDS: usize = 8;
@@ -61,22 +61,27 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
     }
     let len0 = polyline_length(path);
     let mut cur = path.to_vec();
-    relax(checker, &mut cur);
+    // Relaxing keeps every corner in the hull of the path: one short list of the obstacles
+    // there serves every stage that stays inside (rebuilt when merges or flips leave it).
+    let mut q = Queries::new(checker, &cur);
+    relax(&q, &mut cur);
     // Corners that share an obstacle stall the passes (each is optimal given the other):
     // merge them where their outer legs meet, relax again.
     let merged = merge_tangents(checker, &cur);
     if merged.len() < cur.len() {
         cur = merged;
-        relax(checker, &mut cur);
+        q.refresh(&cur);
+        relax(&q, &mut cur);
     }
     // A corner around one obstacle may be shorter on its other side: flip, relax, again.
     for _ in 0..MAX_FLIPS {
         let mut flipped = false;
+        q.refresh(&cur);
         // Chains of one, then two corners (a cluster wrapped by two corners flips whole).
         for k in 1..=2 {
             let mut i = 1;
             while i + k < cur.len() {
-                if let Some(x) = checker.flip_chain(cur[i - 1], &cur[i..i + k], cur[i + k]) {
+                if let Some(x) = q.flip_chain(cur[i - 1], &cur[i..i + k], cur[i + k]) {
                     cur.splice(i..i + k, [x]);
                     flipped = true;
                 }
@@ -86,10 +91,12 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
         if !flipped {
             break;
         }
-        relax(checker, &mut cur);
+        q.refresh(&cur);
+        relax(&q, &mut cur);
     }
     if split_wide(checker, &mut cur) {
-        relax(checker, &mut cur);
+        q.refresh(&cur);
+        relax(&q, &mut cur);
     }
     let (cur, _) = prune(checker, &cur);
     if polyline_length(&cur) < len0 {
@@ -102,7 +109,7 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
 /// Relaxation passes over the corners of `p` (see [`tighten`]); whether any corner moved or
 /// went. A pass visits only the corners next to one that moved (by more than a micrometre) or
 /// went in the pass before, so converged stretches of a long path cost nothing.
-fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
+fn relax<C: CollisionChecker + ?Sized>(checker: &Queries<'_, C>, p: &mut Vec<Point>) -> bool {
     let mut changed = false;
     let mut dirty = vec![true; p.len()];
     for _ in 0..MAX_PASSES {
@@ -141,6 +148,55 @@ fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool 
         }
     }
     changed
+}
+
+/// The corner queries of one stage of the tightening: answered from the checker's
+/// [`CornerScope`] of the path when the query lies inside it, by the checker otherwise.
+struct Queries<'a, C: CollisionChecker + ?Sized> {
+    checker: &'a C,
+    scope: Option<CornerScope<'a>>,
+}
+
+impl<'a, C: CollisionChecker + ?Sized> Queries<'a, C> {
+    fn new(checker: &'a C, path: &[Point]) -> Self {
+        Self {
+            checker,
+            scope: checker.corner_scope(path),
+        }
+    }
+
+    /// Keep the scope while it covers `path`, else take the scope of `path`.
+    fn refresh(&mut self, path: &[Point]) {
+        if !self.scope.as_ref().is_some_and(|s| s.covers(path)) {
+            self.scope = self.checker.corner_scope(path);
+        }
+    }
+
+    fn segment_free(&self, a: Point, b: Point) -> bool {
+        match self.scope.as_ref().and_then(|s| s.segment_free(a, b)) {
+            Some(free) => free,
+            None => self.checker.segment_free(a, b),
+        }
+    }
+
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        match self.scope.as_ref().and_then(|s| s.relax_corner(a, v, b)) {
+            Some(x) => x,
+            None => self.checker.relax_corner(a, v, b),
+        }
+    }
+
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
+        let legs = |p, q| self.segment_free(p, q);
+        match self
+            .scope
+            .as_ref()
+            .and_then(|s| s.flip_chain(a, vs, b, legs))
+        {
+            Some(x) => x,
+            None => self.checker.flip_chain(a, vs, b),
+        }
+    }
 }
 
 /// Split every corner that turns by more than a right angle by its largest free chamfer;

@@ -1,3 +1,4 @@
+use super::relax::CornerScope;
 use crate::geometry::{Aabb, CircleArc, Point, QuadBezier, Real};
 use crate::path::Piece;
 use std::cell::Cell;
@@ -114,6 +115,15 @@ pub trait CollisionChecker {
         None
     }
 
+    /// A short list of the obstacles that matter to [`relax_corner`](Self::relax_corner),
+    /// [`flip_chain`](Self::flip_chain) and [`segment_free`](Self::segment_free) queries inside
+    /// the convex hull of `pts`, answering those exactly as this checker would (an optional
+    /// speed-up for the many queries of one tightening). This default offers none.
+    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
+        let _ = pts;
+        None
+    }
+
     /// Whether a path piece is free.
     fn piece_free(&self, piece: &Piece) -> bool {
         match piece {
@@ -163,6 +173,9 @@ impl<C: CollisionChecker + ?Sized> CollisionChecker for &C {
     }
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
         (**self).flip_chain(a, vs, b)
+    }
+    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
+        (**self).corner_scope(pts)
     }
 }
 
@@ -268,5 +281,8 @@ impl<C: CollisionChecker> CollisionChecker for Counting<C> {
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
         self.bump();
         self.inner.flip_chain(a, vs, b)
+    }
+    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
+        self.inner.corner_scope(pts).map(|s| s.counted(&self.count))
     }
 }

@@ -1,5 +1,6 @@
 use super::checker::{CollisionChecker, Interval};
 use super::grid::Grid;
+use super::relax::CornerScope;
 use crate::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real, Segment};
 use std::ops::ControlFlow;
 
@@ -25,6 +26,13 @@ impl DiskWorld {
             disks,
             grid,
             area: obstacle_area,
+        }
+    }
+
+    fn indexed(&self) -> super::relax::Indexed<'_> {
+        super::relax::Indexed {
+            disks: &self.disks,
+            grid: &self.grid,
         }
     }
 
@@ -258,7 +266,7 @@ impl CollisionChecker for DiskWorld {
     /// growing corner region meets a disk, from the disks near the corner's triangle (the
     /// argument is in `world/corner.rs`).
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
-        let x = super::relax::flip_chain(&self.disks, &self.grid, a, vs, b)?;
+        let x = super::relax::flip_chain(&self.indexed(), a, vs, b)?;
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
     }
 
@@ -267,8 +275,12 @@ impl CollisionChecker for DiskWorld {
     }
 
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        let x = super::relax::relax_corner(&self.disks, &self.grid, a, v, b)?;
+        let x = super::relax::relax_corner(&self.indexed(), a, v, b)?;
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
+    }
+
+    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
+        CornerScope::new(&self.disks, &self.grid, self.bounds, pts)
     }
 
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {

@@ -11,6 +11,7 @@ mod scenario;
 
 pub use checker::{CollisionChecker, Counting, Interval, RequiredOnly};
 pub use disks::DiskWorld;
+pub use relax::CornerScope;
 pub use scenario::{
     Failures, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World,
     DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
