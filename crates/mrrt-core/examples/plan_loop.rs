@@ -1,7 +1,9 @@
 //! Plans one planner (M-RRT, default preset, unless named) on the five paper maps over and
 //! over: a steady load for a profiler (`perf record`, `valgrind --tool=callgrind`).
 //!
-//! `cargo run --release -p mrrt-core --example plan_loop [SEEDS] [LOOPS] [PLANNER]`
+//! `cargo run --release -p mrrt-core --example plan_loop [SEEDS] [LOOPS] [PLANNER] [SERIES]`
+//!
+//! SERIES (1..5) keeps one map of the series only.
 
 use mrrt_core::api;
 use mrrt_core::scenarios::PaperMap;
@@ -19,7 +21,9 @@ fn main() {
     let (seeds, loops) = (arg(1, 20), arg(2, 20));
     let planner = std::env::args().nth(3).unwrap_or_else(|| "mrrt".into());
     let params = Map::new();
+    let only: Option<usize> = std::env::args().nth(4).and_then(|s| s.parse().ok());
     let worlds: Vec<(u64, World)> = (0..5)
+        .filter(|i| only.is_none_or(|k| k == i + 1))
         .flat_map(|i| (0..seeds).map(move |s| (s, i)))
         .map(|(s, i)| {
             let w = World::new(PaperMap::series(i).generate(s)).expect("valid");

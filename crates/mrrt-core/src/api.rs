@@ -14,7 +14,7 @@ use crate::postprocess::{
 };
 use crate::reference::{Visibility, VisibilityConfig};
 use crate::sampling::Rng;
-use crate::world::{CollisionChecker, Counting, DiskWorld, World};
+use crate::world::{CollisionChecker, Counting, DiskWorld, Scoped, World};
 use serde::{Serialize, Serializer};
 use serde_json::{Map, Value};
 use std::time::Instant;
@@ -698,6 +698,8 @@ fn smooth_stage<C: CollisionChecker + ?Sized>(
         min_turn_radius: r_min,
         mode: post.smoothing,
     };
+    // Every curve, cut and line of the smoothing lies in the hull of the polyline.
+    let checker = &Scoped::new(checker, path);
     if post.repair && post.smoothing != SmoothMode::None {
         postprocess::smooth_with_repair(checker, path, &opts)
     } else {

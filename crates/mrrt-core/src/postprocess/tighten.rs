@@ -1,7 +1,7 @@
 use super::prune::prune;
 use crate::geometry::{Point, Real};
 use crate::path::polyline_length;
-use crate::world::{CollisionChecker, CornerScope};
+use crate::world::{CollisionChecker, Scoped};
 
 /// Rounds of corner cutting at most (checkers that cannot relax corners).
 const MAX_ROUNDS: usize = 8;
@@ -63,7 +63,7 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
     let mut cur = path.to_vec();
     // Relaxing keeps every corner in the hull of the path: one short list of the obstacles
     // there serves every stage that stays inside (rebuilt when merges or flips leave it).
-    let mut q = Queries::new(checker, &cur);
+    let mut q = Scoped::new(checker, &cur);
     relax(&q, &mut cur);
     // Corners that share an obstacle stall the passes (each is optimal given the other):
     // merge them where their outer legs meet, relax again.
@@ -109,7 +109,7 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
 /// Relaxation passes over the corners of `p` (see [`tighten`]); whether any corner moved or
 /// went. A pass visits only the corners next to one that moved (by more than a micrometre) or
 /// went in the pass before, so converged stretches of a long path cost nothing.
-fn relax<C: CollisionChecker + ?Sized>(checker: &Queries<'_, C>, p: &mut Vec<Point>) -> bool {
+fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
     let mut changed = false;
     let mut dirty = vec![true; p.len()];
     for _ in 0..MAX_PASSES {
@@ -148,55 +148,6 @@ fn relax<C: CollisionChecker + ?Sized>(checker: &Queries<'_, C>, p: &mut Vec<Poi
         }
     }
     changed
-}
-
-/// The corner queries of one stage of the tightening: answered from the checker's
-/// [`CornerScope`] of the path when the query lies inside it, by the checker otherwise.
-struct Queries<'a, C: CollisionChecker + ?Sized> {
-    checker: &'a C,
-    scope: Option<CornerScope<'a>>,
-}
-
-impl<'a, C: CollisionChecker + ?Sized> Queries<'a, C> {
-    fn new(checker: &'a C, path: &[Point]) -> Self {
-        Self {
-            checker,
-            scope: checker.corner_scope(path),
-        }
-    }
-
-    /// Keep the scope while it covers `path`, else take the scope of `path`.
-    fn refresh(&mut self, path: &[Point]) {
-        if !self.scope.as_ref().is_some_and(|s| s.covers(path)) {
-            self.scope = self.checker.corner_scope(path);
-        }
-    }
-
-    fn segment_free(&self, a: Point, b: Point) -> bool {
-        match self.scope.as_ref().and_then(|s| s.segment_free(a, b)) {
-            Some(free) => free,
-            None => self.checker.segment_free(a, b),
-        }
-    }
-
-    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        match self.scope.as_ref().and_then(|s| s.relax_corner(a, v, b)) {
-            Some(x) => x,
-            None => self.checker.relax_corner(a, v, b),
-        }
-    }
-
-    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
-        let legs = |p, q| self.segment_free(p, q);
-        match self
-            .scope
-            .as_ref()
-            .and_then(|s| s.flip_chain(a, vs, b, legs))
-        {
-            Some(x) => x,
-            None => self.checker.flip_chain(a, vs, b),
-        }
-    }
 }
 
 /// Split every corner that turns by more than a right angle by its largest free chamfer;

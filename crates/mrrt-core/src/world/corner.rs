@@ -24,7 +24,7 @@
 //! `t` whose rays meet the disk. [`disk_contact`] minimises `k(t)` on that interval.
 
 use super::checker::CollisionChecker;
-use super::grid::Grid;
+use super::relax::DiskSource;
 use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 use std::ops::ControlFlow;
 
@@ -46,13 +46,6 @@ fn ray_in_box(b: &Aabb, p: Point, u: Point) -> Real {
         }
     }
     t.max(0.0)
-}
-
-/// The bounding box of the corner triangle for cut `d` (it holds `R(d)`).
-fn triangle_box(apex: Point, u_in: Point, u_out: Point, d: Real) -> Aabb {
-    Aabb::new(apex, apex)
-        .include(apex + u_in * d)
-        .include(apex + u_out * d)
 }
 
 /// `β(t)` for the unit cut.
@@ -178,11 +171,10 @@ fn golden_min(k: &impl Fn(Real) -> Real, mut lo: Real, mut hi: Real) -> Real {
 /// matter (each once). When a disk sets the limit, the answer is backed off by a millionth of
 /// itself: contacts are often tangencies (a leg tangent to a disk), where a cut that touches
 /// exactly would fail an exact check by rounding, and a tangency separates only to second
-/// order. Cost: O(cells of the triangle's box + disks in them).
+/// order. Cost: O(cells of the triangle + disks in them).
 pub(crate) fn disk_cut_limit(
     bounds: &Aabb,
-    disks: &[Disk],
-    grid: &Grid,
+    disks: &impl DiskSource,
     apex: Point,
     u_in: Point,
     u_out: Point,
@@ -196,19 +188,21 @@ pub(crate) fn disk_cut_limit(
         .min(ray_in_box(bounds, apex, u_in))
         .min(ray_in_box(bounds, apex, u_out));
     let mut best = cap;
-    // Disks listed in several cells are solved once (a short list of the ids seen).
-    let mut seen = [u32::MAX; 16];
+    // Disks listed in several cells are solved once (a short list of those seen).
+    let mut seen: [*const Disk; 16] = [std::ptr::null(); 16];
     let mut n_seen = 0;
-    let _ = grid.visit_box(&triangle_box(apex, u_in, u_out, cap), |id| {
-        let disk = &disks[id as usize];
+    // The region lies in the triangle of the legs for the cut `cap`: its cells only.
+    let triangle = [apex, apex + u_in * cap, apex + u_out * cap];
+    disks.each(&triangle, |disk| {
         // R(best) lies in the triangle of the legs for cut `best`: a disk that misses it
         // cannot lower the answer.
+        let ptr: *const Disk = disk;
         if !disk_meets_triangle(disk, apex, apex + u_in * best, apex + u_out * best)
-            || seen[..n_seen.min(16)].contains(&id)
+            || seen[..n_seen.min(16)].contains(&ptr)
         {
             return ControlFlow::Continue(());
         }
-        seen[n_seen % 16] = id;
+        seen[n_seen % 16] = ptr;
         n_seen += 1;
         best = best.min(disk_contact(apex, u_in, u_out, disk));
         ControlFlow::Continue(())

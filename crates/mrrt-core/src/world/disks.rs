@@ -146,8 +146,9 @@ impl CollisionChecker for DiskWorld {
         if !(self.bounds.contains(bx.min) && self.bounds.contains(bx.max)) {
             return false;
         }
+        // The curve lies in the triangle of its control points: its cells only.
         self.grid
-            .visit_box(&bx, |id| {
+            .visit_polygon(&[q.p0, q.p1, q.p2], |id| {
                 let d = &self.disks[id as usize];
                 // Cheap reject: the curve lies in its box.
                 let c = d.center;
@@ -284,15 +285,7 @@ impl CollisionChecker for DiskWorld {
     }
 
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
-        super::corner::disk_cut_limit(
-            &self.bounds,
-            &self.disks,
-            &self.grid,
-            apex,
-            u_in,
-            u_out,
-            max_cut,
-        )
+        super::corner::disk_cut_limit(&self.bounds, &self.indexed(), apex, u_in, u_out, max_cut)
     }
 
     /// Exact: a point `x = v + λ (a − v) + μ (b − v)` (λ, μ ≥ 0) is first swept at

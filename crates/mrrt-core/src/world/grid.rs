@@ -83,7 +83,7 @@ impl Grid {
     fn clamp_ix(&self, x: Real) -> usize {
         let f = (x - self.origin.x) / self.cell;
         if f >= 0.0 {
-            (f as usize).min(self.nx - 1)
+            (f as i64 as usize).min(self.nx - 1)
         } else {
             0
         }
@@ -91,7 +91,7 @@ impl Grid {
     fn clamp_iy(&self, y: Real) -> usize {
         let f = (y - self.origin.y) / self.cell;
         if f >= 0.0 {
-            (f as usize).min(self.ny - 1)
+            (f as i64 as usize).min(self.ny - 1)
         } else {
             0
         }

@@ -8,6 +8,7 @@ mod disks;
 mod grid;
 mod relax;
 mod scenario;
+mod scoped;
 
 pub use checker::{CollisionChecker, Counting, Interval, RequiredOnly};
 pub use disks::DiskWorld;
@@ -16,3 +17,4 @@ pub use scenario::{
     Failures, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World,
     DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
 };
+pub use scoped::Scoped;

@@ -11,7 +11,7 @@
 //! to.
 
 use super::grid::Grid;
-use crate::geometry::{Aabb, Disk, Point, Real, Segment};
+use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 use std::cell::Cell;
 use std::ops::ControlFlow;
 
@@ -170,8 +170,8 @@ pub(crate) fn flip_chain(
 /// only queries inside the region (`None` otherwise: ask the world); each answer counts as
 /// one query on the counter it carries, a [`Counting`](super::Counting) wrapper's.
 pub struct CornerScope<'c> {
-    /// Counter-clockwise, no three points on a line.
-    hull: Vec<Point>,
+    /// Counter-clockwise, no three points on a line: each vertex and the edge from it.
+    hull: Vec<(Point, Point)>,
     bounds: Aabb,
     /// In increasing order of `keys`, their centres' positions along `axis`.
     disks: Vec<Disk>,
@@ -228,6 +228,9 @@ impl<'c> CornerScope<'c> {
         disks.sort_by(|p, q| axis.dot(p.center).total_cmp(&axis.dot(q.center)));
         let keys = disks.iter().map(|d| axis.dot(d.center)).collect();
         let reach = disks.iter().map(|d| d.radius).fold(0.0, Real::max);
+        let hull = (0..n)
+            .map(|k| (hull[k], hull[(k + 1) % n] - hull[k]))
+            .collect();
         Some(Self {
             hull,
             bounds,
@@ -279,13 +282,8 @@ impl<'c> CornerScope<'c> {
 
     /// Whether every point lies in the region (then so does any polygon on them).
     pub fn covers(&self, pts: &[Point]) -> bool {
-        let n = self.hull.len();
-        pts.iter().all(|&p| {
-            (0..n).all(|k| {
-                let (u, w) = (self.hull[k], self.hull[(k + 1) % n]);
-                (w - u).cross(p - u) >= 0.0
-            })
-        })
+        pts.iter()
+            .all(|&p| self.hull.iter().all(|&(u, e)| e.cross(p - u) >= 0.0))
     }
 
     /// [`CollisionChecker::segment_free`](super::CollisionChecker::segment_free), for a
@@ -306,6 +304,50 @@ impl<'c> CornerScope<'c> {
                 .iter()
                 .any(|d| near_box(d, &bx) && s.dist2_to_point(d.center) < d.radius * d.radius),
         )
+    }
+
+    /// [`CollisionChecker::bezier_free`](super::CollisionChecker::bezier_free), for a curve
+    /// whose control points are in the region (the curve lies in their triangle).
+    pub fn bezier_free(&self, q: &QuadBezier) -> Option<bool> {
+        if !self.covers(&[q.p0, q.p1, q.p2]) {
+            return None;
+        }
+        self.bump();
+        let bx = q.aabb();
+        if !(self.bounds.contains(bx.min) && self.bounds.contains(bx.max)) {
+            return Some(false);
+        }
+        Some(!self.along(&[q.p0, q.p1, q.p2]).iter().any(|d| {
+            let c = d.center;
+            let dx = (bx.min.x - c.x).max(0.0).max(c.x - bx.max.x);
+            let dy = (bx.min.y - c.y).max(0.0).max(c.y - bx.max.y);
+            dx * dx + dy * dy < d.radius * d.radius && q.closest_param(c).1 < d.radius * d.radius
+        }))
+    }
+
+    /// [`CollisionChecker::corner_cut_limit`](super::CollisionChecker::corner_cut_limit), for
+    /// a corner whose legs up to `max_cut` are in the region.
+    pub fn corner_cut_limit(
+        &self,
+        apex: Point,
+        u_in: Point,
+        u_out: Point,
+        max_cut: Real,
+    ) -> Option<Real> {
+        if !(max_cut.is_finite()
+            && self.covers(&[apex, apex + u_in * max_cut, apex + u_out * max_cut]))
+        {
+            return None;
+        }
+        self.bump();
+        Some(super::corner::disk_cut_limit(
+            &self.bounds,
+            self,
+            apex,
+            u_in,
+            u_out,
+            max_cut,
+        ))
     }
 
     /// [`CollisionChecker::relax_corner`](super::CollisionChecker::relax_corner), for a corner
@@ -511,7 +553,7 @@ fn disk_meets_polygon(d: &Disk, poly: &[Point]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use crate::geometry::{Aabb, Disk, Point, Real, Segment};
+    use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
     use crate::sampling::Rng;
     use crate::world::{CollisionChecker, DiskWorld};
 
