@@ -553,7 +553,7 @@ fn disk_meets_polygon(d: &Disk, poly: &[Point]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
+    use crate::geometry::{Aabb, Disk, Point, Real, Segment};
     use crate::sampling::Rng;
     use crate::world::{CollisionChecker, DiskWorld};
 
