@@ -8,7 +8,7 @@ const NONE: u32 = u32::MAX;
 const ALPHA: Real = 0.7;
 /// Trees up to this size answer nearest-neighbour queries by a linear scan, which is faster
 /// than any index at that size.
-const LINEAR_SCAN_MAX: usize = 48;
+const LINEAR_SCAN_MAX: usize = 128;
 
 /// A rooted tree of free configurations, each joined to its parent by a free segment.
 ///

@@ -69,11 +69,10 @@ impl DiskWorld {
     }
 
     fn any_in_segment(&self, a: Point, b: Point) -> bool {
-        let s = Segment::new(a, b);
+        let hit = SegmentHit::new(a, b);
         self.grid
             .visit_segment(a, b, |id| {
-                let d = &self.disks[id as usize];
-                if s.dist2_to_point(d.center) < d.radius * d.radius {
+                if hit.meets(&self.disks[id as usize]) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
@@ -111,6 +110,42 @@ impl DiskWorld {
             }
             ControlFlow::Continue(())
         });
+    }
+}
+
+/// The segment–open-disk test of [`DiskWorld::segment_free`], with what every disk shares
+/// computed once: the direction, its length and inverse squared length. A disk farther than
+/// its radius from the segment's line is rejected by one cross product.
+pub(crate) struct SegmentHit {
+    a: Point,
+    d: Point,
+    len: Real,
+    inv_len2: Real,
+}
+
+impl SegmentHit {
+    pub(crate) fn new(a: Point, b: Point) -> Self {
+        let d = b - a;
+        let len2 = d.norm2();
+        Self {
+            a,
+            d,
+            len: len2.sqrt(),
+            inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 },
+        }
+    }
+
+    /// Whether the segment comes nearer to the disk's centre than its radius.
+    #[inline]
+    pub(crate) fn meets(&self, disk: &Disk) -> bool {
+        let w = disk.center - self.a;
+        let r = disk.radius;
+        // Distance to the line, times the length: beyond r there is no contact.
+        if self.d.cross(w).abs() >= r * self.len && self.len > 0.0 {
+            return false;
+        }
+        let t = (w.dot(self.d) * self.inv_len2).clamp(0.0, 1.0);
+        (self.d * t - w).norm2() < r * r
     }
 }
 

@@ -10,8 +10,9 @@
 //! the path keeps its homotopy class, and the new legs only touch the disks they are tangent
 //! to.
 
+use super::disks::SegmentHit;
 use super::grid::Grid;
-use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
+use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real};
 use std::cell::Cell;
 use std::ops::ControlFlow;
 
@@ -206,25 +207,33 @@ impl<'c> CornerScope<'c> {
                 (normal, normal.dot(u))
             })
             .collect();
-        let mut ids = Vec::new();
-        let _ = grid.visit_polygon(&hull, |id| {
-            let d = &world_disks[id as usize];
-            if lines
+        let meets = |d: &Disk| {
+            lines
                 .iter()
                 .all(|&(nrm, off)| nrm.dot(d.center) - off >= -d.radius)
-            {
-                ids.push(id);
-            }
-            ControlFlow::Continue(())
-        });
-        ids.sort_unstable();
-        ids.dedup();
+        };
+        let bx = Aabb::from_points(&hull).expect("three points");
+        let (x0, y0, x1, y1) = grid.cell_range(&bx);
+        let mut disks: Vec<Disk> = if (x1 - x0 + 1) * (y1 - y0 + 1) >= world_disks.len() {
+            // A hull over more cells than there are disks: every disk once beats the cells.
+            world_disks.iter().filter(|d| meets(d)).copied().collect()
+        } else {
+            let mut ids = Vec::new();
+            let _ = grid.visit_polygon(&hull, |id| {
+                if meets(&world_disks[id as usize]) {
+                    ids.push(id);
+                }
+                ControlFlow::Continue(())
+            });
+            ids.sort_unstable();
+            ids.dedup();
+            ids.into_iter().map(|id| world_disks[id as usize]).collect()
+        };
         // Sorted along the path's general direction (first point to last): a query then scans
         // only the disks whose span along it meets the query's.
         let axis = (pts[pts.len() - 1] - pts[0])
             .normalized()
             .unwrap_or(Point::new(1.0, 0.0));
-        let mut disks: Vec<Disk> = ids.into_iter().map(|id| world_disks[id as usize]).collect();
         disks.sort_by(|p, q| axis.dot(p.center).total_cmp(&axis.dot(q.center)));
         let keys = disks.iter().map(|d| axis.dot(d.center)).collect();
         let reach = disks.iter().map(|d| d.radius).fold(0.0, Real::max);
@@ -296,13 +305,13 @@ impl<'c> CornerScope<'c> {
         if !(self.bounds.contains(a) && self.bounds.contains(b)) {
             return Some(false);
         }
-        let s = Segment::new(a, b);
+        let hit = SegmentHit::new(a, b);
         let bx = Aabb::new(a, a).include(b);
         Some(
             !self
                 .along(&[a, b])
                 .iter()
-                .any(|d| near_box(d, &bx) && s.dist2_to_point(d.center) < d.radius * d.radius),
+                .any(|d| near_box(d, &bx) && hit.meets(d)),
         )
     }
 
