@@ -315,7 +315,7 @@ pub struct PlanResult {
     /// How the search ended.
     pub status: Status,
     /// The resolved parameters.
-    pub params: Value,
+    pub params: Params,
     /// Start.
     pub start: Point,
     /// Goal.
@@ -350,6 +350,39 @@ pub struct PlanResult {
     pub areas: Vec<Vec<Point>>,
     /// rho, the obstacle coverage density of Eq. 1.
     pub rho: Real,
+}
+
+/// The resolved parameters of a plan (every declared one, defaults included): kept as the
+/// configurations and written out only when the record is (a plan that is never saved never
+/// pays for building that map).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    config: PlannerConfig,
+    post: PostConfig,
+}
+
+impl Params {
+    /// The parameters as the record's JSON object: the planner's, then the post-processing's
+    /// (the exact planner has only `min_turn_radius` of those).
+    pub fn to_value(&self) -> Value {
+        let mut v = self.config.to_json();
+        if let (Value::Object(m), Value::Object(p)) = (&mut v, self.post.to_json()) {
+            if matches!(self.config, PlannerConfig::Visibility(_)) {
+                if let Some(r) = p.get("min_turn_radius") {
+                    m.insert("min_turn_radius".into(), r.clone());
+                }
+            } else {
+                m.extend(p);
+            }
+        }
+        v
+    }
+}
+
+impl Serialize for Params {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.to_value().serialize(s)
+    }
 }
 
 impl PlanResult {
@@ -509,10 +542,10 @@ pub fn run(
         None => (search_in(&checker), None),
     };
     let t_search = t0.elapsed().as_secs_f64();
-    let mut params = cfg.to_json();
-    if let (Value::Object(m), Value::Object(p)) = (&mut params, post.to_json()) {
-        m.extend(p);
-    }
+    let params = Params {
+        config: cfg.clone(),
+        post: post.clone(),
+    };
     let mut result = PlanResult {
         format: RESULT_FORMAT,
         planner: planner.to_string(),
@@ -625,13 +658,10 @@ fn run_visibility(
     } else {
         world.scenario().min_turn_radius()
     };
-    let mut params = cfg.to_json();
-    if let Value::Object(m) = &mut params {
-        m.insert(
-            "min_turn_radius".into(),
-            post.to_json()["min_turn_radius"].clone(),
-        );
-    }
+    let params = Params {
+        config: PlannerConfig::Visibility(cfg.clone()),
+        post: post.clone(),
+    };
     let max_curvature = if exact.ok() {
         exact.max_curvature()
     } else {

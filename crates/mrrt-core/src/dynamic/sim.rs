@@ -242,7 +242,7 @@ pub fn simulate(
         &run.rp.cfg,
         &run.rp.post,
     );
-    run.log.planner_params = first.params.clone();
+    run.log.planner_params = first.params.to_value();
     let mut pose = Pose {
         p: scenario.start,
         theta: first

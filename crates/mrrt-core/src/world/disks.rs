@@ -113,6 +113,35 @@ impl DiskWorld {
     }
 }
 
+/// A set of disk ids: a short list while small (most clusters are a few disks), a hash set
+/// past that (a wall of hundreds).
+#[derive(Default)]
+struct SeenIds {
+    few: Vec<u32>,
+    many: std::collections::HashSet<u32>,
+}
+
+impl SeenIds {
+    const FEW: usize = 32;
+
+    fn contains(&self, id: u32) -> bool {
+        self.few.contains(&id) || self.many.contains(&id)
+    }
+
+    /// Add `id`; whether it was new.
+    fn insert(&mut self, id: u32) -> bool {
+        if self.contains(id) {
+            return false;
+        }
+        if self.few.len() < Self::FEW {
+            self.few.push(id);
+        } else {
+            self.many.insert(id);
+        }
+        true
+    }
+}
+
 /// The segment–open-disk test of [`DiskWorld::segment_free`], with what every disk shares
 /// computed once: the direction, its length and inverse squared length. A disk farther than
 /// its radius from the segment's line is rejected by one cross product.
@@ -264,24 +293,22 @@ impl CollisionChecker for DiskWorld {
                 .collect();
         }
         // Flood each hit's cluster of mutually overlapping disks; a cluster counts once.
-        let mut cluster_of: std::collections::HashMap<u32, usize> = Default::default();
+        let mut cluster_of = SeenIds::default();
         let mut out: Vec<Interval> = Vec::new();
         let mut stack = Vec::new();
         let mut nb = Vec::new();
         for &h in &hits {
-            if cluster_of.contains_key(&h) {
+            if cluster_of.contains(h) {
                 continue;
             }
-            let k = out.len();
             let mut iv = extent(&self.disks[h as usize]);
-            cluster_of.insert(h, k);
+            cluster_of.insert(h);
             stack.push(h);
             while let Some(id) = stack.pop() {
                 nb.clear();
                 self.neighbours(id, &mut nb);
                 for &j in &nb {
-                    if let std::collections::hash_map::Entry::Vacant(e) = cluster_of.entry(j) {
-                        e.insert(k);
+                    if cluster_of.insert(j) {
                         let ej = extent(&self.disks[j as usize]);
                         iv.lo = iv.lo.min(ej.lo);
                         iv.hi = iv.hi.max(ej.hi);

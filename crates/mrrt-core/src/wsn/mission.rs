@@ -271,7 +271,7 @@ pub fn wsn_mission(
     // The planner's resolved parameters, as every plan of the matrix records them.
     let planner_json = plans.iter().flatten().flatten().next().map_or_else(
         || Value::Object(planner_params.clone()),
-        |r| r.params.clone(),
+        |r| r.params.to_value(),
     );
     let mut params_json = cfg.to_json();
     if let Value::Object(o) = &mut params_json {
