@@ -48,8 +48,16 @@ def param_specs(planner: str) -> list[dict[str, Any]]:
     return _core.param_specs(planner)
 
 
+_SCALARS = (str, int, float, bool, type(None))
+
+
 def _plain(value: Any) -> Any:
     """Numpy arrays and scalars, tuples and mappings as plain lists, numbers and dicts."""
+    kind = type(value)
+    if kind in _SCALARS:
+        return value
+    if kind is dict:
+        return {k: v if type(v) in _SCALARS else _plain(v) for k, v in value.items()}
     if isinstance(value, np.ndarray):
         return value.tolist()
     if isinstance(value, np.generic):
