@@ -35,7 +35,11 @@ fn main() {
     let mut length = 0.0;
     for _ in 0..loops {
         for (s, w) in &worlds {
-            length += api::plan(w, &planner, *s, &params).expect("valid").length;
+            let r = api::plan(w, &planner, *s, &params).expect("valid");
+            if std::env::var_os("PLAN_LOOP_EACH").is_some() {
+                println!("{s} {:.9}", r.length);
+            }
+            length += r.length;
         }
     }
     let n = loops * worlds.len() as u64;

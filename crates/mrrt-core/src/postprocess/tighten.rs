@@ -64,39 +64,57 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
     // Relaxing keeps every corner in the hull of the path: one short list of the obstacles
     // there serves every stage that stays inside (rebuilt when merges or flips leave it).
     let mut q = Scoped::new(checker, &cur);
-    relax(&q, &mut cur);
+    // After the first relaxation, a stage re-relaxes only the corners it changed (and their
+    // neighbours), and a flip round retries only the chains that changed since the last one:
+    // a query on unchanged points would give the same answer.
+    let all = vec![true; cur.len()];
+    let mut pending = relax(&q, &mut cur, all);
+    let mut settled = Snapshot::new(&cur, &pending);
     // Corners that share an obstacle stall the passes (each is optimal given the other):
     // merge them where their outer legs meet, relax again.
     let merged = merge_tangents(checker, &cur);
     if merged.len() < cur.len() {
         cur = merged;
         q.refresh(&cur);
-        relax(&q, &mut cur);
+        let dirty = settled.dirty(&cur);
+        pending = relax(&q, &mut cur, dirty);
+        settled = Snapshot::new(&cur, &pending);
     }
     // A corner around one obstacle may be shorter on its other side: flip, relax, again.
+    let mut tried: Option<Snapshot> = None;
     for _ in 0..MAX_FLIPS {
         let mut flipped = false;
         q.refresh(&cur);
+        let start = Snapshot::new(&cur, &[]);
         // Chains of one, then two corners (a cluster wrapped by two corners flips whole).
         for k in 1..=2 {
             let mut i = 1;
             while i + k < cur.len() {
-                if let Some(x) = q.flip_chain(cur[i - 1], &cur[i..i + k], cur[i + k]) {
-                    cur.splice(i..i + k, [x]);
-                    flipped = true;
+                let seen = tried
+                    .as_ref()
+                    .is_some_and(|t| t.has_run(&cur[i - 1..=i + k]));
+                if !seen {
+                    if let Some(x) = q.flip_chain(cur[i - 1], &cur[i..i + k], cur[i + k]) {
+                        cur.splice(i..i + k, [x]);
+                        flipped = true;
+                    }
                 }
                 i += 1;
             }
         }
+        tried = Some(start);
         if !flipped {
             break;
         }
         q.refresh(&cur);
-        relax(&q, &mut cur);
+        let dirty = settled.dirty(&cur);
+        pending = relax(&q, &mut cur, dirty);
+        settled = Snapshot::new(&cur, &pending);
     }
     if split_wide(checker, &mut cur) {
         q.refresh(&cur);
-        relax(&q, &mut cur);
+        let dirty = settled.dirty(&cur);
+        relax(&q, &mut cur, dirty);
     }
     let (cur, _) = prune(checker, &cur);
     if polyline_length(&cur) < len0 {
@@ -106,12 +124,16 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
     }
 }
 
-/// Relaxation passes over the corners of `p` (see [`tighten`]); whether any corner moved or
-/// went. A pass visits only the corners next to one that moved (by more than a micrometre) or
-/// went in the pass before, so converged stretches of a long path cost nothing.
-fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
-    let mut changed = false;
-    let mut dirty = vec![true; p.len()];
+/// Relaxation passes over the corners of `p` (see [`tighten`]), starting with the corners
+/// marked in `dirty`; the corners still marked when the passes stop (rarely any: the last
+/// pass gained less than 1e-9 of the length). A pass visits only the corners next to one that
+/// moved (by more than a micrometre) or went in the pass before, so converged stretches of a
+/// long path cost nothing.
+fn relax<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    p: &mut Vec<Point>,
+    mut dirty: Vec<bool>,
+) -> Vec<bool> {
     for _ in 0..MAX_PASSES {
         let before = polyline_length(p);
         let mut next = vec![false; p.len()];
@@ -128,7 +150,6 @@ fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool 
                         next[i + 1] = true;
                     }
                     p[i] = x;
-                    changed = true;
                     i += 1;
                 }
                 None if checker.segment_free(p[i - 1], p[i + 1]) => {
@@ -137,7 +158,6 @@ fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool 
                     next.remove(i);
                     next[i - 1] = true;
                     next[i] = true;
-                    changed = true;
                 }
                 None => i += 1,
             }
@@ -147,7 +167,51 @@ fn relax<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool 
             break;
         }
     }
-    changed
+    dirty
+}
+
+/// A path as it was when relaxed, with the corners relaxation left pending: which corners of a
+/// later path need relaxing again (those whose point or neighbours changed since, or that
+/// were pending), and which runs of points are unchanged.
+struct Snapshot {
+    pts: Vec<Point>,
+    pending: Vec<Point>,
+}
+
+impl Snapshot {
+    fn new(p: &[Point], pending: &[bool]) -> Self {
+        Self {
+            pts: p.to_vec(),
+            pending: p
+                .iter()
+                .zip(pending)
+                .filter(|&(_, &d)| d)
+                .map(|(&q, _)| q)
+                .collect(),
+        }
+    }
+
+    /// Whether `run` is a run of consecutive points of the snapshot.
+    fn has_run(&self, run: &[Point]) -> bool {
+        let n = run.len();
+        self.pts
+            .iter()
+            .position(|&q| q == run[0])
+            .is_some_and(|i| self.pts.get(i..i + n) == Some(run))
+    }
+
+    /// The corners of `p` to relax: pending ones, and those whose triangle is not one of the
+    /// snapshot's.
+    fn dirty(&self, p: &[Point]) -> Vec<bool> {
+        let n = p.len();
+        (0..n)
+            .map(|j| {
+                j > 0
+                    && j + 1 < n
+                    && (self.pending.contains(&p[j]) || !self.has_run(&p[j - 1..=j + 1]))
+            })
+            .collect()
+    }
 }
 
 /// Split every corner that turns by more than a right angle by its largest free chamfer;

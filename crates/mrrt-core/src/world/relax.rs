@@ -37,11 +37,6 @@ impl DiskSource for Indexed<'_> {
     }
 }
 
-/// Angle of `w` turned from `e`, positive toward the side `side` (+1 left, -1 right).
-fn turned(e: Point, w: Point, side: Real) -> Real {
-    (side * e.cross(w)).atan2(e.dot(w))
-}
-
 /// Whether the closed disk meets the triangle `a b c` (any orientation).
 fn disk_meets_triangle(d: &Disk, a: Point, b: Point, c: Point) -> bool {
     let p = d.center;
@@ -71,9 +66,6 @@ pub(crate) fn relax_corner(disks: &impl DiskSource, a: Point, v: Point, b: Point
         return None;
     }
     let side = turn.signum();
-    // The triangle's own angles at a and at b: the rays never leave it.
-    let max_a = turned(e, v - a, side);
-    let max_b = turned(-e, v - b, -side);
     let mut ext_a = Extreme::new(e, side, 1.0);
     let mut ext_b = Extreme::new(-e, -side, 1.0);
     let mut any = false;
@@ -89,21 +81,33 @@ pub(crate) fn relax_corner(disks: &impl DiskSource, a: Point, v: Point, b: Point
     if !any {
         return None;
     }
-    // A nanoradian past the tangent, so that rounding never leaves the leg a hair inside the
-    // disk it touches; an end on a disk's boundary (saturated) keeps its leg where it is.
-    let th_a = ext_a
-        .angle()
-        .map_or(0.0, |t| (t + 1e-9).max(0.0))
-        .min(max_a);
-    let th_b = ext_b
-        .angle()
-        .map_or(0.0, |t| (t + 1e-9).max(0.0))
-        .min(max_b);
-    if th_a <= 0.0 || th_b <= 0.0 || th_a + th_b >= std::f64::consts::PI {
+    // Each ray: the extreme far tangent turned a nanoradian further (so that rounding never
+    // leaves the leg a hair inside the disk it touches), but never beyond the triangle's own
+    // side (the old leg); an end on a disk's boundary (saturated) keeps its leg. Directions
+    // in each end's frame, compared by pseudo-angle: no trigonometry.
+    let ray = |ext: &Extreme, leg: Point| -> Option<Point> {
+        let max = ext.local(leg);
+        let u = match ext.best {
+            _ if ext.saturated => return Some(max),
+            None => return None,
+            Some((_, u)) => rotate_tiny(u, 1e-9),
+        };
+        if u.y <= 0.0 {
+            return None; // not turned toward v at all
+        }
+        Some(if pseudo_angle(u) < pseudo_angle(max) {
+            u
+        } else {
+            max
+        })
+    };
+    let ua = ext_a.global(ray(&ext_a, v - a)?);
+    let ub = ext_b.global(ray(&ext_b, v - b)?);
+    // Rays a + s·ua and b + t·ub meet ahead of both ends (their angles sum below π).
+    let (x, _, t) = rays_meet_dir(a, ua, b, ub)?;
+    if t <= 0.0 {
         return None;
     }
-    // Rays a + s·ua and b + t·ub, turned by th_a (th_b) toward v's side.
-    let x = rays_meet(a, b, side, th_a, th_b)?;
     let gain = (v - a).norm() + (b - v).norm() - (x - a).norm() - (b - x).norm();
     (gain > 1e-12 * e.norm()).then_some(x)
 }
@@ -149,14 +153,16 @@ pub(crate) fn flip_chain(
         }
         ControlFlow::Continue(())
     });
-    // A nanoradian beyond the near edge.
-    let th_a = ext_a.angle().map_or(Real::INFINITY, |t| t - 1e-9);
-    let th_b = ext_b.angle().map_or(Real::INFINITY, |t| t - 1e-9);
-    if !any || blocked || th_a >= 0.0 && th_b >= 0.0 {
+    // A nanoradian beyond the near edge, in each end's frame.
+    let (Some((_, ua)), Some((_, ub))) = (ext_a.best, ext_b.best) else {
+        return None;
+    };
+    let (ua, ub) = (rotate_tiny(ua, -1e-9), rotate_tiny(ub, -1e-9));
+    if !any || blocked || ua.y >= 0.0 && ub.y >= 0.0 {
         // Nothing to pass, or the rays stay on v's side (relaxing covers that).
         return None;
     }
-    let x = rays_meet(a, b, side, th_a, th_b)?;
+    let (x, _, _) = rays_meet_dir(a, ext_a.global(ua), b, ext_b.global(ub))?;
     if (x - a).dot(e) <= 0.0 || (x - b).dot(e) >= 0.0 {
         return None;
     }
@@ -500,13 +506,34 @@ impl Extreme {
         }
     }
 
-    /// The extreme angle in radians: `None` with no disk, ±infinity when saturated.
-    fn angle(&self) -> Option<Real> {
-        if self.saturated {
-            return Some(self.edge * Real::INFINITY);
-        }
-        self.best.map(|(_, u)| u.y.atan2(u.x))
+    /// `w` (from this end) in this end's frame: x along `dir`, y toward `side`.
+    fn local(&self, w: Point) -> Point {
+        Point::new(self.dir.dot(w), self.side * self.dir.cross(w))
     }
+
+    /// A direction of this end's frame in world coordinates.
+    fn global(&self, u: Point) -> Point {
+        self.dir * u.x + self.dir.perp() * (self.side * u.y)
+    }
+}
+
+/// `u` turned by the small angle `eps` radians (first order: exact to eps²).
+fn rotate_tiny(u: Point, eps: Real) -> Point {
+    Point::new(u.x - eps * u.y, u.y + eps * u.x)
+}
+
+/// Where the ray `a + s·ua` meets the ray `b + t·ub`, with `s > 0`: `(point, s, t)`; `None`
+/// when they are parallel or meet behind `a`.
+fn rays_meet_dir(a: Point, ua: Point, b: Point, ub: Point) -> Option<(Point, Real, Real)> {
+    let det = ua.cross(ub);
+    if det.abs() <= 1e-300 {
+        return None;
+    }
+    let e = b - a;
+    let s = e.cross(ub) / det;
+    let t = e.cross(ua) / det;
+    let x = a + ua * s;
+    (x.is_finite() && s > 0.0).then_some((x, s, t))
 }
 
 /// A number in (-2, 2] that grows with the angle of `u` in (-π, π] (`u` not zero).
@@ -517,26 +544,6 @@ fn pseudo_angle(u: Point) -> Real {
     } else {
         u.x / l1 - 1.0
     }
-}
-
-/// Where the ray from `a`, turned by `th_a` from the direction of `b` toward `side` (+1 left,
-/// -1 right; a negative angle turns the other way), meets the ray from `b` turned by `th_b`
-/// from the direction of `a` toward the same side; `None` when they do not meet ahead of `a`.
-fn rays_meet(a: Point, b: Point, side: Real, th_a: Real, th_b: Real) -> Option<Point> {
-    let e = b - a;
-    let rot = |u: Point, ang: Real| {
-        let (s, c) = ang.sin_cos();
-        Point::new(c * u.x - s * u.y, s * u.x + c * u.y)
-    };
-    let ua = rot(e, side * th_a);
-    let ub = rot(-e, -side * th_b);
-    let det = ua.cross(ub);
-    if det.abs() <= 1e-300 {
-        return None;
-    }
-    let s = e.cross(ub) / det;
-    let x = a + ua * s;
-    (x.is_finite() && s > 0.0).then_some(x)
 }
 
 /// Whether the closed disk meets the simple polygon `poly` (its interior or its edges).
