@@ -273,6 +273,23 @@ def test_equal_seeds_reproduce_python_rrt_connect_runs(python_ompl: Any) -> None
     assert without_times(first) == without_times(again[::-1])
 
 
+def test_paired_batches_run_the_ith_problem_with_the_ith_seed(
+    native: Any, python_ompl: Any
+) -> None:
+    # The benchmark runs all seeds of a map in one batch, each seed on its own world.
+    problems = easy_problems()
+    seeds = [2, 0, 1][: len(problems)]
+    for runner in (native, python_ompl):
+        paired = runner.run_batch(problems, "RRTConnect", seeds, 2.0, True, paired=True)
+        alone = [
+            runner.run_batch([p], "RRTConnect", [s], 2.0, True)[0] for p, s in zip(problems, seeds)
+        ]
+        assert [r["path"] for r in paired] == [r["path"] for r in alone]
+        assert [r["problem"] for r in paired] == list(range(len(problems)))
+        with pytest.raises(ValueError, match="paired"):
+            runner.run_batch(problems, "RRTConnect", [0], 2.0, True, paired=True)
+
+
 @pytest.mark.parametrize("planner", ["RRT", "RRTConnect"])
 def test_pip_and_debian_ompl_give_identical_runs(
     native: Any, python_ompl: Any, planner: str

@@ -171,9 +171,12 @@ def run_batch(
     step: float | None = None,
     *,
     first_solution: bool = False,
+    paired: bool = False,
 ) -> list[dict[str, Any]]:
     """Run ``planner`` (one of :data:`PLANNERS`) on every problem (scenario dicts or
-    :class:`mrrt.Scenario`) with every seed, in that order: problem-major, seed-minor.
+    :class:`mrrt.Scenario`) with every seed, in that order: problem-major, seed-minor; with
+    ``paired``, the i-th problem with the i-th seed only (as many of each). One process runs
+    the whole batch, one run after the other.
 
     ``time_limit`` is seconds per run; ``simplify`` runs ``PathSimplifier::simplifyMax`` on a
     found path; ``step`` (metres) is the planners' ``range``, by default the ``step`` of mrrt's
@@ -187,21 +190,27 @@ def run_batch(
     goal_bias = rrt_default("goal_bias")
     exe = binary()
     lines, keys = [], []
-    for i, w in enumerate(worlds):
-        for seed in seed_list:
-            job = {
-                "id": len(keys),
-                **w,
-                "planner": planner,
-                "seed": seed,
-                "time_limit": float(time_limit),
-                "simplify": bool(simplify),
-                "range": float(step),
-                "goal_bias": goal_bias,
-                "first_solution": bool(first_solution),
-            }
-            lines.append(json.dumps(job, allow_nan=False))
-            keys.append(i)
+    if paired and len(seed_list) != len(worlds):
+        raise ValueError(f"paired: {len(worlds)} problems but {len(seed_list)} seeds")
+    runs = (
+        [(i, w, seed) for i, (w, seed) in enumerate(zip(worlds, seed_list))]
+        if paired
+        else [(i, w, seed) for i, w in enumerate(worlds) for seed in seed_list]
+    )
+    for i, w, seed in runs:
+        job = {
+            "id": len(keys),
+            **w,
+            "planner": planner,
+            "seed": seed,
+            "time_limit": float(time_limit),
+            "simplify": bool(simplify),
+            "range": float(step),
+            "goal_bias": goal_bias,
+            "first_solution": bool(first_solution),
+        }
+        lines.append(json.dumps(job, allow_nan=False))
+        keys.append(i)
     if not lines:
         return []
     # Generous wall-clock guard: every run may use its whole time limit, simplification after.

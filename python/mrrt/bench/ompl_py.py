@@ -263,15 +263,24 @@ def run_batch(
     step: float | None = None,
     *,
     first_solution: bool = False,
+    paired: bool = False,
 ) -> list[dict[str, Any]]:
     """Run ``planner`` (one of :data:`PLANNERS`) on every problem with every seed, problem-major,
-    seed-minor; arguments and records as :func:`mrrt.bench.ompl_native.run_batch`, with
+    seed-minor (``paired``: the i-th problem with the i-th seed only); arguments and records as
+    :func:`mrrt.bench.ompl_native.run_batch`, with
     ``planner`` named like ``"ompl_py_RRTConnect"``. Times are ``time.perf_counter`` around
     ``solve()`` and ``simplifyMax()`` (``cpu_*``: ``time.thread_time``)."""
     planner, seed_list, step = check_args(planner, seeds, time_limit, step)
     first, goal_bias = bool(first_solution), rrt_default("goal_bias")
     modules = _ompl()
     worlds = [world(p) for p in problems]
+    if paired and len(seed_list) != len(worlds):
+        raise ValueError(f"paired: {len(worlds)} problems but {len(seed_list)} seeds")
+    runs = (
+        list(zip(range(len(worlds)), worlds, seed_list))
+        if paired
+        else [(i, w, s) for i, w in enumerate(worlds) for s in seed_list]
+    )
     ou = modules[2]
     level = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_WARN)  # OMPL prints its progress notes to stdout otherwise
@@ -282,8 +291,7 @@ def run_batch(
                 i,
                 _run(modules, w, planner, s, time_limit, simplify, step, goal_bias, first),
             )
-            for i, w in enumerate(worlds)
-            for s in seed_list
+            for i, w, s in runs
         ]
     finally:
         ou.setLogLevel(level)

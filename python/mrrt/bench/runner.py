@@ -171,8 +171,8 @@ def make_tasks(
     full_metrics: bool = True,
     world_seed: int | None = None,
 ) -> list[Task]:
-    """Every planner on every map with every seed: one task per run for our planners, one per
-    map for an OMPL runner."""
+    """Every planner on every map with every seed: one task per planner and map (its runs
+    back to back, as OMPL's benchmark runs them)."""
     if not (isinstance(time_limit, (int, float)) and math.isfinite(time_limit) and time_limit > 0):
         raise api.ParameterError(
             f"time_limit: must be a positive number of seconds, got {time_limit!r}"
@@ -188,11 +188,11 @@ def make_tasks(
                 "which this build lacks"
             )
         for m in maps:
-            groups = [(x,) for x in seeds] if s.ours else [tuple(seeds)]
-            out += [
-                Task(s, m, g, float(time_limit), first_solution, full_metrics, world_seed)
-                for g in groups
-            ]
+            out.append(
+                Task(
+                    s, m, tuple(seeds), float(time_limit), first_solution, full_metrics, world_seed
+                )
+            )
     return out
 
 
@@ -259,18 +259,40 @@ def _path_metrics(rec: dict[str, Any], pieces: list[dict[str, Any]], w: metrics.
     rec["smoothness"] = metrics.smoothness(pieces) if pieces else math.nan
 
 
-def _run_ours(task: Task, seed: int) -> dict[str, Any]:
+def _run_ours_all(task: Task) -> list[dict[str, Any]]:
+    """Every seed of the task planned back to back (as OMPL's runs are, one process per map),
+    then measured: the metrics' work never sits between two timed plans."""
     s = task.planner
-    scenario, w = world(task.map, seed if task.world_seed is None else task.world_seed)
     params = dict(s.params)
     declared = {p["name"] for p in api.param_specs(s.algorithm)}
     if "time_limit" in declared:
         params["time_limit"] = task.time_limit
+    worlds = {
+        seed: world(task.map, seed if task.world_seed is None else task.world_seed)
+        for seed in task.seeds
+    }
     # Set-up outside the timing, as OMPL's: the world grown by this configuration's margin.
-    scenario._compiled().prepare(s.algorithm, params)
-    t0 = time.perf_counter()
-    result = api.plan(scenario, planner=s.algorithm, seed=seed, **params)
-    called = time.perf_counter() - t0
+    for scenario, _ in worlds.values():
+        scenario._compiled().prepare(s.algorithm, params)
+    planned = []
+    for seed in task.seeds:
+        scenario = worlds[seed][0]
+        t0 = time.perf_counter()
+        result = api.plan(scenario, planner=s.algorithm, seed=seed, **params)
+        planned.append((seed, result, time.perf_counter() - t0))
+    return [
+        _measure_ours(task, seed, *worlds[seed], result, called) for seed, result, called in planned
+    ]
+
+
+def _measure_ours(
+    task: Task,
+    seed: int,
+    scenario: api.Scenario,
+    w: metrics.DiskWorld,
+    result: api.Result,
+    called: float,
+) -> dict[str, Any]:
     rec = _base(task, seed)
     d = result.to_dict()
     t = result.timing
@@ -334,17 +356,18 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
         x: world(task.map, x if task.world_seed is None else task.world_seed) for x in task.seeds
     }
     out = []
-    # One batch per world: each seed plans on its own map.
-    for seed in task.seeds:
+    # One batch for the map, each seed on its own world: one process, runs back to back.
+    raws = runner.run_batch(
+        [scenarios[seed][0] for seed in task.seeds],
+        s.algorithm,
+        seeds=list(task.seeds),
+        time_limit=task.time_limit,
+        simplify=True,
+        first_solution=task.first_solution,
+        paired=True,
+    )
+    for seed, raw in zip(task.seeds, raws):
         scenario, w = scenarios[seed]
-        (raw,) = runner.run_batch(
-            [scenario],
-            s.algorithm,
-            seeds=[seed],
-            time_limit=task.time_limit,
-            simplify=True,
-            first_solution=task.first_solution,
-        )
         rec = _base(task, seed)
         ok = bool(raw["success"])
         path = raw["path"] if ok else []
@@ -383,7 +406,7 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
 def run_task(task: Task) -> list[dict[str, Any]]:
     """The records of one task (module level, so Dask can ship it)."""
     if task.planner.ours:
-        return [_run_ours(task, seed) for seed in task.seeds]
+        return _run_ours_all(task)
     return _run_ompl(task)
 
 
