@@ -39,9 +39,14 @@ struct KdTree {
 impl Tree {
     /// A tree holding only `root`.
     pub fn new(root: Point) -> Self {
+        // Room for a typical search (a few dozen to a hundred nodes) without regrowing.
+        let mut points = Vec::with_capacity(128);
+        let mut parents = Vec::with_capacity(128);
+        points.push(root);
+        parents.push(NONE);
         Self {
-            points: vec![root],
-            parents: vec![NONE],
+            points,
+            parents,
             kd: KdTree {
                 root: NONE,
                 children: Vec::new(),
@@ -127,7 +132,8 @@ impl Tree {
 
     /// The path from the root to node `i`.
     pub fn path_to(&self, i: usize) -> Vec<Point> {
-        let mut out = vec![self.points[i]];
+        let mut out = Vec::with_capacity(64);
+        out.push(self.points[i]);
         let mut cur = i;
         while let Some(p) = self.parent(cur) {
             out.push(self.points[p]);

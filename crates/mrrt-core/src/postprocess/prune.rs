@@ -30,7 +30,8 @@ fn prune_pass<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Poi
     if p.len() <= 2 {
         return p.to_vec();
     }
-    let mut out = vec![p[0]];
+    let mut out = Vec::with_capacity(p.len());
+    out.push(p[0]);
     let mut anchor = 0;
     while anchor < p.len() - 1 {
         // Step 3: advance while the anchor sees the selected node.

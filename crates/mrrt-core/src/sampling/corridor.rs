@@ -102,6 +102,8 @@ fn clip_to_box(poly: Vec<Point>, b: Aabb) -> Vec<Point> {
             break;
         }
         let input = std::mem::take(&mut out);
+        // A convex polygon clipped by one line gains at most one vertex.
+        out.reserve(input.len() + 1);
         let side = |p: Point| n.dot(p) + c;
         for i in 0..input.len() {
             let cur = input[i];

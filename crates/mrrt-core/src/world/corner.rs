@@ -59,7 +59,8 @@ fn beta(u_in: Point, u_out: Point, t: Real) -> Point {
 ///
 /// Exact up to the 1-D minimisation of `k(t)` (module doc): 16 samples over the interval of
 /// rays that meet the disk, then golden-section search around the two lowest sampled minima
-/// to a parameter width of ~1e-7 of the bracket, whose error in `k` is second order. A dip narrower than the
+/// to a parameter width of ~7e-5 of the bracket (20 steps), whose error in `k` is second order
+/// (~1e-10 relative, far inside the millionth the cut limit backs off). A dip narrower than the
 /// sample spacing could be missed; whoever builds the curve checks it exactly (as the
 /// smoother does), so that costs length, never safety.
 pub(crate) fn disk_contact(apex: Point, u_in: Point, u_out: Point, disk: &Disk) -> Real {
@@ -148,7 +149,7 @@ fn golden_min(k: &impl Fn(Real) -> Real, mut lo: Real, mut hi: Real) -> Real {
     let mut x1 = hi - G * (hi - lo);
     let mut x2 = lo + G * (hi - lo);
     let (mut f1, mut f2) = (k(x1), k(x2));
-    for _ in 0..32 {
+    for _ in 0..20 {
         if f1 <= f2 {
             hi = x2;
             x2 = x1;

@@ -1,7 +1,7 @@
 use super::checker::{CollisionChecker, Interval};
 use super::grid::Grid;
 use super::relax::CornerScope;
-use crate::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real, Segment};
+use crate::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real};
 use std::ops::ControlFlow;
 
 /// Free space among closed disks inside a rectangle, with a grid index.
@@ -83,11 +83,10 @@ impl DiskWorld {
 
     /// Ids of the disks that meet the segment (each once).
     fn ids_on_segment(&self, a: Point, b: Point) -> Vec<u32> {
-        let s = Segment::new(a, b);
-        let mut out = Vec::new();
+        let hit = SegmentHit::new(a, b);
+        let mut out = Vec::with_capacity(32);
         let _ = self.grid.visit_segment(a, b, |id| {
-            let d = &self.disks[id as usize];
-            if s.dist2_to_point(d.center) < d.radius * d.radius {
+            if hit.meets(&self.disks[id as usize]) {
                 out.push(id);
             }
             ControlFlow::Continue(())
@@ -294,7 +293,7 @@ impl CollisionChecker for DiskWorld {
         }
         // Flood each hit's cluster of mutually overlapping disks; a cluster counts once.
         let mut cluster_of = SeenIds::default();
-        let mut out: Vec<Interval> = Vec::new();
+        let mut out: Vec<Interval> = Vec::with_capacity(hits.len());
         let mut stack = Vec::new();
         let mut nb = Vec::new();
         for &h in &hits {
@@ -416,6 +415,7 @@ impl CollisionChecker for DiskWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Segment;
 
     struct Lcg(u64);
     impl Lcg {
