@@ -223,6 +223,18 @@ impl Grid {
     ) -> ControlFlow<()> {
         let (mut ix, mut iy) = (self.clamp_ix(a.x), self.clamp_iy(a.y));
         let (ex, ey) = (self.clamp_ix(b.x), self.clamp_iy(b.y));
+        if ix.abs_diff(ex) <= 1 && iy.abs_diff(ey) <= 1 {
+            // A short segment (the search's steps): the at most four cells of its box, without
+            // the traversal's set-up.
+            for cy in iy.min(ey)..=iy.max(ey) {
+                for cx in ix.min(ex)..=ix.max(ex) {
+                    for &id in self.cell_ids(cx, cy) {
+                        f(id)?;
+                    }
+                }
+            }
+            return ControlFlow::Continue(());
+        }
         let d = b - a;
         let step_x: isize = if d.x > 0.0 { 1 } else { -1 };
         let step_y: isize = if d.y > 0.0 { 1 } else { -1 };
