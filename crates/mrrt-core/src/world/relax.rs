@@ -37,22 +37,53 @@ impl DiskSource for Indexed<'_> {
     }
 }
 
-/// Whether the closed disk meets the triangle `a b c` (any orientation).
-fn disk_meets_triangle(d: &Disk, a: Point, b: Point, c: Point) -> bool {
-    let p = d.center;
-    let s1 = (b - a).cross(p - a);
-    let s2 = (c - b).cross(p - b);
-    let s3 = (a - c).cross(p - c);
-    let inside = (s1 >= 0.0 && s2 >= 0.0 && s3 >= 0.0) || (s1 <= 0.0 && s2 <= 0.0 && s3 <= 0.0);
-    if inside {
-        return true;
+/// A small polygon (at most [`Prepared::MAX`] vertices) made ready for many disk tests: per
+/// edge its start, direction, inverse squared length and inverse slope, so that a test divides
+/// nothing.
+struct Prepared {
+    edges: [(Point, Point, Real, Real); Prepared::MAX],
+    n: usize,
+}
+
+impl Prepared {
+    const MAX: usize = 6;
+
+    fn new(poly: &[Point]) -> Option<Self> {
+        let n = poly.len();
+        if n > Self::MAX {
+            return None;
+        }
+        let mut edges = [(Point::default(), Point::default(), 0.0, 0.0); Self::MAX];
+        for (k, edge) in edges.iter_mut().enumerate().take(n) {
+            let (u, w) = (poly[k], poly[(k + 1) % n]);
+            let e = w - u;
+            let inv_len2 = 1.0 / e.norm2().max(1e-300);
+            let inv_slope = if e.y != 0.0 { e.x / e.y } else { 0.0 };
+            *edge = (u, e, inv_len2, inv_slope);
+        }
+        Some(Self { edges, n })
     }
-    let r2 = d.radius * d.radius;
-    [(a, b), (b, c), (c, a)].iter().any(|&(u, w)| {
-        let e = w - u;
-        let t = ((p - u).dot(e) / e.norm2()).clamp(0.0, 1.0);
-        (u + e * t - p).norm2() < r2
-    })
+
+    /// Whether the closed disk meets the polygon (its interior or its edges).
+    #[inline]
+    fn meets(&self, d: &Disk) -> bool {
+        let p = d.center;
+        let r2 = d.radius * d.radius;
+        let mut inside = false;
+        for &(u, e, inv_len2, inv_slope) in &self.edges[..self.n] {
+            let w = p - u;
+            let t = (w.dot(e) * inv_len2).clamp(0.0, 1.0);
+            if (e * t - w).norm2() < r2 {
+                return true;
+            }
+            // Crossing number: the edge crosses the horizontal ray from p to +x.
+            let (y0, y1) = (u.y, u.y + e.y);
+            if (y0 > p.y) != (y1 > p.y) && p.x < u.x + (p.y - y0) * inv_slope {
+                inside = !inside;
+            }
+        }
+        inside
+    }
 }
 
 /// The relaxed corner `v'` (see the module text), or `None` when nothing in the triangle
@@ -69,8 +100,9 @@ pub(crate) fn relax_corner(disks: &impl DiskSource, a: Point, v: Point, b: Point
     let mut ext_a = Extreme::new(e, side, 1.0);
     let mut ext_b = Extreme::new(-e, -side, 1.0);
     let mut any = false;
+    let tri = Prepared::new(&[a, v, b]).expect("three vertices");
     disks.each(&[a, v, b], |d| {
-        if !disk_meets_triangle(d, a, v, b) {
+        if !tri.meets(d) {
             return ControlFlow::Continue(());
         }
         ext_a.add(d, a);
@@ -139,8 +171,12 @@ pub(crate) fn flip_chain(
     let mut ext_b = Extreme::new(-e, -side, -1.0);
     let mut any = false;
     let mut blocked = false;
+    let prepared = Prepared::new(&poly);
     disks.each(&poly, |d| {
-        if !disk_meets_polygon(d, &poly) {
+        if !prepared
+            .as_ref()
+            .map_or_else(|| disk_meets_polygon(d, &poly), |q| q.meets(d))
+        {
             return ControlFlow::Continue(());
         }
         any = true;
@@ -772,5 +808,33 @@ mod tests {
             "{asked} {answered} {relaxed} {flipped}"
         );
         assert_eq!(outside, asked, "a query outside the hull was answered");
+    }
+    #[test]
+    fn prepared_polygons_meet_the_disks_the_plain_test_does() {
+        // Random star-shaped triangles to hexagons and random disks: the prepared test (no
+        // division) and the plain one agree.
+        let mut rng = Rng::new(3);
+        let mut met = 0;
+        for _ in 0..3000 {
+            let k = 3 + (rng.range(0.0, 4.0) as usize).min(3);
+            let c = Point::new(rng.range(0.0, 50.0), rng.range(0.0, 50.0));
+            let mut angles: Vec<Real> = (0..k).map(|_| rng.range(0.0, std::f64::consts::TAU)).collect();
+            angles.sort_by(|a, b| a.total_cmp(b));
+            let poly: Vec<Point> = angles
+                .iter()
+                .map(|&t| c + Point::new(t.cos(), t.sin()) * rng.range(1.0, 20.0))
+                .collect();
+            let prepared = super::Prepared::new(&poly).expect("at most six vertices");
+            for _ in 0..20 {
+                let d = Disk::new(
+                    Point::new(rng.range(-10.0, 60.0), rng.range(-10.0, 60.0)),
+                    rng.range(0.1, 6.0),
+                );
+                let plain = super::disk_meets_polygon(&d, &poly);
+                assert_eq!(prepared.meets(&d), plain, "{d:?} {poly:?}");
+                met += plain as usize;
+            }
+        }
+        assert!(met > 3000, "only {met} disks met a polygon");
     }
 }
