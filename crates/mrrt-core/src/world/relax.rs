@@ -524,11 +524,11 @@ impl Extreme {
             return;
         }
         // The centre's direction in the frame of `dir` (x along it, y toward `side`), then
-        // turned by asin(r / dist) toward the tangent.
+        // turned by asin(r / dist) toward the tangent: the rotation (cos, sin) scaled by dist
+        // is (sqrt(dist² − r²), r), and a direction's scale does not matter.
         let (x, y) = (self.dir.dot(w), self.side * self.dir.cross(w));
-        let s = d.radius / dist2.sqrt();
-        let c = (1.0 - s * s).sqrt();
-        let se = self.edge * s;
+        let c = (dist2 - d.radius * d.radius).sqrt();
+        let se = self.edge * d.radius;
         let u = Point::new(c * x - se * y, se * x + c * y);
         // Past ±π: a far tangent from a centre on `side` (y >= 0) that ends below, or a near
         // one from a centre off `side` that ends above.
@@ -818,7 +818,9 @@ mod tests {
         for _ in 0..3000 {
             let k = 3 + (rng.range(0.0, 4.0) as usize).min(3);
             let c = Point::new(rng.range(0.0, 50.0), rng.range(0.0, 50.0));
-            let mut angles: Vec<Real> = (0..k).map(|_| rng.range(0.0, std::f64::consts::TAU)).collect();
+            let mut angles: Vec<Real> = (0..k)
+                .map(|_| rng.range(0.0, std::f64::consts::TAU))
+                .collect();
             angles.sort_by(|a, b| a.total_cmp(b));
             let poly: Vec<Point> = angles
                 .iter()
