@@ -234,25 +234,25 @@ impl KdTree {
                 .then(a.cmp(&b))
         });
         let node = ids[mid];
-        // Everything at the median coordinate goes right, as insertion sends it.
+        // Everything at the median coordinate goes right, as insertion sends it: in place,
+        // the left part splits into [below | at the median], and the median node moves in
+        // front of those at its coordinate: [below | node | at the median, right part].
         let m = coord(pts[node as usize], depth);
-        let (left, rest) = ids.split_at_mut(mid);
-        let (_, right) = rest.split_at_mut(1);
-        let mut l: Vec<u32> = left.to_vec();
-        let mut r: Vec<u32> = right.to_vec();
-        let moved: Vec<u32> = l
-            .iter()
-            .copied()
-            .filter(|&i| coord(pts[i as usize], depth) >= m)
-            .collect();
-        if !moved.is_empty() {
-            l.retain(|&i| coord(pts[i as usize], depth) < m);
-            r.extend(moved);
+        let mut lt = 0;
+        for i in 0..mid {
+            if coord(pts[ids[i] as usize], depth) < m {
+                ids.swap(i, lt);
+                lt += 1;
+            }
         }
-        let lc = self.build(pts, &mut l, depth + 1);
-        let rc = self.build(pts, &mut r, depth + 1);
+        ids[lt..=mid].rotate_right(1);
+        let (left, rest) = ids.split_at_mut(lt);
+        let (_, right) = rest.split_at_mut(1);
+        let (nl, nr) = (left.len(), right.len());
+        let lc = self.build(pts, left, depth + 1);
+        let rc = self.build(pts, right, depth + 1);
         self.children[node as usize] = [lc, rc];
-        self.size[node as usize] = (l.len() + r.len() + 1) as u32;
+        self.size[node as usize] = (nl + nr + 1) as u32;
         node
     }
 

@@ -225,8 +225,12 @@ pub struct CornerScope<'c> {
     counter: Option<&'c Cell<u64>>,
 }
 
+/// A scope is built only over at most this many grid cells (about as many disks).
+const MAX_SCOPE_CELLS: usize = 1024;
+
 impl<'c> CornerScope<'c> {
-    /// The scope of the hull of `pts` (`None` when the points are on one line).
+    /// The scope of the hull of `pts` (`None` when the points are on one line, or when the
+    /// hull spans more than [`MAX_SCOPE_CELLS`] cells of the grid).
     pub(crate) fn new(
         world_disks: &[Disk],
         grid: &Grid,
@@ -256,7 +260,13 @@ impl<'c> CornerScope<'c> {
         };
         let bx = Aabb::from_points(&hull).expect("three points");
         let (x0, y0, x1, y1) = grid.cell_range(&bx);
-        let mut disks: Vec<Disk> = if (x1 - x0 + 1) * (y1 - y0 + 1) >= world_disks.len() {
+        let cells = (x1 - x0 + 1) * (y1 - y0 + 1);
+        if cells > MAX_SCOPE_CELLS {
+            // A long path across a large world: its corners' queries are local and the grid
+            // answers them well; gathering and sorting thousands of disks would cost more.
+            return None;
+        }
+        let mut disks: Vec<Disk> = if cells >= world_disks.len() {
             // A hull over more cells than there are disks: every disk once beats the cells.
             world_disks.iter().filter(|d| meets(d)).copied().collect()
         } else {
