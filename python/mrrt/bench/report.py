@@ -35,7 +35,7 @@ Record = Mapping[str, Any]
 #: The columns of runs.csv, in order (every record has them; OMPL-only ones are blank for ours).
 CSV_COLUMNS = (
     "planner", "backend", "algorithm", "map", "family", "seed", "world_seed", "success", "status",
-    "time_total", "time_call", "time_search", "time_post", "time_prune", "time_smooth",
+    "time_total", "time_call", "time_read", "time_search", "time_post", "time_prune", "time_smooth",
     "cpu_search", "cpu_post",
     "length", "raw_length", "optimum", "length_ratio", "max_curvature", "min_turn_radius",
     "curvature_ok", "curvature_ok_r1", "curvature_ok_r2", "smoothness", "clearance", "vertices",

@@ -279,9 +279,13 @@ def _run_ours_all(task: Task) -> list[dict[str, Any]]:
         scenario = worlds[seed][0]
         t0 = time.perf_counter()
         result = api.plan(scenario, planner=s.algorithm, seed=seed, **params)
-        planned.append((seed, result, time.perf_counter() - t0))
+        t1 = time.perf_counter()
+        # What a caller reads next: the path (a Result converts it from the core when read).
+        _ = (result.pieces, result.pruned_path)
+        planned.append((seed, result, t1 - t0, time.perf_counter() - t1))
     return [
-        _measure_ours(task, seed, *worlds[seed], result, called) for seed, result, called in planned
+        _measure_ours(task, seed, *worlds[seed], result, called, read)
+        for seed, result, called, read in planned
     ]
 
 
@@ -292,6 +296,7 @@ def _measure_ours(
     w: metrics.DiskWorld,
     result: api.Result,
     called: float,
+    read: float,
 ) -> dict[str, Any]:
     rec = _base(task, seed)
     d = result.to_dict()
@@ -302,6 +307,7 @@ def _measure_ours(
         status=result.status,
         time_total=t["total"],
         time_call=called,
+        time_read=read,
         time_search=t["search"],
         time_post=t["prune"] + t["smooth"],
         time_prune=t["prune"],
@@ -377,6 +383,7 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
             status=raw["status"],
             time_total=raw["time_total"],
             time_call=math.nan,
+            time_read=math.nan,
             time_search=raw["time_solve"],
             time_post=raw["time_simplify"],
             time_prune=math.nan,
