@@ -112,19 +112,31 @@ impl DiskWorld {
     }
 }
 
-/// A set of disk ids: a short list while small (most clusters are a few disks), a hash set
-/// past that (a wall of hundreds).
-#[derive(Default)]
+/// A set of disk ids: a short list while small (most clusters are a few disks), then a bit
+/// per disk of the world (a wall of hundreds, or the large clusters of a dense field).
 struct SeenIds {
     few: Vec<u32>,
-    many: std::collections::HashSet<u32>,
+    bits: Vec<u64>,
+    disks: usize,
 }
 
 impl SeenIds {
     const FEW: usize = 32;
 
+    fn new(disks: usize) -> Self {
+        Self {
+            few: Vec::with_capacity(Self::FEW),
+            bits: Vec::new(),
+            disks,
+        }
+    }
+
     fn contains(&self, id: u32) -> bool {
-        self.few.contains(&id) || self.many.contains(&id)
+        if self.bits.is_empty() {
+            self.few.contains(&id)
+        } else {
+            self.bits[id as usize / 64] >> (id % 64) & 1 == 1
+        }
     }
 
     /// Add `id`; whether it was new.
@@ -132,10 +144,16 @@ impl SeenIds {
         if self.contains(id) {
             return false;
         }
-        if self.few.len() < Self::FEW {
+        if self.bits.is_empty() && self.few.len() == Self::FEW {
+            self.bits = vec![0; self.disks.div_ceil(64)];
+            for &k in &self.few {
+                self.bits[k as usize / 64] |= 1 << (k % 64);
+            }
+        }
+        if self.bits.is_empty() {
             self.few.push(id);
         } else {
-            self.many.insert(id);
+            self.bits[id as usize / 64] |= 1 << (id % 64);
         }
         true
     }
@@ -292,7 +310,7 @@ impl CollisionChecker for DiskWorld {
                 .collect();
         }
         // Flood each hit's cluster of mutually overlapping disks; a cluster counts once.
-        let mut cluster_of = SeenIds::default();
+        let mut cluster_of = SeenIds::new(self.disks.len());
         let mut out: Vec<Interval> = Vec::with_capacity(hits.len());
         let mut stack = Vec::new();
         let mut nb = Vec::new();
