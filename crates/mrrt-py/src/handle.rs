@@ -163,9 +163,8 @@ impl PyPlan {
                     end_angle,
                 } => {
                     kinds.push("arc");
-                    for a in [start_angle, end_angle] {
-                        xy.extend([center.x + radius * a.cos(), center.y + radius * a.sin()]);
-                    }
+                    let (s, e) = (piece.start(), piece.end());
+                    xy.extend([s.x, s.y, e.x, e.y]);
                     arcs.extend([center.x, center.y, radius, start_angle, end_angle]);
                 }
             }

@@ -45,6 +45,28 @@ impl Rng {
     pub fn range(&mut self, lo: Real, hi: Real) -> Real {
         lo + (hi - lo) * self.unit()
     }
+
+    /// A random simple polygon of `k` vertices for tests: star-shaped around `center` (the
+    /// vertices at sorted random angles, at random distances in `reach`).
+    #[cfg(test)]
+    pub(crate) fn star_polygon(
+        &mut self,
+        k: usize,
+        center: crate::geometry::Point,
+        reach: (Real, Real),
+    ) -> Vec<crate::geometry::Point> {
+        let mut angles: Vec<Real> = (0..k)
+            .map(|_| self.range(0.0, std::f64::consts::TAU))
+            .collect();
+        angles.sort_by(|a, b| a.total_cmp(b));
+        angles
+            .iter()
+            .map(|&t| {
+                center
+                    + crate::geometry::Point::new(t.cos(), t.sin()) * self.range(reach.0, reach.1)
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]

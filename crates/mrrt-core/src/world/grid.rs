@@ -366,14 +366,7 @@ mod tests {
             // Vertices may lie outside the grid (clamping must lose nothing); ordered by angle
             // around a centre, so the polygon is simple (star-shaped).
             let c = Point::new(rng.range(0.0, 60.0), rng.range(0.0, 40.0));
-            let mut angles: Vec<Real> = (0..k)
-                .map(|_| rng.range(0.0, std::f64::consts::TAU))
-                .collect();
-            angles.sort_by(|a, b| a.total_cmp(b));
-            let poly: Vec<Point> = angles
-                .iter()
-                .map(|&t| c + Point::new(t.cos(), t.sin()) * rng.range(0.5, 40.0))
-                .collect();
+            let poly = rng.star_polygon(k, c, (0.5, 40.0));
             let mut seen = vec![false; n];
             let _ = grid.visit_polygon(&poly, |id| {
                 seen[id as usize] = true;

@@ -828,14 +828,7 @@ mod tests {
         for _ in 0..3000 {
             let k = 3 + (rng.range(0.0, 4.0) as usize).min(3);
             let c = Point::new(rng.range(0.0, 50.0), rng.range(0.0, 50.0));
-            let mut angles: Vec<Real> = (0..k)
-                .map(|_| rng.range(0.0, std::f64::consts::TAU))
-                .collect();
-            angles.sort_by(|a, b| a.total_cmp(b));
-            let poly: Vec<Point> = angles
-                .iter()
-                .map(|&t| c + Point::new(t.cos(), t.sin()) * rng.range(1.0, 20.0))
-                .collect();
+            let poly = rng.star_polygon(k, c, (1.0, 20.0));
             let prepared = super::Prepared::new(&poly).expect("at most six vertices");
             for _ in 0..20 {
                 let d = Disk::new(
