@@ -249,10 +249,14 @@ impl Scenario {
         }
         for (i, o) in self.obstacles.iter().enumerate() {
             match o {
-                ObstacleSpec::Circle { center, radius } => {
+                // Field names are formatted only for an error (a world has thousands).
+                ObstacleSpec::Circle { center, radius }
+                    if !(center.is_finite() && radius.is_finite() && *radius > 0.0) =>
+                {
                     finite_point(&format!("obstacles[{i}].center"), *center)?;
                     positive(&format!("obstacles[{i}].radius"), *radius)?;
                 }
+                ObstacleSpec::Circle { .. } => {}
             }
         }
         for (i, m) in self.moving_obstacles.iter().enumerate() {
@@ -270,7 +274,9 @@ impl Scenario {
                     positive(&format!("{name}.sensing_radius"), r)?;
                 }
                 for (i, p) in s.positions.iter().enumerate() {
-                    finite_point(&format!("{name}.positions[{i}]"), *p)?;
+                    if !p.is_finite() {
+                        finite_point(&format!("{name}.positions[{i}]"), *p)?;
+                    }
                 }
             }
         }
