@@ -625,7 +625,7 @@ class Result(_Piecewise, _RecordFile):
     def timing(self) -> dict[str, float]:
         """Seconds: ``search``, ``prune``, ``smooth``, ``total``."""
         if self._held():
-            return dict(zip(("search", "prune", "smooth", "total"), self._plan.timing))
+            return dict(self._plan.timing)
         return dict(self._meta["timing"])
 
     @property

@@ -258,6 +258,18 @@ pub struct Timing {
     pub total: Real,
 }
 
+impl Timing {
+    /// The phases as `(name, seconds)`, named and ordered as in the record.
+    pub fn named(&self) -> [(&'static str, Real); 4] {
+        [
+            ("search", self.search),
+            ("prune", self.prune),
+            ("smooth", self.smooth),
+            ("total", self.total),
+        ]
+    }
+}
+
 /// Search statistics.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Stats {
@@ -881,4 +893,25 @@ pub fn wsn_mission(
 /// Every parameter of a mission: its own, then the M-RRT planner's.
 pub fn wsn_param_specs() -> Vec<ParamSpec> {
     crate::wsn::wsn_param_specs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Timing;
+
+    #[test]
+    fn named_timing_matches_the_record() {
+        let t = Timing {
+            search: 1.0,
+            prune: 2.0,
+            smooth: 3.0,
+            total: 6.0,
+        };
+        let record = serde_json::to_value(t).expect("serialises");
+        let fields = record.as_object().expect("an object");
+        assert_eq!(fields.len(), t.named().len());
+        for (name, seconds) in t.named() {
+            assert_eq!(fields[name].as_f64(), Some(seconds), "{name}");
+        }
+    }
 }

@@ -179,11 +179,11 @@ impl PyPlan {
         [s.x, s.y, g.x, g.y]
     }
 
-    /// Seconds per phase: `(search, prune, smooth, total)`.
+    /// Seconds per phase, as `(name, seconds)` pairs in the record's order (`search`,
+    /// `prune`, `smooth`, `total`).
     #[getter]
-    fn timing(&self) -> (f64, f64, f64, f64) {
-        let t = &self.result.timing;
-        (t.search, t.prune, t.smooth, t.total)
+    fn timing(&self) -> [(&'static str, f64); 4] {
+        self.result.timing.named()
     }
 
     /// The whole `mrrt-result/1` record as plain Python values, keys in the file's order.

@@ -115,10 +115,10 @@ pub trait CollisionChecker {
         None
     }
 
-    /// A short list of the obstacles that matter to [`relax_corner`](Self::relax_corner),
-    /// [`flip_chain`](Self::flip_chain) and [`segment_free`](Self::segment_free) queries inside
-    /// the convex hull of `pts`, answering those exactly as this checker would (an optional
-    /// speed-up for the many queries of one tightening). This default offers none.
+    /// A short list of the obstacles that matter to the segment, curve, cut-limit, relaxation
+    /// and flip queries inside the convex hull of `pts`, answering those exactly as this
+    /// checker would (an optional speed-up for the many local queries of one tightening or
+    /// smoothing; [`Scoped`](super::Scoped) routes them). This default offers none.
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
         let _ = pts;
         None

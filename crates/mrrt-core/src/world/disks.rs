@@ -159,6 +159,17 @@ impl SeenIds {
     }
 }
 
+/// The curve–open-disk test of [`DiskWorld::bezier_free`] (`bx`: the curve's box, which
+/// rejects most disks before the exact closest point is solved).
+#[inline]
+pub(crate) fn curve_meets(q: &QuadBezier, bx: &Aabb, d: &Disk) -> bool {
+    let c = d.center;
+    let dx = (bx.min.x - c.x).max(0.0).max(c.x - bx.max.x);
+    let dy = (bx.min.y - c.y).max(0.0).max(c.y - bx.max.y);
+    let rr = d.radius * d.radius;
+    dx * dx + dy * dy < rr && q.closest_param(c).1 < rr
+}
+
 /// The segment–open-disk test of [`DiskWorld::segment_free`], with what every disk shares
 /// computed once: the direction, its length and inverse squared length. A disk farther than
 /// its radius from the segment's line is rejected by one cross product.
@@ -230,15 +241,7 @@ impl CollisionChecker for DiskWorld {
         // The curve lies in the triangle of its control points: its cells only.
         self.grid
             .visit_polygon(&[q.p0, q.p1, q.p2], |id| {
-                let d = &self.disks[id as usize];
-                // Cheap reject: the curve lies in its box.
-                let c = d.center;
-                let dx = (bx.min.x - c.x).max(0.0).max(c.x - bx.max.x);
-                let dy = (bx.min.y - c.y).max(0.0).max(c.y - bx.max.y);
-                if dx * dx + dy * dy >= d.radius * d.radius {
-                    return ControlFlow::Continue(());
-                }
-                if q.closest_param(c).1 < d.radius * d.radius {
+                if curve_meets(q, &bx, &self.disks[id as usize]) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())

@@ -10,7 +10,7 @@
 //! the path keeps its homotopy class, and the new legs only touch the disks they are tangent
 //! to.
 
-use super::disks::SegmentHit;
+use super::disks::{curve_meets, SegmentHit};
 use super::grid::Grid;
 use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real};
 use std::cell::Cell;
@@ -241,6 +241,14 @@ impl<'c> CornerScope<'c> {
         if hull.len() < 3 {
             return None;
         }
+        let bx = Aabb::from_points(&hull).expect("three points");
+        let (x0, y0, x1, y1) = grid.cell_range(&bx);
+        let cells = (x1 - x0 + 1) * (y1 - y0 + 1);
+        if cells > MAX_SCOPE_CELLS {
+            // A long path across a large world: its corners' queries are local and the grid
+            // answers them well; gathering and sorting thousands of disks would cost more.
+            return None;
+        }
         // Each edge's inward unit normal and offset: a disk whose centre is more than its
         // radius outside one edge's line misses the hull. The rest (a superset near the
         // vertices, which is harmless: queries test exactly) is kept.
@@ -258,14 +266,6 @@ impl<'c> CornerScope<'c> {
                 .iter()
                 .all(|&(nrm, off)| nrm.dot(d.center) - off >= -d.radius)
         };
-        let bx = Aabb::from_points(&hull).expect("three points");
-        let (x0, y0, x1, y1) = grid.cell_range(&bx);
-        let cells = (x1 - x0 + 1) * (y1 - y0 + 1);
-        if cells > MAX_SCOPE_CELLS {
-            // A long path across a large world: its corners' queries are local and the grid
-            // answers them well; gathering and sorting thousands of disks would cost more.
-            return None;
-        }
         let mut disks: Vec<Disk> = if cells >= world_disks.len() {
             // A hull over more cells than there are disks: every disk once beats the cells.
             world_disks.iter().filter(|d| meets(d)).copied().collect()
@@ -331,16 +331,6 @@ impl<'c> CornerScope<'c> {
         }
     }
 
-    /// The number of disks the scope holds.
-    pub fn len(&self) -> usize {
-        self.disks.len()
-    }
-
-    /// Whether the scope holds no disk.
-    pub fn is_empty(&self) -> bool {
-        self.disks.is_empty()
-    }
-
     /// Whether every point lies in the region (then so does any polygon on them).
     pub fn covers(&self, pts: &[Point]) -> bool {
         pts.iter()
@@ -378,12 +368,12 @@ impl<'c> CornerScope<'c> {
         if !(self.bounds.contains(bx.min) && self.bounds.contains(bx.max)) {
             return Some(false);
         }
-        Some(!self.along(&[q.p0, q.p1, q.p2]).iter().any(|d| {
-            let c = d.center;
-            let dx = (bx.min.x - c.x).max(0.0).max(c.x - bx.max.x);
-            let dy = (bx.min.y - c.y).max(0.0).max(c.y - bx.max.y);
-            dx * dx + dy * dy < d.radius * d.radius && q.closest_param(c).1 < d.radius * d.radius
-        }))
+        Some(
+            !self
+                .along(&[q.p0, q.p1, q.p2])
+                .iter()
+                .any(|d| curve_meets(q, &bx, d)),
+        )
     }
 
     /// [`CollisionChecker::corner_cut_limit`](super::CollisionChecker::corner_cut_limit), for
@@ -475,34 +465,29 @@ fn convex_hull(pts: &[Point]) -> Vec<Point> {
     if p.len() < 3 {
         return p;
     }
+    // The lower chain left to right, then the upper one back; each drops its last point,
+    // which starts the other.
     let mut hull: Vec<Point> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
+    for chain in [&p[..], &p.iter().rev().copied().collect::<Vec<_>>()[..]] {
         let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &Point>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for &q in iter {
-            while hull.len() >= start + 2 {
-                let (o, a) = (hull[hull.len() - 2], hull[hull.len() - 1]);
-                if (a - o).cross(q - o) <= 0.0 {
-                    hull.pop();
-                } else {
-                    break;
-                }
+        for &q in chain {
+            while hull.len() >= start + 2
+                && (hull[hull.len() - 1] - hull[hull.len() - 2]).cross(q - hull[hull.len() - 2])
+                    <= 0.0
+            {
+                hull.pop();
             }
             hull.push(q);
         }
-        hull.pop(); // the last point starts the other chain
+        hull.pop();
     }
     hull
 }
 
 /// The extreme tangent over a set of disks seen from one end: the largest angle of a far
 /// tangent (`edge` +1) or the smallest of a near tangent (`edge` -1), turned from `dir` toward
-/// `side`. Kept as a direction compared by pseudo-angle, so a disk costs a square root and no
-/// trigonometry; [`Extreme::angle`] turns the winner into radians once.
+/// `side`. Kept as a direction in that end's frame, compared by pseudo-angle, so a disk costs
+/// one square root and no trigonometry.
 struct Extreme {
     dir: Point,
     side: Real,
@@ -615,7 +600,7 @@ fn disk_meets_polygon(d: &Disk, poly: &[Point]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use crate::geometry::{Aabb, Disk, Point, Real, Segment};
+    use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
     use crate::sampling::Rng;
     use crate::world::{CollisionChecker, DiskWorld};
 
@@ -768,6 +753,7 @@ mod tests {
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(60.0, 60.0));
         let mut rng = Rng::new(5);
         let (mut asked, mut answered, mut relaxed, mut flipped, mut outside) = (0, 0, 0, 0, 0);
+        let (mut curves, mut cuts) = (0, 0);
         for _ in 0..400 {
             let n = 1 + (rng.range(0.0, 60.0) as usize);
             let disks: Vec<Disk> = (0..n)
@@ -806,6 +792,20 @@ mod tests {
                     flipped += want.is_some() as usize;
                     assert_eq!(got, want, "flip {a:?} {v:?} {m:?} {b:?}");
                 }
+                // The smoother's queries: a curve on three path points, and the cut limit of
+                // the corner at v with legs toward a and b (up to the shorter one).
+                let q = QuadBezier::new(a, v, b);
+                if let Some(got) = scope.bezier_free(&q) {
+                    curves += 1;
+                    assert_eq!(got, w.bezier_free(&q), "curve {q:?}");
+                }
+                if let (Some(u_in), Some(u_out)) = ((a - v).normalized(), (b - v).normalized()) {
+                    let cap = (a - v).norm().min((b - v).norm());
+                    if let Some(got) = scope.corner_cut_limit(v, u_in, u_out, cap) {
+                        cuts += 1;
+                        assert_eq!(got, w.corner_cut_limit(v, u_in, u_out, cap), "cut at {v:?}");
+                    }
+                }
                 // A point well outside every path point's hull: not answered.
                 let far = Point::new(-30.0, -30.0);
                 if scope.relax_corner(a, far, b).is_none() {
@@ -814,8 +814,12 @@ mod tests {
             }
         }
         assert!(
-            answered > asked * 3 / 4 && relaxed > 500 && flipped > 50,
-            "{asked} {answered} {relaxed} {flipped}"
+            answered > asked * 3 / 4
+                && relaxed > 500
+                && flipped > 50
+                && curves > asked / 2
+                && cuts > asked / 2,
+            "{asked} {answered} {relaxed} {flipped} {curves} {cuts}"
         );
         assert_eq!(outside, asked, "a query outside the hull was answered");
     }
