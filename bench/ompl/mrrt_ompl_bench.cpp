@@ -13,9 +13,9 @@
 //   {"id": 0, "free_bounds": [x0, y0, x1, y1], "disks": [[cx, cy, r], ...],
 //    "start": [x, y], "goal": [x, y], "planner": "RRTConnect", "seed": 0,
 //    "time_limit": 1.0, "simplify": true, "range": 3.0, "goal_bias": 0.05,
-//    "first_solution": false}
-// `range` (metres), `goal_bias`, `time_limit` (seconds), `simplify` and `first_solution` may be
-// left out (defaults as above). `first_solution` stops RRTstar / InformedRRTstar at their first
+//    "first_solution": false, "motion_resolution": 0}
+// `range` (metres), `goal_bias`, `time_limit` (seconds), `simplify`, `first_solution` and
+// `motion_resolution` may be left out (defaults as above). `first_solution` stops RRTstar / InformedRRTstar at their first
 // exact solution instead of refining until `time_limit`; RRT and RRTConnect always stop there.
 //
 // Output: one JSON object per problem, in input order, flushed line by line:
@@ -35,6 +35,9 @@
 //   * MotionValidator: the disks listed in every cell the segment crosses, each tested once by
 //     the exact point-to-segment distance. No discretisation resolution is involved, so OMPL is
 //     neither slowed down by fine sampling nor let through thin walls by coarse sampling.
+//   * With `motion_resolution` > 0 (metres), OMPL's own DiscreteMotionValidator instead: the
+//     states that far apart along a motion, each through the StateValidityChecker above (the
+//     set-up most OMPL users have; it can miss a chord of a disk shorter than the spacing).
 //
 // Seeds: every ompl::RNG takes its seed from one process-wide seed generator when it is
 // constructed. ompl::RNG::setSeed() re-seeds that generator; after the first RNG exists OMPL
@@ -169,6 +172,7 @@ struct Problem
     double range = 3.0;        // metres: the longest edge a planner adds
     double goalBias = 0.05;    // RRT, RRTstar, InformedRRTstar
     bool firstSolution = false;
+    double motionResolution = 0.0;  // metres; 0: the exact motion validator
 };
 
 Problem readProblem(const Json &obj)
@@ -217,6 +221,9 @@ Problem readProblem(const Json &obj)
     if (p.goalBias < 0.0 || p.goalBias > 1.0)
         throw std::runtime_error("goal_bias: must be in [0, 1]");
     p.firstSolution = boolField(obj, "first_solution", p.firstSolution);
+    p.motionResolution = numberField(obj, "motion_resolution", &p.motionResolution);
+    if (!(p.motionResolution >= 0.0))
+        throw std::runtime_error("motion_resolution: must be >= 0 metres (0: exact motion checks)");
     return p;
 }
 
@@ -285,7 +292,16 @@ std::string run(const Problem &p)
     auto si = std::make_shared<ob::SpaceInformation>(space);
     auto grid = std::make_shared<const DiskGrid>(p.bounds, p.disks);
     si->setStateValidityChecker(std::make_shared<DiskValidityChecker>(si, grid));
-    si->setMotionValidator(std::make_shared<DiskMotionValidator>(si, grid));
+    if (p.motionResolution > 0.0)
+    {
+        // OMPL's own DiscreteMotionValidator (what setup() installs): states every
+        // motion_resolution metres along the motion, each checked exactly. The resolution is
+        // a fraction of the space's largest extent, hence the division.
+        const double extent = space->getMaximumExtent();
+        si->setStateValidityCheckingResolution(extent > 0.0 ? std::min(1.0, p.motionResolution / extent) : 1.0);
+    }
+    else
+        si->setMotionValidator(std::make_shared<DiskMotionValidator>(si, grid));
     si->setup();
 
     ob::ScopedState<> start(space), goal(space);
@@ -349,7 +365,8 @@ std::string run(const Problem &p)
         << ",\"cpu_simplify\":" << jsonNumber(cpuSimplify) << ",\"length\":" << jsonNumber(length)
         << ",\"n_vertices\":" << vertices << ",\"tree_states\":" << data.numVertices()
         << ",\"simplified_valid\":" << validAfter << ",\"path\":[" << path.str() << "]"
-        << ",\"grid_cell\":" << jsonNumber(grid->cellSize()) << ",\"ompl_version\":\"" << omplVersion()
+        << ",\"grid_cell\":" << jsonNumber(grid->cellSize())
+        << ",\"motion_resolution\":" << jsonNumber(p.motionResolution) << ",\"ompl_version\":\"" << omplVersion()
         << "\"}";
     return out.str();
 }

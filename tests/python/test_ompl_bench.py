@@ -138,6 +138,10 @@ def test_native_runner_without_a_compiler_says_what_is_missing(
         ({"seeds": [1.5]}, "seeds"),
         ({"time_limit": 0.0}, "time_limit"),
         ({"step": math.nan}, "step"),
+        ({"motion": "coarse"}, "motion"),
+        ({"motion": "discrete", "motion_resolution": 0.0}, "motion_resolution"),
+        ({"motion": "discrete", "motion_resolution": math.inf}, "motion_resolution"),
+        ({"motion_resolution": 0.1}, "motion_resolution"),  # exact checks have none
     ],
 )
 def test_bad_arguments_name_the_argument(module: Any, kwargs: dict[str, Any], field: str) -> None:
@@ -165,6 +169,46 @@ def test_world_is_the_cores_inflated_world() -> None:
         + [0.2 + rr] * len(d["mobile_nodes"]["positions"])
     )
     assert radii == pytest.approx(expected)
+
+
+def pinhole_dict() -> dict[str, Any]:
+    """One small disk (0.5 m inflated) on the start-goal line, off the states a 5 m discrete
+    check of that line would test."""
+    return small_scenario_dict(
+        bounds=[0.0, 0.0, 20.0, 10.0],
+        obstacles=[{"type": "circle", "center": [10.3, 5.0], "radius": 0.3}],
+        static_nodes={"radius": 0.1, "positions": []},
+        mobile_nodes={"radius": 0.2, "positions": []},
+        start=[1.0, 5.0],
+        goal=[18.0, 5.0],
+    )
+
+
+def test_discrete_resolution_is_a_tenth_of_the_smallest_disk_radius() -> None:
+    w = _ompl_common.world(small_scenario_dict())
+    assert _ompl_common.discrete_resolution(w) == pytest.approx(0.03)  # static nodes: 0.1 + 0.2
+    w = _ompl_common.world(pinhole_dict())
+    assert _ompl_common.discrete_resolution(w) == pytest.approx(0.05)
+    w["disks"] = []
+    assert _ompl_common.discrete_resolution(w) == pytest.approx(0.01 * math.hypot(19.6, 9.6))
+    assert _ompl_common.resolution("exact", None, w) == 0.0
+    assert _ompl_common.resolution("discrete", 0.7, w) == 0.7
+
+
+def test_bench_labels_name_the_motion_checks() -> None:
+    from mrrt.bench.runner import spec
+
+    d = spec("ompl_native_RRTConnect_discrete")
+    assert (d.backend, d.algorithm, dict(d.params)["motion"]) == (
+        "ompl_native",
+        "RRTConnect",
+        "discrete",
+    )
+    e = spec("ompl_py_RRT")
+    assert (e.backend, e.algorithm, dict(e.params)["motion"]) == ("ompl_py", "RRT", "exact")
+    assert e.label == "ompl_py_RRT" and d.label == "ompl_native_RRTConnect_discrete"
+    with pytest.raises(mrrt.ParameterError, match=r"^planners:"):
+        spec("ompl_native_RRTConnect_coarse")
 
 
 def test_the_path_oracle_sees_collisions() -> None:
@@ -230,6 +274,26 @@ def test_found_paths_are_collision_free(runner: Any, planner: str, simplify: boo
         )
         assert r["time_total"] == pytest.approx(r["time_solve"] + r["time_simplify"])
         assert (r["time_simplify"] > 0) == simplify
+
+
+def test_discrete_motion_checks_are_ompls_own(runner: Any) -> None:
+    # A 5 m resolution steps over the 1 m disk on the straight line, so simplifyMax's shortcut
+    # goes through it; the default resolution (r/10) and exact checks never do.
+    d = pinhole_dict()
+    seeds = [0, 1, 2]
+    coarse = runner.run_batch([d], "RRTConnect", seeds, 2.0, True, motion="discrete",
+                              motion_resolution=5.0)  # fmt: skip
+    assert all(r["success"] and r["motion_resolution"] == 5.0 for r in coarse)
+    assert all(path_clearance(r["path"], d) < -0.4 for r in coarse)
+    for motion in ("exact", "discrete"):
+        records = runner.run_batch([d], "RRTConnect", seeds, 2.0, True, motion=motion)
+        for r in records:
+            assert r["success"] and path_clearance(r["path"], d) >= -1e-9
+            assert r["motion_resolution"] == (0.0 if motion == "exact" else pytest.approx(0.05))
+    problems = easy_problems()
+    for r in runner.run_batch(problems, "RRTConnect", seeds, 2.0, True, motion="discrete"):
+        # r/10 apart: a motion can cut unseen into a disk of radius r by (r/10)^2 / (8 r).
+        assert r["success"] and path_clearance(r["path"], problems[r["problem"]]) >= -4e-4
 
 
 def test_anytime_rrt_star_refines_within_its_time_limit(runner: Any) -> None:
@@ -307,7 +371,10 @@ def test_pip_and_debian_ompl_give_identical_runs(
 def test_native_program_reports_bad_lines_and_goes_on(native: Any) -> None:
     w = _ompl_common.world(small_scenario_dict())
     good = json.dumps({"id": 1, **w, "planner": "RRTConnect", "seed": 0})
-    text = "\n".join(["not json", json.dumps({"id": 0, "planner": "RRTConnect"}), good]) + "\n"
+    bad_res = json.dumps({"id": 2, **w, "planner": "RRTConnect", "seed": 0,
+                          "motion_resolution": -1.0})  # fmt: skip
+    text = "\n".join(["not json", json.dumps({"id": 0, "planner": "RRTConnect"}), good, bad_res])
+    text += "\n"
     done = subprocess.run(
         [str(native.binary())], input=text, capture_output=True, text=True, check=True
     )
@@ -315,3 +382,5 @@ def test_native_program_reports_bad_lines_and_goes_on(native: Any) -> None:
     assert "not valid JSON" in lines[0]["error"]
     assert lines[1]["id"] == 0 and lines[1]["error"].startswith("free_bounds:")
     assert lines[2]["id"] == 1 and lines[2]["success"] and lines[2]["ompl_seed"] == 1
+    assert lines[2]["motion_resolution"] == 0.0
+    assert lines[3]["id"] == 2 and lines[3]["error"].startswith("motion_resolution:")

@@ -22,6 +22,14 @@ MAX_SEED = 2**32 - 2
 
 ProblemLike = Union[api.Scenario, Mapping[str, Any]]
 
+#: How OMPL checks a straight motion: ``exact`` (ours: the segment against every disk of the
+#: cells it crosses) or ``discrete`` (OMPL's own ``DiscreteMotionValidator``: states a fixed
+#: distance apart along the motion, each checked exactly).
+MOTIONS = ("exact", "discrete")
+
+#: ``discrete``'s default resolution, as a fraction of the world's smallest disk radius.
+DISCRETE_FRACTION = 0.1
+
 
 class OmplUnavailableError(RuntimeError):
     """OMPL (native or Python) is not installed here; the message says what is missing and how
@@ -63,6 +71,44 @@ def check_args(
     return planner, out, float(step)
 
 
+def check_motion(motion: str, motion_resolution: float | None) -> None:
+    """Raise :class:`mrrt.ParameterError` naming ``motion`` or ``motion_resolution`` when bad."""
+    if motion not in MOTIONS:
+        raise api.ParameterError(f"motion: must be one of {', '.join(MOTIONS)}, got {motion!r}")
+    if motion_resolution is None:
+        return
+    ok = isinstance(motion_resolution, (int, float)) and not isinstance(motion_resolution, bool)
+    if not (ok and math.isfinite(motion_resolution) and motion_resolution > 0):
+        raise api.ParameterError(
+            "motion_resolution: must be a positive number of metres (or None for the "
+            f"world's default), got {motion_resolution!r}"
+        )
+    if motion == "exact":
+        raise api.ParameterError(
+            "motion_resolution: only for motion='discrete' (exact checks have no resolution)"
+        )
+
+
+def discrete_resolution(w: Mapping[str, Any]) -> float:
+    """The spacing (metres) of ``discrete`` motion checks in world ``w`` (as :func:`world`
+    gives it): a tenth of its smallest disk radius, so a motion can cut into a disk of radius
+    r by at most about (r/10)^2 / (8 r) = r/800 unseen (0.4 mm for the paper maps' 0.3 m
+    static nodes). With no disks, 1 % of the bounds' diagonal (OMPL's own default)."""
+    radii = [d[2] for d in w["disks"] if d[2] > 0]
+    if radii:
+        return DISCRETE_FRACTION * min(radii)
+    x0, y0, x1, y1 = w["free_bounds"]
+    return max(0.01 * math.hypot(x1 - x0, y1 - y0), 1e-9)
+
+
+def resolution(motion: str, motion_resolution: float | None, w: Mapping[str, Any]) -> float:
+    """The metres between the states of a discrete motion check in world ``w``; 0 for
+    ``exact`` checks (arguments checked by :func:`check_motion`)."""
+    if motion == "exact":
+        return 0.0
+    return float(motion_resolution) if motion_resolution else discrete_resolution(w)
+
+
 def world(problem: ProblemLike) -> dict[str, Any]:
     """The world of a scenario as OMPL is given it: ``free_bounds`` ``[x0, y0, x1, y1]``,
     ``disks`` ``[[cx, cy, r], ...]`` (inflated), ``start`` and ``goal``. The scenario is
@@ -86,8 +132,9 @@ def record(backend: str, problem: int, raw: Mapping[str, Any]) -> dict[str, Any]
     ``time_simplify``, ``time_total`` in seconds, ``length`` in metres (``inf`` without a
     path), ``path`` as ``[[x, y], ...]``, ``n_vertices``) and what OMPL said besides
     (``status``, ``exact``, ``tree_states``, ``simplified_valid``, ``ompl_seed``,
-    ``ompl_version``), with ``cpu_solve`` and ``cpu_simplify``: the same spans in the thread's
-    CPU seconds, which a busy machine does not inflate."""
+    ``ompl_version``, ``motion_resolution``: the metres between the states of a discrete
+    motion check, 0 for exact checks), with ``cpu_solve`` and ``cpu_simplify``: the same spans
+    in the thread's CPU seconds, which a busy machine does not inflate."""
     length = raw.get("length")
     path = [[float(x), float(y)] for x, y in raw.get("path") or []]
     return {
@@ -109,4 +156,5 @@ def record(backend: str, problem: int, raw: Mapping[str, Any]) -> dict[str, Any]
         "simplified_valid": raw.get("simplified_valid"),
         "ompl_seed": int(raw["ompl_seed"]),
         "ompl_version": str(raw["ompl_version"]),
+        "motion_resolution": float(raw.get("motion_resolution") or 0.0),
     }

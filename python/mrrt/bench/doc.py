@@ -33,7 +33,7 @@ from .report import (
     summary_table,
     write_plots,
 )
-from .runner import HARD_MAPS, PAPER_MAPS, REFERENCE, default_planners, spec
+from .runner import DISCRETE, HARD_MAPS, PAPER_MAPS, REFERENCE, default_planners, spec
 from .scale import scale_study
 
 DOC_SEEDS = 20
@@ -44,6 +44,11 @@ SCALE_TIME_LIMIT = 60.0
 MRRT = "mrrt_default"
 NATIVE = "ompl_native_RRTConnect"
 PYTHON = "ompl_py_RRTConnect"
+#: The two anchors again with OMPL's own discrete motion checks (states r_min/10 apart).
+NATIVE_D = NATIVE + DISCRETE
+PYTHON_D = PYTHON + DISCRETE
+#: The resolutions (metres) of the native sweep: what discrete checks cost OMPL, what they miss.
+SWEEP_RESOLUTIONS = (1.0, 0.5, 0.2, 0.1, 0.05, 0.03)
 
 
 def _met(ok: bool | None) -> str:
@@ -59,15 +64,21 @@ def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
     t_core = median(column(mine, "time_total"))
     t_read = median(column(mine, "time_read"))
     out = []
-    for other, floor in ((NATIVE, 5.0), (PYTHON, 100.0)):
-        t = median(column(select(records, other, maps), "time_total"))
+    for other, floor in ((NATIVE, 5.0), (NATIVE_D, 5.0), (PYTHON, 100.0), (PYTHON_D, 100.0)):
+        theirs = select(records, other, maps)
+        if not theirs and other in (NATIVE_D, PYTHON_D):
+            continue
+        t = median(column(theirs, "time_total"))
         r_call, r_core = t / t_call, t / t_core
+        how = "exact motion checks" if other in (NATIVE, PYTHON) else "discrete motion checks"
+        free = sum(r["collision"] == "free" for r in theirs if r["success"])
+        found = sum(bool(r["success"]) for r in theirs)
         out.append(
             (
-                f"M-RRT complete at least {floor:g}x faster than {other} (+ simplifyMax)",
+                f"M-RRT complete at least {floor:g}x faster than {other} (+ simplifyMax; {how})",
                 f"median {ms(t)} vs {ms(t_call)} called from Python ({ms(t_core)} in the core): "
                 f"{fmt(r_call)}x ({fmt(r_core)}x); reading the path's pieces and polyline "
-                f"then adds {ms(t_read)}",
+                f"then adds {ms(t_read)}; OMPL's paths free: {free} of {found}",
                 _met(r_call >= floor if math.isfinite(r_call) else None),
             )
         )
@@ -91,6 +102,68 @@ def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
         )
     )
     return out
+
+
+def motion_sweep(seeds: int) -> list[dict[str, Any]]:
+    """Native OMPL RRTConnect + simplifyMax on the paper maps with exact motion checks and with
+    discrete ones at each of :data:`SWEEP_RESOLUTIONS`: median times, and how many of its
+    paths the independent check finds in collision and how deep. Empty without native OMPL."""
+    from . import metrics, ompl_native
+    from .runner import world
+
+    if not ompl_native.available()[0]:
+        return []
+    problems = [(m, s, *world(m, s)) for m in PAPER_MAPS for s in range(seeds)]
+    rows = []
+    for res in (None, *SWEEP_RESOLUTIONS):
+        recs, times, bad, deepest = [], [], 0, 0.0
+        for m in PAPER_MAPS:
+            mine = [p for p in problems if p[0] == m]
+            recs += zip(
+                mine,
+                ompl_native.run_batch(
+                    [p[2] for p in mine], "RRTConnect", seeds=[p[1] for p in mine],
+                    time_limit=DOC_TIME_LIMIT, simplify=True, paired=True,
+                    motion="exact" if res is None else "discrete", motion_resolution=res,
+                ),
+            )  # fmt: skip
+        for (_, _, _, w), r in recs:
+            if not r["success"]:
+                continue
+            times.append((r["time_solve"], r["time_simplify"], r["time_total"]))
+            v = metrics.collision(metrics.polyline_pieces(r["path"]), w)
+            if v.verdict != "free":
+                bad += 1
+                deepest = max(deepest, -v.clearance.distance)
+        rows.append(
+            {
+                "resolution": res,
+                "runs": len(recs),
+                "found": len(times),
+                "solve": median([t[0] for t in times]),
+                "simplify": median([t[1] for t in times]),
+                "total": median([t[2] for t in times]),
+                "colliding": bad,
+                "deepest": deepest,
+            }
+        )
+    return rows
+
+
+def sweep_section(rows: Sequence[Mapping[str, Any]], t_call: float) -> str:
+    lines = [
+        "| motion checks | runs | paths found | solve median | simplifyMax median | "
+        "total median | M-RRT (Python call) faster by | paths in collision | deepest |",
+        "|" + " --- |" * 9,
+    ]
+    for r in rows:
+        how = "exact" if r["resolution"] is None else f"discrete, {r['resolution']:g} m"
+        lines.append(
+            f"| {how} | {r['runs']} | {r['found']} | {ms(r['solve'])} | {ms(r['simplify'])} | "
+            f"{ms(r['total'])} | {fmt(r['total'] / t_call)}x | {r['colliding']} | "
+            + (f"{r['deepest']:.2g} m |" if r["colliding"] else "- |")
+        )
+    return "\n".join(lines)
 
 
 def key_table(records: Sequence[Record], maps: Sequence[str]) -> str:
@@ -200,6 +273,8 @@ def write_doc(
             xlabel="obstacles (the 100-obstacle map's density, side grown to match)",
             ylabel="median time (ms)", title="Plan time against obstacle count",
         )  # fmt: skip
+    sweep = motion_sweep(seeds)
+    t_call = median(column(select(records, MRRT, PAPER_MAPS), "time_call"))
     vis = column(select(records, REFERENCE), "time_total")
     bad = [r for r in records if r.get("collision") == "collision"]
     rel = lambda p: p.relative_to(path.parent).as_posix()  # noqa: E731
@@ -228,6 +303,18 @@ def write_doc(
         "| --- | --- | --- |",
         *[f"| {a} | {b} | {c} |" for a, b, c in floors(records)],
         "",
+        *(
+            [
+                "### OMPL's motion checks",
+                "",
+                MOTION_TEXT,
+                "",
+                sweep_section(sweep, t_call),
+                "",
+            ]
+            if sweep
+            else []
+        ),
         "## Paper maps: time and length per planner",
         "",
         key_table(records, PAPER_MAPS),
@@ -271,6 +358,20 @@ def write_doc(
     parts += [DEFINITIONS]
     path.write_text("\n".join(parts), encoding="utf-8")
     return path
+
+
+MOTION_TEXT = """\
+The anchors above check a straight motion either exactly (`ompl_*_RRTConnect`: our motion
+validator tests the segment against every disk of the grid cells it crosses; no resolution, no
+miss) or as OMPL does by default (`*_discrete`: OMPL's `DiscreteMotionValidator`, states a
+fixed distance apart, each checked exactly; the issue's set-up, "an exact state validity
+checker and a motion resolution fine enough for the smallest gap"). For `*_discrete` the
+distance is a tenth of the world's smallest disk radius (0.03 m on the paper maps, whose
+smallest disks are the 0.3 m inflated static nodes), so a motion can cut unseen into a disk of
+radius r by about r/800 at most. The exact anchor is the stronger, faster OMPL; the table
+below (native OMPL RRTConnect + simplifyMax on the same paper maps and seeds, run after the
+benchmark) shows what a coarser resolution buys OMPL and what it lets through, judged by the
+independent collision check."""
 
 
 DEFINITIONS = """## What is measured

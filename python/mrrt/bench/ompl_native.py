@@ -39,7 +39,9 @@ from ._ompl_common import (
     OmplUnavailableError,
     ProblemLike,
     check_args,
+    check_motion,
     record,
+    resolution,
     rrt_default,
     world,
 )
@@ -172,6 +174,8 @@ def run_batch(
     *,
     first_solution: bool = False,
     paired: bool = False,
+    motion: str = "exact",
+    motion_resolution: float | None = None,
 ) -> list[dict[str, Any]]:
     """Run ``planner`` (one of :data:`PLANNERS`) on every problem (scenario dicts or
     :class:`mrrt.Scenario`) with every seed, in that order: problem-major, seed-minor; with
@@ -181,11 +185,15 @@ def run_batch(
     ``time_limit`` is seconds per run; ``simplify`` runs ``PathSimplifier::simplifyMax`` on a
     found path; ``step`` (metres) is the planners' ``range``, by default the ``step`` of mrrt's
     RRT; RRT, RRTstar and InformedRRTstar use the goal bias of mrrt's RRT. RRTstar and
-    InformedRRTstar refine until ``time_limit`` unless ``first_solution``. Returns one record
+    InformedRRTstar refine until ``time_limit`` unless ``first_solution``. ``motion`` is how
+    OMPL checks a straight motion: ``exact`` (the segment against the disks) or ``discrete``
+    (OMPL's ``DiscreteMotionValidator``, states ``motion_resolution`` metres apart, by default
+    :func:`~mrrt.bench._ompl_common.discrete_resolution` of each world). Returns one record
     per run (see :func:`mrrt.bench._ompl_common.record` for the keys), ``planner`` named like
     ``"ompl_native_RRTConnect"``.
     """
     planner, seed_list, step = check_args(planner, seeds, time_limit, step)
+    check_motion(motion, motion_resolution)
     worlds = [world(p) for p in problems]
     goal_bias = rrt_default("goal_bias")
     exe = binary()
@@ -208,6 +216,7 @@ def run_batch(
             "range": float(step),
             "goal_bias": goal_bias,
             "first_solution": bool(first_solution),
+            "motion_resolution": resolution(motion, motion_resolution, w),
         }
         lines.append(json.dumps(job, allow_nan=False))
         keys.append(i)

@@ -28,7 +28,9 @@ from ._ompl_common import (
     OmplUnavailableError,
     ProblemLike,
     check_args,
+    check_motion,
     record,
+    resolution,
     rrt_default,
     world,
 )
@@ -176,6 +178,7 @@ def _run(
     step: float,
     goal_bias: float,
     first_solution: bool,
+    motion_resolution: float,
 ) -> dict[str, Any]:
     ob, og, ou = modules
     ompl_seed = seed + 1
@@ -197,8 +200,15 @@ def _run(
     grid = DiskGrid(w["free_bounds"], w["disks"])
     point_free = grid.point_free
     si.setStateValidityChecker(lambda s: point_free(s[0], s[1]))
-    validator = _motion_validator(ob, si, grid)
-    si.setMotionValidator(validator)
+    if motion_resolution > 0.0:
+        # OMPL's DiscreteMotionValidator (setup() installs it): states motion_resolution metres
+        # apart, each through the Python checker; OMPL takes a fraction of the largest extent.
+        extent = space.getMaximumExtent()
+        si.setStateValidityCheckingResolution(
+            min(1.0, motion_resolution / extent) if extent > 0 else 1.0
+        )
+    else:
+        si.setMotionValidator(_motion_validator(ob, si, grid))
     si.setup()
 
     start, goal = si.allocState(), si.allocState()
@@ -251,6 +261,7 @@ def _run(
         "tree_states": data.numVertices(),
         "simplified_valid": valid,
         "ompl_version": _version(),
+        "motion_resolution": motion_resolution,
     }
 
 
@@ -264,6 +275,8 @@ def run_batch(
     *,
     first_solution: bool = False,
     paired: bool = False,
+    motion: str = "exact",
+    motion_resolution: float | None = None,
 ) -> list[dict[str, Any]]:
     """Run ``planner`` (one of :data:`PLANNERS`) on every problem with every seed, problem-major,
     seed-minor (``paired``: the i-th problem with the i-th seed only); arguments and records as
@@ -271,6 +284,7 @@ def run_batch(
     ``planner`` named like ``"ompl_py_RRTConnect"``. Times are ``time.perf_counter`` around
     ``solve()`` and ``simplifyMax()`` (``cpu_*``: ``time.thread_time``)."""
     planner, seed_list, step = check_args(planner, seeds, time_limit, step)
+    check_motion(motion, motion_resolution)
     first, goal_bias = bool(first_solution), rrt_default("goal_bias")
     modules = _ompl()
     worlds = [world(p) for p in problems]
@@ -289,7 +303,18 @@ def run_batch(
             record(
                 BACKEND,
                 i,
-                _run(modules, w, planner, s, time_limit, simplify, step, goal_bias, first),
+                _run(
+                    modules,
+                    w,
+                    planner,
+                    s,
+                    time_limit,
+                    simplify,
+                    step,
+                    goal_bias,
+                    first,
+                    resolution(motion, motion_resolution, w),
+                ),
             )
             for i, w, s in runs
         ]

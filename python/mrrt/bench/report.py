@@ -18,6 +18,7 @@ import numpy as np
 from .. import plot
 from .ompl_format import write_ompl_logs, write_sqlite
 from .runner import (
+    DISCRETE,
     OMPL_BACKENDS,
     OMPL_PLANNERS,
     REFERENCE,
@@ -208,6 +209,8 @@ def ratio_table(records: Sequence[Record], pairs: Sequence[tuple[str, str]]) -> 
 DEFAULT_PAIRS = (
     ("ompl_native_RRTConnect", "mrrt_default"),
     ("ompl_py_RRTConnect", "mrrt_default"),
+    ("ompl_native_RRTConnect_discrete", "mrrt_default"),
+    ("ompl_py_RRTConnect_discrete", "mrrt_default"),
     ("ompl_native_RRTConnect", "mrrt_paper"),
     ("rrt_post", "mrrt_default"),
     ("rrt_connect", "mrrt_default"),
@@ -350,6 +353,8 @@ def ompl_planners(backends: Sequence[str]) -> tuple[list[str], list[str]]:
         ok, why = mod.available()
         if ok:
             labels += [f"{OMPL_BACKENDS[b]}_{p}" for p in OMPL_PLANNERS]
+            # The floors' anchor again with OMPL's own (discrete) motion checks.
+            labels.append(f"{OMPL_BACKENDS[b]}_RRTConnect{DISCRETE}")
         else:
             notes.append(f"OMPL {b} skipped: {why}")
     return labels, notes

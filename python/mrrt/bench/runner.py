@@ -109,15 +109,23 @@ OMPL_PLANNERS = ("RRT", "RRTConnect", "RRTstar", "InformedRRTstar")
 OMPL_BACKENDS = {"native": "ompl_native", "python": "ompl_py"}
 
 
-def ompl_spec(backend: str, algorithm: str) -> PlannerSpec:
-    """OMPL's ``algorithm`` through ``backend`` (``ompl_native``/``ompl_py``), simplifyMax on."""
+#: The label suffix of OMPL with its own discrete motion checks (no suffix: exact checks).
+DISCRETE = "_discrete"
+
+
+def ompl_spec(backend: str, algorithm: str, motion: str = "exact") -> PlannerSpec:
+    """OMPL's ``algorithm`` through ``backend`` (``ompl_native``/``ompl_py``), simplifyMax on,
+    checking motions ``exact``-ly (label ``ompl_native_RRTConnect``) or ``discrete``-ly
+    (``ompl_native_RRTConnect_discrete``: OMPL's DiscreteMotionValidator, states a tenth of the
+    smallest disk radius apart)."""
     where = "C++" if backend == "ompl_native" else "Python"
+    how = "exact motion checks" if motion == "exact" else "discrete motion checks, r_min/10"
     return PlannerSpec(
-        f"{backend}_{algorithm}",
+        f"{backend}_{algorithm}" + ("" if motion == "exact" else DISCRETE),
         backend,
         algorithm,
-        (),
-        f"OMPL {algorithm} + simplifyMax ({where})",
+        (("motion", motion),),
+        f"OMPL {algorithm} + simplifyMax ({where}, {how})",
     )
 
 
@@ -137,9 +145,14 @@ def spec(label: str) -> PlannerSpec:
         return OURS[label]
     for backend in OMPL_BACKENDS.values():
         prefix = backend + "_"
-        if label.startswith(prefix) and label[len(prefix) :] in OMPL_PLANNERS:
-            return ompl_spec(backend, label[len(prefix) :])
-    known = ", ".join([*OURS, "ompl_native_<P>", "ompl_py_<P>"])
+        if not label.startswith(prefix):
+            continue
+        name, motion = label[len(prefix) :], "exact"
+        if name.endswith(DISCRETE):
+            name, motion = name[: -len(DISCRETE)], "discrete"
+        if name in OMPL_PLANNERS:
+            return ompl_spec(backend, name, motion)
+    known = ", ".join([*OURS, "ompl_native_<P>[_discrete]", "ompl_py_<P>[_discrete]"])
     raise api.ParameterError(
         f"planners: unknown planner {label!r}; known: {known} (P: {', '.join(OMPL_PLANNERS)})"
     )
@@ -371,6 +384,7 @@ def _run_ompl(task: Task) -> list[dict[str, Any]]:
         simplify=True,
         first_solution=task.first_solution,
         paired=True,
+        motion=dict(s.params).get("motion", "exact"),
     )
     for seed, raw in zip(task.seeds, raws):
         scenario, w = scenarios[seed]
