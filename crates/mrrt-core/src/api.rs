@@ -634,7 +634,7 @@ fn plan_margin(world: &World, start: Point, goal: Point, post: &PostConfig) -> R
 
 /// Build, ahead of planning, what a plan from the scenario's start to its goal with these
 /// parameters would otherwise build on its first call (the world grown by the clearance
-/// margin, kept by `world`), so that a timed plan measures planning only, as a planner's
+/// margin, kept by `world`, and for M-RRT the clusters of overlapping disks), so that a timed plan measures planning only, as a planner's
 /// set-up is excluded elsewhere.
 pub fn prepare(
     world: &World,
@@ -645,8 +645,14 @@ pub fn prepare(
     if !matches!(cfg, PlannerConfig::Visibility(_)) {
         let s = world.scenario();
         let margin = plan_margin(world, s.start, s.goal, &post);
+        let mrrt = matches!(cfg, PlannerConfig::Mrrt(_));
         if margin > 0.0 {
-            world.with_margin(margin);
+            let w = world.with_margin(margin);
+            if mrrt {
+                w.prepare_clusters();
+            }
+        } else if mrrt {
+            world.checker().prepare_clusters();
         }
     }
     Ok(())

@@ -14,6 +14,28 @@ pub struct DiskWorld {
     disks: Vec<Disk>,
     grid: Grid,
     area: Real,
+    /// The clusters of overlapping disks, found on first need (M-RRT's Eqs. 3–5 and 8 on a
+    /// merging world) or by [`DiskWorld::prepare_clusters`].
+    clusters: std::sync::OnceLock<Clusters>,
+}
+
+/// The connected components of the overlap graph (two disks overlap when their open
+/// interiors meet): the cluster of each disk, and each cluster's disks in one array.
+#[derive(Clone, Debug)]
+struct Clusters {
+    of: Vec<u32>,
+    /// Cluster `c` holds `members[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    members: Vec<u32>,
+}
+
+impl Clusters {
+    fn count(&self) -> usize {
+        self.start.len() - 1
+    }
+    fn members(&self, c: u32) -> &[u32] {
+        &self.members[self.start[c as usize] as usize..self.start[c as usize + 1] as usize]
+    }
 }
 
 impl DiskWorld {
@@ -26,7 +48,68 @@ impl DiskWorld {
             disks,
             grid,
             area: obstacle_area,
+            clusters: std::sync::OnceLock::new(),
         }
+    }
+
+    /// Find the clusters of overlapping disks now rather than in the first plan that needs
+    /// them (a planner's set-up; a world is usually planned in many times).
+    pub fn prepare_clusters(&self) {
+        self.clusters();
+    }
+
+    fn clusters(&self) -> &Clusters {
+        self.clusters.get_or_init(|| {
+            // Union-find over overlapping pairs (each pair from the grid, once).
+            let n = self.disks.len();
+            let mut parent: Vec<u32> = (0..n as u32).collect();
+            fn root(parent: &mut [u32], mut i: u32) -> u32 {
+                while parent[i as usize] != i {
+                    let up = parent[parent[i as usize] as usize];
+                    parent[i as usize] = up;
+                    i = up;
+                }
+                i
+            }
+            let mut nb = Vec::new();
+            for i in 0..n as u32 {
+                nb.clear();
+                self.neighbours(i, &mut nb);
+                for &j in &nb {
+                    if j > i {
+                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                        if a != b {
+                            parent[a.max(b) as usize] = a.min(b);
+                        }
+                    }
+                }
+            }
+            // Number the clusters by their lowest disk, then list members cluster by cluster.
+            let mut of = vec![u32::MAX; n];
+            let mut count = 0u32;
+            for i in 0..n as u32 {
+                let r = root(&mut parent, i);
+                if of[r as usize] == u32::MAX {
+                    of[r as usize] = count;
+                    count += 1;
+                }
+                of[i as usize] = of[r as usize];
+            }
+            let mut start = vec![0u32; count as usize + 1];
+            for &c in &of {
+                start[c as usize + 1] += 1;
+            }
+            for c in 0..count as usize {
+                start[c + 1] += start[c];
+            }
+            let mut fill = start.clone();
+            let mut members = vec![0u32; n];
+            for (i, &c) in of.iter().enumerate() {
+                members[fill[c as usize] as usize] = i as u32;
+                fill[c as usize] += 1;
+            }
+            Clusters { of, start, members }
+        })
     }
 
     fn indexed(&self) -> super::relax::Indexed<'_> {
@@ -112,8 +195,8 @@ impl DiskWorld {
     }
 }
 
-/// A set of disk ids: a short list while small (most clusters are a few disks), then a bit
-/// per disk of the world (a wall of hundreds, or the large clusters of a dense field).
+/// A set of ids (of disks or of clusters): a short list while small (a line meets a few), then
+/// a bit per id (a wall of hundreds, or the many clusters along a long border).
 struct SeenIds {
     few: Vec<u32>,
     bits: Vec<u64>,
@@ -312,29 +395,20 @@ impl CollisionChecker for DiskWorld {
                 .map(|&id| extent(&self.disks[id as usize]))
                 .collect();
         }
-        // Flood each hit's cluster of mutually overlapping disks; a cluster counts once.
-        let mut cluster_of = SeenIds::new(self.disks.len());
+        // Each hit's cluster of mutually overlapping disks, once per cluster, in hit order.
+        let clusters = self.clusters();
+        let mut seen = SeenIds::new(clusters.count());
         let mut out: Vec<Interval> = Vec::with_capacity(hits.len());
-        let mut stack = Vec::new();
-        let mut nb = Vec::new();
         for &h in &hits {
-            if cluster_of.contains(h) {
+            let c = clusters.of[h as usize];
+            if !seen.insert(c) {
                 continue;
             }
             let mut iv = extent(&self.disks[h as usize]);
-            cluster_of.insert(h);
-            stack.push(h);
-            while let Some(id) = stack.pop() {
-                nb.clear();
-                self.neighbours(id, &mut nb);
-                for &j in &nb {
-                    if cluster_of.insert(j) {
-                        let ej = extent(&self.disks[j as usize]);
-                        iv.lo = iv.lo.min(ej.lo);
-                        iv.hi = iv.hi.max(ej.hi);
-                        stack.push(j);
-                    }
-                }
+            for &j in clusters.members(c) {
+                let ej = extent(&self.disks[j as usize]);
+                iv.lo = iv.lo.min(ej.lo);
+                iv.hi = iv.hi.max(ej.hi);
             }
             out.push(iv);
         }
@@ -569,5 +643,77 @@ mod tests {
         let merged = w.crossing_extents(Point::new(0.0, 0.0), Point::new(10.0, 0.0), true);
         assert_eq!(merged.len(), 1);
         assert!((merged[0].lo + 1.0).abs() < 1e-12 && (merged[0].hi - 9.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn merged_crossings_are_the_overlap_components_found_by_brute_force() {
+        // Clusters by a flood over every pair (no grid), then each cluster met by the segment
+        // once, in the order the segment's own disks list them, against the world's answer.
+        let mut rng = crate::sampling::Rng::new(5);
+        for case in 0..200 {
+            let n = 5 + case % 60;
+            let disks: Vec<Disk> = (0..n)
+                .map(|_| {
+                    Disk::new(
+                        Point::new(rng.range(0.0, 40.0), rng.range(0.0, 40.0)),
+                        rng.range(0.3, 4.0),
+                    )
+                })
+                .collect();
+            let w = DiskWorld::new(
+                Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0)),
+                disks.clone(),
+                0.0,
+            );
+            if case % 2 == 0 {
+                w.prepare_clusters();
+            }
+            let (a, b) = (
+                Point::new(rng.range(0.0, 40.0), rng.range(0.0, 40.0)),
+                Point::new(rng.range(0.0, 40.0), rng.range(0.0, 40.0)),
+            );
+            let Some(dir) = (b - a).normalized() else {
+                continue;
+            };
+            let normal = dir.perp();
+            let mut comp = vec![usize::MAX; n];
+            for s0 in 0..n {
+                if comp[s0] != usize::MAX {
+                    continue;
+                }
+                comp[s0] = s0;
+                let mut stack = vec![s0];
+                while let Some(i) = stack.pop() {
+                    for j in 0..n {
+                        let r = disks[i].radius + disks[j].radius;
+                        if comp[j] == usize::MAX && disks[i].center.dist2(disks[j].center) < r * r {
+                            comp[j] = s0;
+                            stack.push(j);
+                        }
+                    }
+                }
+            }
+            let mut expected: Vec<(usize, Interval)> = Vec::new();
+            for &h in &w.ids_on_segment(a, b) {
+                let c = comp[h as usize];
+                if expected.iter().any(|(k, _)| *k == c) {
+                    continue;
+                }
+                let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
+                for (j, d) in disks.iter().enumerate() {
+                    if comp[j] == c {
+                        let v = (d.center - a).dot(normal);
+                        lo = lo.min(v - d.radius);
+                        hi = hi.max(v + d.radius);
+                    }
+                }
+                expected.push((c, Interval { lo, hi }));
+            }
+            let got = w.crossing_extents(a, b, true);
+            assert_eq!(got.len(), expected.len(), "case {case}");
+            for (g, (_, e)) in got.iter().zip(&expected) {
+                assert_eq!((g.lo, g.hi), (e.lo, e.hi), "case {case}");
+            }
+        }
     }
 }
