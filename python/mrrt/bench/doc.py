@@ -39,7 +39,11 @@ from .scale import scale_study
 DOC_SEEDS = 20
 DOC_TIME_LIMIT = 2.0
 SCALE_SIZES = (100, 300, 1000, 3000, 10000, 30000, 100000)
-SCALE_SEEDS = (0, 1, 2)
+#: Seeds per size: 20 up to the 10,000-obstacle world (the floor compares its time per metre
+#: with the 100-obstacle one's, and three seeds of a small map are too few for a median), then
+#: fewer as the worlds grow.
+SCALE_SEEDS = {30000: tuple(range(5)), 100000: (0,)}
+SCALE_SEEDS_DEFAULT = tuple(range(20))
 SCALE_TIME_LIMIT = 60.0
 MRRT = "mrrt_default"
 NATIVE = "ompl_native_RRTConnect"
@@ -261,9 +265,10 @@ def write_doc(
     pictures = write_plots(records, figs)
     rows = []
     if scale:
-        sizes = SCALE_SIZES
-        rows = scale_study(sizes[:-1], SCALE_SEEDS, SCALE_TIME_LIMIT)
-        rows += scale_study(sizes[-1:], SCALE_SEEDS[:1], SCALE_TIME_LIMIT)[1:]
+        small = [n for n in SCALE_SIZES if n not in SCALE_SEEDS]
+        rows = scale_study(small, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT)
+        for n, few in SCALE_SEEDS.items():
+            rows += scale_study([n], few, SCALE_TIME_LIMIT)[1:]
         ok = [r for r in rows[1:] if r["success"]]
         plot.scaling(
             figs / "scale.png", [r["obstacles"] for r in ok],
