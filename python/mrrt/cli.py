@@ -141,7 +141,8 @@ def _parser() -> _Parser:
         description="Run planners x maps x seeds with a time limit per run and write, in DIR: "
         "runs.csv, summary.md, times.png and length_ratio.png, OMPL benchmark logs "
         "(ompl_logs/) and benchmark.db (OMPL's schema; open it in Planner Arena). Every path "
-        "is checked for collisions independently; any collision exits with status 3. "
+        "is checked for collisions independently; a collision of ours (or of OMPL with exact "
+        "motion checks) exits with status 3; OMPL's discrete motion checks are only reported. "
         "docs/benchmarks.md says what is measured and how.",
     )
     be.add_argument("--out", default="out/bench", metavar="DIR", help="output folder")

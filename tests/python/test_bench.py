@@ -116,6 +116,21 @@ def world() -> tuple[mrrt.Scenario, metrics.DiskWorld]:
     return s, metrics.DiskWorld.from_info(s.world_info())
 
 
+def test_only_planners_claiming_exact_checks_fail_the_bench_on_a_collision() -> None:
+    from mrrt.bench.runner import approximate, violations
+
+    runs = [
+        {"planner": p, "collision": c}
+        for p in ("mrrt_default", "ompl_native_RRTConnect", "ompl_py_RRTConnect_discrete")
+        for c in ("free", "collision")
+    ]
+    assert [(r["planner"], r["collision"]) for r in violations(runs)] == [
+        ("mrrt_default", "collision"),
+        ("ompl_native_RRTConnect", "collision"),
+    ]
+    assert approximate("ompl_native_RRTConnect_discrete") and not approximate("rrt_post")
+
+
 def test_the_check_catches_a_path_through_an_obstacle(world) -> None:
     scenario, w = world
     result = mrrt.plan(scenario, planner="mrrt", seed=0)
@@ -169,3 +184,14 @@ def test_length_is_exact_on_lines_and_arcs() -> None:
 def test_docstring_examples(module) -> None:
     failures, tried = doctest.testmod(module)
     assert tried > 0 and failures == 0
+
+
+def test_scale_probe_plans_checks_and_measures_each_world() -> None:
+    from mrrt.bench.scale import scale_probe
+
+    r = scale_probe(100, [0, 1, 2], 10.0)
+    assert (r["obstacles"], r["runs"], r["success"], r["collisions"]) == (100, 3, 3, 0)
+    assert r["side"] == pytest.approx(100.0)
+    assert 0 < r["time_total"] <= r["time_call"] and r["length"] > 90.0
+    assert math.isfinite(r["time_per_metre"]) and r["time_per_metre"] > 0
+    assert r["maxrss_mib"] > 0

@@ -33,7 +33,16 @@ from .report import (
     summary_table,
     write_plots,
 )
-from .runner import DISCRETE, HARD_MAPS, PAPER_MAPS, REFERENCE, default_planners, spec
+from .runner import (
+    DISCRETE,
+    HARD_MAPS,
+    PAPER_MAPS,
+    REFERENCE,
+    approximate,
+    default_planners,
+    spec,
+    violations,
+)
 from .scale import scale_study
 
 DOC_SEEDS = 20
@@ -281,7 +290,8 @@ def write_doc(
     sweep = motion_sweep(seeds)
     t_call = median(column(select(records, MRRT, PAPER_MAPS), "time_call"))
     vis = column(select(records, REFERENCE), "time_total")
-    bad = [r for r in records if r.get("collision") == "collision"]
+    bad = violations(records)
+    loose = [r for r in records if r.get("collision") == "collision" and approximate(r["planner"])]
     rel = lambda p: p.relative_to(path.parent).as_posix()  # noqa: E731
     parts = [
         "# Benchmarks",
@@ -339,7 +349,18 @@ def write_doc(
             f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}"
             for r in bad))
         if bad
-        else f"All {sum(r['success'] for r in records)} paths found are free of collisions.",
+        else f"All {sum(r['success'] for r in records if not approximate(r['planner']))} "
+        "paths found by our planners and by OMPL with exact motion checks are free of "
+        "collisions.",
+        "",
+        (f"OMPL with discrete motion checks: {len(loose)} of "
+         f"{sum(r['success'] for r in records if approximate(r['planner']))} paths in collision "
+         "(its known limit, not counted as a failure):\n\n" + "\n".join(
+            f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}"
+            for r in loose))
+        if loose
+        else "OMPL with discrete motion checks: all "
+        f"{sum(r['success'] for r in records if approximate(r['planner']))} paths free.",
         "",
         f"Paths shorter than the exact optimum (length/opt < 1 - 1e-9, which would be a bug): "
         f"{len(shorter_than_optimum(records))}.",

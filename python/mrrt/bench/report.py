@@ -22,6 +22,7 @@ from .runner import (
     OMPL_BACKENDS,
     OMPL_PLANNERS,
     REFERENCE,
+    approximate,
     describe,
     make_tasks,
     optimum_available,
@@ -29,6 +30,7 @@ from .runner import (
     run,
     seed_range,
     spec,
+    violations,
 )
 
 Record = Mapping[str, Any]
@@ -248,12 +250,20 @@ def planners_legend(records: Sequence[Record]) -> str:
 
 
 def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
-    bad = [r for r in records if r.get("collision") == "collision"]
+    bad = violations(records)
+    loose = [r for r in records if r.get("collision") == "collision" and approximate(r["planner"])]
     parts = ["# mrrt bench", "", header(records, notes), "", planners_legend(records), ""]
     if bad:
         parts += ["## COLLISIONS (independent check)", ""]
         parts += [
             f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}" for r in bad
+        ]
+        parts.append("")
+    if loose:
+        parts += ["## Paths of discrete motion checks in collision (OMPL's known limit)", ""]
+        parts += [
+            f"- {r['planner']} on {r['map']} seed {r['seed']}: {r['collision_detail']}"
+            for r in loose
         ]
         parts.append("")
     short = shorter_than_optimum(records)

@@ -579,9 +579,18 @@ def add_ratios(records: Iterable[dict[str, Any]]) -> None:
         r["length_ratio"] = r["length"] / opt if r["success"] and opt > 0 else math.nan
 
 
+def approximate(label: str) -> bool:
+    """Whether the planner ``label`` checks motions approximately (OMPL's discrete motion
+    checks), so a path of it in collision is OMPL's known limit, not a bug."""
+    return dict(spec(label).params).get("motion") == "discrete"
+
+
 def violations(records: Iterable[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
-    """The runs whose path the independent check found in collision."""
-    return [r for r in records if r.get("collision") == "collision"]
+    """The runs whose path the independent check found in collision, of the planners that claim
+    exact collision checking (ours, and OMPL with exact motion checks): each is a bug."""
+    return [
+        r for r in records if r.get("collision") == "collision" and not approximate(r["planner"])
+    ]
 
 
 _OPTIMUM: list[tuple[bool, str]] = []

@@ -17,36 +17,50 @@ import numpy as np
 
 from .. import api
 from . import metrics
-from .runner import world
+
+
+def _scenario(name: str, seed: int) -> api.Scenario:
+    """The world of one run, built for it alone (not kept: the peak memory is one world's)."""
+    s = api.Scenario.paper_default(seed, map=name)
+    s._compiled()
+    return s
 
 
 def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict[str, Any]:
     """M-RRT (default preset) on ``scaled<obstacles>`` worlds, one per seed: the median plan
     time, length and time per metre, the collision verdicts, and this process's peak resident
-    memory (:func:`peak_rss_mib`, which sees the core's allocations too). One untimed plan on
-    the first world comes first, so no run pays for the process's first call."""
+    memory while it builds worlds and plans (:func:`peak_rss_mib`, which sees the core's
+    allocations too). One untimed plan on the first world comes first, so no run pays for the
+    process's first call. Each world is built for its run and dropped after it, so the peak is
+    one world's; the independent check's own arrays come after the peak is read."""
     name = f"scaled{obstacles}"
-    warm, _ = world(name, seeds[0])
+    warm = _scenario(name, seeds[0])
     api.plan(warm, planner="mrrt", seed=seeds[0], preset="default", time_limit=time_limit)
-    recs = []
+    del warm
+    recs, paths = [], []
     for seed in seeds:
-        scenario, w = world(name, seed)
+        scenario = _scenario(name, seed)
         scenario._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
         t0 = time.perf_counter()
         result = api.plan(
             scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
         )
         called = time.perf_counter() - t0
-        pieces = result.to_dict()["pieces"] if result.ok else []
+        side = scenario.bounds[2] - scenario.bounds[0]
+        paths.append(result.to_dict()["pieces"] if result.ok else [])
         recs.append(
             {
                 "success": result.ok,
                 "time_total": result.timing["total"],
                 "time_call": called,
                 "length": result.length,
-                "collision": metrics.collision(pieces, w).verdict,
             }
         )
+        del scenario, result
+    peak = peak_rss_mib()
+    for seed, rec, pieces in zip(seeds, recs, paths):
+        w = metrics.DiskWorld.from_info(_scenario(name, seed).world_info())
+        rec["collision"] = metrics.collision(pieces, w).verdict
     ok = [r for r in recs if r["success"]]
 
     def med(key: str) -> float:
@@ -54,7 +68,7 @@ def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict
 
     return {
         "obstacles": obstacles,
-        "side": scenario.bounds[2] - scenario.bounds[0],
+        "side": side,
         "runs": len(recs),
         "success": len(ok),
         "time_total": med("time_total"),
@@ -64,7 +78,7 @@ def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict
         if ok
         else math.nan,
         "collisions": sum(r["collision"] == "collision" for r in recs),
-        "maxrss_mib": peak_rss_mib(),
+        "maxrss_mib": peak,
     }
 
 
