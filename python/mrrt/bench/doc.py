@@ -57,7 +57,8 @@ SCALE_TIME_LIMIT = 60.0
 MRRT = "mrrt_default"
 NATIVE = "ompl_native_RRTConnect"
 PYTHON = "ompl_py_RRTConnect"
-#: The two anchors again with OMPL's own discrete motion checks (states r_min/10 apart).
+#: The two anchors again with OMPL's own discrete motion checks (a tenth of the smallest
+#: disk radius apart).
 NATIVE_D = NATIVE + DISCRETE
 PYTHON_D = PYTHON + DISCRETE
 #: The resolutions (metres) of the native sweep: what discrete checks cost OMPL, what they miss.

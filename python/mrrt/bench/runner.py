@@ -119,7 +119,11 @@ def ompl_spec(backend: str, algorithm: str, motion: str = "exact") -> PlannerSpe
     (``ompl_native_RRTConnect_discrete``: OMPL's DiscreteMotionValidator, states a tenth of the
     smallest disk radius apart)."""
     where = "C++" if backend == "ompl_native" else "Python"
-    how = "exact motion checks" if motion == "exact" else "discrete motion checks, r_min/10"
+    how = (
+        "exact motion checks"
+        if motion == "exact"
+        else "discrete motion checks a tenth of the smallest disk radius apart"
+    )
     return PlannerSpec(
         f"{backend}_{algorithm}" + ("" if motion == "exact" else DISCRETE),
         backend,
