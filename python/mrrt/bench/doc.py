@@ -115,6 +115,26 @@ def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
             _met(ok),
         )
     )
+    found = [r for r in mine if r["success"]]
+    shares = [pct([r.get(k, False) for r in found]) for k in
+              ("curvature_ok", "curvature_ok_r1", "curvature_ok_r2")]  # fmt: skip
+    out.append(
+        (
+            "At least 99% of successful M-RRT plans curvature_ok at the default R_min "
+            "(R_min = 1 m and 2 m reported)",
+            f"{fmt(shares[0], 3, '%')} of {len(found)} (1 m: {fmt(shares[1], 3, '%')}, 2 m: "
+            f"{fmt(shares[2], 3, '%')})",
+            _met(shares[0] >= 99.0 if found else None),
+        )
+    )
+    vis = median(column(select(records, REFERENCE, maps), "time_total"))
+    out.append(
+        (
+            "visibility median under 5 ms on the paper maps",
+            f"median {ms(vis)}",
+            _met(vis < 5e-3 if math.isfinite(vis) else None),
+        )
+    )
     return out
 
 
@@ -252,7 +272,15 @@ def scale_section(rows: Sequence[Mapping[str, Any]], figure: str) -> str:
         text.append(
             f"On the 1000 m x 1000 m world with 10,000 obstacles M-RRT takes "
             f"{fmt(by[10000]['time_per_metre'] * 1e6, 3, ' µs')} per metre of path against "
-            f"{fmt(by[100]['time_per_metre'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(k)}x."
+            f"{fmt(by[100]['time_per_metre'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(k)}x "
+            f"(floor: at most 3x, {_met(k <= 3.0 if math.isfinite(k) else None)}). Peak "
+            "memory over an empty process, per obstacle: "
+            + ", ".join(
+                f"{(r['maxrss_mib'] - base) * 1024 / r['obstacles']:.2f} KiB at {r['obstacles']}"
+                for r in rows[1:]
+                if r["obstacles"] >= 3000
+            )
+            + " (smaller worlds sit within the allocator's slack)."
         )
     text += ["", f"![plan time against obstacle count]({figure})"]
     return "\n".join(text)
