@@ -419,8 +419,9 @@ MOTION_TEXT = """\
 The anchors above check a straight motion either exactly (`ompl_*_RRTConnect`: our motion
 validator tests the segment against every disk of the grid cells it crosses; no resolution, no
 miss) or as OMPL does by default (`*_discrete`: OMPL's `DiscreteMotionValidator`, states a
-fixed distance apart, each checked exactly; the issue's set-up, "an exact state validity
-checker and a motion resolution fine enough for the smallest gap"). For `*_discrete` the
+fixed distance apart along the motion, each checked exactly by the same grid-indexed state
+checker: exact state checks and a motion resolution, the set-up most OMPL users have). For
+`*_discrete` the
 distance is a tenth of the world's smallest disk radius (0.03 m on the paper maps, whose
 smallest disks are the 0.3 m inflated static nodes), so a motion can cut unseen into a disk of
 radius r by about r/800 at most. The exact anchor is the stronger, faster OMPL; the table
