@@ -117,7 +117,7 @@ def world() -> tuple[mrrt.Scenario, metrics.DiskWorld]:
 
 
 def test_only_planners_claiming_exact_checks_fail_the_bench_on_a_collision() -> None:
-    from mrrt.bench.runner import approximate, violations
+    from mrrt.bench.runner import approximate, tolerated, violations
 
     runs = [
         {"planner": p, "collision": c}
@@ -127,6 +127,9 @@ def test_only_planners_claiming_exact_checks_fail_the_bench_on_a_collision() -> 
     assert [(r["planner"], r["collision"]) for r in violations(runs)] == [
         ("mrrt_default", "collision"),
         ("ompl_native_RRTConnect", "collision"),
+    ]
+    assert [(r["planner"], r["collision"]) for r in tolerated(runs)] == [
+        ("ompl_py_RRTConnect_discrete", "collision")
     ]
     assert approximate("ompl_native_RRTConnect_discrete") and not approximate("rrt_post")
 

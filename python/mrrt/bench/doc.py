@@ -41,6 +41,7 @@ from .runner import (
     approximate,
     default_planners,
     spec,
+    tolerated,
     violations,
 )
 from .scale import scale_study
@@ -320,7 +321,7 @@ def write_doc(
     t_call = median(column(select(records, MRRT, PAPER_MAPS), "time_call"))
     vis = column(select(records, REFERENCE), "time_total")
     bad = violations(records)
-    loose = [r for r in records if r.get("collision") == "collision" and approximate(r["planner"])]
+    loose = tolerated(records)
     rel = lambda p: p.relative_to(path.parent).as_posix()  # noqa: E731
     parts = [
         "# Benchmarks",

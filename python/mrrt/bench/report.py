@@ -22,7 +22,6 @@ from .runner import (
     OMPL_BACKENDS,
     OMPL_PLANNERS,
     REFERENCE,
-    approximate,
     describe,
     make_tasks,
     optimum_available,
@@ -30,6 +29,7 @@ from .runner import (
     run,
     seed_range,
     spec,
+    tolerated,
     violations,
 )
 
@@ -251,7 +251,7 @@ def planners_legend(records: Sequence[Record]) -> str:
 
 def summary_markdown(records: Sequence[Record], notes: Sequence[str] = ()) -> str:
     bad = violations(records)
-    loose = [r for r in records if r.get("collision") == "collision" and approximate(r["planner"])]
+    loose = tolerated(records)
     parts = ["# mrrt bench", "", header(records, notes), "", planners_legend(records), ""]
     if bad:
         parts += ["## COLLISIONS (independent check)", ""]

@@ -597,6 +597,12 @@ def violations(records: Iterable[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
     ]
 
 
+def tolerated(records: Iterable[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """The runs in collision of the planners that check motions approximately (reported, not
+    counted as failures)."""
+    return [r for r in records if r.get("collision") == "collision" and approximate(r["planner"])]
+
+
 _OPTIMUM: list[tuple[bool, str]] = []
 
 
