@@ -32,6 +32,15 @@ pub enum Piece {
 }
 
 impl Piece {
+    /// The piece's `type` in result files (`line`, `quad_bezier`, `arc`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Piece::Line { .. } => "line",
+            Piece::QuadBezier(_) => "quad_bezier",
+            Piece::Arc { .. } => "arc",
+        }
+    }
+
     /// The arc as a geometry value (`None` unless the piece is an [`Piece::Arc`]).
     pub fn as_arc(&self) -> Option<CircleArc> {
         match *self {
@@ -115,13 +124,13 @@ impl serde::Serialize for Piece {
         match self {
             Piece::Line { a, b } => {
                 let mut st = s.serialize_struct("Piece", 2)?;
-                st.serialize_field("type", "line")?;
+                st.serialize_field("type", self.kind())?;
                 st.serialize_field("points", &[a, b])?;
                 st.end()
             }
             Piece::QuadBezier(q) => {
                 let mut st = s.serialize_struct("Piece", 2)?;
-                st.serialize_field("type", "quad_bezier")?;
+                st.serialize_field("type", self.kind())?;
                 st.serialize_field("points", &[q.p0, q.p1, q.p2])?;
                 st.end()
             }
@@ -132,7 +141,7 @@ impl serde::Serialize for Piece {
                 end_angle,
             } => {
                 let mut st = s.serialize_struct("Piece", 5)?;
-                st.serialize_field("type", "arc")?;
+                st.serialize_field("type", self.kind())?;
                 st.serialize_field("center", center)?;
                 st.serialize_field("radius", radius)?;
                 st.serialize_field("start_angle", start_angle)?;

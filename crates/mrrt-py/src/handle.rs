@@ -147,22 +147,16 @@ impl PyPlan {
         let (mut kinds, mut xy, mut arcs) =
             (Vec::with_capacity(n), Vec::with_capacity(6 * n), vec![]);
         for piece in &self.result.pieces {
+            kinds.push(piece.kind());
             match *piece {
-                Piece::Line { a, b } => {
-                    kinds.push("line");
-                    xy.extend([a.x, a.y, b.x, b.y]);
-                }
-                Piece::QuadBezier(q) => {
-                    kinds.push("quad_bezier");
-                    xy.extend([q.p0.x, q.p0.y, q.p1.x, q.p1.y, q.p2.x, q.p2.y]);
-                }
+                Piece::Line { a, b } => xy.extend([a.x, a.y, b.x, b.y]),
+                Piece::QuadBezier(q) => xy.extend([q.p0.x, q.p0.y, q.p1.x, q.p1.y, q.p2.x, q.p2.y]),
                 Piece::Arc {
                     center,
                     radius,
                     start_angle,
                     end_angle,
                 } => {
-                    kinds.push("arc");
                     let (s, e) = (piece.start(), piece.end());
                     xy.extend([s.x, s.y, e.x, e.y]);
                     arcs.extend([center.x, center.y, radius, start_angle, end_angle]);
