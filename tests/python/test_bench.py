@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import mrrt
-from mrrt.bench import metrics, ompl_format, report, runner
+from mrrt.bench import doc, metrics, ompl_format, report, runner
 
 PLANNERS = ["rrt", "mrrt_paper", "mrrt_default"]
 MAPS = ["series1", "walls"]
@@ -198,3 +198,54 @@ def test_scale_probe_plans_checks_and_measures_each_world() -> None:
     assert 0 < r["time_total"] <= r["time_call"] and r["length"] > 90.0
     assert math.isfinite(r["time_per_metre"]) and r["time_per_metre"] > 0
     assert r["maxrss_mib"] > 0
+
+
+def _rec(planner: str, map_: str, t: float, ratio: float = 1.002, **extra: object) -> dict:
+    r = {"planner": planner, "map": map_, "success": True, "time_total": t, "time_call": t,
+         "time_read": 0.0, "length_ratio": ratio, "collision": "free", "curvature_ok": True,
+         "curvature_ok_r1": True, "curvature_ok_r2": True}  # fmt: skip
+    r.update(extra)
+    return r
+
+
+def _world_of_records(ours: float, native: float, native_d: float, py: float, py_d: float,
+                      ompl_ratio: float = 1.004) -> list[dict]:  # fmt: skip
+    out = []
+    for m in runner.PAPER_MAPS:
+        out.append(_rec("mrrt_default", m, ours))
+        out.append(_rec(runner.REFERENCE, m, 3e-4, ratio=1.0))
+        for name, t in ((doc.NATIVE, native), (doc.NATIVE_D, native_d), (doc.PYTHON, py),
+                        (doc.PYTHON_D, py_d)):  # fmt: skip
+            out.append(_rec(name, m, t, ratio=ompl_ratio))
+    return out
+
+
+def test_speed_floors_judge_the_issues_set_up_and_the_stronger_ompl_is_shown() -> None:
+    # 3x against OMPL with our exact motion validator, 27x against its discrete checks.
+    recs = _world_of_records(1e-4, 3e-4, 2.7e-3, 1.05e-2, 0.16)
+    rows = doc.floors(recs)
+    speed = [r for r in rows if "faster than" in r[0]]
+    assert [r[0].split(" faster than ")[1].split(" ")[0] for r in speed] == [
+        doc.NATIVE_D, doc.PYTHON_D]  # fmt: skip
+    assert all(r[2] == "**met**" for r in speed)
+    assert "27x" in speed[0][1]
+    shown = doc.stronger(recs)
+    assert [r[2] for r in shown] == ["3x", "105x"]
+    # A slower M-RRT misses the native floor, and the verdict says so.
+    slow = doc.floors(_world_of_records(6e-4, 3e-4, 2.7e-3, 1.05e-2, 0.16))
+    assert [r[2] for r in slow if "faster than" in r[0]] == ["**not met**", "**met**"]
+    # Without OMPL the speed floors cannot be judged.
+    alone = doc.floors([r for r in recs if not r["planner"].startswith("ompl")])
+    assert [r[2] for r in alone if "faster than" in r[0]] == ["n/a", "n/a"]
+
+
+def test_the_length_floor_holds_against_both_ompl_set_ups() -> None:
+    recs = _world_of_records(1e-4, 3e-4, 2.7e-3, 1.05e-2, 0.16)
+    row = next(r for r in doc.floors(recs) if r[0].startswith("M-RRT no longer"))
+    assert row[2] == "**met**" and doc.NATIVE in row[1] and doc.NATIVE_D in row[1]
+    # Shorter discrete-OMPL paths (which may cut disks) alone make it fail.
+    for r in recs:
+        if r["planner"] == doc.NATIVE_D:
+            r["length_ratio"] = 1.001
+    row = next(r for r in doc.floors(recs) if r[0].startswith("M-RRT no longer"))
+    assert row[2] == "**not met**"

@@ -20,7 +20,11 @@ fn main() {
     };
     let (seeds, loops) = (arg(1, 20), arg(2, 20));
     let planner = std::env::args().nth(3).unwrap_or_else(|| "mrrt".into());
-    let params = Map::new();
+    // PLAN_LOOP_PARAMS='{"step": 8}' sets planner parameters (JSON object).
+    let params: Map<String, serde_json::Value> = std::env::var("PLAN_LOOP_PARAMS")
+        .ok()
+        .map(|s| serde_json::from_str(&s).expect("PLAN_LOOP_PARAMS: a JSON object"))
+        .unwrap_or_default();
     let only: Option<usize> = std::env::args().nth(4).and_then(|s| s.parse().ok());
     let worlds: Vec<(u64, World)> = (0..5)
         .filter(|i| only.is_none_or(|k| k == i + 1))

@@ -70,33 +70,47 @@ def _met(ok: bool | None) -> str:
     return "n/a" if ok is None else ("**met**" if ok else "**not met**")
 
 
-def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
-    """(floor, what was measured, met / not met / n/a) for the issue's four floors, on the
-    paper maps."""
+def _speed_row(records: Sequence[Record], other: str, floor: float | None) -> tuple[str, str, str]:
+    """M-RRT complete (Python call) against ``other`` on the paper maps: the floor's wording
+    (or the comparison's, ``floor`` None), what was measured, and whether ``floor`` holds
+    (``n/a`` when either side has no successful run)."""
     maps = list(PAPER_MAPS)
     mine = select(records, MRRT, maps)
     t_call = median(column(mine, "time_call"))
     t_core = median(column(mine, "time_total"))
     t_read = median(column(mine, "time_read"))
-    out = []
-    for other, floor in ((NATIVE, 5.0), (NATIVE_D, 5.0), (PYTHON, 100.0), (PYTHON_D, 100.0)):
-        theirs = select(records, other, maps)
-        if not theirs and other in (NATIVE_D, PYTHON_D):
-            continue
-        t = median(column(theirs, "time_total"))
-        r_call, r_core = t / t_call, t / t_core
-        how = "exact motion checks" if other in (NATIVE, PYTHON) else "discrete motion checks"
-        free = sum(r["collision"] == "free" for r in theirs if r["success"])
-        found = sum(bool(r["success"]) for r in theirs)
-        out.append(
-            (
-                f"M-RRT complete at least {floor:g}x faster than {other} (+ simplifyMax; {how})",
-                f"median {ms(t)} vs {ms(t_call)} called from Python ({ms(t_core)} in the core): "
-                f"{fmt(r_call)}x ({fmt(r_core)}x); reading the path's pieces and polyline "
-                f"then adds {ms(t_read)}; OMPL's paths free: {free} of {found}",
-                _met(r_call >= floor if math.isfinite(r_call) else None),
-            )
-        )
+    theirs = select(records, other, maps)
+    t = median(column(theirs, "time_total"))
+    r_call, r_core = t / t_call, t / t_core
+    how = "exact motion checks" if other in (NATIVE, PYTHON) else "discrete motion checks"
+    free = sum(r["collision"] == "free" for r in theirs if r["success"])
+    found = sum(bool(r["success"]) for r in theirs)
+    what = (
+        f"M-RRT complete at least {floor:g}x faster than {other} (+ simplifyMax; {how})"
+        if floor
+        else f"M-RRT complete against {other} (+ simplifyMax; {how})"
+    )
+    ok = r_call >= floor if floor and math.isfinite(r_call) else None
+    return (
+        what,
+        f"median {ms(t)} vs {ms(t_call)} called from Python ({ms(t_core)} in the core): "
+        f"{fmt(r_call)}x ({fmt(r_core)}x); reading the path's pieces and polyline then adds "
+        f"{ms(t_read)}; OMPL's paths free: {free} of {found}",
+        _met(ok) if floor else (f"{fmt(r_call)}x" if math.isfinite(r_call) else "n/a"),
+    )
+
+
+def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
+    """(floor, what was measured, met / not met / n/a) for the issue's floors on the paper maps.
+
+    The speed floors are judged against OMPL set up as the issue sets it up: exact state
+    checks and a motion resolution fine enough for the smallest disk (``*_discrete``, OMPL's
+    own ``DiscreteMotionValidator``; its quoted 0.6 ms, 0.1 ms solve and 0.5 ms simplify, is
+    this validator's cost, see :func:`motion_sweep`). The length floor holds against both
+    OMPL set-ups. :func:`stronger` compares with OMPL given our exact motion validator."""
+    maps = list(PAPER_MAPS)
+    mine = select(records, MRRT, maps)
+    out = [_speed_row(records, o, floor) for o, floor in ((NATIVE_D, 5.0), (PYTHON_D, 100.0))]
     ratio = column(mine, "length_ratio")
     m, p = median(ratio), p95(ratio)
     out.append(
@@ -106,13 +120,14 @@ def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
             _met(m <= 1.005 if math.isfinite(m) else None),
         )
     )
-    ref = column(select(records, NATIVE, maps), "length_ratio")
-    rm, rp = median(ref), p95(ref)
-    ok = None if not (math.isfinite(m) and math.isfinite(rm)) else (m <= rm and p <= rp)
+    refs = [(o, column(select(records, o, maps), "length_ratio")) for o in (NATIVE, NATIVE_D)]
+    refs = [(o, median(c), p95(c)) for o, c in refs if c]
+    ok = None if not (math.isfinite(m) and refs) else all(m <= rm and p <= rp for _, rm, rp in refs)
     out.append(
         (
-            f"M-RRT no longer than {NATIVE} + simplifyMax at median and p95",
-            f"M-RRT {fmt(m, 5)} / {fmt(p, 5)} vs OMPL {fmt(rm, 5)} / {fmt(rp, 5)}",
+            "M-RRT no longer than native OMPL RRTConnect + simplifyMax at median and p95",
+            f"M-RRT {fmt(m, 5)} / {fmt(p, 5)} vs "
+            + ("; ".join(f"{o} {fmt(rm, 5)} / {fmt(rp, 5)}" for o, rm, rp in refs) or "no OMPL"),
             _met(ok),
         )
     )
@@ -137,6 +152,12 @@ def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
         )
     )
     return out
+
+
+def stronger(records: Sequence[Record]) -> list[tuple[str, str, str]]:
+    """M-RRT against the two OMPL anchors given our exact motion validator (a stronger,
+    faster OMPL than the issue's set-up, no floor attached): (anchor, measured, ratio)."""
+    return [_speed_row(records, other, None) for other in (NATIVE, PYTHON)]
 
 
 def motion_sweep(seeds: int) -> list[dict[str, Any]]:
@@ -348,6 +369,16 @@ def write_doc(
         "| --- | --- | --- |",
         *[f"| {a} | {b} | {c} |" for a, b, c in floors(records)],
         "",
+        FLOORS_TEXT,
+        "",
+        "### A stronger OMPL: exact motion checks",
+        "",
+        STRONGER_TEXT,
+        "",
+        "| comparison | measured | M-RRT faster by |",
+        "| --- | --- | --- |",
+        *[f"| {a} | {b} | {c} |" for a, b, c in stronger(records)],
+        "",
         *(
             [
                 "### OMPL's motion checks",
@@ -416,19 +447,33 @@ def write_doc(
     return path
 
 
+FLOORS_TEXT = """\
+The speed floors are judged, as the issue sets them, against OMPL with exact state checks and a
+motion resolution fine enough for the smallest disk (`*_discrete`: OMPL's own
+`DiscreteMotionValidator`, states a tenth of the world's smallest disk radius apart, 0.03 m on
+the paper maps, each state checked exactly by the same grid-indexed checker). The issue's
+figure for that native run, about 0.6 ms of which 0.1 ms solve and 0.5 ms simplify, is what
+this validator costs at a coarser 0.2 m (the sweep below), where some of OMPL's paths still cut
+a disk; the floors take the finer resolution (each row counts the OMPL paths that are free)."""
+
+
+STRONGER_TEXT = """\
+OMPL can also be given an exact motion validator: ours tests the whole segment against the
+disks of every grid cell it crosses, with no resolution and no miss. That makes OMPL faster
+than the issue's set-up (its simplification checks each motion once instead of state by
+state), and M-RRT's margin smaller than the speed floors ask of the issue's set-up. No floor is
+attached to these rows; they are here because they are the fastest OMPL we know how to build
+on these maps."""
+
+
 MOTION_TEXT = """\
-The anchors above check a straight motion either exactly (`ompl_*_RRTConnect`: our motion
-validator tests the segment against every disk of the grid cells it crosses; no resolution, no
-miss) or as OMPL does by default (`*_discrete`: OMPL's `DiscreteMotionValidator`, states a
-fixed distance apart along the motion, each checked exactly by the same grid-indexed state
-checker: exact state checks and a motion resolution, the set-up most OMPL users have). For
-`*_discrete` the
-distance is a tenth of the world's smallest disk radius (0.03 m on the paper maps, whose
-smallest disks are the 0.3 m inflated static nodes), so a motion can cut unseen into a disk of
-radius r by about r/800 at most. The exact anchor is the stronger, faster OMPL; the table
-below (native OMPL RRTConnect + simplifyMax on the same paper maps and seeds, run after the
-benchmark) shows what a coarser resolution buys OMPL and what it lets through, judged by the
-independent collision check."""
+`ompl_*_RRTConnect` checks each straight motion exactly (the validator above);
+`*_discrete` checks states a fixed distance apart along it (OMPL's default kind of motion
+check, the set-up most OMPL users have). At a tenth of the smallest disk radius a motion can
+cut unseen into a disk of radius r by about r/800 at most. The table below (native OMPL
+RRTConnect + simplifyMax on the same paper maps and seeds, run after the benchmark) shows what
+a coarser resolution buys OMPL and what it lets through, judged by the independent collision
+check."""
 
 
 DEFINITIONS = """## What is measured

@@ -363,7 +363,7 @@ def ompl_planners(backends: Sequence[str]) -> tuple[list[str], list[str]]:
         ok, why = mod.available()
         if ok:
             labels += [f"{OMPL_BACKENDS[b]}_{p}" for p in OMPL_PLANNERS]
-            # The floors' anchor again with OMPL's own (discrete) motion checks.
+            # The speed floors' anchor: OMPL's own (discrete) motion checks.
             labels.append(f"{OMPL_BACKENDS[b]}_RRTConnect{DISCRETE}")
         else:
             notes.append(f"OMPL {b} skipped: {why}")
