@@ -200,6 +200,28 @@ def test_scale_probe_plans_checks_and_measures_each_world() -> None:
     assert r["maxrss_mib"] > 0
 
 
+def test_scale_pair_times_both_sizes_in_turn_and_the_floor_reads_it() -> None:
+    from mrrt.bench.scale import scale_pair
+
+    p = scale_pair(100, 300, [0, 1], 10.0, repeats=2)
+    assert (p["small"], p["large"], p["seeds"], p["repeats"]) == (100, 300, 2, 2)
+    assert (p["failed_small"], p["failed_large"]) == (0, 0)
+    assert p["per_metre_small"] > 0 and p["per_metre_large"] > 0
+    assert p["ratio"] == pytest.approx(p["per_metre_large"] / p["per_metre_small"])
+    rows = [{"obstacles": 0, "maxrss_mib": 30.0}] + [
+        {"obstacles": n, "side": math.sqrt(n) * 10, "runs": 1, "success": 1, "time_total": t,
+         "time_call": t, "length": 100.0, "time_per_metre": t / 100.0, "maxrss_mib": 31.0,
+         "collisions": 0}
+        for n, t in ((100, 1e-4), (10000, 5e-4))
+    ]  # fmt: skip
+    # The probes say 5x; the side-by-side measurement decides the verdict, and both are shown.
+    text = doc.scale_section(rows, "scale.png", dict(p, ratio=2.5))
+    assert "2.5x (floor: at most 3x, **met**" in text
+    assert "give 5 µs per metre of path against 1 µs on the 100 m map: 5x" in text
+    assert "**not met**" in doc.scale_section(rows, "scale.png", dict(p, ratio=3.5))
+    assert "**not met**" in doc.scale_section(rows, "scale.png")
+
+
 def _rec(planner: str, map_: str, t: float, ratio: float = 1.002, **extra: object) -> dict:
     r = {"planner": planner, "map": map_, "success": True, "time_total": t, "time_call": t,
          "time_read": 0.0, "length_ratio": ratio, "collision": "free", "curvature_ok": True,

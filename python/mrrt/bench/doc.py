@@ -44,7 +44,7 @@ from .runner import (
     tolerated,
     violations,
 )
-from .scale import scale_study
+from .scale import scale_pair, scale_study
 
 DOC_SEEDS = 20
 DOC_TIME_LIMIT = 2.0
@@ -266,7 +266,11 @@ def hard_table(records: Sequence[Record]) -> str:
     return "\n".join(lines)
 
 
-def scale_section(rows: Sequence[Mapping[str, Any]], figure: str) -> str:
+def scale_section(
+    rows: Sequence[Mapping[str, Any]], figure: str, pair: Mapping[str, Any] | None = None
+) -> str:
+    """The scale table and its verdict: the floor is judged on ``pair`` (:func:`.scale_pair`,
+    both sizes planned in turn) when given, else on the table's probes."""
     base = rows[0]["maxrss_mib"]
     lines = [
         "| obstacles | side (m) | runs | success | plan time median | Python call median | "
@@ -291,12 +295,31 @@ def scale_section(rows: Sequence[Mapping[str, Any]], figure: str) -> str:
     ]
     if 100 in by and 10000 in by:
         k = by[10000]["time_per_metre"] / by[100]["time_per_metre"]
-        text.append(
-            f"On the 1000 m x 1000 m world with 10,000 obstacles M-RRT takes "
+        probes = (
             f"{fmt(by[10000]['time_per_metre'] * 1e6, 3, ' µs')} per metre of path against "
-            f"{fmt(by[100]['time_per_metre'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(k)}x "
-            f"(floor: at most 3x, {_met(k <= 3.0 if math.isfinite(k) else None)}). Peak "
-            "memory over an empty process, per obstacle: "
+            f"{fmt(by[100]['time_per_metre'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(k)}x"
+        )
+        if pair:
+            kp = pair["ratio"]
+            verdict = (
+                f"Side by side (each seed's 100- and 10,000-obstacle worlds planned in turn, "
+                f"{pair['repeats']} times each, {pair['seeds']} seeds; per size the median over "
+                f"seeds of each seed's median time over its length) M-RRT takes "
+                f"{fmt(pair['per_metre_large'] * 1e6, 3, ' µs')} per metre on the 1000 m x "
+                f"1000 m world with 10,000 obstacles against "
+                f"{fmt(pair['per_metre_small'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(kp)}x "
+                f"(floor: at most 3x, {_met(kp <= 3.0 if math.isfinite(kp) else None)}; "
+                f"failed plans: {pair['failed_large']} and {pair['failed_small']}). The table's "
+                f"probes, one size after the other, give {probes}."
+            )
+        else:
+            verdict = (
+                f"On the 1000 m x 1000 m world with 10,000 obstacles M-RRT takes {probes} "
+                f"(floor: at most 3x, {_met(k <= 3.0 if math.isfinite(k) else None)})."
+            )
+        text.append(
+            verdict
+            + " Peak memory over an empty process, per obstacle: "
             + ", ".join(
                 f"{(r['maxrss_mib'] - base) * 1024 / r['obstacles']:.2f} KiB at {r['obstacles']}"
                 for r in rows[1:]
@@ -323,8 +346,10 @@ def write_doc(
     figs = path.parent / path.stem
     figs.mkdir(parents=True, exist_ok=True)
     pictures = write_plots(records, figs)
-    rows = []
+    rows: list[dict[str, Any]] = []
+    pair = None
     if scale:
+        pair = scale_pair(100, 10000, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT)
         small = [n for n in SCALE_SIZES if n not in SCALE_SEEDS]
         rows = scale_study(small, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT)
         for n, few in SCALE_SEEDS.items():
@@ -441,7 +466,7 @@ def write_doc(
         "",
     ]  # fmt: skip
     if rows:
-        parts += ["## Scale", "", scale_section(rows, rel(figs / "scale.png")), ""]
+        parts += ["## Scale", "", scale_section(rows, rel(figs / "scale.png"), pair), ""]
     parts += [DEFINITIONS]
     path.write_text("\n".join(parts), encoding="utf-8")
     return path

@@ -26,13 +26,23 @@ def _scenario(name: str, seed: int) -> api.Scenario:
     return s
 
 
-def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict[str, Any]:
+def _plan(scenario: api.Scenario, seed: int, time_limit: float) -> tuple[api.Result, float]:
+    t0 = time.perf_counter()
+    result = api.plan(scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit)
+    return result, time.perf_counter() - t0
+
+
+def scale_probe(
+    obstacles: int, seeds: Sequence[int], time_limit: float, repeats: int = 3
+) -> dict[str, Any]:
     """M-RRT (default preset) on ``scaled<obstacles>`` worlds, one per seed: the median plan
     time, length and time per metre, the collision verdicts, and this process's peak resident
     memory while it builds worlds and plans (:func:`peak_rss_mib`, which sees the core's
     allocations too). One untimed plan on the first world comes first, so no run pays for the
     process's first call. Each world is built for its run and dropped after it, so the peak is
-    one world's; the independent check's own arrays come after the peak is read."""
+    one world's; the independent check's own arrays come after the peak is read. A seed's
+    times are the medians of ``repeats`` plans of it (the same plan each time: one seed, one
+    result), so one stall of this shared machine does not make a seed's time."""
     name = f"scaled{obstacles}"
     warm = _scenario(name, seeds[0])
     api.plan(warm, planner="mrrt", seed=seeds[0], preset="default", time_limit=time_limit)
@@ -41,18 +51,15 @@ def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict
     for seed in seeds:
         scenario = _scenario(name, seed)
         scenario._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
-        t0 = time.perf_counter()
-        result = api.plan(
-            scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
-        )
-        called = time.perf_counter() - t0
+        runs = [_plan(scenario, seed, time_limit) for _ in range(max(1, repeats))]
+        result = runs[-1][0]
         side = scenario.bounds[2] - scenario.bounds[0]
         paths.append(result.to_dict()["pieces"] if result.ok else [])
         recs.append(
             {
                 "success": result.ok,
-                "time_total": result.timing["total"],
-                "time_call": called,
+                "time_total": float(np.median([r.timing["total"] for r, _ in runs])),
+                "time_call": float(np.median([c for _, c in runs])),
                 "length": result.length,
             }
         )
@@ -124,3 +131,50 @@ def scale_study(
             raise RuntimeError(f"scale probe {n} failed: {done.stderr.strip()}")
         out.append(json.loads(done.stdout.strip().splitlines()[-1]))
     return out
+
+
+def scale_pair(
+    small: int, large: int, seeds: Sequence[int], time_limit: float, repeats: int = 5
+) -> dict[str, Any]:
+    """The scale floor's ratio measured side by side: for each seed, the ``scaled<small>`` and
+    ``scaled<large>`` worlds planned in turn, ``repeats`` times each, alternating (a slow
+    stretch of this shared machine then falls on both sizes alike, which consecutive probes of
+    one size and then the other cannot promise). Per size: the median over seeds of each
+    seed's median plan time (in the core) over its length; ``ratio`` is large over small."""
+    per: dict[int, list[float]] = {small: [], large: []}
+    failed = {small: 0, large: 0}
+    for seed in seeds:
+        worlds = {n: _scenario(f"scaled{n}", seed) for n in (small, large)}
+        for sc in worlds.values():
+            sc._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
+            _plan(sc, seed, time_limit)  # untimed: first calls pay for warming up
+        times: dict[int, list[float]] = {small: [], large: []}
+        lengths: dict[int, float] = {}
+        ok = {small: True, large: True}
+        for _ in range(max(1, repeats)):
+            for n, sc in worlds.items():
+                result, _ = _plan(sc, seed, time_limit)
+                ok[n] &= result.ok
+                times[n].append(result.timing["total"])
+                lengths[n] = result.length
+        for n in (small, large):
+            if ok[n]:
+                per[n].append(float(np.median(times[n])) / lengths[n])
+            else:
+                failed[n] += 1
+        del worlds
+
+    def med(n: int) -> float:
+        return float(np.median(per[n])) if per[n] else math.nan
+
+    return {
+        "small": small,
+        "large": large,
+        "seeds": len(seeds),
+        "repeats": max(1, repeats),
+        "failed_small": failed[small],
+        "failed_large": failed[large],
+        "per_metre_small": med(small),
+        "per_metre_large": med(large),
+        "ratio": med(large) / med(small),
+    }
