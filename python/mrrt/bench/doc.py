@@ -302,9 +302,10 @@ def scale_section(
         if pair:
             kp = pair["ratio"]
             verdict = (
-                f"Side by side (each seed's 100- and 10,000-obstacle worlds planned in turn, "
-                f"{pair['repeats']} times each, {pair['seeds']} seeds; per size the median over "
-                f"seeds of each seed's median time over its length) M-RRT takes "
+                f"Side by side ({pair['seeds']} worlds of each size, the sizes in turn; each "
+                f"world planned {pair['repeats']} times with other planner seeds after one "
+                "untimed plan; per size the median over worlds of each world's median time per "
+                "metre) M-RRT takes "
                 f"{fmt(pair['per_metre_large'] * 1e6, 3, ' µs')} per metre on the 1000 m x "
                 f"1000 m world with 10,000 obstacles against "
                 f"{fmt(pair['per_metre_small'] * 1e6, 3, ' µs')} on the 100 m map: {fmt(kp)}x "

@@ -32,17 +32,13 @@ def _plan(scenario: api.Scenario, seed: int, time_limit: float) -> tuple[api.Res
     return result, time.perf_counter() - t0
 
 
-def scale_probe(
-    obstacles: int, seeds: Sequence[int], time_limit: float, repeats: int = 3
-) -> dict[str, Any]:
+def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict[str, Any]:
     """M-RRT (default preset) on ``scaled<obstacles>`` worlds, one per seed: the median plan
     time, length and time per metre, the collision verdicts, and this process's peak resident
     memory while it builds worlds and plans (:func:`peak_rss_mib`, which sees the core's
     allocations too). One untimed plan on the first world comes first, so no run pays for the
     process's first call. Each world is built for its run and dropped after it, so the peak is
-    one world's; the independent check's own arrays come after the peak is read. A seed's
-    times are the medians of ``repeats`` plans of it (the same plan each time: one seed, one
-    result), so one stall of this shared machine does not make a seed's time."""
+    one world's; the independent check's own arrays come after the peak is read."""
     name = f"scaled{obstacles}"
     warm = _scenario(name, seeds[0])
     api.plan(warm, planner="mrrt", seed=seeds[0], preset="default", time_limit=time_limit)
@@ -51,15 +47,18 @@ def scale_probe(
     for seed in seeds:
         scenario = _scenario(name, seed)
         scenario._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
-        runs = [_plan(scenario, seed, time_limit) for _ in range(max(1, repeats))]
-        result = runs[-1][0]
+        t0 = time.perf_counter()
+        result = api.plan(
+            scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
+        )
+        called = time.perf_counter() - t0
         side = scenario.bounds[2] - scenario.bounds[0]
         paths.append(result.to_dict()["pieces"] if result.ok else [])
         recs.append(
             {
                 "success": result.ok,
-                "time_total": float(np.median([r.timing["total"] for r, _ in runs])),
-                "time_call": float(np.median([c for _, c in runs])),
+                "time_total": result.timing["total"],
+                "time_call": called,
                 "length": result.length,
             }
         )
@@ -136,33 +135,29 @@ def scale_study(
 def scale_pair(
     small: int, large: int, seeds: Sequence[int], time_limit: float, repeats: int = 5
 ) -> dict[str, Any]:
-    """The scale floor's ratio measured side by side: for each seed, the ``scaled<small>`` and
-    ``scaled<large>`` worlds planned in turn, ``repeats`` times each, alternating (a slow
-    stretch of this shared machine then falls on both sizes alike, which consecutive probes of
-    one size and then the other cannot promise). Per size: the median over seeds of each
-    seed's median plan time (in the core) over its length; ``ratio`` is large over small."""
+    """The scale floor's ratio measured side by side: for each seed, the ``scaled<small>``
+    world planned ``repeats`` times (other planner seeds, the same world), then the
+    ``scaled<large>`` one, each after one untimed plan of its own: each size is timed with its
+    own world in the caches, as a robot replanning on its map is, and the two sizes are
+    seconds apart, so a slow stretch of this shared machine falls on both alike (one probe per
+    size, minutes apart, cannot promise that). Per size: the median over worlds of each
+    world's median plan time (in the core) per metre of its path; ``ratio`` is large over
+    small."""
     per: dict[int, list[float]] = {small: [], large: []}
     failed = {small: 0, large: 0}
     for seed in seeds:
-        worlds = {n: _scenario(f"scaled{n}", seed) for n in (small, large)}
-        for sc in worlds.values():
-            sc._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
-            _plan(sc, seed, time_limit)  # untimed: first calls pay for warming up
-        times: dict[int, list[float]] = {small: [], large: []}
-        lengths: dict[int, float] = {}
-        ok = {small: True, large: True}
-        for _ in range(max(1, repeats)):
-            for n, sc in worlds.items():
-                result, _ = _plan(sc, seed, time_limit)
-                ok[n] &= result.ok
-                times[n].append(result.timing["total"])
-                lengths[n] = result.length
         for n in (small, large):
-            if ok[n]:
-                per[n].append(float(np.median(times[n])) / lengths[n])
+            sc = _scenario(f"scaled{n}", seed)
+            sc._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
+            _plan(sc, 10**6 + seed, time_limit)  # untimed: its world into the caches
+            # Other planner seeds on the same world: a plan repeated with one seed would replay
+            # one control flow, which the branch predictors learn for a short plan only.
+            runs = [_plan(sc, 1000 * seed + k, time_limit)[0] for k in range(max(1, repeats))]
+            if all(r.ok for r in runs):
+                per[n].append(float(np.median([r.timing["total"] / r.length for r in runs])))
             else:
                 failed[n] += 1
-        del worlds
+            del sc, runs
 
     def med(n: int) -> float:
         return float(np.median(per[n])) if per[n] else math.nan
