@@ -12,12 +12,14 @@ const LINEAR_SCAN_MAX: usize = 128;
 
 /// A rooted tree of free configurations, each joined to its parent by a free segment.
 ///
-/// Nearest-neighbour queries use a 2-d tree kept balanced scapegoat-style: RRT inserts points
-/// next to existing ones, often in a sweep along the corridor, which would make a plain
-/// insertion k-d tree a chain; when an insertion lands deeper than `log_{1/0.7} n + 2`, the
-/// highest unbalanced subtree on its path is rebuilt around medians. Insertion is amortised
-/// O(log² n), a query O(log n) expected; nothing is rebuilt wholesale as the tree grows
-/// across rounds. Results are deterministic (ties go to the lower index).
+/// Nearest-neighbour queries use a bucketed 2-d tree kept balanced scapegoat-style: leaves
+/// hold up to [`LEAF_MAX`] points and split at their median along their wider side when they
+/// overflow; RRT inserts points next to existing ones, often in a sweep along the corridor,
+/// which would make the splits a chain, so when an insertion lands deeper than
+/// `log_{1/0.7}(leaves) + 2`, the highest unbalanced subtree on its path is rebuilt around
+/// medians. A query descends a few levels and scans a few buckets. Insertion is amortised
+/// O(log² n), a query O(log n) expected; nothing is rebuilt wholesale as the tree grows across
+/// rounds. Results are exact and deterministic (ties go to the lower index).
 #[derive(Clone, Debug)]
 pub struct Tree {
     points: Vec<Point>,
@@ -30,11 +32,35 @@ pub struct Tree {
 #[derive(Clone, Debug)]
 struct KdTree {
     root: u32,
-    children: Vec<[u32; 2]>,
-    size: Vec<u32>,
+    nodes: Vec<KdNode>,
+    /// The point ids of each leaf (indexed by [`KdNode::bucket`]).
+    buckets: Vec<Vec<u32>>,
+    /// The bounding box of each bucket's points: `[min x, min y, max x, max y]`.
+    boxes: Vec<[Real; 4]>,
+    /// Nodes and buckets freed by rebuilds, for reuse.
+    free_nodes: Vec<u32>,
+    free_buckets: Vec<u32>,
+    leaves: usize,
     /// Scratch: the insertion path (kept to spare an allocation per insertion).
     path: Vec<u32>,
 }
+
+/// A split (`bucket == NONE`: points with `coord(axis) < at` left, the others right) or a
+/// leaf (its points in `buckets[bucket]`).
+#[derive(Clone, Copy, Debug)]
+struct KdNode {
+    at: Real,
+    child: [u32; 2],
+    /// Points in the subtree.
+    size: u32,
+    axis: u8,
+    bucket: u32,
+}
+
+/// A leaf splits when it holds more points than this: a scan of a leaf's points, skipped when
+/// its bounding box is farther than the best so far, costs less than more levels of splits
+/// (8 to 48 measured on the 10,000-obstacle world: 32 and up did best).
+const LEAF_MAX: usize = 32;
 
 impl Tree {
     /// A tree holding only `root`.
@@ -49,8 +75,12 @@ impl Tree {
             parents,
             kd: KdTree {
                 root: NONE,
-                children: Vec::new(),
-                size: Vec::new(),
+                nodes: Vec::new(),
+                buckets: Vec::new(),
+                boxes: Vec::new(),
+                free_nodes: Vec::new(),
+                free_buckets: Vec::new(),
+                leaves: 0,
                 path: Vec::new(),
             },
         }
@@ -144,8 +174,8 @@ impl Tree {
     }
 }
 
-fn coord(p: Point, depth: usize) -> Real {
-    if depth % 2 == 0 {
+fn coord(p: Point, axis: u8) -> Real {
+    if axis == 0 {
         p.x
     } else {
         p.y
@@ -155,42 +185,130 @@ fn coord(p: Point, depth: usize) -> Real {
 impl KdTree {
     /// Index every point of `pts` (balanced, around medians).
     fn build_all(&mut self, pts: &[Point]) {
-        self.children = vec![[NONE, NONE]; pts.len()];
-        self.size = vec![1; pts.len()];
+        self.nodes.clear();
+        self.buckets.clear();
+        self.boxes.clear();
+        self.free_nodes.clear();
+        self.free_buckets.clear();
+        self.leaves = 0;
         let mut ids: Vec<u32> = (0..pts.len() as u32).collect();
-        self.root = self.build(pts, &mut ids, 0);
+        self.root = self.build(pts, &mut ids);
+    }
+
+    fn new_node(&mut self, node: KdNode) -> u32 {
+        match self.free_nodes.pop() {
+            Some(i) => {
+                self.nodes[i as usize] = node;
+                i
+            }
+            None => {
+                self.nodes.push(node);
+                (self.nodes.len() - 1) as u32
+            }
+        }
+    }
+
+    fn leaf(&mut self, pts: &[Point], ids: &[u32]) -> u32 {
+        let bucket = match self.free_buckets.pop() {
+            Some(b) => {
+                self.buckets[b as usize].clear();
+                self.buckets[b as usize].extend_from_slice(ids);
+                b
+            }
+            None => {
+                let mut v = Vec::with_capacity(LEAF_MAX + 1);
+                v.extend_from_slice(ids);
+                self.buckets.push(v);
+                self.boxes.push([0.0; 4]);
+                (self.buckets.len() - 1) as u32
+            }
+        };
+        self.boxes[bucket as usize] = bounding(pts, ids);
+        self.leaves += 1;
+        self.new_node(KdNode {
+            at: 0.0,
+            child: [NONE, NONE],
+            size: ids.len() as u32,
+            axis: 0,
+            bucket,
+        })
+    }
+
+    /// A balanced subtree over `ids`: a leaf when they fit one, else a split at the median of
+    /// the wider side of their box (reordering `ids`).
+    fn build(&mut self, pts: &[Point], ids: &mut [u32]) -> u32 {
+        if ids.len() <= LEAF_MAX {
+            return self.leaf(pts, ids);
+        }
+        let Some((axis, at, k)) = split_of(pts, ids) else {
+            // Every point at one place: one (oversized) leaf.
+            return self.leaf(pts, ids);
+        };
+        let (left, right) = ids.split_at_mut(k);
+        let lc = self.build(pts, left);
+        let rc = self.build(pts, right);
+        self.new_node(KdNode {
+            at,
+            child: [lc, rc],
+            size: (left.len() + right.len()) as u32,
+            axis,
+            bucket: NONE,
+        })
     }
 
     fn insert(&mut self, pts: &[Point], id: u32) {
-        self.children.push([NONE, NONE]);
-        self.size.push(1);
         let p = pts[id as usize];
         let mut path = std::mem::take(&mut self.path);
         path.clear();
         let mut node = self.root;
-        let mut depth = 0usize;
         loop {
             path.push(node);
-            self.size[node as usize] += 1;
-            let side = (coord(p, depth) >= coord(pts[node as usize], depth)) as usize;
-            let c = self.children[node as usize][side];
-            depth += 1;
-            if c == NONE {
-                self.children[node as usize][side] = id;
+            let n = &mut self.nodes[node as usize];
+            n.size += 1;
+            if n.bucket != NONE {
                 break;
             }
-            node = c;
+            node = n.child[(coord(p, n.axis) >= n.at) as usize];
         }
-        let n = pts.len() as Real;
-        let max_depth = (n.ln() / (1.0 / ALPHA).ln()).floor() as usize + 2;
+        let depth = path.len() - 1;
+        let b = self.nodes[node as usize].bucket as usize;
+        self.buckets[b].push(id);
+        let bx = &mut self.boxes[b];
+        *bx = [
+            bx[0].min(p.x),
+            bx[1].min(p.y),
+            bx[2].max(p.x),
+            bx[3].max(p.y),
+        ];
+        if self.buckets[b].len() > LEAF_MAX {
+            // Split the leaf where it is: its node becomes the split, its bucket the left leaf.
+            let mut ids = std::mem::take(&mut self.buckets[b]);
+            if let Some((axis, at, k)) = split_of(pts, &mut ids) {
+                let rc = self.leaf(pts, &ids[k..]);
+                ids.truncate(k);
+                self.boxes[b] = bounding(pts, &ids);
+                self.buckets[b] = ids;
+                let lc = self.new_node(KdNode {
+                    at: 0.0,
+                    child: [NONE, NONE],
+                    size: k as u32,
+                    axis: 0,
+                    bucket: b as u32,
+                });
+                let n = &mut self.nodes[node as usize];
+                (n.at, n.axis, n.child, n.bucket) = (at, axis, [lc, rc], NONE);
+            } else {
+                self.buckets[b] = ids;
+            }
+        }
+        let max_depth = ((self.leaves.max(1) as Real).ln() / (1.0 / ALPHA).ln()) as usize + 2;
         if depth > max_depth {
             // The highest ancestor on the path whose heavier child holds more than ALPHA of it.
-            path.push(id);
-            for (k, w) in path.windows(2).enumerate() {
-                let (a, child) = (w[0] as usize, w[1] as usize);
-                if self.size[child] as Real > ALPHA * self.size[a] as Real {
-                    let parent = if k == 0 { None } else { Some(path[k - 1]) };
-                    self.rebuild(pts, w[0], k, parent);
+            for k in 0..path.len() - 1 {
+                let (a, child) = (path[k] as usize, path[k + 1] as usize);
+                if self.nodes[child].size as Real > ALPHA * self.nodes[a].size as Real {
+                    let parent = (k > 0).then(|| path[k - 1]);
+                    self.rebuild(pts, path[k], parent);
                     break;
                 }
             }
@@ -198,81 +316,56 @@ impl KdTree {
         self.path = path;
     }
 
-    fn rebuild(&mut self, pts: &[Point], top: u32, depth: usize, parent: Option<u32>) {
-        let mut ids = Vec::with_capacity(self.size[top as usize] as usize);
+    fn rebuild(&mut self, pts: &[Point], top: u32, parent: Option<u32>) {
+        let mut ids = Vec::with_capacity(self.nodes[top as usize].size as usize);
         let mut stack = vec![top];
         while let Some(n) = stack.pop() {
-            ids.push(n);
-            for c in self.children[n as usize] {
-                if c != NONE {
-                    stack.push(c);
-                }
+            let node = self.nodes[n as usize];
+            self.free_nodes.push(n);
+            if node.bucket != NONE {
+                ids.extend_from_slice(&self.buckets[node.bucket as usize]);
+                self.free_buckets.push(node.bucket);
+                self.leaves -= 1;
+            } else {
+                stack.extend(node.child);
             }
         }
-        ids.sort_unstable();
-        let new_top = self.build(pts, &mut ids, depth);
+        let new_top = self.build(pts, &mut ids);
         match parent {
             None => self.root = new_top,
             Some(par) => {
-                let slot = self.children[par as usize]
+                let n = &mut self.nodes[par as usize];
+                let slot = n
+                    .child
                     .iter()
                     .position(|&c| c == top)
                     .expect("parent links to the subtree");
-                self.children[par as usize][slot] = new_top;
+                n.child[slot] = new_top;
             }
         }
-    }
-
-    fn build(&mut self, pts: &[Point], ids: &mut [u32], depth: usize) -> u32 {
-        if ids.is_empty() {
-            return NONE;
-        }
-        let mid = ids.len() / 2;
-        ids.select_nth_unstable_by(mid, |&a, &b| {
-            coord(pts[a as usize], depth)
-                .total_cmp(&coord(pts[b as usize], depth))
-                .then(a.cmp(&b))
-        });
-        let node = ids[mid];
-        // Everything at the median coordinate goes right, as insertion sends it: in place,
-        // the left part splits into [below | at the median], and the median node moves in
-        // front of those at its coordinate: [below | node | at the median, right part].
-        let m = coord(pts[node as usize], depth);
-        let mut lt = 0;
-        for i in 0..mid {
-            if coord(pts[ids[i] as usize], depth) < m {
-                ids.swap(i, lt);
-                lt += 1;
-            }
-        }
-        ids[lt..=mid].rotate_right(1);
-        let (left, rest) = ids.split_at_mut(lt);
-        let (_, right) = rest.split_at_mut(1);
-        let (nl, nr) = (left.len(), right.len());
-        let lc = self.build(pts, left, depth + 1);
-        let rc = self.build(pts, right, depth + 1);
-        self.children[node as usize] = [lc, rc];
-        self.size[node as usize] = (nl + nr + 1) as u32;
-        node
     }
 
     fn within(&self, pts: &[Point], q: Point, r2: Real) -> Vec<usize> {
         let mut out = Vec::new();
-        let mut stack: Vec<(u32, u32)> = vec![(self.root, 0)];
-        while let Some((node, depth)) = stack.pop() {
-            let n = node as usize;
-            let p = pts[n];
-            if p.dist2(q) <= r2 {
-                out.push(n);
+        let mut stack: Vec<u32> = vec![self.root];
+        while let Some(node) = stack.pop() {
+            let n = &self.nodes[node as usize];
+            if n.bucket != NONE {
+                out.extend(
+                    self.buckets[n.bucket as usize]
+                        .iter()
+                        .filter(|&&i| pts[i as usize].dist2(q) <= r2)
+                        .map(|&i| i as usize),
+                );
+                continue;
             }
-            let diff = coord(q, depth as usize) - coord(p, depth as usize);
-            let [l, r] = self.children[n];
+            let diff = coord(q, n.axis) - n.at;
             // Left holds coordinates below the split, right those at or above it.
-            if l != NONE && (diff < 0.0 || diff * diff <= r2) {
-                stack.push((l, depth + 1));
+            if diff < 0.0 || diff * diff <= r2 {
+                stack.push(n.child[0]);
             }
-            if r != NONE && (diff >= 0.0 || diff * diff <= r2) {
-                stack.push((r, depth + 1));
+            if diff >= 0.0 || diff * diff <= r2 {
+                stack.push(n.child[1]);
             }
         }
         out
@@ -281,32 +374,103 @@ impl KdTree {
     fn nearest(&self, pts: &[Point], q: Point) -> usize {
         let mut best = u32::MAX;
         let mut best_d = Real::INFINITY;
-        // Stack of (node, depth, squared distance from q to the node's side of the split).
-        let mut stack: Vec<(u32, u32, Real)> = Vec::with_capacity(64);
-        stack.push((self.root, 0, 0.0));
-        while let Some((node, depth, bound)) = stack.pop() {
+        // Stack of (node, squared distance from q to the node's side of its parent's split).
+        let mut stack: Vec<(u32, Real)> = Vec::with_capacity(64);
+        stack.push((self.root, 0.0));
+        while let Some((node, bound)) = stack.pop() {
             if bound > best_d {
                 continue;
             }
-            let n = node as usize;
-            let p = pts[n];
-            let d = p.dist2(q);
-            if d < best_d || (d == best_d && node < best) {
-                best_d = d;
-                best = node;
+            let n = &self.nodes[node as usize];
+            if n.bucket != NONE {
+                let [x0, y0, x1, y1] = self.boxes[n.bucket as usize];
+                let dx = (x0 - q.x).max(q.x - x1).max(0.0);
+                let dy = (y0 - q.y).max(q.y - y1).max(0.0);
+                if dx * dx + dy * dy > best_d {
+                    continue;
+                }
+                for &i in &self.buckets[n.bucket as usize] {
+                    let d = pts[i as usize].dist2(q);
+                    if d < best_d || (d == best_d && i < best) {
+                        best_d = d;
+                        best = i;
+                    }
+                }
+                continue;
             }
-            let diff = coord(q, depth as usize) - coord(p, depth as usize);
-            let (near, far) = if diff >= 0.0 { (1, 0) } else { (0, 1) };
-            let [c_near, c_far] = [self.children[n][near], self.children[n][far]];
-            if c_far != NONE {
-                stack.push((c_far, depth + 1, diff * diff));
-            }
-            if c_near != NONE {
-                stack.push((c_near, depth + 1, 0.0));
-            }
+            let diff = coord(q, n.axis) - n.at;
+            let near = (diff >= 0.0) as usize;
+            stack.push((n.child[1 - near], diff * diff));
+            stack.push((n.child[near], bound));
         }
         best as usize
     }
+}
+
+/// The bounding box of the points `ids`: `[min x, min y, max x, max y]`.
+fn bounding(pts: &[Point], ids: &[u32]) -> [Real; 4] {
+    ids.iter().fold(
+        [
+            Real::INFINITY,
+            Real::INFINITY,
+            Real::NEG_INFINITY,
+            Real::NEG_INFINITY,
+        ],
+        |[a, b, c, d], &i| {
+            let p = pts[i as usize];
+            [a.min(p.x), b.min(p.y), c.max(p.x), d.max(p.y)]
+        },
+    )
+}
+
+/// Where to split `ids` (more than one leaf's worth): the wider side of their box, at the
+/// median coordinate; reorders `ids` to [below `at` | at or above] and returns
+/// `(axis, at, count below)`, or `None` when all the points coincide.
+fn split_of(pts: &[Point], ids: &mut [u32]) -> Option<(u8, Real, usize)> {
+    let (mut lo, mut hi) = (
+        Point::new(Real::INFINITY, Real::INFINITY),
+        Point::new(Real::NEG_INFINITY, Real::NEG_INFINITY),
+    );
+    for &i in ids.iter() {
+        let p = pts[i as usize];
+        lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    let wide = if hi.x - lo.x >= hi.y - lo.y { 0 } else { 1 };
+    for axis in [wide, 1 - wide] {
+        let c = |i: u32| coord(pts[i as usize], axis);
+        let mid = ids.len() / 2;
+        ids.select_nth_unstable_by(mid, |&a, &b| c(a).total_cmp(&c(b)));
+        let mut at = c(ids[mid]);
+        // [below | at the median] to the left of mid, the median and above from it.
+        let mut k = 0;
+        for j in 0..mid {
+            if c(ids[j]) < at {
+                ids.swap(j, k);
+                k += 1;
+            }
+        }
+        if k == 0 {
+            // Nothing below the median: split above it instead, if anything is.
+            let Some(next) = ids
+                .iter()
+                .map(|&i| c(i))
+                .filter(|&v| v > at)
+                .min_by(Real::total_cmp)
+            else {
+                continue;
+            };
+            at = next;
+            for j in 0..ids.len() {
+                if c(ids[j]) < at {
+                    ids.swap(j, k);
+                    k += 1;
+                }
+            }
+        }
+        return Some((axis, at, k));
+    }
+    None
 }
 
 #[cfg(test)]
@@ -314,42 +478,52 @@ mod tests {
     use super::*;
     use crate::sampling::Rng;
 
+    /// The brute-force answer: the lowest index at the smallest distance.
+    fn brute_nearest(t: &Tree, q: Point) -> usize {
+        let mut best = 0;
+        for (i, p) in t.points().iter().enumerate() {
+            if p.dist2(q) < t.points()[best].dist2(q) {
+                best = i;
+            }
+        }
+        best
+    }
+
     #[test]
     fn nearest_matches_linear_scan() {
         let mut rng = Rng::new(11);
         let mut t = Tree::new(Point::new(50.0, 50.0));
-        for i in 0..3000 {
+        for i in 0..3600 {
             // Random points, then a sorted sweep (the case that degenerates a plain k-d
-            // tree), then duplicates of existing coordinates.
+            // tree), then duplicates of existing coordinates, then copies of one point (a
+            // bucket that cannot split) and of random existing points (ties).
             let p = if i < 1000 {
                 Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0))
             } else if i < 2000 {
                 Point::new(i as Real * 0.05, i as Real * 0.03)
-            } else {
+            } else if i < 3000 {
                 let k = (rng.unit() * t.len() as Real) as usize;
                 Point::new(t.points()[k].x, rng.range(0.0, 100.0))
+            } else if i < 3300 {
+                Point::new(37.5, 62.5)
+            } else {
+                t.points()[(rng.unit() * t.len() as Real) as usize]
             };
             let parent = t.nearest(p);
             t.add(p, parent);
             if i % 97 == 0 {
                 let q = Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0));
-                let brute = t
-                    .points()
-                    .iter()
-                    .map(|p| p.dist2(q))
-                    .fold(Real::INFINITY, Real::min);
-                assert_eq!(t.points()[t.nearest(q)].dist2(q), brute);
+                assert_eq!(t.nearest(q), brute_nearest(&t, q));
             }
         }
-        for _ in 0..2000 {
-            let q = Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0));
-            let k = t.nearest(q);
-            let brute = t
-                .points()
-                .iter()
-                .map(|p| p.dist2(q))
-                .fold(Real::INFINITY, Real::min);
-            assert_eq!(t.points()[k].dist2(q), brute);
+        for k in 0..3000 {
+            let q = if k % 3 == 0 {
+                // On a tree point: a tie between its copies.
+                t.points()[(rng.unit() * t.len() as Real) as usize]
+            } else {
+                Point::new(rng.range(-20.0, 120.0), rng.range(-20.0, 120.0))
+            };
+            assert_eq!(t.nearest(q), brute_nearest(&t, q));
         }
         for _ in 0..500 {
             let q = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
@@ -359,8 +533,31 @@ mod tests {
                 .collect();
             assert_eq!(t.within(q, r), brute);
         }
-        let path = t.path_to(2999);
+        let path = t.path_to(3599);
         assert_eq!(path[0], Point::new(50.0, 50.0));
-        assert_eq!(*path.last().unwrap(), t.points()[2999]);
+        assert_eq!(*path.last().unwrap(), t.points()[3599]);
+    }
+
+    #[test]
+    fn ties_between_points_go_to_the_lower_index() {
+        // A lattice in shuffled order: a query at a cell's centre is equally far from four
+        // points, usually in different buckets.
+        let mut rng = Rng::new(5);
+        let mut lattice: Vec<Point> = (0..1600)
+            .map(|k| Point::new((k % 40) as Real, (k / 40) as Real))
+            .collect();
+        for i in (1..lattice.len()).rev() {
+            lattice.swap(i, (rng.unit() * (i + 1) as Real) as usize);
+        }
+        let mut t = Tree::new(Point::new(-1.0, -1.0));
+        for &p in &lattice {
+            t.add(p, 0);
+        }
+        for i in 0..39 {
+            for j in 0..39 {
+                let q = Point::new(i as Real + 0.5, j as Real + 0.5);
+                assert_eq!(t.nearest(q), brute_nearest(&t, q), "at {q:?}");
+            }
+        }
     }
 }
