@@ -16,9 +16,9 @@ declare_config! {
     pub struct MrrtConfig {
         /// Step d_step: the largest distance from q_near to q_new (the paper: 3).
         step: Real = 5.0, unit "m", range [1e-6, 1e9];
-        /// Probability of sampling the goal instead of a random point of the area (the paper: 0.05).
+        /// Probability of sampling the goal instead of a random point of the area (the paper: 0.05); one tree only: with `bidirectional` each iteration extends one tree toward a sample and connects the other to it, so no goal sample is drawn.
         goal_bias: Real = 0.3, unit "", range [0.0, 1.0];
-        /// On a goal sample, keep stepping toward the goal while each step is free (RRT-Connect's greedy CONNECT); false is the paper's single step.
+        /// On a goal sample, keep stepping toward the goal while each step is free (RRT-Connect's greedy CONNECT); false is the paper's single step. One tree only: with `bidirectional` the second tree always connects.
         connect: bool = true, unit "", range [0, 1];
         /// N: RRT iterations per round before the area is widened.
         iterations_per_round: u64 = 200, unit "", range [1, 1e12];
