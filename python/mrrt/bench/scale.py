@@ -27,6 +27,7 @@ def _scenario(name: str, seed: int) -> api.Scenario:
 
 
 def _plan(scenario: api.Scenario, seed: int, time_limit: float) -> tuple[api.Result, float]:
+    """One default M-RRT plan and the seconds its Python call took."""
     t0 = time.perf_counter()
     result = api.plan(scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit)
     return result, time.perf_counter() - t0
@@ -41,17 +42,13 @@ def scale_probe(obstacles: int, seeds: Sequence[int], time_limit: float) -> dict
     one world's; the independent check's own arrays come after the peak is read."""
     name = f"scaled{obstacles}"
     warm = _scenario(name, seeds[0])
-    api.plan(warm, planner="mrrt", seed=seeds[0], preset="default", time_limit=time_limit)
+    _plan(warm, seeds[0], time_limit)
     del warm
     recs, paths = [], []
     for seed in seeds:
         scenario = _scenario(name, seed)
         scenario._compiled().prepare("mrrt", {"preset": "default", "time_limit": time_limit})
-        t0 = time.perf_counter()
-        result = api.plan(
-            scenario, planner="mrrt", seed=seed, preset="default", time_limit=time_limit
-        )
-        called = time.perf_counter() - t0
+        result, called = _plan(scenario, seed, time_limit)
         side = scenario.bounds[2] - scenario.bounds[0]
         paths.append(result.to_dict()["pieces"] if result.ok else [])
         recs.append(
