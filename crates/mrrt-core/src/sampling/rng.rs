@@ -46,6 +46,28 @@ impl Rng {
         lo + (hi - lo) * self.unit()
     }
 
+    /// `n` random disks for tests: centres uniform in `area`, radii uniform in `radii`
+    /// (drawn x, y, radius, disk after disk).
+    #[cfg(test)]
+    pub(crate) fn disks(
+        &mut self,
+        n: usize,
+        area: crate::geometry::Aabb,
+        radii: (Real, Real),
+    ) -> Vec<crate::geometry::Disk> {
+        (0..n)
+            .map(|_| {
+                crate::geometry::Disk::new(
+                    crate::geometry::Point::new(
+                        self.range(area.min.x, area.max.x),
+                        self.range(area.min.y, area.max.y),
+                    ),
+                    self.range(radii.0, radii.1),
+                )
+            })
+            .collect()
+    }
+
     /// A random simple polygon of `k` vertices for tests: star-shaped around `center` (the
     /// vertices at sorted random angles, at random distances in `reach`).
     #[cfg(test)]

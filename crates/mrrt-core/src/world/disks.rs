@@ -652,14 +652,11 @@ mod tests {
         let mut rng = crate::sampling::Rng::new(5);
         for case in 0..200 {
             let n = 5 + case % 60;
-            let disks: Vec<Disk> = (0..n)
-                .map(|_| {
-                    Disk::new(
-                        Point::new(rng.range(0.0, 40.0), rng.range(0.0, 40.0)),
-                        rng.range(0.3, 4.0),
-                    )
-                })
-                .collect();
+            let disks = rng.disks(
+                n,
+                Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0)),
+                (0.3, 4.0),
+            );
             let w = DiskWorld::new(
                 Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0)),
                 disks.clone(),

@@ -353,14 +353,11 @@ mod tests {
         let mut checked = 0;
         for round in 0..300 {
             let n = 1 + (rng.range(0.0, 80.0) as usize);
-            let disks: Vec<Disk> = (0..n)
-                .map(|_| {
-                    Disk::new(
-                        Point::new(rng.range(-5.0, 65.0), rng.range(-5.0, 45.0)),
-                        rng.range(0.1, 4.0),
-                    )
-                })
-                .collect();
+            let disks = rng.disks(
+                n,
+                Aabb::new(Point::new(-5.0, -5.0), Point::new(65.0, 45.0)),
+                (0.1, 4.0),
+            );
             let grid = Grid::build(area, &disks);
             let k = 3 + round % 2;
             // Vertices may lie outside the grid (clamping must lose nothing); ordered by angle

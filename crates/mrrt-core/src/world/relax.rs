@@ -654,14 +654,11 @@ mod tests {
         let (mut moved, mut flipped) = (0, 0);
         for _ in 0..2000 {
             let n = 1 + (rng.range(0.0, 12.0) as usize);
-            let disks: Vec<Disk> = (0..n)
-                .map(|_| {
-                    Disk::new(
-                        Point::new(rng.range(5.0, 45.0), rng.range(5.0, 45.0)),
-                        rng.range(0.5, 5.0),
-                    )
-                })
-                .collect();
+            let disks = rng.disks(
+                n,
+                Aabb::new(Point::new(5.0, 5.0), Point::new(45.0, 45.0)),
+                (0.5, 5.0),
+            );
             let w = DiskWorld::new(bounds, disks.clone(), 0.0);
             let pick = |rng: &mut Rng| Point::new(rng.range(1.0, 49.0), rng.range(1.0, 49.0));
             let (a, v, b) = (pick(&mut rng), pick(&mut rng), pick(&mut rng));
@@ -756,14 +753,11 @@ mod tests {
         let (mut curves, mut cuts) = (0, 0);
         for _ in 0..400 {
             let n = 1 + (rng.range(0.0, 60.0) as usize);
-            let disks: Vec<Disk> = (0..n)
-                .map(|_| {
-                    Disk::new(
-                        Point::new(rng.range(0.0, 60.0), rng.range(0.0, 60.0)),
-                        rng.range(0.3, 4.0),
-                    )
-                })
-                .collect();
+            let disks = rng.disks(
+                n,
+                Aabb::new(Point::new(0.0, 0.0), Point::new(60.0, 60.0)),
+                (0.3, 4.0),
+            );
             let w = DiskWorld::new(bounds, disks, 0.0);
             let path: Vec<Point> = (0..6)
                 .map(|_| Point::new(rng.range(1.0, 59.0), rng.range(1.0, 59.0)))
