@@ -487,9 +487,9 @@ STRONGER_TEXT = """\
 OMPL can also be given an exact motion validator: ours tests the whole segment against the
 disks of every grid cell it crosses, with no resolution and no miss. That makes OMPL faster
 than the issue's set-up (its simplification checks each motion once instead of state by
-state), and M-RRT's margin smaller than the speed floors ask of the issue's set-up. No floor is
-attached to these rows; they are here because they are the fastest OMPL we know how to build
-on these maps."""
+state), so M-RRT's margin over it is smaller. No floor is attached to these rows; they are here
+because they are the fastest OMPL we know how to build on these maps, and the last column says
+by how much M-RRT is faster all the same."""
 
 
 MOTION_TEXT = """\
