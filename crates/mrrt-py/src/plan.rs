@@ -1,74 +1,46 @@
-//! Handles that stay on the Rust side between calls: a built world (`World`), planned in as
-//! often as wanted without converting and indexing the scenario again, and a finished plan
-//! (`Plan`), whose bulk (the tree, the search areas) crosses to Python only when asked.
+//! Planning: the planner names and their declared parameters, a plan in a built world, and
+//! `Plan`, a finished plan held by the core whose scalars and paths are read one getter at a
+//! time and whose bulk (the tree, the search areas) crosses to Python only when asked.
 
-use crate::{detached, from_json, guarded, parameter_error, params_from_py, scenario_error};
-use crate::{scenario_from_py, seed_from_py};
+use crate::convert::{params_from_py, seed_from_py, Json};
+use crate::errors::{detached, guarded, parameter_error};
 use mrrt_core::api::{self, PlanResult};
 use mrrt_core::path::Piece;
 use mrrt_core::World;
 use pyo3::prelude::*;
-use std::sync::Arc;
 
-/// A scenario built for planning: obstacles and nodes inflated and indexed once. Immutable;
-/// safe to plan in from several threads at once.
-#[pyclass(frozen, module = "mrrt._core", name = "World")]
-pub struct PyWorld {
-    world: Arc<World>,
+/// Build ahead what a plan with these parameters would build on its first call.
+pub(crate) fn prepare(
+    py: Python<'_>,
+    world: &World,
+    planner: String,
+    params: Option<&Bound<'_, PyAny>>,
+) -> PyResult<()> {
+    let params = params_from_py(params)?;
+    detached(py, "preparing", || {
+        api::prepare(world, &planner, &params).map_err(parameter_error)
+    })
 }
 
-#[pymethods]
-impl PyWorld {
-    /// Validate and build the world of a scenario dict (raises `ScenarioError`).
-    #[new]
-    fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let scenario = scenario_from_py(scenario)?;
-        let world = detached(py, "building the world", move || {
-            World::new(scenario).map_err(scenario_error)
-        })?;
-        Ok(PyWorld {
-            world: Arc::new(world),
-        })
-    }
-
-    /// Build now what a plan with these parameters would build on its first call (the world
-    /// grown by the clearance margin), so that timed plans measure planning only.
-    #[pyo3(signature = (planner, params=None))]
-    fn prepare(
-        &self,
-        py: Python<'_>,
-        planner: String,
-        params: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<()> {
-        let params = params_from_py(params)?;
-        let world = Arc::clone(&self.world);
-        detached(py, "preparing", move || {
-            api::prepare(&world, &planner, &params).map_err(parameter_error)
-        })
-    }
-
-    /// Plan from the scenario's start to its goal; the GIL is released while the core plans.
-    #[pyo3(signature = (planner, seed, params=None))]
-    fn plan(
-        &self,
-        py: Python<'_>,
-        planner: String,
-        seed: &Bound<'_, PyAny>,
-        params: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<PyPlan> {
-        let seed = seed_from_py(seed)?;
-        let params = params_from_py(params)?;
-        let world = Arc::clone(&self.world);
-        let result = detached(py, "planning", move || {
-            api::plan(&world, &planner, seed, &params).map_err(parameter_error)
-        })?;
-        Ok(PyPlan { result })
-    }
+/// Plan in `world` from its start to its goal, the GIL released while the core plans.
+pub(crate) fn plan(
+    py: Python<'_>,
+    world: &World,
+    planner: String,
+    seed: &Bound<'_, PyAny>,
+    params: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyPlan> {
+    let seed = seed_from_py(seed)?;
+    let params = params_from_py(params)?;
+    let result = detached(py, "planning", || {
+        api::plan(world, &planner, seed, &params).map_err(parameter_error)
+    })?;
+    Ok(PyPlan { result })
 }
 
 /// One finished plan, held by the core.
 #[pyclass(frozen, module = "mrrt._core", name = "Plan")]
-pub struct PyPlan {
+pub(crate) struct PyPlan {
     result: PlanResult,
 }
 
@@ -77,7 +49,12 @@ impl PyPlan {
     /// The record without `raw_path`, `tree`, `areas`, `params` and `corners`, as plain Python
     /// values shaped like the result file.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guarded("converting a result", || to_py(py, &self.result.summary()))
+        guarded("converting a result", || Json::of(&self.result.summary()))?.into_py(py)
+    }
+
+    /// The whole `mrrt-result/1` record as plain Python values, keys in the file's order.
+    fn record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        guarded("converting a result", || Json::of(&self.result))?.into_py(py)
     }
 
     /// How the search ended (`exact`, `timeout`, ...).
@@ -179,25 +156,27 @@ impl PyPlan {
     fn timing(&self) -> [(&'static str, f64); 4] {
         self.result.timing.named()
     }
-
-    /// The whole `mrrt-result/1` record as plain Python values, keys in the file's order.
-    fn record<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = guarded("converting a result", || Ok(self.result.to_json()))?;
-        from_json(py, &text)
-    }
 }
 
-/// A core value to Python values through `serde_json::Value`, so that a non-finite number
-/// becomes `None` exactly as it becomes `null` in a result file (keys in sorted order).
-fn to_py<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let v = serde_json::to_value(value).map_err(|e| {
-        pyo3::exceptions::PyRuntimeError::new_err(format!(
-            "internal error in mrrt: a core value did not convert: {e}"
-        ))
-    })?;
-    pythonize::pythonize(py, &v).map_err(|e| {
-        pyo3::exceptions::PyRuntimeError::new_err(format!(
-            "internal error in mrrt: a core value did not convert: {e}"
-        ))
-    })
+/// The planner names, e.g. `["rrt", "mrrt"]`.
+#[pyfunction]
+fn planner_names() -> Vec<&'static str> {
+    api::planner_names()
+}
+
+/// The declared parameters of `planner`: a list of dicts with `name`, `kind`, `default`,
+/// `min`, `max`, `unit`, `doc`.
+#[pyfunction]
+fn param_specs<'py>(py: Python<'py>, planner: String) -> PyResult<Bound<'py, PyAny>> {
+    guarded("listing parameters", || {
+        Json::of(&api::param_specs(&planner).map_err(parameter_error)?)
+    })?
+    .into_py(py)
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPlan>()?;
+    m.add_function(wrap_pyfunction!(planner_names, m)?)?;
+    m.add_function(wrap_pyfunction!(param_specs, m)?)?;
+    Ok(())
 }

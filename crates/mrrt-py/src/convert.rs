@@ -1,0 +1,103 @@
+//! Values across the boundary. Into the core: a scenario dict, a seed, a parameter dict, a
+//! path of `[x, y]` pairs, each checked here and named in its error. Out of the core: every
+//! structured value (records, scenarios, parameter specs) becomes plain Python values shaped
+//! exactly like the JSON files, through the core's own JSON text (`Json`), so that a
+//! non-finite number is `None` here as it is `null` in a file and keys keep the file's order.
+
+use crate::errors::{guarded, internal_error, ParameterError, ScenarioError};
+use mrrt_core::{Point, Scenario};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyFloat, PyString};
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+/// A core value as JSON text: the one form in which structured values leave the core. Made
+/// where the work is done (the GIL may be released), turned into Python values by `into_py`.
+pub(crate) struct Json(String);
+
+impl Json {
+    /// The JSON text of `value`.
+    pub(crate) fn of(value: &impl Serialize) -> PyResult<Json> {
+        serde_json::to_string(value)
+            .map(Json)
+            .map_err(|e| internal_error(format!("a core value did not serialise: {e}")))
+    }
+
+    /// The value as plain Python values (`json.loads`: dicts, lists, floats, `None`).
+    pub(crate) fn into_py(self, py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+        py.import("json")?.getattr("loads")?.call1((self.0,))
+    }
+}
+
+/// A scenario dict to the core's `Scenario`, naming the field path of any error.
+pub(crate) fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    guarded("reading the scenario", || {
+        let mut de = pythonize::Depythonizer::from_object(obj);
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            // `.` is the root, `?` a key that is not a string.
+            let field = if path == "." || path == "?" {
+                "scenario".to_string()
+            } else {
+                path
+            };
+            ScenarioError::new_err(format!("{field}: {}", e.into_inner()))
+        })
+    })
+}
+
+pub(crate) fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
+    obj.extract::<u64>().map_err(|_| {
+        let shown = obj
+            .repr()
+            .map_or_else(|_| "?".to_string(), |r| r.to_string());
+        ParameterError::new_err(format!(
+            "seed: must be an integer in [0, {}], got {shown}",
+            u64::MAX
+        ))
+    })
+}
+
+/// A dict of parameters to JSON values. A non-finite float would become `null` on the way,
+/// so it is refused here, by name.
+pub(crate) fn params_from_py(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Map<String, Value>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(Map::new());
+    };
+    let dict = obj.cast::<PyDict>().map_err(|_| {
+        ParameterError::new_err("params: must be a dict of parameter name to value")
+    })?;
+    for (k, v) in dict.iter() {
+        let name = k.cast::<PyString>().map_err(|_| {
+            ParameterError::new_err(format!("params: names must be strings, got {k}"))
+        })?;
+        if let Ok(f) = v.cast::<PyFloat>() {
+            let x = f.value();
+            if !x.is_finite() {
+                return Err(ParameterError::new_err(format!(
+                    "{name}: must be a finite number, got {x}"
+                )));
+            }
+        }
+    }
+    guarded("reading the parameters", || {
+        pythonize::depythonize::<Map<String, Value>>(dict)
+            .map_err(|e| ParameterError::new_err(format!("params: {e}")))
+    })
+}
+
+/// A sequence of `[x, y]` pairs to points, all finite.
+pub(crate) fn path_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Point>> {
+    let pairs: Vec<[f64; 2]> = obj.extract().map_err(|_| {
+        ParameterError::new_err("path: must be a sequence of [x, y] pairs of numbers")
+    })?;
+    for (i, p) in pairs.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(ParameterError::new_err(format!(
+                "path[{i}]: must be finite numbers, got [{}, {}]",
+                p[0], p[1]
+            )));
+        }
+    }
+    Ok(pairs.into_iter().map(Point::from).collect())
+}
