@@ -2,7 +2,8 @@
 
 Values cross as plain Python objects shaped like the JSON files: a scenario is the dict of a
 ``mrrt-scenario/1`` file, points are ``[x, y]`` lists, a result is the ``mrrt-result/1``
-record (``None`` where the file has ``null``).
+record, a log the ``mrrt-sim/1`` one, a report the ``mrrt-wsn/1`` one (``None`` where the file
+has ``null``, keys in the file's order).
 """
 
 from collections.abc import Mapping, Sequence
@@ -17,52 +18,84 @@ class ParameterError(ValueError):
     """A planner name, parameter, seed or path is invalid; the message names it."""
 
 _Point = Sequence[float]
+_Params = Mapping[str, Any] | None
 
-def planner_names() -> list[str]: ...
-def param_specs(planner: str) -> list[dict[str, Any]]: ...
+# --- Scenarios and built worlds
+def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]:
+    """The scenario validated (start and goal free) and normalised (defaults filled in)."""
+
 def paper_scenario(seed: int, map: str | None = None) -> dict[str, Any]:
     """A built-in scenario drawn with ``seed``: ``low_density`` (default), ``hundred``,
     ``series1`` .. ``series5``, the hard families ``walls``, ``dense200``, ``dense400``,
     ``trap``, ``wsn`` (the mission of ``mrrt wsn``), or ``scaled<N>`` (the ``hundred`` map's
     density with N obstacles)."""
 
-def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
-def world_info(scenario: Mapping[str, Any]) -> dict[str, Any]: ...
-def plan(
-    scenario: Mapping[str, Any],
-    planner: str,
-    seed: int,
-    params: Mapping[str, Any] | None = None,
-) -> dict[str, Any]: ...
-def prune(scenario: Mapping[str, Any], path: Sequence[_Point]) -> list[list[float]]: ...
-def tighten(scenario: Mapping[str, Any], path: Sequence[_Point]) -> list[list[float]]: ...
-def smooth(
-    scenario: Mapping[str, Any],
-    path: Sequence[_Point],
-    params: Mapping[str, Any] | None = None,
-) -> dict[str, Any]: ...
-
 class World:
     """A scenario built for planning (inflated, indexed) and kept in the core; immutable and
-    safe to plan in from several threads."""
+    safe to plan in from several threads. Every method reuses the built world."""
 
     def __init__(self, scenario: Mapping[str, Any]) -> None: ...
-    def prepare(self, planner: str, params: Mapping[str, Any] | None = None) -> None:
+    def info(self) -> dict[str, Any]:
+        """``rho``, ``robot_radius``, ``min_turn_radius``, ``free_bounds`` and the inflated
+        ``disks`` (``center``, ``radius``, ``kind``, ``index``)."""
+    def prepare(self, planner: str, params: _Params = None) -> None:
         """Build what a plan with these parameters would build on its first call."""
-    def plan(self, planner: str, seed: int, params: Mapping[str, Any] | None = None) -> Plan: ...
+    def plan(self, planner: str, seed: int, params: _Params = None) -> Plan: ...
+    def prune(self, path: Sequence[_Point]) -> list[list[float]]: ...
+    def tighten(self, path: Sequence[_Point]) -> list[list[float]]: ...
+    def smooth(self, path: Sequence[_Point], params: _Params = None) -> dict[str, Any]:
+        """``pieces``, ``length``, ``max_curvature``, ``min_turn_radius``, ``curvature_ok``,
+        ``corners``, ``repair`` and the ``polyline`` smoothed."""
+
+# --- Planning
+def planner_names() -> list[str]: ...
+def param_specs(planner: str) -> list[dict[str, Any]]: ...
 
 class Plan:
-    """A finished plan held by the core."""
+    """A finished plan held by the core: scalars and flat paths by getter, the rest by
+    ``summary()`` and ``record()``."""
 
     def summary(self) -> dict[str, Any]:
         """The result record without ``raw_path``, ``tree``, ``areas``, ``params`` and
         ``corners``."""
     def record(self) -> dict[str, Any]:
         """The whole ``mrrt-result/1`` record."""
+    @property
+    def status(self) -> str: ...
+    @property
+    def length(self) -> float:
+        """Metres; ``inf`` when there is no path."""
+    @property
+    def max_curvature(self) -> float:
+        """1/m; ``inf`` when unbounded or no path."""
+    @property
+    def min_turn_radius(self) -> float: ...
+    @property
+    def curvature_ok(self) -> bool: ...
+    @property
+    def planner(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def rho(self) -> float: ...
+    @property
+    def pruned_xy(self) -> list[float]:
+        """The pruned polyline, flat: ``[x0, y0, x1, y1, ...]``."""
+    @property
+    def pieces_flat(self) -> tuple[list[str], list[float], list[float]]:
+        """The pieces' kinds, all their points flat (2, 3 and 2 points for a line, a
+        quadratic Bézier and an arc's ends) and each arc's ``(cx, cy, radius, start_angle,
+        end_angle)`` flat."""
+    @property
+    def ends_xy(self) -> list[float]:
+        """``[sx, sy, gx, gy]``."""
+    @property
+    def timing(self) -> list[tuple[str, float]]:
+        """``(phase, seconds)`` pairs: ``search``, ``prune``, ``smooth``, ``total``."""
 
-# Sensor-network missions (mrrt wsn).
-def wsn(scenario: Mapping[str, Any], params: Mapping[str, Any] | None = None) -> str:
-    """Run a mission; the ``mrrt-wsn/1`` report as JSON text."""
+# --- Sensor-network missions (mrrt wsn)
+def wsn(scenario: Mapping[str, Any], params: _Params = None) -> dict[str, Any]:
+    """Run a mission; the ``mrrt-wsn/1`` report."""
 
 def coverage(discs: Sequence[Sequence[float]], bounds: Sequence[float]) -> float:
     """Fraction of ``bounds`` covered by the union of ``[x, y, r]`` discs (exact)."""
@@ -72,15 +105,12 @@ def assign(cost: Sequence[Sequence[float | None]]) -> list[int | None]:
 
 def wsn_param_specs() -> list[dict[str, Any]]: ...
 
-# --- Moving obstacles and the closed-loop simulation (issue 4) ---
+# --- Moving obstacles and the closed-loop simulation (mrrt simulate)
 def simulate(
-    scenario: Mapping[str, Any],
-    planner: str,
-    seed: int,
-    params: Mapping[str, Any] | None = None,
-) -> str:
-    """The ``mrrt-sim/1`` log as JSON text; ``params`` mixes simulation parameters
-    (``sim_param_specs``) and planner parameters."""
+    scenario: Mapping[str, Any], planner: str, seed: int, params: _Params = None
+) -> dict[str, Any]:
+    """The ``mrrt-sim/1`` log; ``params`` mixes simulation parameters (``sim_param_specs``)
+    and planner parameters."""
 
 def sim_param_specs() -> list[dict[str, Any]]: ...
 def dynamic_scenario(map: str, n_moving: int, max_speed: float, seed: int) -> dict[str, Any]:

@@ -31,7 +31,9 @@ from PIL import Image
 
 from . import io as _io
 from . import plot
-from .api import PathLike, Scenario, ScenarioError, _scenario_dict
+from ._convert import PathLike
+from ._core import ScenarioError
+from .scenario import Scenario, scenario_dict
 from .sim import SimLog
 
 _MOVING = "#1e88e5"
@@ -213,7 +215,7 @@ def _figure(
 
 def _scenario_of(log: SimLog, scenario: Any) -> Mapping[str, Any]:
     if scenario is not None:
-        return _scenario_dict(scenario)
+        return scenario_dict(scenario)
     data = log.to_dict().get("scenario")
     if data is None:
         raise ScenarioError("scenario: this log holds none; pass the scenario it was made on")

@@ -18,8 +18,10 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
+from . import _convert
 from . import io as _io
-from .api import PathLike, ScenarioError, _dense
+from ._convert import PathLike
+from ._core import ScenarioError
 from .wsn import WsnReport
 
 _COVERED = "#c8e6c9"
@@ -97,7 +99,7 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
             if node["status"] != "moved":
                 continue
             color = _PATHS[i % len(_PATHS)]
-            pts = _dense(report.pieces(i), 0.1)
+            pts = _convert.dense(report.pieces(i), 0.1)
             ax.plot(pts[:, 0], pts[:, 1], "-", color=color, lw=1.8, zorder=5)
             j = node["target"]
             wait = f", waits {node['wait']:.1f} s" if node["wait"] > 0 else ""

@@ -16,25 +16,16 @@ independent :mod:`mrrt.timecheck`.
 from __future__ import annotations
 
 import copy
-import json
 import math
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
-from . import _core, simcheck
-from .api import (
-    ParameterError,
-    PathLike,
-    Piece,
-    Scenario,
-    ScenarioError,
-    _pieces,
-    _plain,
-    _RecordFile,
-    _scenario_dict,
-)
+from . import _convert, _core, simcheck
+from ._convert import PathLike, Piece, RecordFile
+from ._core import ParameterError, ScenarioError
+from .scenario import Scenario, scenario_dict
 
 SimCheck = simcheck.SimCheck
 
@@ -56,10 +47,7 @@ def dynamic_scenario(
     """One of the paper's worlds (``map`` as in :meth:`Scenario.paper_default`) with
     ``n_moving`` moving obstacles at speeds up to ``max_speed`` m/s, drawn by the core with
     ``seed`` (the same seed gives the same world everywhere)."""
-    data = _core.dynamic_scenario(map, n_moving, max_speed, seed)
-    if isinstance(data, str):
-        data = json.loads(data)
-    return Scenario.from_dict(data)
+    return Scenario.from_dict(_core.dynamic_scenario(map, n_moving, max_speed, seed))
 
 
 def simulate(
@@ -76,9 +64,8 @@ def simulate(
     The log keeps the scenario it ran on (``SimLog.scenario``), so a saved log can be
     re-checked from the file alone.
     """
-    data = _scenario_dict(scenario)
-    text = _core.simulate(data, planner, seed, _plain(params))
-    record = json.loads(text) if isinstance(text, str) else dict(text)
+    data = scenario_dict(scenario)
+    record = _core.simulate(data, planner, seed, _convert.plain(params))
     record.setdefault("scenario", copy.deepcopy(data))
     return SimLog(record)
 
@@ -96,7 +83,7 @@ def _number(value: Any, where: str) -> float:
     return float(value)
 
 
-class SimLog(_RecordFile):
+class SimLog(RecordFile):
     """A ``mrrt-sim/1`` log (docs/simulate.md) with its samples as numpy arrays.
 
     ``t`` (n,), ``xy`` (n, 2), ``theta`` (n,), ``u`` (n,) are the driven trajectory;
@@ -150,7 +137,9 @@ class SimLog(_RecordFile):
         if mc is not None:
             _number(mc, "min_clearance")
         try:
-            self.plans = [(float(p["t"]), _pieces(p["pieces"])) for p in record.get("plans") or []]
+            self.plans = [
+                (float(p["t"]), _convert.pieces(p["pieces"])) for p in record.get("plans") or []
+            ]
         except (KeyError, TypeError, ValueError) as e:
             raise _bad(f"plans: malformed ({e})") from None
 
@@ -301,10 +290,10 @@ class SimLog(_RecordFile):
                 raise ParameterError("scenario: this log holds none; pass the scenario")
             data: Mapping[str, Any] = self._record["scenario"]
         else:
-            data = _scenario_dict(scenario)
+            data = scenario_dict(scenario)
         return simcheck.check_log(self.t, self.xy, self.obstacles, self.speed, data)
 
-    # Files: to_dict, to_json, save and load come from _RecordFile.
+    # Files: to_dict, to_json, save and load come from RecordFile.
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, SimLog) and self._record == other._record

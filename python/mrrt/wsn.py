@@ -22,17 +22,11 @@ from typing import Any
 
 import numpy as np
 
-from . import timecheck
-from .api import (
-    PathLike,
-    Piece,
-    Scenario,
-    ScenarioError,
-    _dense,
-    _pieces,
-    _RecordFile,
-    wsn_record,
-)
+from . import _convert, timecheck
+from ._convert import PathLike, Piece, RecordFile
+from ._core import ScenarioError
+from .api import wsn_record
+from .scenario import Scenario
 
 WSN_FORMAT = "mrrt-wsn/1"
 
@@ -50,7 +44,7 @@ _KEYS = (
 )
 
 
-class WsnReport(_RecordFile):
+class WsnReport(RecordFile):
     """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field)."""
 
     def __init__(self, record: Mapping[str, Any]) -> None:
@@ -112,7 +106,7 @@ class WsnReport(_RecordFile):
 
     def pieces(self, i: int) -> list[Piece]:
         """The planned path of mobile node ``i``."""
-        return _pieces(self._record["nodes"][i]["pieces"])
+        return _convert.pieces(self._record["nodes"][i]["pieces"])
 
     def trajectory(self, i: int) -> np.ndarray:
         """Mobile node ``i``'s timed trajectory, an (n, 3) array of ``[t, x, y]``."""
@@ -220,7 +214,7 @@ def _on_path(xy: np.ndarray, pieces: list[Piece], tol: float = 1e-3) -> bool:
     """Whether every point of ``xy``, in order along the path, is within ``tol`` of it (the path
     sampled 0.5 mm apart, searched forward from the last match)."""
     step = 5e-4
-    dense = _dense(pieces, step)
+    dense = _convert.dense(pieces, step)
     if len(dense) == 0:
         return False
     along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
@@ -325,7 +319,7 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
             j is None or np.linalg.norm(tr[-1, 1:] - targets[j]) > 1e-9
         ):
             out.problems.append(f"trajectories[{i}]: does not end at its target {j}")
-        if node["status"] == "moved" and not _on_path(tr[:, 1:], _pieces(node["pieces"])):
+        if node["status"] == "moved" and not _on_path(tr[:, 1:], _convert.pieces(node["pieces"])):
             out.problems.append(f"trajectories[{i}]: leaves its planned path (by more than 1 mm)")
         tracks.append((tr[:, 0], tr[:, 1:], radius, speed))
     obstacles_only = {k: v for k, v in s.items() if k != "mobile_nodes"}

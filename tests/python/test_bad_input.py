@@ -329,7 +329,7 @@ def test_no_panic_on_any_parameters(params, planner):
     # keep every run short whatever else was drawn
     params.update(max_iterations=300, time_limit=2.0)
     try:
-        _core.plan(small_scenario_dict(), planner, 0, params)
+        _core.World(small_scenario_dict()).plan(planner, 0, params)
     except mrrt.ParameterError as e:
         assert "\n" not in str(e)
 
@@ -345,10 +345,11 @@ _coords = st.one_of(st.floats(-5, 25), st.floats(allow_nan=True, allow_infinity=
 def test_no_panic_on_any_path(points, op, smoothing):
     # Points anywhere: outside the bounds, inside obstacles, repeated, too few, non-finite.
     path = [list(p) for p in points]
+    world = _core.World(small_scenario_dict())
     try:
         if op == "smooth":
-            _core.smooth(small_scenario_dict(), path, {"smoothing": smoothing})
+            world.smooth(path, {"smoothing": smoothing})
         else:
-            getattr(_core, op)(small_scenario_dict(), path)
+            getattr(world, op)(path)
     except mrrt.ParameterError as e:
         assert "\n" not in str(e)

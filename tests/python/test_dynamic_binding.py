@@ -3,7 +3,6 @@ keys, errors by field, the declared parameters, the dynamic scenarios."""
 
 from __future__ import annotations
 
-import json
 import math
 
 import pytest
@@ -21,7 +20,7 @@ SCENE = {
 
 
 def test_simulate_returns_the_log():
-    log = json.loads(_core.simulate(SCENE, "mrrt", 1, {"t_max": 100}))
+    log = _core.simulate(SCENE, "mrrt", 1, {"t_max": 100})
     assert log["format"] == "mrrt-sim/1"
     assert log["outcome"] == "reached"
     for key in (

@@ -1,8 +1,9 @@
 """Benchmark tasks on a Dask cluster (``mrrt bench --scheduler ADDRESS``).
 
 ``dask[distributed]`` is needed only here and imported on first use. Each task is shipped to
-a worker as it is (a frozen dataclass) and runs :func:`mrrt.bench.runner.run_task` there; the
-workers need mrrt installed (and OMPL, for the OMPL planners). Start a cluster with, e.g.::
+a worker as it is (a frozen dataclass) with the function that runs it (the runner passes
+:func:`mrrt.bench.runner.run_task`, shipped by name); the workers need mrrt installed (and
+OMPL, for the OMPL planners). Start a cluster with, e.g.::
 
     dask scheduler                      # prints tcp://HOST:8786
     dask worker tcp://HOST:8786 --nthreads 2
@@ -36,13 +37,13 @@ def _client(address: str) -> Any:
 
 def run_tasks(
     tasks: Sequence[Any],
+    run_task: Callable[[Any], list[dict[str, Any]]],
     address: str,
     on_done: Callable[[Any], None] | None = None,
 ) -> list[list[dict[str, Any]]]:
-    """The records of every task, in task order, computed on the cluster at ``address``."""
+    """The records of every task (``run_task(task)``), in task order, computed on the cluster
+    at ``address``."""
     from dask.distributed import as_completed
-
-    from .runner import run_task
 
     client = _client(address)
     try:

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import plot
+from . import metrics
 from .report import (
     DEFAULT_PAIRS,
     Record,
@@ -43,6 +44,7 @@ from .runner import (
     spec,
     tolerated,
     violations,
+    world,
 )
 from .scale import scale_pair, scale_study
 
@@ -164,8 +166,7 @@ def motion_sweep(seeds: int) -> list[dict[str, Any]]:
     """Native OMPL RRTConnect + simplifyMax on the paper maps with exact motion checks and with
     discrete ones at each of :data:`SWEEP_RESOLUTIONS`: median times, and how many of its
     paths the independent check finds in collision and how deep. Empty without native OMPL."""
-    from . import metrics, ompl_native
-    from .runner import world
+    from . import ompl_native
 
     if not ompl_native.available()[0]:
         return []

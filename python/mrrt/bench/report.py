@@ -1,7 +1,7 @@
 """What ``mrrt bench`` writes: the runs as CSV, a markdown summary, box plots, and (through
 :mod:`.ompl_format`) OMPL's plain-text benchmark logs and an SQLite database in OMPL's
 benchmark schema, the one Planner Arena opens; and :func:`bench`, which runs the benchmark and
-writes them all. ``python -m mrrt.bench.report`` writes docs/benchmarks.md (:mod:`.doc`).
+writes them all. docs/benchmarks.md is written by :mod:`.doc`.
 """
 
 from __future__ import annotations
@@ -413,14 +413,3 @@ def bench(
     )
     files = write_all(records, out, total, notes)
     return records, files, notes
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m mrrt.bench.report [FILE.md]``: the same as ``mrrt bench --report``."""
-    from . import doc
-
-    return doc.main(argv)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -30,7 +30,7 @@ import numpy as np
 
 from .. import __version__ as MRRT_VERSION
 from .. import api
-from . import metrics
+from . import cluster, metrics
 
 #: The five maps of the paper's Figs 19-20 (20 to 100 obstacles).
 PAPER_MAPS = ("series1", "series2", "series3", "series4", "series5")
@@ -529,9 +529,9 @@ def run(
     bar = Progress(total, progress or "", stream=None if progress else _Null())
     try:
         if scheduler is not None:
-            from . import cluster
-
-            groups = cluster.run_tasks(tasks, scheduler, on_done=lambda t: bar.update(len(t.seeds)))
+            groups = cluster.run_tasks(
+                tasks, run_task, scheduler, on_done=lambda t: bar.update(len(t.seeds))
+            )
         else:
             groups = [[] for _ in tasks]
             threaded = [i for i, t in enumerate(tasks) if t.planner.backend != "ompl_py"]

@@ -1,0 +1,287 @@
+"""Values between Python and the core, and between records and files.
+
+Into the core: :func:`plain` (numpy values, tuples and mappings as plain lists, numbers and
+dicts) and :func:`points_arg`. Out of it: :func:`array` (points as an (n, 2) array),
+:func:`real` (``null`` as ``inf``), :class:`Piece` with :func:`pieces` (from a record's
+piece objects) and :func:`pieces_flat` (from the core's flat form), :func:`dense` (points along
+pieces). :class:`FileRecord` answers a result record read from a file as the core's
+``Plan`` answers one it holds, and :class:`RecordFile` gives a record class its file methods.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any, NamedTuple, Union
+
+import numpy as np
+
+from . import io as _io
+from ._core import ParameterError, ScenarioError
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+_SCALARS = (str, int, float, bool, type(None))
+
+
+def plain(value: Any) -> Any:
+    """Numpy arrays and scalars, tuples and mappings as plain lists, numbers and dicts."""
+    kind = type(value)
+    if kind in _SCALARS:
+        return value
+    if kind is dict:
+        return {k: v if type(v) in _SCALARS else plain(v) for k, v in value.items()}
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Mapping):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    return value
+
+
+def points_arg(path: Any) -> Any:
+    """A path argument as a list of [x, y] lists (the core checks shape and finiteness)."""
+    try:
+        return np.asarray(path, dtype=float).tolist()
+    except (TypeError, ValueError):
+        raise ParameterError("path: must be a sequence of [x, y] pairs of numbers") from None
+
+
+def array(points: Any) -> np.ndarray:
+    """Points from the core as an (n, 2) float array ((0, 2) when there are none)."""
+    return np.asarray(points, dtype=float).reshape(-1, 2)
+
+
+def real(value: float | None) -> float:
+    """A JSON number that may be ``null`` (unbounded) as a float."""
+    return math.inf if value is None else float(value)
+
+
+# --- Paths made of pieces ------------------------------------------------------------------
+
+
+class Piece(NamedTuple):
+    """One piece of a path: ``kind`` is ``"line"`` (2 points), ``"quad_bezier"`` (3 control
+    points) or ``"arc"`` (the exact planner's circle arcs: ``arc`` holds ``(cx, cy, radius,
+    start_angle, end_angle)``, counter-clockwise positive, and ``points`` its two ends)."""
+
+    kind: str
+    points: np.ndarray
+    arc: tuple[float, float, float, float, float] | None = None
+
+    def eval(self, t: Any) -> np.ndarray:
+        """Points at parameters ``t`` in [0, 1] (an (n, 2) array for n parameters)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+        p = self.points
+        if self.kind == "arc" and self.arc is not None:
+            cx, cy, r, a0, a1 = self.arc
+            a = a0 + (a1 - a0) * t[:, 0]
+            return np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)])
+        if self.kind == "line":
+            return (1.0 - t) * p[0] + t * p[1]
+        return (1.0 - t) ** 2 * p[0] + 2.0 * (1.0 - t) * t * p[1] + t**2 * p[2]
+
+    def span(self) -> float:
+        """An upper bound of the piece's length (its control polygon; an arc's own length)."""
+        if self.kind == "arc" and self.arc is not None:
+            return abs(self.arc[2] * (self.arc[4] - self.arc[3]))
+        return float(np.sum(np.linalg.norm(np.diff(self.points, axis=0), axis=1)))
+
+    def to_dict(self) -> dict[str, Any]:
+        if self.kind == "arc" and self.arc is not None:
+            cx, cy, r, a0, a1 = self.arc
+            return {
+                "type": "arc",
+                "center": [cx, cy],
+                "radius": r,
+                "start_angle": a0,
+                "end_angle": a1,
+            }
+        return {"type": self.kind, "points": self.points.tolist()}
+
+
+def _arc(r: Mapping[str, Any]) -> tuple[tuple[float, float, float, float, float], np.ndarray]:
+    """An arc record's ``(cx, cy, radius, start_angle, end_angle)`` and its two ends."""
+    (cx, cy), radius = r["center"], float(r["radius"])
+    a0, a1 = float(r["start_angle"]), float(r["end_angle"])
+    ends = np.array([[cx + radius * math.cos(a), cy + radius * math.sin(a)] for a in (a0, a1)])
+    return (float(cx), float(cy), radius, a0, a1), ends
+
+
+def _piece(r: Mapping[str, Any]) -> Piece:
+    if r["type"] == "arc":
+        arc, ends = _arc(r)
+        return Piece("arc", ends, arc)
+    return Piece(str(r["type"]), array(r["points"]))
+
+
+def pieces(records: Sequence[Mapping[str, Any]]) -> list[Piece]:
+    """Pieces from a record's piece objects (``{"type": "line", "points": ...}``, ...)."""
+    return [_piece(r) for r in records]
+
+
+def _points_per_piece(kind: str) -> int:
+    return 3 if kind == "quad_bezier" else 2
+
+
+def pieces_flat(kinds: Sequence[str], xy: Sequence[float], arcs: Sequence[float]) -> list[Piece]:
+    """Pieces from the core's flat form (``Plan.pieces_flat``): one array of all the points,
+    each piece's points a slice of it (the slices do not overlap)."""
+    pts = np.array(xy, dtype=float).reshape(-1, 2)
+    out: list[Piece] = []
+    i = k = 0
+    for kind in kinds:
+        n = _points_per_piece(kind)
+        arc = None
+        if kind == "arc":
+            cx, cy, r, a0, a1 = arcs[5 * k : 5 * k + 5]
+            arc = (cx, cy, r, a0, a1)
+            k += 1
+        out.append(Piece(kind, pts[i : i + n], arc))
+        i += n
+    return out
+
+
+def dense(chain: Sequence[Piece], step: float) -> np.ndarray:
+    """Points along a chain of pieces, its start included, chords at most ``step`` long."""
+    if not chain:
+        return np.empty((0, 2))
+    chunks = [chain[0].points[:1]]
+    for p in chain:
+        # The control polygon is at least as long as the curve, so chords stay <= step.
+        n = max(1, math.ceil(p.span() / step))
+        chunks.append(p.eval(np.linspace(0.0, 1.0, n + 1)[1:]))
+    return np.concatenate(chunks)
+
+
+# --- Records -------------------------------------------------------------------------------
+
+
+class FileRecord:
+    """A ``mrrt-result/1`` record read from a file, answering what the core's ``Plan``
+    answers (the same getters, ``summary()`` and ``record()``), so that a result reads its
+    fields one way wherever it came from. Fields a record may lack read as an older file
+    meant them: no curvature bound (``inf``), no radius or density (``nan``), not verified."""
+
+    __slots__ = ("_r",)
+
+    def __init__(self, record: dict[str, Any]) -> None:
+        self._r = record
+
+    def summary(self) -> dict[str, Any]:
+        return self._r
+
+    def record(self) -> dict[str, Any]:
+        return self._r
+
+    @property
+    def status(self) -> str:
+        return self._r["status"]
+
+    @property
+    def planner(self) -> str:
+        return self._r["planner"]
+
+    @property
+    def seed(self) -> int:
+        return self._r["seed"]
+
+    @property
+    def length(self) -> float:
+        return real(self._r["length"])
+
+    @property
+    def max_curvature(self) -> float:
+        return real(self._r.get("max_curvature"))
+
+    @property
+    def min_turn_radius(self) -> float:
+        return float(self._r.get("min_turn_radius", math.nan))
+
+    @property
+    def curvature_ok(self) -> bool:
+        return bool(self._r.get("curvature_ok", False))
+
+    @property
+    def rho(self) -> float:
+        return float(self._r.get("rho", math.nan))
+
+    @property
+    def pruned_xy(self) -> np.ndarray:
+        return array(self._r["pruned_path"]).ravel()
+
+    @property
+    def ends_xy(self) -> np.ndarray:
+        ends = [np.asarray(self._r[k], dtype=float) for k in ("start", "goal")]
+        if any(e.shape != (2,) for e in ends):
+            raise ValueError("start and goal must be [x, y]")
+        return np.concatenate(ends)
+
+    @property
+    def pieces_flat(self) -> tuple[list[str], list[float], list[float]]:
+        kinds: list[str] = []
+        xy: list[float] = []
+        arcs: list[float] = []
+        for i, r in enumerate(self._r["pieces"]):
+            kind = str(r["type"])
+            if kind == "arc":
+                arc, points = _arc(r)
+                arcs.extend(arc)
+            else:
+                points = array(r["points"])
+                if len(points) != _points_per_piece(kind):
+                    raise ValueError(f"pieces[{i}]: a {kind} has {_points_per_piece(kind)} points")
+            kinds.append(kind)
+            xy.extend(points.ravel().tolist())
+        return kinds, xy, arcs
+
+    @property
+    def timing(self) -> list[tuple[str, float]]:
+        return list(self._r["timing"].items())
+
+
+class RecordFile:
+    """``to_dict``, ``to_json``, ``save`` and ``load`` of a record class kept as one JSON object
+    (:class:`~mrrt.Result`, :class:`~mrrt.SimLog`, :class:`~mrrt.WsnReport`). A subclass is
+    built from the record's dict (raising :class:`ScenarioError` naming the field) and keeps it
+    in ``_record``, or overrides :meth:`_file_record`."""
+
+    _record: Any
+
+    def _file_record(self) -> dict[str, Any]:
+        return self._record
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record as plain Python values."""
+        return copy.deepcopy(self._file_record())
+
+    def to_json(self) -> str:
+        """The text of the record's file."""
+        return json.dumps(self._file_record(), separators=(",", ":"), allow_nan=False)
+
+    def save(self, path: PathLike) -> None:
+        """Write the record's file (JSON) to ``path``."""
+        try:
+            _io.write_text(path, self.to_json() + "\n")
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    @classmethod
+    def load(cls, path: PathLike) -> Any:
+        """Read a file written by :meth:`save` (or the command's ``--out``)."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        if not isinstance(data, Mapping):
+            raise ScenarioError(f"{os.fspath(path)}: the file must hold a JSON object")
+        try:
+            return cls(data)  # type: ignore[call-arg]
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None

@@ -1,0 +1,221 @@
+"""Scenarios: the planning problem, validated by the core on construction.
+
+A :class:`Scenario` keeps the normalised dict of its file and, from its first plan or query
+on, the core's built world, which every later plan, post-processing step and
+:meth:`Scenario.world_info` reuses. :func:`as_scenario` and :func:`scenario_dict` take the
+forms every function accepts (a :class:`Scenario`, a scenario dict or a file path).
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from . import io as _io
+from ._convert import PathLike, plain
+from ._core import ScenarioError
+
+SCENARIO_FORMAT = "mrrt-scenario/1"
+
+
+class Scenario:
+    """A planning problem: workspace bounds, circular obstacles, static and mobile sensor
+    nodes (obstacles too), the robot, start and goal.
+
+    The keyword arguments mirror the fields of a ``mrrt-scenario/1`` file
+    (docs/scenario-format.md); numpy arrays are accepted wherever the file has lists. The
+    scenario is validated on construction (start and goal must be free) and raises
+    :class:`ScenarioError` naming the bad field.
+
+    >>> s = Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[9, 9],
+    ...              obstacles=[{"type": "circle", "center": [5, 5], "radius": 1.5}])
+    >>> s.world_info()["rho"] > 0
+    True
+    """
+
+    __slots__ = ("_data", "_world")
+
+    def __init__(
+        self,
+        *,
+        bounds: Sequence[float],
+        start: Sequence[float],
+        goal: Sequence[float],
+        obstacles: Sequence[Mapping[str, Any]] = (),
+        static_nodes: Mapping[str, Any] | None = None,
+        mobile_nodes: Mapping[str, Any] | None = None,
+        robot: Mapping[str, Any] | None = None,
+        name: str | None = None,
+        failures: Mapping[str, Any] | None = None,
+        moving_obstacles: Sequence[Mapping[str, Any]] = (),
+    ) -> None:
+        data: dict[str, Any] = {"format": SCENARIO_FORMAT}
+        if name is not None:
+            data["name"] = name
+        data["bounds"] = bounds
+        if robot is not None:
+            data["robot"] = robot
+        data["obstacles"] = obstacles
+        if static_nodes is not None:
+            data["static_nodes"] = static_nodes
+        if mobile_nodes is not None:
+            data["mobile_nodes"] = mobile_nodes
+        data["start"] = start
+        data["goal"] = goal
+        if failures is not None:
+            data["failures"] = failures
+        if len(moving_obstacles) > 0:
+            data["moving_obstacles"] = moving_obstacles
+        self._data = _core.validate_scenario(plain(data))
+        self._world: Any = None
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Scenario:
+        """A scenario from the dict of a scenario file (``format`` included)."""
+        if not isinstance(data, Mapping):
+            kind = type(data).__name__
+            raise ScenarioError(
+                f"scenario: must be a mapping of fields (a JSON object), got {kind}"
+            )
+        obj = cls.__new__(cls)
+        obj._data = _core.validate_scenario(plain(data))
+        obj._world = None
+        return obj
+
+    @classmethod
+    def load(cls, path: PathLike) -> Scenario:
+        """Read a scenario file (JSON, or YAML by its ``.yaml``/``.yml`` suffix)."""
+        try:
+            data = _io.read_document(path)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        try:
+            return cls.from_dict(data)
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+    def save(self, path: PathLike) -> None:
+        """Write the scenario to ``path`` (YAML by a ``.yaml``/``.yml`` suffix, else JSON)."""
+        try:
+            _io.write_text(path, _io.scenario_text(self._data, path))
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scenario as the dict of its file, defaults filled in."""
+        return copy.deepcopy(self._data)
+
+    def to_json(self) -> str:
+        """The scenario as the JSON text of its file."""
+        return _io.scenario_text(self._data, "scenario.json")
+
+    def _compiled(self) -> Any:
+        """The core's built world for this scenario (built on first use, then reused: a
+        scenario never changes after construction)."""
+        if self._world is None:
+            self._world = _core.World(self._data)
+        return self._world
+
+    def world_info(self) -> dict[str, Any]:
+        """What the planner sees: ``rho`` (Eq. 1), ``robot_radius``, ``min_turn_radius``,
+        ``free_bounds`` and the inflated ``disks`` (``center``, ``radius``, ``kind``,
+        ``index``)."""
+        return self._compiled().info()
+
+    @classmethod
+    def paper_default(cls, seed: int = 0, *, map: str = "low_density") -> Scenario:
+        """The built-in default world of the paper's section 4, drawn with ``seed``:
+        [0, 100]², 120 static nodes (r = 0.1 m), the robot and 4 other mobile nodes
+        (R = 0.2 m), low-density circular obstacles, start (5, 5), goal (95, 95).
+
+        ``map`` picks another of the paper's worlds: ``hundred`` (100 obstacles, Figs 17-18)
+        or ``series1`` .. ``series5`` (20 to 100 obstacles, Figs 19-20). The worlds are
+        drawn by the core (docs/scenario-format.md says how); the same seed gives the same
+        world on every machine.
+        """
+        return cls.from_dict(_core.paper_scenario(seed, map))
+
+    # Read-only views of the fields.
+    @property
+    def name(self) -> str | None:
+        return self._data.get("name")
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        x0, y0, x1, y1 = self._data["bounds"]
+        return (x0, y0, x1, y1)
+
+    @property
+    def start(self) -> np.ndarray:
+        return np.array(self._data["start"], dtype=float)
+
+    @property
+    def goal(self) -> np.ndarray:
+        return np.array(self._data["goal"], dtype=float)
+
+    @property
+    def robot(self) -> dict[str, Any] | None:
+        return copy.deepcopy(self._data.get("robot"))
+
+    @property
+    def obstacles(self) -> list[dict[str, Any]]:
+        return copy.deepcopy(self._data.get("obstacles", []))
+
+    @property
+    def static_nodes(self) -> dict[str, Any] | None:
+        return copy.deepcopy(self._data.get("static_nodes"))
+
+    @property
+    def mobile_nodes(self) -> dict[str, Any] | None:
+        return copy.deepcopy(self._data.get("mobile_nodes"))
+
+    @property
+    def failures(self) -> dict[str, Any] | None:
+        """The failed static nodes of a sensor-network mission (docs/wsn.md), if any."""
+        return copy.deepcopy(self._data.get("failures"))
+
+    @property
+    def moving_obstacles(self) -> list[dict[str, Any]]:
+        """The obstacles that move (docs/closed-loop.md); the planners never see them."""
+        return copy.deepcopy(self._data.get("moving_obstacles", []))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scenario) and self._data == other._data
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        n_static = len((self._data.get("static_nodes") or {}).get("positions", []))
+        n_mobile = len((self._data.get("mobile_nodes") or {}).get("positions", []))
+        return (
+            f"Scenario(name={self.name!r}, bounds={list(self.bounds)}, "
+            f"obstacles={len(self._data.get('obstacles', []))}, static_nodes={n_static}, "
+            f"mobile_nodes={n_mobile}, start={self._data['start']}, goal={self._data['goal']})"
+        )
+
+
+def as_scenario(scenario: Scenario | Mapping[str, Any] | PathLike) -> Scenario:
+    """A :class:`Scenario` (which keeps its built world) from any accepted form."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, (str, os.PathLike)):
+        return Scenario.load(scenario)
+    return Scenario.from_dict(scenario_dict(scenario))
+
+
+def scenario_dict(scenario: Scenario | Mapping[str, Any] | PathLike) -> dict[str, Any]:
+    """The dict of a scenario file from any accepted form; a dict is passed on as it is (the
+    core validates it where it is used)."""
+    if isinstance(scenario, Scenario):
+        return scenario._data
+    if isinstance(scenario, Mapping):
+        return plain(scenario)
+    if isinstance(scenario, (str, os.PathLike)):
+        return Scenario.load(scenario)._data
+    kind = type(scenario).__name__
+    raise ScenarioError(f"scenario: must be a Scenario, a scenario dict or a file path, got {kind}")
