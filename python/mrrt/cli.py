@@ -16,7 +16,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from . import __version__
+from . import __version__, cli_simulate
 from . import io as _io
 from .api import (
     ParameterError,
@@ -26,6 +26,7 @@ from .api import (
     param_specs,
     plan,
     planner_names,
+    wsn_param_specs,
 )
 from .sim import sim_param_specs
 
@@ -50,6 +51,19 @@ def _parser() -> _Parser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
 
+    _add_plan(sub)
+    _add_show(sub)
+    _add_params(sub)
+    _add_bench(sub)
+    _add_reproduce(sub)
+    _add_wsn(sub)
+    # mrrt simulate (docs/simulate.md): its arguments and its run live in cli_simulate.py.
+    cli_simulate.add(sub, seed=_seed, assignment=_assignment, dpi=_dpi)
+    return p
+
+
+def _add_plan(sub: Any) -> None:
+    """``mrrt plan``: plan a path and print a summary."""
     pl = sub.add_parser(
         "plan",
         help="plan a path and print a summary",
@@ -102,6 +116,9 @@ def _parser() -> _Parser:
     )
     pl.set_defaults(run=_plan)
 
+
+def _add_show(sub: Any) -> None:
+    """``mrrt show``: draw a scenario, and a result over it."""
     sh = sub.add_parser(
         "show",
         help="draw a scenario, and a result over it",
@@ -119,6 +136,9 @@ def _parser() -> _Parser:
     sh.add_argument("--dpi", type=_dpi, default=110, help="resolution (default: 110)")
     sh.set_defaults(run=_show)
 
+
+def _add_params(sub: Any) -> None:
+    """``mrrt params``: list the planners' parameters."""
     pa = sub.add_parser(
         "params",
         help="list the planners' parameters",
@@ -135,6 +155,9 @@ def _parser() -> _Parser:
     )
     pa.set_defaults(run=_params)
 
+
+def _add_bench(sub: Any) -> None:
+    """``mrrt bench``: the benchmark, its report, the closed-loop runs."""
     be = sub.add_parser(
         "bench",
         help="benchmark planners on the paper's maps and the hard families",
@@ -197,6 +220,9 @@ def _parser() -> _Parser:
     )
     be.set_defaults(run=_bench)
 
+
+def _add_reproduce(sub: Any) -> None:
+    """``mrrt reproduce``: the paper's Figs 15-20 and their table."""
     rp = sub.add_parser(
         "reproduce",
         help="regenerate the paper's Figs 15-20 and their table",
@@ -212,13 +238,6 @@ def _parser() -> _Parser:
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
     )
     rp.set_defaults(run=_reproduce)
-    _add_wsn(sub)
-
-    # mrrt simulate (docs/simulate.md): its arguments and its run live in cli_simulate.py.
-    from . import cli_simulate
-
-    cli_simulate.add(sub, seed=_seed, assignment=_assignment, dpi=_dpi)
-    return p
 
 
 def _seed(text: str) -> int:
@@ -459,7 +478,7 @@ def _params(args: argparse.Namespace) -> int:
     blocks = []
     for name in names:
         if name == "wsn":
-            specs, call = _wsn_param_specs(), "mrrt.wsn_mission"
+            specs, call = wsn_param_specs(), "mrrt.wsn_mission"
         elif name == "simulate":
             # The simulator's own parameters (mrrt simulate --set, mrrt.simulate).
             specs, call = sim_param_specs(), "mrrt.simulate"
@@ -492,12 +511,6 @@ def _num(x: float | None, missing: str) -> str:
 
 
 # --- mrrt wsn: sensor-network missions (docs/wsn.md) ------------------------------------------
-
-
-def _wsn_param_specs() -> list[dict[str, Any]]:
-    from .api import wsn_param_specs
-
-    return wsn_param_specs()
 
 
 def _add_wsn(sub: Any) -> None:

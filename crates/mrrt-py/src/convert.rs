@@ -1,8 +1,10 @@
 //! Values across the boundary. Into the core: a scenario dict, a seed, a parameter dict, a
 //! path of `[x, y]` pairs, each checked here and named in its error. Out of the core: every
 //! structured value (records, scenarios, parameter specs) becomes plain Python values shaped
-//! exactly like the JSON files, through the core's own JSON text (`Json`), so that a
-//! non-finite number is `None` here as it is `null` in a file and keys keep the file's order.
+//! exactly like the JSON files, so that a non-finite number is `None` here as it is `null`
+//! in a file: through the core's own JSON text (`Json`), which keeps the file's key order, or,
+//! for the small summary of a plan read on every call, through `serde_json::Value`
+//! (`to_py_sorted`: keys sorted, measured twice as fast as parsing text).
 
 use crate::errors::{guarded, internal_error, ParameterError, ScenarioError};
 use mrrt_core::{Point, Scenario};
@@ -27,6 +29,18 @@ impl Json {
     pub(crate) fn into_py(self, py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
         py.import("json")?.getattr("loads")?.call1((self.0,))
     }
+}
+
+/// A core value as plain Python values through `serde_json::Value` (keys in sorted order):
+/// 8.7 µs instead of 19.5 µs through text for the default plan's summary.
+pub(crate) fn to_py_sorted<'py>(
+    py: Python<'py>,
+    value: &impl Serialize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = serde_json::to_value(value)
+        .map_err(|e| internal_error(format!("a core value did not convert: {e}")))?;
+    pythonize::pythonize(py, &v)
+        .map_err(|e| internal_error(format!("a core value did not convert: {e}")))
 }
 
 /// A scenario dict to the core's `Scenario`, naming the field path of any error.

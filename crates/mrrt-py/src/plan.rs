@@ -2,7 +2,7 @@
 //! `Plan`, a finished plan held by the core whose scalars and paths are read one getter at a
 //! time and whose bulk (the tree, the search areas) crosses to Python only when asked.
 
-use crate::convert::{params_from_py, seed_from_py, Json};
+use crate::convert::{params_from_py, seed_from_py, to_py_sorted, Json};
 use crate::errors::{detached, guarded, parameter_error};
 use mrrt_core::api::{self, PlanResult};
 use mrrt_core::path::Piece;
@@ -47,9 +47,11 @@ pub(crate) struct PyPlan {
 #[pymethods]
 impl PyPlan {
     /// The record without `raw_path`, `tree`, `areas`, `params` and `corners`, as plain Python
-    /// values shaped like the result file.
+    /// values shaped like the result file (keys sorted).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guarded("converting a result", || Json::of(&self.result.summary()))?.into_py(py)
+        guarded("converting a result", || {
+            to_py_sorted(py, &self.result.summary())
+        })
     }
 
     /// The whole `mrrt-result/1` record as plain Python values, keys in the file's order.
