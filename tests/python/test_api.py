@@ -285,6 +285,12 @@ def test_type_stubs_match_the_extension_module():
     stubbed |= {n.target.id for n in tree.body if isinstance(n, ast.AnnAssign)}
     public = {n for n in dir(_core) if not n.startswith("__") or n == "__version__"}
     assert stubbed == public
+    # Every method and getter of the core's classes, too.
+    for cls in tree.body:
+        if isinstance(cls, ast.ClassDef) and not issubclass(getattr(_core, cls.name), Exception):
+            members = {n.name for n in cls.body if isinstance(n, ast.FunctionDef)} - {"__init__"}
+            real = {n for n in vars(getattr(_core, cls.name)) if not n.startswith("_")}
+            assert members == real, cls.name
 
 
 def test_a_scenario_keeps_its_built_world_and_results_match_a_fresh_build(small):

@@ -1,6 +1,6 @@
 """The package's import graph, read from the source with ``ast``: it has no cycle (imports
-inside functions count: they must not hide one), and the library outside ``mrrt.bench`` imports
-nothing from the benchmark when it is imported."""
+inside functions count: they must not hide one), the library outside ``mrrt.bench`` imports
+nothing from the benchmark when it is imported, and the OMPL runners load on first use."""
 
 from __future__ import annotations
 
@@ -81,6 +81,14 @@ def test_the_library_imports_nothing_from_the_benchmark():
             continue
         bench = {n for n in _imports(m, p, top_level_only=True) if n.startswith("mrrt.bench")}
         assert not bench, f"{m} imports {sorted(bench)} when it is imported"
+
+
+def test_the_ompl_runners_load_on_first_use():
+    runners = {"mrrt.bench.ompl_native", "mrrt.bench.ompl_py"}
+    for m, p in MODULES.items():
+        if m not in runners and not m.startswith("mrrt.bench._ompl"):
+            loaded = runners & _imports(m, p, top_level_only=True)
+            assert not loaded, f"{m} imports {sorted(loaded)} when it is imported"
 
 
 def test_the_graph_is_read_right():
