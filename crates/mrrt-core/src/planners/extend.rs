@@ -1,4 +1,5 @@
-//! One RRT extension step (§2, and Fig. 8's Extend_Tree), shared by every tree planner.
+//! One RRT extension step (§2, and Fig. 8's Extend_Tree), shared by every tree planner, and a
+//! tree grown from one root by such steps.
 
 use super::tree::Tree;
 use crate::geometry::{Point, Real};
@@ -96,6 +97,58 @@ impl Growth {
     }
 }
 
+/// How a bout of growth ended.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum Grown {
+    /// The goal was reached: the path from start to goal.
+    Met(Vec<Point>),
+    /// The bout's iterations are used up.
+    RoundOver,
+    /// The whole budget is spent.
+    BudgetSpent,
+}
+
+/// One tree from the start, extended toward samples until it reaches the goal (§2; Fig. 8).
+#[derive(Clone, Debug)]
+pub(crate) struct OneTree {
+    pub tree: Tree,
+    pub growth: Growth,
+}
+
+impl OneTree {
+    pub(crate) fn new(start: Point, growth: Growth) -> Self {
+        Self {
+            tree: Tree::new(start),
+            growth,
+        }
+    }
+
+    /// Grow for at most `iterations` iterations (and within `budget`), each one extension
+    /// toward a sample of `sample` (or the goal), keeping only nodes that `admit` accepts.
+    pub(crate) fn grow<C: CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        rng: &mut Rng,
+        budget: &mut Budget,
+        iterations: u64,
+        sample: &mut impl FnMut(&mut Rng) -> Point,
+        admit: &impl Fn(Point) -> bool,
+    ) -> Grown {
+        for _ in 0..iterations {
+            if !budget.tick() {
+                return Grown::BudgetSpent;
+            }
+            if let Step::Reached(g) =
+                self.growth
+                    .extend(checker, &mut self.tree, rng, sample, admit)
+            {
+                return Grown::Met(self.tree.path_to(g));
+            }
+        }
+        Grown::RoundOver
+    }
+}
+
 /// An iteration and wall-clock budget.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Budget {
@@ -131,10 +184,5 @@ impl Budget {
         }
         self.used += 1;
         true
-    }
-
-    /// Whether a tick has already been refused.
-    pub(crate) fn spent(&self) -> bool {
-        self.spent
     }
 }

@@ -2,6 +2,7 @@
 //! [`CollisionChecker`](crate::world::CollisionChecker) world; post-processing is separate
 //! (see [`crate::postprocess`] and [`crate::api`]).
 
+mod bidirectional;
 mod extend;
 mod mrrt;
 mod rrt;
@@ -16,6 +17,7 @@ pub use rrt_star::{RrtStar, RrtStarConfig};
 pub use tree::Tree;
 
 use crate::geometry::{Point, Real};
+use extend::Grown;
 use serde::Serialize;
 
 /// How a search ended (OMPL's `PlannerStatus`).
@@ -69,7 +71,8 @@ pub struct SearchOutcome {
 }
 
 impl SearchOutcome {
-    pub(crate) fn invalid(status: Status, start: Point) -> Self {
+    /// No path, a tree of the start alone and no statistics yet: status `status`.
+    pub(crate) fn empty(status: Status, start: Point) -> Self {
         Self {
             status,
             path: Vec::new(),
@@ -77,6 +80,25 @@ impl SearchOutcome {
             goal_tree: None,
             iterations: 0,
             rounds: 0,
+            round_widths: Vec::new(),
+            areas: Vec::new(),
+        }
+    }
+
+    /// The outcome of one round of growth that ended with `end` after `iterations` iterations:
+    /// exact with the path the trees met on, else timeout.
+    pub(crate) fn grown(end: Grown, tree: Tree, goal_tree: Option<Tree>, iterations: u64) -> Self {
+        let (status, path) = match end {
+            Grown::Met(path) => (Status::Exact, path),
+            Grown::RoundOver | Grown::BudgetSpent => (Status::Timeout, Vec::new()),
+        };
+        Self {
+            status,
+            path,
+            tree,
+            goal_tree,
+            iterations,
+            rounds: 1,
             round_widths: Vec::new(),
             areas: Vec::new(),
         }
@@ -91,11 +113,11 @@ pub(crate) fn settled<C: crate::world::CollisionChecker + ?Sized>(
     goal: Point,
 ) -> Option<SearchOutcome> {
     if let Some(bad) = check_ends(checker, start, goal) {
-        return Some(SearchOutcome::invalid(bad, start));
+        return Some(SearchOutcome::empty(bad, start));
     }
     (start == goal).then(|| SearchOutcome {
         path: vec![start, goal],
-        ..SearchOutcome::invalid(Status::Exact, start)
+        ..SearchOutcome::empty(Status::Exact, start)
     })
 }
 

@@ -1,8 +1,8 @@
 //! M-RRT (Tang, Ma, Xue 2024, Fig. 14): RRT restricted to a corridor around the start–goal
 //! baseline, sized from the obstacle coverage density and widened after each failed round.
 
-use super::extend::{Budget, Growth, Step};
-use super::rrt_connect::{BiTrees, Grown};
+use super::bidirectional::BiTrees;
+use super::extend::{Budget, Grown, Growth, OneTree};
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Aabb, Point, Real};
@@ -110,7 +110,9 @@ impl Mrrt {
         }
     }
 
-    /// Search from `start` to `goal` (any free states: replanning starts anywhere).
+    /// Search from `start` to `goal` (any free states: replanning starts anywhere). With
+    /// `bidirectional` the returned `tree` is the start tree and the goal tree is in
+    /// `goal_tree`.
     pub fn solve<C: CollisionChecker + ?Sized>(
         &self,
         checker: &C,
@@ -122,17 +124,64 @@ impl Mrrt {
             return done;
         }
         let c = &self.config;
-        let bounds = checker.bounds();
-        let mut out = SearchOutcome::invalid(Status::Timeout, start);
         if c.try_direct && checker.segment_free(start, goal) {
-            out.status = Status::Exact;
-            out.path = vec![start, goal];
-            out.tree.add(goal, 0);
-            return out;
+            let mut direct = SearchOutcome::empty(Status::Exact, start);
+            direct.path = vec![start, goal];
+            direct.tree.add(goal, 0);
+            return direct;
         }
+        let bounds = checker.bounds();
+        // 1. Init d_free: the given width or Eq. 2, then Eqs. 3–5.
+        let mut width = self.initial_width(checker, start, goal);
+        let mut trees = if c.bidirectional {
+            Trees::Two(BiTrees::new(start, goal, c.step))
+        } else {
+            Trees::One(OneTree::new(
+                start,
+                Growth {
+                    step: c.step,
+                    goal_bias: c.goal_bias,
+                    goal,
+                    connect: c.connect,
+                },
+            ))
+        };
+        let mut budget = Budget::new(c.max_iterations, c.time_limit);
+        let (mut round_widths, mut areas) = (Vec::new(), Vec::new());
+        // 2. While no path: search the restricted area for N iterations.
+        let end = loop {
+            let area = width.area(start, goal, bounds);
+            round_widths.push(width.d_free);
+            areas.push(area.polygon.clone());
+            let mut sample = |r: &mut Rng| area.sample(r).unwrap_or(start);
+            // Collision_Border of Fig. 8: every new node lies in the area.
+            let admit = |p: Point| area.contains(p) && bounds.contains(p);
+            let n = c.iterations_per_round;
+            match trees.grow_round(checker, rng, &mut budget, n, &mut sample, &admit) {
+                // 3. Extend(d_free): Eqs. 6–8.
+                Grown::RoundOver => self.widen(checker, start, goal, bounds, &mut width),
+                end => break end,
+            }
+        };
+        let (tree, goal_tree) = trees.into_trees();
+        SearchOutcome {
+            rounds: round_widths.len() as u32,
+            round_widths,
+            areas,
+            ..SearchOutcome::grown(end, tree, goal_tree, budget.used)
+        }
+    }
 
-        // 1. Init d_free: the baseline start→goal of length L_d, Eq. 2 or the given width,
-        //    then Eqs. 3–5 for obstacles that cross the baseline.
+    /// Step 1 of Fig. 14: d_free_init, given or by Eq. 2 from the baseline start→goal of length
+    /// L_d, then widened by Eqs. 3–5 for the obstacles that cross the baseline.
+    fn initial_width<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        start: Point,
+        goal: Point,
+    ) -> Width {
+        let c = &self.config;
+        let bounds = checker.bounds();
         let l_d = start.dist(goal);
         let Density { rho, static_area } = self.density.unwrap_or(Density {
             rho: checker.obstacle_area() / bounds.area().max(Real::MIN_POSITIVE),
@@ -148,102 +197,121 @@ impl Mrrt {
             // Eq. 5: the area must be wide enough to pass the obstacle on its shorter side.
             d_free = d_free.max(obs_cross + c.cross_margin);
         }
-        let s_max = if c.s_max > 0.0 {
-            c.s_max
-        } else {
-            bounds.diagonal()
-        };
-
-        let growth = Growth {
-            step: c.step,
-            goal_bias: c.goal_bias,
-            goal,
-            connect: c.connect,
-        };
-        let mut bi = c.bidirectional.then(|| BiTrees::new(start, goal));
-        let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let mut k = 0u32;
-        // 2. While no path: search the restricted area for N iterations.
-        loop {
-            let whole = d_free > s_max;
-            let area = Corridor::new(
-                start,
-                goal,
-                if whole {
-                    2.0 * bounds.diagonal()
-                } else {
-                    d_free
-                },
-                bounds,
-            );
-            out.rounds += 1;
-            out.round_widths.push(d_free);
-            out.areas.push(area.polygon.clone());
-            let mut sample = |r: &mut Rng| area.sample(r).unwrap_or(start);
-            let admit = |p: Point| area.contains(p) && bounds.contains(p);
-            if let Some(bi) = bi.as_mut() {
-                match bi.grow(
-                    checker,
-                    rng,
-                    c.step,
-                    &mut budget,
-                    c.iterations_per_round,
-                    &mut sample,
-                    &admit,
-                ) {
-                    Grown::Met(path) => {
-                        out.status = Status::Exact;
-                        out.path = path;
-                    }
-                    Grown::BudgetSpent => {}
-                    Grown::RoundOver => {}
-                }
-                if out.status == Status::Exact || budget.used >= c.max_iterations || budget.spent()
-                {
-                    out.iterations = budget.used;
-                    let [ts, tg] =
-                        std::mem::replace(&mut bi.trees, [Tree::new(start), Tree::new(goal)]);
-                    out.tree = ts;
-                    out.goal_tree = Some(tg);
-                    return out;
-                }
-            }
-            for _ in 0..(if bi.is_some() {
-                0
+        Width {
+            d_free,
+            d_free_init,
+            rho,
+            k: 0,
+            s_max: if c.s_max > 0.0 {
+                c.s_max
             } else {
-                c.iterations_per_round
-            }) {
-                if !budget.tick() {
-                    out.iterations = budget.used;
-                    return out;
-                }
-                // Extend_Tree of Fig. 8: Collision_Border keeps every node inside the area.
-                let step = growth.extend(checker, &mut out.tree, rng, &mut sample, |p| {
-                    area.contains(p) && bounds.contains(p)
-                });
-                if let Step::Reached(g) = step {
-                    out.status = Status::Exact;
-                    out.path = out.tree.path_to(g);
-                    out.iterations = budget.used;
-                    return out;
-                }
-            }
-            if whole {
-                // The whole workspace is being sampled: keep going until the budget ends.
-                continue;
-            }
-            // 3. Extend(d_free): Eq. 6 with d_exp given or Eq. 7.
-            k += 1;
-            let d_exp = match c.d_exp {
-                Derived::Given(x) => x,
-                Derived::Density => c.r_exp * rho * d_free_init / k as Real,
-            };
-            d_free += d_exp.max(1e-9 * d_free.max(1.0));
-            // Eq. 8: an obstacle across the widened border is taken in whole, so the tree can
-            // pass around its far side.
-            if let Some(far) = border_extent(checker, start, goal, d_free, bounds, c.merge_touching)
-            {
-                d_free = d_free.max(far + c.cross_margin);
+                bounds.diagonal()
+            },
+        }
+    }
+
+    /// Step 3 of Fig. 14, Extend(d_free): Eq. 6 with d_exp given or by Eq. 7, then Eq. 8.
+    /// Once d_free exceeds S the whole workspace is sampled and d_free stays.
+    fn widen<C: CollisionChecker + ?Sized>(
+        &self,
+        checker: &C,
+        start: Point,
+        goal: Point,
+        bounds: Aabb,
+        width: &mut Width,
+    ) {
+        if width.whole() {
+            return;
+        }
+        let c = &self.config;
+        width.k += 1;
+        let d_exp = match c.d_exp {
+            Derived::Given(x) => x,
+            // Eq. 7
+            Derived::Density => c.r_exp * width.rho * width.d_free_init / width.k as Real,
+        };
+        // Eq. 6
+        width.d_free += d_exp.max(1e-9 * width.d_free.max(1.0));
+        // Eq. 8: an obstacle across the widened border is taken in whole, so the tree can pass
+        // around its far side.
+        if let Some(far) =
+            border_extent(checker, start, goal, width.d_free, bounds, c.merge_touching)
+        {
+            width.d_free = width.d_free.max(far + c.cross_margin);
+        }
+    }
+}
+
+/// The search area's half-width across the rounds, and what Eqs. 7 and 8 need to widen it.
+#[derive(Clone, Copy, Debug)]
+struct Width {
+    /// d_free, metres.
+    d_free: Real,
+    /// d_free_init, the width Eq. 7 scales, metres.
+    d_free_init: Real,
+    /// rho of Eq. 1.
+    rho: Real,
+    /// k of Eq. 7: the widenings so far.
+    k: u32,
+    /// S: past it the whole workspace is sampled, metres.
+    s_max: Real,
+}
+
+impl Width {
+    /// Whether d_free is past S.
+    fn whole(&self) -> bool {
+        self.d_free > self.s_max
+    }
+
+    /// The search area of this width (past S, one that covers the whole workspace).
+    fn area(&self, start: Point, goal: Point, bounds: Aabb) -> Corridor {
+        let half_width = if self.whole() {
+            2.0 * bounds.diagonal()
+        } else {
+            self.d_free
+        };
+        Corridor::new(start, goal, half_width, bounds)
+    }
+}
+
+/// What each round grows inside the area, chosen once per search by `bidirectional`.
+enum Trees {
+    /// One tree from the start, extended toward samples of the area with goal bias (Fig. 8).
+    One(OneTree),
+    /// Two trees, from start and goal, grown toward each other (RRT-Connect in the area).
+    Two(BiTrees),
+}
+
+impl Trees {
+    /// Step 2 of Fig. 14: N iterations inside the area that `sample` draws from and `admit`
+    /// bounds; the trees are kept from one round to the next.
+    fn grow_round<C: CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        rng: &mut Rng,
+        budget: &mut Budget,
+        n: u64,
+        sample: &mut impl FnMut(&mut Rng) -> Point,
+        admit: &impl Fn(Point) -> bool,
+    ) -> Grown {
+        match self {
+            Trees::One(one) => one.grow(checker, rng, budget, n, sample, admit),
+            Trees::Two(bi) => match bi.grow(checker, rng, budget, n, sample, admit) {
+                // Two trees stop as soon as a round has used the last iteration; one tree
+                // finds it out at the first tick of the next round (and counts that round).
+                Grown::RoundOver if budget.used >= budget.max_iterations => Grown::BudgetSpent,
+                end => end,
+            },
+        }
+    }
+
+    /// The start tree, and the goal tree if there is one.
+    fn into_trees(self) -> (Tree, Option<Tree>) {
+        match self {
+            Trees::One(one) => (one.tree, None),
+            Trees::Two(bi) => {
+                let [tree, goal_tree] = bi.trees;
+                (tree, Some(goal_tree))
             }
         }
     }

@@ -1,8 +1,7 @@
 //! The RRT baseline of the paper's §2: the whole workspace sampled, fixed step, goal bias.
 
-use super::extend::{Budget, Growth, Step};
-use super::tree::Tree;
-use super::{settled, SearchOutcome, Status};
+use super::extend::{Budget, Growth, OneTree};
+use super::{settled, SearchOutcome};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
@@ -50,39 +49,24 @@ impl Rrt {
         }
         let c = &self.config;
         let bounds = checker.bounds();
-        let growth = Growth {
-            step: c.step,
-            goal_bias: c.goal_bias,
-            goal,
-            connect: c.connect,
-        };
-        let mut tree = Tree::new(start);
+        let mut one = OneTree::new(
+            start,
+            Growth {
+                step: c.step,
+                goal_bias: c.goal_bias,
+                goal,
+                connect: c.connect,
+            },
+        );
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let mut sample = |r: &mut Rng| {
-            Point::new(
-                r.range(bounds.min.x, bounds.max.x),
-                r.range(bounds.min.y, bounds.max.y),
-            )
-        };
-        let mut status = Status::Timeout;
-        let mut path = Vec::new();
-        while status != Status::Exact && budget.tick() {
-            if let Step::Reached(g) =
-                growth.extend(checker, &mut tree, rng, &mut sample, |p| bounds.contains(p))
-            {
-                status = Status::Exact;
-                path = tree.path_to(g);
-            }
-        }
-        SearchOutcome {
-            status,
-            path,
-            tree,
-            goal_tree: None,
-            iterations: budget.used,
-            rounds: 1,
-            round_widths: Vec::new(),
-            areas: Vec::new(),
-        }
+        let end = one.grow(
+            checker,
+            rng,
+            &mut budget,
+            u64::MAX,
+            &mut |r| r.point_in(bounds),
+            &|p| bounds.contains(p),
+        );
+        SearchOutcome::grown(end, one.tree, None, budget.used)
     }
 }

@@ -1,9 +1,9 @@
 //! RRT-Connect (Kuffner & LaValle 2000): two trees, from the start and from the goal, each
 //! extended toward random samples and greedily connected to the other.
 
-use super::extend::{Budget, Growth, Step};
-use super::tree::Tree;
-use super::{settled, SearchOutcome, Status};
+use super::bidirectional::BiTrees;
+use super::extend::Budget;
+use super::{settled, SearchOutcome};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
@@ -48,123 +48,18 @@ impl RrtConnect {
         }
         let c = &self.config;
         let bounds = checker.bounds();
-        let mut out = SearchOutcome::invalid(Status::Timeout, start);
-        let mut bi = BiTrees::new(start, goal);
+        let mut bi = BiTrees::new(start, goal, c.step);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let mut sample = |r: &mut Rng| {
-            Point::new(
-                r.range(bounds.min.x, bounds.max.x),
-                r.range(bounds.min.y, bounds.max.y),
-            )
-        };
-        if let Grown::Met(path) = bi.grow(
+        let end = bi.grow(
             checker,
             rng,
-            c.step,
             &mut budget,
             u64::MAX,
-            &mut sample,
+            &mut |r| r.point_in(bounds),
             &|p| bounds.contains(p),
-        ) {
-            out.status = Status::Exact;
-            out.path = path;
-        }
-        out.iterations = budget.used;
-        out.rounds = 1;
-        let [ts, tg] = bi.trees;
-        out.tree = ts;
-        out.goal_tree = Some(tg);
-        out
-    }
-}
-
-/// How a bout of bidirectional growth ended.
-pub(crate) enum Grown {
-    /// The trees met: the path from start to goal.
-    Met(Vec<Point>),
-    /// The bout's iterations are used up.
-    RoundOver,
-    /// The whole budget is spent.
-    BudgetSpent,
-}
-
-/// A start tree and a goal tree grown toward each other (RRT-Connect's EXTEND and CONNECT),
-/// usable in any region: M-RRT grows them inside its corridor.
-pub(crate) struct BiTrees {
-    pub trees: [Tree; 2],
-    /// The tree extended toward the next sample.
-    a: usize,
-}
-
-impl BiTrees {
-    pub(crate) fn new(start: Point, goal: Point) -> Self {
-        Self {
-            trees: [Tree::new(start), Tree::new(goal)],
-            a: 0,
-        }
-    }
-
-    /// Grow for at most `iterations` iterations (and within `budget`).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn grow<C: CollisionChecker + ?Sized>(
-        &mut self,
-        checker: &C,
-        rng: &mut Rng,
-        step: Real,
-        budget: &mut Budget,
-        iterations: u64,
-        sample: &mut impl FnMut(&mut Rng) -> Point,
-        admit: &impl Fn(Point) -> bool,
-    ) -> Grown {
-        for _ in 0..iterations {
-            if !budget.tick() {
-                return Grown::BudgetSpent;
-            }
-            // sample random state
-            let q_rand = sample(rng);
-            // EXTEND tree a one step toward it
-            let a = self.a;
-            let grow_a = Growth {
-                step,
-                goal_bias: 0.0,
-                goal: q_rand,
-                connect: false,
-            };
-            let mut fixed = |_: &mut Rng| q_rand;
-            let q_new = match grow_a.extend(checker, &mut self.trees[a], rng, &mut fixed, admit) {
-                Step::Rejected => {
-                    self.a = 1 - a;
-                    continue;
-                }
-                Step::Added | Step::Reached(_) => *self.trees[a]
-                    .points()
-                    .last()
-                    .expect("a node was just added"),
-            };
-            // CONNECT tree b toward q_new: step until blocked or there
-            let b = 1 - a;
-            let grow_b = Growth {
-                step,
-                goal_bias: 1.0,
-                goal: q_new,
-                connect: true,
-            };
-            if let Step::Reached(joint) =
-                grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit)
-            {
-                let ia = self.trees[a].len() - 1;
-                let (from_start, from_goal) = if a == 0 { (ia, joint) } else { (joint, ia) };
-                let mut path = self.trees[0].path_to(from_start);
-                let mut back = self.trees[1].path_to(from_goal);
-                back.reverse();
-                // The joint is in both halves.
-                path.pop();
-                path.extend(back);
-                return Grown::Met(path);
-            }
-            self.a = b;
-        }
-        Grown::RoundOver
+        );
+        let [tree, goal_tree] = bi.trees;
+        SearchOutcome::grown(end, tree, Some(goal_tree), budget.used)
     }
 }
 
@@ -172,6 +67,7 @@ impl BiTrees {
 mod tests {
     use super::*;
     use crate::geometry::{Aabb, Disk};
+    use crate::planners::Status;
     use crate::world::DiskWorld;
 
     #[test]

@@ -55,7 +55,7 @@ impl RrtStar {
         }
         let c = &self.config;
         let bounds = checker.bounds();
-        let mut out = SearchOutcome::invalid(Status::Timeout, start);
+        let mut out = SearchOutcome::empty(Status::Timeout, start);
         let free_area = (bounds.area() - checker.obstacle_area()).max(bounds.area() * 0.01);
         // gamma* of RRT* in the plane: 2 (1 + 1/2)^(1/2) (measure / pi)^(1/2).
         let gamma_of =
@@ -79,10 +79,7 @@ impl RrtStar {
                     None => continue,
                 },
                 _ if rng.unit() < c.goal_bias => goal,
-                _ => Point::new(
-                    rng.range(bounds.min.x, bounds.max.x),
-                    rng.range(bounds.min.y, bounds.max.y),
-                ),
+                _ => rng.point_in(bounds),
             };
             let near = tree.nearest(q_rand);
             let q_near = tree.points()[near];

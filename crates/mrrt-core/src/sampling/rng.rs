@@ -1,4 +1,4 @@
-use crate::geometry::Real;
+use crate::geometry::{Aabb, Point, Real};
 
 /// xoshiro256** seeded through SplitMix64: small, fast, and the same stream on every platform
 /// and every version of this crate (a seed is a promise of the same result, bit for bit).
@@ -46,6 +46,12 @@ impl Rng {
         lo + (hi - lo) * self.unit()
     }
 
+    /// A uniform point of the box `b` (x drawn first, then y).
+    pub fn point_in(&mut self, b: Aabb) -> Point {
+        let x = self.range(b.min.x, b.max.x);
+        Point::new(x, self.range(b.min.y, b.max.y))
+    }
+
     /// `n` random disks for tests: centres uniform in `area`, radii uniform in `radii`
     /// (drawn x, y, radius, disk after disk).
     #[cfg(test)]
@@ -57,13 +63,8 @@ impl Rng {
     ) -> Vec<crate::geometry::Disk> {
         (0..n)
             .map(|_| {
-                crate::geometry::Disk::new(
-                    crate::geometry::Point::new(
-                        self.range(area.min.x, area.max.x),
-                        self.range(area.min.y, area.max.y),
-                    ),
-                    self.range(radii.0, radii.1),
-                )
+                let center = self.point_in(area);
+                crate::geometry::Disk::new(center, self.range(radii.0, radii.1))
             })
             .collect()
     }
