@@ -2,7 +2,7 @@
 //! and CONNECT (Kuffner & LaValle 2000) in any region: RRT-Connect grows them over the whole
 //! workspace, M-RRT inside its corridor.
 
-use super::extend::{Budget, Grown, Growth, Step};
+use super::extend::{Grow, Growth, Step};
 use super::tree::Tree;
 use crate::geometry::{Point, Real};
 use crate::sampling::Rng;
@@ -12,7 +12,7 @@ use crate::world::CollisionChecker;
 #[derive(Clone, Debug)]
 pub(crate) struct BiTrees {
     /// The start tree and the goal tree.
-    pub trees: [Tree; 2],
+    trees: [Tree; 2],
     /// The tree extended toward the next sample.
     a: usize,
     /// The largest distance from q_near to q_new.
@@ -27,62 +27,63 @@ impl BiTrees {
             step,
         }
     }
+}
 
-    /// Grow for at most `iterations` iterations (and within `budget`). Each iteration extends
-    /// one tree a step toward a sample of `sample` and connects the other tree to the new
-    /// node; the trees take turns. Only nodes that `admit` accepts are kept.
-    pub(crate) fn grow<C: CollisionChecker + ?Sized>(
+impl Grow for BiTrees {
+    /// Extend one tree a step toward a sample and connect the other tree to the new node; the
+    /// trees take turns.
+    fn iterate<C: CollisionChecker + ?Sized>(
         &mut self,
         checker: &C,
         rng: &mut Rng,
-        budget: &mut Budget,
-        iterations: u64,
         sample: &mut impl FnMut(&mut Rng) -> Point,
         admit: &impl Fn(Point) -> bool,
-    ) -> Grown {
-        for _ in 0..iterations {
-            if !budget.tick() {
-                return Grown::BudgetSpent;
+    ) -> Option<Vec<Point>> {
+        // sample random state
+        let q_rand = sample(rng);
+        // EXTEND tree a one step toward it
+        let a = self.a;
+        let grow_a = Growth {
+            step: self.step,
+            goal_bias: 0.0,
+            goal: q_rand,
+            connect: false,
+        };
+        let mut fixed = |_: &mut Rng| q_rand;
+        let q_new = match grow_a.extend(checker, &mut self.trees[a], rng, &mut fixed, admit) {
+            Step::Rejected => {
+                self.a = 1 - a;
+                return None;
             }
-            // sample random state
-            let q_rand = sample(rng);
-            // EXTEND tree a one step toward it
-            let a = self.a;
-            let grow_a = Growth {
-                step: self.step,
-                goal_bias: 0.0,
-                goal: q_rand,
-                connect: false,
-            };
-            let mut fixed = |_: &mut Rng| q_rand;
-            let q_new = match grow_a.extend(checker, &mut self.trees[a], rng, &mut fixed, admit) {
-                Step::Rejected => {
-                    self.a = 1 - a;
-                    continue;
-                }
-                Step::Added | Step::Reached(_) => *self.trees[a]
-                    .points()
-                    .last()
-                    .expect("a node was just added"),
-            };
-            // CONNECT tree b toward q_new: step until blocked or there
-            let b = 1 - a;
-            let grow_b = Growth {
-                step: self.step,
-                goal_bias: 1.0,
-                goal: q_new,
-                connect: true,
-            };
-            if let Step::Reached(joint) =
-                grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit)
-            {
-                return Grown::Met(self.path_through(a, joint));
-            }
-            self.a = b;
+            Step::Added | Step::Reached(_) => *self.trees[a]
+                .points()
+                .last()
+                .expect("a node was just added"),
+        };
+        // CONNECT tree b toward q_new: step until blocked or there
+        let b = 1 - a;
+        let grow_b = Growth {
+            step: self.step,
+            goal_bias: 1.0,
+            goal: q_new,
+            connect: true,
+        };
+        if let Step::Reached(joint) =
+            grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit)
+        {
+            return Some(self.path_through(a, joint));
         }
-        Grown::RoundOver
+        self.a = b;
+        None
     }
 
+    fn into_trees(self) -> (Tree, Option<Tree>) {
+        let [tree, goal_tree] = self.trees;
+        (tree, Some(goal_tree))
+    }
+}
+
+impl BiTrees {
     /// The path from start to goal through the newest node of tree `a` and node `joint` of the
     /// other tree, which CONNECT placed at the same point.
     fn path_through(&self, a: usize, joint: usize) -> Vec<Point> {

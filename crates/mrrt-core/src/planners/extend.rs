@@ -1,5 +1,5 @@
-//! One RRT extension step (§2, and Fig. 8's Extend_Tree), shared by every tree planner, and a
-//! tree grown from one root by such steps.
+//! One RRT extension step (§2, and Fig. 8's Extend_Tree), shared by every tree planner; growth
+//! by iterations of it within a budget, for one tree here and for two in `bidirectional`.
 
 use super::tree::Tree;
 use crate::geometry::{Point, Real};
@@ -108,24 +108,24 @@ pub(crate) enum Grown {
     BudgetSpent,
 }
 
-/// One tree from the start, extended toward samples until it reaches the goal (§2; Fig. 8).
-#[derive(Clone, Debug)]
-pub(crate) struct OneTree {
-    pub tree: Tree,
-    pub growth: Growth,
-}
+/// Trees that grow one iteration (one sample) at a time: one tree ([`OneTree`]) or two
+/// ([`BiTrees`](super::bidirectional::BiTrees)).
+pub(crate) trait Grow {
+    /// One iteration toward a sample of `sample`, keeping only the nodes that `admit` accepts;
+    /// the path from start to goal once the goal is reached.
+    fn iterate<C: CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        rng: &mut Rng,
+        sample: &mut impl FnMut(&mut Rng) -> Point,
+        admit: &impl Fn(Point) -> bool,
+    ) -> Option<Vec<Point>>;
 
-impl OneTree {
-    pub(crate) fn new(start: Point, growth: Growth) -> Self {
-        Self {
-            tree: Tree::new(start),
-            growth,
-        }
-    }
+    /// The start tree, and the goal tree if there is one.
+    fn into_trees(self) -> (Tree, Option<Tree>);
 
-    /// Grow for at most `iterations` iterations (and within `budget`), each one extension
-    /// toward a sample of `sample` (or the goal), keeping only nodes that `admit` accepts.
-    pub(crate) fn grow<C: CollisionChecker + ?Sized>(
+    /// At most `iterations` iterations, within `budget`.
+    fn grow<C: CollisionChecker + ?Sized>(
         &mut self,
         checker: &C,
         rng: &mut Rng,
@@ -138,14 +138,64 @@ impl OneTree {
             if !budget.tick() {
                 return Grown::BudgetSpent;
             }
-            if let Step::Reached(g) =
-                self.growth
-                    .extend(checker, &mut self.tree, rng, sample, admit)
-            {
-                return Grown::Met(self.tree.path_to(g));
+            if let Some(path) = self.iterate(checker, rng, sample, admit) {
+                return Grown::Met(path);
             }
         }
         Grown::RoundOver
+    }
+
+    /// Iterations over the whole workspace (samples uniform in the bounds) until the goal is
+    /// reached or `budget` is spent.
+    fn grow_in_bounds<C: CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        rng: &mut Rng,
+        budget: &mut Budget,
+    ) -> Grown {
+        let bounds = checker.bounds();
+        let mut sample = |r: &mut Rng| r.point_in(bounds);
+        let admit = |p: Point| bounds.contains(p);
+        self.grow(checker, rng, budget, u64::MAX, &mut sample, &admit)
+    }
+}
+
+/// One tree from the start, extended toward samples until it reaches the goal (§2; Fig. 8).
+#[derive(Clone, Debug)]
+pub(crate) struct OneTree {
+    tree: Tree,
+    growth: Growth,
+}
+
+impl OneTree {
+    pub(crate) fn new(start: Point, growth: Growth) -> Self {
+        Self {
+            tree: Tree::new(start),
+            growth,
+        }
+    }
+}
+
+impl Grow for OneTree {
+    /// Extend_Tree: one extension toward a sample (or the goal).
+    fn iterate<C: CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        rng: &mut Rng,
+        sample: &mut impl FnMut(&mut Rng) -> Point,
+        admit: &impl Fn(Point) -> bool,
+    ) -> Option<Vec<Point>> {
+        match self
+            .growth
+            .extend(checker, &mut self.tree, rng, sample, admit)
+        {
+            Step::Reached(g) => Some(self.tree.path_to(g)),
+            Step::Rejected | Step::Added => None,
+        }
+    }
+
+    fn into_trees(self) -> (Tree, Option<Tree>) {
+        (self.tree, None)
     }
 }
 

@@ -85,9 +85,13 @@ impl SearchOutcome {
         }
     }
 
-    /// The outcome of one round of growth that ended with `end` after `iterations` iterations:
-    /// exact with the path the trees met on, else timeout.
-    pub(crate) fn grown(end: Grown, tree: Tree, goal_tree: Option<Tree>, iterations: u64) -> Self {
+    /// The outcome of growth that ended with `end` after `iterations` iterations, with the
+    /// start tree and the goal tree if any: exact with the path found, else timeout; one round.
+    pub(crate) fn grown(
+        end: Grown,
+        (tree, goal_tree): (Tree, Option<Tree>),
+        iterations: u64,
+    ) -> Self {
         let (status, path) = match end {
             Grown::Met(path) => (Status::Exact, path),
             Grown::RoundOver | Grown::BudgetSpent => (Status::Timeout, Vec::new()),

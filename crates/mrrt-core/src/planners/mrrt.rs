@@ -1,8 +1,10 @@
 //! M-RRT (Tang, Ma, Xue 2024, Fig. 14): RRT restricted to a corridor around the start–goal
 //! baseline, sized from the obstacle coverage density and widened after each failed round.
+//! Each round grows one tree from the start (Fig. 8) or, with `bidirectional`, two trees from
+//! start and goal toward each other (RRT-Connect inside the corridor).
 
 use super::bidirectional::BiTrees;
-use super::extend::{Budget, Grown, Growth, OneTree};
+use super::extend::{Budget, Grow, Grown, Growth, OneTree};
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Aabb, Point, Real};
@@ -20,7 +22,7 @@ declare_config! {
         goal_bias: Real = 0.3, unit "", range [0.0, 1.0];
         /// On a goal sample, keep stepping toward the goal while each step is free (RRT-Connect's greedy CONNECT); false is the paper's single step. One tree only: with `bidirectional` the second tree always connects.
         connect: bool = true, unit "", range [0, 1];
-        /// N: RRT iterations per round before the area is widened.
+        /// N: iterations (samples) per round before the area is widened.
         iterations_per_round: u64 = 200, unit "", range [1, 1e12];
         /// Initial half-width d_free_init of the search area: metres, or "density" for Eq. 2, [M·rho·A_static / L_d] (never below one step).
         d_free_init: Derived = Derived::Given(10.0), unit "m", range [0.0, 1e9];
@@ -133,19 +135,7 @@ impl Mrrt {
         let bounds = checker.bounds();
         // 1. Init d_free: the given width or Eq. 2, then Eqs. 3–5.
         let mut width = self.initial_width(checker, start, goal);
-        let mut trees = if c.bidirectional {
-            Trees::Two(BiTrees::new(start, goal, c.step))
-        } else {
-            Trees::One(OneTree::new(
-                start,
-                Growth {
-                    step: c.step,
-                    goal_bias: c.goal_bias,
-                    goal,
-                    connect: c.connect,
-                },
-            ))
-        };
+        let mut trees = Trees::new(c, start, goal);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let (mut round_widths, mut areas) = (Vec::new(), Vec::new());
         // 2. While no path: search the restricted area for N iterations.
@@ -153,8 +143,8 @@ impl Mrrt {
             let area = width.area(start, goal, bounds);
             round_widths.push(width.d_free);
             areas.push(area.polygon.clone());
+            // Random_Configuration draws from the area; Collision_Border keeps every node in it.
             let mut sample = |r: &mut Rng| area.sample(r).unwrap_or(start);
-            // Collision_Border of Fig. 8: every new node lies in the area.
             let admit = |p: Point| area.contains(p) && bounds.contains(p);
             let n = c.iterations_per_round;
             match trees.grow_round(checker, rng, &mut budget, n, &mut sample, &admit) {
@@ -163,12 +153,11 @@ impl Mrrt {
                 end => break end,
             }
         };
-        let (tree, goal_tree) = trees.into_trees();
         SearchOutcome {
             rounds: round_widths.len() as u32,
             round_widths,
             areas,
-            ..SearchOutcome::grown(end, tree, goal_tree, budget.used)
+            ..SearchOutcome::grown(end, trees.into_trees(), budget.used)
         }
     }
 
@@ -283,6 +272,23 @@ enum Trees {
 }
 
 impl Trees {
+    /// Two trees with `bidirectional`, else one.
+    fn new(c: &MrrtConfig, start: Point, goal: Point) -> Self {
+        if c.bidirectional {
+            Trees::Two(BiTrees::new(start, goal, c.step))
+        } else {
+            Trees::One(OneTree::new(
+                start,
+                Growth {
+                    step: c.step,
+                    goal_bias: c.goal_bias,
+                    goal,
+                    connect: c.connect,
+                },
+            ))
+        }
+    }
+
     /// Step 2 of Fig. 14: N iterations inside the area that `sample` draws from and `admit`
     /// bounds; the trees are kept from one round to the next.
     fn grow_round<C: CollisionChecker + ?Sized>(
@@ -308,11 +314,8 @@ impl Trees {
     /// The start tree, and the goal tree if there is one.
     fn into_trees(self) -> (Tree, Option<Tree>) {
         match self {
-            Trees::One(one) => (one.tree, None),
-            Trees::Two(bi) => {
-                let [tree, goal_tree] = bi.trees;
-                (tree, Some(goal_tree))
-            }
+            Trees::One(one) => one.into_trees(),
+            Trees::Two(bi) => bi.into_trees(),
         }
     }
 }

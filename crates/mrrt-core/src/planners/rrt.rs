@@ -1,6 +1,6 @@
 //! The RRT baseline of the paper's §2: the whole workspace sampled, fixed step, goal bias.
 
-use super::extend::{Budget, Growth, OneTree};
+use super::extend::{Budget, Grow, Growth, OneTree};
 use super::{settled, SearchOutcome};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
@@ -48,7 +48,6 @@ impl Rrt {
             return done;
         }
         let c = &self.config;
-        let bounds = checker.bounds();
         let mut one = OneTree::new(
             start,
             Growth {
@@ -59,14 +58,7 @@ impl Rrt {
             },
         );
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let end = one.grow(
-            checker,
-            rng,
-            &mut budget,
-            u64::MAX,
-            &mut |r| r.point_in(bounds),
-            &|p| bounds.contains(p),
-        );
-        SearchOutcome::grown(end, one.tree, None, budget.used)
+        let end = one.grow_in_bounds(checker, rng, &mut budget);
+        SearchOutcome::grown(end, one.into_trees(), budget.used)
     }
 }

@@ -2,7 +2,7 @@
 //! extended toward random samples and greedily connected to the other.
 
 use super::bidirectional::BiTrees;
-use super::extend::Budget;
+use super::extend::{Budget, Grow};
 use super::{settled, SearchOutcome};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
@@ -47,19 +47,10 @@ impl RrtConnect {
             return done;
         }
         let c = &self.config;
-        let bounds = checker.bounds();
         let mut bi = BiTrees::new(start, goal, c.step);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
-        let end = bi.grow(
-            checker,
-            rng,
-            &mut budget,
-            u64::MAX,
-            &mut |r| r.point_in(bounds),
-            &|p| bounds.contains(p),
-        );
-        let [tree, goal_tree] = bi.trees;
-        SearchOutcome::grown(end, tree, Some(goal_tree), budget.used)
+        let end = bi.grow_in_bounds(checker, rng, &mut budget);
+        SearchOutcome::grown(end, bi.into_trees(), budget.used)
     }
 }
 
