@@ -110,4 +110,16 @@ mod tests {
         assert!((sum / 100_000.0 - 0.5).abs() < 0.01);
         assert_ne!(Rng::new(1).next_u64(), Rng::new(2).next_u64());
     }
+
+    #[test]
+    fn a_point_in_a_box_is_x_then_y_and_inside() {
+        let b = Aabb::new(Point::new(-3.0, 10.0), Point::new(5.0, 12.0));
+        let (mut a, mut r) = (Rng::new(11), Rng::new(11));
+        for _ in 0..1000 {
+            let p = a.point_in(b);
+            let x = r.range(b.min.x, b.max.x);
+            assert_eq!(p, Point::new(x, r.range(b.min.y, b.max.y)));
+            assert!(b.contains(p));
+        }
+    }
 }
