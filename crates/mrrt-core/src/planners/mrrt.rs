@@ -135,11 +135,13 @@ impl Mrrt {
         let bounds = checker.bounds();
         // 1. Init d_free: the given width or Eq. 2, then Eqs. 3–5.
         let mut width = self.initial_width(checker, start, goal);
+        // What every round grows: one tree (Fig. 8), or two with `bidirectional`.
         let mut trees = Trees::new(c, start, goal);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let (mut round_widths, mut areas) = (Vec::new(), Vec::new());
         // 2. While no path: search the restricted area for N iterations.
         let end = loop {
+            // The area of half-width d_free around the baseline (§3.1), kept for plots.
             let area = width.area(start, goal, bounds);
             round_widths.push(width.d_free);
             areas.push(area.polygon.clone());
@@ -231,7 +233,7 @@ impl Mrrt {
     }
 }
 
-/// The search area's half-width across the rounds, and what Eqs. 7 and 8 need to widen it.
+/// The search area's half-width d_free across the rounds, and what Eq. 7 needs to widen it.
 #[derive(Clone, Copy, Debug)]
 struct Width {
     /// d_free, metres.
