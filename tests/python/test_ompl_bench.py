@@ -1,7 +1,8 @@
 """The OMPL anchors of the benchmark (mrrt.bench.ompl_native, mrrt.bench.ompl_py).
 
-OMPL is optional: the tests that plan skip when it is missing (CI has neither Debian's
-libompl-dev nor pip's ompl). What runs everywhere: the runners import without OMPL and say
+OMPL is optional for users: the tests that plan skip when it is missing. The test command
+installs both (scripts/install-system-deps.sh brings Debian's libompl-dev, requirements-dev.txt
+pip's ompl), so there they run. What runs everywhere: the runners import without OMPL and say
 what is missing, argument errors name the argument, and the Python grid checker agrees with a
 brute-force numpy oracle. With OMPL, every path reported as found is checked against the
 inflated disks by dense sampling (conftest's oracle, which reads the scenario dict and never
