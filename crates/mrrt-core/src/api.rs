@@ -12,9 +12,10 @@ use crate::planners::{
 use crate::postprocess::{
     self, CornerReport, PostConfig, RepairReport, SmoothMode, SmoothOptions, Smoothed,
 };
+use crate::postprocess::{CornerQueries, Scoped};
 use crate::reference::{Visibility, VisibilityConfig};
 use crate::sampling::Rng;
-use crate::world::{CollisionChecker, Counting, DiskWorld, Scoped, World};
+use crate::world::{CollisionChecker, Counting, DiskWorld, World};
 use serde::{Serialize, Serializer};
 use serde_json::{Map, Value};
 use std::time::Instant;
@@ -721,7 +722,7 @@ fn run_visibility(
 }
 
 /// Greedy deletion then tightening, as `post` asks.
-fn simplify<C: CollisionChecker + ?Sized>(
+fn simplify<C: CornerQueries + ?Sized>(
     checker: &C,
     raw: &[Point],
     post: &PostConfig,
@@ -736,7 +737,7 @@ fn simplify<C: CollisionChecker + ?Sized>(
     p
 }
 
-fn smooth_stage<C: CollisionChecker + ?Sized>(
+fn smooth_stage<C: CornerQueries + ?Sized>(
     checker: &C,
     path: &[Point],
     post: &PostConfig,

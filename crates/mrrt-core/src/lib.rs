@@ -22,5 +22,6 @@ pub mod wsn;
 
 pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 pub use path::Piece;
+pub use postprocess::CornerQueries;
 pub use sampling::{Corridor, Rng};
-pub use world::{CollisionChecker, DiskWorld, Scenario, ScenarioError, World};
+pub use world::{CollisionChecker, CoverageQueries, DiskWorld, Scenario, ScenarioError, World};

@@ -1,15 +1,22 @@
 //! Plane geometry: points, segments, axis-aligned boxes, disks, circular arcs and quadratic
-//! Bézier pieces, with the exact closest-distance queries the collision layer is built on.
+//! Bézier pieces, with the exact closest-distance queries the collision layer is built on;
+//! clipping to a box, the convex hull, and bisection on a monotone predicate.
 
 mod aabb;
 mod arc;
 mod bezier;
+mod bisect;
+mod clip;
+mod hull;
 mod point;
 mod segment;
 
 pub use aabb::Aabb;
 pub use arc::CircleArc;
 pub use bezier::QuadBezier;
+pub use bisect::bisect;
+pub use clip::{clip_polygon, clip_segment, ray_in_box};
+pub use hull::convex_hull;
 pub use point::Point;
 pub use segment::Segment;
 

@@ -5,10 +5,10 @@ use super::extend::{Budget, Growth, Step};
 use super::rrt_connect::{BiTrees, Grown};
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
-use crate::geometry::{Aabb, Point, Real};
+use crate::geometry::{clip_segment, Aabb, Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none, Derived, ParameterError};
 use crate::sampling::{Corridor, Rng};
-use crate::world::CollisionChecker;
+use crate::world::CoverageQueries;
 
 declare_config! {
     /// Configuration of [`Mrrt`]. The defaults are our best configuration; [`MrrtConfig::paper`]
@@ -111,7 +111,7 @@ impl Mrrt {
     }
 
     /// Search from `start` to `goal` (any free states: replanning starts anywhere).
-    pub fn solve<C: CollisionChecker + ?Sized>(
+    pub fn solve<C: CoverageQueries + ?Sized>(
         &self,
         checker: &C,
         start: Point,
@@ -251,7 +251,7 @@ impl Mrrt {
 
 /// Eqs. 3–4: for each obstacle crossing the baseline, Obs_i is the smaller of its two
 /// perpendicular extents across it; Obs_cross is their maximum (`None` when nothing crosses).
-pub(crate) fn obs_cross<C: CollisionChecker + ?Sized>(
+pub(crate) fn obs_cross<C: CoverageQueries + ?Sized>(
     checker: &C,
     start: Point,
     goal: Point,
@@ -266,7 +266,7 @@ pub(crate) fn obs_cross<C: CollisionChecker + ?Sized>(
 
 /// The farthest offset from the baseline reached by an obstacle that meets either long border
 /// of the area of half-width `d_free` (`None` when none does).
-fn border_extent<C: CollisionChecker + ?Sized>(
+fn border_extent<C: CoverageQueries + ?Sized>(
     checker: &C,
     start: Point,
     goal: Point,
@@ -280,7 +280,7 @@ fn border_extent<C: CollisionChecker + ?Sized>(
     for side in [1.0, -1.0] {
         let a = start - dir * d_free + n * (side * d_free);
         let b = goal + dir * d_free + n * (side * d_free);
-        let Some((a, b)) = clip_segment(a, b, bounds) else {
+        let Some((a, b)) = clip_segment(a, b, &bounds) else {
             continue;
         };
         for iv in checker.crossing_extents(a, b, merge) {
@@ -296,37 +296,11 @@ fn border_extent<C: CollisionChecker + ?Sized>(
     far
 }
 
-/// Liang–Barsky clip of a segment to a box.
-fn clip_segment(a: Point, b: Point, bx: Aabb) -> Option<(Point, Point)> {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0, 1.0);
-    for (p, q) in [
-        (-d.x, a.x - bx.min.x),
-        (d.x, bx.max.x - a.x),
-        (-d.y, a.y - bx.min.y),
-        (d.y, bx.max.y - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                t0 = Real::max(t0, r);
-            } else {
-                t1 = Real::min(t1, r);
-            }
-        }
-    }
-    (t0 <= t1).then(|| (a.lerp(b, t0), a.lerp(b, t1)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::Disk;
-    use crate::world::DiskWorld;
+    use crate::world::{CollisionChecker, DiskWorld};
 
     #[test]
     fn obs_cross_is_the_smaller_side_of_the_largest_crossing() {

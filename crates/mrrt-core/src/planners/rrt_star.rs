@@ -8,7 +8,7 @@ use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
-use crate::world::CollisionChecker;
+use crate::world::CoverageQueries;
 
 declare_config! {
     /// Configuration of [`RrtStar`].
@@ -43,7 +43,7 @@ impl RrtStar {
 
     /// Search from `start` to `goal`; every iteration is used, and the cheapest path found is
     /// returned (status `timeout` when none was).
-    pub fn solve<C: CollisionChecker + ?Sized>(
+    pub fn solve<C: CoverageQueries + ?Sized>(
         &self,
         checker: &C,
         start: Point,
@@ -205,7 +205,7 @@ fn sample_ellipse(
 mod tests {
     use super::*;
     use crate::geometry::{Aabb, Disk};
-    use crate::world::DiskWorld;
+    use crate::world::{CollisionChecker, DiskWorld};
 
     #[test]
     fn costs_stay_consistent_and_more_iterations_do_not_hurt() {

@@ -1,13 +1,16 @@
 //! Post-processing of a polyline path, usable on any path (like OMPL's `PathSimplifier`):
 //! greedy node deletion (§3.4), tightening toward the taut path, and quadratic-Bézier corner
 //! smoothing with a turning-radius guarantee (§3.5). Each step takes a path and returns a new
-//! one; none lengthens a path, and none leaves free space.
+//! one; none lengthens a path, and none leaves free space. What tightening and smoothing ask
+//! of a world about corners is [`CornerQueries`].
 
+mod corner;
 mod prune;
 mod repair;
 mod smooth;
 mod tighten;
 
+pub use corner::{CornerAnswer, CornerLayer, CornerQueries, CornerQuery, CornerScope, Scoped};
 pub use prune::prune;
 pub use repair::{smooth_with_repair, RepairReport};
 pub use smooth::{smooth, CornerReport, SmoothOptions, Smoothed};

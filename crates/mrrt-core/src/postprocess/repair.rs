@@ -1,10 +1,10 @@
 //! Repair of corners that cannot meet the turning radius: change the polyline a little where
 //! a corner is too sharp for its legs or too close to an obstacle, and smooth again.
 
+use super::corner::CornerQueries;
 use super::smooth::{smooth, CornerReport, SmoothOptions, Smoothed};
 use super::SmoothMode;
 use crate::geometry::{Point, Real};
-use crate::world::CollisionChecker;
 
 /// Candidates a repair may try (each smoothed on its window), at most.
 const MAX_ATTEMPTS: u32 = 40;
@@ -112,7 +112,7 @@ impl Score {
 ///
 /// Cost: only when a corner is infeasible; at most 40 smoothings of windows of about 5
 /// points and 10 of the whole path.
-pub fn smooth_with_repair<C: CollisionChecker + ?Sized>(
+pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
     checker: &C,
     path: &[Point],
     opts: &SmoothOptions,
@@ -240,7 +240,7 @@ enum Action {
 
 /// The replacements to try for the corner at `cur[corner.index]`, in a fixed order, each with
 /// what it does.
-fn candidates<C: CollisionChecker + ?Sized>(
+fn candidates<C: CornerQueries + ?Sized>(
     checker: &C,
     cur: &[Point],
     all: &[CornerReport],
@@ -368,7 +368,7 @@ mod tests {
     use super::*;
     use crate::geometry::{Aabb, Disk};
     use crate::path::Piece;
-    use crate::world::DiskWorld;
+    use crate::world::{CollisionChecker, DiskWorld};
 
     fn brute_free(disks: &[Disk], p: &Piece) -> bool {
         (0..=4000).all(|i| {

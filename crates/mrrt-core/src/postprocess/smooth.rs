@@ -8,15 +8,15 @@
 //! scaled by `d` about `S_i`: its length is `d c(α)` and it saves `w_i d_i`,
 //! `w_i = 2 − c(α_i) > 0`, against the two legs — linear in `d`. The region between the legs and
 //! the curve grows with `d`, so the largest collision-free cut `D_i` is a first contact
-//! ([`CollisionChecker::corner_cut_limit`]), and every cut below it is free.
+//! ([`CornerQueries::corner_cut_limit`]), and every cut below it is free.
 
 mod build;
 mod chain;
 
+use super::corner::CornerQueries;
 use super::SmoothMode;
 use crate::geometry::{Point, QuadBezier, Real};
 use crate::path::Piece;
-use crate::world::CollisionChecker;
 use build::{build, corner_pieces, widen_short_lines};
 
 /// Relative slack on the curvature bound (rounding in the curve's control points).
@@ -147,7 +147,7 @@ struct Corner {
 /// assert!(s.curvature_ok && s.max_curvature <= 0.5 * (1.0 + 1e-9));
 /// assert!(s.length < 18.0);
 /// ```
-pub fn smooth<C: CollisionChecker + ?Sized>(
+pub fn smooth<C: CornerQueries + ?Sized>(
     checker: &C,
     path: &[Point],
     opts: &SmoothOptions,
@@ -274,7 +274,7 @@ pub fn smooth<C: CollisionChecker + ?Sized>(
 /// Drop duplicate consecutive points, exactly collinear vertices, and vertices with a leg
 /// shorter than `d_min` (no cut fits there; tightening can leave such clusters), each only
 /// when the segment that skips it is free. Returns the points and each one's index in `path`.
-fn clean<C: CollisionChecker + ?Sized>(
+fn clean<C: CornerQueries + ?Sized>(
     checker: &C,
     path: &[Point],
     d_min: Real,
@@ -305,7 +305,7 @@ fn clean<C: CollisionChecker + ?Sized>(
 
 /// The corner at vertex `j` (1 ≤ j ≤ n − 2); `query`: ask the checker for the largest free cut
 /// (otherwise only the legs cap it).
-fn corner_at<C: CollisionChecker + ?Sized>(
+fn corner_at<C: CornerQueries + ?Sized>(
     checker: &C,
     pts: &[Point],
     legs: &[(Point, Real)],

@@ -1,7 +1,7 @@
+use super::corner::{CornerQueries, Scoped};
 use super::prune::prune;
 use crate::geometry::{Point, Real};
 use crate::path::polyline_length;
-use crate::world::{CollisionChecker, Scoped};
 
 /// Rounds of corner cutting at most (checkers that cannot relax corners).
 const MAX_ROUNDS: usize = 8;
@@ -23,18 +23,18 @@ const MOVE_TOL: Real = 1e-6;
 ///
 /// Greedy node deletion leaves every vertex on a tree node, up to a step length away from
 /// where the shortest path bends. When the checker relaxes corners exactly
-/// ([`CollisionChecker::relaxes_corners`], as the disk world does):
+/// ([`CornerQueries::relaxes_corners`], as the disk world does):
 ///
 /// 1. each corner in turn moves to where its two legs are tangent to the obstacles it goes
-///    around ([`CollisionChecker::relax_corner`]), and a corner whose neighbours see each other
+///    around ([`CornerQueries::relax_corner`]), and a corner whose neighbours see each other
 ///    is deleted; passes repeat until one gains less than 1e-9 of the length;
 /// 2. consecutive corners that wrap the same obstacle (which stall those passes) are merged
 ///    where their outer legs meet, and relaxed again;
 /// 3. each corner, and each pair of consecutive corners, tries one corner on the other side of
-///    the obstacles inside its polygon ([`CollisionChecker::flip_chain`]: a change of homotopy
+///    the obstacles inside its polygon ([`CornerQueries::flip_chain`]: a change of homotopy
 ///    class, kept when its legs are free and the path shorter), relaxing after each round;
 /// 4. a corner that still turns by more than a right angle is split by the chamfer that
-///    touches its obstacle ([`CollisionChecker::chamfer_limit`]) and relaxed again, so the
+///    touches its obstacle ([`CornerQueries::chamfer_limit`]) and relaxed again, so the
 ///    smoother never rounds one very sharp corner;
 /// 5. a last greedy deletion (§3.4) takes any long shortcut the moves opened.
 ///
@@ -51,7 +51,7 @@ const MOVE_TOL: Real = 1e-6;
 /// changed.
 ///
 /// Cost: a few passes of one local, exact query per corner.
-pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
+pub fn tighten<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
     if path.len() <= 2 {
         // No corner: nothing to tighten (an empty or one-point path included).
         return (path.to_vec(), false);
@@ -129,7 +129,7 @@ pub fn tighten<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Ve
 /// pass gained less than 1e-9 of the length). A pass visits only the corners next to one that
 /// moved (by more than a micrometre) or went in the pass before, so converged stretches of a
 /// long path cost nothing.
-fn relax<C: CollisionChecker + ?Sized>(
+fn relax<C: CornerQueries + ?Sized>(
     checker: &C,
     p: &mut Vec<Point>,
     mut dirty: Vec<bool>,
@@ -216,7 +216,7 @@ impl Snapshot {
 
 /// Split every corner that turns by more than a right angle by its largest free chamfer;
 /// whether any was split.
-fn split_wide<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
+fn split_wide<C: CornerQueries + ?Sized>(checker: &C, p: &mut Vec<Point>) -> bool {
     let mut out = Vec::with_capacity(p.len() + 4);
     let mut split = false;
     out.push(p[0]);
@@ -244,8 +244,8 @@ fn split_wide<C: CollisionChecker + ?Sized>(checker: &C, p: &mut Vec<Point>) -> 
     split
 }
 
-/// Corner cutting for checkers without [`CollisionChecker::relax_corner`].
-fn cut_rounds<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
+/// Corner cutting for checkers without [`CornerQueries::relax_corner`].
+fn cut_rounds<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
     let mut cur = path.to_vec();
     let mut len = polyline_length(&cur);
     let mut changed = false;
@@ -288,7 +288,7 @@ const MAX_MERGED_TURN: Real = std::f64::consts::FRAC_PI_2;
 /// when the new sides are free and the merged turn stays under a right angle. The sides stay
 /// on the tangent lines the cuts found, the vertex count falls to about one per obstacle
 /// wrapped, and the smoother, which cuts every corner, recovers the length the merge adds.
-fn merge_tangents<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> Vec<Point> {
+fn merge_tangents<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> Vec<Point> {
     let mut p = path.to_vec();
     let mut i = 1;
     while i + 2 < p.len() {
@@ -317,7 +317,7 @@ fn merge_tangents<C: CollisionChecker + ?Sized>(checker: &C, path: &[Point]) -> 
     p
 }
 
-fn cut_corners<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Point> {
+fn cut_corners<C: CornerQueries + ?Sized>(checker: &C, p: &[Point]) -> Vec<Point> {
     let n = p.len();
     let mut out = Vec::with_capacity(2 * n);
     out.push(p[0]);
@@ -350,7 +350,7 @@ fn cut_corners<C: CollisionChecker + ?Sized>(checker: &C, p: &[Point]) -> Vec<Po
 mod tests {
     use super::*;
     use crate::geometry::{Aabb, Disk};
-    use crate::world::DiskWorld;
+    use crate::world::{CollisionChecker, DiskWorld};
 
     #[test]
     fn wraps_a_disk_nearly_as_tight_as_the_exact_path() {

@@ -1,5 +1,5 @@
 use super::rng::Rng;
-use crate::geometry::{Aabb, Point, Real};
+use crate::geometry::{clip_polygon, Aabb, Point, Real};
 
 /// The M-RRT search area (§3.1): every point within `half_width` of the baseline start→goal
 /// (perpendicular distance), extended `half_width` beyond both ends, clipped to the bounds.
@@ -33,7 +33,7 @@ impl Corridor {
         let a = start - dir * w;
         let b = goal + dir * w;
         let rect = vec![a - n * w, b - n * w, b + n * w, a + n * w];
-        let polygon = clip_to_box(rect, bounds);
+        let polygon = clip_polygon(rect, &bounds);
         let mut cumulative = Vec::with_capacity(polygon.len());
         let mut total = 0.0;
         for i in 1..polygon.len().saturating_sub(1) {
@@ -85,41 +85,6 @@ impl Corridor {
         }
         Some(p0 + (p1 - p0) * s + (p2 - p0) * t)
     }
-}
-
-/// Sutherland–Hodgman clip of a convex polygon against an axis-aligned box.
-fn clip_to_box(poly: Vec<Point>, b: Aabb) -> Vec<Point> {
-    // Each edge of the box as (inside test value, intersection along an axis).
-    let planes: [(Point, Real); 4] = [
-        (Point::new(1.0, 0.0), -b.min.x),
-        (Point::new(-1.0, 0.0), b.max.x),
-        (Point::new(0.0, 1.0), -b.min.y),
-        (Point::new(0.0, -1.0), b.max.y),
-    ];
-    let mut out = poly;
-    for (n, c) in planes {
-        if out.is_empty() {
-            break;
-        }
-        let input = std::mem::take(&mut out);
-        // A convex polygon clipped by one line gains at most one vertex.
-        out.reserve(input.len() + 1);
-        let side = |p: Point| n.dot(p) + c;
-        for i in 0..input.len() {
-            let cur = input[i];
-            let prev = input[(i + input.len() - 1) % input.len()];
-            let (sc, sp) = (side(cur), side(prev));
-            if sc >= 0.0 {
-                if sp < 0.0 {
-                    out.push(prev.lerp(cur, sp / (sp - sc)));
-                }
-                out.push(cur);
-            } else if sp >= 0.0 {
-                out.push(prev.lerp(cur, sp / (sp - sc)));
-            }
-        }
-    }
-    out
 }
 
 #[cfg(test)]

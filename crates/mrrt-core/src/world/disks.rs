@@ -1,6 +1,5 @@
-use super::checker::{CollisionChecker, Interval};
+use super::checker::{CollisionChecker, CoverageQueries, Interval};
 use super::grid::Grid;
-use super::relax::CornerScope;
 use crate::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real};
 use std::ops::ControlFlow;
 
@@ -112,13 +111,6 @@ impl DiskWorld {
         })
     }
 
-    fn indexed(&self) -> super::relax::Indexed<'_> {
-        super::relax::Indexed {
-            disks: &self.disks,
-            grid: &self.grid,
-        }
-    }
-
     /// The inflated disks, in the order given.
     pub fn disks(&self) -> &[Disk] {
         &self.disks
@@ -127,6 +119,11 @@ impl DiskWorld {
     /// The grid's cell side, metres.
     pub fn cell_size(&self) -> Real {
         self.grid.cell_size()
+    }
+
+    /// The grid index of the disks.
+    pub(crate) fn grid(&self) -> &Grid {
+        &self.grid
     }
 
     /// Calls `f` with the id (index into [`disks`](Self::disks)) of every disk that may meet
@@ -375,7 +372,9 @@ impl CollisionChecker for DiskWorld {
         });
         best
     }
+}
 
+impl CoverageQueries for DiskWorld {
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
         let Some(dir) = (b - a).normalized() else {
             return Vec::new();
@@ -418,126 +417,17 @@ impl CollisionChecker for DiskWorld {
     fn obstacle_area(&self) -> Real {
         self.area
     }
-
-    /// Exact (to a millionth, backed off for rounding at tangencies): the first cut at which the
-    /// growing corner region meets a disk, from the disks near the corner's triangle (the
-    /// argument is in `world/corner.rs`).
-    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
-        let x = super::relax::flip_chain(&self.indexed(), a, vs, b)?;
-        (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
-    }
-
-    fn relaxes_corners(&self) -> bool {
-        true
-    }
-
-    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        let x = super::relax::relax_corner(&self.indexed(), a, v, b)?;
-        (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
-    }
-
-    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
-        CornerScope::new(&self.disks, &self.grid, self.bounds, pts)
-    }
-
-    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
-        super::corner::disk_cut_limit(&self.bounds, &self.indexed(), apex, u_in, u_out, max_cut)
-    }
-
-    /// Exact: a point `x = v + λ (a − v) + μ (b − v)` (λ, μ ≥ 0) is first swept at
-    /// `s = λ + μ`, a linear function of `x`, so each disk is first touched at the minimum of a
-    /// linear function over the disk cut by the wedge: at the disk's extreme point against the
-    /// gradient when that lies in the wedge, otherwise where a wedge ray enters the disk.
-    fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
-        let (ea, eb) = (a - v, b - v);
-        let det = ea.cross(eb);
-        if det.abs() <= 1e-12 * ea.norm() * eb.norm() || self.segment_free(a, b) {
-            return 1.0; // a straight corner, or the whole cut is free
-        }
-        // σ(x) = g · (x − v) with g = M⁻ᵀ (1, 1), M = [ea eb].
-        let g = Point::new(eb.y - ea.y, ea.x - eb.x) / det;
-        let gn = g.norm();
-        let ray_entry = |e: Point, c: Point, r: Real| -> Option<Real> {
-            // |v + t e − c|² = r², smallest root with the chord reaching t ≥ 0
-            let w = v - c;
-            let (qa, qb, qc) = (e.norm2(), 2.0 * w.dot(e), w.norm2() - r * r);
-            let disc = qb * qb - 4.0 * qa * qc;
-            if disc < 0.0 {
-                return None;
-            }
-            let sq = disc.sqrt();
-            let (t1, t2) = ((-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa));
-            (t2 >= 0.0).then_some(t1.max(0.0))
-        };
-        let tri = Aabb::new(v, v).include(a).include(b);
-        let mut best: Real = 1.0;
-        let _ = self.grid.visit_box(&tri, |id| {
-            let d = &self.disks[id as usize];
-            let x = d.center - g * (d.radius / gn);
-            let rel = x - v;
-            let lam = rel.cross(eb) / det;
-            let mu = ea.cross(rel) / det;
-            let s = if lam >= 0.0 && mu >= 0.0 {
-                lam + mu
-            } else {
-                let ra = ray_entry(ea, d.center, d.radius).unwrap_or(Real::INFINITY);
-                let rb = ray_entry(eb, d.center, d.radius).unwrap_or(Real::INFINITY);
-                ra.min(rb)
-            };
-            best = best.min(s);
-            ControlFlow::Continue(())
-        });
-        let s = (best * (1.0 - 1e-6)).clamp(0.0, 1.0);
-        if self.segment_free(v.lerp(a, s), v.lerp(b, s)) {
-            s
-        } else {
-            // Rounding at a tangency (or a chamfer leaving the bounds): the general method.
-            let free = |s: Real| self.segment_free(v.lerp(a, s), v.lerp(b, s));
-            let (mut lo, mut hi) = (0.0, s);
-            for _ in 0..30 {
-                let mid = 0.5 * (lo + hi);
-                if free(mid) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo * (1.0 - 1e-6)
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::geometry::Segment;
-
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> Real {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as Real / (1u64 << 53) as Real
-        }
-    }
+    use crate::sampling::Rng;
 
     fn random_world(seed: u64, n: usize) -> DiskWorld {
-        let mut r = Lcg(seed);
-        let disks = (0..n)
-            .map(|_| {
-                Disk::new(
-                    Point::new(r.next() * 100.0, r.next() * 100.0),
-                    0.2 + r.next() * 4.0,
-                )
-            })
-            .collect();
-        DiskWorld::new(
-            Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0)),
-            disks,
-            0.0,
-        )
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+        DiskWorld::new(bounds, Rng::new(seed).disks(n, bounds, (0.2, 4.2)), 0.0)
     }
 
     // The index against a linear scan over every disk (the kiddo habit: 1,000+ random queries).
@@ -545,12 +435,12 @@ mod tests {
     fn index_matches_brute_force() {
         for (seed, n) in [(1u64, 0usize), (2, 1), (3, 40), (4, 400), (5, 3000)] {
             let w = random_world(seed, n);
-            let mut r = Lcg(seed + 100);
+            let mut r = Rng::new(seed + 100);
             for _ in 0..1500 {
-                let a = Point::new(r.next() * 100.0, r.next() * 100.0);
-                let len = if r.next() < 0.5 { 3.0 } else { 80.0 };
-                let ang = r.next() * std::f64::consts::TAU;
-                let b = a + Point::new(ang.cos(), ang.sin()) * (len * r.next());
+                let a = Point::new(r.unit() * 100.0, r.unit() * 100.0);
+                let len = if r.unit() < 0.5 { 3.0 } else { 80.0 };
+                let ang = r.unit() * std::f64::consts::TAU;
+                let b = a + Point::new(ang.cos(), ang.sin()) * (len * r.unit());
                 let b = Point::new(b.x.clamp(0.0, 100.0), b.y.clamp(0.0, 100.0));
                 let s = Segment::new(a, b);
                 let brute_seg = w
@@ -564,7 +454,7 @@ mod tests {
                 );
                 let brute_pt = w.disks.iter().all(|d| a.dist(d.center) >= d.radius);
                 assert_eq!(w.point_free(a), brute_pt);
-                let c = a.lerp(b, 0.5) + Point::new(r.next() - 0.5, r.next() - 0.5) * 6.0;
+                let c = a.lerp(b, 0.5) + Point::new(r.unit() - 0.5, r.unit() - 0.5) * 6.0;
                 let q = QuadBezier::new(a, c, b);
                 if w.bounds().contains(q.aabb().min) && w.bounds().contains(q.aabb().max) {
                     let brute_q = w
@@ -583,41 +473,6 @@ mod tests {
                     "clearance at {a:?}"
                 );
             }
-        }
-    }
-
-    #[test]
-    fn exact_chamfer_limit_matches_bisection() {
-        let w = random_world(21, 300);
-        let mut r = Lcg(5);
-        let mut tested = 0;
-        while tested < 1000 {
-            let v = Point::new(r.next() * 100.0, r.next() * 100.0);
-            let a = v + Point::new(r.next() - 0.5, r.next() - 0.5) * 20.0;
-            let b = v + Point::new(r.next() - 0.5, r.next() - 0.5) * 20.0;
-            if !(w.segment_free(v, a) && w.segment_free(v, b)) {
-                continue;
-            }
-            tested += 1;
-            let exact = w.chamfer_limit(v, a, b);
-            let bisect = super::super::RequiredOnly(&w).chamfer_limit(v, a, b);
-            assert!(w.segment_free(v.lerp(a, exact), v.lerp(b, exact)));
-            // Bisection assumes monotonicity and may jump past a disk lying wholly inside the
-            // triangle; the exact answer stops at the first touch.
-            let inside = |c: Point| {
-                let (p, q, o) = (
-                    (a - v).cross(c - v),
-                    (b - a).cross(c - a),
-                    (v - b).cross(c - b),
-                );
-                (p >= 0.0 && q >= 0.0 && o >= 0.0) || (p <= 0.0 && q <= 0.0 && o <= 0.0)
-            };
-            let enclosed = w.disks.iter().any(|d| inside(d.center));
-            assert!(exact <= bisect + 1e-5, "{exact} vs {bisect}");
-            assert!(
-                enclosed || (exact - bisect).abs() < 1e-5,
-                "{exact} vs {bisect} at {v:?} {a:?} {b:?}"
-            );
         }
     }
 

@@ -1,20 +1,20 @@
-//! The world the robot plans in: the collision interface every planner and post-processing
-//! step talks to, the disk world of the paper's §3 with its spatial index, and the scenario
-//! file that describes it.
+//! The world the robot plans in: the collision queries every planner and post-processing
+//! step asks ([`CollisionChecker`]) and those of M-RRT's corridor ([`CoverageQueries`]), the
+//! layers that wrap a checker (counting, answering from a local index), the disk world of the
+//! paper's §3 with its spatial index, and the scenario file that describes it.
 
 mod checker;
-mod corner;
 mod disks;
 mod grid;
-mod relax;
+mod layer;
 mod scenario;
-mod scoped;
 
-pub use checker::{CollisionChecker, Counting, Interval, RequiredOnly};
+pub use checker::{CollisionChecker, CoverageQueries, Interval};
 pub use disks::DiskWorld;
-pub use relax::CornerScope;
+pub(crate) use disks::{curve_meets, SegmentHit};
+pub(crate) use grid::Grid;
+pub use layer::{Answer, Counting, Layer, Query, RequiredOnly};
 pub use scenario::{
     Failures, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World,
     DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
 };
-pub use scoped::Scoped;

@@ -1,6 +1,6 @@
 //! The scenario file (`mrrt-scenario/1`) and the world built from it.
 
-use super::checker::CollisionChecker;
+use super::checker::{CollisionChecker, CoverageQueries};
 use super::disks::DiskWorld;
 use crate::geometry::{Aabb, Disk, Point, Real};
 use serde::{Deserialize, Serialize};

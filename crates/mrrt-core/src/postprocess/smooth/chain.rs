@@ -110,17 +110,7 @@ pub(super) fn relax_lower(lo: &[Real], hi: &[Real], gap: &[Real], out: &mut [Rea
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> Real {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as Real / (1u64 << 53) as Real
-        }
-    }
+    use crate::sampling::Rng;
 
     fn value(w: &[Real], d: &[Real]) -> Real {
         w.iter().zip(d).map(|(a, b)| a * b).sum()
@@ -169,19 +159,19 @@ mod tests {
 
     #[test]
     fn optimum_matches_vertex_enumeration() {
-        let mut r = Lcg(9);
+        let mut r = Rng::new(9);
         let mut n_tested = 0;
         while n_tested < 3000 {
-            let m = 1 + (r.next() * 4.0) as usize;
-            let w: Vec<Real> = (0..m).map(|_| 0.01 + r.next()).collect();
+            let m = 1 + (r.unit() * 4.0) as usize;
+            let w: Vec<Real> = (0..m).map(|_| 0.01 + r.unit()).collect();
             let lo: Vec<Real> = (0..m)
-                .map(|_| if r.next() < 0.3 { 0.0 } else { r.next() * 2.0 })
+                .map(|_| if r.unit() < 0.3 { 0.0 } else { r.unit() * 2.0 })
                 .collect();
             let hi: Vec<Real> = lo
                 .iter()
-                .map(|l| l + if r.next() < 0.2 { 0.0 } else { r.next() * 4.0 })
+                .map(|l| l + if r.unit() < 0.2 { 0.0 } else { r.unit() * 4.0 })
                 .collect();
-            let gap: Vec<Real> = (0..m.saturating_sub(1)).map(|_| r.next() * 6.0).collect();
+            let gap: Vec<Real> = (0..m.saturating_sub(1)).map(|_| r.unit() * 6.0).collect();
             if !feasible(&lo, &hi, &gap) {
                 continue;
             }
@@ -208,14 +198,14 @@ mod tests {
     #[test]
     fn optimum_beats_a_dense_grid() {
         // Three corners, a 60³ grid over the box: the solver is never beaten.
-        let mut r = Lcg(3);
+        let mut r = Rng::new(3);
         for _ in 0..60 {
-            let w: Vec<Real> = (0..3).map(|_| 0.05 + r.next()).collect();
-            let lo: Vec<Real> = (0..3).map(|_| r.next()).collect();
-            let hi: Vec<Real> = lo.iter().map(|l| l + r.next() * 3.0).collect();
+            let w: Vec<Real> = (0..3).map(|_| 0.05 + r.unit()).collect();
+            let lo: Vec<Real> = (0..3).map(|_| r.unit()).collect();
+            let hi: Vec<Real> = lo.iter().map(|l| l + r.unit() * 3.0).collect();
             let gap: Vec<Real> = vec![
-                lo[0] + lo[1] + r.next() * 3.0,
-                lo[1] + lo[2] + r.next() * 3.0,
+                lo[0] + lo[1] + r.unit() * 3.0,
+                lo[1] + lo[2] + r.unit() * 3.0,
             ];
             let mut d = vec![0.0; 3];
             solve(&w, &lo, &hi, &gap, &mut d);

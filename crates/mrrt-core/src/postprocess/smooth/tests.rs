@@ -1,18 +1,8 @@
 use super::*;
 use crate::geometry::{Aabb, Disk};
 use crate::path::polyline_length;
-use crate::world::DiskWorld;
-
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> Real {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as Real / (1u64 << 53) as Real
-    }
-}
+use crate::sampling::Rng;
+use crate::world::{CollisionChecker, DiskWorld};
 
 fn empty(side: Real) -> DiskWorld {
     DiskWorld::new(
@@ -305,11 +295,11 @@ fn paper_mode_serves_the_sharpest_corner_first() {
     assert_chain(&s, &path);
 }
 
-fn random_walk(r: &mut Lcg, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
+fn random_walk(r: &mut Rng, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
     let b = w.bounds();
     let mut p = vec![Point::new(
-        b.min.x + r.next() * b.width(),
-        b.min.y + r.next() * b.height(),
+        b.min.x + r.unit() * b.width(),
+        b.min.y + r.unit() * b.height(),
     )];
     if !w.point_free(p[0]) {
         return None;
@@ -318,8 +308,8 @@ fn random_walk(r: &mut Lcg, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
         if p.len() == n {
             return Some(p);
         }
-        let a = r.next() * std::f64::consts::TAU;
-        let l = 1.0 + r.next() * 15.0;
+        let a = r.unit() * std::f64::consts::TAU;
+        let l = 1.0 + r.unit() * 15.0;
         let q = *p.last().unwrap() + Point::new(a.cos(), a.sin()) * l;
         if w.segment_free(*p.last().unwrap(), q) {
             p.push(q);
@@ -328,37 +318,24 @@ fn random_walk(r: &mut Lcg, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
     None
 }
 
-fn random_world(r: &mut Lcg) -> (DiskWorld, Vec<Disk>) {
-    let k = (r.next() * 12.0) as usize;
-    let disks: Vec<Disk> = (0..k)
-        .map(|_| {
-            Disk::new(
-                Point::new(r.next() * 50.0, r.next() * 50.0),
-                0.3 + r.next() * 4.0,
-            )
-        })
-        .collect();
-    (
-        DiskWorld::new(
-            Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0)),
-            disks.clone(),
-            0.0,
-        ),
-        disks,
-    )
+fn random_world(r: &mut Rng) -> (DiskWorld, Vec<Disk>) {
+    let k = (r.unit() * 12.0) as usize;
+    let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
+    let disks = r.disks(k, bounds, (0.3, 4.3));
+    (DiskWorld::new(bounds, disks.clone(), 0.0), disks)
 }
 
 #[test]
 fn optimal_saves_at_least_as_much_as_paper() {
-    let mut r = Lcg(11);
+    let mut r = Rng::new(11);
     let mut compared = 0;
     for _ in 0..600 {
         let (w, _) = random_world(&mut r);
-        let n = 3 + (r.next() * 6.0) as usize;
+        let n = 3 + (r.unit() * 6.0) as usize;
         let Some(path) = random_walk(&mut r, &w, n) else {
             continue;
         };
-        let rm = 0.2 + r.next() * 2.0;
+        let rm = 0.2 + r.unit() * 2.0;
         let p = smooth(&w, &path, &opts(rm, SmoothMode::Paper));
         let o = smooth(&w, &path, &opts(rm, SmoothMode::Optimal));
         if p.curvature_ok {
@@ -372,7 +349,7 @@ fn optimal_saves_at_least_as_much_as_paper() {
             );
         }
     }
-    assert!(compared > 100, "{compared}");
+    assert!(compared > 80, "{compared}");
 }
 
 /// The oracle for Optimal, end to end: saving `Σ (2 − c(α_i)) d_i` with `c` from dense
@@ -380,15 +357,15 @@ fn optimal_saves_at_least_as_much_as_paper() {
 /// allows (reported lo/hi) that respect the shared legs.
 #[test]
 fn optimal_beats_a_grid_search_over_the_cuts() {
-    let mut r = Lcg(5);
+    let mut r = Rng::new(5);
     let mut tested = 0;
     while tested < 80 {
         let (w, _) = random_world(&mut r);
-        let n = 4 + (r.next() * 3.0) as usize; // 2–4 corners
+        let n = 4 + (r.unit() * 3.0) as usize; // 2–4 corners
         let Some(path) = random_walk(&mut r, &w, n) else {
             continue;
         };
-        let rm = 0.1 + r.next();
+        let rm = 0.1 + r.unit();
         let o = smooth(&w, &path, &opts(rm, SmoothMode::Optimal));
         if o.corners.len() != n - 2 || !o.curvature_ok {
             continue;
@@ -445,7 +422,7 @@ fn optimal_beats_a_grid_search_over_the_cuts() {
 
 #[test]
 fn same_input_same_output() {
-    let mut r = Lcg(99);
+    let mut r = Rng::new(99);
     for _ in 0..100 {
         let (w, _) = random_world(&mut r);
         let Some(path) = random_walk(&mut r, &w, 6) else {

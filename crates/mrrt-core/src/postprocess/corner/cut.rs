@@ -23,9 +23,9 @@
 //! `k(t) = (|v|² − r²) / (v·β + √(r²|β|² − (v×β)²))` (`v` the centre relative to `S`), over the
 //! `t` whose rays meet the disk. [`disk_contact`] minimises `k(t)` on that interval.
 
-use super::checker::CollisionChecker;
 use super::relax::DiskSource;
-use crate::geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
+use crate::geometry::{bisect, ray_in_box, Aabb, Disk, Point, QuadBezier, Real, Segment};
+use crate::world::CollisionChecker;
 use std::ops::ControlFlow;
 
 /// The corner curve for cut `d` at `apex`: the quadratic Bézier
@@ -33,19 +33,6 @@ use std::ops::ControlFlow;
 /// uses it, so that a cut checked free is the curve returned.
 pub(crate) fn corner_curve(apex: Point, u_in: Point, u_out: Point, d: Real) -> QuadBezier {
     QuadBezier::new(apex + u_in * d, apex, apex + u_out * d)
-}
-
-/// The largest `t ≥ 0` with `p + t u` inside the closed box (`p` inside it).
-fn ray_in_box(b: &Aabb, p: Point, u: Point) -> Real {
-    let mut t = Real::INFINITY;
-    for (pc, uc, lo, hi) in [(p.x, u.x, b.min.x, b.max.x), (p.y, u.y, b.min.y, b.max.y)] {
-        if uc > 0.0 {
-            t = t.min((hi - pc) / uc);
-        } else if uc < 0.0 {
-            t = t.min((lo - pc) / uc);
-        }
-    }
-    t.max(0.0)
 }
 
 /// `β(t)` for the unit cut.
@@ -167,7 +154,7 @@ fn golden_min(k: &impl Fn(Real) -> Real, mut lo: Real, mut hi: Real) -> Real {
     f1.min(f2)
 }
 
-/// [`CollisionChecker::corner_cut_limit`] for disks in a box with a grid index: one visit of
+/// [`CornerQueries::corner_cut_limit`](super::CornerQueries::corner_cut_limit) for disks in a box with a grid index: one visit of
 /// the disks near the corner's triangle, and [`disk_contact`] for each one near enough to
 /// matter (each once). When a disk sets the limit, the answer is backed off by a millionth of
 /// itself: contacts are often tangencies (a leg tangent to a disk), where a cut that touches
@@ -230,24 +217,10 @@ fn disk_meets_triangle(disk: &Disk, a: Point, b: Point, c: Point) -> bool {
             .any(|&(x, y)| Segment::new(x, y).dist2_to_point(p) < rr)
 }
 
-/// The largest value in `[0, hi]` that bisection on a predicate true at 0 certifies.
-fn bisect(hi: Real, free: impl Fn(Real) -> bool) -> Real {
-    let (mut lo, mut hi) = (0.0, hi);
-    for _ in 0..50 {
-        let mid = 0.5 * (lo + hi);
-        if free(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
-}
-
 /// Clearance certificates a region check may spend, at most.
 const COVER_BUDGET: usize = 96;
 
-/// The default [`CollisionChecker::corner_cut_limit`]: sound for any checker, conservative.
+/// The default [`CornerQueries::corner_cut_limit`](super::CornerQueries::corner_cut_limit): sound for any checker, conservative.
 ///
 /// A cut is accepted only when the legs and the curve are free (exact queries) and the region
 /// between them is covered by free disks: the region is split in the curve parameter and in
@@ -269,7 +242,7 @@ pub(crate) fn generic_cut_limit<C: CollisionChecker + ?Sized>(
     if free(max_cut) {
         return max_cut;
     }
-    bisect(max_cut, free)
+    bisect(max_cut, 50, free)
 }
 
 fn certified_free<C: CollisionChecker + ?Sized>(
@@ -316,19 +289,10 @@ fn certified_free<C: CollisionChecker + ?Sized>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::CornerQueries;
     use super::*;
-    use crate::world::DiskWorld;
-
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> Real {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as Real / (1u64 << 53) as Real
-        }
-    }
+    use crate::sampling::Rng;
+    use crate::world::{DiskWorld, RequiredOnly};
 
     /// Brute force, sharing nothing with the gauge: the region for cut `d` as a polygon (apex,
     /// then 2000 points along the curve); a disk meets it when its centre is inside, or when
@@ -382,42 +346,35 @@ mod tests {
     // the answer is free, and a slightly larger one is not (unless the legs cap it).
     #[test]
     fn cut_limit_is_the_first_contact() {
-        let mut r = Lcg(77);
+        let mut r = Rng::new(77);
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0));
         let mut tested = 0;
         let mut capped = 0;
         while tested < 400 {
-            let disks: Vec<Disk> = (0..60)
-                .map(|_| {
-                    Disk::new(
-                        Point::new(r.next() * 40.0, r.next() * 40.0),
-                        0.2 + r.next() * 2.0,
-                    )
-                })
-                .collect();
+            let disks = r.disks(60, bounds, (0.2, 2.2));
             let w = DiskWorld::new(bounds, disks.clone(), 0.0);
-            let alpha = 0.05 + r.next() * 3.05;
-            let sg = if r.next() < 0.5 { 1.0 } else { -1.0 };
-            let (apex, a) = if r.next() < 0.7 {
+            let alpha = 0.05 + r.unit() * 3.05;
+            let sg = if r.unit() < 0.5 { 1.0 } else { -1.0 };
+            let (apex, a) = if r.unit() < 0.7 {
                 // Near a disk, the disk roughly inside the turn: the cases that bind.
-                let dk = disks[(r.next() * disks.len() as Real) as usize];
-                let e = r.next() * std::f64::consts::TAU;
+                let dk = disks[(r.unit() * disks.len() as Real) as usize];
+                let e = r.unit() * std::f64::consts::TAU;
                 let apex =
-                    dk.center + Point::new(e.cos(), e.sin()) * (dk.radius + 0.02 + 2.0 * r.next());
+                    dk.center + Point::new(e.cos(), e.sin()) * (dk.radius + 0.02 + 2.0 * r.unit());
                 let to = dk.center - apex;
                 (
                     apex,
-                    to.y.atan2(to.x) - sg * alpha * (0.5 + 0.6 * (r.next() - 0.5)),
+                    to.y.atan2(to.x) - sg * alpha * (0.5 + 0.6 * (r.unit() - 0.5)),
                 )
             } else {
                 (
-                    Point::new(5.0 + r.next() * 30.0, 5.0 + r.next() * 30.0),
-                    r.next() * std::f64::consts::TAU,
+                    Point::new(5.0 + r.unit() * 30.0, 5.0 + r.unit() * 30.0),
+                    r.unit() * std::f64::consts::TAU,
                 )
             };
             let u_in = Point::new(a.cos(), a.sin());
             let u_out = Point::new((a + sg * alpha).cos(), (a + sg * alpha).sin());
-            let cap = 2.0 + r.next() * 14.0;
+            let cap = 2.0 + r.unit() * 14.0;
             let (ea, eb) = (apex + u_in * cap, apex + u_out * cap);
             if !(bounds.contains(ea)
                 && bounds.contains(eb)
@@ -455,7 +412,7 @@ mod tests {
                 );
             }
             // The generic default is sound and never claims more.
-            let g = super::super::RequiredOnly(&w).corner_cut_limit(apex, u_in, u_out, cap);
+            let g = RequiredOnly(&w).corner_cut_limit(apex, u_in, u_out, cap);
             assert!(g <= d + 1e-9, "generic {g} > exact {d}");
             assert!(!brute_region_hits(apex, u_in, u_out, g, &disks));
         }

@@ -1,0 +1,280 @@
+//! The corner queries of tightening and smoothing: how far a corner can be cut, and where a
+//! corner can move. [`CornerQueries`] has a generic answer to each, built on the
+//! [`CollisionChecker`] queries alone, so a new world is correct (sound) at once with an empty
+//! impl; [`DiskWorld`](crate::DiskWorld) answers exactly and fast. Layers forward them by
+//! [`CornerLayer`], as they forward the world's queries by [`Layer`].
+
+mod cut;
+mod disks;
+mod relax;
+mod scope;
+
+pub use scope::{CornerScope, Scoped};
+
+use crate::geometry::{bisect, Point, Real};
+use crate::world::{CollisionChecker, Counting, Layer, RequiredOnly};
+
+/// What tightening and smoothing ask of a world about corners, beyond [`CollisionChecker`].
+///
+/// Every method has a generic default that is sound for any checker (it never reports a
+/// region free that is not): a new world writes `impl CornerQueries for MyWorld {}` and gets
+/// corner cutting; a world that answers [`relax_corner`](Self::relax_corner) and
+/// [`flip_chain`](Self::flip_chain) exactly says so in
+/// [`relaxes_corners`](Self::relaxes_corners), and tightening then relaxes corners toward
+/// tangency instead.
+pub trait CornerQueries: CollisionChecker {
+    /// The largest `s` in `[0, 1]` for which the chamfer `v + s (a − v)` – `v + s (b − v)` is
+    /// free, given free legs `v`–`a` and `v`–`b`. The triangle the chamfer sweeps grows with
+    /// `s`, so freedom is monotone in `s`; this default bisects to 2⁻³⁰ with segment queries,
+    /// and implementations may answer exactly. The result is backed off by a millionth of
+    /// itself so that sub-segments of the chamfer stay free under rounding.
+    fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
+        if self.segment_free(v.lerp(a, 1.0), v.lerp(b, 1.0)) {
+            return 1.0;
+        }
+        chamfer_by_bisection(self, v, a, b, 1.0)
+    }
+
+    /// The largest cut `d` in `[0, max_cut]` for which the corner region at `apex` is free:
+    /// the closed region bounded by the legs `apex`–`apex + d·u_in`, `apex`–`apex + d·u_out`
+    /// and the corner curve `QuadBezier(apex + u_in·d, apex, apex + u_out·d)` (unit `u_in`,
+    /// `u_out`, not parallel; 0 otherwise). The region is the union of the corner curves of all
+    /// smaller cuts, so freedom is monotone in `d`, and every smaller cut's curve is free too.
+    /// This default is sound for any checker and conservative (exact legs and curve, the region
+    /// between them covered by clearance disks); implementations may answer exactly.
+    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
+        cut::generic_cut_limit(self, apex, u_in, u_out, max_cut)
+    }
+
+    /// A better corner between `a` and `b` for the free legs `a`–`v`–`b`: a point `v'` in the
+    /// triangle `a v b`, with free legs `a`–`v'`–`b`, shorter, and leaving every obstacle on
+    /// the side it was (the region between the two corners is free), as close to `a`–`b` as the
+    /// obstacles allow (the legs tangent to them). `None` when there is none to offer; this
+    /// default offers none, and implementations may answer exactly.
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        let _ = (a, v, b);
+        None
+    }
+
+    /// Whether [`relax_corner`](Self::relax_corner) and [`flip_chain`](Self::flip_chain) answer
+    /// exactly (the tightening then relaxes; otherwise it cuts corners). This default: no.
+    fn relaxes_corners(&self) -> bool {
+        false
+    }
+
+    /// One corner replacing the chain `a`–`vs`–`b` that passes the obstacles inside the chain's
+    /// polygon on the other side, when that is shorter and its legs are free (a change of
+    /// homotopy class that [`relax_corner`](Self::relax_corner) never makes). This default
+    /// offers none.
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
+        let _ = (a, vs, b);
+        None
+    }
+
+    /// A short list of the obstacles that matter to the segment, curve, cut-limit, relaxation
+    /// and flip queries inside the convex hull of `pts`, answering those exactly as this
+    /// checker would (an optional speed-up for the many local queries of one tightening or
+    /// smoothing; [`Scoped`] routes them). This default offers none.
+    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
+        let _ = pts;
+        None
+    }
+}
+
+/// The largest chamfer `s` in `[0, hi]` that bisection on segment queries certifies (30
+/// halvings), backed off by a millionth of itself. Cost: 30 segment queries.
+fn chamfer_by_bisection<C: CollisionChecker + ?Sized>(
+    c: &C,
+    v: Point,
+    a: Point,
+    b: Point,
+    hi: Real,
+) -> Real {
+    bisect(hi, 30, |s| c.segment_free(v.lerp(a, s), v.lerp(b, s))) * (1.0 - 1e-6)
+}
+
+/// A query of [`CornerQueries`], as the value a layer's
+/// [`corner_hook`](CornerLayer::corner_hook) sees.
+#[derive(Clone, Copy, Debug)]
+pub enum CornerQuery<'q> {
+    /// [`CornerQueries::chamfer_limit`].
+    Chamfer {
+        /// The corner.
+        v: Point,
+        /// The end of one leg.
+        a: Point,
+        /// The end of the other leg.
+        b: Point,
+    },
+    /// [`CornerQueries::corner_cut_limit`].
+    CornerCut {
+        /// The corner.
+        apex: Point,
+        /// Unit direction of the incoming leg, from the corner.
+        u_in: Point,
+        /// Unit direction of the outgoing leg, from the corner.
+        u_out: Point,
+        /// The largest cut asked about.
+        max_cut: Real,
+    },
+    /// [`CornerQueries::relax_corner`].
+    Relax {
+        /// The point before the corner.
+        a: Point,
+        /// The corner.
+        v: Point,
+        /// The point after the corner.
+        b: Point,
+    },
+    /// [`CornerQueries::relaxes_corners`].
+    RelaxesCorners,
+    /// [`CornerQueries::flip_chain`].
+    Flip {
+        /// The point before the chain.
+        a: Point,
+        /// The chain's corners.
+        vs: &'q [Point],
+        /// The point after the chain.
+        b: Point,
+    },
+    /// [`CornerQueries::corner_scope`], of the hull of these points.
+    Scope(&'q [Point]),
+}
+
+impl CornerQuery<'_> {
+    /// Whether the query counts as a collision check (the `collision_checks` statistic): the
+    /// cut limits, relaxations and flips; not whether corners relax, nor building a scope.
+    pub fn counted(&self) -> bool {
+        match self {
+            CornerQuery::Chamfer { .. }
+            | CornerQuery::CornerCut { .. }
+            | CornerQuery::Relax { .. }
+            | CornerQuery::Flip { .. } => true,
+            CornerQuery::RelaxesCorners | CornerQuery::Scope(_) => false,
+        }
+    }
+}
+
+/// A corner hook's answer to a [`CornerQuery`]: of the kind the query asks for (an answer of
+/// another kind is ignored, and the query goes on to the inner checker).
+pub enum CornerAnswer<'s> {
+    /// To the chamfer and cut limits.
+    Limit(Real),
+    /// To a relaxation or a flip.
+    Corner(Option<Point>),
+    /// To [`CornerQuery::RelaxesCorners`].
+    Exact(bool),
+    /// To [`CornerQuery::Scope`].
+    Scope(Option<CornerScope<'s>>),
+}
+
+impl<'s> CornerAnswer<'s> {
+    fn limit(self) -> Option<Real> {
+        match self {
+            CornerAnswer::Limit(s) => Some(s),
+            _ => None,
+        }
+    }
+    fn corner(self) -> Option<Option<Point>> {
+        match self {
+            CornerAnswer::Corner(x) => Some(x),
+            _ => None,
+        }
+    }
+    fn exact(self) -> Option<bool> {
+        match self {
+            CornerAnswer::Exact(e) => Some(e),
+            _ => None,
+        }
+    }
+    fn scope(self) -> Option<Option<CornerScope<'s>>> {
+        match self {
+            CornerAnswer::Scope(s) => Some(s),
+            _ => None,
+        }
+    }
+}
+
+/// A [`Layer`] on the post-processing side: a layer is a [`CornerQueries`] whenever its inner
+/// checker is, each corner query going to [`corner_hook`](Self::corner_hook) first and on to
+/// the inner checker unless the hook answers it.
+pub trait CornerLayer: Layer {
+    /// Sees each corner query before the inner checker does; `Some` answers it instead. This
+    /// default only passes queries on.
+    #[inline]
+    fn corner_hook(&self, q: CornerQuery<'_>) -> Option<CornerAnswer<'_>> {
+        let _ = q;
+        None
+    }
+}
+
+impl<L: CornerLayer> CornerQueries for L
+where
+    L::Inner: CornerQueries,
+{
+    #[inline]
+    fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
+        self.corner_hook(CornerQuery::Chamfer { v, a, b })
+            .and_then(CornerAnswer::limit)
+            .unwrap_or_else(|| self.inner().chamfer_limit(v, a, b))
+    }
+    #[inline]
+    fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
+        let q = CornerQuery::CornerCut {
+            apex,
+            u_in,
+            u_out,
+            max_cut,
+        };
+        self.corner_hook(q)
+            .and_then(CornerAnswer::limit)
+            .unwrap_or_else(|| self.inner().corner_cut_limit(apex, u_in, u_out, max_cut))
+    }
+    #[inline]
+    fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
+        self.corner_hook(CornerQuery::Relax { a, v, b })
+            .and_then(CornerAnswer::corner)
+            .unwrap_or_else(|| self.inner().relax_corner(a, v, b))
+    }
+    #[inline]
+    fn relaxes_corners(&self) -> bool {
+        self.corner_hook(CornerQuery::RelaxesCorners)
+            .and_then(CornerAnswer::exact)
+            .unwrap_or_else(|| self.inner().relaxes_corners())
+    }
+    #[inline]
+    fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
+        self.corner_hook(CornerQuery::Flip { a, vs, b })
+            .and_then(CornerAnswer::corner)
+            .unwrap_or_else(|| self.inner().flip_chain(a, vs, b))
+    }
+    #[inline]
+    fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
+        self.corner_hook(CornerQuery::Scope(pts))
+            .and_then(CornerAnswer::scope)
+            .unwrap_or_else(|| self.inner().corner_scope(pts))
+    }
+}
+
+impl<C: ?Sized> CornerLayer for &C {}
+
+/// Counts the corner queries ([`CornerQuery::counted`]), and hands its counter to the inner
+/// checker's scopes so that their answers count too.
+impl<C: CornerQueries> CornerLayer for Counting<C> {
+    #[inline]
+    fn corner_hook(&self, q: CornerQuery<'_>) -> Option<CornerAnswer<'_>> {
+        if let CornerQuery::Scope(pts) = q {
+            let scope = self.inner().corner_scope(pts);
+            return Some(CornerAnswer::Scope(
+                scope.map(|s| s.counted(self.counter())),
+            ));
+        }
+        if q.counted() {
+            self.bump();
+        }
+        None
+    }
+}
+
+/// Every corner query by its generic default.
+impl<C: CollisionChecker> CornerQueries for RequiredOnly<C> {}
