@@ -28,6 +28,7 @@ pub(super) struct Indexed<'a> {
 }
 
 impl DiskSource for Indexed<'_> {
+    #[inline]
     fn each(&self, poly: &[Point], mut f: impl FnMut(&Disk) -> ControlFlow<()>) {
         let _ = self
             .grid
@@ -228,6 +229,7 @@ impl Extreme {
         }
     }
 
+    #[inline]
     fn add(&mut self, d: &Disk, from: Point) {
         if self.saturated {
             return;

@@ -109,6 +109,7 @@ impl<'c> CornerScope<'c> {
 
     /// The disks whose span along the axis meets that of `pts` (a superset of those that
     /// meet the points' hull).
+    #[inline]
     fn along(&self, pts: &[Point]) -> &[Disk] {
         let (lo, hi) = pts
             .iter()
@@ -241,6 +242,7 @@ impl<'c> CornerScope<'c> {
 }
 
 impl DiskSource for CornerScope<'_> {
+    #[inline]
     fn each(&self, poly: &[Point], mut f: impl FnMut(&Disk) -> ControlFlow<()>) {
         let Some(bx) = Aabb::from_points(poly) else {
             return;
