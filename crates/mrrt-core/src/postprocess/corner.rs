@@ -278,3 +278,115 @@ impl<C: CornerQueries> CornerLayer for Counting<C> {
 
 /// Every corner query by its generic default.
 impl<C: CollisionChecker> CornerQueries for RequiredOnly<C> {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Aabb, Disk};
+    use crate::path::polyline_length;
+    use crate::postprocess::{smooth, tighten, SmoothMode, SmoothOptions};
+    use crate::sampling::Rng;
+    use crate::world::DiskWorld;
+
+    fn random_world(rng: &mut Rng) -> (DiskWorld, Vec<Disk>) {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
+        let n = 1 + (rng.range(0.0, 15.0) as usize);
+        let disks = rng.disks(n, bounds, (0.5, 5.0));
+        (DiskWorld::new(bounds, disks.clone(), 0.0), disks)
+    }
+
+    /// A free polyline of `n` points wandering through `w` (`None` when none is found).
+    fn random_walk(rng: &mut Rng, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
+        let mut p = vec![Point::new(rng.range(1.0, 49.0), rng.range(1.0, 49.0))];
+        for _ in 0..200 {
+            if p.len() == n {
+                return Some(p);
+            }
+            let last = *p.last().expect("one point");
+            let q = last + Point::new(rng.range(-12.0, 12.0), rng.range(-12.0, 12.0));
+            if w.segment_free(last, q) {
+                p.push(q);
+            }
+        }
+        None
+    }
+
+    /// Brute force: 400 points of the piece, each outside every disk (to rounding).
+    fn piece_outside(disks: &[Disk], piece: &crate::path::Piece) -> bool {
+        (0..=400).all(|k| {
+            let p = piece.eval(k as Real / 400.0);
+            disks.iter().all(|d| p.dist(d.center) >= d.radius - 1e-7)
+        })
+    }
+
+    // A world that answers only the required queries (its corner queries all by default) is
+    // tightened and smoothed soundly: every segment and curve free by brute force, no path
+    // longer, the ends kept.
+    #[test]
+    fn the_generic_corner_queries_tighten_and_smooth_soundly() {
+        let mut rng = Rng::new(12);
+        let (mut tightened, mut curved) = (0, 0);
+        for _ in 0..150 {
+            let (w, disks) = random_world(&mut rng);
+            let Some(path) = random_walk(&mut rng, &w, 6) else {
+                continue;
+            };
+            let generic = RequiredOnly(&w);
+            assert!(!generic.relaxes_corners());
+            let (t, changed) = tighten(&generic, &path);
+            tightened += changed as usize;
+            assert!(polyline_length(&t) <= polyline_length(&path) + 1e-9);
+            assert_eq!((t[0], *t.last().unwrap()), (path[0], *path.last().unwrap()));
+            for s in t.windows(2) {
+                let line = crate::path::Piece::Line { a: s[0], b: s[1] };
+                assert!(piece_outside(&disks, &line), "tightened leg enters a disk");
+            }
+            let opts = SmoothOptions {
+                min_turn_radius: 0.5,
+                mode: SmoothMode::Optimal,
+            };
+            for polyline in [&path, &t] {
+                for piece in &smooth(&generic, polyline, &opts).pieces {
+                    curved += matches!(piece, crate::path::Piece::QuadBezier(_)) as usize;
+                    assert!(piece_outside(&disks, piece), "smoothed piece enters a disk");
+                }
+            }
+        }
+        assert!(tightened > 100 && curved > 400, "{tightened} {curved}");
+    }
+
+    // Each corner query once through the counter: the cut limits, relaxations and flips count,
+    // whether corners relax and building a scope do not, and the answers a scope gives on the
+    // counter's behalf count too.
+    #[test]
+    fn counting_counts_the_corner_queries_and_the_scopes_answers() {
+        let mut rng = Rng::new(13);
+        let mut scoped_answers = 0;
+        for _ in 0..100 {
+            let (w, _) = random_world(&mut rng);
+            let c = Counting::new(&w);
+            let mut pick = || Point::new(rng.range(1.0, 49.0), rng.range(1.0, 49.0));
+            let (a, v, b) = (pick(), pick(), pick());
+            let (u_in, u_out) = ((a - v).normalized().unwrap(), (b - v).normalized().unwrap());
+            assert!(c.relaxes_corners());
+            assert_eq!(c.chamfer_limit(v, a, b), w.chamfer_limit(v, a, b));
+            assert_eq!(
+                c.corner_cut_limit(v, u_in, u_out, 5.0),
+                w.corner_cut_limit(v, u_in, u_out, 5.0)
+            );
+            assert_eq!(c.relax_corner(a, v, b), w.relax_corner(a, v, b));
+            assert_eq!(c.flip_chain(a, &[v], b), w.flip_chain(a, &[v], b));
+            assert_eq!(c.count(), 4);
+            let scoped = Scoped::new(&c, &[a, v, b]);
+            assert_eq!(c.count(), 4);
+            let m = a.lerp(b, 0.5).lerp(v, 0.5);
+            assert_eq!(scoped.segment_free(a, m), w.segment_free(a, m));
+            assert_eq!(c.count(), 5);
+            // One count for the relaxation, and one for each new leg a scope checks itself.
+            assert_eq!(scoped.relax_corner(a, v, b), w.relax_corner(a, v, b));
+            assert!((6..=8).contains(&c.count()), "{}", c.count());
+            scoped_answers += w.corner_scope(&[a, v, b]).is_some() as usize;
+        }
+        assert!(scoped_answers > 80, "only {scoped_answers} scopes");
+    }
+}

@@ -230,3 +230,79 @@ impl<C> Layer for Counting<C> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::Piece;
+    use crate::sampling::Rng;
+    use crate::world::DiskWorld;
+
+    fn world() -> DiskWorld {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 40.0));
+        DiskWorld::new(bounds, Rng::new(8).disks(30, bounds, (0.5, 3.0)), 12.0)
+    }
+
+    // Every query once through the counter: the point, segment and curve queries count (a
+    // piece through the query of its kind), the bounds, clearance and coverage queries do not,
+    // and every answer is the world's.
+    #[test]
+    fn counting_counts_the_point_segment_and_curve_queries_and_answers_as_the_world() {
+        let w = world();
+        let c = Counting::new(&w);
+        let mut rng = Rng::new(9);
+        for _ in 0..200 {
+            let mut pick = || Point::new(rng.range(0.0, 40.0), rng.range(0.0, 40.0));
+            let (a, b, m) = (pick(), pick(), pick());
+            let q = QuadBezier::new(a, m, b);
+            let arc = CircleArc {
+                center: m,
+                radius: 1.0 + a.x / 10.0,
+                start_angle: a.y,
+                end_angle: a.y + b.x / 10.0,
+            };
+            let before = c.count();
+            assert_eq!(c.bounds(), w.bounds());
+            assert_eq!(c.clearance(a), w.clearance(a));
+            assert_eq!(c.obstacle_area(), w.obstacle_area());
+            assert_eq!(
+                c.crossing_extents(a, b, true),
+                w.crossing_extents(a, b, true)
+            );
+            assert_eq!(c.count(), before);
+            assert_eq!(c.point_free(a), w.point_free(a));
+            assert_eq!(c.segment_free(a, b), w.segment_free(a, b));
+            assert_eq!(c.bezier_free(&q), w.bezier_free(&q));
+            assert_eq!(c.arc_free(&arc), w.arc_free(&arc));
+            assert_eq!(c.piece_free(&Piece::Line { a, b }), w.segment_free(a, b));
+            assert_eq!(c.count(), before + 5);
+        }
+    }
+
+    // The required queries are the world's; the arc query is the clearance walk, which never
+    // calls an arc free that the world's exact answer does not.
+    #[test]
+    fn required_only_answers_the_optional_queries_by_default() {
+        let w = world();
+        let r = RequiredOnly(&w);
+        let mut rng = Rng::new(10);
+        let mut free = 0;
+        for _ in 0..500 {
+            let mut pick = || Point::new(rng.range(0.0, 40.0), rng.range(0.0, 40.0));
+            let (a, b) = (pick(), pick());
+            assert_eq!(r.segment_free(a, b), w.segment_free(a, b));
+            assert_eq!(r.clearance(a), w.clearance(a));
+            let arc = CircleArc {
+                center: a,
+                radius: 0.5 + b.x / 20.0,
+                start_angle: b.y,
+                end_angle: b.y + 1.0,
+            };
+            let walked = r.arc_free(&arc);
+            assert_eq!(walked, arc_free_by_clearance(&w, &arc));
+            assert!(!walked || w.arc_free(&arc));
+            free += walked as usize;
+        }
+        assert!(free > 50, "only {free} arcs free");
+    }
+}
