@@ -22,6 +22,46 @@ use crate::world::{CollisionChecker, Counting, Layer, RequiredOnly};
 /// [`flip_chain`](Self::flip_chain) exactly says so in
 /// [`relaxes_corners`](Self::relaxes_corners), and tightening then relaxes corners toward
 /// tangency instead.
+///
+/// ```
+/// use mrrt_core::postprocess::{tighten, CornerQueries};
+/// use mrrt_core::{Aabb, CollisionChecker, Point, QuadBezier, Real, Segment};
+///
+/// /// A new kind of world: one round obstacle of radius 2 at the origin.
+/// struct Pillar;
+/// impl CollisionChecker for Pillar {
+///     fn bounds(&self) -> Aabb {
+///         Aabb::new(Point::new(-10.0, -10.0), Point::new(10.0, 10.0))
+///     }
+///     fn point_free(&self, p: Point) -> bool {
+///         self.clearance(p) >= 0.0
+///     }
+///     fn segment_free(&self, a: Point, b: Point) -> bool {
+///         self.point_free(a) && self.point_free(b)
+///             && Segment::new(a, b).dist_to_point(Point::default()) >= 2.0
+///     }
+///     fn bezier_free(&self, q: &QuadBezier) -> bool {
+///         let bx = q.aabb();
+///         self.bounds().contains(bx.min) && self.bounds().contains(bx.max)
+///             && q.dist_to_point(Point::default()) >= 2.0
+///     }
+///     fn clearance(&self, p: Point) -> Real {
+///         let b = self.bounds();
+///         let wall = (p.x - b.min.x).min(b.max.x - p.x).min(p.y - b.min.y).min(b.max.y - p.y);
+///         wall.min(p.norm() - 2.0)
+///     }
+/// }
+/// impl CornerQueries for Pillar {}
+///
+/// let path = [
+///     Point::new(-8.0, 0.0),
+///     Point::new(-3.0, 6.0),
+///     Point::new(3.0, 6.0),
+///     Point::new(8.0, 0.0),
+/// ];
+/// let (tight, changed) = tighten(&Pillar, &path);
+/// assert!(changed && tight.windows(2).all(|s| Pillar.segment_free(s[0], s[1])));
+/// ```
 pub trait CornerQueries: CollisionChecker {
     /// The largest `s` in `[0, 1]` for which the chamfer `v + s (a − v)` – `v + s (b − v)` is
     /// free, given free legs `v`–`a` and `v`–`b`. The triangle the chamfer sweeps grows with
