@@ -328,28 +328,13 @@ mod tests {
     use crate::sampling::Rng;
     use crate::world::DiskWorld;
 
-    fn random_world(rng: &mut Rng) -> (DiskWorld, Vec<Disk>) {
-        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
+    /// A world of 1 to 15 random disks in a 50 m square.
+    fn random_disks(rng: &mut Rng) -> Vec<Disk> {
         let n = 1 + (rng.range(0.0, 15.0) as usize);
-        let disks = rng.disks(n, bounds, (0.5, 5.0));
-        (DiskWorld::new(bounds, disks.clone(), 0.0), disks)
+        rng.disks(n, SQUARE, (0.5, 5.0))
     }
 
-    /// A free polyline of `n` points wandering through `w` (`None` when none is found).
-    fn random_walk(rng: &mut Rng, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
-        let mut p = vec![Point::new(rng.range(1.0, 49.0), rng.range(1.0, 49.0))];
-        for _ in 0..200 {
-            if p.len() == n {
-                return Some(p);
-            }
-            let last = *p.last().expect("one point");
-            let q = last + Point::new(rng.range(-12.0, 12.0), rng.range(-12.0, 12.0));
-            if w.segment_free(last, q) {
-                p.push(q);
-            }
-        }
-        None
-    }
+    const SQUARE: Aabb = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
 
     /// Brute force: 400 points of the piece, each outside every disk (to rounding).
     fn piece_outside(disks: &[Disk], piece: &crate::path::Piece) -> bool {
@@ -367,8 +352,9 @@ mod tests {
         let mut rng = Rng::new(12);
         let (mut tightened, mut curved) = (0, 0);
         for _ in 0..150 {
-            let (w, disks) = random_world(&mut rng);
-            let Some(path) = random_walk(&mut rng, &w, 6) else {
+            let disks = random_disks(&mut rng);
+            let w = DiskWorld::new(SQUARE, disks.clone(), 0.0);
+            let Some(path) = rng.walk(&w, 6) else {
                 continue;
             };
             let generic = RequiredOnly(&w);
@@ -403,7 +389,7 @@ mod tests {
         let mut rng = Rng::new(13);
         let mut scoped_answers = 0;
         for _ in 0..100 {
-            let (w, _) = random_world(&mut rng);
+            let w = DiskWorld::new(SQUARE, random_disks(&mut rng), 0.0);
             let c = Counting::new(&w);
             let mut pick = || Point::new(rng.range(1.0, 49.0), rng.range(1.0, 49.0));
             let (a, v, b) = (pick(), pick(), pick());

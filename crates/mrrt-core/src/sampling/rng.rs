@@ -68,6 +68,38 @@ impl Rng {
             .collect()
     }
 
+    /// A random free polyline of `n` points in `checker` for tests: a uniform start in the
+    /// bounds, then steps of uniform direction and length 1–16 m, each kept when free (`None`
+    /// when the start is not free, or after 200 steps).
+    #[cfg(test)]
+    pub(crate) fn walk<C: crate::world::CollisionChecker + ?Sized>(
+        &mut self,
+        checker: &C,
+        n: usize,
+    ) -> Option<Vec<crate::geometry::Point>> {
+        use crate::geometry::Point;
+        let b = checker.bounds();
+        let mut p = vec![Point::new(
+            b.min.x + self.unit() * b.width(),
+            b.min.y + self.unit() * b.height(),
+        )];
+        if !checker.point_free(p[0]) {
+            return None;
+        }
+        for _ in 0..200 {
+            if p.len() == n {
+                return Some(p);
+            }
+            let a = self.unit() * std::f64::consts::TAU;
+            let l = 1.0 + self.unit() * 15.0;
+            let q = *p.last().unwrap() + Point::new(a.cos(), a.sin()) * l;
+            if checker.segment_free(*p.last().unwrap(), q) {
+                p.push(q);
+            }
+        }
+        None
+    }
+
     /// A random simple polygon of `k` vertices for tests: star-shaped around `center` (the
     /// vertices at sorted random angles, at random distances in `reach`).
     #[cfg(test)]

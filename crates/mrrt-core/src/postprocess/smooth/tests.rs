@@ -2,7 +2,7 @@ use super::*;
 use crate::geometry::{Aabb, Disk};
 use crate::path::polyline_length;
 use crate::sampling::Rng;
-use crate::world::{CollisionChecker, DiskWorld};
+use crate::world::DiskWorld;
 
 fn empty(side: Real) -> DiskWorld {
     DiskWorld::new(
@@ -295,29 +295,6 @@ fn paper_mode_serves_the_sharpest_corner_first() {
     assert_chain(&s, &path);
 }
 
-fn random_walk(r: &mut Rng, w: &DiskWorld, n: usize) -> Option<Vec<Point>> {
-    let b = w.bounds();
-    let mut p = vec![Point::new(
-        b.min.x + r.unit() * b.width(),
-        b.min.y + r.unit() * b.height(),
-    )];
-    if !w.point_free(p[0]) {
-        return None;
-    }
-    for _ in 0..200 {
-        if p.len() == n {
-            return Some(p);
-        }
-        let a = r.unit() * std::f64::consts::TAU;
-        let l = 1.0 + r.unit() * 15.0;
-        let q = *p.last().unwrap() + Point::new(a.cos(), a.sin()) * l;
-        if w.segment_free(*p.last().unwrap(), q) {
-            p.push(q);
-        }
-    }
-    None
-}
-
 fn random_world(r: &mut Rng) -> (DiskWorld, Vec<Disk>) {
     let k = (r.unit() * 12.0) as usize;
     let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(50.0, 50.0));
@@ -332,7 +309,7 @@ fn optimal_saves_at_least_as_much_as_paper() {
     for _ in 0..600 {
         let (w, _) = random_world(&mut r);
         let n = 3 + (r.unit() * 6.0) as usize;
-        let Some(path) = random_walk(&mut r, &w, n) else {
+        let Some(path) = r.walk(&w, n) else {
             continue;
         };
         let rm = 0.2 + r.unit() * 2.0;
@@ -362,7 +339,7 @@ fn optimal_beats_a_grid_search_over_the_cuts() {
     while tested < 80 {
         let (w, _) = random_world(&mut r);
         let n = 4 + (r.unit() * 3.0) as usize; // 2–4 corners
-        let Some(path) = random_walk(&mut r, &w, n) else {
+        let Some(path) = r.walk(&w, n) else {
             continue;
         };
         let rm = 0.1 + r.unit();
@@ -425,7 +402,7 @@ fn same_input_same_output() {
     let mut r = Rng::new(99);
     for _ in 0..100 {
         let (w, _) = random_world(&mut r);
-        let Some(path) = random_walk(&mut r, &w, 6) else {
+        let Some(path) = r.walk(&w, 6) else {
             continue;
         };
         for mode in [SmoothMode::Optimal, SmoothMode::Paper] {
