@@ -3,8 +3,8 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use mrrt_benches::{paper_worlds, scaled_world, segments};
-use mrrt_core::api;
 use mrrt_core::planners::Tree;
+use mrrt_core::registry;
 use mrrt_core::{CollisionChecker, Point, Rng};
 use serde_json::{json, Map, Value};
 
@@ -66,7 +66,7 @@ fn plans(c: &mut Criterion) {
                 b.iter(|| {
                     seed += 1;
                     black_box(
-                        api::plan(w, planner, seed, &p)
+                        registry::plan(w, planner, seed, &p)
                             .expect("valid parameters")
                             .length,
                     )
@@ -83,7 +83,7 @@ fn post(c: &mut Criterion) {
         .iter()
         .map(|w| {
             let p = json!({"prune": false, "tighten": false, "smoothing": "none", "repair": false});
-            api::plan(w, "rrt", 3, p.as_object().expect("an object"))
+            registry::plan(w, "rrt", 3, p.as_object().expect("an object"))
                 .expect("valid parameters")
                 .raw_path
         })
@@ -91,17 +91,17 @@ fn post(c: &mut Criterion) {
     let mut g = c.benchmark_group("postprocess");
     for (i, (w, path)) in worlds.iter().zip(&raw).enumerate() {
         g.bench_function(BenchmarkId::new("prune", 20 * (i + 1)), |b| {
-            b.iter(|| api::prune_path(w, path).len())
+            b.iter(|| registry::prune_path(w, path).len())
         });
-        let pruned = api::prune_path(w, path);
+        let pruned = registry::prune_path(w, path);
         g.bench_function(BenchmarkId::new("tighten", 20 * (i + 1)), |b| {
-            b.iter(|| api::tighten_path(w, &pruned).len())
+            b.iter(|| registry::tighten_path(w, &pruned).len())
         });
-        let tight = api::tighten_path(w, &pruned);
+        let tight = registry::tighten_path(w, &pruned);
         let opt = json!({"smoothing": "optimal", "repair": false});
         g.bench_function(BenchmarkId::new("smooth_optimal", 20 * (i + 1)), |b| {
             b.iter(|| {
-                api::smooth_path(w, &tight, opt.as_object().expect("an object"))
+                registry::smooth_path(w, &tight, opt.as_object().expect("an object"))
                     .expect("valid")
                     .length
             })

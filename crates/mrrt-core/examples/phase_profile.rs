@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p mrrt-core --example phase_profile [REPS] [PARAMS_JSON]`
 
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::scenarios::PaperMap;
 use mrrt_core::World;
 use serde_json::{Map, Value};
@@ -34,17 +34,17 @@ fn main() {
             let world = World::new(scenario).expect("valid");
             build.push(tb.elapsed().as_secs_f64() * 1e3);
             // warm the margin cache once, as a persistent handle would
-            let _ = api::plan(&world, "mrrt", seed + 1000, &params).unwrap();
+            let _ = registry::plan(&world, "mrrt", seed + 1000, &params).unwrap();
             let tw = Instant::now();
-            let r = api::plan(&world, "mrrt", seed, &params).unwrap();
+            let r = registry::plan(&world, "mrrt", seed, &params).unwrap();
             wall.push(tw.elapsed().as_secs_f64() * 1e3);
             n += 1;
-            let opt = api::plan(&world, "visibility", 0, &Map::new()).unwrap();
+            let opt = registry::plan(&world, "visibility", 0, &Map::new()).unwrap();
             if r.ok() && opt.ok() {
-                ratio.push(r.length / opt.length);
+                ratio.push(r.path.length / opt.path.length);
             }
-            cok += r.curvature_ok as usize;
-            repaired += r.repair.needed as usize;
+            cok += r.path.curvature_ok as usize;
+            repaired += r.path.repair.needed as usize;
             total.push(r.timing.total * 1e3);
             search.push(r.timing.search * 1e3);
             prune.push(r.timing.prune * 1e3);
@@ -53,7 +53,7 @@ fn main() {
     }
     for (name, v) in [
         ("world build", &mut build),
-        ("api::plan wall", &mut wall),
+        ("registry::plan wall", &mut wall),
         ("total", &mut total),
         ("search", &mut search),
         ("prune+tighten", &mut prune),

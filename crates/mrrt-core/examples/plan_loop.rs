@@ -5,7 +5,7 @@
 //!
 //! SERIES (1..5) keeps one map of the series only.
 
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::scenarios::PaperMap;
 use mrrt_core::World;
 use serde_json::Map;
@@ -31,7 +31,7 @@ fn main() {
         .flat_map(|i| (0..seeds).map(move |s| (s, i)))
         .map(|(s, i)| {
             let w = World::new(PaperMap::series(i).generate(s)).expect("valid");
-            api::prepare(&w, &planner, &params).expect("known planner");
+            registry::prepare(&w, &planner, &params).expect("known planner");
             (s, w)
         })
         .collect();
@@ -39,11 +39,11 @@ fn main() {
     let mut length = 0.0;
     for _ in 0..loops {
         for (s, w) in &worlds {
-            let r = api::plan(w, &planner, *s, &params).expect("valid");
+            let r = registry::plan(w, &planner, *s, &params).expect("valid");
             if std::env::var_os("PLAN_LOOP_EACH").is_some() {
-                println!("{s} {:.9}", r.length);
+                println!("{s} {:.9}", r.path.length);
             }
-            length += r.length;
+            length += r.path.length;
         }
     }
     let n = loops * worlds.len() as u64;

@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p mrrt-core --example plan_paper_maps [REPS]`
 
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::scenarios::PaperMap;
 use mrrt_core::World;
 use serde_json::{json, Map, Value};
@@ -40,14 +40,14 @@ fn main() {
             let (mut ok, mut cok) = (0, 0);
             for seed in 0..reps {
                 let world = World::new(map.generate(seed)).unwrap();
-                let r = api::plan(&world, name, seed, params).unwrap();
+                let r = registry::plan(&world, name, seed, params).unwrap();
                 t.push(r.timing.total * 1e3);
                 ts.push(r.timing.search * 1e3);
                 tp.push((r.timing.prune + r.timing.smooth) * 1e3);
                 if r.ok() {
                     ok += 1;
-                    len.push(r.length);
-                    cok += r.curvature_ok as u32;
+                    len.push(r.path.length);
+                    cok += r.path.curvature_ok as u32;
                 }
             }
             let label = format!(

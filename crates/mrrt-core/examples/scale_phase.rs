@@ -1,7 +1,7 @@
 //! Phases of one default M-RRT plan on `scaled<N>` worlds.
 //!
 //! `cargo run --release -p mrrt-core --example scale_phase [N] [SEEDS]`
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
 use mrrt_core::World;
 use serde_json::Map;
@@ -18,20 +18,20 @@ fn main() {
     let map = Builtin::by_name(&format!("scaled{n}")).expect("a scaled map");
     for seed in 0..seeds {
         let world = World::new(map.generate(seed)).expect("valid");
-        api::prepare(&world, "mrrt", &Map::new()).expect("valid params");
+        registry::prepare(&world, "mrrt", &Map::new()).expect("valid params");
         let extra: Map<String, serde_json::Value> = std::env::args()
             .nth(3)
             .map(|s| serde_json::from_str(&s).expect("JSON"))
             .unwrap_or_default();
-        let r = api::plan(&world, "mrrt", seed, &extra).expect("valid params");
+        let r = registry::plan(&world, "mrrt", seed, &extra).expect("valid params");
         println!(
             "seed {seed}: total {:.2} ms (search {:.2}, prune+tighten {:.2}, smooth {:.2}), length {:.1} m, {} vertices, {} rounds, {} iterations",
             r.timing.total * 1e3,
             r.timing.search * 1e3,
             r.timing.prune * 1e3,
             r.timing.smooth * 1e3,
-            r.length,
-            r.pruned_path.len(),
+            r.path.length,
+            r.path.polyline.len(),
             r.stats.rounds,
             r.stats.iterations
         );

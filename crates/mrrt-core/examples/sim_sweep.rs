@@ -3,7 +3,8 @@
 //! `cargo run --release -p mrrt-core --example sim_sweep -- [SEEDS] [MAP]` (default 10 seeds,
 //! `low_density`), for 5, 20 and 50 moving obstacles up to the node's speed, M-RRT and RRT.
 
-use mrrt_core::dynamic::{simulate, SimOutcome};
+use mrrt_core::dynamic::SimOutcome;
+use mrrt_core::registry::simulate;
 use mrrt_core::scenarios::dynamic_scenario;
 use serde_json::Map;
 

@@ -7,14 +7,16 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
-pub mod api;
 pub mod dynamic;
 pub mod geometry;
 pub mod params;
 pub mod path;
+pub mod pipeline;
 pub mod planners;
 pub mod postprocess;
+pub mod record;
 pub mod reference;
+pub mod registry;
 pub mod sampling;
 pub mod scenarios;
 pub mod world;
@@ -22,5 +24,7 @@ pub mod wsn;
 
 pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 pub use path::Piece;
+pub use pipeline::{PlannerConfig, PlannerKind};
+pub use record::PlanResult;
 pub use sampling::{Corridor, Rng};
 pub use world::{CollisionChecker, DiskWorld, Scenario, ScenarioError, World};

@@ -5,24 +5,144 @@
 use crate::geometry::Real;
 use serde::Serialize;
 use serde_json::Value;
+use std::borrow::Cow;
 
-/// A bad parameter: which one, and what is allowed.
+/// A bad parameter: which one, and what is allowed. Each variant carries the field it is
+/// about ([`ParameterError::name`]); its message is one line, `field: what is wrong and what is
+/// allowed`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{name}: {message}")]
-pub struct ParameterError {
-    /// The parameter (or `planner`).
-    pub name: String,
-    /// What is wrong and what is allowed.
-    pub message: String,
+pub enum ParameterError {
+    /// No parameter of that name.
+    #[error("{name}: unknown parameter{}; known: {}{}", owner.as_ref().map_or(String::new(), |o| format!(" for {o}")), known.join(", "), also.as_ref().map_or(String::new(), AlsoKnown::to_string))]
+    UnknownName {
+        /// The name given.
+        name: String,
+        /// Whose parameters were searched (a planner, or a tool such as `wsn`); `None` for
+        /// one configuration on its own.
+        owner: Option<String>,
+        /// The names accepted.
+        known: Vec<&'static str>,
+        /// Where further accepted names are found.
+        also: Option<AlsoKnown>,
+    },
+    /// A value of the wrong kind.
+    #[error("{name}: expected {expected}, got {got}")]
+    WrongKind {
+        /// The parameter.
+        name: String,
+        /// The kind accepted (`float`, `int`, `bool`, `one of: ...`).
+        expected: &'static str,
+        /// The value given, as JSON.
+        got: String,
+    },
+    /// A number that is NaN or infinite.
+    #[error("{name}: must be a finite number, got {got}")]
+    NotFinite {
+        /// The parameter.
+        name: String,
+        /// The value given.
+        got: Real,
+    },
+    /// A number outside the declared range.
+    #[error("{name}: must be in [{}, {}], got {got}", bound(*min, "-inf"), bound(*max, "inf"))]
+    OutOfRange {
+        /// The parameter.
+        name: String,
+        /// Smallest allowed value (may be -inf).
+        min: Real,
+        /// Largest allowed value (may be inf).
+        max: Real,
+        /// The value given.
+        got: Real,
+    },
+    /// A preset the planner does not have (the field is `preset`). A planner whose only
+    /// preset is `default` has no presets to choose from.
+    #[error("preset: {}", if known.len() < 2 { format!("{planner} has no presets") } else { format!("unknown preset {preset:?}; known: {}", known.join(", ")) })]
+    UnknownPreset {
+        /// The planner.
+        planner: String,
+        /// The preset given.
+        preset: String,
+        /// Its presets.
+        known: Vec<&'static str>,
+    },
+    /// A planner name that is not declared (the field is `planner`).
+    #[error("planner: unknown planner {given:?}; known: {}", known.join(", "))]
+    UnknownPlanner {
+        /// The name given.
+        given: String,
+        /// The planners.
+        known: Vec<&'static str>,
+    },
+    /// A declared planner that cannot do what was asked (the field is `planner`).
+    #[error("planner: {needs}")]
+    UnfitPlanner {
+        /// The planner given.
+        planner: &'static str,
+        /// What is needed instead.
+        needs: &'static str,
+    },
+    /// A path argument that cannot be used (the field is `path`).
+    #[error("path: {problem}")]
+    InvalidPath {
+        /// What is wrong with it.
+        problem: &'static str,
+    },
 }
 
 impl ParameterError {
-    /// An error about parameter `name`.
-    pub fn new(name: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            name: name.into(),
-            message: message.into(),
+    /// The field the error is about: the parameter, or `preset`, `planner` or `path`.
+    pub fn name(&self) -> &str {
+        match self {
+            ParameterError::UnknownName { name, .. }
+            | ParameterError::WrongKind { name, .. }
+            | ParameterError::NotFinite { name, .. }
+            | ParameterError::OutOfRange { name, .. } => name,
+            ParameterError::UnknownPreset { .. } => "preset",
+            ParameterError::UnknownPlanner { .. } | ParameterError::UnfitPlanner { .. } => {
+                "planner"
+            }
+            ParameterError::InvalidPath { .. } => "path",
         }
+    }
+}
+
+/// Where names accepted beside an [`ParameterError::UnknownName`]'s `known` list are found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AlsoKnown {
+    /// Listed under a heading: `; simulation: a, b`.
+    Listed {
+        /// Whose they are.
+        heading: &'static str,
+        /// The names.
+        names: Vec<&'static str>,
+    },
+    /// A planner's, which `mrrt params PLANNER` lists: ` and the M-RRT parameters ('mrrt
+    /// params mrrt')`.
+    Planner {
+        /// The planner's title.
+        title: &'static str,
+        /// Its name.
+        name: &'static str,
+    },
+}
+
+impl std::fmt::Display for AlsoKnown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AlsoKnown::Listed { heading, names } => write!(f, "; {heading}: {}", names.join(", ")),
+            AlsoKnown::Planner { title, name } => {
+                write!(f, " and the {title} parameters ('mrrt params {name}')")
+            }
+        }
+    }
+}
+
+fn bound(x: Real, infinite: &str) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        infinite.to_string()
     }
 }
 
@@ -32,7 +152,7 @@ pub struct ParamSpec {
     /// Name, as given to `--set name=value` or `plan(..., name=value)`.
     pub name: &'static str,
     /// Value kind: `float`, `int`, `bool`, or a description of the accepted values.
-    pub kind: &'static str,
+    pub kind: Cow<'static, str>,
     /// Default value.
     pub default: Value,
     /// Smallest allowed value (numeric parameters).
@@ -42,7 +162,7 @@ pub struct ParamSpec {
     /// Unit (`m`, `s`, `rad`, or empty).
     pub unit: &'static str,
     /// What it means.
-    pub doc: &'static str,
+    pub doc: Cow<'static, str>,
 }
 
 /// A value a parameter can hold.
@@ -150,12 +270,12 @@ macro_rules! declare_config {
                 vec![$(
                     $crate::params::ParamSpec {
                         name: stringify!($field),
-                        kind: <$ty as $crate::params::ParamValue>::KIND,
+                        kind: std::borrow::Cow::Borrowed(<$ty as $crate::params::ParamValue>::KIND),
                         default: $crate::params::ParamValue::to_json(&d.$field),
                         min: finite_or_none($min as $crate::geometry::Real),
                         max: finite_or_none($max as $crate::geometry::Real),
                         unit: $unit,
-                        doc: $doc.trim(),
+                        doc: std::borrow::Cow::Borrowed($doc.trim()),
                     },
                 )*]
             }
@@ -166,15 +286,22 @@ macro_rules! declare_config {
                 match name {
                     $(stringify!($field) => {
                         let v = <$ty as $crate::params::ParamValue>::from_json(value).ok_or_else(|| {
-                            $crate::params::ParameterError::new(name, format!(
-                                "expected {}, got {}", <$ty as $crate::params::ParamValue>::KIND, value))
+                            $crate::params::ParameterError::WrongKind {
+                                name: name.to_string(),
+                                expected: <$ty as $crate::params::ParamValue>::KIND,
+                                got: value.to_string(),
+                            }
                         })?;
                         check_range(name, $crate::params::ParamValue::as_number(&v), $min as $crate::geometry::Real, $max as $crate::geometry::Real)?;
                         self.$field = v;
                         Ok(())
                     })*
-                    _ => Err($crate::params::ParameterError::new(name, format!(
-                        "unknown parameter; known: {}", [$(stringify!($field)),*].join(", ")))),
+                    _ => Err($crate::params::ParameterError::UnknownName {
+                        name: name.to_string(),
+                        owner: None,
+                        known: vec![$(stringify!($field)),*],
+                        also: None,
+                    }),
                 }
             }
 
@@ -206,26 +333,16 @@ pub(crate) fn check_range(
     max: Real,
 ) -> Result<(), ParameterError> {
     match v {
-        Some(x) if !x.is_finite() => Err(ParameterError::new(
-            name,
-            format!("must be a finite number, got {x}"),
-        )),
-        Some(x) if x < min || x > max => {
-            let lo = if min.is_finite() {
-                format!("{min}")
-            } else {
-                "-inf".into()
-            };
-            let hi = if max.is_finite() {
-                format!("{max}")
-            } else {
-                "inf".into()
-            };
-            Err(ParameterError::new(
-                name,
-                format!("must be in [{lo}, {hi}], got {x}"),
-            ))
-        }
+        Some(got) if !got.is_finite() => Err(ParameterError::NotFinite {
+            name: name.to_string(),
+            got,
+        }),
+        Some(got) if got < min || got > max => Err(ParameterError::OutOfRange {
+            name: name.to_string(),
+            min,
+            max,
+            got,
+        }),
         _ => Ok(()),
     }
 }

@@ -5,9 +5,10 @@ mod dynamic_common;
 
 use dynamic_common::{bouncing, judge, params, plans_join_the_state, scenario};
 
-use mrrt_core::api;
-use mrrt_core::dynamic::{simulate, tracker, PathTable, SimOutcome, Tracker};
+use mrrt_core::dynamic::{tracker, PathTable, SimOutcome, Tracker};
 use mrrt_core::geometry::{Point, Real};
+use mrrt_core::registry;
+use mrrt_core::registry::simulate;
 use mrrt_core::scenarios::PaperMap;
 use mrrt_core::{Scenario, World};
 use serde_json::{json, Map};
@@ -25,14 +26,14 @@ fn tracker_stays_within_tolerance_and_u_max_on_feasible_paper_plans() {
             let s = map.generate(seed);
             let world = World::new(s.clone()).unwrap();
             let r_min = s.min_turn_radius();
-            let res = api::plan(
+            let res = registry::plan(
                 &world,
                 "mrrt",
                 seed,
                 &params(json!({"min_turn_radius": r_min * 1.25})),
             )
             .unwrap();
-            if !res.curvature_ok {
+            if !res.path.curvature_ok {
                 continue;
             }
             let u_max = 1.0 / r_min;
@@ -42,7 +43,7 @@ fn tracker_stays_within_tolerance_and_u_max_on_feasible_paper_plans() {
                 dt: 0.1,
                 gain: 1.5,
             };
-            let table = PathTable::new(&res.pieces, 0.05);
+            let table = PathTable::new(&res.path.pieces, 0.05);
             let f = tracker::follow(&table, &tr, 1000.0);
             assert!(
                 f.samples.iter().all(|x| x.u.abs() <= u_max),

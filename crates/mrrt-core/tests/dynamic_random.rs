@@ -4,8 +4,9 @@
 mod dynamic_common;
 
 use dynamic_common::{bouncing, judge, params, plans_join_the_state, scenario, zero_latency};
-use mrrt_core::dynamic::{simulate, SimOutcome};
+use mrrt_core::dynamic::SimOutcome;
 use mrrt_core::geometry::Point;
+use mrrt_core::registry::simulate;
 use mrrt_core::world::MovingObstacleSpec;
 use mrrt_core::Scenario;
 use mrrt_core::World;

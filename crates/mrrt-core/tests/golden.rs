@@ -7,8 +7,8 @@
 //!
 //! Lengths are compared to 1e-12 (relative); counts and statuses exactly.
 
-use mrrt_core::api;
-use mrrt_core::dynamic::simulate;
+use mrrt_core::registry;
+use mrrt_core::registry::simulate;
 use mrrt_core::scenarios::{default_scenario, Builtin};
 use mrrt_core::world::{Scenario, World};
 use serde_json::{json, Map, Value};
@@ -61,19 +61,19 @@ fn num(x: f64) -> Value {
 }
 
 fn plan_row(world: &World, label: &str, planner: &str, seed: u64, p: &Map<String, Value>) -> Value {
-    let r = api::plan(world, planner, seed, p).expect("valid parameters");
+    let r = registry::plan(world, planner, seed, p).expect("valid parameters");
     json!({
         "planner": label,
         "status": serde_json::to_value(r.status).expect("status"),
-        "length": num(r.length),
-        "pieces": r.pieces.len(),
+        "length": num(r.path.length),
+        "pieces": r.path.pieces.len(),
         "raw_points": r.raw_path.len(),
-        "pruned_points": r.pruned_path.len(),
+        "pruned_points": r.path.polyline.len(),
         "iterations": r.stats.iterations,
         "tree_nodes": r.stats.tree_nodes,
         "rounds": r.stats.rounds,
         "collision_checks": r.stats.collision_checks,
-        "curvature_ok": r.curvature_ok,
+        "curvature_ok": r.path.curvature_ok,
     })
 }
 
@@ -119,7 +119,7 @@ fn compute() -> Value {
     let wsn: Vec<Value> = (0..SEEDS)
         .map(|seed| {
             let s = Builtin::by_name("wsn").expect("map").generate(seed);
-            let r = api::wsn_mission(&s, &Map::new()).expect("valid");
+            let r = registry::wsn_mission(&s, &Map::new()).expect("valid");
             json!({
                 "seed": seed,
                 "coverage_after_failure": num(r.coverage_after_failure),

@@ -5,10 +5,11 @@
 mod common;
 
 use common::world_strategy;
-use mrrt_core::api::{self, PlanResult};
 use mrrt_core::geometry::{Point, Real, Segment};
+use mrrt_core::registry;
 use mrrt_core::world::{ObstacleSpec, Scenario, World, SCENARIO_FORMAT};
 use mrrt_core::Piece;
+use mrrt_core::PlanResult;
 use proptest::prelude::*;
 use serde_json::{json, Map, Value};
 
@@ -108,33 +109,39 @@ fn check_result(s: &Scenario, r: &PlanResult) -> Result<(), String> {
         return Ok(());
     }
     let disks = inflated(s);
-    for path in [&r.raw_path, &r.pruned_path] {
+    for path in [&r.raw_path, &r.path.polyline] {
         if path.first() != Some(&s.start) || path.last() != Some(&s.goal) {
             return Err("polyline does not run from start to goal".into());
         }
         polyline_ok(s, &disks, path)?;
     }
-    let first = r.pieces.first().ok_or("no pieces")?;
-    if first.start() != s.start || r.pieces.last().unwrap().end() != s.goal {
+    let first = r.path.pieces.first().ok_or("no pieces")?;
+    if first.start() != s.start || r.path.pieces.last().unwrap().end() != s.goal {
         return Err("pieces do not run from start to goal".into());
     }
-    pieces_ok(s, &disks, &r.pieces, r.min_turn_radius, r.curvature_ok)?;
-    let (lr, lp) = (length(&r.raw_path), length(&r.pruned_path));
+    pieces_ok(
+        s,
+        &disks,
+        &r.path.pieces,
+        r.path.min_turn_radius,
+        r.path.curvature_ok,
+    )?;
+    let (lr, lp) = (length(&r.raw_path), length(&r.path.polyline));
     // A repaired polyline may be longer: feasibility of the turns comes first.
-    if lp > lr + 1e-9 && !r.repair.needed {
+    if lp > lr + 1e-9 && !r.path.repair.needed {
         return Err(format!("pruning lengthened the path: {lr} -> {lp}"));
     }
-    let exact: Real = r.pieces.iter().map(Piece::length).sum();
-    if (exact - r.length).abs() > 1e-9 * exact.max(1.0) {
+    let exact: Real = r.path.pieces.iter().map(Piece::length).sum();
+    if (exact - r.path.length).abs() > 1e-9 * exact.max(1.0) {
         return Err(format!(
             "reported length {} but pieces sum to {exact}",
-            r.length
+            r.path.length
         ));
     }
-    if !r.repair.needed && r.length > lp + 1e-9 {
+    if !r.path.repair.needed && r.path.length > lp + 1e-9 {
         return Err(format!(
             "smoothing lengthened the path: {lp} -> {}",
-            r.length
+            r.path.length
         ));
     }
     Ok(())
@@ -178,7 +185,7 @@ proptest! {
     fn every_returned_path_is_valid(s in world_strategy(), seed in 0u64..1000) {
         let world = World::new(s.clone()).unwrap();
         for (name, p) in configs() {
-            let r = api::plan(&world, name, seed, &p).unwrap();
+            let r = registry::plan(&world, name, seed, &p).unwrap();
             if let Err(e) = check_result(&s, &r) {
                 return Err(TestCaseError::fail(format!("{name} {:?}: {e}", p.get("preset"))));
             }
@@ -189,13 +196,13 @@ proptest! {
     fn same_seed_same_result_bit_for_bit(s in world_strategy(), seed in 0u64..1000) {
         let world = World::new(s).unwrap();
         for (name, p) in configs() {
-            let a = api::plan(&world, name, seed, &p).unwrap();
-            let b = api::plan(&world, name, seed, &p).unwrap();
+            let a = registry::plan(&world, name, seed, &p).unwrap();
+            let b = registry::plan(&world, name, seed, &p).unwrap();
             let bits = |r: &PlanResult| -> Vec<u64> {
-                r.raw_path.iter().chain(&r.pruned_path).chain(&r.tree.points).flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).chain([r.length.to_bits()]).collect()
+                r.raw_path.iter().chain(&r.path.polyline).chain(&r.tree.points).flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).chain([r.path.length.to_bits()]).collect()
             };
             prop_assert_eq!(bits(&a), bits(&b));
-            prop_assert_eq!(&a.pieces, &b.pieces);
+            prop_assert_eq!(&a.path.pieces, &b.path.pieces);
             prop_assert_eq!(a.stats.iterations, b.stats.iterations);
         }
     }
@@ -211,7 +218,7 @@ fn mrrt_finds_paths_on_the_paper_maps() {
                 if name == "informed_rrt_star" {
                     p.insert("max_iterations".into(), json!(3000));
                 }
-                let r = api::plan(&world, name, seed, &p).unwrap();
+                let r = registry::plan(&world, name, seed, &p).unwrap();
                 assert!(r.ok(), "map {i} seed {seed} {name}: {:?}", r.status);
                 check_result(&s, &r).unwrap();
             }
@@ -226,12 +233,12 @@ fn blocked_start_and_goal_are_reported_as_statuses() {
     let inside = match &s.obstacles[0] {
         ObstacleSpec::Circle { center, .. } => *center,
     };
-    for name in api::planner_names() {
-        let r = api::plan_between(&world, inside, s.goal, name, 0, &Map::new()).unwrap();
+    for name in registry::planner_names() {
+        let r = registry::plan_between(&world, inside, s.goal, name, 0, &Map::new()).unwrap();
         assert_eq!(r.status.as_str(), "invalid_start");
-        let r = api::plan_between(&world, s.start, inside, name, 0, &Map::new()).unwrap();
+        let r = registry::plan_between(&world, s.start, inside, name, 0, &Map::new()).unwrap();
         assert_eq!(r.status.as_str(), "invalid_goal");
-        assert!(r.pieces.is_empty() && r.length.is_infinite());
+        assert!(r.path.pieces.is_empty() && r.path.length.is_infinite());
     }
 }
 
@@ -262,17 +269,17 @@ fn a_walled_off_goal_times_out_within_budget() {
     let world = World::new(s).unwrap();
     // The exact planner proves that no path exists instead of spending a budget.
     assert_eq!(
-        api::plan(&world, "visibility", 1, &Map::new())
+        registry::plan(&world, "visibility", 1, &Map::new())
             .unwrap()
             .status
             .as_str(),
         "no_path"
     );
-    for name in api::planner_names()
+    for name in registry::planner_names()
         .into_iter()
         .filter(|&n| n != "visibility")
     {
-        let r = api::plan(&world, name, 1, &params(json!({"max_iterations": 5000}))).unwrap();
+        let r = registry::plan(&world, name, 1, &params(json!({"max_iterations": 5000}))).unwrap();
         assert_eq!(r.status.as_str(), "timeout");
         assert_eq!(r.stats.iterations, 5000);
     }

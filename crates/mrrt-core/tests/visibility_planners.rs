@@ -4,14 +4,16 @@
 mod common;
 
 use common::{check_path, world_strategy};
-use mrrt_core::api::{self, PlanResult};
 use mrrt_core::geometry::{Aabb, Disk, Point, Real, Segment};
+use mrrt_core::params::ParameterError;
 use mrrt_core::planners::Status;
 use mrrt_core::reference::ShortestPath;
+use mrrt_core::registry;
 use mrrt_core::world::{
     ObstacleSpec, Scenario, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS,
 };
 use mrrt_core::Piece;
+use mrrt_core::PlanResult;
 use proptest::prelude::*;
 use serde_json::{json, Map, Value};
 
@@ -45,30 +47,30 @@ fn compare(s: &Scenario, exact: &PlanResult, others: &[PlanResult]) -> Result<()
     let (b, disks) = inflated(s);
     let p = ShortestPath {
         status: exact.status,
-        pieces: exact.pieces.clone(),
-        length: exact.length,
-        polyline: exact.pruned_path.clone(),
+        pieces: exact.path.pieces.clone(),
+        length: exact.path.length,
+        polyline: exact.path.polyline.clone(),
         stats: Default::default(),
         seconds: 0.0,
     };
     let straight = s.start.dist(s.goal);
     if exact.ok() {
         check_path(b, &disks, &p, s.start, s.goal)?;
-        if exact.length < straight - 1e-9 {
+        if exact.path.length < straight - 1e-9 {
             return Err(format!(
                 "shorter than the straight line: {} < {straight}",
-                exact.length
+                exact.path.length
             ));
         }
         let seg = Segment::new(s.start, s.goal);
         if disks
             .iter()
             .all(|d| seg.dist_to_point(d.center) >= d.radius)
-            && (exact.length - straight).abs() > 1e-9 * straight
+            && (exact.path.length - straight).abs() > 1e-9 * straight
         {
             return Err(format!(
                 "the straight line is free but the path is {} long",
-                exact.length
+                exact.path.length
             ));
         }
     } else if exact.status != Status::NoPath {
@@ -82,14 +84,14 @@ fn compare(s: &Scenario, exact: &PlanResult, others: &[PlanResult]) -> Result<()
             ));
         }
         for (what, len) in [
-            ("final", o.length),
+            ("final", o.path.length),
             ("raw", polyline_length(&o.raw_path)),
-            ("pruned", polyline_length(&o.pruned_path)),
+            ("pruned", polyline_length(&o.path.polyline)),
         ] {
-            if exact.length > len * (1.0 + 1e-9) {
+            if exact.path.length > len * (1.0 + 1e-9) {
                 return Err(format!(
                     "{} {what} path {len} is shorter than the exact {}",
-                    o.planner, exact.length
+                    o.planner, exact.path.length
                 ));
             }
         }
@@ -107,11 +109,11 @@ proptest! {
     #[test]
     fn exact_paths_are_valid_and_never_longer_than_a_planners(s in world_strategy(), seed in 0u64..1000) {
         let world = World::new(s.clone()).unwrap();
-        let exact = api::plan(&world, "visibility", seed, &Map::new()).unwrap();
+        let exact = registry::plan(&world, "visibility", seed, &Map::new()).unwrap();
         let budget = json!({"max_iterations": 20000, "time_limit": 30.0});
         let mut paper = params(budget.clone());
         paper.insert("preset".into(), "paper".into());
-        let others = [api::plan(&world, "mrrt", seed, &params(budget)).unwrap(), api::plan(&world, "mrrt", seed, &paper).unwrap()];
+        let others = [registry::plan(&world, "mrrt", seed, &params(budget)).unwrap(), registry::plan(&world, "mrrt", seed, &paper).unwrap()];
         if let Err(e) = compare(&s, &exact, &others) {
             return Err(TestCaseError::fail(e));
         }
@@ -124,11 +126,11 @@ fn paper_maps_exact_and_no_longer_than_the_planners() {
         for seed in 0..4 {
             let s = mrrt_core::scenarios::PaperMap::series(i).generate(seed);
             let world = World::new(s.clone()).unwrap();
-            let exact = api::plan(&world, "visibility", seed, &Map::new()).unwrap();
+            let exact = registry::plan(&world, "visibility", seed, &Map::new()).unwrap();
             assert!(exact.ok(), "map {i} seed {seed}: {:?}", exact.status);
             let others: Vec<PlanResult> = ["mrrt", "rrt_connect"]
                 .iter()
-                .map(|n| api::plan(&world, n, seed, &Map::new()).unwrap())
+                .map(|n| registry::plan(&world, n, seed, &Map::new()).unwrap())
                 .collect();
             compare(&s, &exact, &others).unwrap_or_else(|e| panic!("map {i} seed {seed}: {e}"));
         }
@@ -137,35 +139,36 @@ fn paper_maps_exact_and_no_longer_than_the_planners() {
 
 #[test]
 fn the_facade_record_of_the_exact_planner() {
-    assert!(api::planner_names().contains(&"visibility"));
-    let names: Vec<&str> = api::param_specs("visibility")
+    assert!(registry::planner_names().contains(&"visibility"));
+    let names: Vec<&str> = registry::param_specs("visibility")
         .unwrap()
         .iter()
         .map(|p| p.name)
         .collect();
     assert_eq!(names, vec!["time_limit", "min_turn_radius"]);
-    let bad = api::resolve("visibility", &params(json!({"prune": true}))).unwrap_err();
+    let bad = registry::resolve("visibility", &params(json!({"prune": true}))).unwrap_err();
     assert!(
-        bad.message.contains("unknown parameter for visibility"),
+        matches!(&bad, ParameterError::UnknownName { owner: Some(o), .. } if o == "visibility"),
         "{bad}"
     );
-    assert!(api::resolve("visibility", &params(json!({"time_limit": -1.0}))).is_err());
+    assert!(registry::resolve("visibility", &params(json!({"time_limit": -1.0}))).is_err());
     let s = mrrt_core::scenarios::PaperMap::series(4).generate(3);
     let world = World::new(s.clone()).unwrap();
-    let r = api::plan(
+    let r = registry::plan(
         &world,
         "visibility",
         0,
         &params(json!({"min_turn_radius": 0.5})),
     )
     .unwrap();
-    assert!(r.ok() && r.tree.points.is_empty() && r.corners.is_empty());
-    assert_eq!(r.raw_path, r.pruned_path);
+    assert!(r.ok() && r.tree.points.is_empty() && r.path.corners.is_empty());
+    assert_eq!(r.raw_path, r.path.polyline);
     assert_eq!(
         (r.raw_path.first(), r.raw_path.last()),
         (Some(&s.start), Some(&s.goal))
     );
     let radii: Vec<Real> = r
+        .path
         .pieces
         .iter()
         .filter_map(|p| p.as_arc().map(|a| a.radius))
@@ -175,9 +178,9 @@ fn the_facade_record_of_the_exact_planner() {
         "a paper map is not crossed in a straight line"
     );
     let kappa = 1.0 / radii.iter().cloned().fold(Real::INFINITY, Real::min);
-    assert!((r.max_curvature - kappa).abs() < 1e-12);
-    assert_eq!(r.curvature_ok, kappa <= 1.0 / 0.5);
-    assert!((r.length - r.pieces.iter().map(Piece::length).sum::<Real>()).abs() < 1e-9);
+    assert!((r.path.max_curvature - kappa).abs() < 1e-12);
+    assert_eq!(r.path.curvature_ok, kappa <= 1.0 / 0.5);
+    assert!((r.path.length - r.path.pieces.iter().map(Piece::length).sum::<Real>()).abs() < 1e-9);
     assert!(
         r.timing.search > 0.0 && r.timing.total >= r.timing.search && r.stats.collision_checks > 0
     );

@@ -3,7 +3,7 @@
 //! nodes never closer than their radii plus the gap at any step, steps no longer than the
 //! speed allows, and coverage that the repair raises.
 
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::scenarios::wsn_scenario;
 use mrrt_core::wsn::{coverage_fraction, WsnError};
 use mrrt_core::{Disk, Point, Scenario};
@@ -16,7 +16,7 @@ fn params(v: Value) -> Map<String, Value> {
 #[test]
 fn the_default_mission_repairs_coverage_without_contact() {
     let s = wsn_scenario(0);
-    let r = api::wsn_mission(&s, &Map::new()).expect("the built-in mission runs");
+    let r = registry::wsn_mission(&s, &Map::new()).expect("the built-in mission runs");
     println!(
         "before {:.4} after failure {:.4} after repair {:.4}, length {:.1}, {:.2} s",
         r.coverage_before,
@@ -95,7 +95,7 @@ fn the_default_mission_repairs_coverage_without_contact() {
     );
     assert!((coverage_fraction(&discs, s.workspace()) - r.coverage_after_repair).abs() < 1e-12);
     // Same seed, same mission.
-    let again = api::wsn_mission(&s, &Map::new()).unwrap();
+    let again = registry::wsn_mission(&s, &Map::new()).unwrap();
     assert_eq!(again.trajectories, r.trajectories);
     assert_eq!(again.cost_matrix, r.cost_matrix);
 }
@@ -104,7 +104,7 @@ fn the_default_mission_repairs_coverage_without_contact() {
 fn missing_sensing_radius_and_bad_parameters_are_named() {
     let mut s: Scenario = wsn_scenario(1);
     s.static_nodes.as_mut().unwrap().sensing_radius = None;
-    match api::wsn_mission(&s, &Map::new()) {
+    match registry::wsn_mission(&s, &Map::new()) {
         Err(WsnError::Scenario(e)) => assert_eq!(e.field, "static_nodes.sensing_radius"),
         other => panic!("{other:?}"),
     }
@@ -114,8 +114,8 @@ fn missing_sensing_radius_and_bad_parameters_are_named() {
         ("no_such", json!(1)),
         ("step", json!(-1)),
     ] {
-        match api::wsn_mission(&s, &params(json!({ k: v }))) {
-            Err(WsnError::Parameter(e)) => assert_eq!(e.name, k),
+        match registry::wsn_mission(&s, &params(json!({ k: v }))) {
+            Err(WsnError::Parameter(e)) => assert_eq!(e.name(), k),
             other => panic!("{k}: {other:?}"),
         }
     }
@@ -187,7 +187,7 @@ fn two_nodes_sent_through_one_gap_keep_apart_and_one_waits() {
     })
     .to_string();
     let s = Scenario::from_json_str(&text).unwrap();
-    let r = api::wsn_mission(&s, &Map::new()).unwrap();
+    let r = registry::wsn_mission(&s, &Map::new()).unwrap();
     assert!(r.targets.iter().all(|t| t.x > 21.0), "{:?}", r.targets);
     assert!(r.nodes.iter().all(|n| n.status == "moved"));
     let waits: Vec<f64> = r.nodes.iter().map(|n| n.wait).collect();

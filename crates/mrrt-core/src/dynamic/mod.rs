@@ -1,4 +1,4 @@
-//! Moving obstacles and closed-loop execution (issue 4 §1–3).
+//! Moving obstacles and closed-loop execution.
 //!
 //! - [`motion`]: where a moving obstacle is at time t, in closed form (constant velocity
 //!   reflecting at the walls: a triangle wave per axis; or a closed waypoint loop).
@@ -26,5 +26,5 @@ pub use config::SimConfig;
 pub use log::{Contact, PlanRecord, ReplanRecord, SimError, SimLog, SimOutcome, SIM_FORMAT};
 pub use motion::MovingObstacle;
 pub use path_table::PathTable;
-pub use sim::{sim_param_specs, simulate, TRACK_TOLERANCE};
+pub use sim::{sim_param_specs, simulate, SimPlanning, TRACK_TOLERANCE};
 pub use tracker::{Pose, Sample, Tracker};

@@ -1,5 +1,5 @@
 //! Replanning from the node's current state: a lead-in along the current heading, then a plan
-//! from the chosen planner (through [`crate::api::run`], so all post-processing applies), the
+//! from the chosen planner (through [`crate::pipeline::plan`], so all post-processing applies), the
 //! whole polyline smoothed again so that the junction meets R_min, checked in time against the
 //! moving obstacles, and the conflicting obstacle's predicted positions added as inflated disks
 //! until the plan is conflict-free (or the rounds run out).
@@ -9,9 +9,9 @@ use super::motion::MovingObstacle;
 use super::path_table::PathTable;
 use super::timed::{first_conflict, Conflict, Margin, TimedPath};
 use super::tracker::Pose;
-use crate::api::{self, PlannerConfig};
 use crate::geometry::{Point, Real};
 use crate::path::Piece;
+use crate::pipeline::{self, PlannerConfig};
 use crate::planners::Status;
 use crate::postprocess::{smooth, PostConfig, SmoothMode, SmoothOptions};
 use crate::world::{CollisionChecker, ObstacleSpec, Scenario, World};
@@ -45,8 +45,6 @@ pub struct Replanner<'a> {
     pub track_margin: Real,
     /// Moving obstacles.
     pub obstacles: &'a [MovingObstacle],
-    /// Planner name.
-    pub planner: String,
     /// Resolved planner configuration.
     pub cfg: PlannerConfig,
     /// Resolved post-processing (its `min_turn_radius` is R_plan).
@@ -207,21 +205,20 @@ impl Replanner<'_> {
             }
             let from = *lead.poly.last().expect("a lead-in has points");
             calls.0 += 1;
-            let res = api::run(
+            let res = pipeline::plan(
                 world,
                 from,
                 target,
-                &self.planner,
-                seed.wrapping_add(calls.0 as u64),
                 &self.cfg,
                 &self.post,
+                seed.wrapping_add(calls.0 as u64),
             );
             calls.1 += res.timing.total;
-            if res.status != Status::Exact || res.pruned_path.len() < 2 {
+            if res.status != Status::Exact || res.path.polyline.len() < 2 {
                 continue;
             }
             let mut poly = lead.poly.clone();
-            poly.extend_from_slice(&res.pruned_path[1..]);
+            poly.extend_from_slice(&res.path.polyline[1..]);
             poly.extend_from_slice(tail);
             let sm = smooth(checker, &poly, &opts);
             // Verify the junction, do not assume it: the smoothed part leaves where the lead-in

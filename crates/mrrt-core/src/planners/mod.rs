@@ -1,6 +1,6 @@
 //! The planners. Each one searches for a raw path from any start to any goal in any
 //! [`CollisionChecker`](crate::world::CollisionChecker) world; post-processing is separate
-//! (see [`crate::postprocess`] and [`crate::api`]).
+//! (see [`crate::postprocess`] and [`crate::pipeline`]).
 
 mod extend;
 mod mrrt;

@@ -6,7 +6,7 @@ use super::rrt_connect::{BiTrees, Grown};
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
 use crate::geometry::{Aabb, Point, Real};
-use crate::params::{check_range, declare_config, finite_or_none, Derived, ParameterError};
+use crate::params::{check_range, declare_config, finite_or_none, Derived};
 use crate::sampling::{Corridor, Rng};
 use crate::world::CollisionChecker;
 
@@ -66,18 +66,6 @@ impl MrrtConfig {
             try_direct: false,
             bidirectional: false,
             ..Self::default()
-        }
-    }
-
-    /// A named preset: `default` or `paper`.
-    pub fn preset(name: &str) -> Result<Self, ParameterError> {
-        match name {
-            "default" => Ok(Self::default()),
-            "paper" => Ok(Self::paper()),
-            other => Err(ParameterError::new(
-                "preset",
-                format!("unknown preset {other:?}; known: default, paper"),
-            )),
         }
     }
 }

@@ -6,15 +6,17 @@ use super::coverage::{coverage_fraction, covered_area};
 use super::raster::Raster;
 use super::report::{NodeReport, WsnReport, WsnTiming, WSN_FORMAT};
 use super::schedule::{sample_path, schedule, Reservation};
-use super::setup::{node_scenario, resolve, setup};
-use super::targets::{choose_targets, TargetProblem};
-use super::Priority;
-use crate::api::{self, PlanResult};
-use crate::geometry::{Disk, Point, Real};
+use super::setup::{node_scenario, setup, Setup};
+use super::targets::{choose_targets, Target, TargetProblem};
+use super::{Priority, WsnConfig};
+use crate::geometry::{Aabb, Disk, Point, Real};
 use crate::params::ParameterError;
 use crate::path::Piece;
-use crate::world::{Scenario, ScenarioError, World};
-use serde_json::{Map, Value};
+use crate::pipeline::{self, PlannerConfig};
+use crate::postprocess::PostConfig;
+use crate::record::{Params, PlanResult};
+use crate::world::{ObstacleSpec, Scenario, ScenarioError, World};
+use serde_json::Value;
 use std::time::Instant;
 
 /// Why a mission could not run.
@@ -57,209 +59,49 @@ fn pair_seed(seed: u64, i: usize, j: usize) -> u64 {
     seed ^ ((i as u64 + 1) << 32 | (j as u64 + 1)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 
-/// Run a mission on `scenario` with `params` (the mission's and the planner's, by name).
+/// Run a mission on `scenario`: its own parameters `cfg`, every node-target pair planned with
+/// `planner` and `post` (M-RRT, as tools run it; [`crate::registry::wsn_mission`] takes them by
+/// name).
 pub fn wsn_mission(
     scenario: &Scenario,
-    params: &Map<String, Value>,
-) -> Result<WsnReport, WsnError> {
+    cfg: &WsnConfig,
+    planner: &PlannerConfig,
+    post: &PostConfig,
+) -> Result<WsnReport, ScenarioError> {
     let t0 = Instant::now();
-    let (cfg, planner_params) = resolve(params)?;
-    let su = setup(scenario, &cfg)?;
-    let rect = scenario.workspace();
-    let gap = su.speed * cfg.time_step + cfg.extra_margin;
-    let n = su.starts.len();
-
-    // Coverage before and after the failures (exact).
-    let static_discs = |skip_failed: bool| -> Vec<Disk> {
-        su.statics
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !skip_failed || su.failed.binary_search(i).is_err())
-            .map(|(_, p)| Disk::new(*p, su.static_sensing))
-            .collect()
-    };
-    let working = static_discs(true);
-    let coverage_before = coverage_fraction(&static_discs(false), rect);
-    let coverage_after_failure = coverage_fraction(&working, rect);
-    // Of the free area: |(U ∪ O) ∩ R| − |O ∩ R| over |R| − |O ∩ R|, O the obstacles.
-    let obstacles: Vec<Disk> = scenario
-        .obstacles
-        .iter()
-        .map(|o| {
-            let crate::world::ObstacleSpec::Circle { center, radius } = o;
-            Disk::new(*center, *radius)
-        })
-        .collect();
-    let blocked = covered_area(&obstacles, rect);
-    let free_fraction = |discs: &[Disk]| {
-        let mut all = discs.to_vec();
-        all.extend_from_slice(&obstacles);
-        ((covered_area(&all, rect) - blocked) / (rect.area() - blocked)).clamp(0.0, 1.0)
-    };
-
-    // Every start must be free of the obstacles, the static nodes and the other mobile nodes.
-    for i in 0..n {
-        let others: Vec<Point> = (0..n).filter(|&k| k != i).map(|k| su.starts[k]).collect();
-        let s = node_scenario(scenario, &su, gap, su.starts[i], su.starts[i], others);
-        World::new(s).map_err(|e| {
-            ScenarioError::new(
-                format!("mobile_nodes.positions[{i}]"),
-                format!(
-                    "a mobile node must start clear of everything by its radius plus {gap:.3} m (speed x time_step + extra_margin): {}",
-                    e.message
-                ),
-            )
-        })?;
-    }
-
-    // Targets: greedy maximum coverage on the raster.
-    let mut raster = Raster::new(rect, cfg.raster_cell);
-    for d in &working {
-        raster.paint(d);
-    }
-    let park = World::build(node_scenario(
+    let su = setup(scenario, cfg)?;
+    let m = Mission {
         scenario,
-        &su,
-        gap,
-        su.starts[0],
-        su.starts[0],
-        su.starts.clone(),
-    ))?;
-    let mut no_mobiles = node_scenario(scenario, &su, gap, su.starts[0], su.starts[0], Vec::new());
-    no_mobiles.mobile_nodes = None;
-    let pass = World::build(no_mobiles)?;
-    let (chosen, candidates) = choose_targets(&TargetProblem {
-        covered: &raster,
-        sensing_radius: su.mobile_sensing,
-        park: park.checker(),
-        pass: pass.checker(),
-        starts: &su.starts,
-        separation: 2.0 * (su.node_radius + gap),
-        spacing: cfg.candidate_spacing,
-        count: n,
-    });
+        cfg,
+        gap: su.speed * cfg.time_step + cfg.extra_margin,
+        su,
+    };
+    let coverage = Coverage::new(scenario, &m.su);
+    m.check_starts()?;
+    let (chosen, candidates) = m.targets(&coverage.working)?;
     let targets: Vec<Point> = chosen.iter().map(|t| t.position).collect();
     let t_targets = t0.elapsed().as_secs_f64();
-
-    // The cost matrix: node i to target j, the other starts and targets as obstacles.
-    let m = targets.len();
-    let mut plans: Vec<Vec<Option<PlanResult>>> = vec![vec![None; m]; n];
-    for (i, row) in plans.iter_mut().enumerate() {
-        for (j, cell) in row.iter_mut().enumerate() {
-            let mut others: Vec<Point> = (0..n).filter(|&k| k != i).map(|k| su.starts[k]).collect();
-            others.extend((0..m).filter(|&k| k != j).map(|k| targets[k]));
-            let Ok(world) = World::new(node_scenario(
-                scenario,
-                &su,
-                gap,
-                su.starts[i],
-                targets[j],
-                others,
-            )) else {
-                continue;
-            };
-            let r = api::plan_between(
-                &world,
-                su.starts[i],
-                targets[j],
-                "mrrt",
-                pair_seed(cfg.seed, i, j),
-                &planner_params,
-            )?;
-            if r.ok() && r.length.is_finite() {
-                *cell = Some(r);
-            }
-        }
-    }
+    let plans = m.plans(&targets, planner, post);
     let cost: Vec<Vec<Option<Real>>> = plans
         .iter()
-        .map(|row| row.iter().map(|p| p.as_ref().map(|r| r.length)).collect())
+        .map(|row| {
+            row.iter()
+                .map(|p| p.as_ref().map(|r| r.path.length))
+                .collect()
+        })
         .collect();
     let t_plans = t0.elapsed().as_secs_f64() - t_targets;
-
-    // Assignment and the order of reservations.
     let mut assignment = assign(&cost);
-    let mut order: Vec<usize> = (0..n).filter(|&i| assignment[i].is_some()).collect();
-    let len_of = |i: usize| assignment[i].and_then(|j| cost[i][j]).unwrap_or(0.0);
-    match cfg.priority {
-        Priority::LongestFirst => {
-            order.sort_by(|&a, &b| len_of(b).total_cmp(&len_of(a)).then(a.cmp(&b)))
-        }
-        Priority::ShortestFirst => {
-            order.sort_by(|&a, &b| len_of(a).total_cmp(&len_of(b)).then(a.cmp(&b)))
-        }
-        Priority::Index => {}
-    }
-
-    // Reservations: nodes that stay are reserved at their start for good, then the movers in
-    // priority order, each waiting where it must.
-    let ds = 0.999 * su.speed * cfg.time_step;
-    let mut positions: Vec<Vec<Point>> = su.starts.iter().map(|p| vec![*p]).collect();
-    let mut scheduled = vec![false; n];
-    let mut moving_steps = vec![0usize; n];
-    for (rank, &i) in order.iter().enumerate() {
-        let j = assignment[i].expect("ordered nodes are assigned");
-        let plan = plans[i][j].as_ref().expect("assigned pairs are feasible");
-        let path = sample_path(&plan.pieces, ds);
-        let higher: Vec<Reservation> = (0..n)
-            .filter(|&k| !order[rank..].contains(&k))
-            .map(|k| Reservation {
-                positions: &positions[k],
-                radius: su.node_radius,
-            })
-            .collect();
-        if let Some(p) = schedule(&path, su.node_radius, gap, &higher) {
-            moving_steps[i] = path.len() - 1;
-            positions[i] = p;
-            scheduled[i] = true;
-        }
-    }
-    let mut nodes = Vec::with_capacity(n);
-    for i in 0..n {
-        let rank = order.iter().position(|&k| k == i);
-        let (status, pieces) = match (assignment[i], scheduled[i]) {
-            (None, _) => ("idle", Vec::new()),
-            (Some(_), false) => ("unscheduled", Vec::new()),
-            (Some(j), true) => (
-                "moved",
-                plans[i][j]
-                    .as_ref()
-                    .map_or(Vec::new(), |p| p.pieces.clone()),
-            ),
-        };
-        if status != "moved" {
-            assignment[i] = None;
-        }
-        let curvature_ok = status == "moved"
-            && assignment[i]
-                .and_then(|j| plans[i][j].as_ref())
-                .is_some_and(|p| p.curvature_ok);
-        let length: Real = pieces.iter().map(Piece::length).sum();
-        let turn = turning(&pieces);
-        let time = (positions[i].len() - 1) as Real * cfg.time_step;
-        nodes.push(NodeReport {
-            index: i,
-            status,
-            start: su.starts[i],
-            target: assignment[i],
-            length,
-            curvature_ok,
-            turning: turn,
-            energy: length + cfg.turn_weight * turn,
-            time,
-            wait: time - moving_steps[i] as Real * cfg.time_step,
-            plan_seed: assignment[i].map_or(0, |j| pair_seed(cfg.seed, i, j)),
-            priority: if status == "moved" { rank } else { None },
-            pieces,
-        });
-    }
-    let mut repaired = working.clone();
-    repaired.extend(
-        nodes
-            .iter()
-            .filter_map(|nd| nd.target.map(|j| Disk::new(targets[j], su.mobile_sensing))),
-    );
-    let trajectories: Vec<Vec<[Real; 3]>> = positions
+    let order = priority_order(&assignment, &cost, cfg.priority);
+    let moves = m.reserve(&order, &assignment, &plans);
+    let nodes = m.nodes(&mut assignment, &order, &plans, &moves);
+    let mut repaired = coverage.working.clone();
+    repaired.extend(nodes.iter().filter_map(|nd| {
+        nd.target
+            .map(|j| Disk::new(targets[j], m.su.mobile_sensing))
+    }));
+    let trajectories: Vec<Vec<[Real; 3]>> = moves
+        .positions
         .iter()
         .map(|ps| {
             ps.iter()
@@ -269,40 +111,41 @@ pub fn wsn_mission(
         })
         .collect();
     // The planner's resolved parameters, as every plan of the matrix records them.
-    let planner_json = plans.iter().flatten().flatten().next().map_or_else(
-        || Value::Object(planner_params.clone()),
-        |r| r.params.to_value(),
-    );
     let mut params_json = cfg.to_json();
     if let Value::Object(o) = &mut params_json {
-        o.insert("planner".into(), planner_json);
+        let resolved = Params {
+            config: planner.clone(),
+            post: post.clone(),
+        };
+        o.insert("planner".into(), resolved.to_value());
     }
     let moved = nodes.iter().filter(|nd| nd.status == "moved");
     let t_total = t0.elapsed().as_secs_f64();
+    let rect = scenario.workspace();
     Ok(WsnReport {
         format: WSN_FORMAT,
         params: params_json,
-        failed: su.failed.clone(),
-        static_sensing_radius: su.static_sensing,
-        mobile_sensing_radius: su.mobile_sensing,
-        coverage_before,
-        coverage_after_failure,
+        failed: m.su.failed.clone(),
+        static_sensing_radius: m.su.static_sensing,
+        mobile_sensing_radius: m.su.mobile_sensing,
+        coverage_before: coverage_fraction(&coverage.all, rect),
+        coverage_after_failure: coverage_fraction(&coverage.working, rect),
         coverage_after_repair: coverage_fraction(&repaired, rect),
         free_coverage: [
-            free_fraction(&static_discs(false)),
-            free_fraction(&working),
-            free_fraction(&repaired),
+            coverage.of_free(&coverage.all),
+            coverage.of_free(&coverage.working),
+            coverage.of_free(&repaired),
         ],
         target_gains: chosen.iter().map(|t| t.gain).collect(),
         targets,
         candidates,
         cost_matrix: cost,
         assignment,
-        priority_order: order.into_iter().filter(|&i| scheduled[i]).collect(),
-        node_radius: su.node_radius,
-        speed: su.speed,
+        priority_order: order.into_iter().filter(|&i| moves.scheduled[i]).collect(),
+        node_radius: m.su.node_radius,
+        speed: m.su.speed,
         time_step: cfg.time_step,
-        gap,
+        gap: m.gap,
         total_length: moved.clone().map(|nd| nd.length).sum(),
         total_energy: moved.clone().map(|nd| nd.energy).sum(),
         makespan: nodes.iter().map(|nd| nd.time).fold(0.0, Real::max),
@@ -316,4 +159,256 @@ pub fn wsn_mission(
         },
         scenario: scenario.clone(),
     })
+}
+
+/// What every step of a mission reads.
+struct Mission<'a> {
+    scenario: &'a Scenario,
+    cfg: &'a WsnConfig,
+    su: Setup,
+    /// Clearance kept between nodes beyond their radii: speed · time_step + extra_margin.
+    gap: Real,
+}
+
+/// The sensing discs of the static nodes, and the obstacles, for coverage (exact).
+struct Coverage {
+    rect: Aabb,
+    /// Every static node's disc.
+    all: Vec<Disk>,
+    /// The discs of the nodes that did not fail.
+    working: Vec<Disk>,
+    obstacles: Vec<Disk>,
+    /// The area of the workspace the obstacles cover.
+    blocked: Real,
+}
+
+impl Coverage {
+    fn new(scenario: &Scenario, su: &Setup) -> Self {
+        let rect = scenario.workspace();
+        let static_discs = |skip_failed: bool| -> Vec<Disk> {
+            su.statics
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| !skip_failed || su.failed.binary_search(i).is_err())
+                .map(|(_, p)| Disk::new(*p, su.static_sensing))
+                .collect()
+        };
+        let obstacles: Vec<Disk> = scenario
+            .obstacles
+            .iter()
+            .map(|o| {
+                let ObstacleSpec::Circle { center, radius } = o;
+                Disk::new(*center, *radius)
+            })
+            .collect();
+        Coverage {
+            rect,
+            all: static_discs(false),
+            working: static_discs(true),
+            blocked: covered_area(&obstacles, rect),
+            obstacles,
+        }
+    }
+
+    /// The fraction of the free area `discs` cover: |(U ∪ O) ∩ R| − |O ∩ R| over
+    /// |R| − |O ∩ R|, O the obstacles.
+    fn of_free(&self, discs: &[Disk]) -> Real {
+        let mut all = discs.to_vec();
+        all.extend_from_slice(&self.obstacles);
+        ((covered_area(&all, self.rect) - self.blocked) / (self.rect.area() - self.blocked))
+            .clamp(0.0, 1.0)
+    }
+}
+
+/// Where the nodes are at each time step, which of them were scheduled, and for how many
+/// steps each moves.
+struct Moves {
+    positions: Vec<Vec<Point>>,
+    scheduled: Vec<bool>,
+    moving_steps: Vec<usize>,
+}
+
+impl Mission<'_> {
+    /// The scenario node `i` plans in from `start` to `goal` among `others`.
+    fn node_world(&self, start: Point, goal: Point, others: Vec<Point>) -> Scenario {
+        node_scenario(self.scenario, &self.su, self.gap, start, goal, others)
+    }
+
+    /// Every start must be free of the obstacles, the static nodes and the other mobile nodes.
+    fn check_starts(&self) -> Result<(), ScenarioError> {
+        let starts = &self.su.starts;
+        for (i, &p) in starts.iter().enumerate() {
+            let others: Vec<Point> = (0..starts.len())
+                .filter(|&k| k != i)
+                .map(|k| starts[k])
+                .collect();
+            World::new(self.node_world(p, p, others)).map_err(|e| {
+                ScenarioError::new(
+                    format!("mobile_nodes.positions[{i}]"),
+                    format!(
+                        "a mobile node must start clear of everything by its radius plus {:.3} m (speed x time_step + extra_margin): {}",
+                        self.gap, e.message
+                    ),
+                )
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Targets: greedy maximum coverage on the raster of the working nodes' coverage; the
+    /// chosen ones and the number of candidates.
+    fn targets(&self, working: &[Disk]) -> Result<(Vec<Target>, usize), ScenarioError> {
+        let rect = self.scenario.workspace();
+        let mut raster = Raster::new(rect, self.cfg.raster_cell);
+        for d in working {
+            raster.paint(d);
+        }
+        let s0 = self.su.starts[0];
+        let park = World::build(self.node_world(s0, s0, self.su.starts.clone()))?;
+        let mut no_mobiles = self.node_world(s0, s0, Vec::new());
+        no_mobiles.mobile_nodes = None;
+        let pass = World::build(no_mobiles)?;
+        Ok(choose_targets(&TargetProblem {
+            covered: &raster,
+            sensing_radius: self.su.mobile_sensing,
+            park: park.checker(),
+            pass: pass.checker(),
+            starts: &self.su.starts,
+            separation: 2.0 * (self.su.node_radius + self.gap),
+            spacing: self.cfg.candidate_spacing,
+            count: self.su.starts.len(),
+        }))
+    }
+
+    /// The cost matrix's plans: node i to target j, the other starts and targets as
+    /// obstacles (`None` where no path was found).
+    fn plans(
+        &self,
+        targets: &[Point],
+        planner: &PlannerConfig,
+        post: &PostConfig,
+    ) -> Vec<Vec<Option<PlanResult>>> {
+        let (n, m) = (self.su.starts.len(), targets.len());
+        let mut plans: Vec<Vec<Option<PlanResult>>> = vec![vec![None; m]; n];
+        for (i, row) in plans.iter_mut().enumerate() {
+            for (j, cell) in row.iter_mut().enumerate() {
+                let mut others: Vec<Point> = (0..n)
+                    .filter(|&k| k != i)
+                    .map(|k| self.su.starts[k])
+                    .collect();
+                others.extend((0..m).filter(|&k| k != j).map(|k| targets[k]));
+                let (from, to) = (self.su.starts[i], targets[j]);
+                let Ok(world) = World::new(self.node_world(from, to, others)) else {
+                    continue;
+                };
+                let seed = pair_seed(self.cfg.seed, i, j);
+                let r = pipeline::plan(&world, from, to, planner, post, seed);
+                if r.ok() && r.path.length.is_finite() {
+                    *cell = Some(r);
+                }
+            }
+        }
+        plans
+    }
+
+    /// Reservations: nodes that stay are reserved at their start for good, then the movers in
+    /// priority order, each waiting where it must.
+    fn reserve(
+        &self,
+        order: &[usize],
+        assignment: &[Option<usize>],
+        plans: &[Vec<Option<PlanResult>>],
+    ) -> Moves {
+        let n = self.su.starts.len();
+        let ds = 0.999 * self.su.speed * self.cfg.time_step;
+        let mut moves = Moves {
+            positions: self.su.starts.iter().map(|p| vec![*p]).collect(),
+            scheduled: vec![false; n],
+            moving_steps: vec![0usize; n],
+        };
+        for (rank, &i) in order.iter().enumerate() {
+            let j = assignment[i].expect("ordered nodes are assigned");
+            let plan = plans[i][j].as_ref().expect("assigned pairs are feasible");
+            let path = sample_path(&plan.path.pieces, ds);
+            let higher: Vec<Reservation> = (0..n)
+                .filter(|&k| !order[rank..].contains(&k))
+                .map(|k| Reservation {
+                    positions: &moves.positions[k],
+                    radius: self.su.node_radius,
+                })
+                .collect();
+            if let Some(p) = schedule(&path, self.su.node_radius, self.gap, &higher) {
+                moves.moving_steps[i] = path.len() - 1;
+                moves.positions[i] = p;
+                moves.scheduled[i] = true;
+            }
+        }
+        moves
+    }
+
+    /// Each node's report; the assignment of a node that did not move is cleared.
+    fn nodes(
+        &self,
+        assignment: &mut [Option<usize>],
+        order: &[usize],
+        plans: &[Vec<Option<PlanResult>>],
+        moves: &Moves,
+    ) -> Vec<NodeReport> {
+        let step = self.cfg.time_step;
+        let mut nodes = Vec::with_capacity(assignment.len());
+        for i in 0..assignment.len() {
+            let rank = order.iter().position(|&k| k == i);
+            let plan = assignment[i].and_then(|j| plans[i][j].as_ref());
+            let (status, pieces) = match (assignment[i], moves.scheduled[i]) {
+                (None, _) => ("idle", Vec::new()),
+                (Some(_), false) => ("unscheduled", Vec::new()),
+                (Some(_), true) => ("moved", plan.map_or(Vec::new(), |p| p.path.pieces.clone())),
+            };
+            if status != "moved" {
+                assignment[i] = None;
+            }
+            let curvature_ok = status == "moved" && plan.is_some_and(|p| p.path.curvature_ok);
+            let length: Real = pieces.iter().map(Piece::length).sum();
+            let turn = turning(&pieces);
+            let time = (moves.positions[i].len() - 1) as Real * step;
+            nodes.push(NodeReport {
+                index: i,
+                status,
+                start: self.su.starts[i],
+                target: assignment[i],
+                length,
+                curvature_ok,
+                turning: turn,
+                energy: length + self.cfg.turn_weight * turn,
+                time,
+                wait: time - moves.moving_steps[i] as Real * step,
+                plan_seed: assignment[i].map_or(0, |j| pair_seed(self.cfg.seed, i, j)),
+                priority: if status == "moved" { rank } else { None },
+                pieces,
+            });
+        }
+        nodes
+    }
+}
+
+/// The assigned nodes in the order they reserve space-time.
+fn priority_order(
+    assignment: &[Option<usize>],
+    cost: &[Vec<Option<Real>>],
+    priority: Priority,
+) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..assignment.len())
+        .filter(|&i| assignment[i].is_some())
+        .collect();
+    let len_of = |i: usize| assignment[i].and_then(|j| cost[i][j]).unwrap_or(0.0);
+    match priority {
+        Priority::LongestFirst => {
+            order.sort_by(|&a, &b| len_of(b).total_cmp(&len_of(a)).then(a.cmp(&b)))
+        }
+        Priority::ShortestFirst => {
+            order.sort_by(|&a, &b| len_of(a).total_cmp(&len_of(b)).then(a.cmp(&b)))
+        }
+        Priority::Index => {}
+    }
+    order
 }

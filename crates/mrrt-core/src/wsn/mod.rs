@@ -23,7 +23,6 @@ pub use coverage::{coverage_fraction, covered_area};
 pub use mission::{wsn_mission, WsnError};
 pub use raster::Raster;
 pub use report::{NodeReport, WsnReport, WSN_FORMAT};
-pub use setup::wsn_param_specs;
 
 use crate::geometry::Real;
 use crate::params::{check_range, declare_choice, declare_config, finite_or_none};

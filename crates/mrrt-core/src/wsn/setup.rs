@@ -1,52 +1,9 @@
-//! What a mission reads before it starts: its parameters (its own, the rest for M-RRT), what
-//! it needs of the scenario (sensing radii, mobile nodes, failures), and the world each node
+//! What a mission reads before it starts: what it needs of the scenario (sensing radii, mobile nodes, failures), and the world each node
 //! plans in (assumption 1: the other mobile nodes are obstacles).
 
 use super::WsnConfig;
-use crate::api;
 use crate::geometry::{Point, Real};
-use crate::params::{ParamSpec, ParameterError};
 use crate::world::{NodeSet, RobotSpec, Scenario, ScenarioError, DEFAULT_MOBILE_RADIUS};
-use serde_json::{Map, Value};
-
-/// Every parameter of a mission: its own, then the M-RRT planner's.
-pub fn wsn_param_specs() -> Vec<ParamSpec> {
-    let mut v = WsnConfig::specs();
-    v.extend(api::param_specs("mrrt").expect("mrrt is a planner"));
-    v
-}
-
-/// Split `params` into the mission's configuration and the planner's parameters (checked).
-pub(super) fn resolve(
-    params: &Map<String, Value>,
-) -> Result<(WsnConfig, Map<String, Value>), ParameterError> {
-    let mut cfg = WsnConfig::default();
-    let mut planner = Map::new();
-    for (k, v) in params {
-        match cfg.set(k, v) {
-            Ok(()) => {}
-            Err(e) if e.message.starts_with("unknown parameter") => {
-                planner.insert(k.clone(), v.clone());
-            }
-            Err(e) => return Err(e),
-        }
-    }
-    api::resolve("mrrt", &planner).map_err(|e| {
-        if e.message.starts_with("unknown parameter") {
-            let own: Vec<&str> = WsnConfig::specs().iter().map(|s| s.name).collect();
-            ParameterError::new(
-                e.name,
-                format!(
-                    "unknown parameter for wsn; known: {} and the M-RRT parameters ('mrrt params mrrt')",
-                    own.join(", ")
-                ),
-            )
-        } else {
-            e
-        }
-    })?;
-    Ok((cfg, planner))
-}
 
 /// What the mission reads from the scenario.
 pub(super) struct Setup {
