@@ -4,8 +4,9 @@
 
 use crate::{detached, from_json, guarded, parameter_error, params_from_py, scenario_error};
 use crate::{scenario_from_py, seed_from_py};
-use mrrt_core::api::{self, PlanResult};
 use mrrt_core::path::Piece;
+use mrrt_core::registry;
+use mrrt_core::PlanResult;
 use mrrt_core::World;
 use pyo3::prelude::*;
 use std::sync::Arc;
@@ -43,7 +44,7 @@ impl PyWorld {
         let params = params_from_py(params)?;
         let world = Arc::clone(&self.world);
         detached(py, "preparing", move || {
-            api::prepare(&world, &planner, &params).map_err(parameter_error)
+            registry::prepare(&world, &planner, &params).map_err(parameter_error)
         })
     }
 
@@ -60,7 +61,7 @@ impl PyWorld {
         let params = params_from_py(params)?;
         let world = Arc::clone(&self.world);
         let result = detached(py, "planning", move || {
-            api::plan(&world, &planner, seed, &params).map_err(parameter_error)
+            registry::plan(&world, &planner, seed, &params).map_err(parameter_error)
         })?;
         Ok(PyPlan { result })
     }
@@ -89,25 +90,25 @@ impl PyPlan {
     /// Length of the smoothed path, metres (`inf` when there is none).
     #[getter]
     fn length(&self) -> f64 {
-        self.result.length
+        self.result.path.length
     }
 
     /// Largest curvature along the smoothed path, 1/m (`inf` when unbounded or no path).
     #[getter]
     fn max_curvature(&self) -> f64 {
-        self.result.max_curvature
+        self.result.path.max_curvature
     }
 
     /// R_min used, metres.
     #[getter]
     fn min_turn_radius(&self) -> f64 {
-        self.result.min_turn_radius
+        self.result.path.min_turn_radius
     }
 
     /// Whether every corner meets R_min and is collision-free.
     #[getter]
     fn curvature_ok(&self) -> bool {
-        self.result.curvature_ok
+        self.result.path.curvature_ok
     }
 
     /// The planner's name.
@@ -132,7 +133,8 @@ impl PyPlan {
     #[getter]
     fn pruned_xy(&self) -> Vec<f64> {
         self.result
-            .pruned_path
+            .path
+            .polyline
             .iter()
             .flat_map(|p| [p.x, p.y])
             .collect()
@@ -143,10 +145,10 @@ impl PyPlan {
     /// each arc's `(cx, cy, radius, start_angle, end_angle)`, flat, in order.
     #[getter]
     fn pieces_flat(&self) -> (Vec<&'static str>, Vec<f64>, Vec<f64>) {
-        let n = self.result.pieces.len();
+        let n = self.result.path.pieces.len();
         let (mut kinds, mut xy, mut arcs) =
             (Vec::with_capacity(n), Vec::with_capacity(6 * n), vec![]);
-        for piece in &self.result.pieces {
+        for piece in &self.result.path.pieces {
             kinds.push(piece.kind());
             match *piece {
                 Piece::Line { a, b } => xy.extend([a.x, a.y, b.x, b.y]),

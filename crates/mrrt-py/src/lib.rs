@@ -12,9 +12,9 @@
 //! never as pyo3's `PanicException`.
 #![forbid(unsafe_code)]
 
-use mrrt_core::api;
 use mrrt_core::params::ParameterError as CoreParameterError;
 use mrrt_core::scenarios::Builtin;
+use mrrt_core::{pipeline, registry};
 use mrrt_core::{Point, Scenario, ScenarioError as CoreScenarioError, World};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -160,7 +160,7 @@ fn path_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Point>> {
 /// The planner names, e.g. `["rrt", "mrrt"]`.
 #[pyfunction]
 fn planner_names() -> Vec<&'static str> {
-    api::planner_names()
+    registry::planner_names()
 }
 
 /// The declared parameters of `planner`: a list of dicts with `name`, `kind`, `default`,
@@ -168,7 +168,7 @@ fn planner_names() -> Vec<&'static str> {
 #[pyfunction]
 fn param_specs<'py>(py: Python<'py>, planner: String) -> PyResult<Bound<'py, PyAny>> {
     let text = guarded("listing parameters", || {
-        to_json(&api::param_specs(&planner).map_err(parameter_error)?)
+        to_json(&registry::param_specs(&planner).map_err(parameter_error)?)
     })?;
     from_json(py, &text)
 }
@@ -195,7 +195,7 @@ fn world_info<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bo
     let scenario = scenario_from_py(scenario)?;
     let text = detached(py, "describing the world", move || {
         let world = World::new(scenario).map_err(scenario_error)?;
-        to_json(&api::world_info(&world))
+        to_json(&registry::world_info(&world))
     })?;
     from_json(py, &text)
 }
@@ -216,7 +216,7 @@ fn plan<'py>(
     let params = params_from_py(params)?;
     let text = detached(py, "planning", move || {
         let world = World::new(scenario).map_err(scenario_error)?;
-        let result = api::plan(&world, &planner, seed, &params).map_err(parameter_error)?;
+        let result = registry::plan(&world, &planner, seed, &params).map_err(parameter_error)?;
         Ok(result.to_json())
     })?;
     from_json(py, &text)
@@ -233,7 +233,7 @@ fn prune<'py>(
     let path = path_from_py(path)?;
     let text = detached(py, "pruning", move || {
         let world = World::new(scenario).map_err(scenario_error)?;
-        to_json(&api::prune_path(&world, &path))
+        to_json(&pipeline::prune_path(&world, &path))
     })?;
     from_json(py, &text)
 }
@@ -249,7 +249,7 @@ fn tighten<'py>(
     let path = path_from_py(path)?;
     let text = detached(py, "tightening", move || {
         let world = World::new(scenario).map_err(scenario_error)?;
-        to_json(&api::tighten_path(&world, &path))
+        to_json(&pipeline::tighten_path(&world, &path))
     })?;
     from_json(py, &text)
 }
@@ -270,7 +270,7 @@ fn smooth<'py>(
     let params = params_from_py(params)?;
     let text = detached(py, "smoothing", move || {
         let world = World::new(scenario).map_err(scenario_error)?;
-        to_json(&api::smooth_path(&world, &path, &params).map_err(parameter_error)?)
+        to_json(&registry::smooth_path(&world, &path, &params).map_err(parameter_error)?)
     })?;
     from_json(py, &text)
 }
@@ -313,7 +313,7 @@ fn wsn(
     let scenario = scenario_from_py(scenario)?;
     let params = params_from_py(params)?;
     detached(py, "running a sensor-network mission", move || {
-        let report = api::wsn_mission(&scenario, &params).map_err(|e| match e {
+        let report = registry::wsn_mission(&scenario, &params).map_err(|e| match e {
             mrrt_core::wsn::WsnError::Scenario(e) => scenario_error(e),
             mrrt_core::wsn::WsnError::Parameter(e) => parameter_error(e),
         })?;
@@ -376,7 +376,9 @@ fn assign(py: Python<'_>, cost: &Bound<'_, PyAny>) -> PyResult<Vec<Option<usize>
 /// `param_specs` lists them.
 #[pyfunction]
 fn wsn_param_specs<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-    let text = guarded("listing parameters", || to_json(&api::wsn_param_specs()))?;
+    let text = guarded("listing parameters", || {
+        to_json(&registry::wsn_param_specs())
+    })?;
     from_json(py, &text)
 }
 
@@ -408,7 +410,7 @@ fn simulate(
     let params = params_from_py(params)?;
     detached(py, "simulating", move || {
         scenario.validate().map_err(scenario_error)?;
-        match mrrt_core::dynamic::simulate(&scenario, &planner, seed, &params) {
+        match registry::simulate(&scenario, &planner, seed, &params) {
             Ok(log) => Ok(log.to_json()),
             Err(mrrt_core::dynamic::SimError::Scenario(e)) => Err(scenario_error(e)),
             Err(mrrt_core::dynamic::SimError::Parameter(e)) => Err(parameter_error(e)),
