@@ -14,7 +14,6 @@ pub mod path;
 pub mod pipeline;
 pub mod planners;
 pub mod postprocess;
-pub mod record;
 pub mod reference;
 pub mod registry;
 pub mod sampling;
@@ -24,7 +23,6 @@ pub mod wsn;
 
 pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 pub use path::Piece;
-pub use pipeline::{PlannerConfig, PlannerKind};
-pub use record::PlanResult;
+pub use pipeline::{PlanResult, PlannerConfig, PlannerKind};
 pub use sampling::{Corridor, Rng};
 pub use world::{CollisionChecker, DiskWorld, Scenario, ScenarioError, World};

@@ -12,9 +12,8 @@ use super::{Priority, WsnConfig};
 use crate::geometry::{Aabb, Disk, Point, Real};
 use crate::params::ParameterError;
 use crate::path::Piece;
-use crate::pipeline::{self, PlannerConfig};
+use crate::pipeline::{self, Params, PlanResult, PlannerConfig};
 use crate::postprocess::PostConfig;
-use crate::record::{Params, PlanResult};
 use crate::world::{ObstacleSpec, Scenario, ScenarioError, World};
 use serde_json::Value;
 use std::time::Instant;
@@ -100,31 +99,12 @@ pub fn wsn_mission(
         nd.target
             .map(|j| Disk::new(targets[j], m.su.mobile_sensing))
     }));
-    let trajectories: Vec<Vec<[Real; 3]>> = moves
-        .positions
-        .iter()
-        .map(|ps| {
-            ps.iter()
-                .enumerate()
-                .map(|(t, p)| [t as Real * cfg.time_step, p.x, p.y])
-                .collect()
-        })
-        .collect();
-    // The planner's resolved parameters, as every plan of the matrix records them.
-    let mut params_json = cfg.to_json();
-    if let Value::Object(o) = &mut params_json {
-        let resolved = Params {
-            config: planner.clone(),
-            post: post.clone(),
-        };
-        o.insert("planner".into(), resolved.to_value());
-    }
     let moved = nodes.iter().filter(|nd| nd.status == "moved");
     let t_total = t0.elapsed().as_secs_f64();
     let rect = scenario.workspace();
     Ok(WsnReport {
         format: WSN_FORMAT,
-        params: params_json,
+        params: params_record(cfg, planner, post),
         failed: m.su.failed.clone(),
         static_sensing_radius: m.su.static_sensing,
         mobile_sensing_radius: m.su.mobile_sensing,
@@ -150,7 +130,7 @@ pub fn wsn_mission(
         total_energy: moved.clone().map(|nd| nd.energy).sum(),
         makespan: nodes.iter().map(|nd| nd.time).fold(0.0, Real::max),
         nodes,
-        trajectories,
+        trajectories: trajectories(&moves.positions, cfg.time_step),
         timing: WsnTiming {
             targets: t_targets,
             plans: t_plans,
@@ -159,6 +139,33 @@ pub fn wsn_mission(
         },
         scenario: scenario.clone(),
     })
+}
+
+/// The mission's parameters with the planner's resolved ones (as every plan of the matrix
+/// records them) under `planner`.
+fn params_record(cfg: &WsnConfig, planner: &PlannerConfig, post: &PostConfig) -> Value {
+    let mut v = cfg.to_json();
+    if let Value::Object(o) = &mut v {
+        let resolved = Params {
+            config: planner.clone(),
+            post: post.clone(),
+        };
+        o.insert("planner".into(), resolved.to_value());
+    }
+    v
+}
+
+/// Every node's `[t, x, y]` at each time step.
+fn trajectories(positions: &[Vec<Point>], time_step: Real) -> Vec<Vec<[Real; 3]>> {
+    positions
+        .iter()
+        .map(|ps| {
+            ps.iter()
+                .enumerate()
+                .map(|(t, p)| [t as Real * time_step, p.x, p.y])
+                .collect()
+        })
+        .collect()
 }
 
 /// What every step of a mission reads.

@@ -1,7 +1,8 @@
 //! The plan pipeline, typed end to end: the search (in the world grown by the clearance
 //! margin when a path keeps it), greedy node deletion (§3.4), tightening, smoothing with a
-//! guaranteed turning radius (§3.5) and repair, written into one [`PlanResult`]. Tools reach
-//! it by name through [`crate::registry`]; Rust callers build the configurations directly.
+//! guaranteed turning radius (§3.5) and repair, written into one [`PlanResult`], the
+//! `mrrt-result/1` record. Tools reach it by name through [`crate::registry`]; Rust callers
+//! build the configurations ([`PlannerConfig`], [`PostConfig`]) directly.
 //!
 //! ```
 //! use mrrt_core::pipeline::{plan, PlannerConfig};
@@ -16,77 +17,21 @@
 //! assert!(r.ok() && r.path.curvature_ok);
 //! ```
 
-use crate::geometry::{Point, Real};
-use crate::planners::{
-    Density, Mrrt, MrrtConfig, Rrt, RrtConfig, RrtConnect, RrtConnectConfig, RrtStar,
-    RrtStarConfig, SearchOutcome, Status,
+mod config;
+mod record;
+
+pub use config::{PlannerConfig, PlannerKind};
+pub use record::{
+    Params, PathRecord, PlanResult, Stats, Summary, Timing, TreeRecord, RESULT_FORMAT,
 };
+
+use crate::geometry::{Point, Real};
+use crate::planners::{Density, Mrrt, Rrt, RrtConnect, RrtStar, SearchOutcome, Status};
 use crate::postprocess::{self, PostConfig, RepairReport, SmoothMode, SmoothOptions};
-use crate::record::{Params, PathRecord, PlanResult, Stats, Timing, TreeRecord, RESULT_FORMAT};
 use crate::reference::{Visibility, VisibilityConfig};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, DiskWorld, Scoped, World};
 use std::time::Instant;
-
-/// The kinds of planner, each with the name tools and records use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PlannerKind {
-    /// Plain RRT (§2).
-    Rrt,
-    /// M-RRT.
-    Mrrt,
-    /// RRT-Connect.
-    RrtConnect,
-    /// RRT*.
-    RrtStar,
-    /// Informed RRT* (RRT* with `informed` set).
-    InformedRrtStar,
-    /// The exact shortest path over the tangent visibility graph ([`crate::reference`]).
-    Visibility,
-}
-
-impl PlannerKind {
-    /// The name used on the command line, in Python and in result files.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Rrt => "rrt",
-            PlannerKind::Mrrt => "mrrt",
-            PlannerKind::RrtConnect => "rrt_connect",
-            PlannerKind::RrtStar => "rrt_star",
-            PlannerKind::InformedRrtStar => "informed_rrt_star",
-            PlannerKind::Visibility => "visibility",
-        }
-    }
-}
-
-/// A planner's configuration: which search, and its parameters.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PlannerConfig {
-    /// Plain RRT.
-    Rrt(RrtConfig),
-    /// M-RRT.
-    Mrrt(MrrtConfig),
-    /// RRT-Connect.
-    RrtConnect(RrtConnectConfig),
-    /// RRT* (informed when its `informed` is set).
-    RrtStar(RrtStarConfig),
-    /// The exact shortest path over the tangent visibility graph ([`crate::reference`]).
-    Visibility(VisibilityConfig),
-}
-
-impl PlannerConfig {
-    /// Which planner this configures.
-    pub fn kind(&self) -> PlannerKind {
-        match self {
-            PlannerConfig::Rrt(_) => PlannerKind::Rrt,
-            PlannerConfig::Mrrt(_) => PlannerKind::Mrrt,
-            PlannerConfig::RrtConnect(_) => PlannerKind::RrtConnect,
-            PlannerConfig::RrtStar(c) if c.informed => PlannerKind::InformedRrtStar,
-            PlannerConfig::RrtStar(_) => PlannerKind::RrtStar,
-            PlannerConfig::Visibility(_) => PlannerKind::Visibility,
-        }
-    }
-}
 
 /// Plan from `start` to `goal` in `world` (any two states: replanning starts anywhere), as
 /// Fig. 14 ends: search, delete nodes greedily, tighten, smooth within R_min, repair.

@@ -4,12 +4,13 @@
 
 use crate::geometry::{Point, Real};
 use crate::path::Piece;
-use crate::pipeline::PlannerConfig;
 use crate::planners::{Status, Tree};
 use crate::postprocess::{CornerReport, PostConfig, RepairReport, Smoothed};
 use serde::ser::SerializeStruct;
 use serde::{Serialize, Serializer};
 use serde_json::Value;
+
+use super::PlannerConfig;
 
 /// The format string of a result file.
 pub const RESULT_FORMAT: &str = "mrrt-result/1";
