@@ -4,7 +4,7 @@
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use mrrt_benches::{paper_worlds, scaled_world, segments};
 use mrrt_core::planners::Tree;
-use mrrt_core::registry;
+use mrrt_core::{pipeline, registry};
 use mrrt_core::{CollisionChecker, Point, Rng};
 use serde_json::{json, Map, Value};
 
@@ -68,6 +68,7 @@ fn plans(c: &mut Criterion) {
                     black_box(
                         registry::plan(w, planner, seed, &p)
                             .expect("valid parameters")
+                            .path
                             .length,
                     )
                 })
@@ -91,13 +92,13 @@ fn post(c: &mut Criterion) {
     let mut g = c.benchmark_group("postprocess");
     for (i, (w, path)) in worlds.iter().zip(&raw).enumerate() {
         g.bench_function(BenchmarkId::new("prune", 20 * (i + 1)), |b| {
-            b.iter(|| registry::prune_path(w, path).len())
+            b.iter(|| pipeline::prune_path(w, path).len())
         });
-        let pruned = registry::prune_path(w, path);
+        let pruned = pipeline::prune_path(w, path);
         g.bench_function(BenchmarkId::new("tighten", 20 * (i + 1)), |b| {
-            b.iter(|| registry::tighten_path(w, &pruned).len())
+            b.iter(|| pipeline::tighten_path(w, &pruned).len())
         });
-        let tight = registry::tighten_path(w, &pruned);
+        let tight = pipeline::tighten_path(w, &pruned);
         let opt = json!({"smoothing": "optimal", "repair": false});
         g.bench_function(BenchmarkId::new("smooth_optimal", 20 * (i + 1)), |b| {
             b.iter(|| {

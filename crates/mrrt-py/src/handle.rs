@@ -113,8 +113,8 @@ impl PyPlan {
 
     /// The planner's name.
     #[getter]
-    fn planner(&self) -> &str {
-        &self.result.planner
+    fn planner(&self) -> &'static str {
+        self.result.planner
     }
 
     /// The seed.
