@@ -9,7 +9,6 @@ pub use missions::{simulate, wsn_mission, wsn_param_specs};
 
 use crate::geometry::{Point, Real};
 use crate::params::{ParamSpec, ParameterError};
-use crate::path::polyline_length;
 use crate::pipeline::{self, PathRecord, PlanResult, PlannerConfig, PlannerKind};
 use crate::planners::{MrrtConfig, RrtConfig, RrtConnectConfig, RrtStarConfig};
 use crate::postprocess::{PostConfig, SmoothMode};
@@ -24,7 +23,8 @@ use std::borrow::Cow;
 struct Preset {
     /// Name, as `preset=NAME` selects it.
     name: &'static str,
-    /// What it is, for `mrrt params`.
+    /// What it is, for `mrrt params` (which lists a `preset` parameter only for a planner
+    /// with several presets; empty otherwise).
     doc: &'static str,
     /// The configurations.
     config: fn() -> (PlannerConfig, PostConfig),
@@ -395,11 +395,6 @@ pub fn world_info(world: &World) -> WorldInfo {
             })
             .collect(),
     }
-}
-
-/// Length of a polyline (re-exported for tools).
-pub fn path_length(path: &[Point]) -> Real {
-    polyline_length(path)
 }
 
 #[cfg(test)]
