@@ -7,14 +7,15 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
-pub mod api;
 pub mod dynamic;
 pub mod geometry;
 pub mod params;
 pub mod path;
+pub mod pipeline;
 pub mod planners;
 pub mod postprocess;
 pub mod reference;
+pub mod registry;
 pub mod sampling;
 pub mod scenarios;
 pub mod world;
@@ -22,6 +23,7 @@ pub mod wsn;
 
 pub use geometry::{Aabb, Disk, Point, QuadBezier, Real, Segment};
 pub use path::Piece;
+pub use pipeline::{PlanResult, PlannerConfig, PlannerKind};
 pub use postprocess::CornerQueries;
 pub use sampling::{Corridor, Rng};
 pub use world::{CollisionChecker, CoverageQueries, DiskWorld, Scenario, ScenarioError, World};

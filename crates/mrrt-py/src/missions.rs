@@ -4,7 +4,7 @@
 
 use crate::convert::{params_from_py, scenario_from_py, Json};
 use crate::errors::{detached, guarded, wsn_error, ParameterError};
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::wsn::{assign as assign_rows, coverage_fraction};
 use mrrt_core::{Aabb, Disk, Point};
 use pyo3::prelude::*;
@@ -22,7 +22,7 @@ fn wsn<'py>(
     let scenario = scenario_from_py(scenario)?;
     let params = params_from_py(params)?;
     detached(py, "running a sensor-network mission", move || {
-        Json::of(&api::wsn_mission(&scenario, &params).map_err(wsn_error)?)
+        Json::of(&registry::wsn_mission(&scenario, &params).map_err(wsn_error)?)
     })?
     .into_py(py)
 }
@@ -82,7 +82,10 @@ fn assign(py: Python<'_>, cost: &Bound<'_, PyAny>) -> PyResult<Vec<Option<usize>
 /// `param_specs` lists them.
 #[pyfunction]
 fn wsn_param_specs<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-    guarded("listing parameters", || Json::of(&api::wsn_param_specs()))?.into_py(py)
+    guarded("listing parameters", || {
+        Json::of(&registry::wsn_param_specs())
+    })?
+    .into_py(py)
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

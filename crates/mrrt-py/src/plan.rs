@@ -4,8 +4,9 @@
 
 use crate::convert::{params_from_py, seed_from_py, to_py_sorted, Json};
 use crate::errors::{detached, guarded, parameter_error};
-use mrrt_core::api::{self, PlanResult};
 use mrrt_core::path::Piece;
+use mrrt_core::registry;
+use mrrt_core::PlanResult;
 use mrrt_core::World;
 use pyo3::prelude::*;
 
@@ -18,7 +19,7 @@ pub(crate) fn prepare(
 ) -> PyResult<()> {
     let params = params_from_py(params)?;
     detached(py, "preparing", || {
-        api::prepare(world, &planner, &params).map_err(parameter_error)
+        registry::prepare(world, &planner, &params).map_err(parameter_error)
     })
 }
 
@@ -33,7 +34,7 @@ pub(crate) fn plan(
     let seed = seed_from_py(seed)?;
     let params = params_from_py(params)?;
     let result = detached(py, "planning", || {
-        api::plan(world, &planner, seed, &params).map_err(parameter_error)
+        registry::plan(world, &planner, seed, &params).map_err(parameter_error)
     })?;
     Ok(PyPlan { result })
 }
@@ -68,31 +69,31 @@ impl PyPlan {
     /// Length of the smoothed path, metres (`inf` when there is none).
     #[getter]
     fn length(&self) -> f64 {
-        self.result.length
+        self.result.path.length
     }
 
     /// Largest curvature along the smoothed path, 1/m (`inf` when unbounded or no path).
     #[getter]
     fn max_curvature(&self) -> f64 {
-        self.result.max_curvature
+        self.result.path.max_curvature
     }
 
     /// R_min used, metres.
     #[getter]
     fn min_turn_radius(&self) -> f64 {
-        self.result.min_turn_radius
+        self.result.path.min_turn_radius
     }
 
     /// Whether every corner meets R_min and is collision-free.
     #[getter]
     fn curvature_ok(&self) -> bool {
-        self.result.curvature_ok
+        self.result.path.curvature_ok
     }
 
     /// The planner's name.
     #[getter]
-    fn planner(&self) -> &str {
-        &self.result.planner
+    fn planner(&self) -> &'static str {
+        self.result.planner
     }
 
     /// The seed.
@@ -111,7 +112,8 @@ impl PyPlan {
     #[getter]
     fn pruned_xy(&self) -> Vec<f64> {
         self.result
-            .pruned_path
+            .path
+            .polyline
             .iter()
             .flat_map(|p| [p.x, p.y])
             .collect()
@@ -122,10 +124,10 @@ impl PyPlan {
     /// each arc's `(cx, cy, radius, start_angle, end_angle)`, flat, in order.
     #[getter]
     fn pieces_flat(&self) -> (Vec<&'static str>, Vec<f64>, Vec<f64>) {
-        let n = self.result.pieces.len();
+        let n = self.result.path.pieces.len();
         let (mut kinds, mut xy, mut arcs) =
             (Vec::with_capacity(n), Vec::with_capacity(6 * n), vec![]);
-        for piece in &self.result.pieces {
+        for piece in &self.result.path.pieces {
             kinds.push(piece.kind());
             match *piece {
                 Piece::Line { a, b } => xy.extend([a.x, a.y, b.x, b.y]),
@@ -163,7 +165,7 @@ impl PyPlan {
 /// The planner names, e.g. `["rrt", "mrrt"]`.
 #[pyfunction]
 fn planner_names() -> Vec<&'static str> {
-    api::planner_names()
+    registry::planner_names()
 }
 
 /// The declared parameters of `planner`: a list of dicts with `name`, `kind`, `default`,
@@ -171,7 +173,7 @@ fn planner_names() -> Vec<&'static str> {
 #[pyfunction]
 fn param_specs<'py>(py: Python<'py>, planner: String) -> PyResult<Bound<'py, PyAny>> {
     guarded("listing parameters", || {
-        Json::of(&api::param_specs(&planner).map_err(parameter_error)?)
+        Json::of(&registry::param_specs(&planner).map_err(parameter_error)?)
     })?
     .into_py(py)
 }

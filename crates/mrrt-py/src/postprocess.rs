@@ -3,7 +3,7 @@
 
 use crate::convert::{params_from_py, path_from_py, Json};
 use crate::errors::{detached, parameter_error};
-use mrrt_core::api;
+use mrrt_core::{pipeline, registry};
 use mrrt_core::{Point, World};
 use pyo3::prelude::*;
 
@@ -30,8 +30,8 @@ pub(crate) fn polyline<'py>(
     };
     detached(py, what, || {
         let out: Vec<Point> = match step {
-            PolylineStep::Prune => api::prune_path(world, &path),
-            PolylineStep::Tighten => api::tighten_path(world, &path),
+            PolylineStep::Prune => pipeline::prune_path(world, &path),
+            PolylineStep::Tighten => pipeline::tighten_path(world, &path),
         };
         Json::of(&out)
     })?
@@ -49,7 +49,7 @@ pub(crate) fn smooth<'py>(
     let path = path_from_py(path)?;
     let params = params_from_py(params)?;
     detached(py, "smoothing", || {
-        Json::of(&api::smooth_path(world, &path, &params).map_err(parameter_error)?)
+        Json::of(&registry::smooth_path(world, &path, &params).map_err(parameter_error)?)
     })?
     .into_py(py)
 }

@@ -3,8 +3,8 @@
 
 use crate::convert::{params_from_py, scenario_from_py, seed_from_py, Json};
 use crate::errors::{detached, guarded, scenario_error, sim_error, ParameterError};
-use mrrt_core::dynamic;
 use mrrt_core::scenarios;
+use mrrt_core::{dynamic, registry};
 use pyo3::prelude::*;
 
 /// Simulate the node among the scenario's moving obstacles (track, predict, replan with
@@ -25,7 +25,7 @@ fn simulate<'py>(
     let params = params_from_py(params)?;
     detached(py, "simulating", move || {
         scenario.validate().map_err(scenario_error)?;
-        Json::of(&dynamic::simulate(&scenario, &planner, seed, &params).map_err(sim_error)?)
+        Json::of(&registry::simulate(&scenario, &planner, seed, &params).map_err(sim_error)?)
     })?
     .into_py(py)
 }

@@ -6,7 +6,7 @@ use crate::convert::{scenario_from_py, seed_from_py, Json};
 use crate::errors::{detached, scenario_error, ParameterError};
 use crate::plan;
 use crate::postprocess::{self, PolylineStep};
-use mrrt_core::api;
+use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
 use mrrt_core::World;
 use pyo3::prelude::*;
@@ -34,7 +34,7 @@ impl PyWorld {
     /// inflated `disks` with their origin.
     fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         detached(py, "describing the world", || {
-            Json::of(&api::world_info(&self.world))
+            Json::of(&registry::world_info(&self.world))
         })?
         .into_py(py)
     }
