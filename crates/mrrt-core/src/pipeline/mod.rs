@@ -32,7 +32,7 @@ use crate::postprocess::{
 };
 use crate::reference::{Visibility, VisibilityConfig};
 use crate::sampling::Rng;
-use crate::world::{CollisionChecker, Counting, DiskWorld, World};
+use crate::world::{CollisionChecker, Counting, CoverageQueries, DiskWorld, World};
 use std::time::Instant;
 
 /// Plan from `start` to `goal` in `world` (any two states: replanning starts anywhere), as
@@ -57,7 +57,11 @@ pub fn plan(
     let checker = Counting::new(world.checker());
     let margin = plan_margin(world, start, goal, post.clearance * r_min);
     let margin_world = (margin > 0.0).then(|| world.with_margin(margin));
-    let search_in = |c: &Counting<&DiskWorld>| search(world, c, cfg, start, goal, seed);
+    let density = Density {
+        rho: world.coverage_density(),
+        static_area: world.static_area(),
+    };
+    let search_in = |c: &Counting<&DiskWorld>| search(density, c, cfg, start, goal, seed);
     let (found, margin_checker) = match &margin_world {
         Some(mw) => {
             let with_margin = Counting::new(&**mw);
@@ -120,10 +124,11 @@ pub fn plan(
     }
 }
 
-/// One search of a sampling planner in `checker`, its random numbers drawn from `seed`.
-fn search(
-    world: &World,
-    checker: &Counting<&DiskWorld>,
+/// One search of a sampling planner in any world that answers the collision and coverage
+/// queries, its random numbers drawn from `seed`; `density` is the world's Eq. 1 figures.
+fn search<C: CoverageQueries + ?Sized>(
+    density: Density,
+    checker: &C,
     cfg: &PlannerConfig,
     start: Point,
     goal: Point,
@@ -134,10 +139,7 @@ fn search(
         PlannerConfig::Rrt(c) => Rrt::new(c.clone()).solve(checker, start, goal, &mut rng),
         PlannerConfig::Mrrt(c) => Mrrt {
             config: c.clone(),
-            density: Some(Density {
-                rho: world.coverage_density(),
-                static_area: world.static_area(),
-            }),
+            density: Some(density),
         }
         .solve(checker, start, goal, &mut rng),
         PlannerConfig::RrtConnect(c) => {
