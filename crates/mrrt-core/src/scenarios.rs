@@ -220,7 +220,7 @@ pub enum Builtin {
     Hard(HardMap),
     /// The sensor-network mission of `mrrt wsn` ([`wsn_scenario`]).
     Wsn,
-    /// A paper map plus moving obstacles (issue 4).
+    /// A paper map plus moving obstacles ([`DynamicMap`]).
     Dynamic(PaperMap, DynamicMap),
 }
 

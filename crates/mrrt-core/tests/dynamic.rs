@@ -1,4 +1,4 @@
-//! The closed loop of issue 4: tracking within tolerance, still obstacles, a scripted
+//! The closed loop (`dynamic::simulate`): tracking within tolerance, still obstacles, a scripted
 //! encounter, bad input.
 
 mod dynamic_common;

@@ -1,6 +1,6 @@
 """docs/benchmarks.md: the documented protocol (``mrrt bench --report FILE.md``): every
-planner on the paper maps and the hard families with both OMPL anchors, the issue's floors
-judged on the numbers of that one run, and the scale study (:mod:`.scale`).
+planner on the paper maps and the hard families with both OMPL anchors, the performance
+floors judged on the numbers of that one run, and the scale study (:mod:`.scale`).
 """
 
 from __future__ import annotations
@@ -103,9 +103,9 @@ def _speed_row(records: Sequence[Record], other: str, floor: float | None) -> tu
 
 
 def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
-    """(floor, what was measured, met / not met / n/a) for the issue's floors on the paper maps.
+    """(floor, what was measured, met / not met / n/a) for the performance floors on the paper maps.
 
-    The speed floors are judged against OMPL set up as the issue sets it up: exact state
+    The speed floors are judged against OMPL set up as the floors describe it: exact state
     checks and a motion resolution fine enough for the smallest disk (``*_discrete``, OMPL's
     own ``DiscreteMotionValidator``; its quoted 0.6 ms, 0.1 ms solve and 0.5 ms simplify, is
     this validator's cost, see :func:`motion_sweep`). The length floor holds against both
@@ -158,7 +158,7 @@ def floors(records: Sequence[Record]) -> list[tuple[str, str, str]]:
 
 def stronger(records: Sequence[Record]) -> list[tuple[str, str, str]]:
     """M-RRT against the two OMPL anchors given our exact motion validator (a stronger,
-    faster OMPL than the issue's set-up, no floor attached): (anchor, measured, ratio)."""
+    faster OMPL than the floors' set-up, no floor attached): (anchor, measured, ratio)."""
     return [_speed_row(records, other, None) for other in (NATIVE, PYTHON)]
 
 
@@ -525,10 +525,10 @@ def _summary_parts(records: Sequence[Record], pictures: Sequence[str]) -> list[s
 
 
 FLOORS_TEXT = """\
-The speed floors are judged, as the issue sets them, against OMPL with exact state checks and a
-motion resolution fine enough for the smallest disk (`*_discrete`: OMPL's own
+The speed floors are judged against OMPL with exact state checks and a motion resolution fine
+enough for the smallest disk (`*_discrete`: OMPL's own
 `DiscreteMotionValidator`, states a tenth of the world's smallest disk radius apart, 0.03 m on
-the paper maps, each state checked exactly by the same grid-indexed checker). The issue's
+the paper maps, each state checked exactly by the same grid-indexed checker). The quoted
 figure for that native run, about 0.6 ms of which 0.1 ms solve and 0.5 ms simplify, is what
 this validator costs at a coarser 0.2 m (the sweep below), where some of OMPL's paths still cut
 a disk; the floors take the finer resolution (each row counts the OMPL paths that are free)."""
@@ -537,7 +537,7 @@ a disk; the floors take the finer resolution (each row counts the OMPL paths tha
 STRONGER_TEXT = """\
 OMPL can also be given an exact motion validator: ours tests the whole segment against the
 disks of every grid cell it crosses, with no resolution and no miss. That makes OMPL faster
-than the issue's set-up (its simplification checks each motion once instead of state by
+than the floors' set-up (its simplification checks each motion once instead of state by
 state), so M-RRT's margin over it is smaller. No floor is attached to these rows; they are here
 because they are the fastest OMPL we know how to build on these maps, and the last column says
 by how much M-RRT is faster all the same."""

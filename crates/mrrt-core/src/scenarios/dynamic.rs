@@ -1,4 +1,4 @@
-//! The default dynamic scenarios: a built-in map plus seeded moving obstacles (issue 4).
+//! The default dynamic scenarios: a built-in map plus seeded moving obstacles.
 
 use super::Builtin;
 use crate::geometry::{Point, Real, Segment};
