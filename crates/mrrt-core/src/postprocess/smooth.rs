@@ -17,15 +17,13 @@ use super::corner::CornerQueries;
 use super::SmoothMode;
 use crate::geometry::{Point, QuadBezier, Real};
 use crate::path::Piece;
-use build::{build, corner_pieces, widen_short_lines};
+use build::{build_free, corner_pieces, widen_short_lines};
 
 /// Relative slack on the curvature bound (rounding in the curve's control points).
 pub(crate) const CURVATURE_SLACK: Real = 1e-9;
 /// The smallest cut and the shortest line between cuts, relative to the largest coordinate:
 /// a piece that small would have tangents off by more than 1e-9 from rounding alone.
 const MIN_PIECE: Real = 1e-6;
-/// How much a cut whose curve fails the final check gives up, in turn (then it goes to 0).
-const SHRINK: [Real; 8] = [1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 0.6];
 
 /// How to smooth.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -157,16 +155,10 @@ pub fn smooth<C: CornerQueries + ?Sized>(
     } else {
         0.0
     };
-    // The smallest cut, and the shortest line between cuts, worth building: below this the
-    // rounding of the control points (|coordinates| × ε) shows in the tangents at 1e-9.
-    let scale = path
-        .iter()
-        .filter(|p| p.is_finite())
-        .fold(1.0, |s: Real, p| s.max(p.x.abs()).max(p.y.abs()));
-    let d_min = MIN_PIECE * scale;
+    let d_min = MIN_PIECE * coordinate_scale(path);
+    // The polyline without duplicate, collinear or crowded vertices.
     let (pts, orig) = clean(checker, path, d_min);
-    let n = pts.len();
-    if n < 2 {
+    if pts.len() < 2 {
         return Smoothed {
             pieces: Vec::new(),
             length: 0.0,
@@ -175,81 +167,97 @@ pub fn smooth<C: CornerQueries + ?Sized>(
             corners: Vec::new(),
         };
     }
-    // Legs: unit direction and length.
-    let legs: Vec<(Point, Real)> = pts
-        .windows(2)
+    let legs = legs(&pts);
+    // Each corner's required cut `lo_i` and largest free cut `D_i`.
+    let query = opts.mode != SmoothMode::None;
+    let corners: Vec<Corner> = (1..pts.len() - 1)
+        .map(|j| corner_at(checker, &pts, &legs, j, r_min, d_min, query))
+        .collect();
+    // The mode's cuts, with no line between two of them shorter than `d_min`.
+    let mut cuts = choose_cuts(opts.mode, &corners, &legs, d_min);
+    widen_short_lines(&corners, &pts, &legs, d_min, &mut cuts);
+    // The curves, each checked free (shrunk until it is), and the lines, checked too.
+    let pieces = build_free(checker, &corners, &pts, &legs, d_min, &mut cuts);
+    let lines_free = pieces
+        .iter()
+        .all(|p| !matches!(p, Piece::Line { .. }) || checker.piece_free(p));
+    let reports = corner_reports(&corners, &pts, &orig, &cuts, &pieces, r_min);
+    let max_curvature = reports.iter().fold(0.0, |k: Real, r| k.max(r.curvature));
+    let curvature_ok = lines_free && reports.iter().all(|r| r.feasible);
+    let length = crate::path::pieces_length(&pieces);
+    Smoothed {
+        pieces,
+        length,
+        max_curvature,
+        curvature_ok,
+        corners: reports,
+    }
+}
+
+/// The largest finite coordinate's magnitude (at least 1): the rounding of a control point is
+/// about this times ε, so the smallest piece worth building scales with it.
+fn coordinate_scale(path: &[Point]) -> Real {
+    path.iter()
+        .filter(|p| p.is_finite())
+        .fold(1.0, |s: Real, p| s.max(p.x.abs()).max(p.y.abs()))
+}
+
+/// Each leg's unit direction and length, `S_k → S_{k+1}` (the points are distinct).
+fn legs(pts: &[Point]) -> Vec<(Point, Real)> {
+    pts.windows(2)
         .map(|w| {
             let d = w[1] - w[0];
             let l = d.norm();
             (d / l, l)
         })
-        .collect();
-    let query = opts.mode != SmoothMode::None;
-    let corners: Vec<Corner> = (1..n - 1)
-        .map(|j| corner_at(checker, &pts, &legs, j, r_min, d_min, query))
-        .collect();
-    let m = corners.len();
-    // Choose the cuts.
-    let mut cuts = vec![0.0; m];
-    match opts.mode {
+        .collect()
+}
+
+/// The cuts the mode chooses, one per corner (0: the corner stays sharp).
+fn choose_cuts(
+    mode: SmoothMode,
+    corners: &[Corner],
+    legs: &[(Point, Real)],
+    d_min: Real,
+) -> Vec<Real> {
+    let mut cuts = vec![0.0; corners.len()];
+    match mode {
         SmoothMode::None => {}
-        SmoothMode::Paper => paper_cuts(&corners, &legs, d_min, &mut cuts),
-        SmoothMode::Optimal => optimal_cuts(&corners, &legs, d_min, &mut cuts),
+        SmoothMode::Paper => paper_cuts(corners, legs, d_min, &mut cuts),
+        SmoothMode::Optimal => optimal_cuts(corners, legs, d_min, &mut cuts),
     }
-    widen_short_lines(&corners, &pts, &legs, d_min, &mut cuts);
-    // Build, and guard: every curve is checked exactly; one that fails (rounding at a
-    // tangency, or a contact the cut limit missed) gets a smaller cut, and only curves that
-    // changed are checked again.
-    let mut pieces = build(&pts, &legs, &cuts);
-    let mut passed: Vec<Option<Piece>> = vec![None; m];
-    let mut tries = vec![0usize; m];
-    loop {
-        let mut changed = false;
-        for (c, piece) in corner_pieces(&pts, &cuts, &pieces) {
-            if passed[c] == Some(piece) {
-                continue;
-            }
-            if checker.piece_free(&piece) {
-                passed[c] = Some(piece);
-                continue;
-            }
-            let d = SHRINK.get(tries[c]).map_or(0.0, |f| cuts[c] * (1.0 - f));
-            cuts[c] = if d >= d_min { d } else { 0.0 };
-            tries[c] += 1;
-            changed = true;
-        }
-        if !changed {
-            break;
-        }
-        widen_short_lines(&corners, &pts, &legs, d_min, &mut cuts);
-        pieces = build(&pts, &legs, &cuts);
-    }
-    let lines_free = pieces
-        .iter()
-        .all(|p| !matches!(p, Piece::Line { .. }) || checker.piece_free(p));
-    // Reports.
+    cuts
+}
+
+/// One report per corner that turns (a straight vertex is no corner), in path order: its cut,
+/// the curvature its built curve reaches (the formula's `k_unit / d`, or the curve's own when
+/// rounding in its points makes that larger; infinite when sharp), and whether that is within
+/// `1/R_min` up to [`CURVATURE_SLACK`].
+fn corner_reports(
+    corners: &[Corner],
+    pts: &[Point],
+    orig: &[usize],
+    cuts: &[Real],
+    pieces: &[Piece],
+    r_min: Real,
+) -> Vec<CornerReport> {
     let k_lim = if r_min > 0.0 {
         1.0 / r_min
     } else {
         Real::INFINITY
     };
-    let curve_of = corner_pieces(&pts, &cuts, &pieces);
-    let mut reports = Vec::with_capacity(m);
-    let mut max_k: Real = 0.0;
-    let mut ok = lines_free;
+    let curve_of = corner_pieces(pts, cuts, pieces);
+    let mut reports = Vec::with_capacity(corners.len());
     for (c, corner) in corners.iter().enumerate() {
         if corner.kind == Kind::Straight {
             continue;
         }
         let d = cuts[c];
         let curvature = match curve_of.iter().find(|(i, _)| *i == c) {
-            // The formula for the cut, and the built curve's own (rounding in its points).
             Some((_, piece)) if d > 0.0 => (corner.k_unit / d).max(piece.max_curvature()),
             _ => Real::INFINITY,
         };
         let feasible = curvature.is_finite() && curvature <= k_lim * (1.0 + CURVATURE_SLACK);
-        ok &= feasible;
-        max_k = max_k.max(curvature);
         reports.push(CornerReport {
             index: orig[c + 1],
             point: pts[c + 1],
@@ -261,14 +269,7 @@ pub fn smooth<C: CornerQueries + ?Sized>(
             feasible,
         });
     }
-    let length = crate::path::pieces_length(&pieces);
-    Smoothed {
-        pieces,
-        length,
-        max_curvature: max_k,
-        curvature_ok: ok,
-        corners: reports,
-    }
+    reports
 }
 
 /// Drop duplicate consecutive points, exactly collinear vertices, and vertices with a leg

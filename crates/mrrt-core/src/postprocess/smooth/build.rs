@@ -4,6 +4,10 @@
 use super::Corner;
 use crate::geometry::{Point, QuadBezier, Real};
 use crate::path::Piece;
+use crate::postprocess::corner::CornerQueries;
+
+/// How much a cut whose curve fails the final check gives up, in turn (then it goes to 0).
+const SHRINK: [Real; 8] = [1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 0.6];
 
 /// Cuts that meet up to rounding share one junction; this is the rounding allowed for leg `k`.
 fn meet_tol(pts: &[Point], len: Real, k: usize) -> Real {
@@ -78,7 +82,7 @@ fn junctions(
 
 /// The pieces for the given cuts: per leg, the corner curve at its start vertex (if cut), then
 /// its line (if any).
-pub(super) fn build(pts: &[Point], legs: &[(Point, Real)], cuts: &[Real]) -> Vec<Piece> {
+fn build(pts: &[Point], legs: &[(Point, Real)], cuts: &[Real]) -> Vec<Piece> {
     let mut pieces = Vec::with_capacity(2 * legs.len());
     let mut prev_end = pts[0];
     for k in 0..legs.len() {
@@ -107,4 +111,44 @@ pub(super) fn corner_pieces(pts: &[Point], cuts: &[Real], pieces: &[Piece]) -> V
         }
     }
     out
+}
+
+/// The pieces for `cuts`, every corner curve checked exactly with `checker`: a curve that
+/// fails (rounding at a tangency, or a contact the cut limit missed) gets a smaller cut, by
+/// the steps of `SHRINK` and then 0 (below `d_min` it is 0 at once), the short lines are
+/// widened again, and only curves that changed are checked again. `cuts` ends as the cuts
+/// built; the lines are not checked here.
+pub(super) fn build_free<C: CornerQueries + ?Sized>(
+    checker: &C,
+    corners: &[Corner],
+    pts: &[Point],
+    legs: &[(Point, Real)],
+    d_min: Real,
+    cuts: &mut [Real],
+) -> Vec<Piece> {
+    let m = cuts.len();
+    let mut pieces = build(pts, legs, cuts);
+    let mut passed: Vec<Option<Piece>> = vec![None; m];
+    let mut tries = vec![0usize; m];
+    loop {
+        let mut changed = false;
+        for (c, piece) in corner_pieces(pts, cuts, &pieces) {
+            if passed[c] == Some(piece) {
+                continue;
+            }
+            if checker.piece_free(&piece) {
+                passed[c] = Some(piece);
+                continue;
+            }
+            let d = SHRINK.get(tries[c]).map_or(0.0, |f| cuts[c] * (1.0 - f));
+            cuts[c] = if d >= d_min { d } else { 0.0 };
+            tries[c] += 1;
+            changed = true;
+        }
+        if !changed {
+            return pieces;
+        }
+        widen_short_lines(corners, pts, legs, d_min, cuts);
+        pieces = build(pts, legs, cuts);
+    }
 }
