@@ -127,7 +127,6 @@ pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
         };
         return (path.to_vec(), first, report);
     }
-    let r_min = opts.min_turn_radius.max(0.0);
     let mut report = RepairReport {
         needed: true,
         ..RepairReport::default()
@@ -139,13 +138,83 @@ pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
         ));
         return (path.to_vec(), first, report);
     }
-    let mut cur: Vec<Point> = path.to_vec();
-    cur.dedup();
-    let mut cur_s = smooth(checker, &cur, opts);
-    let mut cur_score = Score::of(&cur_s, r_min);
-    let mut full_runs = 0;
-    'rounds: while !cur_s.curvature_ok && report.attempts < MAX_ATTEMPTS && full_runs < MAX_FULL {
-        let bad: Vec<CornerReport> = cur_s
+    let mut repair = Repair::start(checker, path, opts, report);
+    repair.run();
+    let Repair {
+        r_min,
+        path: cur,
+        smoothed,
+        score,
+        mut report,
+        ..
+    } = repair;
+    report.succeeded = smoothed.curvature_ok;
+    // The repaired polyline only when it is closer to feasible than the input.
+    if score.improves_on(&Score::of(&first, r_min)) {
+        (cur, smoothed, report)
+    } else {
+        report.actions.clear();
+        (path.to_vec(), first, report)
+    }
+}
+
+/// A repair in progress: the polyline so far, its smoothing and score, and the budget spent.
+struct Repair<'a, C: ?Sized> {
+    checker: &'a C,
+    opts: &'a SmoothOptions,
+    r_min: Real,
+    path: Vec<Point>,
+    smoothed: Smoothed,
+    score: Score,
+    /// Whole-path smoothings spent on candidates.
+    full_runs: u32,
+    report: RepairReport,
+}
+
+impl<'a, C: CornerQueries + ?Sized> Repair<'a, C> {
+    /// Start from `path` without duplicate consecutive points.
+    fn start(
+        checker: &'a C,
+        path: &[Point],
+        opts: &'a SmoothOptions,
+        report: RepairReport,
+    ) -> Self {
+        let r_min = opts.min_turn_radius.max(0.0);
+        let mut path = path.to_vec();
+        path.dedup();
+        let smoothed = smooth(checker, &path, opts);
+        let score = Score::of(&smoothed, r_min);
+        Repair {
+            checker,
+            opts,
+            r_min,
+            path,
+            smoothed,
+            score,
+            full_runs: 0,
+            report,
+        }
+    }
+
+    /// Rounds until every corner is feasible, no candidate helps, or the budget (window and
+    /// whole-path smoothings) is spent.
+    fn run(&mut self) {
+        while !self.smoothed.curvature_ok
+            && self.report.attempts < MAX_ATTEMPTS
+            && self.full_runs < MAX_FULL
+        {
+            if !self.round() {
+                break;
+            }
+        }
+    }
+
+    /// One round: the infeasible corners in path order, for each the phases merge, split,
+    /// move; the first phase whose best window candidate also improves the whole path is kept.
+    /// False when none is (or the budget of whole-path smoothings runs out): repair stops.
+    fn round(&mut self) -> bool {
+        let bad: Vec<CornerReport> = self
+            .smoothed
             .corners
             .iter()
             .filter(|c| !c.feasible)
@@ -153,64 +222,91 @@ pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
             .collect();
         for corner in &bad {
             for phase in [Action::Merge, Action::Split, Action::Move] {
-                let mut best: Option<(Replace, Score, String)> = None;
-                let mut base: Option<(usize, usize, Score)> = None;
-                for (mid, what) in candidates(checker, &cur, &cur_s.corners, corner, phase, r_min) {
-                    if report.attempts >= MAX_ATTEMPTS {
-                        break;
-                    }
-                    report.attempts += 1;
-                    // Judge it on its window: the replaced points and two more either side.
-                    let (lo, hi) = (
-                        mid.first.saturating_sub(WINDOW),
-                        (mid.last + WINDOW).min(cur.len() - 1),
-                    );
-                    let base_sc = match base {
-                        Some((l, h, sc)) if (l, h) == (lo, hi) => sc,
-                        _ => {
-                            let sc = Score::of(&smooth(checker, &cur[lo..=hi], opts), r_min);
-                            base = Some((lo, hi, sc));
-                            sc
-                        }
-                    };
-                    let shifted = Replace {
-                        first: mid.first - lo,
-                        last: mid.last - lo,
-                        points: mid.points.clone(),
-                    };
-                    let sc = Score::of(
-                        &smooth(checker, &splice(&cur[lo..=hi], &shifted), opts),
-                        r_min,
-                    );
-                    if sc.improves_on(&base_sc) && best.as_ref().is_none_or(|b| sc.beats(&b.1)) {
-                        best = Some((mid, sc, what));
-                    }
+                let Some((mid, what)) = self.best_on_window(corner, phase) else {
+                    continue;
+                };
+                if self.full_runs >= MAX_FULL {
+                    return false;
                 }
-                let Some((mid, _, what)) = best else { continue };
-                if full_runs >= MAX_FULL {
-                    break 'rounds;
-                }
-                full_runs += 1;
-                let cand = splice(&cur, &mid);
-                let s = smooth(checker, &cand, opts);
-                let sc = Score::of(&s, r_min);
-                if sc.improves_on(&cur_score) {
-                    cur = cand;
-                    cur_s = s;
-                    cur_score = sc;
-                    report.actions.push(what);
-                    continue 'rounds;
+                if self.keep_if_better(&mid, what) {
+                    return true;
                 }
             }
         }
-        break;
+        false
     }
-    report.succeeded = cur_s.curvature_ok;
-    if cur_score.improves_on(&Score::of(&first, r_min)) {
-        (cur, cur_s, report)
-    } else {
-        report.actions.clear();
-        (path.to_vec(), first, report)
+
+    /// The phase's candidate for `corner` that is strictly closer to feasible than the
+    /// polyline on its window and best among those ([`Score::beats`]), with what it does.
+    /// Each candidate judged spends one attempt.
+    fn best_on_window(
+        &mut self,
+        corner: &CornerReport,
+        phase: Action,
+    ) -> Option<(Replace, String)> {
+        let cands = candidates(
+            self.checker,
+            &self.path,
+            &self.smoothed.corners,
+            corner,
+            phase,
+            self.r_min,
+        );
+        let mut best: Option<(Replace, Score, String)> = None;
+        // The unmodified window's score, for the window it was computed on.
+        let mut base: Option<(usize, usize, Score)> = None;
+        for (mid, what) in cands {
+            if self.report.attempts >= MAX_ATTEMPTS {
+                break;
+            }
+            self.report.attempts += 1;
+            // The replaced points and WINDOW more either side.
+            let (lo, hi) = (
+                mid.first.saturating_sub(WINDOW),
+                (mid.last + WINDOW).min(self.path.len() - 1),
+            );
+            let window = &self.path[lo..=hi];
+            let base_sc = match base {
+                Some((l, h, sc)) if (l, h) == (lo, hi) => sc,
+                _ => {
+                    let sc = self.score(window);
+                    base = Some((lo, hi, sc));
+                    sc
+                }
+            };
+            let shifted = Replace {
+                first: mid.first - lo,
+                last: mid.last - lo,
+                points: mid.points.clone(),
+            };
+            let sc = self.score(&splice(window, &shifted));
+            if sc.improves_on(&base_sc) && best.as_ref().is_none_or(|b| sc.beats(&b.1)) {
+                best = Some((mid, sc, what));
+            }
+        }
+        best.map(|(mid, _, what)| (mid, what))
+    }
+
+    /// Smooth the whole polyline with `mid` applied (one whole-path smoothing) and keep it,
+    /// recording `what`, when it is closer to feasible than the current one.
+    fn keep_if_better(&mut self, mid: &Replace, what: String) -> bool {
+        self.full_runs += 1;
+        let cand = splice(&self.path, mid);
+        let s = smooth(self.checker, &cand, self.opts);
+        let sc = Score::of(&s, self.r_min);
+        if !sc.improves_on(&self.score) {
+            return false;
+        }
+        self.path = cand;
+        self.smoothed = s;
+        self.score = sc;
+        self.report.actions.push(what);
+        true
+    }
+
+    /// How far the smoothing of `path` is from feasible.
+    fn score(&self, path: &[Point]) -> Score {
+        Score::of(&smooth(self.checker, path, self.opts), self.r_min)
     }
 }
 
@@ -238,8 +334,9 @@ enum Action {
     Move,
 }
 
-/// The replacements to try for the corner at `cur[corner.index]`, in a fixed order, each with
-/// what it does.
+/// The replacements to try for the corner at `cur[corner.index]` in phase `action`, in a
+/// fixed order, each with what it does. `all`: every corner's report (a merge looks at the
+/// neighbours').
 fn candidates<C: CornerQueries + ?Sized>(
     checker: &C,
     cur: &[Point],
@@ -248,116 +345,208 @@ fn candidates<C: CornerQueries + ?Sized>(
     action: Action,
     r_min: Real,
 ) -> Vec<(Replace, String)> {
-    let mut out = Vec::new();
-    let i = corner.index;
-    if i == 0 || i + 1 >= cur.len() {
-        return out;
-    }
-    let (prev, s, next) = (cur[i - 1], cur[i], cur[i + 1]);
-    let (l_in, l_out) = (prev.dist(s), next.dist(s));
-    let (Some(u_in), Some(u_out)) = ((prev - s).normalized(), (next - s).normalized()) else {
-        return out;
-    };
-    let short = l_in.min(l_out);
-    let sin_h = 0.5 * (u_in - u_out).norm();
-    let alpha = 2.0 * sin_h.atan2(0.5 * (u_in + u_out).norm());
-    let mut tried: Vec<Real> = Vec::new();
-    let mut fresh = |x: Real, limit: Real| {
-        let ok = x > 0.0 && x < limit && !tried.iter().any(|t| (t - x).abs() <= 1e-9 * limit);
-        if ok {
-            tried.push(x);
-        }
-        ok
-    };
-    let one = |points: Vec<Point>| Replace {
-        first: i,
-        last: i,
-        points,
+    let Some(v) = Vertex::at(cur, corner.index) else {
+        return Vec::new();
     };
     match action {
-        Action::Merge => {
-            // A corner with no free cut at all: with the run of such corners it belongs to
-            // (vertices microns apart that a tightened arc leaves), or else with its neighbour
-            // across the shorter leg, it becomes the point where the outer legs, extended, meet.
-            if corner.max_cut > 0.0 {
-                return out;
-            }
-            let stuck = |j: usize| all.iter().any(|c| c.index == j && c.max_cut <= 0.0);
-            let (mut f, mut l) = (i, i);
-            while f > 1 && stuck(f - 1) {
-                f -= 1;
-            }
-            while l + 2 < cur.len() && stuck(l + 1) {
-                l += 1;
-            }
-            if f == l {
-                if l_in <= l_out && i >= 2 {
-                    f = i - 1;
-                } else if l_out < l_in && i + 2 < cur.len() {
-                    l = i + 1;
-                } else {
-                    return out;
-                }
-            }
-            let (a, b) = (cur[f - 1], cur[l + 1]);
-            let (d1, d2) = (cur[f] - a, cur[l] - b);
-            let den = d1.cross(d2);
-            if den == 0.0 {
-                return out;
-            }
-            // a + t d1 = b + u d2, both beyond the run's ends.
-            let t = (b - a).cross(d2) / den;
-            let u = (b - a).cross(d1) / den;
-            let x = a + d1 * t;
-            if t >= 1.0
-                && u >= 1.0
-                && x.dist(cur[f]) <= a.dist(b)
-                && checker.segment_free(a, x)
-                && checker.segment_free(x, b)
-            {
-                out.push((
-                    Replace {
-                        first: f,
-                        last: l,
-                        points: vec![x],
-                    },
-                    format!("merge corners {f} to {l}"),
-                ));
-            }
+        Action::Merge => merge(checker, cur, all, corner, &v).into_iter().collect(),
+        Action::Split => splits(checker, &v, r_min),
+        Action::Move => moves(checker, corner, &v, r_min),
+    }
+}
+
+/// An interior vertex `S_i` of the polyline with its legs.
+#[derive(Clone, Copy, Debug)]
+struct Vertex {
+    i: usize,
+    prev: Point,
+    s: Point,
+    next: Point,
+    /// Lengths of the legs to `prev` and to `next`.
+    l_in: Real,
+    l_out: Real,
+    /// Unit vectors toward `prev` and toward `next`.
+    u_in: Point,
+    u_out: Point,
+}
+
+impl Vertex {
+    /// The vertex `cur[i]`; `None` at either end, or when a leg has length 0.
+    fn at(cur: &[Point], i: usize) -> Option<Vertex> {
+        if i == 0 || i + 1 >= cur.len() {
+            return None;
         }
-        Action::Split => {
-            if sin_h <= 0.0 {
-                return out;
-            }
-            let q = 0.25 * (std::f64::consts::PI - alpha);
-            let lo_half = r_min * q.sin() / (q.cos() * q.cos());
-            let need = lo_half / sin_h;
-            for a in [1.05 * need, 1.6 * need, 0.5 * short, 0.75 * short] {
-                if !fresh(a, 0.999 * short) {
-                    continue;
-                }
-                let (p, q) = (s + u_in * a, s + u_out * a);
-                if checker.segment_free(p, q) {
-                    out.push((one(vec![p, q]), format!("split corner {i} at {a:.3e} m")));
-                }
-            }
+        let (prev, s, next) = (cur[i - 1], cur[i], cur[i + 1]);
+        let (l_in, l_out) = (prev.dist(s), next.dist(s));
+        let (Some(u_in), Some(u_out)) = ((prev - s).normalized(), (next - s).normalized()) else {
+            return None;
+        };
+        Some(Vertex {
+            i,
+            prev,
+            s,
+            next,
+            l_in,
+            l_out,
+            u_in,
+            u_out,
+        })
+    }
+
+    /// The length of the shorter leg.
+    fn short(&self) -> Real {
+        self.l_in.min(self.l_out)
+    }
+
+    /// This vertex alone replaced by `points`.
+    fn replaced_by(&self, points: Vec<Point>) -> Replace {
+        Replace {
+            first: self.i,
+            last: self.i,
+            points,
         }
-        Action::Move => {
-            let Some(n) = (-(u_in + u_out)).normalized() else {
-                return out;
-            };
-            let short_by = (corner.required_cut - corner.max_cut).max(0.0);
-            let scale = if r_min > 0.0 { r_min } else { 0.1 * short };
-            let steps = [short_by, 4.0 * short_by, 0.25 * scale, scale];
-            for b in steps {
-                if !fresh(b, l_in.max(l_out)) {
-                    continue;
-                }
-                let t = s + n * b;
-                if checker.segment_free(prev, t) && checker.segment_free(t, next) {
-                    out.push((one(vec![t]), format!("move corner {i} out {b:.3e} m")));
-                }
-            }
+    }
+}
+
+/// Whether `x` lies in `(0, limit)` and is more than `1e-9 limit` from every value in
+/// `tried`; if so it joins them.
+fn fresh(tried: &mut Vec<Real>, x: Real, limit: Real) -> bool {
+    let ok = x > 0.0 && x < limit && !tried.iter().any(|t| (t - x).abs() <= 1e-9 * limit);
+    if ok {
+        tried.push(x);
+    }
+    ok
+}
+
+/// Merge, for a corner with no free cut at all: the run of corners it belongs to
+/// ([`merge_run`]) becomes the point where the outer legs, extended, meet, when that point is
+/// beyond both of the run's ends, no farther from the run's first vertex than the outer legs'
+/// ends are from each other, and both new legs are free.
+fn merge<C: CornerQueries + ?Sized>(
+    checker: &C,
+    cur: &[Point],
+    all: &[CornerReport],
+    corner: &CornerReport,
+    v: &Vertex,
+) -> Option<(Replace, String)> {
+    if corner.max_cut > 0.0 {
+        return None;
+    }
+    let (f, l) = merge_run(cur, all, v)?;
+    let (a, b) = (cur[f - 1], cur[l + 1]);
+    let (d1, d2) = (cur[f] - a, cur[l] - b);
+    let den = d1.cross(d2);
+    if den == 0.0 {
+        return None;
+    }
+    // a + t d1 = b + u d2, both beyond the run's ends.
+    let t = (b - a).cross(d2) / den;
+    let u = (b - a).cross(d1) / den;
+    let x = a + d1 * t;
+    let kept = t >= 1.0
+        && u >= 1.0
+        && x.dist(cur[f]) <= a.dist(b)
+        && checker.segment_free(a, x)
+        && checker.segment_free(x, b);
+    kept.then(|| {
+        let points = vec![x];
+        let what = format!("merge corners {f} to {l}");
+        (
+            Replace {
+                first: f,
+                last: l,
+                points,
+            },
+            what,
+        )
+    })
+}
+
+/// The vertices `f..=l` a merge at `v` replaces: the run of corners with no free cut around
+/// it (vertices microns apart that a tightened arc leaves), or, when it is alone, it and its
+/// neighbour across the shorter leg. `None` when that neighbour is an end of the path.
+fn merge_run(cur: &[Point], all: &[CornerReport], v: &Vertex) -> Option<(usize, usize)> {
+    let i = v.i;
+    let stuck = |j: usize| all.iter().any(|c| c.index == j && c.max_cut <= 0.0);
+    let (mut f, mut l) = (i, i);
+    while f > 1 && stuck(f - 1) {
+        f -= 1;
+    }
+    while l + 2 < cur.len() && stuck(l + 1) {
+        l += 1;
+    }
+    if f == l {
+        if v.l_in <= v.l_out && i >= 2 {
+            f = i - 1;
+        } else if v.l_out < v.l_in && i + 2 < cur.len() {
+            l = i + 1;
+        } else {
+            return None;
+        }
+    }
+    Some((f, l))
+}
+
+/// Split: `S_i` replaced by the points at distance `a` on both legs, when the chamfer joining
+/// them is free. Each half turns by half the deflection `θ = π − α` and needs a cut of
+/// `R sin(θ/4)/cos²(θ/4)`; the values of `a` tried are 1.05 and 1.6 times the smallest that
+/// leaves the chamfer room for both halves' cuts, then half and three quarters of the shorter
+/// leg (each below 0.999 of it).
+fn splits<C: CornerQueries + ?Sized>(
+    checker: &C,
+    v: &Vertex,
+    r_min: Real,
+) -> Vec<(Replace, String)> {
+    let mut out = Vec::new();
+    let sin_h = 0.5 * (v.u_in - v.u_out).norm();
+    if sin_h <= 0.0 {
+        return out;
+    }
+    let alpha = 2.0 * sin_h.atan2(0.5 * (v.u_in + v.u_out).norm());
+    let short = v.short();
+    let q = 0.25 * (std::f64::consts::PI - alpha);
+    let lo_half = r_min * q.sin() / (q.cos() * q.cos());
+    let need = lo_half / sin_h;
+    let mut tried = Vec::new();
+    for a in [1.05 * need, 1.6 * need, 0.5 * short, 0.75 * short] {
+        if !fresh(&mut tried, a, 0.999 * short) {
+            continue;
+        }
+        let (p, q) = (v.s + v.u_in * a, v.s + v.u_out * a);
+        if checker.segment_free(p, q) {
+            let what = format!("split corner {} at {a:.3e} m", v.i);
+            out.push((v.replaced_by(vec![p, q]), what));
+        }
+    }
+    out
+}
+
+/// Move: `S_i` pushed out along the corner's bisector (away from the inside of the turn),
+/// when both new legs are free, by the corner's shortfall (required cut − largest free cut)
+/// and 4 times it, then by a quarter of and the whole `R_min` (a tenth of the shorter leg
+/// without a turning radius); each less than the longer leg.
+fn moves<C: CornerQueries + ?Sized>(
+    checker: &C,
+    corner: &CornerReport,
+    v: &Vertex,
+    r_min: Real,
+) -> Vec<(Replace, String)> {
+    let mut out = Vec::new();
+    let Some(n) = (-(v.u_in + v.u_out)).normalized() else {
+        return out;
+    };
+    let short_by = (corner.required_cut - corner.max_cut).max(0.0);
+    let scale = if r_min > 0.0 { r_min } else { 0.1 * v.short() };
+    let steps = [short_by, 4.0 * short_by, 0.25 * scale, scale];
+    let mut tried = Vec::new();
+    for b in steps {
+        if !fresh(&mut tried, b, v.l_in.max(v.l_out)) {
+            continue;
+        }
+        let t = v.s + n * b;
+        if checker.segment_free(v.prev, t) && checker.segment_free(t, v.next) {
+            let what = format!("move corner {} out {b:.3e} m", v.i);
+            out.push((v.replaced_by(vec![t]), what));
         }
     }
     out
