@@ -1,10 +1,13 @@
 //! Repair of corners that cannot meet the turning radius: change the polyline a little where
 //! a corner is too sharp for its legs or too close to an obstacle, and smooth again.
 
+mod candidates;
+
 use super::corner::CornerQueries;
 use super::smooth::{smooth, CornerReport, SmoothOptions, Smoothed};
 use super::SmoothMode;
 use crate::geometry::{Point, Real};
+use candidates::{candidates, splice, Action, Replace};
 
 /// Candidates a repair may try (each smoothed on its window), at most.
 const MAX_ATTEMPTS: u32 = 40;
@@ -127,7 +130,6 @@ pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
         };
         return (path.to_vec(), first, report);
     }
-    let r_min = opts.min_turn_radius.max(0.0);
     let mut report = RepairReport {
         needed: true,
         ..RepairReport::default()
@@ -139,13 +141,83 @@ pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
         ));
         return (path.to_vec(), first, report);
     }
-    let mut cur: Vec<Point> = path.to_vec();
-    cur.dedup();
-    let mut cur_s = smooth(checker, &cur, opts);
-    let mut cur_score = Score::of(&cur_s, r_min);
-    let mut full_runs = 0;
-    'rounds: while !cur_s.curvature_ok && report.attempts < MAX_ATTEMPTS && full_runs < MAX_FULL {
-        let bad: Vec<CornerReport> = cur_s
+    let mut repair = Repair::start(checker, path, opts, report);
+    repair.run();
+    let Repair {
+        r_min,
+        path: cur,
+        smoothed,
+        score,
+        mut report,
+        ..
+    } = repair;
+    report.succeeded = smoothed.curvature_ok;
+    // The repaired polyline only when it is closer to feasible than the input.
+    if score.improves_on(&Score::of(&first, r_min)) {
+        (cur, smoothed, report)
+    } else {
+        report.actions.clear();
+        (path.to_vec(), first, report)
+    }
+}
+
+/// A repair in progress: the polyline so far, its smoothing and score, and the budget spent.
+struct Repair<'a, C: ?Sized> {
+    checker: &'a C,
+    opts: &'a SmoothOptions,
+    r_min: Real,
+    path: Vec<Point>,
+    smoothed: Smoothed,
+    score: Score,
+    /// Whole-path smoothings spent on candidates.
+    full_runs: u32,
+    report: RepairReport,
+}
+
+impl<'a, C: CornerQueries + ?Sized> Repair<'a, C> {
+    /// Start from `path` without duplicate consecutive points.
+    fn start(
+        checker: &'a C,
+        path: &[Point],
+        opts: &'a SmoothOptions,
+        report: RepairReport,
+    ) -> Self {
+        let r_min = opts.min_turn_radius.max(0.0);
+        let mut path = path.to_vec();
+        path.dedup();
+        let smoothed = smooth(checker, &path, opts);
+        let score = Score::of(&smoothed, r_min);
+        Repair {
+            checker,
+            opts,
+            r_min,
+            path,
+            smoothed,
+            score,
+            full_runs: 0,
+            report,
+        }
+    }
+
+    /// Rounds until every corner is feasible, no candidate helps, or the budget (window and
+    /// whole-path smoothings) is spent.
+    fn run(&mut self) {
+        while !self.smoothed.curvature_ok
+            && self.report.attempts < MAX_ATTEMPTS
+            && self.full_runs < MAX_FULL
+        {
+            if !self.round() {
+                break;
+            }
+        }
+    }
+
+    /// One round: the infeasible corners in path order, for each the phases merge, split,
+    /// move; the first phase whose best window candidate also improves the whole path is kept.
+    /// False when none is (or the budget of whole-path smoothings runs out): repair stops.
+    fn round(&mut self) -> bool {
+        let bad: Vec<CornerReport> = self
+            .smoothed
             .corners
             .iter()
             .filter(|c| !c.feasible)
@@ -153,340 +225,93 @@ pub fn smooth_with_repair<C: CornerQueries + ?Sized>(
             .collect();
         for corner in &bad {
             for phase in [Action::Merge, Action::Split, Action::Move] {
-                let mut best: Option<(Replace, Score, String)> = None;
-                let mut base: Option<(usize, usize, Score)> = None;
-                for (mid, what) in candidates(checker, &cur, &cur_s.corners, corner, phase, r_min) {
-                    if report.attempts >= MAX_ATTEMPTS {
-                        break;
-                    }
-                    report.attempts += 1;
-                    // Judge it on its window: the replaced points and two more either side.
-                    let (lo, hi) = (
-                        mid.first.saturating_sub(WINDOW),
-                        (mid.last + WINDOW).min(cur.len() - 1),
-                    );
-                    let base_sc = match base {
-                        Some((l, h, sc)) if (l, h) == (lo, hi) => sc,
-                        _ => {
-                            let sc = Score::of(&smooth(checker, &cur[lo..=hi], opts), r_min);
-                            base = Some((lo, hi, sc));
-                            sc
-                        }
-                    };
-                    let shifted = Replace {
-                        first: mid.first - lo,
-                        last: mid.last - lo,
-                        points: mid.points.clone(),
-                    };
-                    let sc = Score::of(
-                        &smooth(checker, &splice(&cur[lo..=hi], &shifted), opts),
-                        r_min,
-                    );
-                    if sc.improves_on(&base_sc) && best.as_ref().is_none_or(|b| sc.beats(&b.1)) {
-                        best = Some((mid, sc, what));
-                    }
-                }
-                let Some((mid, _, what)) = best else { continue };
-                if full_runs >= MAX_FULL {
-                    break 'rounds;
-                }
-                full_runs += 1;
-                let cand = splice(&cur, &mid);
-                let s = smooth(checker, &cand, opts);
-                let sc = Score::of(&s, r_min);
-                if sc.improves_on(&cur_score) {
-                    cur = cand;
-                    cur_s = s;
-                    cur_score = sc;
-                    report.actions.push(what);
-                    continue 'rounds;
-                }
-            }
-        }
-        break;
-    }
-    report.succeeded = cur_s.curvature_ok;
-    if cur_score.improves_on(&Score::of(&first, r_min)) {
-        (cur, cur_s, report)
-    } else {
-        report.actions.clear();
-        (path.to_vec(), first, report)
-    }
-}
-
-/// A modification: the points `first..=last` replaced by `points`.
-#[derive(Clone, Debug)]
-struct Replace {
-    first: usize,
-    last: usize,
-    points: Vec<Point>,
-}
-
-/// `p` with the modification applied.
-fn splice(p: &[Point], r: &Replace) -> Vec<Point> {
-    let mut out = Vec::with_capacity(p.len() + r.points.len());
-    out.extend_from_slice(&p[..r.first]);
-    out.extend_from_slice(&r.points);
-    out.extend_from_slice(&p[r.last + 1..]);
-    out
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Action {
-    Merge,
-    Split,
-    Move,
-}
-
-/// The replacements to try for the corner at `cur[corner.index]`, in a fixed order, each with
-/// what it does.
-fn candidates<C: CornerQueries + ?Sized>(
-    checker: &C,
-    cur: &[Point],
-    all: &[CornerReport],
-    corner: &CornerReport,
-    action: Action,
-    r_min: Real,
-) -> Vec<(Replace, String)> {
-    let mut out = Vec::new();
-    let i = corner.index;
-    if i == 0 || i + 1 >= cur.len() {
-        return out;
-    }
-    let (prev, s, next) = (cur[i - 1], cur[i], cur[i + 1]);
-    let (l_in, l_out) = (prev.dist(s), next.dist(s));
-    let (Some(u_in), Some(u_out)) = ((prev - s).normalized(), (next - s).normalized()) else {
-        return out;
-    };
-    let short = l_in.min(l_out);
-    let sin_h = 0.5 * (u_in - u_out).norm();
-    let alpha = 2.0 * sin_h.atan2(0.5 * (u_in + u_out).norm());
-    let mut tried: Vec<Real> = Vec::new();
-    let mut fresh = |x: Real, limit: Real| {
-        let ok = x > 0.0 && x < limit && !tried.iter().any(|t| (t - x).abs() <= 1e-9 * limit);
-        if ok {
-            tried.push(x);
-        }
-        ok
-    };
-    let one = |points: Vec<Point>| Replace {
-        first: i,
-        last: i,
-        points,
-    };
-    match action {
-        Action::Merge => {
-            // A corner with no free cut at all: with the run of such corners it belongs to
-            // (vertices microns apart that a tightened arc leaves), or else with its neighbour
-            // across the shorter leg, it becomes the point where the outer legs, extended, meet.
-            if corner.max_cut > 0.0 {
-                return out;
-            }
-            let stuck = |j: usize| all.iter().any(|c| c.index == j && c.max_cut <= 0.0);
-            let (mut f, mut l) = (i, i);
-            while f > 1 && stuck(f - 1) {
-                f -= 1;
-            }
-            while l + 2 < cur.len() && stuck(l + 1) {
-                l += 1;
-            }
-            if f == l {
-                if l_in <= l_out && i >= 2 {
-                    f = i - 1;
-                } else if l_out < l_in && i + 2 < cur.len() {
-                    l = i + 1;
-                } else {
-                    return out;
-                }
-            }
-            let (a, b) = (cur[f - 1], cur[l + 1]);
-            let (d1, d2) = (cur[f] - a, cur[l] - b);
-            let den = d1.cross(d2);
-            if den == 0.0 {
-                return out;
-            }
-            // a + t d1 = b + u d2, both beyond the run's ends.
-            let t = (b - a).cross(d2) / den;
-            let u = (b - a).cross(d1) / den;
-            let x = a + d1 * t;
-            if t >= 1.0
-                && u >= 1.0
-                && x.dist(cur[f]) <= a.dist(b)
-                && checker.segment_free(a, x)
-                && checker.segment_free(x, b)
-            {
-                out.push((
-                    Replace {
-                        first: f,
-                        last: l,
-                        points: vec![x],
-                    },
-                    format!("merge corners {f} to {l}"),
-                ));
-            }
-        }
-        Action::Split => {
-            if sin_h <= 0.0 {
-                return out;
-            }
-            let q = 0.25 * (std::f64::consts::PI - alpha);
-            let lo_half = r_min * q.sin() / (q.cos() * q.cos());
-            let need = lo_half / sin_h;
-            for a in [1.05 * need, 1.6 * need, 0.5 * short, 0.75 * short] {
-                if !fresh(a, 0.999 * short) {
+                let Some((mid, what)) = self.best_on_window(corner, phase) else {
                     continue;
+                };
+                if self.full_runs >= MAX_FULL {
+                    return false;
                 }
-                let (p, q) = (s + u_in * a, s + u_out * a);
-                if checker.segment_free(p, q) {
-                    out.push((one(vec![p, q]), format!("split corner {i} at {a:.3e} m")));
+                if self.keep_if_better(&mid, what) {
+                    return true;
                 }
             }
         }
-        Action::Move => {
-            let Some(n) = (-(u_in + u_out)).normalized() else {
-                return out;
+        false
+    }
+
+    /// The phase's candidate for `corner` that is strictly closer to feasible than the
+    /// polyline on its window and best among those ([`Score::beats`]), with what it does.
+    /// Each candidate judged spends one attempt.
+    fn best_on_window(
+        &mut self,
+        corner: &CornerReport,
+        phase: Action,
+    ) -> Option<(Replace, String)> {
+        let cands = candidates(
+            self.checker,
+            &self.path,
+            &self.smoothed.corners,
+            corner,
+            phase,
+            self.r_min,
+        );
+        let mut best: Option<(Replace, Score, String)> = None;
+        // The unmodified window's score, for the window it was computed on.
+        let mut base: Option<(usize, usize, Score)> = None;
+        for (mid, what) in cands {
+            if self.report.attempts >= MAX_ATTEMPTS {
+                break;
+            }
+            self.report.attempts += 1;
+            // The replaced points and WINDOW more either side.
+            let (lo, hi) = (
+                mid.first.saturating_sub(WINDOW),
+                (mid.last + WINDOW).min(self.path.len() - 1),
+            );
+            let window = &self.path[lo..=hi];
+            let base_sc = match base {
+                Some((l, h, sc)) if (l, h) == (lo, hi) => sc,
+                _ => {
+                    let sc = self.score(window);
+                    base = Some((lo, hi, sc));
+                    sc
+                }
             };
-            let short_by = (corner.required_cut - corner.max_cut).max(0.0);
-            let scale = if r_min > 0.0 { r_min } else { 0.1 * short };
-            let steps = [short_by, 4.0 * short_by, 0.25 * scale, scale];
-            for b in steps {
-                if !fresh(b, l_in.max(l_out)) {
-                    continue;
-                }
-                let t = s + n * b;
-                if checker.segment_free(prev, t) && checker.segment_free(t, next) {
-                    out.push((one(vec![t]), format!("move corner {i} out {b:.3e} m")));
-                }
+            let shifted = Replace {
+                first: mid.first - lo,
+                last: mid.last - lo,
+                points: mid.points.clone(),
+            };
+            let sc = self.score(&splice(window, &shifted));
+            if sc.improves_on(&base_sc) && best.as_ref().is_none_or(|b| sc.beats(&b.1)) {
+                best = Some((mid, sc, what));
             }
         }
+        best.map(|(mid, _, what)| (mid, what))
     }
-    out
+
+    /// Smooth the whole polyline with `mid` applied (one whole-path smoothing) and keep it,
+    /// recording `what`, when it is closer to feasible than the current one.
+    fn keep_if_better(&mut self, mid: &Replace, what: String) -> bool {
+        self.full_runs += 1;
+        let cand = splice(&self.path, mid);
+        let s = smooth(self.checker, &cand, self.opts);
+        let sc = Score::of(&s, self.r_min);
+        if !sc.improves_on(&self.score) {
+            return false;
+        }
+        self.path = cand;
+        self.smoothed = s;
+        self.score = sc;
+        self.report.actions.push(what);
+        true
+    }
+
+    /// How far the smoothing of `path` is from feasible.
+    fn score(&self, path: &[Point]) -> Score {
+        Score::of(&smooth(self.checker, path, self.opts), self.r_min)
+    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::{Aabb, Disk};
-    use crate::path::Piece;
-    use crate::world::{CollisionChecker, DiskWorld};
-
-    fn brute_free(disks: &[Disk], p: &Piece) -> bool {
-        (0..=4000).all(|i| {
-            let x = p.eval(i as Real / 4000.0);
-            disks.iter().all(|d| x.dist(d.center) >= d.radius - 1e-9)
-        })
-    }
-
-    // A sharp turn (about 17°) on 10 m legs with R_min = 1 m needs a 47 m cut; a disk just
-    // outside the vertex stops the vertex from moving out, so the repair must split.
-    #[test]
-    fn sharp_corner_next_to_an_obstacle_is_repaired() {
-        let bounds = Aabb::new(Point::new(-20.0, -20.0), Point::new(30.0, 30.0));
-        let disks = vec![Disk::new(Point::new(11.5, 0.5), 1.0)];
-        let w = DiskWorld::new(bounds, disks.clone(), 0.0);
-        let path = [
-            Point::new(0.0, 0.0),
-            Point::new(10.0, 0.0),
-            Point::new(0.0, 3.0),
-        ];
-        for p in path.windows(2) {
-            assert!(w.segment_free(p[0], p[1]));
-        }
-        // (Paper mode cannot use a split: its sharpest half takes the whole chamfer.)
-        {
-            let mode = SmoothMode::Optimal;
-            let opts = SmoothOptions {
-                min_turn_radius: 1.0,
-                mode,
-            };
-            let plain = smooth(&w, &path, &opts);
-            assert!(!plain.curvature_ok && !plain.corners[0].feasible);
-            let (poly, s, rep) = smooth_with_repair(&w, &path, &opts);
-            assert!(rep.needed && rep.succeeded, "{mode:?}: {rep:?}");
-            assert!(
-                rep.actions.iter().any(|a| a.starts_with("split")),
-                "{rep:?}"
-            );
-            assert!(s.curvature_ok && s.max_curvature <= 1.0 + 1e-9);
-            assert_eq!((poly[0], *poly.last().unwrap()), (path[0], path[2]));
-            assert_eq!(
-                (s.pieces[0].start(), s.pieces.last().unwrap().end()),
-                (path[0], path[2])
-            );
-            for p in &s.pieces {
-                assert!(brute_free(&disks, p), "{p:?}");
-            }
-            for q in poly.windows(2) {
-                assert!(w.segment_free(q[0], q[1]));
-            }
-        }
-    }
-
-    // A tight path over a small disk (radius 0.5 < R_min = 2): both legs tangent to it, so
-    // the cut stops at the tangent points, far short of what the turn needs. No chamfer is free
-    // (it would cross the disk); moving the vertex up gives the curve room.
-    #[test]
-    fn corner_wrapped_tightly_around_a_small_obstacle_is_moved_out() {
-        let bounds = Aabb::new(Point::new(-20.0, -20.0), Point::new(20.0, 20.0));
-        let rho: Real = 0.5;
-        let disks = vec![Disk::new(Point::new(0.0, 0.0), rho)];
-        let w = DiskWorld::new(bounds, disks.clone(), 0.0);
-        let h = 10.0 * rho / (100.0 - rho * rho).sqrt() * (1.0 + 1e-12);
-        let path = [
-            Point::new(-10.0, 0.0),
-            Point::new(0.0, h),
-            Point::new(10.0, 0.0),
-        ];
-        for p in path.windows(2) {
-            assert!(w.segment_free(p[0], p[1]), "{p:?}");
-        }
-        let opts = SmoothOptions {
-            min_turn_radius: 2.0,
-            mode: SmoothMode::Optimal,
-        };
-        let plain = smooth(&w, &path, &opts);
-        assert!(
-            !plain.curvature_ok && plain.corners[0].max_cut < 0.5 * plain.corners[0].required_cut,
-            "{:?}",
-            plain.corners
-        );
-        let (poly, s, rep) = smooth_with_repair(&w, &path, &opts);
-        assert!(rep.succeeded, "{rep:?}");
-        assert!(rep.actions.iter().any(|a| a.starts_with("move")), "{rep:?}");
-        assert!(s.curvature_ok && s.max_curvature <= 0.5 * (1.0 + 1e-9));
-        assert_eq!((poly[0], *poly.last().unwrap()), (path[0], path[2]));
-        for p in &s.pieces {
-            assert!(brute_free(&disks, p), "{p:?}");
-        }
-    }
-
-    #[test]
-    fn feasible_paths_are_left_alone() {
-        let w = DiskWorld::new(
-            Aabb::new(Point::new(0.0, 0.0), Point::new(20.0, 20.0)),
-            vec![],
-            0.0,
-        );
-        let path = [
-            Point::new(1.0, 1.0),
-            Point::new(10.0, 1.0),
-            Point::new(10.0, 10.0),
-        ];
-        let opts = SmoothOptions {
-            min_turn_radius: 1.0,
-            mode: SmoothMode::Optimal,
-        };
-        let (poly, s, rep) = smooth_with_repair(&w, &path, &opts);
-        assert_eq!(poly, path.to_vec());
-        assert_eq!(s, smooth(&w, &path, &opts));
-        assert_eq!(
-            rep,
-            RepairReport {
-                needed: false,
-                succeeded: true,
-                attempts: 0,
-                actions: vec![]
-            }
-        );
-    }
-}
+mod tests;
