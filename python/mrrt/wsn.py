@@ -253,19 +253,10 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
     r_static = float((s.get("static_nodes") or {}).get("sensing_radius", math.nan))
     mobile = s.get("mobile_nodes") or {}
     r_mobile = float(mobile.get("sensing_radius", r_static))
-    failed = set(record["failed"])
-    spec = s.get("failures") or {}
-    if "nodes" in spec and sorted(spec["nodes"]) != list(record["failed"]):
-        out.problems.append(f"failed: {record['failed']} are not the listed {spec['nodes']}")
-    if "count" in spec and (len(failed) != spec["count"] or len(record["failed"]) != len(failed)):
-        out.problems.append(f"failed: {record['failed']} are not {spec['count']} distinct nodes")
-    if any(not 0 <= i < len(statics) for i in failed):
-        out.problems.append(f"failed: {record['failed']} holds a node that does not exist")
+    failed = _check_failed(record, s.get("failures") or {}, len(statics), out.problems)
     working = np.array([i not in failed for i in range(len(statics))], dtype=bool)
     targets = np.asarray(record["targets"], float).reshape(-1, 2)
-    reached = [j for j in record["assignment"] if j is not None]
-    if len(set(reached)) != len(reached):
-        out.problems.append(f"assignment: a target is used twice: {record['assignment']}")
+    reached = _check_assignment(record, out.problems)
     layouts = {
         "coverage_before": _discs(statics, r_static),
         "coverage_after_failure": _discs(statics[working], r_static),
@@ -273,6 +264,42 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
             [_discs(statics[working], r_static), _discs(targets[reached], r_mobile)]
         ),
     }
+    _check_coverage(record, layouts, strips, out)
+    tracks = _check_trajectories(record, mobile, targets, out.problems)
+    _check_contacts(s, tracks, out)
+    return out
+
+
+def _check_failed(
+    record: Mapping[str, Any], spec: Mapping[str, Any], n_static: int, problems: list[str]
+) -> set[int]:
+    """The failed nodes, checked against the scenario's ``failures`` entry ``spec``: the listed
+    nodes, or ``count`` distinct ones, each one of the ``n_static`` static nodes."""
+    failed = set(record["failed"])
+    if "nodes" in spec and sorted(spec["nodes"]) != list(record["failed"]):
+        problems.append(f"failed: {record['failed']} are not the listed {spec['nodes']}")
+    if "count" in spec and (len(failed) != spec["count"] or len(record["failed"]) != len(failed)):
+        problems.append(f"failed: {record['failed']} are not {spec['count']} distinct nodes")
+    if any(not 0 <= i < n_static for i in failed):
+        problems.append(f"failed: {record['failed']} holds a node that does not exist")
+    return failed
+
+
+def _check_assignment(record: Mapping[str, Any], problems: list[str]) -> list[int]:
+    """The reached targets, in the order of the nodes assigned to them, checked distinct."""
+    reached = [j for j in record["assignment"] if j is not None]
+    if len(set(reached)) != len(reached):
+        problems.append(f"assignment: a target is used twice: {record['assignment']}")
+    return reached
+
+
+def _check_coverage(
+    record: Mapping[str, Any], layouts: Mapping[str, np.ndarray], strips: int, out: WsnCheck
+) -> None:
+    """Each coverage value of the report (keyed as ``layouts``, whose values are the sensing
+    discs of that moment) and of ``free_coverage`` lies in its bracket; the brackets go to
+    ``out.coverage``."""
+    s = record["scenario"]
     obstacles = np.asarray(
         [[*o["center"], o["radius"]] for o in s.get("obstacles", []) if o["type"] == "circle"],
         dtype=float,
@@ -295,38 +322,59 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
         else:
             out.coverage[label] = (float(free[k]), f_lo, f_hi)
 
+
+def _check_trajectories(
+    record: Mapping[str, Any],
+    mobile: Mapping[str, Any],
+    targets: np.ndarray,
+    problems: list[str],
+) -> list[tuple[np.ndarray, np.ndarray, float, float]]:
+    """Each trajectory starts at its node of the ``mobile`` set at t = 0, is sampled at most
+    ``time_step`` apart, moves no faster than ``speed``, and, for a moved node, ends at its
+    target and stays on its planned path. The tracks for :func:`mrrt.timecheck.check_tracks`:
+    ``(times, positions, radius, speed)`` of each trajectory that starts right."""
     dt = float(record["time_step"])
     speed = float(record["speed"])
     radius = float(record["node_radius"])
     if not 0 < dt <= 0.1:
-        out.problems.append(f"time_step: {dt} s is not in (0, 0.1]")
+        problems.append(f"time_step: {dt} s is not in (0, 0.1]")
     tracks = []
     starts = np.asarray(mobile.get("positions", []), float).reshape(-1, 2)
     for i, (node, traj) in enumerate(zip(record["nodes"], record["trajectories"])):
         tr = np.asarray(traj, float).reshape(-1, 3)
         if len(tr) == 0 or np.linalg.norm(tr[0, 1:] - starts[i]) > 1e-9 or tr[0, 0] != 0.0:
-            out.problems.append(f"trajectories[{i}]: does not start at mobile node {i} at t = 0")
+            problems.append(f"trajectories[{i}]: does not start at mobile node {i} at t = 0")
             continue
         if len(tr) > 1:
             steps = np.diff(tr[:, 0])
             if np.any(steps > dt * (1 + 1e-9)) or np.any(steps <= 0):
-                out.problems.append(f"trajectories[{i}]: samples are not {dt} s apart")
+                problems.append(f"trajectories[{i}]: samples are not {dt} s apart")
             far = np.linalg.norm(np.diff(tr[:, 1:], axis=0), axis=1) > speed * steps * (1 + 1e-9)
             if np.any(far):
-                out.problems.append(f"trajectories[{i}]: moves faster than {speed} m/s")
+                problems.append(f"trajectories[{i}]: moves faster than {speed} m/s")
         j = record["assignment"][i]
         if node["status"] == "moved" and (
             j is None or np.linalg.norm(tr[-1, 1:] - targets[j]) > 1e-9
         ):
-            out.problems.append(f"trajectories[{i}]: does not end at its target {j}")
+            problems.append(f"trajectories[{i}]: does not end at its target {j}")
         if node["status"] == "moved" and not _on_path(tr[:, 1:], _convert.pieces(node["pieces"])):
-            out.problems.append(f"trajectories[{i}]: leaves its planned path (by more than 1 mm)")
+            problems.append(f"trajectories[{i}]: leaves its planned path (by more than 1 mm)")
         tracks.append((tr[:, 0], tr[:, 1:], radius, speed))
-    obstacles_only = {k: v for k, v in s.items() if k != "mobile_nodes"}
+    return tracks
+
+
+def _check_contacts(
+    scenario: Mapping[str, Any],
+    tracks: list[tuple[np.ndarray, np.ndarray, float, float]],
+    out: WsnCheck,
+) -> None:
+    """No two tracks, no track and an obstacle or static node, no track and the walls touch
+    (:func:`mrrt.timecheck.check_tracks`); the contacts go to ``out.contacts``."""
+    obstacles_only = {k: v for k, v in scenario.items() if k != "mobile_nodes"}
     out.contacts = timecheck.check_tracks(
         tracks,
         static_disks=timecheck.static_disks(obstacles_only),
-        bounds=tuple(s["bounds"]),
+        bounds=tuple(scenario["bounds"]),
         pairs="all",
     )
     for c in out.contacts:
@@ -334,4 +382,3 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
             f"contact: {c.kind} {c.i}-{c.j} in [{c.t0:.2f}, {c.t1:.2f}] s "
             f"(clearance bound {c.lower_bound_clearance:.4f} m)"
         )
-    return out

@@ -5,7 +5,7 @@
 use super::extend::Budget;
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
-use crate::geometry::{Point, Real};
+use crate::geometry::{Aabb, Point, Real};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::sampling::Rng;
 use crate::world::CoverageQueries;
@@ -53,114 +53,218 @@ impl RrtStar {
         if let Some(done) = settled(checker, start, goal) {
             return done;
         }
-        let c = &self.config;
-        let bounds = checker.bounds();
-        let mut out = SearchOutcome::empty(Status::Timeout, start);
-        let free_area = (bounds.area() - checker.obstacle_area()).max(bounds.area() * 0.01);
-        // gamma* of RRT* in the plane: 2 (1 + 1/2)^(1/2) (measure / pi)^(1/2).
-        let gamma_of =
-            |area: Real| c.rewire_factor * 2.0 * (1.5 * area / std::f64::consts::PI).sqrt();
-        let mut tree = Tree::new(start);
-        let mut cost: Vec<Real> = vec![0.0];
-        let mut children: Vec<Vec<u32>> = vec![Vec::new()];
-        // Nodes joined to the goal by a free segment shorter than a step.
-        let mut goal_links: Vec<usize> = Vec::new();
-        let c_min = start.dist(goal);
-        let mut budget = Budget::new(c.max_iterations, c.time_limit);
+        let mut search = Search::new(&self.config, checker, start, goal);
+        let mut budget = Budget::new(self.config.max_iterations, self.config.time_limit);
         while budget.tick() {
-            let c_best = best_goal(&tree, &cost, &goal_links, goal).map(|(_, cb)| cb);
-            if c_best.is_some_and(|cb| cb <= c_min * (1.0 + 1e-12)) {
+            let c_best = search.best_goal().map(|(_, cb)| cb);
+            if c_best.is_some_and(|cb| cb <= search.c_min * (1.0 + 1e-12)) {
                 break; // the straight line: nothing left to improve
             }
             // sample: the informed ellipse once a solution exists, else the workspace
-            let q_rand = match (c.informed, c_best) {
-                (true, Some(cb)) => match sample_ellipse(rng, start, goal, c_min, cb, &bounds) {
-                    Some(q) => q,
-                    None => continue,
-                },
-                _ if rng.unit() < c.goal_bias => goal,
-                _ => rng.point_in(bounds),
-            };
-            let near = tree.nearest(q_rand);
-            let q_near = tree.points()[near];
-            let d = q_near.dist(q_rand);
-            if d == 0.0 {
+            let Some(q_rand) = search.sample(rng, c_best) else {
                 continue;
-            }
-            let q_new = if d <= c.step {
-                q_rand
-            } else {
-                q_near + (q_rand - q_near) * (c.step / d)
             };
-            if !bounds.contains(q_new) || !checker.segment_free(q_near, q_new) {
+            // nearest: the tree node closest to the sample
+            let near = search.tree.nearest(q_rand);
+            // steer: at most a step towards the sample, along a free segment
+            let Some((q_new, d)) = search.steer(near, q_rand) else {
                 continue;
-            }
-            let n = tree.len() as Real;
-            // Informed RRT* measures the informed set, not the whole free space: once the
-            // ellipse is small the rewiring radius shrinks with it (else every node of a dense
-            // ellipse would be a neighbour of every new one).
-            let measure = match (c.informed, c_best) {
-                (true, Some(cb)) => free_area.min(ellipse_area(c_min, cb)),
-                _ => free_area,
             };
-            let radius = (gamma_of(measure) * ((n + 1.0).ln() / (n + 1.0)).sqrt()).min(c.step);
-            let mut neighbours = tree.within(q_new, radius);
-            // choose the parent that makes q_new cheapest (cheapest candidates checked first)
-            neighbours.sort_by(|&a, &b| {
-                (cost[a] + tree.points()[a].dist(q_new))
-                    .total_cmp(&(cost[b] + tree.points()[b].dist(q_new)))
-                    .then(a.cmp(&b))
-            });
-            let mut parent = near;
-            let mut best = cost[near] + d.min(c.step);
-            for &x in &neighbours {
-                let cx = cost[x] + tree.points()[x].dist(q_new);
-                if cx >= best {
-                    break;
-                }
-                if checker.segment_free(tree.points()[x], q_new) {
-                    parent = x;
-                    best = cx;
-                    break;
-                }
+            // near neighbours: the nodes within the shrinking rewiring radius
+            let mut neighbours = search.tree.within(q_new, search.rewire_radius(c_best));
+            // choose parent: the neighbour that makes q_new cheapest
+            let (parent, cost) = search.choose_parent(q_new, near, d, &mut neighbours);
+            let new = search.insert(q_new, parent, cost);
+            // rewire: the neighbours through q_new where that is cheaper
+            search.rewire(new, &neighbours);
+            // goal link: remember q_new when it sees the goal within a step
+            search.link_goal(new);
+        }
+        search.outcome(budget.used)
+    }
+}
+
+/// The state of one RRT* search: the tree, each node's cost from the start, each node's
+/// children (to carry a rewired node's cost change down its subtree), and the nodes that can
+/// reach the goal.
+struct Search<'a, C: ?Sized> {
+    config: &'a RrtStarConfig,
+    checker: &'a C,
+    bounds: Aabb,
+    start: Point,
+    goal: Point,
+    /// The start-goal distance: the shortest any path can be, metres.
+    c_min: Real,
+    /// The free area, at least 1 % of the workspace, square metres.
+    free_area: Real,
+    tree: Tree,
+    cost: Vec<Real>,
+    children: Vec<Vec<u32>>,
+    /// Nodes joined to the goal by a free segment shorter than a step.
+    goal_links: Vec<usize>,
+}
+
+impl<'a, C: CoverageQueries + ?Sized> Search<'a, C> {
+    /// A tree holding only `start`.
+    fn new(config: &'a RrtStarConfig, checker: &'a C, start: Point, goal: Point) -> Self {
+        let bounds = checker.bounds();
+        Self {
+            config,
+            checker,
+            bounds,
+            start,
+            goal,
+            c_min: start.dist(goal),
+            free_area: (bounds.area() - checker.obstacle_area()).max(bounds.area() * 0.01),
+            tree: Tree::new(start),
+            cost: vec![0.0],
+            children: vec![Vec::new()],
+            goal_links: Vec::new(),
+        }
+    }
+
+    /// The node through which the goal is cheapest, and that cost (O(goal links)).
+    fn best_goal(&self) -> Option<(usize, Real)> {
+        self.goal_links
+            .iter()
+            .map(|&i| (i, self.cost[i] + self.tree.points()[i].dist(self.goal)))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+    }
+
+    /// A random point: with Informed RRT* and a solution of cost `c_best`, uniform in the
+    /// informed ellipse (`None` when the draw fell outside the bounds); otherwise the goal with
+    /// probability `goal_bias`, else uniform in the workspace.
+    fn sample(&self, rng: &mut Rng, c_best: Option<Real>) -> Option<Point> {
+        match (self.config.informed, c_best) {
+            (true, Some(cb)) => {
+                sample_ellipse(rng, self.start, self.goal, self.c_min, cb, &self.bounds)
             }
-            let new = tree.add(q_new, parent);
-            cost.push(best);
-            children.push(Vec::new());
-            children[parent].push(new as u32);
-            // rewire the neighbours through q_new where that is cheaper
-            for &x in &neighbours {
-                if x == parent || x == 0 {
-                    continue;
-                }
-                let via = best + q_new.dist(tree.points()[x]);
-                if via < cost[x] && checker.segment_free(q_new, tree.points()[x]) {
-                    let old = tree.parent(x).expect("only the root has no parent");
-                    children[old].retain(|&k| k as usize != x);
-                    children[new].push(x as u32);
-                    tree.set_parent(x, new);
-                    let delta = cost[x] - via;
-                    let mut stack = vec![x];
-                    while let Some(k) = stack.pop() {
-                        cost[k] -= delta;
-                        stack.extend(children[k].iter().map(|&j| j as usize));
-                    }
-                }
+            _ if rng.unit() < self.config.goal_bias => Some(self.goal),
+            _ => Some(rng.point_in(self.bounds)),
+        }
+    }
+
+    /// q_new: `q_rand` itself when it lies within a step of node `near`, else the point a step
+    /// from `near` towards it; with the distance from `near` to `q_rand`. `None` when `q_rand`
+    /// is `near` itself, or q_new is outside the bounds or not reachable by a free segment.
+    fn steer(&self, near: usize, q_rand: Point) -> Option<(Point, Real)> {
+        let step = self.config.step;
+        let q_near = self.tree.points()[near];
+        let d = q_near.dist(q_rand);
+        if d == 0.0 {
+            return None;
+        }
+        let q_new = if d <= step {
+            q_rand
+        } else {
+            q_near + (q_rand - q_near) * (step / d)
+        };
+        (self.bounds.contains(q_new) && self.checker.segment_free(q_near, q_new))
+            .then_some((q_new, d))
+    }
+
+    /// The RRT* rewiring radius for the next node, r = factor · gamma* · sqrt(ln n / n), at
+    /// most a step. Informed RRT* measures the informed set, not the whole free space: once the
+    /// ellipse is small the radius shrinks with it (else every node of a dense ellipse would be
+    /// a neighbour of every new one).
+    fn rewire_radius(&self, c_best: Option<Real>) -> Real {
+        let measure = match (self.config.informed, c_best) {
+            (true, Some(cb)) => self.free_area.min(ellipse_area(self.c_min, cb)),
+            _ => self.free_area,
+        };
+        // gamma* of RRT* in the plane: 2 (1 + 1/2)^(1/2) (measure / pi)^(1/2).
+        let gamma = self.config.rewire_factor * 2.0 * (1.5 * measure / std::f64::consts::PI).sqrt();
+        let n = self.tree.len() as Real + 1.0;
+        (gamma * (n.ln() / n).sqrt()).min(self.config.step)
+    }
+
+    /// The parent that makes `q_new` cheapest, and q_new's cost through it: the cheapest
+    /// neighbour joined to q_new by a free segment, else `near` (at distance `d` from the
+    /// sample). Sorts `neighbours` by the cost through them, so that the cheapest candidates
+    /// are checked first and the search stops at the first free one.
+    fn choose_parent(
+        &self,
+        q_new: Point,
+        near: usize,
+        d: Real,
+        neighbours: &mut [usize],
+    ) -> (usize, Real) {
+        let points = self.tree.points();
+        let via = |x: usize| self.cost[x] + points[x].dist(q_new);
+        neighbours.sort_by(|&a, &b| via(a).total_cmp(&via(b)).then(a.cmp(&b)));
+        let mut parent = near;
+        let mut best = self.cost[near] + d.min(self.config.step);
+        for &x in neighbours.iter() {
+            let cx = via(x);
+            if cx >= best {
+                break;
             }
-            if q_new.dist(goal) < c.step && checker.segment_free(q_new, goal) {
-                goal_links.push(new);
+            if self.checker.segment_free(points[x], q_new) {
+                parent = x;
+                best = cx;
+                break;
             }
         }
-        out.iterations = budget.used;
+        (parent, best)
+    }
+
+    /// Add `q_new` under `parent` at cost `cost`; its index.
+    fn insert(&mut self, q_new: Point, parent: usize, cost: Real) -> usize {
+        let new = self.tree.add(q_new, parent);
+        self.cost.push(cost);
+        self.children.push(Vec::new());
+        self.children[parent].push(new as u32);
+        new
+    }
+
+    /// Re-parent each neighbour (but the root and `new`'s parent) onto node `new` when that is
+    /// cheaper and the segment is free, lowering the cost of its whole subtree.
+    fn rewire(&mut self, new: usize, neighbours: &[usize]) {
+        let q_new = self.tree.points()[new];
+        let parent = self.tree.parent(new).expect("a new node has a parent");
+        let best = self.cost[new];
+        for &x in neighbours {
+            if x == parent || x == 0 {
+                continue;
+            }
+            let via = best + q_new.dist(self.tree.points()[x]);
+            if via < self.cost[x] && self.checker.segment_free(q_new, self.tree.points()[x]) {
+                let old = self.tree.parent(x).expect("only the root has no parent");
+                self.children[old].retain(|&k| k as usize != x);
+                self.children[new].push(x as u32);
+                self.tree.set_parent(x, new);
+                let delta = self.cost[x] - via;
+                let mut stack = vec![x];
+                while let Some(k) = stack.pop() {
+                    self.cost[k] -= delta;
+                    stack.extend(self.children[k].iter().map(|&j| j as usize));
+                }
+            }
+        }
+    }
+
+    /// Record node `new` as a goal link when the goal lies within a step along a free segment.
+    fn link_goal(&mut self, new: usize) {
+        let q_new = self.tree.points()[new];
+        if q_new.dist(self.goal) < self.config.step && self.checker.segment_free(q_new, self.goal) {
+            self.goal_links.push(new);
+        }
+    }
+
+    /// The outcome after `iterations`: the cheapest path to the goal (status `exact`), or
+    /// none (status `timeout`), with the tree.
+    fn outcome(self, iterations: u64) -> SearchOutcome {
+        let mut out = SearchOutcome::empty(Status::Timeout, self.start);
+        out.iterations = iterations;
         out.rounds = 1;
-        if let Some((last, _)) = best_goal(&tree, &cost, &goal_links, goal) {
+        if let Some((last, _)) = self.best_goal() {
             out.status = Status::Exact;
-            out.path = tree.path_to(last);
-            if *out.path.last().expect("a path has nodes") != goal {
-                out.path.push(goal);
+            out.path = self.tree.path_to(last);
+            if *out.path.last().expect("a path has nodes") != self.goal {
+                out.path.push(self.goal);
             }
         }
-        out.tree = tree;
+        out.tree = self.tree;
         out
     }
 }
@@ -171,14 +275,6 @@ fn ellipse_area(c_min: Real, c_best: Real) -> Real {
         / 2.0
 }
 
-/// The node through which the goal is cheapest, and that cost.
-fn best_goal(tree: &Tree, cost: &[Real], links: &[usize], goal: Point) -> Option<(usize, Real)> {
-    links
-        .iter()
-        .map(|&i| (i, cost[i] + tree.points()[i].dist(goal)))
-        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
-}
-
 /// A uniform point of the ellipse with foci `s`, `g` and major axis `c_best`, inside the
 /// bounds (`None` when the draw fell outside them: the caller draws again next iteration).
 fn sample_ellipse(
@@ -187,7 +283,7 @@ fn sample_ellipse(
     g: Point,
     c_min: Real,
     c_best: Real,
-    bounds: &crate::geometry::Aabb,
+    bounds: &Aabb,
 ) -> Option<Point> {
     let a = c_best / 2.0;
     let b = ((c_best * c_best - c_min * c_min).max(0.0)).sqrt() / 2.0;

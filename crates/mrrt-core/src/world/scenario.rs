@@ -42,7 +42,8 @@ pub struct Scenario {
     /// Static nodes that have failed (sensor-network missions, `mrrt wsn`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failures: Option<Failures>,
-    /// Obstacles that move (issue 4): the planners never see them; `crate::dynamic` does.
+    /// Obstacles that move: the planners never see them; the closed loop of `crate::dynamic`
+    /// does.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub moving_obstacles: Vec<MovingObstacleSpec>,
 }
@@ -196,14 +197,45 @@ impl Scenario {
     }
 
     /// Check every number and every relation the planners rely on; the first problem found is
-    /// returned, naming its field.
+    /// returned, naming its field. The checks run in this order: format, bounds, robot,
+    /// obstacles, moving obstacles, node sets, failures, then start and goal.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        if self.format != SCENARIO_FORMAT {
-            return Err(ScenarioError::new(
-                "format",
-                format!("must be \"{SCENARIO_FORMAT}\", got {:?}", self.format),
-            ));
+        self.validate_format()?;
+        self.validate_bounds()?;
+        if let Some(r) = &self.robot {
+            r.validate()?;
         }
+        self.validate_obstacles()?;
+        for (i, m) in self.moving_obstacles.iter().enumerate() {
+            m.validate(&format!("moving_obstacles[{i}]"), self.workspace())?;
+        }
+        for (name, set) in [
+            ("static_nodes", &self.static_nodes),
+            ("mobile_nodes", &self.mobile_nodes),
+        ] {
+            if let Some(s) = set {
+                s.validate(name)?;
+            }
+        }
+        if let Some(f) = &self.failures {
+            f.validate(self.static_nodes.as_ref().map_or(0, |s| s.positions.len()))?;
+        }
+        self.validate_endpoints()
+    }
+
+    /// The format string is [`SCENARIO_FORMAT`].
+    fn validate_format(&self) -> Result<(), ScenarioError> {
+        if self.format == SCENARIO_FORMAT {
+            return Ok(());
+        }
+        Err(ScenarioError::new(
+            "format",
+            format!("must be \"{SCENARIO_FORMAT}\", got {:?}", self.format),
+        ))
+    }
+
+    /// The bounds are finite and span a rectangle of positive width and height.
+    fn validate_bounds(&self) -> Result<(), ScenarioError> {
         for (i, v) in self.bounds.iter().enumerate() {
             finite(&format!("bounds[{i}]"), *v)?;
         }
@@ -217,39 +249,14 @@ impl Scenario {
                 ),
             ));
         }
-        if let Some(r) = &self.robot {
-            finite("robot.radius", r.radius)?;
-            if r.radius < 0.0 {
-                return Err(ScenarioError::new(
-                    "robot.radius",
-                    format!("must be >= 0 (0 is a point robot), got {}", r.radius),
-                ));
-            }
-            if let Some(v) = r.speed {
-                positive("robot.speed", v)?;
-            }
-            if let Some(u) = r.max_angular_speed {
-                positive("robot.max_angular_speed", u)?;
-            }
-            if let Some(m) = r.min_turn_radius {
-                positive("robot.min_turn_radius", m)?;
-                if r.max_angular_speed.is_some() {
-                    return Err(ScenarioError::new(
-                        "robot.min_turn_radius",
-                        "give either min_turn_radius or speed with max_angular_speed (Eq. 10), not both",
-                    ));
-                }
-            }
-            if r.max_angular_speed.is_some() && r.speed.is_none() {
-                return Err(ScenarioError::new(
-                    "robot.speed",
-                    "is needed with max_angular_speed (R_min = speed / max_angular_speed)",
-                ));
-            }
-        }
+        Ok(())
+    }
+
+    /// Every obstacle has a finite centre and a positive radius (O(n); field names are
+    /// formatted only for an error, since a world may have thousands of obstacles).
+    fn validate_obstacles(&self) -> Result<(), ScenarioError> {
         for (i, o) in self.obstacles.iter().enumerate() {
             match o {
-                // Field names are formatted only for an error (a world has thousands).
                 ObstacleSpec::Circle { center, radius }
                     if !(center.is_finite() && radius.is_finite() && *radius > 0.0) =>
                 {
@@ -259,30 +266,12 @@ impl Scenario {
                 ObstacleSpec::Circle { .. } => {}
             }
         }
-        for (i, m) in self.moving_obstacles.iter().enumerate() {
-            m.validate(&format!("moving_obstacles[{i}]"), self.workspace())?;
-        }
-        for (name, set) in [
-            ("static_nodes", &self.static_nodes),
-            ("mobile_nodes", &self.mobile_nodes),
-        ] {
-            if let Some(s) = set {
-                if let Some(r) = s.radius {
-                    positive(&format!("{name}.radius"), r)?;
-                }
-                if let Some(r) = s.sensing_radius {
-                    positive(&format!("{name}.sensing_radius"), r)?;
-                }
-                for (i, p) in s.positions.iter().enumerate() {
-                    if !p.is_finite() {
-                        finite_point(&format!("{name}.positions[{i}]"), *p)?;
-                    }
-                }
-            }
-        }
-        if let Some(f) = &self.failures {
-            f.validate(self.static_nodes.as_ref().map_or(0, |s| s.positions.len()))?;
-        }
+        Ok(())
+    }
+
+    /// The robot fits in the workspace, and start and goal are finite points at which the
+    /// whole robot lies inside the bounds.
+    fn validate_endpoints(&self) -> Result<(), ScenarioError> {
         let free = self.workspace().inflate(-self.robot_radius());
         if free.width() < 0.0 || free.height() < 0.0 {
             return Err(ScenarioError::new(
@@ -303,6 +292,62 @@ impl Scenario {
                         self.robot_radius()
                     ),
                 ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl RobotSpec {
+    /// The radius is finite and >= 0, the speeds and the turning radius are positive, and the
+    /// turning limit is given one way only: `min_turn_radius`, or `speed` with
+    /// `max_angular_speed` (Eq. 10).
+    fn validate(&self) -> Result<(), ScenarioError> {
+        finite("robot.radius", self.radius)?;
+        if self.radius < 0.0 {
+            return Err(ScenarioError::new(
+                "robot.radius",
+                format!("must be >= 0 (0 is a point robot), got {}", self.radius),
+            ));
+        }
+        if let Some(v) = self.speed {
+            positive("robot.speed", v)?;
+        }
+        if let Some(u) = self.max_angular_speed {
+            positive("robot.max_angular_speed", u)?;
+        }
+        if let Some(m) = self.min_turn_radius {
+            positive("robot.min_turn_radius", m)?;
+            if self.max_angular_speed.is_some() {
+                return Err(ScenarioError::new(
+                    "robot.min_turn_radius",
+                    "give either min_turn_radius or speed with max_angular_speed (Eq. 10), not both",
+                ));
+            }
+        }
+        if self.max_angular_speed.is_some() && self.speed.is_none() {
+            return Err(ScenarioError::new(
+                "robot.speed",
+                "is needed with max_angular_speed (R_min = speed / max_angular_speed)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl NodeSet {
+    /// The radii are positive and the positions finite; `name` is the set's field
+    /// (`static_nodes` or `mobile_nodes`).
+    fn validate(&self, name: &str) -> Result<(), ScenarioError> {
+        if let Some(r) = self.radius {
+            positive(&format!("{name}.radius"), r)?;
+        }
+        if let Some(r) = self.sensing_radius {
+            positive(&format!("{name}.sensing_radius"), r)?;
+        }
+        for (i, p) in self.positions.iter().enumerate() {
+            if !p.is_finite() {
+                finite_point(&format!("{name}.positions[{i}]"), *p)?;
             }
         }
         Ok(())
