@@ -20,20 +20,15 @@ def test_thread_pool_gives_the_serial_results(paper):
     assert threaded == serial
 
 
-def test_python_runs_while_the_core_plans():
-    # A search that cannot succeed runs its whole iteration budget (a few tenths of a second).
-    # Were the GIL held, this thread would stall for all of it: its longest pause between two
-    # steps of the loop below, within the search, would be the length of the search.
-    # Regression: the pause used to be measured over the whole call, which includes turning a
-    # 60,000-node tree into Python objects (with the GIL, rightly), and failed on a busy machine.
-    s = mrrt.Scenario.from_dict(enclosed_goal_dict())
+def _watch_a_plan(s: mrrt.Scenario, iterations: int) -> tuple[mrrt.Result, float, list[float]]:
+    """Plan on a thread while this one records how often it gets to run."""
     done = threading.Event()
     out: list[mrrt.Result] = []
     started: list[float] = []
 
     def work() -> None:
         started.append(time.perf_counter())
-        out.append(mrrt.plan(s, planner="rrt", seed=0, max_iterations=60_000, time_limit=30.0))
+        out.append(mrrt.plan(s, planner="rrt", seed=0, max_iterations=iterations, time_limit=30.0))
         done.set()
 
     t = threading.Thread(target=work)
@@ -43,11 +38,25 @@ def test_python_runs_while_the_core_plans():
         stamps.append(time.perf_counter())
     t.join()
     assert out
-    assert out[0].status == "timeout"
-    search = out[0].timing["search"]
+    return out[0], started[0], stamps
+
+
+def test_python_runs_while_the_core_plans():
+    # A search that cannot succeed runs its whole iteration budget. Were the GIL held, this
+    # thread would stall for all of it: its longest pause between two steps of its loop, within
+    # the search, would be the length of the search. The pause is measured within the search
+    # only: the call also turns the tree into Python objects, with the GIL, rightly. The budget
+    # grows until the search lasts long enough to tell, whatever the machine's speed.
+    s = mrrt.Scenario.from_dict(enclosed_goal_dict())
+    for iterations in (60_000, 240_000, 960_000):
+        result, start, stamps = _watch_a_plan(s, iterations)
+        assert result.status == "timeout"
+        search = result.timing["search"]
+        if search > 0.05:
+            break
     assert search > 0.05, "the plan was too short to tell"
     # The search is the first `search` seconds of the call; look at the first 80% of it.
-    lo, hi = started[0], started[0] + 0.8 * search
+    lo, hi = start, start + 0.8 * search
     inside = [x for x in stamps if lo <= x <= hi]
     before = [x for x in stamps if x < lo][-1:]
     after = [x for x in stamps if x > hi][:1]
