@@ -18,6 +18,7 @@ import numpy as np
 
 from . import __version__, cli_simulate
 from . import io as _io
+from ._text import count, runs, short
 from .api import (
     ParameterError,
     Result,
@@ -60,6 +61,14 @@ def _parser() -> _Parser:
     # mrrt simulate (docs/simulate.md): its arguments and its run live in cli_simulate.py.
     cli_simulate.add(sub, seed=_seed, assignment=_assignment, dpi=_dpi)
     return p
+
+
+def _add_quiet(parser: argparse.ArgumentParser) -> None:
+    """``-q/--quiet``, which every command takes: nothing on stdout, no progress on stderr;
+    errors are still one line on stderr, and the exit status tells."""
+    parser.add_argument(
+        "-q", "--quiet", action="store_true", help="print nothing; the exit status tells"
+    )
 
 
 def _add_plan(sub: Any) -> None:
@@ -111,9 +120,7 @@ def _add_plan(sub: Any) -> None:
     pl.add_argument("--plot", metavar="FIG.png", help="draw the scenario and the result here")
     pl.add_argument("--dpi", type=_dpi, default=110, help="resolution of --plot (default: 110)")
     pl.add_argument("--save-scenario", metavar="FILE", help="write the scenario planned on here")
-    pl.add_argument(
-        "-q", "--quiet", action="store_true", help="print nothing; the exit status tells"
-    )
+    _add_quiet(pl)
     pl.set_defaults(run=_plan)
 
 
@@ -122,18 +129,21 @@ def _add_show(sub: Any) -> None:
     sh = sub.add_parser(
         "show",
         help="draw a scenario, and a result over it",
-        description="Draw SCENARIO, and RESULT (a file from 'mrrt plan --out') over it.",
+        description="Draw SCENARIO, and RESULT (a file from 'mrrt plan --out') over it: in a "
+        "window when there is a display, else (or with -o) to a picture file. Without -o and "
+        "without a display the picture is SCENARIO's name with .png in the current folder "
+        "(world.png; world-1.png, world-2.png, ... when that exists: nothing is replaced).",
     )
     sh.add_argument("scenario", metavar="SCENARIO", help="scenario file (.json, .yaml, .yml)")
     sh.add_argument("result", nargs="?", metavar="RESULT", help="result file (.json)")
     sh.add_argument(
         "-o",
         "--output",
-        required=True,
         metavar="FIG.png",
-        help="picture to write (.png, .svg, .pdf)",
+        help="picture to write (.png, .svg, .pdf), replacing a file of that name",
     )
     sh.add_argument("--dpi", type=_dpi, default=110, help="resolution (default: 110)")
+    _add_quiet(sh)
     sh.set_defaults(run=_show)
 
 
@@ -153,6 +163,12 @@ def _add_params(sub: Any) -> None:
         + ", ".join(planner_names())
         + "; or wsn (the mission's), simulate (the simulator's)",
     )
+    pa.add_argument(
+        "--names",
+        action="store_true",
+        help="list only the names: the planners, then wsn and simulate",
+    )
+    _add_quiet(pa)
     pa.set_defaults(run=_params)
 
 
@@ -218,6 +234,7 @@ def _add_bench(sub: Any) -> None:
     be.add_argument(
         "--reps", type=_positive_int, metavar="N", help="with --dynamic: runs per map (100)"
     )
+    _add_quiet(be)
     be.set_defaults(run=_bench)
 
 
@@ -237,6 +254,7 @@ def _add_reproduce(sub: Any) -> None:
     rp.add_argument(
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
     )
+    _add_quiet(rp)
     rp.set_defaults(run=_reproduce)
 
 
@@ -351,12 +369,11 @@ def summary(scenario: Scenario, result: Result) -> str:
     info = scenario.world_info()
     counts = []
     for key, label in (
-        ("obstacles", "obstacles"),
-        ("static_nodes", "static nodes"),
-        ("mobile_nodes", "mobile nodes"),
+        ("obstacles", "obstacle"),
+        ("static_nodes", "static node"),
+        ("mobile_nodes", "mobile node"),
     ):
-        n = sum(1 for d in info["disks"] if d["kind"] == key)
-        counts.append(f"{n} {label}")
+        counts.append(count(sum(1 for d in info["disks"] if d["kind"] == key), label))
     t = result.timing
     st = result.stats
     lines = [
@@ -384,14 +401,15 @@ def summary(scenario: Scenario, result: Result) -> str:
                 f"R_min {result.min_turn_radius:g} m)",
             )
         )
-    widths = ", ".join(f"{w:.2f}" for w in st.get("round_widths", []))
+    widths = runs(st.get("round_widths", []), "{:.2f}")
     rounds = f"{st.get('rounds', 0)}" + (f" (d_free {widths} m)" if widths else "")
     lines += [
         ("rounds", rounds),
         (
             "tree",
-            f"{st.get('tree_nodes', 0)} nodes, {st.get('iterations', 0)} iterations, "
-            f"{st.get('collision_checks', 0)} collision checks",
+            f"{count(st.get('tree_nodes', 0), 'node')}, "
+            f"{count(st.get('iterations', 0), 'iteration')}, "
+            f"{count(st.get('collision_checks', 0), 'collision check')}",
         ),
         (
             "timing",
@@ -416,9 +434,27 @@ def _show(args: argparse.Namespace) -> int:
     result = Result.load(args.result) if args.result is not None else None
     from . import plot
 
-    plot.save(args.output, scenario, result, dpi=args.dpi)
-    print(f"{'plot written':<16}{args.output}")
+    if args.output is None and plot.has_display():
+        plot.show(scenario, result)
+        return EXIT_FOUND
+    target = args.output if args.output is not None else free_name(args.scenario, ".png")
+    plot.save(target, scenario, result, dpi=args.dpi)
+    if not args.quiet:
+        print(f"{'plot written':<16}{target}")
     return EXIT_FOUND
+
+
+def free_name(source: str, suffix: str) -> str:
+    """A file name in the current folder for a picture of ``source``: its stem with
+    ``suffix``, or with ``-1``, ``-2``, ... before the suffix when that file exists."""
+    from pathlib import Path
+
+    stem = Path(source).stem or "mrrt"
+    name, k = f"{stem}{suffix}", 0
+    while os.path.lexists(name):
+        k += 1
+        name = f"{stem}-{k}{suffix}"
+    return name
 
 
 def _bench(args: argparse.Namespace) -> int:
@@ -431,8 +467,9 @@ def _bench(args: argparse.Namespace) -> int:
 
         return dynamic.cli(args)
     if args.report is not None:
-        doc.write_doc(Path(args.report), jobs=args.jobs)
-        print(f"{'report written':<16}{args.report}")
+        doc.write_doc(Path(args.report), jobs=args.jobs, quiet=args.quiet)
+        if not args.quiet:
+            print(f"{'report written':<16}{args.report}")
         return EXIT_FOUND
     seeds = args.seeds or (20 if args.full else 3)
     records, files, notes = report.bench(
@@ -445,11 +482,13 @@ def _bench(args: argparse.Namespace) -> int:
         first_solution=not args.full,
         jobs=args.jobs,
         scheduler=args.scheduler,
+        progress=None if args.quiet else "bench",
     )
-    for note in notes:
-        print(f"{'note':<16}{note}")
-    for path in files.values():
-        print(f"{'written':<16}{path}")
+    if not args.quiet:
+        for note in notes:
+            print(f"{'note':<16}{note}")
+        for path in files.values():
+            print(f"{'written':<16}{path}")
     bad = runner.violations(records)
     if bad:
         for r in bad:
@@ -458,7 +497,9 @@ def _bench(args: argparse.Namespace) -> int:
                 f"{r['collision_detail']}",
                 file=sys.stderr,
             )
-        print(f"mrrt bench: {len(bad)} paths in collision (see summary.md)", file=sys.stderr)
+        print(
+            f"mrrt bench: {count(len(bad), 'path')} in collision (see summary.md)", file=sys.stderr
+        )
         return EXIT_BUG
     return EXIT_FOUND
 
@@ -468,12 +509,20 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     from .bench import reproduce
 
-    for path in reproduce.reproduce(Path(args.out), reps=args.reps, jobs=args.jobs):
-        print(f"{'written':<16}{path}")
+    files = reproduce.reproduce(Path(args.out), reps=args.reps, jobs=args.jobs, quiet=args.quiet)
+    if not args.quiet:
+        for path in files:
+            print(f"{'written':<16}{path}")
     return EXIT_FOUND
 
 
 def _params(args: argparse.Namespace) -> int:
+    if args.names:
+        if args.planner is not None:
+            raise ParameterError("--names: lists every name; give it or PLANNER, not both")
+        if not args.quiet:
+            print("\n".join([*planner_names(), "wsn", "simulate"]))
+        return EXIT_FOUND
     names = [args.planner] if args.planner is not None else [*planner_names(), "simulate", "wsn"]
     blocks = []
     for name in names:
@@ -491,7 +540,8 @@ def _params(args: argparse.Namespace) -> int:
                 s["doc"], width=96, initial_indent="      ", subsequent_indent="      "
             )
         blocks.append("\n".join(lines))
-    print("\n\n".join(blocks))
+    if not args.quiet:
+        print("\n\n".join(blocks))
     return EXIT_FOUND
 
 
@@ -547,9 +597,7 @@ def _add_wsn(sub: Any) -> None:
     ws.add_argument("--plot", metavar="FIG.png", help="draw the coverage and the paths here")
     ws.add_argument("--dpi", type=_dpi, default=110, help="resolution of --plot (default: 110)")
     ws.add_argument("--check", action="store_true", help="re-check the report independently")
-    ws.add_argument(
-        "-q", "--quiet", action="store_true", help="print nothing; the exit status tells"
-    )
+    _add_quiet(ws)
     ws.set_defaults(run=_wsn)
 
 
@@ -582,7 +630,8 @@ def _wsn(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(wsn_summary(report))
         if args.check:
-            print(f"{'check':<16}" + ("passed" if not problems else f"{len(problems)} problems"))
+            verdict = count(len(problems), "problem") if problems else "passed"
+            print(f"{'check':<16}{verdict}")
         for label, target in (("report", args.out), ("plot", args.plot)):
             if target is not None:
                 print(f"{label + ' written':<16}{target}")
@@ -598,7 +647,7 @@ def wsn_summary(report: Any) -> str:
     """A few lines on what a mission did."""
     lines = [
         ("scenario", report.scenario.get("name") or "unnamed"),
-        ("failed", f"{len(report.failed)} static nodes: {report.failed}"),
+        ("failed", f"{count(len(report.failed), 'static node')}: {short(report.failed)}"),
         (
             "coverage",
             f"before {100 * report.coverage_before:.3f}%, after failure "
@@ -607,7 +656,7 @@ def wsn_summary(report: Any) -> str:
         ),
         (
             "targets",
-            ", ".join(f"T{j} ({x:.2f}, {y:.2f})" for j, (x, y) in enumerate(report.targets)),
+            short([f"T{j} ({x:.2f}, {y:.2f})" for j, (x, y) in enumerate(report.targets)], 6),
         ),
     ]
     for n in report.nodes:

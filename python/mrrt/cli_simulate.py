@@ -18,6 +18,7 @@ from collections.abc import Callable
 from typing import Any
 
 from . import io as _io
+from ._text import count
 from .api import ParameterError, Scenario
 from .sim import SimCheck, SimLog, dynamic_scenario, simulate
 
@@ -167,16 +168,19 @@ def summary(scenario: Scenario, log: SimLog, report: SimCheck) -> str:
     n_moving = len(data.get("moving_obstacles") or [])
     unavoidable = sum(1 for c in log.contacts if c.get("unavoidable"))
     lines = [
-        ("scenario", f"{scenario.name or 'unnamed'}: {n_static} obstacles, {n_moving} moving"),
+        (
+            "scenario",
+            f"{scenario.name or 'unnamed'}: {count(n_static, 'obstacle')}, {n_moving} moving",
+        ),
         ("planner", f"{log.planner} (seed {log.seed})"),
         ("outcome", log.outcome),
         ("time to goal", f"{st['time_to_goal']:.2f} s" if log.reached else "-"),
         ("driven length", f"{st['driven_length']:.2f} m over {log.t[-1]:.1f} s"),
-        ("replans", f"{int(st['replans'])}" + _latency(st)),
+        ("replans", count(int(st["replans"]), "replan") + _latency(st)),
         ("min clearance", _metres(st["min_clearance"])),
         ("max |u|", f"{st['max_abs_u']:.3f} rad/s (U_max {log.max_angular_speed:.3f})"),
-        ("stops", f"{len(log.stops)}"),
-        ("contacts", f"{len(log.contacts)} logged ({unavoidable} unavoidable)"),
+        ("stops", count(len(log.stops), "stop")),
+        ("contacts", f"{count(len(log.contacts), 'contact')} logged ({unavoidable} unavoidable)"),
         ("check", report.verdict() + " (independent: mrrt.timecheck)"),
     ]
     return "\n".join(f"{k:<18}{v}" for k, v in lines)

@@ -31,6 +31,9 @@ _DISPLAY_NAMES = {
     "informed_rrt_star": "Informed RRT*",
 }
 
+#: matplotlib's backends that only write files (its non-interactive ones).
+_FILE_BACKENDS = ("agg", "cairo", "pdf", "pgf", "ps", "svg", "template")
+
 _RHO = "\N{GREEK SMALL LETTER RHO}"  # the coverage density of Eq. 1
 _OBSTACLE = "#9e9e9e"
 _OBSTACLE_EDGE = "#616161"
@@ -344,6 +347,38 @@ def save(
     except ValueError as e:
         # matplotlib names the formats it knows when the suffix is none of them.
         raise ScenarioError(f"{path}: {e}") from None
+
+
+def has_display() -> bool:
+    """Whether a window can be opened here: a display (macOS or Windows, or ``DISPLAY`` /
+    ``WAYLAND_DISPLAY`` set) and an interactive matplotlib backend to draw on it."""
+    import os
+    import sys
+
+    if sys.platform not in ("darwin", "win32") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        return False
+    import matplotlib
+
+    # Resolving the backend falls back to Agg (non-interactive) when no GUI toolkit loads.
+    return matplotlib.get_backend().lower() not in _FILE_BACKENDS
+
+
+def show(
+    scenario: Scenario, result: Result | None = None, *, size: Sequence[float] = (11.0, 7.5)
+) -> None:
+    """Draw ``scenario`` (and ``result``) in a window and wait until it is closed."""
+    from matplotlib import pyplot as plt
+
+    fig = plt.figure(figsize=tuple(size), layout="constrained")
+    ax = fig.add_subplot()
+    handles = draw(ax, scenario, result)
+    ax.set_title(title(scenario, result), fontsize=11)
+    ax.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8.5, frameon=False
+    )
+    plt.show()
 
 
 # --- benchmark charts (mrrt.bench) ---------------------------------------------------------

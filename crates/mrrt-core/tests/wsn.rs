@@ -206,3 +206,32 @@ fn two_nodes_sent_through_one_gap_keep_apart_and_one_waits() {
         );
     }
 }
+
+#[test]
+fn a_mission_file_may_leave_start_and_goal_out() {
+    // `mrrt wsn` refused a mission file without `start` and `goal`, which it never reads.
+    let mut given = serde_json::to_value(wsn_scenario(0)).unwrap();
+    let mut bare = given.clone();
+    let obj = bare.as_object_mut().unwrap();
+    obj.remove("start");
+    obj.remove("goal");
+    assert_eq!(mrrt_core::wsn::fill_unused_fields(&mut given), Vec::<&str>::new());
+    assert_eq!(
+        mrrt_core::wsn::fill_unused_fields(&mut bare),
+        vec!["start", "goal"]
+    );
+    let [x0, y0, x1, y1] = wsn_scenario(0).bounds;
+    assert_eq!(bare["start"], json!([0.5 * (x0 + x1), 0.5 * (y0 + y1)]));
+    let (a, b): (Scenario, Scenario) = (
+        serde_json::from_value(given).unwrap(),
+        serde_json::from_value(bare).unwrap(),
+    );
+    let (ra, rb) = (
+        registry::wsn_mission(&a, &Map::new()).unwrap(),
+        registry::wsn_mission(&b, &Map::new()).unwrap(),
+    );
+    assert_eq!(ra.targets, rb.targets);
+    assert_eq!(ra.total_length, rb.total_length);
+    let mut odd = json!({"bounds": "wide"});
+    assert!(mrrt_core::wsn::fill_unused_fields(&mut odd).is_empty());
+}

@@ -47,17 +47,34 @@ pub(crate) fn to_py_sorted<'py>(
 pub(crate) fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
     guarded("reading the scenario", || {
         let mut de = pythonize::Depythonizer::from_object(obj);
-        serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            // `.` is the root, `?` a key that is not a string.
-            let field = if path == "." || path == "?" {
-                "scenario".to_string()
-            } else {
-                path
-            };
-            ScenarioError::new_err(format!("{field}: {}", e.into_inner()))
-        })
+        serde_path_to_error::deserialize(&mut de).map_err(named_scenario_error)
     })
+}
+
+/// A mission's scenario dict: as [`scenario_from_py`], except that the fields a mission never
+/// reads may be left out (`mrrt_core::wsn::fill_unused_fields`); also returns their names.
+pub(crate) fn mission_scenario_from_py(
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<(Scenario, Vec<&'static str>)> {
+    guarded("reading the scenario", || {
+        let mut value: Value = pythonize::depythonize(obj)
+            .map_err(|e| ScenarioError::new_err(format!("scenario: {e}")))?;
+        let filled = mrrt_core::wsn::fill_unused_fields(&mut value);
+        let scenario =
+            serde_path_to_error::deserialize(value).map_err(named_scenario_error)?;
+        Ok((scenario, filled))
+    })
+}
+
+fn named_scenario_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> PyErr {
+    let path = e.path().to_string();
+    // `.` is the root, `?` a key that is not a string.
+    let field = if path == "." || path == "?" {
+        "scenario".to_string()
+    } else {
+        path
+    };
+    ScenarioError::new_err(format!("{field}: {}", e.into_inner()))
 }
 
 pub(crate) fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {

@@ -2,16 +2,19 @@
 //! computations it is built on that Python also uses on their own (the covered fraction of a
 //! rectangle, the minimum-cost assignment).
 
-use crate::convert::{params_from_py, scenario_from_py, Json};
-use crate::errors::{detached, guarded, wsn_error, ParameterError};
+use crate::convert::{mission_scenario_from_py, params_from_py, Json};
+use crate::errors::{detached, guarded, internal_error, wsn_error, ParameterError};
 use mrrt_core::registry;
 use mrrt_core::wsn::{assign as assign_rows, coverage_fraction};
 use mrrt_core::{Aabb, Disk, Point};
 use pyo3::prelude::*;
+use serde_json::Value;
 
 /// Run a sensor-network mission on a scenario dict (static nodes with a `sensing_radius`,
 /// mobile nodes, optional `failures`); returns the `mrrt-wsn/1` report. `params` holds the
-/// mission's parameters and any M-RRT parameter. The GIL is released meanwhile.
+/// mission's parameters and any M-RRT parameter. The scenario's `start` and `goal` may be
+/// left out (a mission never reads them); the report's scenario then leaves them out too.
+/// The GIL is released meanwhile.
 #[pyfunction]
 #[pyo3(signature = (scenario, params=None))]
 fn wsn<'py>(
@@ -19,10 +22,21 @@ fn wsn<'py>(
     scenario: &Bound<'py, PyAny>,
     params: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let scenario = scenario_from_py(scenario)?;
+    let (scenario, filled) = mission_scenario_from_py(scenario)?;
     let params = params_from_py(params)?;
     detached(py, "running a sensor-network mission", move || {
-        Json::of(&registry::wsn_mission(&scenario, &params).map_err(wsn_error)?)
+        let report = registry::wsn_mission(&scenario, &params).map_err(wsn_error)?;
+        if filled.is_empty() {
+            return Json::of(&report);
+        }
+        let mut value = serde_json::to_value(&report)
+            .map_err(|e| internal_error(format!("a core value did not serialise: {e}")))?;
+        if let Some(s) = value.get_mut("scenario").and_then(Value::as_object_mut) {
+            for name in &filled {
+                s.remove(*name);
+            }
+        }
+        Json::of(&value)
     })?
     .into_py(py)
 }

@@ -7,12 +7,13 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from .. import plot
 from . import metrics
+from .progress import Phases
 from .report import (
     DEFAULT_PAIRS,
     Record,
@@ -162,10 +163,11 @@ def stronger(records: Sequence[Record]) -> list[tuple[str, str, str]]:
     return [_speed_row(records, other, None) for other in (NATIVE, PYTHON)]
 
 
-def motion_sweep(seeds: int) -> list[dict[str, Any]]:
+def motion_sweep(seeds: int, on_batch: Callable[[], None] | None = None) -> list[dict[str, Any]]:
     """Native OMPL RRTConnect + simplifyMax on the paper maps with exact motion checks and with
     discrete ones at each of :data:`SWEEP_RESOLUTIONS`: median times, and how many of its
-    paths the independent check finds in collision and how deep. Empty without native OMPL."""
+    paths the independent check finds in collision and how deep. Empty without native OMPL.
+    ``on_batch`` is called after each map's batch at each resolution."""
     from . import ompl_native
 
     if not ompl_native.available()[0]:
@@ -184,6 +186,8 @@ def motion_sweep(seeds: int) -> list[dict[str, Any]]:
                     motion="exact" if res is None else "discrete", motion_resolution=res,
                 ),
             )  # fmt: skip
+            if on_batch is not None:
+                on_batch()
         for (_, _, _, w), r in recs:
             if not r["success"]:
                 continue
@@ -333,17 +337,49 @@ def scale_section(
     return "\n".join(text)
 
 
+#: The phases of ``mrrt bench --report``, in the order they run.
+PHASES = ("runs", "figures", "scale study", "OMPL anchors", "writing")
+
+
 def write_doc(
-    path: Path, *, jobs: int | None = None, seeds: int = DOC_SEEDS, scale: bool = True
+    path: Path,
+    *,
+    jobs: int | None = None,
+    seeds: int = DOC_SEEDS,
+    scale: bool = True,
+    quiet: bool = False,
 ) -> Path:
     """Run the documented protocol and write ``path`` (docs/benchmarks.md) with its figures in
-    ``<path stem>/`` beside it; the raw outputs of the run go to ``out/benchmarks``."""
-    records, notes = _run_protocol(jobs or 1, seeds)
+    ``<path stem>/`` beside it; the raw outputs of the run go to ``out/benchmarks``. Each of
+    :data:`PHASES` is announced on stderr as it begins, with a bar for its steps on a
+    terminal; ``quiet`` shows nothing."""
+    from . import ompl_native
+
+    phases = Phases("mrrt bench --report", PHASES, quiet=quiet)
+    phases.begin("runs", f"every planner, {seeds} seeds x {len(PAPER_MAPS + HARD_MAPS)} maps")
+    records, notes = _run_protocol(jobs or 1, seeds, quiet)
     figs = path.parent / path.stem
     figs.mkdir(parents=True, exist_ok=True)
+    phases.begin("figures", f"box plots in {figs}")
     pictures = write_plots(records, figs)
-    rows, pair = _run_scale(figs) if scale else ([], None)
-    sweep = motion_sweep(seeds)
+    rows: list[dict[str, Any]] = []
+    pair = None
+    if scale:
+        phases.begin("scale study", f"{len(SCALE_SIZES)} sizes up to {max(SCALE_SIZES)} obstacles")
+        rows, pair = _run_scale(figs, phases)
+    else:
+        phases.begin("scale study", "skipped")
+    if ompl_native.available()[0]:
+        phases.begin("OMPL anchors", "native RRTConnect at each motion-check resolution")
+        bar = phases.bar((1 + len(SWEEP_RESOLUTIONS)) * len(PAPER_MAPS), "OMPL anchors")
+        try:
+            sweep = motion_sweep(seeds, on_batch=bar.update)
+        finally:
+            bar.close()
+    else:
+        phases.begin("OMPL anchors", "skipped (no native OMPL)")
+        sweep = []
+    phases.begin("writing", str(path))
 
     def rel(p: Path) -> str:
         return p.relative_to(path.parent).as_posix()
@@ -362,25 +398,31 @@ def write_doc(
     return path
 
 
-def _run_protocol(jobs: int, seeds: int) -> tuple[list[Record], list[str]]:
+def _run_protocol(jobs: int, seeds: int, quiet: bool = False) -> tuple[list[Record], list[str]]:
     """Every default planner and both OMPL backends on the paper maps and the hard families,
     first solutions, raw outputs in ``out/benchmarks``: the records and the run's notes."""
     records, _, notes = bench(
         Path("out/benchmarks"), planners=default_planners(), maps=list(PAPER_MAPS + HARD_MAPS),
         seeds=range(seeds), time_limit=DOC_TIME_LIMIT, ompl=("native", "python"),
-        first_solution=True, jobs=jobs, scheduler=None,
+        first_solution=True, jobs=jobs, scheduler=None, progress=None if quiet else "runs",
     )  # fmt: skip
     return records, notes
 
 
-def _run_scale(figs: Path) -> tuple[list[dict[str, Any]], dict[str, Any] | None]:
+def _run_scale(figs: Path, phases: Phases) -> tuple[list[dict[str, Any]], dict[str, Any] | None]:
     """The scale study (rows per size, the first the empty-process baseline) and the
-    100-against-10000 pair; draws ``figs/scale.png``."""
-    pair = scale_pair(100, 10000, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT)
+    100-against-10000 pair; draws ``figs/scale.png``. A bar of ``phases`` counts the pair's
+    worlds and the probes."""
     small = [n for n in SCALE_SIZES if n not in SCALE_SEEDS]
-    rows = scale_study(small, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT)
-    for n, few in SCALE_SEEDS.items():
-        rows += scale_study([n], few, SCALE_TIME_LIMIT)[1:]
+    probes = 1 + len(small) + 2 * len(SCALE_SEEDS)
+    bar = phases.bar(2 * len(SCALE_SEEDS_DEFAULT) + probes, "scale study")
+    try:
+        pair = scale_pair(100, 10000, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT, on_world=bar.update)
+        rows = scale_study(small, SCALE_SEEDS_DEFAULT, SCALE_TIME_LIMIT, on_probe=bar.update)
+        for n, few in SCALE_SEEDS.items():
+            rows += scale_study([n], few, SCALE_TIME_LIMIT, on_probe=bar.update)[1:]
+    finally:
+        bar.close()
     ok = [r for r in rows[1:] if r["success"]]
     plot.scaling(
         figs / "scale.png", [r["obstacles"] for r in ok],

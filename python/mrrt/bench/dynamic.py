@@ -24,8 +24,9 @@ import numpy as np
 
 from .. import plot, sim
 from ..api import ParameterError
+from .progress import Progress, Silent
 from .report import fmt, ms
-from .runner import PAPER_MAPS, Progress, machine
+from .runner import PAPER_MAPS, machine
 
 MAPS = PAPER_MAPS
 PLANNERS = ("mrrt", "rrt")
@@ -99,10 +100,12 @@ def run_all(
     *,
     jobs: int | None = None,
     params: Mapping[str, Any] | None = None,
+    quiet: bool = False,
 ) -> list[Record]:
-    """Every (map, run, planner), on ``jobs`` threads (default: every core), in that order."""
+    """Every (map, run, planner), on ``jobs`` threads (default: every core), in that order;
+    a progress bar on a terminal unless ``quiet``."""
     todo = [(m, r, p) for m in maps for r in range(reps) for p in planners]
-    bar = Progress(len(todo), "bench --dynamic")
+    bar = Progress(len(todo), "bench --dynamic", stream=Silent() if quiet else None)
     out: list[Record | None] = [None] * len(todo)
     try:
         with cf.ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
@@ -305,7 +308,7 @@ def write_doc(
 
 def cli(args: Any) -> int:
     """``mrrt bench --dynamic`` (its flags: --out, --report, --maps, --planners, --reps,
-    --jobs); exit status 3 when a run collided avoidably or failed the independent check."""
+    --jobs, -q); exit status 3 when a run collided avoidably or failed the independent check."""
     import sys
 
     reps = args.reps or REPS
@@ -317,15 +320,16 @@ def cli(args: Any) -> int:
                 f"--planners: with --dynamic, one of {', '.join(PLANNERS)}, got {p!r}"
             )
     t0 = time.perf_counter()
-    records = run_all(maps, planners, reps, jobs=args.jobs)
+    records = run_all(maps, planners, reps, jobs=args.jobs, quiet=args.quiet)
     wall = time.perf_counter() - t0
     if args.report is not None:
         command = f"mrrt bench --dynamic --reps {reps} --report {args.report}"
         files = write_doc(Path(args.report), records, reps, wall, command)
     else:
         files = list(write_all(Path(args.out), records, reps, wall).values())
-    for path in files:
-        print(f"{'written':<16}{path}")
+    if not args.quiet:
+        for path in files:
+            print(f"{'written':<16}{path}")
     bad = [r for r in records if not r.get("check_ok", False) or r.get("collisions_avoidable")]
     for r in bad:
         print(

@@ -381,9 +381,11 @@ def bench(
     first_solution: bool,
     jobs: int | None,
     scheduler: str | None,
+    progress: str | None = "bench",
 ) -> tuple[list[dict[str, Any]], dict[str, Path], list[str]]:
     """Run the benchmark and write every output; returns the records, the files and the
-    notes (skipped OMPL backends, collisions)."""
+    notes (skipped OMPL backends, collisions). ``progress`` labels the bar on stderr (drawn
+    on a terminal); ``None`` draws none."""
     extra, notes = ompl_planners(ompl)
     labels = list(dict.fromkeys([*planners, *extra]))
     if optimum_available() and REFERENCE not in labels:
@@ -398,7 +400,7 @@ def bench(
         )
     tasks = make_tasks(labels, maps, seeds, time_limit, first_solution=first_solution)
     t0 = time.monotonic()
-    records = run(tasks, jobs=jobs, scheduler=scheduler)
+    records = run(tasks, jobs=jobs, scheduler=scheduler, progress=progress)
     total = time.monotonic() - t0
     notes.append(
         f"{len(records)} runs in {total:.1f} s, "

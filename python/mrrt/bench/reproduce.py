@@ -40,7 +40,7 @@ def _obstacles(map_name: str) -> int:
     return len(api.Scenario.paper_default(WORLD_SEED, map=map_name).obstacles)
 
 
-def run(reps: int, jobs: int | None = None) -> list[dict[str, Any]]:
+def run(reps: int, jobs: int | None = None, quiet: bool = False) -> list[dict[str, Any]]:
     """The records of every repetition (and one run of the exact planner per map)."""
     maps = [m for m, _, _ in PATH_FIGURES] + list(SERIES)
     tasks = runner.make_tasks(
@@ -56,7 +56,7 @@ def run(reps: int, jobs: int | None = None) -> list[dict[str, Any]]:
             [runner.REFERENCE], maps, seeds=[0], time_limit=TIME_LIMIT, full_metrics=False,
             world_seed=WORLD_SEED,
         )  # fmt: skip
-    return runner.run(tasks, jobs=jobs, progress="reproduce")
+    return runner.run(tasks, jobs=jobs, progress=None if quiet else "reproduce")
 
 
 def _stats(values: Sequence[float]) -> tuple[float, float, float]:
@@ -180,12 +180,15 @@ def draw_series(
     return [f19, f20]
 
 
-def reproduce(out: Path, reps: int = QUICK_REPS, jobs: int | None = None) -> list[Path]:
-    """Every figure and table in ``out``; returns the files written."""
+def reproduce(
+    out: Path, reps: int = QUICK_REPS, jobs: int | None = None, quiet: bool = False
+) -> list[Path]:
+    """Every figure and table in ``out``; returns the files written. A progress bar goes to
+    stderr on a terminal unless ``quiet``."""
     if isinstance(reps, bool) or not isinstance(reps, int) or reps < 1:
         raise api.ParameterError(f"reps: must be an integer >= 1, got {reps!r}")
     out.mkdir(parents=True, exist_ok=True)
-    records = run(reps, jobs)
+    records = run(reps, jobs, quiet)
     rows = table_rows(records)
     files = write_table(rows, out, runner.optimum_available(), reps)
     files += draw_paths(out)

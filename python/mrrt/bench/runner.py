@@ -31,6 +31,7 @@ import numpy as np
 from .. import __version__ as MRRT_VERSION
 from .. import api
 from . import cluster, metrics
+from .progress import Progress, Silent
 
 #: The five maps of the paper's Figs 19-20 (20 to 100 obstacles).
 PAPER_MAPS = ("series1", "series2", "series3", "series4", "series5")
@@ -466,35 +467,6 @@ def _child(stdin: Any, stdout: Any) -> None:
 # --- many runs -----------------------------------------------------------------------------
 
 
-class Progress:
-    """A one-line progress bar on stderr, drawn only when stderr is a terminal."""
-
-    def __init__(self, total: int, label: str, stream: Any = None) -> None:
-        self.total, self.label, self.done = max(total, 1), label, 0
-        self.stream = sys.stderr if stream is None else stream
-        self.enabled = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.t0 = time.monotonic()
-        self._draw()
-
-    def update(self, n: int = 1) -> None:
-        self.done += n
-        self._draw()
-
-    def _draw(self) -> None:
-        if not self.enabled:
-            return
-        frac = min(1.0, self.done / self.total)
-        bar = "#" * int(30 * frac) + "-" * (30 - int(30 * frac))
-        elapsed = time.monotonic() - self.t0
-        self.stream.write(f"\r{self.label} [{bar}] {self.done}/{self.total} {elapsed:5.1f} s")
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
 def _pool_map(
     pool: cf.Executor,
     fn: Callable[[Task], list[dict[str, Any]]],
@@ -526,7 +498,7 @@ def run(
     """
     jobs = jobs or os.cpu_count() or 1
     total = sum(len(t.seeds) for t in tasks)
-    bar = Progress(total, progress or "", stream=None if progress else _Null())
+    bar = Progress(total, progress or "", stream=None if progress else Silent())
     try:
         if scheduler is not None:
             groups = cluster.run_tasks(
@@ -555,17 +527,6 @@ def run(
     records = [{**r, **host} for g in groups for r in g]
     add_ratios(records)
     return records
-
-
-class _Null:
-    def write(self, _: str) -> None:
-        pass
-
-    def flush(self) -> None:
-        pass
-
-    def isatty(self) -> bool:
-        return False
 
 
 def add_ratios(records: Iterable[dict[str, Any]]) -> None:

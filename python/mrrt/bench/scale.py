@@ -10,7 +10,7 @@ import math
 import subprocess
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -103,10 +103,14 @@ def peak_rss_mib() -> float:
 
 
 def scale_study(
-    sizes: Sequence[int], seeds: Sequence[int], time_limit: float
+    sizes: Sequence[int],
+    seeds: Sequence[int],
+    time_limit: float,
+    on_probe: Callable[[], None] | None = None,
 ) -> list[dict[str, Any]]:
     """:func:`scale_probe` for every size, each in a fresh process (so each peak memory is its
-    own), plus a probe with no world at all (``obstacles`` 0: the interpreter and mrrt)."""
+    own), plus a probe with no world at all (``obstacles`` 0: the interpreter and mrrt);
+    ``on_probe`` is called after each probe."""
     out = []
     for n in [0, *sizes]:
         code = (
@@ -126,11 +130,18 @@ def scale_study(
         if done.returncode != 0:
             raise RuntimeError(f"scale probe {n} failed: {done.stderr.strip()}")
         out.append(json.loads(done.stdout.strip().splitlines()[-1]))
+        if on_probe is not None:
+            on_probe()
     return out
 
 
 def scale_pair(
-    small: int, large: int, seeds: Sequence[int], time_limit: float, repeats: int = 5
+    small: int,
+    large: int,
+    seeds: Sequence[int],
+    time_limit: float,
+    repeats: int = 5,
+    on_world: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
     """The scale floor's ratio measured side by side: for each seed, the ``scaled<small>``
     world planned ``repeats`` times (other planner seeds, the same world), then the
@@ -139,7 +150,7 @@ def scale_pair(
     seconds apart, so a slow stretch of this shared machine falls on both alike (one probe per
     size, minutes apart, cannot promise that). Per size: the median over worlds of each
     world's median plan time (in the core) per metre of its path; ``ratio`` is large over
-    small."""
+    small. ``on_world`` is called after each world's plans."""
     per: dict[int, list[float]] = {small: [], large: []}
     failed = {small: 0, large: 0}
     for seed in seeds:
@@ -155,6 +166,8 @@ def scale_pair(
             else:
                 failed[n] += 1
             del sc, runs
+            if on_world is not None:
+                on_world()
 
     def med(n: int) -> float:
         return float(np.median(per[n])) if per[n] else math.nan

@@ -23,6 +23,7 @@ pub use coverage::{coverage_fraction, covered_area};
 pub use mission::{wsn_mission, WsnError};
 pub use raster::Raster;
 pub use report::{NodeReport, WsnReport, WSN_FORMAT};
+pub use setup::{fill_unused_fields, UNUSED_FIELDS};
 
 use crate::geometry::Real;
 use crate::params::{check_range, declare_choice, declare_config, finite_or_none};

@@ -4,6 +4,38 @@
 use super::WsnConfig;
 use crate::geometry::{Point, Real};
 use crate::world::{NodeSet, RobotSpec, Scenario, ScenarioError, DEFAULT_MOBILE_RADIUS};
+use serde_json::Value;
+
+/// The scenario fields a mission never reads: each mobile node plans from its own position to
+/// its target, so a mission file may leave the scenario's `start` and `goal` out.
+pub const UNUSED_FIELDS: [&str; 2] = ["start", "goal"];
+
+/// Give a mission file's JSON object the [`UNUSED_FIELDS`] it leaves out, as the centre of its
+/// `bounds` (a point every robot that fits in the workspace fits at), so that it reads as a
+/// [`Scenario`]; returns the names filled in, which the mission's report leaves out again.
+/// A value that is not an object, or whose `bounds` are not four numbers, is left alone: the
+/// scenario's own validation then names the bad field.
+pub fn fill_unused_fields(scenario: &mut Value) -> Vec<&'static str> {
+    let Some(obj) = scenario.as_object_mut() else {
+        return Vec::new();
+    };
+    let bounds: Option<Vec<f64>> = obj
+        .get("bounds")
+        .and_then(Value::as_array)
+        .and_then(|b| b.iter().map(Value::as_f64).collect());
+    let Some([x0, y0, x1, y1]) = bounds.and_then(|b| <[f64; 4]>::try_from(b).ok()) else {
+        return Vec::new();
+    };
+    let centre = Value::from(vec![0.5 * (x0 + x1), 0.5 * (y0 + y1)]);
+    let mut filled = Vec::new();
+    for name in UNUSED_FIELDS {
+        if !obj.contains_key(name) {
+            obj.insert(name.to_string(), centre.clone());
+            filled.push(name);
+        }
+    }
+    filled
+}
 
 /// What the mission reads from the scenario.
 pub(super) struct Setup {
