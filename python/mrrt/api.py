@@ -18,12 +18,14 @@ from __future__ import annotations
 import copy
 import functools
 import math
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from . import _convert, _core
+from . import io as _io
 from ._convert import FileRecord, PathLike, Piece, RecordFile
 from .scenario import SCENARIO_FORMAT, Scenario, as_scenario, scenario_dict
 
@@ -350,7 +352,17 @@ def smooth(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any, **param
 
 def wsn_record(scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any) -> dict[str, Any]:
     """Run a sensor-network mission in the core; the ``mrrt-wsn/1`` report as a dict
-    (:func:`mrrt.wsn_mission` wraps it)."""
+    (:func:`mrrt.wsn_mission` wraps it). A mission file or dict may leave ``start`` and
+    ``goal`` out: a mission never reads them."""
+    if isinstance(scenario, (str, os.PathLike)):
+        try:
+            data = _io.read_document(scenario)
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+        try:
+            return _core.wsn(_convert.plain(data), _convert.plain(params))
+        except ScenarioError as e:
+            raise ScenarioError(f"{os.fspath(scenario)}: {e}") from None
     return _core.wsn(scenario_dict(scenario), _convert.plain(params))
 
 

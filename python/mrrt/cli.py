@@ -604,13 +604,15 @@ def _add_wsn(sub: Any) -> None:
 def _wsn(args: argparse.Namespace) -> int:
     from .wsn import wsn_mission
 
+    scenario: Scenario | Any
     if args.scenario is None:
         world_seed = 0 if args.world_seed is None else args.world_seed
         scenario = Scenario.paper_default(seed=world_seed, map="wsn")
     elif args.world_seed is not None:
         raise ParameterError("--world-seed: only applies to the built-in map; give it or SCENARIO")
     else:
-        scenario = Scenario.load(args.scenario)
+        # A mission file, read as it is: its start and goal may be left out (docs/wsn.md).
+        scenario = _io.read_document(args.scenario)
     for target in (args.out, args.plot):
         if target is not None:
             _io.prepare_output(target)

@@ -215,7 +215,10 @@ fn a_mission_file_may_leave_start_and_goal_out() {
     let obj = bare.as_object_mut().unwrap();
     obj.remove("start");
     obj.remove("goal");
-    assert_eq!(mrrt_core::wsn::fill_unused_fields(&mut given), Vec::<&str>::new());
+    assert_eq!(
+        mrrt_core::wsn::fill_unused_fields(&mut given),
+        Vec::<&str>::new()
+    );
     assert_eq!(
         mrrt_core::wsn::fill_unused_fields(&mut bare),
         vec!["start", "goal"]

@@ -60,8 +60,7 @@ pub(crate) fn mission_scenario_from_py(
         let mut value: Value = pythonize::depythonize(obj)
             .map_err(|e| ScenarioError::new_err(format!("scenario: {e}")))?;
         let filled = mrrt_core::wsn::fill_unused_fields(&mut value);
-        let scenario =
-            serde_path_to_error::deserialize(value).map_err(named_scenario_error)?;
+        let scenario = serde_path_to_error::deserialize(value).map_err(named_scenario_error)?;
         Ok((scenario, filled))
     })
 }
@@ -69,12 +68,22 @@ pub(crate) fn mission_scenario_from_py(
 fn named_scenario_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> PyErr {
     let path = e.path().to_string();
     // `.` is the root, `?` a key that is not a string.
-    let field = if path == "." || path == "?" {
-        "scenario".to_string()
-    } else {
-        path
-    };
-    ScenarioError::new_err(format!("{field}: {}", e.into_inner()))
+    let root = path == "." || path == "?";
+    let message = e.into_inner().to_string();
+    // serde says "missing field `start`" of the object holding it: name the field itself.
+    if let Some(name) = message
+        .strip_prefix("missing field `")
+        .and_then(|m| m.strip_suffix('`'))
+    {
+        let field = if root {
+            name.to_string()
+        } else {
+            format!("{path}.{name}")
+        };
+        return ScenarioError::new_err(format!("{field}: is required"));
+    }
+    let field = if root { "scenario".to_string() } else { path };
+    ScenarioError::new_err(format!("{field}: {message}"))
 }
 
 pub(crate) fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {

@@ -178,9 +178,20 @@ fn param_specs<'py>(py: Python<'py>, planner: String) -> PyResult<Bound<'py, PyA
     .into_py(py)
 }
 
+/// Every status a plan can end with, as the result file names it (`exact` first: the one with
+/// a path).
+#[pyfunction]
+fn statuses() -> Vec<&'static str> {
+    mrrt_core::planners::Status::ALL
+        .iter()
+        .map(|s| s.as_str())
+        .collect()
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPlan>()?;
     m.add_function(wrap_pyfunction!(planner_names, m)?)?;
+    m.add_function(wrap_pyfunction!(statuses, m)?)?;
     m.add_function(wrap_pyfunction!(param_specs, m)?)?;
     Ok(())
 }

@@ -37,6 +37,15 @@ pub enum Status {
 }
 
 impl Status {
+    /// Every status, the one with a path first.
+    pub const ALL: [Status; 5] = [
+        Status::Exact,
+        Status::Timeout,
+        Status::InvalidStart,
+        Status::InvalidGoal,
+        Status::NoPath,
+    ];
+
     /// The name used in files.
     pub fn as_str(&self) -> &'static str {
         match self {
