@@ -1,7 +1,11 @@
 """Values between Python and the core, and between records and files.
 
 Into the core: :func:`plain` (numpy values, tuples and mappings as plain lists, numbers and
-dicts) and :func:`points_arg`. Out of it: :func:`array` (points as an (n, 2) array),
+dicts), :func:`scenario_fields` (a scenario's fields, numpy arrays of points and disks in the
+file's shapes), :func:`points_arg` (a polyline), :func:`disk_rows`, :func:`bounds_arg` and
+:func:`cost_table`. An
+array of the wrong shape is refused here in one line naming the argument and the shape it
+must have; everything else is checked by the core. Out of it: :func:`array` (points as an (n, 2) array),
 :func:`real` (``null`` as ``inf``), :class:`Piece` with :func:`pieces` (from a record's
 piece objects) and :func:`pieces_flat` (from the core's flat form), :func:`dense` (points along
 pieces). :class:`FileRecord` answers a result record read from a file as the core's
@@ -45,12 +49,183 @@ def plain(value: Any) -> Any:
     return value
 
 
-def points_arg(path: Any) -> Any:
-    """A path argument as a list of [x, y] lists (the core checks shape and finiteness)."""
+def _numbers(value: Any) -> np.ndarray | None:
+    """``value`` as a float array when it is numbers (an array, or nested lists of ints and
+    floats, no bools); ``None`` otherwise, and the core names what is wrong."""
+    if isinstance(value, (str, bytes, Mapping)) or value is None:
+        return None
     try:
-        return np.asarray(path, dtype=float).tolist()
-    except (TypeError, ValueError):
-        raise ParameterError("path: must be a sequence of [x, y] pairs of numbers") from None
+        arr = np.asarray(value)
+    except (TypeError, ValueError):  # ragged
+        return None
+    if arr.dtype.kind not in "iuf":
+        return None
+    return arr.astype(float)
+
+
+def _shape(arr: np.ndarray) -> str:
+    return str(tuple(arr.shape))
+
+
+def _empty(arr: np.ndarray) -> bool:
+    """Whether ``arr`` holds no rows (shape (0,) or (0, k))."""
+    return arr.ndim >= 1 and arr.shape[0] == 0
+
+
+def points_arg(path: Any, name: str = "path") -> list[list[float]]:
+    """A polyline as a list of [x, y] lists: an (n, 2) array or a sequence of pairs (the core
+    checks finiteness and the number of points)."""
+    arr = _numbers(path)
+    if arr is None:
+        raise ParameterError(f"{name}: must be a sequence of [x, y] pairs of numbers")
+    if _empty(arr):
+        return []
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ParameterError(
+            f"{name}: must be an (n, 2) array of [x, y] points, got shape {_shape(arr)}"
+        )
+    return arr.tolist()
+
+
+def disk_rows(value: Any, name: str, error: type[ValueError] = ParameterError) -> np.ndarray:
+    """Disks as an (n, 3) float array of ``[x, y, r]`` rows (from an array or a sequence of
+    triples); ``error`` names ``name`` and the shape otherwise."""
+    arr = _numbers(value)
+    if arr is None:
+        raise error(f"{name}: must be an (n, 3) array of [x, y, r] disks")
+    if _empty(arr):
+        return np.empty((0, 3))
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise error(f"{name}: must be an (n, 3) array of [x, y, r] disks, got shape {_shape(arr)}")
+    return arr
+
+
+def bounds_arg(bounds: Any, name: str = "bounds") -> list[float]:
+    """A box ``[xmin, ymin, xmax, ymax]`` (a sequence or an array of shape (4,))."""
+    arr = _numbers(bounds)
+    if arr is None or arr.shape != (4,):
+        got = "" if arr is None else f", got shape {_shape(arr)}"
+        raise ParameterError(f"{name}: must be [xmin, ymin, xmax, ymax], shape (4,){got}")
+    return arr.tolist()
+
+
+def cost_table(cost: Any) -> list[list[float | None]]:
+    """An assignment's cost table (rows of numbers, ``None`` for an infeasible pair; a 2-D
+    array) as lists of floats and ``None``."""
+    if isinstance(cost, np.ndarray):
+        if cost.ndim != 2:
+            raise ParameterError(f"cost: must be a 2-D table, got shape {_shape(cost)}")
+        cost = cost.tolist()
+    if isinstance(cost, (str, bytes, Mapping)) or not isinstance(cost, Sequence):
+        raise ParameterError("cost: must be a 2-D table (a list of rows of numbers or None)")
+    rows: list[list[float | None]] = []
+    for i, row in enumerate(cost):
+        if isinstance(row, (str, bytes, Mapping)) or not isinstance(row, (Sequence, np.ndarray)):
+            raise ParameterError(f"cost[{i}]: must be a row of numbers or None")
+        try:
+            rows.append([None if c is None else float(c) for c in row])
+        except (TypeError, ValueError):
+            raise ParameterError(f"cost[{i}]: must be a row of numbers or None") from None
+    return rows
+
+
+# --- Scenario fields -----------------------------------------------------------------------
+
+
+def _point_field(value: Any, name: str, size: int = 2, what: str = "a point [x, y]") -> Any:
+    """A point-like field: an array must have shape (size,); anything else goes to the core
+    as it is."""
+    if isinstance(value, np.ndarray):
+        arr = _numbers(value)
+        if arr is None or arr.shape != (size,):
+            raise ScenarioError(f"{name}: must be {what}, shape ({size},), got {_array_kind(value)}")
+        return arr.tolist()
+    return plain(value)
+
+
+def _array_kind(value: np.ndarray) -> str:
+    if value.dtype.kind not in "iuf":
+        return f"an array of {value.dtype}"
+    return f"shape {_shape(value)}"
+
+
+def _positions_field(value: Any, name: str) -> Any:
+    """An (n, 2) array of positions as [x, y] lists; anything else to the core as it is."""
+    if isinstance(value, np.ndarray):
+        arr = _numbers(value)
+        if arr is None or not (_empty(arr) or (arr.ndim == 2 and arr.shape[1] == 2)):
+            raise ScenarioError(
+                f"{name}: must be an (n, 2) array of [x, y] points, got {_array_kind(value)}"
+            )
+        return arr.reshape(-1, 2).tolist()
+    return plain(value)
+
+
+def _disks_field(value: Any, name: str) -> Any:
+    """Obstacles: an (n, 3) array (or a list of [x, y, r] triples) as circle objects; a list
+    of objects to the core as it is."""
+    rows = isinstance(value, np.ndarray) or (
+        isinstance(value, (list, tuple))
+        and len(value) > 0
+        and not any(isinstance(v, Mapping) for v in value)
+        and _numbers(value) is not None
+    )
+    if not rows:
+        return plain(value)
+    disks = disk_rows(value, name, ScenarioError)
+    return [{"type": "circle", "center": [x, y], "radius": r} for x, y, r in disks.tolist()]
+
+
+def _nodes_field(value: Any, name: str) -> Any:
+    """Static or mobile nodes: an object whose ``positions`` may be an array, or an (n, 2)
+    array of positions alone (the default radius)."""
+    if isinstance(value, Mapping):
+        out = plain(value)
+        if "positions" in value:
+            out["positions"] = _positions_field(value["positions"], f"{name}.positions")
+        return out
+    if isinstance(value, np.ndarray):
+        return {"positions": _positions_field(value, name)}
+    return plain(value)
+
+
+def _moving_field(value: Any, name: str) -> Any:
+    """Moving obstacles: a list of objects, or an (n, 5) array of ``[x, y, r, vx, vy]``
+    (constant velocities)."""
+    if not isinstance(value, np.ndarray):
+        return plain(value)
+    arr = _numbers(value)
+    if arr is None or not (_empty(arr) or (arr.ndim == 2 and arr.shape[1] == 5)):
+        raise ScenarioError(
+            f"{name}: must be an (n, 5) array of [x, y, r, vx, vy] obstacles, "
+            f"got {_array_kind(value)}"
+        )
+    return [
+        {"center": [x, y], "radius": r, "velocity": [vx, vy]}
+        for x, y, r, vx, vy in arr.reshape(-1, 5).tolist()
+    ]
+
+
+_FIELDS: dict[str, Any] = {
+    "bounds": lambda v, n: _point_field(v, n, 4, "[xmin, ymin, xmax, ymax]"),
+    "start": _point_field,
+    "goal": _point_field,
+    "obstacles": _disks_field,
+    "static_nodes": _nodes_field,
+    "mobile_nodes": _nodes_field,
+    "moving_obstacles": _moving_field,
+}
+
+
+def scenario_fields(data: Mapping[str, Any]) -> dict[str, Any]:
+    """A scenario's fields as the core reads them: arrays of the file's shapes as lists
+    (``obstacles`` an (n, 3) array of ``[x, y, r]``, node ``positions`` (n, 2), ``start`` and
+    ``goal`` (2,), ``bounds`` (4,), ``moving_obstacles`` (n, 5) of ``[x, y, r, vx, vy]``),
+    numpy scalars as numbers. A wrong shape raises :class:`ScenarioError` naming the field."""
+    return {
+        k: _FIELDS[k](v, k) if k in _FIELDS else plain(v)  # type: ignore[index]
+        for k, v in data.items()
+    }
 
 
 def array(points: Any) -> np.ndarray:
@@ -250,12 +425,16 @@ class RecordFile:
     """``to_dict``, ``to_json``, ``save`` and ``load`` of a record class kept as one JSON object
     (:class:`~mrrt.Result`, :class:`~mrrt.SimLog`, :class:`~mrrt.WsnReport`). A subclass is
     built from the record's dict (raising :class:`ScenarioError` naming the field) and keeps it
-    in ``_record``, or overrides :meth:`_file_record`."""
+    in ``_record``, or overrides :meth:`_file_record`. An object pickles as its record."""
 
     _record: Any
 
     def _file_record(self) -> dict[str, Any]:
         return self._record
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled as the record; the copy is rebuilt (and validated) from it."""
+        return (type(self), (self._file_record(),))
 
     def to_dict(self) -> dict[str, Any]:
         """The record as plain Python values."""

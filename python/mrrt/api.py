@@ -128,7 +128,13 @@ class Result(_Piecewise, RecordFile):
     getters. Nothing converts until it is read: the scalars come one getter at a time, the
     paths flat, the statistics with the summary, and the tree, areas, raw path, parameters and
     corner reports with the whole record.
+
+    A result of :func:`plan` keeps the scenario it was planned on, so that Jupyter shows it
+    as a picture (:meth:`_repr_png_`); one read from a file has none and shows as text. A
+    result pickles (for :mod:`multiprocessing`) as its record and that scenario.
     """
+
+    _scenario: Scenario | None = None
 
     def __init__(self, record: Mapping[str, Any]) -> None:
         if record.get("format") != RESULT_FORMAT:
@@ -147,11 +153,24 @@ class Result(_Piecewise, RecordFile):
             raise ScenarioError(f"result: malformed record ({e})") from None
 
     @classmethod
-    def _from_plan(cls, plan: Any) -> Result:
-        """A result held by the core (a ``_core.Plan``)."""
+    def _from_plan(cls, plan: Any, scenario: Scenario | None = None) -> Result:
+        """A result held by the core (a ``_core.Plan``), planned on ``scenario``."""
         obj = cls.__new__(cls)
         obj._source = plan
+        obj._scenario = scenario
         return obj
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (_unpickle_result, (self._record, self._scenario))
+
+    def _repr_png_(self) -> bytes | None:
+        """The result over its scenario, drawn by :func:`mrrt.plot.png` (``None``, so shown
+        as text, when the scenario is not known)."""
+        if self._scenario is None:
+            return None
+        from . import plot
+
+        return plot.png(self._scenario, self)
 
     @functools.cached_property
     def _summary(self) -> dict[str, Any]:
@@ -278,6 +297,12 @@ class Result(_Piecewise, RecordFile):
         )
 
 
+def _unpickle_result(record: dict[str, Any], scenario: Scenario | None) -> Result:
+    result = Result(record)
+    result._scenario = scenario
+    return result
+
+
 class Smoothed(_Piecewise):
     """What :func:`smooth` produced: ``pieces``, ``length``, ``max_curvature``,
     ``min_turn_radius``, ``curvature_ok``, ``corners``, ``repair`` and the ``polyline`` that
@@ -320,27 +345,34 @@ def plan(
     planner, seed and parameters give the same result (``time_limit`` aside). The GIL is
     released while the core plans, so threads plan in parallel.
     """
+    problem = as_scenario(scenario)
     return Result._from_plan(
-        as_scenario(scenario)._compiled().plan(planner, seed, _convert.plain(params))
+        problem._compiled().plan(planner, seed, _convert.plain(params)), problem
     )
 
 
 def prune(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any) -> np.ndarray:
-    """Greedy node deletion (§3.4) of a free polyline: an (k, 2) array of the kept points."""
+    """Greedy node deletion (§3.4) of a free polyline (an (n, 2) array or a sequence of
+    pairs): an (k, 2) array of the kept points.
+
+    Like :func:`tighten` and :func:`smooth`, it refuses a polyline with a leg that is not free
+    (the world's exact segment check, the robot's radius included): :class:`ParameterError`
+    names the first such leg, its index and its two ends."""
     world = as_scenario(scenario)._compiled()
     return _convert.array(world.prune(_convert.points_arg(path)))
 
 
 def tighten(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any) -> np.ndarray:
-    """Pull a free polyline toward the locally shortest path: an (k, 2) array."""
+    """Pull a free polyline (as :func:`prune` takes it) toward the locally shortest path: an
+    (k, 2) array."""
     world = as_scenario(scenario)._compiled()
     return _convert.array(world.tighten(_convert.points_arg(path)))
 
 
 def smooth(scenario: Scenario | Mapping[str, Any] | PathLike, path: Any, **params: Any) -> Smoothed:
-    """Smooth a free polyline with quadratic Béziers (§3.5). ``params`` are the
-    post-processing parameters (``smoothing``, ``repair``, ``min_turn_radius``, ``prune``,
-    ``tighten``)."""
+    """Smooth a free polyline (as :func:`prune` takes it) with quadratic Béziers (§3.5).
+    ``params`` are the post-processing parameters (``smoothing``, ``repair``,
+    ``min_turn_radius``, ``prune``, ``tighten``)."""
     world = as_scenario(scenario)._compiled()
     return Smoothed(world.smooth(_convert.points_arg(path), _convert.plain(params)))
 
@@ -367,8 +399,8 @@ def coverage(discs: Any, bounds: Sequence[float]) -> float:
     >>> round(coverage([[0.0, 0.0, 2.0]], [0, 0, 10, 10]) * 100 / math.pi, 12)  # a quarter disc
     1.0
     """
-    arr = np.asarray(discs, dtype=float).reshape(-1, 3)
-    return _core.coverage(arr.tolist(), [float(b) for b in bounds])
+    arr = _convert.disk_rows(discs, "discs")
+    return _core.coverage(arr.tolist(), _convert.bounds_arg(bounds))
 
 
 def assign(cost: Any) -> list[int | None]:
@@ -380,5 +412,4 @@ def assign(cost: Any) -> list[int | None]:
     >>> assign([[4.0, 1.0], [2.0, None]])
     [1, 0]
     """
-    rows = [[None if c is None else float(c) for c in row] for row in cost]
-    return list(_core.assign(rows))
+    return list(_core.assign(_convert.cost_table(cost)))

@@ -7,9 +7,10 @@ program that imports it.
 
 from __future__ import annotations
 
+import io
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib import colormaps
@@ -21,7 +22,12 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
 from . import io as _io
-from .api import PathLike, Result, Scenario, ScenarioError
+from ._convert import PathLike
+from ._core import ScenarioError
+
+if TYPE_CHECKING:  # drawn from, never imported at run time (they import this module lazily)
+    from .api import Result
+    from .scenario import Scenario
 
 _DISPLAY_NAMES = {
     "mrrt": "M-RRT",
@@ -344,6 +350,20 @@ def save(
     except ValueError as e:
         # matplotlib names the formats it knows when the suffix is none of them.
         raise ScenarioError(f"{path}: {e}") from None
+
+
+def png(
+    scenario: Scenario,
+    result: Result | None = None,
+    *,
+    dpi: float = 72,
+    size: Sequence[float] = (9.0, 6.0),
+) -> bytes:
+    """The picture of :func:`save` as PNG bytes, 648 x 432 pixels by default (what
+    ``Scenario._repr_png_`` and ``Result._repr_png_`` show in Jupyter)."""
+    buffer = io.BytesIO()
+    figure(scenario, result, size=size).savefig(buffer, format="png", dpi=dpi)
+    return buffer.getvalue()
 
 
 # --- benchmark charts (mrrt.bench) ---------------------------------------------------------

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _core
 from . import io as _io
-from ._convert import PathLike, plain
+from ._convert import PathLike, scenario_fields
 from ._core import ScenarioError
 
 SCENARIO_FORMAT = "mrrt-scenario/1"
@@ -28,13 +28,23 @@ class Scenario:
     nodes (obstacles too), the robot, start and goal.
 
     The keyword arguments mirror the fields of a ``mrrt-scenario/1`` file
-    (docs/scenario-format.md); numpy arrays are accepted wherever the file has lists. The
-    scenario is validated on construction (start and goal must be free) and raises
-    :class:`ScenarioError` naming the bad field.
+    (docs/scenario-format.md); numpy arrays are accepted wherever the file has lists, and in
+    the shapes of :func:`mrrt._convert.scenario_fields`: ``obstacles`` an (n, 3) array of
+    ``[x, y, r]`` (or a list of such triples), ``static_nodes`` and ``mobile_nodes`` an
+    (n, 2) array of positions (or the object, its ``positions`` an array), ``start`` and
+    ``goal`` of shape (2,). The scenario is validated on construction (start and goal must be
+    free) and raises :class:`ScenarioError` naming the bad field.
+
+    A scenario pickles (for :mod:`multiprocessing`) as the dict of its file; the copy builds
+    its own world on first use. In Jupyter it shows as a picture (:meth:`_repr_png_`).
 
     >>> s = Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[9, 9],
     ...              obstacles=[{"type": "circle", "center": [5, 5], "radius": 1.5}])
     >>> s.world_info()["rho"] > 0
+    True
+    >>> import numpy as np
+    >>> Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[9, 9],
+    ...          obstacles=np.array([[5, 5, 1.5]])) == s
     True
     """
 
@@ -43,16 +53,16 @@ class Scenario:
     def __init__(
         self,
         *,
-        bounds: Sequence[float],
-        start: Sequence[float],
-        goal: Sequence[float],
-        obstacles: Sequence[Mapping[str, Any]] = (),
-        static_nodes: Mapping[str, Any] | None = None,
-        mobile_nodes: Mapping[str, Any] | None = None,
+        bounds: Sequence[float] | np.ndarray,
+        start: Sequence[float] | np.ndarray,
+        goal: Sequence[float] | np.ndarray,
+        obstacles: Sequence[Mapping[str, Any]] | Sequence[Sequence[float]] | np.ndarray = (),
+        static_nodes: Mapping[str, Any] | np.ndarray | None = None,
+        mobile_nodes: Mapping[str, Any] | np.ndarray | None = None,
         robot: Mapping[str, Any] | None = None,
         name: str | None = None,
         failures: Mapping[str, Any] | None = None,
-        moving_obstacles: Sequence[Mapping[str, Any]] = (),
+        moving_obstacles: Sequence[Mapping[str, Any]] | np.ndarray = (),
     ) -> None:
         data: dict[str, Any] = {"format": SCENARIO_FORMAT}
         if name is not None:
@@ -71,7 +81,7 @@ class Scenario:
             data["failures"] = failures
         if len(moving_obstacles) > 0:
             data["moving_obstacles"] = moving_obstacles
-        self._data = _core.validate_scenario(plain(data))
+        self._data = _core.validate_scenario(scenario_fields(data))
         self._world: Any = None
 
     @classmethod
@@ -83,7 +93,7 @@ class Scenario:
                 f"scenario: must be a mapping of fields (a JSON object), got {kind}"
             )
         obj = cls.__new__(cls)
-        obj._data = _core.validate_scenario(plain(data))
+        obj._data = _core.validate_scenario(scenario_fields(data))
         obj._world = None
         return obj
 
@@ -120,6 +130,20 @@ class Scenario:
         if self._world is None:
             self._world = _core.World(self._data)
         return self._world
+
+    def __getstate__(self) -> dict[str, Any]:
+        return self._data
+
+    def __setstate__(self, data: dict[str, Any]) -> None:
+        # The dict was validated and normalised when the pickled scenario was made.
+        self._data = data
+        self._world = None
+
+    def _repr_png_(self) -> bytes:
+        """The scenario drawn by :func:`mrrt.plot.png` (Jupyter shows it)."""
+        from . import plot
+
+        return plot.png(self)
 
     def world_info(self) -> dict[str, Any]:
         """What the planner sees: ``rho`` (Eq. 1), ``robot_radius``, ``min_turn_radius``,
@@ -214,7 +238,7 @@ def scenario_dict(scenario: Scenario | Mapping[str, Any] | PathLike) -> dict[str
     if isinstance(scenario, Scenario):
         return scenario._data
     if isinstance(scenario, Mapping):
-        return plain(scenario)
+        return scenario_fields(scenario)
     if isinstance(scenario, (str, os.PathLike)):
         return Scenario.load(scenario)._data
     kind = type(scenario).__name__

@@ -262,10 +262,11 @@ def test_bad_paths(small, path, needle):
 
 
 def test_bad_smooth_parameters(small):
+    free = [[2, 5], [4, 11], [18, 11], [18, 6]]  # around the wall (a leg through it is refused)
     with pytest.raises(mrrt.ParameterError, match="smoothing"):
-        mrrt.smooth(small, [[2, 5], [18, 6]], smoothing="cubic")
+        mrrt.smooth(small, free, smoothing="cubic")
     with pytest.raises(mrrt.ParameterError, match="step"):
-        mrrt.smooth(small, [[2, 5], [18, 6]], step=3.0)  # a search parameter, not post-processing
+        mrrt.smooth(small, free, step=3.0)  # a search parameter, not post-processing
 
 
 def test_bad_scenario_argument_type():

@@ -1,6 +1,7 @@
 """The package's import graph, read from the source with ``ast``: it has no cycle (imports
-inside functions count: they must not hide one), the library outside ``mrrt.bench`` imports
-nothing from the benchmark when it is imported, and the OMPL runners load on first use."""
+inside functions count: they must not hide one; imports under ``if TYPE_CHECKING:`` do not,
+as they never run), the library outside ``mrrt.bench`` imports nothing from the benchmark
+when it is imported, and the OMPL runners load on first use."""
 
 from __future__ import annotations
 
@@ -27,16 +28,32 @@ MODULES = _modules()
 COMPILED = {f"mrrt.{p.stem}" for p in PACKAGE.glob("*.pyi")}
 
 
+def _is_type_checking(test: ast.expr) -> bool:
+    """Whether an ``if`` tests ``TYPE_CHECKING`` (or ``typing.TYPE_CHECKING``)."""
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
+
+
 def _imports(name: str, path: Path, *, top_level_only: bool) -> set[str]:
     """The package's modules that module ``name`` imports (all of them, or only those its
     body imports when the module itself is imported)."""
     tree = ast.parse(path.read_text(encoding="utf-8"))
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    nodes = list(ast.walk(tree))
+    type_only = {
+        id(n)
+        for block in ast.walk(tree)
+        if isinstance(block, ast.If) and _is_type_checking(block.test)
+        for stmt in block.body
+        for n in ast.walk(stmt)
+    }
+    nodes = [n for n in ast.walk(tree) if id(n) not in type_only]
     if top_level_only:  # statements run at import time: the body and its if/try blocks
         stack, nodes = list(tree.body), []
         while stack:
             node = stack.pop()
+            if id(node) in type_only:
+                continue
             nodes.append(node)
             if isinstance(node, (ast.If, ast.Try)):
                 stack += [*node.body, *node.orelse, *getattr(node, "finalbody", [])]
@@ -100,3 +117,8 @@ def test_the_graph_is_read_right():
     assert "mrrt.bench.runner" in imports("mrrt.cli", False)
     assert "mrrt.bench.runner" not in imports("mrrt.cli", True)
     assert "mrrt" in imports("mrrt.bench.runner", True)  # from .. import __version__
+    # Results and scenarios draw themselves by importing the plots on first use; the plots
+    # name them only for type checking.
+    assert "mrrt.plot" in imports("mrrt.api", False)
+    assert "mrrt.plot" not in imports("mrrt.api", True)
+    assert not {"mrrt.api", "mrrt.scenario"} & imports("mrrt.plot", False)
