@@ -8,6 +8,7 @@ program that imports it.
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Sequence
 from typing import Any
 
@@ -37,7 +38,7 @@ _OBSTACLE_EDGE = "#616161"
 _INFLATED = "#424242"
 _STATIC = "#2e7d32"
 _MOBILE = "#6a1b9a"
-_TREE = "#9e9e9e"
+_TREES = ("#6d4c41", "#00838f")  # the tree from the start, the tree from the goal
 _RAW = "#ef6c00"
 _PRUNED = "#1565c0"
 _SMOOTH = "#c62828"
@@ -87,41 +88,78 @@ def _draw_areas(ax: Axes, result: Result) -> list[Any]:
     cmap = colormaps["Blues"]
     handles: list[Any] = []
     for k, area in enumerate(areas):
-        color = cmap(0.35 + 0.5 * k / max(1, len(areas) - 1))
+        color = cmap(0.45 + 0.4 * k / max(1, len(areas) - 1))
+        # Rounds are nested, so the fills add up: the first corridor is the darkest.
         ax.add_patch(
-            Polygon(area, closed=True, facecolor=color, alpha=0.07, edgecolor="none", zorder=1)
+            Polygon(area, closed=True, facecolor=color, alpha=0.18, edgecolor="none", zorder=1)
         )
         ax.add_patch(
-            Polygon(area, closed=True, fill=False, edgecolor=color, linewidth=0.9, zorder=1)
+            Polygon(area, closed=True, fill=False, edgecolor=color, linewidth=1.4, zorder=1)
         )
         # Label the first rounds and the last one; a legend of forty rounds reads as none.
         if k < 3 or k == len(areas) - 1:
             width = f", d_free = {widths[k]:.1f} m" if k < len(widths) else ""
             handles.append(
                 Patch(
-                    facecolor=(*color[:3], 0.25),
+                    facecolor=(*color[:3], 0.3),
                     edgecolor=color,
+                    linewidth=1.4,
                     label=f"search area, round {k + 1}{width}",
                 )
             )
         elif k == 3:
             handles.append(Patch(facecolor="none", edgecolor="none", label="  ..."))
     s, g = result.start, result.goal
-    ax.plot([s[0], g[0]], [s[1], g[1]], color="#1565c0", linewidth=0.6, linestyle=":", zorder=1)
-    handles.append(
-        Line2D([], [], color="#1565c0", linewidth=0.6, linestyle=":", label="baseline start-goal")
-    )
+    style = {"color": "#0d47a1", "linewidth": 0.9, "linestyle": ":"}
+    ax.plot([s[0], g[0]], [s[1], g[1]], zorder=1.5, **style)
+    handles.append(Line2D([], [], label="baseline start-goal", **style))
     return handles
 
 
 def _draw_tree(ax: Axes, result: Result) -> list[Any]:
+    """The search tree, one colour per root (two trees grow from start and goal)."""
     pts, parents = result.tree_points, result.tree_parents
     child = np.nonzero(parents >= 0)[0]
     if child.size == 0:
         return []
-    segments = np.stack([pts[child], pts[parents[child]]], axis=1)
-    ax.add_collection(LineCollection(segments, colors=_TREE, linewidths=0.4, alpha=0.8, zorder=2))
-    return [Line2D([], [], color=_TREE, linewidth=0.8, label=f"tree ({len(pts)} nodes)")]
+    root = _roots(parents)
+    handles: list[Any] = []
+    for k, r in enumerate(np.unique(root)):
+        mine = root == r
+        edges = child[mine[child]]
+        color = _TREES[k % len(_TREES)]
+        segments = np.stack([pts[edges], pts[parents[edges]]], axis=1)
+        ax.add_collection(
+            LineCollection(segments, colors=color, linewidths=0.8, alpha=0.9, zorder=2)
+        )
+        ax.plot(pts[mine, 0], pts[mine, 1], linestyle="none", marker="o", markersize=1.8,
+                color=color, zorder=2)  # fmt: skip
+        where = _end_name(pts[r], result)
+        handles.append(
+            Line2D([], [], color=color, linewidth=0.8, marker="o", markersize=1.8,
+                   label=f"tree{where} ({int(mine.sum())} nodes)")
+        )  # fmt: skip
+    return handles
+
+
+def _roots(parents: np.ndarray) -> np.ndarray:
+    """The root of every tree node (a node whose parent is negative is a root)."""
+    root = np.arange(len(parents))
+    for _ in range(len(parents)):
+        up = parents[root]
+        step = up >= 0
+        if not step.any():
+            break
+        root = np.where(step, up, root)
+    return root
+
+
+def _end_name(point: np.ndarray, result: Result) -> str:
+    if np.allclose(point, result.start):
+        return " from the start"
+    if np.allclose(point, result.goal):
+        return " from the goal"
+    return ""
 
 
 def _draw_obstacles(ax: Axes, scenario: Scenario) -> list[Any]:
@@ -217,43 +255,128 @@ def _draw_paths(ax: Axes, result: Result) -> list[Any]:
     raw, pr = result.raw_path, result.pruned_path
     pruned_differs = len(pr) >= 2 and not np.array_equal(pr, raw)
     if len(raw) >= 2:
-        ax.plot(raw[:, 0], raw[:, 1], color=_RAW, linewidth=0.9, zorder=5)
+        ax.plot(raw[:, 0], raw[:, 1], color=_RAW, linewidth=1.2, zorder=5)
         note = "" if pruned_differs else ", not pruned"
         handles.append(
             Line2D(
-                [], [], color=_RAW, linewidth=0.9, label=f"raw tree path ({len(raw)} nodes{note})"
+                [], [], color=_RAW, linewidth=1.2, label=f"raw tree path ({len(raw)} nodes{note})"
             )
         )
-    if pruned_differs:
-        style = {
-            "color": _PRUNED,
-            "linewidth": 1.3,
-            "linestyle": "--",
-            "marker": "o",
-            "markersize": 2.5,
-        }
-        ax.plot(pr[:, 0], pr[:, 1], zorder=6, **style)
-        handles.append(Line2D([], [], label=f"pruned path ({len(pr)} anchors)", **style))
     if result.pieces:
         step = max(1e-3, result.length / 2000) if math.isfinite(result.length) else 0.05
         sm = result.points(step=step)
-        ax.plot(sm[:, 0], sm[:, 1], color=_SMOOTH, linewidth=2.6, solid_capstyle="round", zorder=7)
+        ax.plot(sm[:, 0], sm[:, 1], color=_SMOOTH, linewidth=2.6, solid_capstyle="round", zorder=6)
         curved = any(p.kind != "line" for p in result.pieces)
         what = "smoothed path" if curved else "final path, not smoothed"
+        label = f"{what} ({result.length:.2f} m)"
+        off = _off_baseline(result, sm)
+        if off is not None:
+            label += (
+                ":\nthe straight start-goal line"
+                if off < 1e-9
+                else f",\nwithin {off:.2g} m of the start-goal line"
+            )
+        handles.append(Line2D([], [], color=_SMOOTH, linewidth=2.6, label=label))
+    if pruned_differs:
+        # The line under the final path, its anchors over it: they stay visible where the two
+        # coincide.
+        line = {"color": _PRUNED, "linewidth": 1.1, "linestyle": "--"}
+        dots = {"color": _PRUNED, "linestyle": "none", "marker": "o", "markersize": 3.5}
+        ax.plot(pr[:, 0], pr[:, 1], zorder=5.5, **line)
+        ax.plot(pr[:, 0], pr[:, 1], zorder=7, markeredgecolor="white", markeredgewidth=0.5,
+                **dots)  # fmt: skip
         handles.append(
-            Line2D([], [], color=_SMOOTH, linewidth=2.6, label=f"{what} ({result.length:.2f} m)")
-        )
-        bad = [c["point"] for c in result.corners if not c.get("feasible", True)]
+            Line2D([], [], marker="o", markersize=3.5, label=f"pruned path ({len(pr)} anchors)",
+                   **line)
+        )  # fmt: skip
+    if result.pieces:
+        bad = [c["point"] for c in _sharp_corners(result)]
         if bad:
             b = np.asarray(bad, dtype=float)
-            style = {"linestyle": "none", "marker": "x", "markersize": 5, "markeredgewidth": 1.2}
+            style = {
+                "linestyle": "none",
+                "marker": "o",
+                "markersize": 9,
+                "markerfacecolor": "none",
+                "markeredgewidth": 1.4,
+            }
             ax.plot(b[:, 0], b[:, 1], color="black", zorder=8, **style)
+            r_min = f" {result.min_turn_radius:g} m" if result.min_turn_radius > 0 else ""
             handles.append(
                 Line2D(
-                    [], [], color="black", label=f"corner sharper than R_min ({len(bad)})", **style
+                    [], [], color="black", label=f"corner sharper than R_min{r_min} ({len(bad)})",
+                    **style,
                 )
-            )
+            )  # fmt: skip
     return handles
+
+
+def _off_baseline(result: Result, points: np.ndarray) -> float | None:
+    """How far the final path strays from the start-goal segment, when that is at most 0.2%
+    of the segment's length (the path is, to the eye, the straight line); else ``None``."""
+    a, b = result.start, result.goal
+    direct = float(np.hypot(*(b - a)))
+    if not result.ok or direct <= 0:
+        return None
+    u = (b - a) / direct
+    rel = points - a
+    along = rel @ u
+    across = np.abs(rel @ np.array([-u[1], u[0]]))
+    off = float(np.max(np.maximum(across, np.maximum(-along, along - direct))))
+    return off if off <= 2e-3 * direct else None
+
+
+def _sharp_corners(result: Result) -> list[dict[str, Any]]:
+    return [c for c in result.corners if not c.get("feasible", True)]
+
+
+def corner_note(result: Result) -> str | None:
+    """Why the final path has corners sharper than R_min (``None`` when it has none): counted
+    from the corner reports and stated for the smoothing that produced them."""
+    bad = _sharp_corners(result)
+    if not bad:
+        return None
+    n = len(bad)
+    corners = f"{n} corner{'s' if n != 1 else ''}"
+    mode = result.params.get("smoothing")
+    if mode == "none":
+        return (
+            f"{corners} sharper than R_min: this planner's path is not smoothed "
+            "(smoothing = none), so every turn stays a sharp corner."
+        )
+    squeezed = [c for c in bad if c["max_cut"] < c["required_cut"]]
+    crowded = [c for c in bad if c["max_cut"] >= c["required_cut"]]
+    are = "is" if n == 1 else "are"
+    if mode == "paper":
+        parts = [
+            f"Why {corners} {are} sharper than R_min: the paper's smoothing (§3.5) rounds "
+            "the corners sharpest first, each with the largest Bézier cut its obstacles and "
+            "the still-free part of its legs allow, and checks the turning radius only "
+            "afterwards."
+        ]
+    else:
+        parts = [f"Why {corners} {are} sharper than R_min:"]
+    if crowded:
+        left = sum(1 for c in crowded if c["cut"] <= 0)
+        how = "left sharp" if left == len(crowded) else "left sharp or cut too small"
+        parts.append(
+            f"{_count(crowded)} a neighbouring corner's cut had already used the leg "
+            f"they share, so {'it was' if len(crowded) == 1 else 'they were'} {how}."
+        )
+    if squeezed:
+        parts.append(
+            f"{_count(squeezed)} obstacles or short legs leave less room than R_min needs."
+        )
+    if mode == "paper":
+        parts.append(
+            "The default smoothing (optimal) chooses all cuts together, each at least what "
+            "R_min needs where there is room."
+        )
+    return " ".join(parts)
+
+
+def _count(corners: Sequence[Any]) -> str:
+    return "At 1 corner," if len(corners) == 1 else f"At {len(corners)} corners,"
 
 
 def _draw_ends(ax: Axes, scenario: Scenario) -> list[Any]:
@@ -296,9 +419,12 @@ def title(scenario: Scenario, result: Result | None = None) -> str:
         head += f": length {result.length:.2f} m in {_seconds(t)}"
     else:
         head += f": no path ({result.status}) after {_seconds(t)}"
-    rounds = result.stats.get("rounds", 0)
     curv = "curvature ok" if result.curvature_ok else "curvature NOT ok"
-    tail = [f"{rounds} round{'s' if rounds != 1 else ''}", f"{_RHO} = {result.rho:.4f}"]
+    tail = [f"{_RHO} = {result.rho:.4f}"]
+    # Rounds belong to the planners that widen a corridor (they record its widths).
+    if result.stats.get("round_widths"):
+        rounds = result.stats.get("rounds", 0)
+        tail.insert(0, f"{rounds} round{'s' if rounds != 1 else ''}")
     if result.ok:
         tail.append(f"{curv} (R_min {result.min_turn_radius:g} m)")
     return head + "\n" + ", ".join(tail)
@@ -320,6 +446,13 @@ def figure(
     ax.legend(
         handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8.5, frameon=False
     )
+    note = None if result is None else corner_note(result)
+    if note is not None:
+        ax.text(
+            1.03, 0.0, textwrap.fill(note, 46), transform=ax.transAxes, ha="left", va="bottom",
+            fontsize=8, linespacing=1.3,
+            bbox={"boxstyle": "round", "facecolor": "#fafafa", "edgecolor": "#9e9e9e"},
+        )  # fmt: skip
     return fig
 
 
