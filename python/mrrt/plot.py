@@ -497,46 +497,105 @@ def _write(fig: Figure, path: PathLike, dpi: float) -> None:
         raise ScenarioError(f"{path}: cannot write ({e.strerror or e})") from None
 
 
-def bars(
+def strips(
     path: PathLike,
     groups: Sequence[str],
-    series: dict[str, Sequence[float]],
+    series: dict[str, Sequence[Sequence[float]]],
     *,
     ylabel: str,
     title: str,
-    errors: dict[str, Sequence[float]] | None = None,
     log: bool = False,
+    reference: Sequence[float] | None = None,
+    reference_label: str = "reference",
+    zoom: Sequence[str] = (),
     dpi: float = 110,
-    size: Sequence[float] = (9.0, 5.0),
 ) -> None:
-    """A grouped bar chart: one group per entry of ``groups`` (e.g. maps), one bar per series
-    (e.g. planners), each bar labelled with its value; ``errors`` draws error bars."""
-    fig, ax = _chart(size)
-    n = max(1, len(series))
-    width = 0.8 / n
-    x = np.arange(len(groups), dtype=float)
-    cmap = colormaps["tab10"]
-    for k, (name, values) in enumerate(series.items()):
-        v = np.asarray(values, dtype=float)
-        err = None if errors is None else np.asarray(errors[name], dtype=float)
-        pos = x - 0.4 + width * (k + 0.5)
-        drawn = ax.bar(pos, v, width, yerr=err, capsize=3, color=cmap(k), label=name, zorder=2)
-        ax.bar_label(drawn, labels=[_short(t) for t in v], fontsize=7.5, padding=2, rotation=90)
-    ax.set_xticks(x, list(groups))
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=11)
-    if log:
-        ax.set_yscale("log")
-    ax.margins(y=0.25)
-    ax.grid(True, axis="y", linewidth=0.3, alpha=0.6, zorder=0)
-    ax.legend(fontsize=9, frameon=False, loc="upper left")
+    """Spread per group and series: for each entry of ``groups`` (e.g. maps) and each series
+    (e.g. planners; ``{name: one sequence of runs per group}``) every run as a point, the
+    interquartile range as a box and the median as a bar across it. Non-finite values are
+    left out and counted under the group as failed runs. ``reference`` (one value per group,
+    e.g. the exact optimum) is a level bar across its group. ``zoom`` names series drawn again
+    in a second panel below, on their own scale (differences small next to the others').
+    Nothing joins one group to the next: the groups are categories, not a scale."""
+    panels = 2 if zoom else 1
+    fig = Figure(figsize=(10.0, 5.0 + 3.5 * (panels - 1)), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(panels, 1, squeeze=False)[:, 0]
+    colors = {name: colormaps["tab10"](k) for k, name in enumerate(series)}
+    handles, failed = _strip_panel(axes[0], groups, series, colors, reference, reference_label)
+    if zoom:
+        part = {name: series[name] for name in zoom}
+        _strip_panel(axes[1], groups, part, colors, reference, reference_label)
+        axes[1].set_title(f"the same, {' and '.join(zoom)} only", fontsize=9.5)
+    handles += [
+        Line2D([], [], color="black", linewidth=2.0, label="median"),
+        Patch(facecolor="#e0e0e0", edgecolor="#616161", label="interquartile range (25-75%)"),
+        Line2D([], [], linestyle="none", marker="o", markersize=3.5, color="#616161",
+               alpha=0.7, label="one run"),
+    ]  # fmt: skip
+    labels = [
+        name if g not in failed else name + "\n" + "\n".join(failed[g])
+        for g, name in enumerate(groups)
+    ]
+    for ax in axes:
+        ax.set_xticks(np.arange(len(groups), dtype=float), labels)
+        ax.set_xlim(-0.5, len(groups) - 0.5)
+        for g in range(1, len(groups)):
+            ax.axvline(g - 0.5, color="#bdbdbd", linewidth=0.6, zorder=0)
+        if log:
+            ax.set_yscale("log")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, axis="y", which="major", linewidth=0.4, alpha=0.7, zorder=0)
+        ax.grid(True, axis="y", which="minor", linewidth=0.2, alpha=0.4, zorder=0)
+    axes[0].set_title(title, fontsize=11)
+    axes[0].legend(handles=handles, fontsize=8.5, frameon=False, loc="upper left",
+                   bbox_to_anchor=(1.01, 1.0))  # fmt: skip
     _write(fig, path, dpi)
 
 
-def _short(v: float) -> str:
-    if not math.isfinite(v):
-        return "n/a"
-    return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
+def _strip_panel(
+    ax: Axes,
+    groups: Sequence[str],
+    series: dict[str, Sequence[Sequence[float]]],
+    colors: dict[str, Any],
+    reference: Sequence[float] | None,
+    reference_label: str,
+) -> tuple[list[Any], dict[int, list[str]]]:
+    """One panel of :func:`strips`; returns the legend handles and the failed runs per group."""
+    width = 0.8 / max(1, len(series))
+    rng = np.random.default_rng(0)  # the points' horizontal spread only
+    handles: list[Any] = []
+    failed: dict[int, list[str]] = {}
+    for k, (name, per_group) in enumerate(series.items()):
+        color = colors[name]
+        for g, values in enumerate(per_group[: len(groups)]):
+            v = np.asarray(values, dtype=float)
+            ok = v[np.isfinite(v)]
+            if ok.size < v.size:
+                failed.setdefault(g, []).append(f"{name}: {v.size - ok.size} of {v.size} failed")
+            if ok.size == 0:
+                continue
+            x = g - 0.4 + width * (k + 0.5)
+            q1, med, q3 = np.percentile(ok, [25, 50, 75])
+            ax.add_patch(
+                Rectangle((x - 0.4 * width, q1), 0.8 * width, q3 - q1, facecolor=(*color[:3], 0.2),
+                          edgecolor=color, linewidth=1.2, zorder=2)
+            )  # fmt: skip
+            jitter = rng.uniform(-0.3 * width, 0.3 * width, ok.size)
+            ax.plot(x + jitter, ok, linestyle="none", marker="o", markersize=2.6, alpha=0.55,
+                    color=color, markeredgewidth=0, zorder=3)  # fmt: skip
+            ax.plot([x - 0.45 * width, x + 0.45 * width], [med, med], color="black",
+                    linewidth=2.0, solid_capstyle="butt", zorder=4)  # fmt: skip
+        handles.append(Patch(facecolor=(*color[:3], 0.2), edgecolor=color, label=name))
+    if reference is not None:
+        ref = np.asarray(reference, dtype=float)
+        g = np.arange(len(ref), dtype=float)
+        ax.hlines(ref, g - 0.45, g + 0.45, colors="#2e7d32", linewidth=1.4, linestyles="--",
+                  zorder=5)  # fmt: skip
+        handles.append(
+            Line2D([], [], color="#2e7d32", linewidth=1.4, linestyle="--", label=reference_label)
+        )
+    return handles, failed
 
 
 def distributions(
@@ -641,34 +700,5 @@ def scaling(
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=11)
     ax.grid(True, which="both", linewidth=0.3, alpha=0.6)
-    ax.legend(fontsize=9, frameon=False)
-    _write(fig, path, dpi)
-
-
-def lines(
-    path: PathLike,
-    groups: Sequence[str],
-    series: dict[str, Sequence[float]],
-    *,
-    ylabel: str,
-    title: str,
-    dpi: float = 110,
-    size: Sequence[float] = (9.0, 5.0),
-) -> None:
-    """One line with markers per series over categorical ``groups`` (e.g. maps): for
-    quantities whose differences are small next to their size (path lengths), which bars
-    from zero would hide. The values belong in a table beside it."""
-    fig, ax = _chart(size)
-    x = np.arange(len(groups), dtype=float)
-    cmap = colormaps["tab10"]
-    for k, (name, values) in enumerate(series.items()):
-        v = np.asarray(values, dtype=float)
-        ax.plot(x, v, marker="o", color=cmap(k), label=name)
-    ax.set_xticks(x, list(groups))
-    ax.set_xlim(-0.3, len(groups) - 0.5)
-    ax.margins(y=0.12)
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=11)
-    ax.grid(True, linewidth=0.3, alpha=0.6)
     ax.legend(fontsize=9, frameon=False)
     _write(fig, path, dpi)

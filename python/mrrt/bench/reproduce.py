@@ -2,9 +2,10 @@
 (docs/reproduce.md).
 
 Figs 15-18 draw M-RRT and RRT on the low-density map and on the 100-obstacle map (world seed
-0, planner seed 0). Figs 19-20 are the means over ``reps`` repetitions (planner seeds
-0 .. reps-1) on the five maps of 20 to 100 obstacles, each drawn once with world seed 0, as
-the paper repeats its runs on fixed maps; the table gives mean, median, p95 and the success
+0, planner seed 0). Figs 19-20 show every one of ``reps`` repetitions (planner seeds
+0 .. reps-1) with the median and interquartile range per planner, on the five maps of 20 to
+100 obstacles, each drawn once with world seed 0, as the paper repeats its runs on fixed maps
+(the times are heavy-tailed: a mean lies far above most runs); the table gives mean, median, p95 and the success
 rate per planner and map, and each length over the exact optimum (planner ``visibility``, when
 the core has it). Every table reports both M-RRT presets: ``paper`` (the paper's §4 procedure)
 and ``default`` (ours).
@@ -156,26 +157,44 @@ def draw_paths(out: Path, dpi: float = 110) -> list[Path]:
     return written
 
 
+def _runs(
+    records: Sequence[Mapping[str, Any]], m: str, p: str, key: str, scale: float = 1.0
+) -> list[float]:
+    """One value per run of planner ``p`` on map ``m`` (NaN for a failed run)."""
+    return [
+        scale * r[key] if r["success"] else math.nan
+        for r in records
+        if r["map"] == m and r["planner"] == p
+    ]
+
+
 def draw_series(
-    rows: Sequence[Mapping[str, Any]], out: Path, reps: int, dpi: float = 110
+    records: Sequence[Mapping[str, Any]],
+    rows: Sequence[Mapping[str, Any]],
+    out: Path,
+    reps: int,
+    dpi: float = 110,
 ) -> list[Path]:
-    """Fig 19 (mean plan time) and Fig 20 (mean path length) over the five maps."""
+    """Fig 19 (plan time) and Fig 20 (path length) over the five maps: per planner and map,
+    the median and the interquartile range of the successful runs, every run as a point."""
     by = {(r["map"], r["planner"]): r for r in rows}
     groups = [f"{by[(m, 'rrt')]['obstacles']} obstacles" for m in SERIES]
-    times = {PLANNERS[p]: [by[(m, p)]["time_mean"] * 1e3 for m in SERIES] for p in PLANNERS}
-    lengths = {PLANNERS[p]: [by[(m, p)]["length_mean"] for m in SERIES] for p in PLANNERS}
+    times = {
+        PLANNERS[p]: [_runs(records, m, p, "time_total", 1e3) for m in SERIES] for p in PLANNERS
+    }
+    lengths = {PLANNERS[p]: [_runs(records, m, p, "length") for m in SERIES] for p in PLANNERS}
     opt = [by[(m, "rrt")]["optimum"] for m in SERIES]
-    if all(math.isfinite(v) for v in opt):
-        lengths["exact optimum (visibility)"] = opt
     f19, f20 = out / "fig19_search_time.png", out / "fig20_path_length.png"
-    plot.bars(
-        f19, groups, times, ylabel="mean plan time (ms, log scale)", log=True,
-        title=f"Fig. 19: mean plan time (search + post-processing) over {reps} runs per map",
+    plot.strips(
+        f19, groups, times, ylabel="plan time (ms, log scale)", log=True,
+        title=f"Fig. 19: plan time (search + post-processing), {reps} runs per planner and map",
         dpi=dpi,
     )  # fmt: skip
-    plot.lines(
-        f20, groups, lengths, ylabel="mean path length (m)", dpi=dpi,
-        title=f"Fig. 20: mean path length over {reps} runs per map",
+    plot.strips(
+        f20, groups, lengths, ylabel="path length (m)", dpi=dpi,
+        reference=opt if all(math.isfinite(v) for v in opt) else None,
+        reference_label="exact optimum (visibility)", zoom=[PLANNERS["mrrt_paper"], PLANNERS["mrrt_default"]],
+        title=f"Fig. 20: path length, {reps} runs per planner and map",
     )  # fmt: skip
     return [f19, f20]
 
@@ -189,5 +208,5 @@ def reproduce(out: Path, reps: int = QUICK_REPS, jobs: int | None = None) -> lis
     rows = table_rows(records)
     files = write_table(rows, out, runner.optimum_available(), reps)
     files += draw_paths(out)
-    files += draw_series(rows, out, reps)
+    files += draw_series(records, rows, out, reps)
     return files
