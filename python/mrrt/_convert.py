@@ -3,13 +3,13 @@
 Into the core: :func:`plain` (numpy values, tuples and mappings as plain lists, numbers and
 dicts), :func:`scenario_fields` (a scenario's fields, numpy arrays of points and disks in the
 file's shapes), :func:`points_arg` (a polyline), :func:`disk_rows`, :func:`bounds_arg` and
-:func:`cost_table`. An
-array of the wrong shape is refused here in one line naming the argument and the shape it
-must have; everything else is checked by the core. Out of it: :func:`array` (points as an (n, 2) array),
-:func:`real` (``null`` as ``inf``), :class:`Piece` with :func:`pieces` (from a record's
-piece objects) and :func:`pieces_flat` (from the core's flat form), :func:`dense` (points along
-pieces). :class:`FileRecord` answers a result record read from a file as the core's
-``Plan`` answers one it holds, and :class:`RecordFile` gives a record class its file methods.
+:func:`cost_table`. An array of the wrong shape is refused here in one line naming the argument
+and the shape it must have; everything else is checked by the core. Out of it: :func:`array`
+(points as an (n, 2) array), :func:`real` (``null`` as ``inf``), :class:`Piece` with
+:func:`pieces` (from a record's piece objects) and :func:`pieces_flat` (from the core's flat
+form), :func:`dense` (points along pieces). :class:`FileRecord` answers a result record read
+from a file as the core's ``Plan`` answers one it holds, and :class:`RecordFile` gives a record
+class its file methods.
 """
 
 from __future__ import annotations
@@ -138,7 +138,9 @@ def _point_field(value: Any, name: str, size: int = 2, what: str = "a point [x, 
     if isinstance(value, np.ndarray):
         arr = _numbers(value)
         if arr is None or arr.shape != (size,):
-            raise ScenarioError(f"{name}: must be {what}, shape ({size},), got {_array_kind(value)}")
+            raise ScenarioError(
+                f"{name}: must be {what}, shape ({size},), got {_array_kind(value)}"
+            )
         return arr.tolist()
     return plain(value)
 

@@ -1,14 +1,14 @@
 """``mrrt reproduce``: the paper's Figs 15-20 and their numbers, regenerated from nothing
 (docs/reproduce.md).
 
-Figs 15-18 draw M-RRT and RRT on the low-density map and on the 100-obstacle map (world seed
-0, planner seed 0). Figs 19-20 show every one of ``reps`` repetitions (planner seeds
-0 .. reps-1) with the median and interquartile range per planner, on the five maps of 20 to
-100 obstacles, each drawn once with world seed 0, as the paper repeats its runs on fixed maps
-(the times are heavy-tailed: a mean lies far above most runs); the table gives mean, median, p95 and the success
-rate per planner and map, and each length over the exact optimum (planner ``visibility``, when
-the core has it). Every table reports both M-RRT presets: ``paper`` (the paper's §4 procedure)
-and ``default`` (ours).
+Figs 15-18 draw M-RRT and RRT on the low-density map and on the 100-obstacle map (world seed 0,
+planner seed 0). Figs 19-20 show every one of ``reps`` repetitions (planner seeds 0 .. reps-1)
+with the median and interquartile range per planner, on the five maps of 20 to 100 obstacles,
+each drawn once with world seed 0, as the paper repeats its runs on fixed maps (the times are
+heavy-tailed: a mean lies far above most runs); the table gives mean, median, p95 and the
+success rate per planner and map, and each length over the exact optimum (planner
+``visibility``, when the core has it). Every table reports both M-RRT presets: ``paper`` (the
+paper's §4 procedure) and ``default`` (ours).
 """
 
 from __future__ import annotations
@@ -193,7 +193,8 @@ def draw_series(
     plot.strips(
         f20, groups, lengths, ylabel="path length (m)", dpi=dpi,
         reference=opt if all(math.isfinite(v) for v in opt) else None,
-        reference_label="exact optimum (visibility)", zoom=[PLANNERS["mrrt_paper"], PLANNERS["mrrt_default"]],
+        reference_label="exact optimum (visibility)",
+        zoom=[PLANNERS["mrrt_paper"], PLANNERS["mrrt_default"]],
         title=f"Fig. 20: path length, {reps} runs per planner and map",
     )  # fmt: skip
     return [f19, f20]
