@@ -243,8 +243,8 @@ def _add_reproduce(sub: Any) -> None:
     rp = sub.add_parser(
         "reproduce",
         help="regenerate the paper's Figs 15-20 and their table",
-        description="Regenerate the paper's Figs 15-18 (paths of M-RRT and RRT), 19 (mean plan "
-        "time) and 20 (mean path length) and a table (table.md, table.csv) in DIR "
+        description="Regenerate the paper's Figs 15-18 (paths of M-RRT and RRT), 19 (plan "
+        "time) and 20 (path length), every run with medians and quartiles, and a table (table.md, table.csv) in DIR "
         "(docs/reproduce.md). --reps 100 is the paper's protocol.",
     )
     rp.add_argument("--out", default="out/reproduce", metavar="DIR", help="output folder")
@@ -440,7 +440,8 @@ def _show(args: argparse.Namespace) -> int:
     target = args.output if args.output is not None else free_name(args.scenario, ".png")
     plot.save(target, scenario, result, dpi=args.dpi)
     if not args.quiet:
-        print(f"{'plot written':<16}{target}")
+        why = "" if args.output is not None else " (no display to open a window on)"
+        print(f"{'plot written':<16}{target}{why}")
     return EXIT_FOUND
 
 

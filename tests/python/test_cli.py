@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 from importlib.metadata import entry_points
+from pathlib import Path
 
 import pytest
 
@@ -192,7 +193,7 @@ def test_exit_codes_as_a_subprocess(tmp_path):
         (["plan", "--set", "=3"], "KEY=VALUE"),
         (["plan", "--planner", "astar"], "planner"),
         (["plan", "--bogus"], "--bogus"),
-        (["show", "x.json"], "-o"),
+        (["show", "x.json"], "x.json"),
         (["params", "astar"], "planner"),
     ],
 )
@@ -248,3 +249,50 @@ def test_show_bad_result_file_exits_2(tmp_path, capsys, small):
     assert err.count("\n") == 1
     assert "r.json" in err
     assert not (tmp_path / "f.png").exists()
+
+
+@pytest.mark.parametrize(
+    "command", ["plan", "show", "params", "bench", "reproduce", "wsn", "simulate"]
+)
+def test_every_command_takes_quiet(capsys, command):
+    assert main([command, "--help"]) == 0
+    assert "-q, --quiet" in capsys.readouterr().out
+
+
+def test_show_without_output_writes_a_new_picture_when_there_is_no_display(
+    tmp_path, monkeypatch, capsys
+):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(sys, "platform", "linux")
+    monkeypatch.chdir(tmp_path)
+    assert main(["plan", "--save-scenario", "world.json", "-q"]) == 0
+    capsys.readouterr()
+    assert main(["show", "world.json"]) == 0
+    assert main(["show", "world.json"]) == 0  # the first picture is kept
+    said = capsys.readouterr().out.splitlines()
+    assert [line.split()[2] for line in said] == ["world.png", "world-1.png"]
+    assert all("no display" in line for line in said)
+    assert (tmp_path / "world.png").stat().st_size > 10_000
+    assert (tmp_path / "world-1.png").read_bytes() == (tmp_path / "world.png").read_bytes()
+    assert main(["show", "world.json", "-q"]) == 0
+    assert capsys.readouterr().out == "" and (tmp_path / "world-2.png").is_file()
+
+
+def test_a_failed_plan_prints_a_short_summary(capsys):
+    assert main(["plan", "--map", "hundred", "--set", "max_iterations=3000"]) in (0, 1)
+    out = capsys.readouterr().out
+    assert all(len(line) < 200 for line in out.splitlines()), out
+    for n, word in ((1, "mobile nodes"), (1, "replans"), (1, "stops")):
+        assert f" {n} {word}" not in out
+
+
+def test_every_status_is_documented():
+    root = Path(__file__).resolve().parents[2]
+    cli_doc = (root / "docs" / "cli.md").read_text(encoding="utf-8")
+    record_doc = (root / "docs" / "result-format.md").read_text(encoding="utf-8")
+    statuses = mrrt._core.statuses()
+    assert statuses[0] == "exact" and "no_path" in statuses
+    for status in statuses:
+        assert f"`{status}`" in cli_doc, status
+        assert f"`{status}`" in record_doc, status

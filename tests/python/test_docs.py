@@ -11,6 +11,7 @@ import pytest
 
 import mrrt
 import mrrt.api
+import mrrt.scenario
 import mrrt.sim
 import mrrt.timecheck
 
@@ -18,7 +19,7 @@ EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.py"
 
 
 @pytest.mark.parametrize(
-    "module", [mrrt, mrrt.api, mrrt.sim, mrrt.timecheck], ids=lambda m: m.__name__
+    "module", [mrrt, mrrt.api, mrrt.scenario, mrrt.sim, mrrt.timecheck], ids=lambda m: m.__name__
 )
 def test_docstring_examples(module):
     failures, tried = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
