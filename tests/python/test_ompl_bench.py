@@ -27,7 +27,6 @@ from conftest import clearance, enclosed_goal_dict, inflated_disks, small_scenar
 from mrrt.bench import _ompl_common, ompl_native, ompl_py
 
 REPO = Path(__file__).resolve().parents[2]
-SOURCE = REPO / "bench" / "ompl" / "mrrt_ompl_bench.cpp"
 
 
 # --- fixtures --------------------------------------------------------------------------------
@@ -35,19 +34,31 @@ SOURCE = REPO / "bench" / "ompl" / "mrrt_ompl_bench.cpp"
 
 @pytest.fixture(scope="session")
 def native() -> Any:
-    """The native runner, its program built from this checkout (skip when OMPL is missing)."""
-    before = os.environ.get("MRRT_OMPL_BENCH_SRC")
-    os.environ["MRRT_OMPL_BENCH_SRC"] = str(SOURCE)
+    """The native runner, its program built from the installed package's source (skip when
+    OMPL is missing)."""
+    before = os.environ.pop("MRRT_OMPL_BENCH_SRC", None)
     try:
         ok, why = ompl_native.available()
         if not ok:
             pytest.skip(f"native OMPL not available: {why}")
         yield ompl_native
     finally:
-        if before is None:
-            os.environ.pop("MRRT_OMPL_BENCH_SRC", None)
-        else:
+        if before is not None:
             os.environ["MRRT_OMPL_BENCH_SRC"] = before
+
+
+def test_the_installed_package_ships_the_native_source(monkeypatch):
+    monkeypatch.delenv("MRRT_OMPL_BENCH_SRC", raising=False)
+    src = ompl_native.source_path()
+    assert src is not None
+    assert src.is_relative_to(Path(mrrt.__file__).resolve().parent)
+    for header in ompl_native.HEADERS:
+        assert (src.parent / header).is_file()
+        assert f'#include "{header}"' in src.read_text(encoding="utf-8")
+    monkeypatch.setenv("MRRT_OMPL_BENCH_SRC", str(REPO / "no-such-folder"))
+    assert ompl_native.source_path() is None
+    ok, why = ompl_native.available()
+    assert not ok and "MRRT_OMPL_BENCH_SRC" in why and "\n" not in why
 
 
 @pytest.fixture(scope="session")

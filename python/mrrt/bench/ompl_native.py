@@ -1,15 +1,15 @@
 """OMPL in C++ (Debian's ``libompl-dev``): the native anchor of the benchmark.
 
-The planners run in a small program of ours, ``bench/ompl/mrrt_ompl_bench.cpp``, which this
-module compiles on first use with ``g++`` and ``pkg-config`` and caches under
+The planners run in a small program of ours, ``mrrt_ompl_bench.cpp``, shipped with the package
+(``mrrt/bench/native/``, with its two headers), which this module compiles on first use with ``g++`` and ``pkg-config`` and caches under
 ``~/.cache/mrrt/`` (``$MRRT_CACHE_DIR`` or ``$XDG_CACHE_HOME/mrrt`` when set). Nothing is
 compiled or imported at import time; OMPL is never needed by mrrt itself. Install it with::
 
     apt-get install -y --no-install-recommends libompl-dev libboost-serialization-dev \\
         libboost-filesystem-dev libboost-system-dev
 
-The program's source is looked for in ``$MRRT_OMPL_BENCH_SRC`` (the ``.cpp`` file or its
-folder), then in ``bench/ompl/`` of a checkout holding this package or the working directory.
+The program's source is the package's own copy, or ``$MRRT_OMPL_BENCH_SRC`` (the ``.cpp``
+file or its folder) when set, to try a modified program.
 
 Use::
 
@@ -73,12 +73,8 @@ def source_path() -> Path | None:
         p = Path(given)
         p = p / SOURCE if p.is_dir() else p
         return p if p.is_file() else None
-    for start in (Path(__file__).resolve().parent, Path.cwd().resolve()):
-        for folder in (start, *start.parents):
-            p = folder / "bench" / "ompl" / SOURCE
-            if p.is_file():
-                return p
-    return None
+    p = Path(__file__).resolve().parent / "native" / SOURCE
+    return p if p.is_file() else None
 
 
 def _command(args: Sequence[str]) -> tuple[int, str, str]:
@@ -108,10 +104,9 @@ def _missing() -> str | None:
     if _command(["pkg-config", "--exists", "ompl"])[0] != 0:
         return f"OMPL's development files are not installed; install them: {INSTALL_HINT}"
     if source_path() is None:
-        return (
-            f"{SOURCE} not found: run from a checkout of mrrt (bench/ompl/) or set "
-            "MRRT_OMPL_BENCH_SRC to the file"
-        )
+        if os.environ.get("MRRT_OMPL_BENCH_SRC"):
+            return f"MRRT_OMPL_BENCH_SRC={os.environ['MRRT_OMPL_BENCH_SRC']} holds no {SOURCE}"
+        return f"{SOURCE} is missing from the installed package; reinstall mrrt"
     return None
 
 
