@@ -271,3 +271,25 @@ def test_the_length_floor_holds_against_both_ompl_set_ups() -> None:
             r["length_ratio"] = 1.001
     row = next(r for r in doc.floors(recs) if r[0].startswith("M-RRT no longer"))
     assert row[2] == "**not met**"
+
+
+def test_long_commands_announce_every_phase():
+    import io
+
+    from mrrt.bench import doc, progress
+
+    out = io.StringIO()
+    phases = progress.Phases("mrrt bench --report", doc.PHASES, stream=out)
+    for name in doc.PHASES:
+        phases.begin(name, "detail")
+    bar = phases.bar(3, "runs")
+    bar.update(3)
+    bar.close()
+    lines = out.getvalue().splitlines()
+    n = len(doc.PHASES)
+    assert [line.split(": ")[1] for line in lines] == [
+        f"[{k}/{n}] {name}" for k, name in enumerate(doc.PHASES, 1)
+    ]
+    assert all(line.endswith("s so far)") for line in lines)  # no bar drawn off a terminal
+    quiet = progress.Phases("x", ["a"], quiet=True)
+    quiet.begin("a")  # writes nowhere
