@@ -32,6 +32,7 @@ from PIL import Image
 from . import io as _io
 from . import plot
 from ._convert import PathLike
+from ._text import count
 from ._core import ScenarioError
 from .scenario import Scenario, scenario_dict
 from .sim import SimLog
@@ -199,7 +200,7 @@ def _title(log: SimLog) -> str:
     name = plot.planner_label(log.planner or "?")
     st = log.stats()
     tail = f"time to goal {st['time_to_goal']:.1f} s" if log.reached else log.outcome
-    return f"{name} (seed {log.seed}): {tail}, {int(st['replans'])} replans"
+    return f"{name} (seed {log.seed}): {tail}, {count(int(st['replans']), 'replan')}"
 
 
 def _figure(

@@ -176,11 +176,11 @@ def summary(scenario: Scenario, log: SimLog, report: SimCheck) -> str:
         ("outcome", log.outcome),
         ("time to goal", f"{st['time_to_goal']:.2f} s" if log.reached else "-"),
         ("driven length", f"{st['driven_length']:.2f} m over {log.t[-1]:.1f} s"),
-        ("replans", count(int(st["replans"]), "replan") + _latency(st)),
+        ("replans", f"{int(st['replans'])}" + _latency(st)),
         ("min clearance", _metres(st["min_clearance"])),
         ("max |u|", f"{st['max_abs_u']:.3f} rad/s (U_max {log.max_angular_speed:.3f})"),
-        ("stops", count(len(log.stops), "stop")),
-        ("contacts", f"{count(len(log.contacts), 'contact')} logged ({unavoidable} unavoidable)"),
+        ("stops", str(len(log.stops))),
+        ("contacts", f"{len(log.contacts)} logged ({unavoidable} unavoidable)"),
         ("check", report.verdict() + " (independent: mrrt.timecheck)"),
     ]
     return "\n".join(f"{k:<18}{v}" for k, v in lines)
