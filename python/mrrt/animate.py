@@ -32,8 +32,8 @@ from PIL import Image
 from . import io as _io
 from . import plot
 from ._convert import PathLike
-from ._text import count
 from ._core import ScenarioError
+from ._text import count
 from .scenario import Scenario, scenario_dict
 from .sim import SimLog
 

@@ -244,8 +244,8 @@ def _add_reproduce(sub: Any) -> None:
         "reproduce",
         help="regenerate the paper's Figs 15-20 and their table",
         description="Regenerate the paper's Figs 15-18 (paths of M-RRT and RRT), 19 (plan "
-        "time) and 20 (path length), every run with medians and quartiles, and a table (table.md, table.csv) in DIR "
-        "(docs/reproduce.md). --reps 100 is the paper's protocol.",
+        "time) and 20 (path length), every run with medians and quartiles, and a table "
+        "(table.md, table.csv) in DIR (docs/reproduce.md). --reps 100 is the paper's protocol.",
     )
     rp.add_argument("--out", default="out/reproduce", metavar="DIR", help="output folder")
     rp.add_argument(

@@ -123,10 +123,7 @@ def _leg_hits_a_disk(a, b, disks, grow):
     """Whether segment ab comes within ``grow`` of a disk, by dense sampling."""
     t = np.linspace(0.0, 1.0, 2001)[:, None]
     pts = np.asarray(a) * (1 - t) + np.asarray(b) * t
-    for x, y, r in disks:
-        if (np.hypot(pts[:, 0] - x, pts[:, 1] - y) < r + grow).any():
-            return True
-    return False
+    return any((np.hypot(pts[:, 0] - x, pts[:, 1] - y) < r + grow).any() for x, y, r in disks)
 
 
 @pytest.mark.parametrize("step", ["prune", "tighten", "smooth"])

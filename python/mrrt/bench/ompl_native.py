@@ -1,9 +1,10 @@
 """OMPL in C++ (Debian's ``libompl-dev``): the native anchor of the benchmark.
 
 The planners run in a small program of ours, ``mrrt_ompl_bench.cpp``, shipped with the package
-(``mrrt/bench/native/``, with its two headers), which this module compiles on first use with ``g++`` and ``pkg-config`` and caches under
-``~/.cache/mrrt/`` (``$MRRT_CACHE_DIR`` or ``$XDG_CACHE_HOME/mrrt`` when set). Nothing is
-compiled or imported at import time; OMPL is never needed by mrrt itself. Install it with::
+(``mrrt/bench/native/``, with its two headers), which this module compiles on first use with
+``g++`` and ``pkg-config`` and caches under ``~/.cache/mrrt/`` (``$MRRT_CACHE_DIR`` or
+``$XDG_CACHE_HOME/mrrt`` when set). Nothing is compiled or imported at import time; OMPL is
+never needed by mrrt itself. Install it with::
 
     apt-get install -y --no-install-recommends libompl-dev libboost-serialization-dev \\
         libboost-filesystem-dev libboost-system-dev

@@ -3,12 +3,14 @@
 //! layers that wrap a checker (counting, answering from a local index), the disk world of the
 //! paper's §3 with its spatial index, and the scenario file that describes it.
 
+mod cells;
 mod checker;
 mod disks;
 mod grid;
 mod layer;
 mod scenario;
 
+pub use cells::{CellWorld, OccupancyGrid};
 pub use checker::{CollisionChecker, CoverageQueries, Interval};
 pub use disks::DiskWorld;
 pub(crate) use disks::{curve_meets, SegmentHit};

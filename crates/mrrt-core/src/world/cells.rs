@@ -1,0 +1,649 @@
+//! Occupancy grids: a bitset of blocked cells, and the world of those cells grown by the robot
+//! radius (each blocked square becomes a rounded square), answered exactly.
+//!
+//! The bitset is the index: a query visits the rows its shape crosses and, in each row, the
+//! 64-cell words of the columns it spans, so its cost grows with the shape's size in cells,
+//! never with the map's. Each candidate cell is then tested exactly (closest distance between
+//! the segment, curve or point and the square), so the answers are those of the rounded
+//! squares themselves, not of a distance transform.
+
+use super::checker::{CollisionChecker, CoverageQueries, Interval};
+use crate::geometry::{convex_hull, Aabb, Point, QuadBezier, Real};
+use std::ops::ControlFlow;
+use std::sync::OnceLock;
+
+/// A grid of square cells, each free or blocked, `resolution` metres on a side, its lower-left
+/// corner at `origin`. Cell `(c, r)` is column `c` from the left and row `r` from the **bottom**
+/// (loaders flip files written top row first): the square
+/// `[ox + c·res, ox + (c+1)·res] × [oy + r·res, oy + (r+1)·res]`. One bit per cell.
+#[derive(Clone, PartialEq)]
+pub struct OccupancyGrid {
+    width: usize,
+    height: usize,
+    resolution: Real,
+    origin: Point,
+    words_per_row: usize,
+    bits: Vec<u64>,
+    blocked: usize,
+}
+
+impl std::fmt::Debug for OccupancyGrid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "OccupancyGrid({} x {} cells of {} m at ({}, {}), {} blocked)",
+            self.width, self.height, self.resolution, self.origin.x, self.origin.y, self.blocked
+        )
+    }
+}
+
+impl OccupancyGrid {
+    /// A grid of `width × height` free cells. Panics on a zero size or a resolution that is not
+    /// a positive finite number (the loaders check these first and report them).
+    pub fn new(width: usize, height: usize, resolution: Real, origin: Point) -> Self {
+        assert!(width > 0 && height > 0, "an occupancy grid needs cells");
+        assert!(resolution.is_finite() && resolution > 0.0);
+        let words_per_row = width.div_ceil(64);
+        OccupancyGrid {
+            width,
+            height,
+            resolution,
+            origin,
+            words_per_row,
+            bits: vec![0; words_per_row * height],
+            blocked: 0,
+        }
+    }
+
+    /// A grid from rows of text written top row first, as a map is drawn: `blocked(ch)` says
+    /// which characters are blocked. Every row must have the same width.
+    pub fn from_rows_top_down(
+        rows: &[&str],
+        resolution: Real,
+        origin: Point,
+        blocked: impl Fn(char) -> bool,
+    ) -> Self {
+        let width = rows.first().map_or(0, |r| r.chars().count());
+        let mut g = OccupancyGrid::new(width, rows.len(), resolution, origin);
+        let h = rows.len();
+        for (i, row) in rows.iter().enumerate() {
+            for (c, ch) in row.chars().enumerate() {
+                if blocked(ch) {
+                    g.set(c, h - 1 - i, true);
+                }
+            }
+        }
+        g
+    }
+
+    /// Columns.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Rows.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    /// Side of a cell, metres.
+    pub fn resolution(&self) -> Real {
+        self.resolution
+    }
+    /// Lower-left corner of cell (0, 0), metres.
+    pub fn origin(&self) -> Point {
+        self.origin
+    }
+    /// Number of blocked cells.
+    pub fn blocked_count(&self) -> usize {
+        self.blocked
+    }
+    /// The area the grid covers, `[origin, origin + (width, height)·res]`.
+    pub fn extent(&self) -> Aabb {
+        let r = self.resolution;
+        Aabb::new(
+            self.origin,
+            Point::new(
+                self.origin.x + self.width as Real * r,
+                self.origin.y + self.height as Real * r,
+            ),
+        )
+    }
+    /// Bytes the cells take (the bitset).
+    pub fn bytes(&self) -> usize {
+        self.bits.len() * 8
+    }
+
+    /// Mark cell `(c, r)` (row from the bottom) blocked or free.
+    pub fn set(&mut self, c: usize, r: usize, blocked: bool) {
+        let i = r * self.words_per_row + c / 64;
+        let m = 1u64 << (c % 64);
+        let was = self.bits[i] & m != 0;
+        if was != blocked {
+            self.bits[i] ^= m;
+            if blocked {
+                self.blocked += 1;
+            } else {
+                self.blocked -= 1;
+            }
+        }
+    }
+
+    /// Whether cell `(c, r)` (row from the bottom) is blocked; `false` outside the grid.
+    pub fn is_blocked(&self, c: usize, r: usize) -> bool {
+        c < self.width && r < self.height && {
+            self.bits[r * self.words_per_row + c / 64] & (1u64 << (c % 64)) != 0
+        }
+    }
+
+    /// The square of cell `(c, r)`.
+    pub fn cell_box(&self, c: usize, r: usize) -> Aabb {
+        let s = self.resolution;
+        let x = self.origin.x + c as Real * s;
+        let y = self.origin.y + r as Real * s;
+        Aabb::new(Point::new(x, y), Point::new(x + s, y + s))
+    }
+
+    /// Column of `x` (may be outside `0..width`).
+    fn col_of(&self, x: Real) -> i64 {
+        ((x - self.origin.x) / self.resolution).floor() as i64
+    }
+    /// Row of `y` (may be outside `0..height`).
+    fn row_of(&self, y: Real) -> i64 {
+        ((y - self.origin.y) / self.resolution).floor() as i64
+    }
+    fn clamp_col(&self, c: i64) -> usize {
+        c.clamp(0, self.width as i64 - 1) as usize
+    }
+    fn clamp_row(&self, r: i64) -> usize {
+        r.clamp(0, self.height as i64 - 1) as usize
+    }
+
+    /// Visit the blocked cells of row `r` with columns in `c0..=c1`.
+    fn visit_row(
+        &self,
+        r: usize,
+        c0: usize,
+        c1: usize,
+        f: &mut impl FnMut(usize, usize) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let row = &self.bits[r * self.words_per_row..(r + 1) * self.words_per_row];
+        for (w, &bits) in row.iter().enumerate().take(c1 / 64 + 1).skip(c0 / 64) {
+            let mut word = bits;
+            if w == c0 / 64 {
+                word &= !0u64 << (c0 % 64);
+            }
+            if w == c1 / 64 && c1 % 64 != 63 {
+                word &= (1u64 << (c1 % 64 + 1)) - 1;
+            }
+            while word != 0 {
+                let c = w * 64 + word.trailing_zeros() as usize;
+                f(c, r)?;
+                word &= word - 1;
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Visit the blocked cells meeting the box `b` (clipped to the grid).
+    fn visit_box(
+        &self,
+        b: &Aabb,
+        mut f: impl FnMut(usize, usize) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let (c0, c1) = (self.col_of(b.min.x), self.col_of(b.max.x));
+        let (r0, r1) = (self.row_of(b.min.y), self.row_of(b.max.y));
+        if c1 < 0 || r1 < 0 || c0 >= self.width as i64 || r0 >= self.height as i64 {
+            return ControlFlow::Continue(());
+        }
+        let (c0, c1) = (self.clamp_col(c0), self.clamp_col(c1));
+        for r in self.clamp_row(r0)..=self.clamp_row(r1) {
+            self.visit_row(r, c0, c1, &mut f)?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Visit the blocked cells whose square comes within `reach` of the segment `a`–`b` (and
+    /// perhaps a few more): per row of cells, the columns the segment, clipped to the row's
+    /// slab grown by `reach`, spans, grown by `reach`.
+    fn visit_near_segment(
+        &self,
+        a: Point,
+        b: Point,
+        reach: Real,
+        mut f: impl FnMut(usize, usize) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let s = self.resolution;
+        let (r0, r1) = (
+            self.row_of(a.y.min(b.y) - reach),
+            self.row_of(a.y.max(b.y) + reach),
+        );
+        if r1 < 0 || r0 >= self.height as i64 {
+            return ControlFlow::Continue(());
+        }
+        let d = b - a;
+        for r in self.clamp_row(r0)..=self.clamp_row(r1) {
+            let y_lo = self.origin.y + r as Real * s - reach;
+            let y_hi = y_lo + s + 2.0 * reach;
+            // The part of the segment inside the slab y_lo <= y <= y_hi.
+            let (t0, t1) = if d.y == 0.0 {
+                if a.y < y_lo || a.y > y_hi {
+                    continue;
+                }
+                (0.0, 1.0)
+            } else {
+                let (u, v) = ((y_lo - a.y) / d.y, (y_hi - a.y) / d.y);
+                (u.min(v).max(0.0), u.max(v).min(1.0))
+            };
+            if t0 > t1 {
+                continue;
+            }
+            let (xa, xb) = (a.x + d.x * t0, a.x + d.x * t1);
+            let (c0, c1) = (
+                self.col_of(xa.min(xb) - reach),
+                self.col_of(xa.max(xb) + reach),
+            );
+            if c1 < 0 || c0 >= self.width as i64 {
+                continue;
+            }
+            self.visit_row(r, self.clamp_col(c0), self.clamp_col(c1), &mut f)?;
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+// -- exact tests against one square -------------------------------------------------------
+
+/// Squared distance from `p` to the box `b` (0 inside).
+fn dist2_point_box(p: Point, b: &Aabb) -> Real {
+    let dx = (b.min.x - p.x).max(0.0).max(p.x - b.max.x);
+    let dy = (b.min.y - p.y).max(0.0).max(p.y - b.max.y);
+    dx * dx + dy * dy
+}
+
+/// Squared distance from `p` to the segment `a`–`b`.
+fn dist2_point_segment(p: Point, a: Point, b: Point) -> Real {
+    let d = b - a;
+    let l2 = d.norm2();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(d) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.dist2(a + d * t)
+}
+
+/// The parameter interval `(lo, hi)` of the segment `a + t·(b - a)`, `t` in `[0, 1]`, inside
+/// the box; `open` asks for the open box (strictly inside). Empty when `lo >= hi` (open) or
+/// `lo > hi` (closed).
+fn clip_params(a: Point, b: Point, bx: &Aabb, open: bool) -> (Real, Real) {
+    let d = b - a;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for (p, dp, min, max) in [
+        (a.x, d.x, bx.min.x, bx.max.x),
+        (a.y, d.y, bx.min.y, bx.max.y),
+    ] {
+        if dp == 0.0 {
+            let inside = if open {
+                p > min && p < max
+            } else {
+                p >= min && p <= max
+            };
+            if !inside {
+                return (1.0, 0.0);
+            }
+        } else {
+            let (u, v) = ((min - p) / dp, (max - p) / dp);
+            lo = Real::max(lo, u.min(v));
+            hi = Real::min(hi, u.max(v));
+        }
+    }
+    (lo, hi)
+}
+
+/// Whether the segment `a`–`b` meets the open set of points nearer than `r` to the box `bx`
+/// (for `r = 0`: the open box itself).
+pub(crate) fn segment_meets_rounded_box(a: Point, b: Point, bx: &Aabb, r: Real) -> bool {
+    if r <= 0.0 {
+        let (lo, hi) = clip_params(a, b, bx, true);
+        return lo < hi || (a == b && lo <= hi);
+    }
+    let (lo, hi) = clip_params(a, b, bx, false);
+    if lo <= hi {
+        return true;
+    }
+    let rr = r * r;
+    dist2_point_box(a, bx) < rr
+        || dist2_point_box(b, bx) < rr
+        || bx
+            .corners()
+            .iter()
+            .any(|&c| dist2_point_segment(c, a, b) < rr)
+}
+
+/// The real roots of `a t² + b t + c = 0` strictly inside (0, 1).
+fn roots_in_unit(a: Real, b: Real, c: Real, out: &mut Vec<Real>) {
+    let mut push = |t: Real| {
+        if t > 0.0 && t < 1.0 {
+            out.push(t);
+        }
+    };
+    if a.abs() < 1e-300 {
+        if b != 0.0 {
+            push(-c / b);
+        }
+        return;
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return;
+    }
+    let sq = disc.sqrt();
+    // The numerically stable pair.
+    let q = -0.5 * (b + b.signum() * sq);
+    if q != 0.0 {
+        push(q / a);
+        push(c / q);
+    } else {
+        push(-b / (2.0 * a));
+    }
+}
+
+/// Whether the curve passes strictly inside the open box `(x0, x1) × (y0, y1)`. Membership
+/// changes only where a coordinate crosses a side's line, so the midpoints of the pieces
+/// between those parameters decide.
+fn curve_meets_open_box(q: &QuadBezier, bx: &Aabb) -> bool {
+    if bx.min.x >= bx.max.x || bx.min.y >= bx.max.y {
+        return false;
+    }
+    let mut ts = vec![0.0, 1.0];
+    for (p0, p1, p2, sides) in [
+        (q.p0.x, q.p1.x, q.p2.x, [bx.min.x, bx.max.x]),
+        (q.p0.y, q.p1.y, q.p2.y, [bx.min.y, bx.max.y]),
+    ] {
+        let (a, b) = (p0 - 2.0 * p1 + p2, 2.0 * (p1 - p0));
+        for v in sides {
+            roots_in_unit(a, b, p0 - v, &mut ts);
+        }
+    }
+    ts.sort_by(Real::total_cmp);
+    let inside = |p: Point| p.x > bx.min.x && p.x < bx.max.x && p.y > bx.min.y && p.y < bx.max.y;
+    ts.windows(2)
+        .any(|w| w[1] > w[0] && inside(q.eval(0.5 * (w[0] + w[1]))))
+        || inside(q.p0)
+        || inside(q.p2)
+}
+
+/// Whether the quadratic Bézier meets the open set of points nearer than `r` to the box: the
+/// union of the box grown by `r` across x, the box grown by `r` across y (both open) and the
+/// four open disks of radius `r` at its corners.
+pub(crate) fn curve_meets_rounded_box(q: &QuadBezier, bx: &Aabb, r: Real) -> bool {
+    if r <= 0.0 {
+        return curve_meets_open_box(q, bx);
+    }
+    let wide = Aabb::new(
+        Point::new(bx.min.x - r, bx.min.y),
+        Point::new(bx.max.x + r, bx.max.y),
+    );
+    let tall = Aabb::new(
+        Point::new(bx.min.x, bx.min.y - r),
+        Point::new(bx.max.x, bx.max.y + r),
+    );
+    curve_meets_open_box(q, &wide)
+        || curve_meets_open_box(q, &tall)
+        || bx.corners().iter().any(|&c| q.closest_param(c).1 < r * r)
+}
+
+// -- the world of grown cells -------------------------------------------------------------
+
+/// Blocked cells grown by a radius (the robot's, plus any margin): the collision and coverage
+/// queries of an occupancy grid, exact.
+pub struct CellWorld {
+    grid: std::sync::Arc<OccupancyGrid>,
+    radius: Real,
+    bounds: Aabb,
+    components: OnceLock<Components>,
+}
+
+/// The 8-connected components of the blocked cells, each with the convex hull of its cells'
+/// corners (what its extent across any line needs).
+struct Components {
+    /// Component of each cell, `u32::MAX` for a free cell.
+    label: Vec<u32>,
+    hulls: Vec<Vec<Point>>,
+}
+
+impl CellWorld {
+    /// The cells of `grid` grown by `radius` (>= 0), the robot confined to `bounds`.
+    pub fn new(grid: std::sync::Arc<OccupancyGrid>, radius: Real, bounds: Aabb) -> Self {
+        CellWorld {
+            grid,
+            radius: radius.max(0.0),
+            bounds,
+            components: OnceLock::new(),
+        }
+    }
+    /// The grid.
+    pub fn grid(&self) -> &std::sync::Arc<OccupancyGrid> {
+        &self.grid
+    }
+    /// How far each blocked cell is grown, metres.
+    pub fn radius(&self) -> Real {
+        self.radius
+    }
+    /// The same cells grown by `margin` more.
+    pub fn grown(&self, margin: Real) -> CellWorld {
+        CellWorld::new(self.grid.clone(), self.radius + margin, self.bounds)
+    }
+
+    /// Whether the segment meets a grown cell (bounds aside).
+    pub fn segment_hits(&self, a: Point, b: Point) -> bool {
+        let r = self.radius;
+        self.grid
+            .visit_near_segment(a, b, r, |c, row| {
+                if segment_meets_rounded_box(a, b, &self.grid.cell_box(c, row), r) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_break()
+    }
+
+    /// Whether `p` is inside a grown cell (bounds aside).
+    pub fn point_hits(&self, p: Point) -> bool {
+        let r = self.radius;
+        let rr = r * r;
+        let b = Aabb::new(p, p).inflate(r);
+        self.grid
+            .visit_box(&b, |c, row| {
+                let bx = self.grid.cell_box(c, row);
+                let hit = if r > 0.0 {
+                    dist2_point_box(p, &bx) < rr
+                } else {
+                    p.x > bx.min.x && p.x < bx.max.x && p.y > bx.min.y && p.y < bx.max.y
+                };
+                if hit {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_break()
+    }
+
+    /// Whether the curve meets a grown cell (bounds aside).
+    pub fn curve_hits(&self, q: &QuadBezier) -> bool {
+        let r = self.radius;
+        let b = q.aabb().inflate(r);
+        self.grid
+            .visit_box(&b, |c, row| {
+                if curve_meets_rounded_box(q, &self.grid.cell_box(c, row), r) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_break()
+    }
+
+    /// Distance from `p` to the nearest blocked cell (unbounded: `INFINITY` with none), no
+    /// farther than `limit` sought: squares of cells around `p`, doubled until the nearest
+    /// found is nearer than every cell outside the square or `limit` is passed.
+    pub fn cell_distance(&self, p: Point, limit: Real) -> Real {
+        let g = &*self.grid;
+        if g.blocked == 0 {
+            return Real::INFINITY;
+        }
+        let (pc, pr) = (g.col_of(p.x), g.row_of(p.y));
+        let span = g.width.max(g.height) as i64;
+        let mut best2 = Real::INFINITY;
+        let mut k: i64 = 1;
+        loop {
+            let (c0, c1, r0, r1) = (pc - k, pc + k, pr - k, pr + k);
+            if !(c1 < 0 || r1 < 0 || c0 >= g.width as i64 || r0 >= g.height as i64) {
+                let (c0, c1) = (g.clamp_col(c0), g.clamp_col(c1));
+                for r in g.clamp_row(r0)..=g.clamp_row(r1) {
+                    let _ = g.visit_row(r, c0, c1, &mut |c, row| {
+                        best2 = best2.min(dist2_point_box(p, &g.cell_box(c, row)));
+                        ControlFlow::Continue(())
+                    });
+                }
+            }
+            // Every cell outside the square is at least k cells from p's cell.
+            let covered = k as Real * g.resolution;
+            let outside = pc.abs().max(pr.abs()) + span;
+            if best2.sqrt() <= covered || covered > limit || k > outside {
+                return best2.sqrt();
+            }
+            k *= 2;
+        }
+    }
+
+    fn components(&self) -> &Components {
+        self.components.get_or_init(|| Components::of(&self.grid))
+    }
+
+    /// The blocked cells whose grown square meets the segment `a`–`b`.
+    fn cells_on_segment(&self, a: Point, b: Point) -> Vec<(usize, usize)> {
+        let r = self.radius;
+        let mut out = Vec::new();
+        let _ = self.grid.visit_near_segment(a, b, r, |c, row| {
+            if segment_meets_rounded_box(a, b, &self.grid.cell_box(c, row), r) {
+                out.push((c, row));
+            }
+            ControlFlow::Continue(())
+        });
+        out
+    }
+}
+
+impl Components {
+    fn of(g: &OccupancyGrid) -> Components {
+        let n = g.width * g.height;
+        let mut label = vec![u32::MAX; n];
+        let mut hulls = Vec::new();
+        let mut stack = Vec::new();
+        for r in 0..g.height {
+            let _ = g.visit_row(r, 0, g.width - 1, &mut |c, row| {
+                if label[row * g.width + c] != u32::MAX {
+                    return ControlFlow::Continue(());
+                }
+                let id = hulls.len() as u32;
+                let mut corners = Vec::new();
+                label[row * g.width + c] = id;
+                stack.push((c, row));
+                while let Some((x, y)) = stack.pop() {
+                    corners.extend(g.cell_box(x, y).corners());
+                    for dy in -1i64..=1 {
+                        for dx in -1i64..=1 {
+                            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                            if nx < 0 || ny < 0 {
+                                continue;
+                            }
+                            let (nx, ny) = (nx as usize, ny as usize);
+                            if g.is_blocked(nx, ny) && label[ny * g.width + nx] == u32::MAX {
+                                label[ny * g.width + nx] = id;
+                                stack.push((nx, ny));
+                            }
+                        }
+                    }
+                }
+                hulls.push(convex_hull(&corners));
+                ControlFlow::Continue(())
+            });
+        }
+        Components { label, hulls }
+    }
+}
+
+impl CollisionChecker for CellWorld {
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+    fn point_free(&self, p: Point) -> bool {
+        self.bounds.contains(p) && !self.point_hits(p)
+    }
+    fn segment_free(&self, a: Point, b: Point) -> bool {
+        self.bounds.contains(a) && self.bounds.contains(b) && !self.segment_hits(a, b)
+    }
+    fn bezier_free(&self, q: &QuadBezier) -> bool {
+        let bx = q.aabb();
+        self.bounds.contains(bx.min) && self.bounds.contains(bx.max) && !self.curve_hits(q)
+    }
+    fn clearance(&self, p: Point) -> Real {
+        let b = self.bounds;
+        let wall = (p.x - b.min.x)
+            .min(b.max.x - p.x)
+            .min(p.y - b.min.y)
+            .min(b.max.y - p.y);
+        if wall < 0.0 {
+            return wall;
+        }
+        wall.min(self.cell_distance(p, wall + self.radius) - self.radius)
+    }
+}
+
+impl CoverageQueries for CellWorld {
+    fn obstacle_area(&self) -> Real {
+        self.grid.blocked as Real * self.grid.resolution * self.grid.resolution
+    }
+
+    fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
+        let Some(dir) = (b - a).normalized() else {
+            return Vec::new();
+        };
+        let normal = dir.perp();
+        let r = self.radius;
+        let extent = |pts: &[Point]| {
+            let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
+            for p in pts {
+                let v = (*p - a).dot(normal);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            Interval {
+                lo: lo - r,
+                hi: hi + r,
+            }
+        };
+        let hits = self.cells_on_segment(a, b);
+        if !merge_touching {
+            return hits
+                .iter()
+                .map(|&(c, row)| extent(&self.grid.cell_box(c, row).corners()))
+                .collect();
+        }
+        let comps = self.components();
+        let mut seen = std::collections::BTreeSet::new();
+        let mut out = Vec::new();
+        for (c, row) in hits {
+            let id = comps.label[row * self.grid.width + c];
+            if seen.insert(id) {
+                out.push(extent(&comps.hulls[id as usize]));
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,295 @@
+//! Every answer of the grid world against brute force over all cells, computed another way:
+//! the distance from a shape to a square by minimising along the shape (golden-section search
+//! on a segment, where the distance is convex; dense sampling and refinement on a curve).
+
+use super::*;
+use crate::sampling::Rng;
+use std::sync::Arc;
+
+fn random_grid(rng: &mut Rng, max_side: Real, max_fill: Real, res: Real) -> OccupancyGrid {
+    let w = 1 + rng.range(0.0, max_side) as usize;
+    let h = 1 + rng.range(0.0, max_side) as usize;
+    let fill = rng.range(0.0, max_fill);
+    let origin = Point::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+    let mut g = OccupancyGrid::new(w, h, res, origin);
+    for r in 0..h {
+        for c in 0..w {
+            if rng.unit() < fill {
+                g.set(c, r, true);
+            }
+        }
+    }
+    g
+}
+
+/// Distance from `p` to the closed box, written out from the box's sides.
+fn box_distance(p: Point, b: &Aabb) -> Real {
+    let cx = p.x.clamp(b.min.x, b.max.x);
+    let cy = p.y.clamp(b.min.y, b.max.y);
+    ((p.x - cx).powi(2) + (p.y - cy).powi(2)).sqrt()
+}
+
+fn golden_min(f: impl Fn(Real) -> Real, mut lo: Real, mut hi: Real) -> Real {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if f(m1) < f(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    f(0.5 * (lo + hi)).min(f(0.0)).min(f(1.0))
+}
+
+/// The distance from the segment to the nearest blocked cell, over every cell.
+fn segment_oracle(g: &OccupancyGrid, a: Point, b: Point) -> Real {
+    let mut best = Real::INFINITY;
+    for r in 0..g.height() {
+        for c in 0..g.width() {
+            if g.is_blocked(c, r) {
+                let bx = g.cell_box(c, r);
+                best = best.min(golden_min(|t| box_distance(a.lerp(b, t), &bx), 0.0, 1.0));
+            }
+        }
+    }
+    best
+}
+
+fn curve_oracle(g: &OccupancyGrid, q: &QuadBezier) -> Real {
+    let mut best = Real::INFINITY;
+    for r in 0..g.height() {
+        for c in 0..g.width() {
+            if !g.is_blocked(c, r) {
+                continue;
+            }
+            let bx = g.cell_box(c, r);
+            let f = |t: Real| box_distance(q.eval(t.clamp(0.0, 1.0)), &bx);
+            let n = 400;
+            let (mut k, mut m) = (0, Real::INFINITY);
+            for i in 0..=n {
+                let v = f(i as Real / n as Real);
+                if v < m {
+                    (k, m) = (i, v);
+                }
+            }
+            let (lo, hi) = ((k as Real - 1.0) / n as Real, (k as Real + 1.0) / n as Real);
+            best = best
+                .min(m)
+                .min(golden_min(|t| f(lo + t * (hi - lo)), 0.0, 1.0));
+        }
+    }
+    best
+}
+
+fn world(g: OccupancyGrid, radius: Real) -> CellWorld {
+    let bounds = g.extent().inflate(-radius);
+    CellWorld::new(Arc::new(g), radius, bounds)
+}
+
+#[test]
+fn segments_agree_with_brute_force_over_all_cells() {
+    let mut rng = Rng::new(11);
+    let mut checked = 0;
+    for _ in 0..300 {
+        let res = rng.range(0.05, 2.0);
+        let g = random_grid(&mut rng, 20.0, 0.3, res);
+        let radius = if rng.unit() < 0.2 {
+            0.0
+        } else {
+            rng.range(0.0, 1.5) * res
+        };
+        let ext = g.extent().inflate(res);
+        let w = world(g.clone(), radius);
+        for _ in 0..20 {
+            let a = rng.point_in(ext);
+            let b = if rng.unit() < 0.1 {
+                a
+            } else {
+                rng.point_in(ext)
+            };
+            let d = segment_oracle(&g, a, b);
+            if radius > 0.0 && (d - radius).abs() < 1e-7 || radius == 0.0 && d < 1e-7 {
+                continue; // grazing: floating point decides
+            }
+            assert_eq!(
+                w.segment_hits(a, b),
+                d < radius || (radius == 0.0 && d == 0.0),
+                "{a:?} {b:?} r {radius} d {d}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 4000);
+}
+
+#[test]
+fn grazing_and_diagonal_gaps_are_free_at_zero_radius() {
+    // Two cells meeting at a corner: the segment through the corner touches both, enters neither.
+    let mut g = OccupancyGrid::new(2, 2, 1.0, Point::new(0.0, 0.0));
+    g.set(0, 0, true);
+    g.set(1, 1, true);
+    let w = world(g, 0.0);
+    assert!(!w.segment_hits(Point::new(0.0, 2.0), Point::new(2.0, 0.0)));
+    assert!(w.segment_hits(Point::new(0.0, 1.9), Point::new(2.0, 0.0)));
+    // Along a cell's side: touching, free.
+    assert!(!w.segment_hits(Point::new(0.0, 1.0), Point::new(1.0, 1.0)));
+    // Grown by 0.1: the side is blocked, a line 0.1 away is tangent and free.
+    let w = w.grown(0.1);
+    assert!(w.segment_hits(Point::new(0.0, 1.05), Point::new(0.5, 1.05)));
+    assert!(!w.segment_hits(Point::new(0.0, 1.1), Point::new(0.5, 1.1)));
+}
+
+#[test]
+fn points_and_clearance_agree_with_brute_force() {
+    let mut rng = Rng::new(12);
+    for _ in 0..200 {
+        let res = rng.range(0.05, 2.0);
+        let g = random_grid(&mut rng, 25.0, 0.2, res);
+        let radius = rng.range(0.0, 1.0) * res;
+        let w = world(g.clone(), radius);
+        for _ in 0..30 {
+            let p = rng.point_in(g.extent().inflate(res));
+            let mut d = Real::INFINITY;
+            for r in 0..g.height() {
+                for c in 0..g.width() {
+                    if g.is_blocked(c, r) {
+                        d = d.min(box_distance(p, &g.cell_box(c, r)));
+                    }
+                }
+            }
+            if (d - radius).abs() > 1e-9 && !(radius == 0.0 && d < 1e-9) {
+                assert_eq!(w.point_hits(p), d < radius, "{p:?} r {radius} d {d}");
+            }
+            let b = w.bounds();
+            let wall = (p.x - b.min.x)
+                .min(b.max.x - p.x)
+                .min(p.y - b.min.y)
+                .min(b.max.y - p.y);
+            let want = if wall < 0.0 {
+                wall
+            } else {
+                wall.min(d - radius)
+            };
+            assert!(
+                (w.clearance(p) - want).abs() < 1e-9,
+                "{p:?}: {} vs {want}",
+                w.clearance(p)
+            );
+        }
+    }
+}
+
+#[test]
+fn curves_agree_with_brute_force_over_all_cells() {
+    let mut rng = Rng::new(13);
+    let mut checked = 0;
+    for _ in 0..150 {
+        let res = rng.range(0.1, 1.5);
+        let g = random_grid(&mut rng, 12.0, 0.25, res);
+        let radius = if rng.unit() < 0.2 {
+            0.0
+        } else {
+            rng.range(0.0, 1.0) * res
+        };
+        let ext = g.extent().inflate(res);
+        let w = world(g.clone(), radius);
+        for _ in 0..10 {
+            let q = QuadBezier::new(rng.point_in(ext), rng.point_in(ext), rng.point_in(ext));
+            let d = curve_oracle(&g, &q);
+            if (d - radius).abs() < 1e-6 || (radius == 0.0 && d < 1e-6) {
+                continue;
+            }
+            assert_eq!(w.curve_hits(&q), d < radius, "{q:?} r {radius} d {d}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000);
+}
+
+#[test]
+fn components_count_a_wall_once_and_extents_cover_its_cells() {
+    let rows = [
+        "..........",
+        ".####.....",
+        "....#..#..",
+        "....#.....",
+        "..........",
+    ];
+    let g = OccupancyGrid::from_rows_top_down(&rows, 1.0, Point::new(0.0, 0.0), |c| c == '#');
+    assert_eq!(g.blocked_count(), 7);
+    // Row 0 of the file is the top: "#" at file row 1, column 1 is cell (1, 3).
+    assert!(g.is_blocked(1, 3) && !g.is_blocked(1, 1));
+    let w = world(g, 0.2);
+    // A vertical line at x = 4.5 crosses the L-shaped wall: one obstacle, spanning x 1..5.
+    let (a, b) = (Point::new(4.5, 0.0), Point::new(4.5, 5.0));
+    let merged = w.crossing_extents(a, b, true);
+    assert_eq!(merged.len(), 1);
+    // The normal of a line pointing up is -x: offsets run from -(5 - 4.5) - r to (4.5 - 1) + r.
+    let iv = merged[0];
+    assert!(
+        (iv.lo - (-0.5 - 0.2)).abs() < 1e-12 && (iv.hi - (3.5 + 0.2)).abs() < 1e-12,
+        "{iv:?}"
+    );
+    assert_eq!(w.crossing_extents(a, b, false).len(), 3);
+    assert!((w.obstacle_area() - 7.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_large_map_is_cheap_to_hold() {
+    let g = OccupancyGrid::new(8192, 8192, 0.05, Point::new(0.0, 0.0));
+    assert!(g.bytes() <= 8192 * 8192 / 8);
+}
+
+/// How deep `p` is inside the box (negative outside): the nearest side's distance.
+fn depth(p: Point, b: &Aabb) -> Real {
+    (p.x - b.min.x)
+        .min(b.max.x - p.x)
+        .min(p.y - b.min.y)
+        .min(b.max.y - p.y)
+}
+
+#[test]
+fn at_zero_radius_a_segment_hits_only_by_entering_a_cell() {
+    let mut rng = Rng::new(14);
+    let (mut hits, mut misses) = (0, 0);
+    for _ in 0..300 {
+        let res = rng.range(0.05, 2.0);
+        let g = random_grid(&mut rng, 15.0, 0.3, res);
+        let w = world(g.clone(), 0.0);
+        let ext = g.extent().inflate(res);
+        for _ in 0..20 {
+            let (a, b) = (rng.point_in(ext), rng.point_in(ext));
+            // The depth along a segment is concave: its maximum by golden-section search.
+            let mut deepest = Real::NEG_INFINITY;
+            for r in 0..g.height() {
+                for c in 0..g.width() {
+                    if g.is_blocked(c, r) {
+                        let bx = g.cell_box(c, r);
+                        deepest = deepest.max(-golden_min(|t| -depth(a.lerp(b, t), &bx), 0.0, 1.0));
+                    }
+                }
+            }
+            if deepest.abs() < 1e-9 {
+                continue;
+            }
+            assert_eq!(w.segment_hits(a, b), deepest > 0.0, "{a:?} {b:?}");
+            if deepest > 0.0 {
+                hits += 1
+            } else {
+                misses += 1
+            }
+            let p = a;
+            let inside = (0..g.height()).any(|r| {
+                (0..g.width()).any(|c| g.is_blocked(c, r) && depth(p, &g.cell_box(c, r)) > 1e-12)
+            });
+            if (0..g.height()).all(|r| {
+                (0..g.width())
+                    .all(|c| !g.is_blocked(c, r) || depth(p, &g.cell_box(c, r)).abs() > 1e-12)
+            }) {
+                assert_eq!(w.point_hits(p), inside);
+            }
+        }
+    }
+    assert!(hits > 1000 && misses > 1000, "{hits} {misses}");
+}
