@@ -26,11 +26,11 @@ fn run(label: &str, map: PaperMap, reps: u64) {
         let world = World::new(map.generate(seed)).expect("a generated map is valid");
         n = world.inflated_disks().len();
         let s = world.scenario();
-        let p = shortest_path(world.checker(), s.start, s.goal);
+        let p = shortest_path(world.disks(), s.start, s.goal);
         ms.push(p.seconds * 1e3);
         // The fastest of three more runs: robust to other load on the machine.
         let again = (0..3)
-            .map(|_| shortest_path(world.checker(), s.start, s.goal).seconds)
+            .map(|_| shortest_path(world.disks(), s.start, s.goal).seconds)
             .fold(p.seconds, f64::min);
         best.push(again * 1e3);
         disks.push(p.stats.disks_reached as f64);

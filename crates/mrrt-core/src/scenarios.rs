@@ -377,6 +377,7 @@ fn assemble(
         goal,
         failures: None,
         moving_obstacles: Vec::new(),
+        grid: None,
     }
 }
 

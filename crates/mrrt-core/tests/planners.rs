@@ -262,6 +262,7 @@ fn a_walled_off_goal_times_out_within_budget() {
         static_nodes: None,
         mobile_nodes: None,
         moving_obstacles: Vec::new(),
+        grid: None,
         start: Point::new(2.0, 2.0),
         goal: Point::new(30.0, 20.0),
         failures: None,

@@ -32,7 +32,7 @@ use crate::postprocess::{
 };
 use crate::reference::{Visibility, VisibilityConfig};
 use crate::sampling::Rng;
-use crate::world::{CollisionChecker, Counting, CoverageQueries, DiskWorld, World};
+use crate::world::{CollisionChecker, Counting, CoverageQueries, MapWorld, World};
 use std::time::Instant;
 
 /// Plan from `start` to `goal` in `world` (any two states: replanning starts anywhere), as
@@ -61,7 +61,7 @@ pub fn plan(
         rho: world.coverage_density(),
         static_area: world.static_area(),
     };
-    let search_in = |c: &Counting<&DiskWorld>| search(density, c, cfg, start, goal, seed);
+    let search_in = |c: &Counting<&MapWorld>| search(density, c, cfg, start, goal, seed);
     let (found, margin_checker) = match &margin_world {
         Some(mw) => {
             let with_margin = Counting::new(&**mw);
@@ -162,7 +162,8 @@ fn exact_plan(
     seed: u64,
 ) -> PlanResult {
     let t0 = Instant::now();
-    let exact = Visibility::new(cfg.clone()).solve(world.checker(), start, goal);
+    // The registry refuses the exact planner on a world with a grid.
+    let exact = Visibility::new(cfg.clone()).solve(world.disks(), start, goal);
     let max_curvature = if exact.ok() {
         exact.max_curvature()
     } else {

@@ -8,6 +8,8 @@ mod checker;
 mod disks;
 mod grid;
 mod layer;
+mod map;
+pub mod maps;
 mod scenario;
 
 pub use cells::{CellWorld, OccupancyGrid};
@@ -16,7 +18,8 @@ pub use disks::DiskWorld;
 pub(crate) use disks::{curve_meets, SegmentHit};
 pub(crate) use grid::Grid;
 pub use layer::{Answer, Counting, Layer, Query, RequiredOnly};
+pub use map::MapWorld;
 pub use scenario::{
-    Failures, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario, ScenarioError, World,
-    DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
+    Failures, GridSpec, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario,
+    ScenarioError, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
 };

@@ -1,7 +1,10 @@
 //! The scenario file (`mrrt-scenario/1`) and the world built from it.
 
-use super::checker::{CollisionChecker, CoverageQueries};
+use super::cells::{CellWorld, OccupancyGrid};
+use super::checker::CoverageQueries;
 use super::disks::DiskWorld;
+use super::map::MapWorld;
+use super::maps::{self, Unknown};
 use crate::geometry::{Aabb, Disk, Point, Real};
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +49,99 @@ pub struct Scenario {
     /// does.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub moving_obstacles: Vec<MovingObstacleSpec>,
+    /// An occupancy grid beside the disks: a map file, or rows of cells given inline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<GridSpec>,
+}
+
+/// An occupancy grid in a scenario: a map file (`file`), or its rows inline (`rows`, top row
+/// first, `#` blocked and `.` free, with `resolution` and `origin`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// A Nav2 map_server YAML (`.yaml`) or a MovingAI map (`.map`); a relative path is taken
+    /// from the folder the scenario file is in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// The rows of cells, top row first: `#` blocked, `.` free.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rows: Option<Vec<String>>,
+    /// Side of a cell of inline rows, metres (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution: Option<Real>,
+    /// Lower-left corner of inline rows, metres (default [0, 0]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<Point>,
+    /// What an unknown cell of a Nav2 map is: `blocked` (default) or `free`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unknown: Option<Unknown>,
+}
+
+impl GridSpec {
+    fn validate(&self) -> Result<(), ScenarioError> {
+        match (&self.file, &self.rows) {
+            (Some(_), Some(_)) | (None, None) => return Err(ScenarioError::new(
+                "grid",
+                "give either `file` (a map file) or `rows` (the cells inline), not both or neither",
+            )),
+            (Some(f), None) => {
+                if f.is_empty() {
+                    return Err(ScenarioError::new("grid.file", "must name a map file"));
+                }
+                if self.resolution.is_some() || self.origin.is_some() {
+                    return Err(ScenarioError::new(
+                        "grid",
+                        "`resolution` and `origin` belong to inline `rows`; a map file gives its own",
+                    ));
+                }
+            }
+            (None, Some(rows)) => {
+                let w = rows.first().map_or(0, |r| r.chars().count());
+                if w == 0 {
+                    return Err(ScenarioError::new(
+                        "grid.rows",
+                        "must hold at least one cell",
+                    ));
+                }
+                for (i, r) in rows.iter().enumerate() {
+                    if r.chars().count() != w {
+                        return Err(ScenarioError::new(
+                            format!("grid.rows[{i}]"),
+                            format!("has {} cells, row 0 has {w}", r.chars().count()),
+                        ));
+                    }
+                    if let Some(c) = r.chars().find(|c| *c != '#' && *c != '.') {
+                        return Err(ScenarioError::new(
+                            format!("grid.rows[{i}]"),
+                            format!("holds {c:?}: a cell is `#` (blocked) or `.` (free)"),
+                        ));
+                    }
+                }
+                if let Some(res) = self.resolution {
+                    positive("grid.resolution", res)?;
+                }
+                if let Some(o) = self.origin {
+                    finite_point("grid.origin", o)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Read the grid: the file, or the inline rows.
+    pub fn load(&self) -> Result<OccupancyGrid, ScenarioError> {
+        self.validate()?;
+        if let Some(f) = &self.file {
+            return maps::load_map(std::path::Path::new(f), self.unknown.unwrap_or_default());
+        }
+        let rows: Vec<&str> = self.rows.iter().flatten().map(String::as_str).collect();
+        Ok(OccupancyGrid::from_rows_top_down(
+            &rows,
+            self.resolution.unwrap_or(1.0),
+            self.origin.unwrap_or_default(),
+            |c| c == '#',
+        ))
+    }
 }
 
 /// The robot: its radius and its turning limit.
@@ -206,6 +302,9 @@ impl Scenario {
             r.validate()?;
         }
         self.validate_obstacles()?;
+        if let Some(g) = &self.grid {
+            g.validate()?;
+        }
         for (i, m) in self.moving_obstacles.iter().enumerate() {
             m.validate(&format!("moving_obstacles[{i}]"), self.workspace())?;
         }
@@ -445,11 +544,11 @@ impl MovingObstacleSpec {
 /// (assumption 4), indexed, and the paper's derived quantities.
 pub struct World {
     scenario: Scenario,
-    disks: DiskWorld,
+    map: MapWorld,
     /// Which entry of the scenario each inflated disk came from: `(kind, index)`.
     origins: Vec<(&'static str, usize)>,
     /// Worlds with every disk grown by a clearance margin, built on first use per margin.
-    margins: std::sync::Mutex<Vec<(Real, std::sync::Arc<DiskWorld>)>>,
+    margins: std::sync::Mutex<Vec<(Real, std::sync::Arc<MapWorld>)>>,
 }
 
 impl World {
@@ -500,8 +599,12 @@ impl World {
             }
         }
         let free = scenario.workspace().inflate(-rr);
+        let cells = match &scenario.grid {
+            Some(g) => Some(CellWorld::new(std::sync::Arc::new(g.load()?), rr, free)),
+            None => None,
+        };
         Ok(World {
-            disks: DiskWorld::new(free, disks, area),
+            map: MapWorld::new(DiskWorld::new(free, disks, area), cells),
             origins,
             scenario,
             margins: Default::default(),
@@ -509,8 +612,8 @@ impl World {
     }
 
     fn check_endpoint(&self, name: &str, p: Point) -> Result<(), ScenarioError> {
-        if let Some(k) = self
-            .disks
+        let disks = self.map.disks();
+        if let Some(k) = disks
             .disks()
             .iter()
             .position(|d| p.dist2(d.center) < d.radius * d.radius)
@@ -523,9 +626,28 @@ impl World {
                     p.x,
                     p.y,
                     self.scenario.robot_radius(),
-                    self.disks.disks()[k].radius
+                    disks.disks()[k].radius
                 ),
             ));
+        }
+        if let Some(cells) = self.map.cells() {
+            if cells.point_hits(p) {
+                let g = cells.grid();
+                let d = cells.cell_distance(p, Real::INFINITY);
+                return Err(ScenarioError::new(
+                    name,
+                    format!(
+                        "({}, {}) is {} of a blocked cell of the grid ({} x {} cells of {} m), nearer than the robot radius {}: move it to a free cell at least that far from every blocked one",
+                        p.x,
+                        p.y,
+                        if d == 0.0 { "inside".to_string() } else { format!("{d:.4} m") },
+                        g.width(),
+                        g.height(),
+                        g.resolution(),
+                        self.scenario.robot_radius()
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -538,40 +660,40 @@ impl World {
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }
-    /// The collision checker (inflated disks in the deflated workspace).
-    pub fn checker(&self) -> &DiskWorld {
-        &self.disks
+    /// The collision checker: the inflated disks and, with a grid, its grown cells, in the
+    /// deflated workspace.
+    pub fn checker(&self) -> &MapWorld {
+        &self.map
     }
-    /// The checker with every inflated disk grown by a further `margin` metres (the bounds
-    /// unchanged), for planning a polyline that leaves the smoother room to turn. Built once
-    /// per margin value and kept (O(n) the first time).
-    pub fn with_margin(&self, margin: Real) -> std::sync::Arc<DiskWorld> {
+    /// The inflated disks alone (the exact reference and the sensor-network missions plan
+    /// among disks only).
+    pub fn disks(&self) -> &DiskWorld {
+        self.map.disks()
+    }
+    /// Whether the world has an occupancy grid.
+    pub fn has_grid(&self) -> bool {
+        self.map.cells().is_some()
+    }
+    /// The checker with every inflated disk and grown cell grown by a further `margin` metres
+    /// (the bounds unchanged), for planning a polyline that leaves the smoother room to turn.
+    /// Built once per margin value and kept (O(n) the first time).
+    pub fn with_margin(&self, margin: Real) -> std::sync::Arc<MapWorld> {
         let mut cache = self.margins.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((_, w)) = cache.iter().find(|(m, _)| *m == margin) {
             return w.clone();
         }
-        let disks = self
-            .disks
-            .disks()
-            .iter()
-            .map(|d| Disk::new(d.center, d.radius + margin))
-            .collect();
-        let w = std::sync::Arc::new(DiskWorld::new(
-            self.disks.bounds(),
-            disks,
-            self.disks.obstacle_area(),
-        ));
+        let w = std::sync::Arc::new(self.map.grown(margin));
         cache.push((margin, w.clone()));
         w
     }
 
     /// The inflated disks, obstacles first, then static nodes, then mobile nodes.
     pub fn inflated_disks(&self) -> &[Disk] {
-        self.disks.disks()
+        self.map.disks().disks()
     }
     /// Eq. 1: rho = (A_Obs + N_static · A_Static) / A_s, with A_s the workspace area.
     pub fn coverage_density(&self) -> Real {
-        self.disks.obstacle_area() / self.scenario.workspace().area()
+        self.map.obstacle_area() / self.scenario.workspace().area()
     }
     /// Number of static nodes.
     pub fn static_count(&self) -> usize {

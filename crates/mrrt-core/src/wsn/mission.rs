@@ -278,8 +278,8 @@ impl Mission<'_> {
         Ok(choose_targets(&TargetProblem {
             covered: &raster,
             sensing_radius: self.su.mobile_sensing,
-            park: park.checker(),
-            pass: pass.checker(),
+            park: park.disks(),
+            pass: pass.disks(),
             starts: &self.su.starts,
             separation: 2.0 * (self.su.node_radius + self.gap),
             spacing: self.cfg.candidate_spacing,

@@ -51,6 +51,12 @@ pub(super) struct Setup {
 
 pub(super) fn setup(s: &Scenario, cfg: &WsnConfig) -> Result<Setup, ScenarioError> {
     s.validate()?;
+    if s.grid.is_some() {
+        return Err(ScenarioError::new(
+            "grid",
+            "mrrt wsn plans among disks only in this version: remove the grid, or give its walls as obstacles",
+        ));
+    }
     let Some(st) = &s.static_nodes else {
         return Err(ScenarioError::new(
             "static_nodes",

@@ -39,6 +39,7 @@ pub fn scenario(
         start,
         goal,
         moving_obstacles: moving,
+        grid: None,
         failures: None,
     }
 }
