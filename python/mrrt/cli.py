@@ -81,8 +81,13 @@ def _add_plan(sub: Any) -> None:
         "low-density map drawn with seed 0 (Scenario.paper_default(seed=0)).",
     )
     pl.add_argument(
-        "scenario", nargs="?", metavar="SCENARIO", help="scenario file (.json, .yaml, .yml)"
+        "scenario",
+        nargs="?",
+        metavar="SCENARIO",
+        help="scenario file (.json, .yaml, .yml), or a map file: a Nav2 map_server YAML or a "
+        "MovingAI .map (then --start and --goal are needed)",
     )
+    _add_endpoints(pl)
     pl.add_argument(
         "--planner",
         default="mrrt",
@@ -330,14 +335,85 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FOUND
 
 
+def _add_endpoints(p: Any) -> None:
+    """``--start``, ``--goal``, ``--robot-radius`` and ``--unknown``: what a map file needs,
+    and overrides of any scenario's own."""
+    for end in ("start", "goal"):
+        p.add_argument(
+            f"--{end}",
+            nargs=2,
+            type=float,
+            metavar=("X", "Y"),
+            help=f"the {end}, metres (needed with a map file; overrides a scenario's {end})",
+        )
+    p.add_argument(
+        "--robot-radius",
+        type=float,
+        metavar="R",
+        help="the robot's radius, metres (default 0.2; overrides a scenario's)",
+    )
+    p.add_argument(
+        "--unknown",
+        choices=["blocked", "free"],
+        help="with a Nav2 map: what its unknown cells are (default: blocked)",
+    )
+
+
+def _is_map_file(path: str) -> bool:
+    """A MovingAI ``.map``, or a YAML file that is a Nav2 map (it has ``image``)."""
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix == ".map":
+        return True
+    if suffix not in (".yaml", ".yml"):
+        return False
+    try:
+        data = _io.read_document(path)
+    except _io.DocumentError:
+        return False  # Scenario.load reports it
+    return isinstance(data, dict) and "image" in data and "format" not in data
+
+
+def _scenario_with_endpoints(args: argparse.Namespace, scenario: Scenario | None) -> Scenario:
+    """The scenario with ``--start``/``--goal``/``--robot-radius`` applied, or the scenario on
+    the map file ``args.scenario``."""
+    if scenario is None:
+        missing = [f"--{e}" for e in ("start", "goal") if getattr(args, e) is None]
+        if missing:
+            raise ScenarioError(
+                f"{args.scenario}: a map file has no start or goal: give "
+                + " and ".join(f"{m} X Y" for m in missing)
+            )
+        return Scenario.from_map(
+            args.scenario,
+            start=args.start,
+            goal=args.goal,
+            robot_radius=args.robot_radius,
+            unknown=args.unknown or "blocked",
+        )
+    if args.unknown is not None:
+        raise ParameterError("--unknown: applies to a Nav2 map file given as SCENARIO")
+    if args.start is None and args.goal is None and args.robot_radius is None:
+        return scenario
+    data = scenario.to_dict()
+    for end in ("start", "goal"):
+        if getattr(args, end) is not None:
+            data[end] = list(getattr(args, end))
+    if args.robot_radius is not None:
+        data["robot"] = {**(data.get("robot") or {}), "radius": args.robot_radius}
+    return Scenario.from_dict(data)
+
+
 def _plan(args: argparse.Namespace) -> int:
     if args.scenario is None:
         world_seed = 0 if args.world_seed is None else args.world_seed
         scenario = Scenario.paper_default(seed=world_seed, map=args.map or "low_density")
+        scenario = _scenario_with_endpoints(args, scenario)
     elif args.map is not None or args.world_seed is not None:
         raise ParameterError("--map/--world-seed: choose a paper world or give SCENARIO, not both")
+    elif _is_map_file(args.scenario):
+        scenario = _scenario_with_endpoints(args, None)
     else:
-        scenario = Scenario.load(args.scenario)
+        scenario = _scenario_with_endpoints(args, Scenario.load(args.scenario))
     # Refuse unwritable outputs before planning, not after.
     for target in (args.out, args.plot, args.save_scenario):
         if target is not None:

@@ -74,6 +74,7 @@ def draw(ax: Axes, scenario: Scenario, result: Result | None = None) -> list[Any
     if result is not None:
         handles += _draw_areas(ax, result)
         handles += _draw_tree(ax, result)
+    handles += _draw_grid(ax, scenario)
     handles += _draw_obstacles(ax, scenario)
     handles += _draw_nodes(ax, scenario)
     if result is not None:
@@ -169,6 +170,55 @@ def _end_name(point: np.ndarray, result: Result) -> str:
     if np.allclose(point, result.goal):
         return " from the goal"
     return ""
+
+
+def _draw_grid(ax: Axes, scenario: Scenario) -> list[Any]:
+    """The occupancy grid as an image over its extent (blocked cells dark), and the band the
+    robot radius grows them by (light), drawn cell by cell."""
+    cells = scenario.grid_cells()
+    if cells is None:
+        return []
+    g = scenario.grid
+    assert g is not None
+    x0, y0, x1, y1 = g["bounds"]
+    robot_r = scenario.world_info()["robot_radius"]
+    band = _grown(cells, robot_r / g["resolution"]) & ~cells
+    rgba = np.zeros(cells.shape + (4,), dtype=float)
+    rgba[band] = (*_hex_rgb(_INFLATED), 0.35)
+    rgba[cells] = (*_hex_rgb(_OBSTACLE_EDGE), 1.0)
+    ax.imshow(
+        rgba, extent=(x0, x1, y0, y1), origin="upper", interpolation="nearest", zorder=2
+    )
+    return [
+        Patch(facecolor=_OBSTACLE_EDGE, label=f"blocked cell ({g['blocked']:,} of {g['width']} x {g['height']}, {g['resolution']:g} m)"),
+        Patch(facecolor=_INFLATED, alpha=0.35, label=f"cells within robot radius {robot_r:g} m"),
+    ]  # fmt: skip
+
+
+def _grown(cells: np.ndarray, radius_cells: float) -> np.ndarray:
+    """The cells whose centre lies within ``radius_cells`` (in cells) of a blocked cell's
+    square: a dilation by the disk, for the picture (the planner's test is exact)."""
+    k = int(np.ceil(radius_cells))
+    out = cells.copy()
+    if k <= 0:
+        return out
+    h, w = cells.shape
+    for dy in range(-k, k + 1):
+        for dx in range(-k, k + 1):
+            # Distance from a cell centre to the square of the cell (dx, dy) away.
+            gap = np.hypot(max(abs(dx) - 0.5, 0.0), max(abs(dy) - 0.5, 0.0))
+            if (dx == 0 and dy == 0) or gap >= radius_cells:
+                continue
+            src = cells[max(0, -dy) : h - max(0, dy), max(0, -dx) : w - max(0, dx)]
+            out[max(0, dy) : h - max(0, -dy), max(0, dx) : w - max(0, -dx)] |= src
+    return out
+
+
+def _hex_rgb(color: str) -> tuple[float, float, float]:
+    from matplotlib.colors import to_rgb
+
+    r, g, b = to_rgb(color)
+    return (r, g, b)
 
 
 def _draw_obstacles(ax: Axes, scenario: Scenario) -> list[Any]:

@@ -104,10 +104,113 @@ class Scenario:
             data = _io.read_document(path)
         except _io.DocumentError as e:
             raise ScenarioError(str(e)) from None
+        if isinstance(data, Mapping) and "image" in data and "format" not in data:
+            raise ScenarioError(
+                f"{os.fspath(path)}: this is a Nav2 map, not a scenario: use "
+                "Scenario.from_map(path, start=..., goal=...) (or `mrrt plan MAP --start X Y "
+                "--goal X Y`)"
+            )
+        data = _with_map_path_from(data, path)
         try:
             return cls.from_dict(data)
         except ScenarioError as e:
             raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+    @classmethod
+    def from_map(
+        cls,
+        path: PathLike,
+        *,
+        start: Sequence[float] | np.ndarray,
+        goal: Sequence[float] | np.ndarray,
+        robot_radius: float | None = None,
+        unknown: str = "blocked",
+        robot: Mapping[str, Any] | None = None,
+        name: str | None = None,
+        **fields: Any,
+    ) -> Scenario:
+        """A scenario on a map file: a Nav2 map_server YAML (``image``, ``resolution``,
+        ``origin``, ...) or a MovingAI ``.map``. The bounds are the map's extent; the map's
+        blocked cells (and, by default, its unknown ones: ``unknown="free"`` to plan through
+        them) are obstacles, grown by the robot radius. ``robot_radius`` sets the robot's
+        radius (default 0.2 m); ``fields`` adds any other scenario field (disks in
+        ``obstacles``, sensor nodes, ``moving_obstacles``). Frame: docs/maps.md.
+
+        >>> s = Scenario.from_map("examples/maps/movingai/maze-32-32-2.map",
+        ...                       start=[1.5, 1.5], goal=[30.5, 30.5], robot_radius=0.05)
+        >>> s.bounds, s.grid["width"], s.grid["blocked"] > 0
+        ((0.0, 0.0, 32.0, 32.0), 32, True)
+        """
+        file = os.path.abspath(os.fspath(path))
+        info = _core.read_map(file, unknown)
+        data: dict[str, Any] = {"format": SCENARIO_FORMAT}
+        data["name"] = name if name is not None else os.path.splitext(os.path.basename(file))[0]
+        data["bounds"] = list(info["bounds"])
+        rob = dict(robot or {})
+        if robot_radius is not None:
+            rob["radius"] = robot_radius
+        if rob:
+            data["robot"] = rob
+        data["start"] = start
+        data["goal"] = goal
+        data["grid"] = {"file": file} if unknown == "blocked" else {"file": file, "unknown": unknown}
+        data.update(fields)
+        return cls.from_dict(data)
+
+    @classmethod
+    def from_grid(
+        cls,
+        cells: np.ndarray,
+        *,
+        resolution: float = 1.0,
+        origin: Sequence[float] = (0.0, 0.0),
+        start: Sequence[float] | np.ndarray,
+        goal: Sequence[float] | np.ndarray,
+        robot_radius: float | None = None,
+        robot: Mapping[str, Any] | None = None,
+        name: str | None = None,
+        **fields: Any,
+    ) -> Scenario:
+        """A scenario on an occupancy grid given as a 2-D boolean array (``True`` blocked),
+        row 0 the **top** row as an image is drawn, each cell ``resolution`` metres on a side,
+        the lower-left corner at ``origin``. The bounds are the grid's extent.
+
+        >>> import numpy as np
+        >>> cells = np.zeros((10, 20), dtype=bool); cells[2:8, 9:11] = True
+        >>> s = Scenario.from_grid(cells, resolution=0.5, start=[1, 2.5], goal=[9, 2.5])
+        >>> s.bounds
+        (0.0, 0.0, 10.0, 5.0)
+        """
+        a = np.asarray(cells)
+        if a.ndim != 2 or a.shape[0] == 0 or a.shape[1] == 0:
+            raise ScenarioError(
+                f"grid: must be a 2-D array of cells (rows, columns), got shape {a.shape}"
+            )
+        if a.dtype != bool:
+            if not np.issubdtype(a.dtype, np.number) or not np.isin(a, (0, 1)).all():
+                raise ScenarioError("grid: cells must be booleans (True blocked) or 0/1")
+            a = a.astype(bool)
+        ox, oy = (float(v) for v in origin)
+        h, w = a.shape
+        data: dict[str, Any] = {"format": SCENARIO_FORMAT}
+        if name is not None:
+            data["name"] = name
+        data["bounds"] = [ox, oy, ox + w * float(resolution), oy + h * float(resolution)]
+        rob = dict(robot or {})
+        if robot_radius is not None:
+            rob["radius"] = robot_radius
+        if rob:
+            data["robot"] = rob
+        data["start"] = start
+        data["goal"] = goal
+        chars = np.where(a, ord("#"), ord(".")).astype(np.uint8)
+        data["grid"] = {
+            "rows": [row.tobytes().decode("ascii") for row in chars],
+            "resolution": float(resolution),
+            "origin": [ox, oy],
+        }
+        data.update(fields)
+        return cls.from_dict(data)
 
     def save(self, path: PathLike) -> None:
         """Write the scenario to ``path`` (YAML by a ``.yaml``/``.yml`` suffix, else JSON)."""
@@ -204,6 +307,25 @@ class Scenario:
         return copy.deepcopy(self._data.get("failures"))
 
     @property
+    def grid(self) -> dict[str, Any] | None:
+        """The occupancy grid, if the scenario has one: ``width``, ``height``, ``resolution``,
+        ``origin``, ``bounds`` (its extent) and ``blocked`` (the number of blocked cells);
+        :meth:`grid_cells` gives the cells."""
+        if "grid" not in self._data:
+            return None
+        g = self._compiled().grid()
+        g.pop("cells", None)
+        return g
+
+    def grid_cells(self) -> np.ndarray | None:
+        """The grid's cells as a (height, width) boolean array, ``True`` blocked, row 0 the
+        top row (as :meth:`from_grid` takes them); ``None`` without a grid."""
+        if "grid" not in self._data:
+            return None
+        g = self._compiled().grid()
+        return np.frombuffer(g["cells"], dtype=np.uint8).reshape(g["height"], g["width"]) == 1
+
+    @property
     def moving_obstacles(self) -> list[dict[str, Any]]:
         """The obstacles that move (docs/closed-loop.md); the planners never see them."""
         return copy.deepcopy(self._data.get("moving_obstacles", []))
@@ -221,6 +343,20 @@ class Scenario:
             f"obstacles={len(self._data.get('obstacles', []))}, static_nodes={n_static}, "
             f"mobile_nodes={n_mobile}, start={self._data['start']}, goal={self._data['goal']})"
         )
+
+
+def _with_map_path_from(data: Any, path: PathLike) -> Any:
+    """A scenario file's ``grid.file``, when relative, taken from the file's own folder."""
+    if not isinstance(data, Mapping):
+        return data
+    grid = data.get("grid")
+    if isinstance(grid, Mapping) and isinstance(grid.get("file"), str):
+        file = grid["file"]
+        if not os.path.isabs(file):
+            base = os.path.dirname(os.path.abspath(os.fspath(path)))
+            data = dict(data)
+            data["grid"] = {**grid, "file": os.path.normpath(os.path.join(base, file))}
+    return data
 
 
 def as_scenario(scenario: Scenario | Mapping[str, Any] | PathLike) -> Scenario:

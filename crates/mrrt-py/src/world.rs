@@ -8,6 +8,8 @@ use crate::plan;
 use crate::postprocess::{self, PolylineStep};
 use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
+use mrrt_core::world::maps::{self, Unknown};
+use mrrt_core::world::OccupancyGrid;
 use mrrt_core::World;
 use pyo3::prelude::*;
 
@@ -37,6 +39,15 @@ impl PyWorld {
             Json::of(&registry::world_info(&self.world))
         })?
         .into_py(py)
+    }
+
+    /// The occupancy grid, when the scenario has one: `width`, `height`, `resolution`,
+    /// `origin` and `cells` (bytes, 1 blocked, row by row from the top); `None` otherwise.
+    fn grid<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let Some(cells) = self.world.checker().cells() else {
+            return Ok(None);
+        };
+        grid_dict(py, cells.grid(), true).map(Some)
     }
 
     /// Build now what a plan with these parameters would build on its first call (the world
@@ -130,8 +141,56 @@ fn paper_scenario<'py>(
     .into_py(py)
 }
 
+fn grid_dict<'py>(
+    py: Python<'py>,
+    g: &OccupancyGrid,
+    with_cells: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("width", g.width())?;
+    d.set_item("height", g.height())?;
+    d.set_item("resolution", g.resolution())?;
+    d.set_item("origin", (g.origin().x, g.origin().y))?;
+    let e = g.extent();
+    d.set_item("bounds", (e.min.x, e.min.y, e.max.x, e.max.y))?;
+    d.set_item("blocked", g.blocked_count())?;
+    if with_cells {
+        let bytes = py.detach(|| g.to_bytes_top_down());
+        d.set_item("cells", pyo3::types::PyBytes::new(py, &bytes))?;
+    }
+    Ok(d.into_any())
+}
+
+/// Read a map file (a Nav2 map_server YAML or a MovingAI `.map`) and describe it: `width`,
+/// `height`, `resolution`, `origin`, `bounds` (its extent), `blocked` (cells), and with
+/// `cells=True` the cells themselves (bytes, 1 blocked, row by row from the top). `unknown` is
+/// `"blocked"` (default) or `"free"`. Raises `ScenarioError` naming the file and field.
+#[pyfunction]
+#[pyo3(signature = (path, unknown=None, cells=false))]
+fn read_map<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    unknown: Option<String>,
+    cells: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let unknown = match unknown.as_deref() {
+        None | Some("blocked") => Unknown::Blocked,
+        Some("free") => Unknown::Free,
+        Some(other) => {
+            return Err(crate::errors::ScenarioError::new_err(format!(
+                "unknown: must be \"blocked\" or \"free\", got {other:?}"
+            )))
+        }
+    };
+    let grid = detached(py, "reading a map", move || {
+        maps::load_map(&path, unknown).map_err(scenario_error)
+    })?;
+    grid_dict(py, &grid, cells)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
+    m.add_function(wrap_pyfunction!(read_map, m)?)?;
     m.add_function(wrap_pyfunction!(validate_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(paper_scenario, m)?)?;
     Ok(())

@@ -112,6 +112,43 @@ impl OccupancyGrid {
         self.bits.len() * 8
     }
 
+    /// The cells as bytes, 1 blocked and 0 free, row by row from the **top** row (as an image
+    /// is stored), `width` bytes a row.
+    pub fn to_bytes_top_down(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.width * self.height);
+        for r in (0..self.height).rev() {
+            out.extend((0..self.width).map(|c| self.is_blocked(c, r) as u8));
+        }
+        out
+    }
+
+    /// The blocked cells on the rim of the blocked region: those with a free cell (or the
+    /// grid's edge) among their eight neighbours. A shape that starts outside the blocked
+    /// region and comes within any distance of it comes within that distance of a rim cell
+    /// first, so queries that know their start is free need look at the rim only.
+    pub fn rim(&self) -> OccupancyGrid {
+        let mut rim = OccupancyGrid::new(self.width, self.height, self.resolution, self.origin);
+        for r in 0..self.height {
+            let _ = self.visit_row(r, 0, self.width - 1, &mut |c, _| {
+                let open = (-1i64..=1).any(|dy| {
+                    (-1i64..=1).any(|dx| {
+                        let (x, y) = (c as i64 + dx, r as i64 + dy);
+                        x < 0
+                            || y < 0
+                            || !self.is_blocked(x as usize, y as usize)
+                            || x as usize >= self.width
+                            || y as usize >= self.height
+                    })
+                });
+                if open {
+                    rim.set(c, r, true);
+                }
+                ControlFlow::Continue(())
+            });
+        }
+        rim
+    }
+
     /// Mark cell `(c, r)` (row from the bottom) blocked or free.
     pub fn set(&mut self, c: usize, r: usize, blocked: bool) {
         let i = r * self.words_per_row + c / 64;
@@ -202,45 +239,66 @@ impl OccupancyGrid {
     }
 
     /// Visit the blocked cells whose square comes within `reach` of the segment `a`–`b` (and
-    /// perhaps a few more): per row of cells, the columns the segment, clipped to the row's
-    /// slab grown by `reach`, spans, grown by `reach`.
+    /// perhaps a few more).
     fn visit_near_segment(
         &self,
         a: Point,
         b: Point,
         reach: Real,
+        f: impl FnMut(usize, usize) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.visit_near_convex(&[a, b], reach, f)
+    }
+
+    /// Visit the blocked cells whose square comes within `reach` of the convex polygon `pts`
+    /// (a segment, a triangle, ...; and perhaps a few more): per row of cells, the columns the
+    /// polygon, clipped to the row's slab grown by `reach`, spans, grown by `reach`. The part
+    /// of a convex polygon in a slab spans what the parts of its edges in the slab span.
+    fn visit_near_convex(
+        &self,
+        pts: &[Point],
+        reach: Real,
         mut f: impl FnMut(usize, usize) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         let s = self.resolution;
-        let (r0, r1) = (
-            self.row_of(a.y.min(b.y) - reach),
-            self.row_of(a.y.max(b.y) + reach),
-        );
+        let (lo_y, hi_y) = pts
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(l, h), p| {
+                (l.min(p.y), h.max(p.y))
+            });
+        let (r0, r1) = (self.row_of(lo_y - reach), self.row_of(hi_y + reach));
         if r1 < 0 || r0 >= self.height as i64 {
             return ControlFlow::Continue(());
         }
-        let d = b - a;
+        let n = pts.len();
         for r in self.clamp_row(r0)..=self.clamp_row(r1) {
             let y_lo = self.origin.y + r as Real * s - reach;
             let y_hi = y_lo + s + 2.0 * reach;
-            // The part of the segment inside the slab y_lo <= y <= y_hi.
-            let (t0, t1) = if d.y == 0.0 {
-                if a.y < y_lo || a.y > y_hi {
+            let (mut x_min, mut x_max) = (Real::INFINITY, Real::NEG_INFINITY);
+            for i in 0..n {
+                let (a, b) = (pts[i], pts[(i + 1) % n]);
+                let d = b - a;
+                // The part of the edge inside the slab y_lo <= y <= y_hi.
+                let (t0, t1) = if d.y == 0.0 {
+                    if a.y < y_lo || a.y > y_hi {
+                        continue;
+                    }
+                    (0.0, 1.0)
+                } else {
+                    let (u, v) = ((y_lo - a.y) / d.y, (y_hi - a.y) / d.y);
+                    (u.min(v).max(0.0), u.max(v).min(1.0))
+                };
+                if t0 > t1 {
                     continue;
                 }
-                (0.0, 1.0)
-            } else {
-                let (u, v) = ((y_lo - a.y) / d.y, (y_hi - a.y) / d.y);
-                (u.min(v).max(0.0), u.max(v).min(1.0))
-            };
-            if t0 > t1 {
+                let (xa, xb) = (a.x + d.x * t0, a.x + d.x * t1);
+                x_min = x_min.min(xa.min(xb));
+                x_max = x_max.max(xa.max(xb));
+            }
+            if x_min > x_max {
                 continue;
             }
-            let (xa, xb) = (a.x + d.x * t0, a.x + d.x * t1);
-            let (c0, c1) = (
-                self.col_of(xa.min(xb) - reach),
-                self.col_of(xa.max(xb) + reach),
-            );
+            let (c0, c1) = (self.col_of(x_min - reach), self.col_of(x_max + reach));
             if c1 < 0 || c0 >= self.width as i64 {
                 continue;
             }
@@ -320,7 +378,20 @@ pub(crate) fn segment_meets_rounded_box(a: Point, b: Point, bx: &Aabb, r: Real) 
 }
 
 /// The real roots of `a t² + b t + c = 0` strictly inside (0, 1).
-fn roots_in_unit(a: Real, b: Real, c: Real, out: &mut Vec<Real>) {
+/// At most ten parameters in [0, 1], on the stack.
+struct Params {
+    t: [Real; 10],
+    n: usize,
+}
+
+impl Params {
+    fn push(&mut self, t: Real) {
+        self.t[self.n] = t;
+        self.n += 1;
+    }
+}
+
+fn roots_in_unit(a: Real, b: Real, c: Real, out: &mut Params) {
     let mut push = |t: Real| {
         if t > 0.0 && t < 1.0 {
             out.push(t);
@@ -354,7 +425,9 @@ fn curve_meets_open_box(q: &QuadBezier, bx: &Aabb) -> bool {
     if bx.min.x >= bx.max.x || bx.min.y >= bx.max.y {
         return false;
     }
-    let mut ts = vec![0.0, 1.0];
+    let mut ts = Params { t: [0.0; 10], n: 0 };
+    ts.push(0.0);
+    ts.push(1.0);
     for (p0, p1, p2, sides) in [
         (q.p0.x, q.p1.x, q.p2.x, [bx.min.x, bx.max.x]),
         (q.p0.y, q.p1.y, q.p2.y, [bx.min.y, bx.max.y]),
@@ -364,7 +437,8 @@ fn curve_meets_open_box(q: &QuadBezier, bx: &Aabb) -> bool {
             roots_in_unit(a, b, p0 - v, &mut ts);
         }
     }
-    ts.sort_by(Real::total_cmp);
+    let ts = &mut ts.t[..ts.n];
+    ts.sort_unstable_by(Real::total_cmp);
     let inside = |p: Point| p.x > bx.min.x && p.x < bx.max.x && p.y > bx.min.y && p.y < bx.max.y;
     ts.windows(2)
         .any(|w| w[1] > w[0] && inside(q.eval(0.5 * (w[0] + w[1]))))
@@ -376,6 +450,11 @@ fn curve_meets_open_box(q: &QuadBezier, bx: &Aabb) -> bool {
 /// union of the box grown by `r` across x, the box grown by `r` across y (both open) and the
 /// four open disks of radius `r` at its corners.
 pub(crate) fn curve_meets_rounded_box(q: &QuadBezier, bx: &Aabb, r: Real) -> bool {
+    // The curve lies in the triangle of its control points: a box at least `r` from the
+    // triangle is missed (an exact lower bound, cheap beside the curve's own tests).
+    if !triangle_near_box([q.p0, q.p1, q.p2], bx, r) {
+        return false;
+    }
     if r <= 0.0 {
         return curve_meets_open_box(q, bx);
     }
@@ -387,20 +466,63 @@ pub(crate) fn curve_meets_rounded_box(q: &QuadBezier, bx: &Aabb, r: Real) -> boo
         Point::new(bx.min.x, bx.min.y - r),
         Point::new(bx.max.x, bx.max.y + r),
     );
+    let near = q.aabb();
     curve_meets_open_box(q, &wide)
         || curve_meets_open_box(q, &tall)
-        || bx.corners().iter().any(|&c| q.closest_param(c).1 < r * r)
+        || bx
+            .corners()
+            .iter()
+            .any(|&c| dist2_point_box(c, &near) < r * r && q.closest_param(c).1 < r * r)
+}
+
+/// Whether the closed triangle comes nearer than `r` to the box (for `r = 0`: meets it):
+/// overlapping when an edge of the triangle meets the box or the box lies inside the
+/// triangle; otherwise the distance is that of a vertex of one to an edge of the other.
+fn triangle_near_box(t: [Point; 3], bx: &Aabb, r: Real) -> bool {
+    let rr = r * r;
+    for i in 0..3 {
+        let (a, b) = (t[i], t[(i + 1) % 3]);
+        let (lo, hi) = clip_params(a, b, bx, false);
+        if lo <= hi {
+            return true;
+        }
+        if r > 0.0
+            && (dist2_point_box(a, bx) < rr
+                || bx
+                    .corners()
+                    .iter()
+                    .any(|&c| dist2_point_segment(c, a, b) < rr))
+        {
+            return true;
+        }
+    }
+    // No edge meets the box: the box is inside the triangle or apart from it.
+    let c = Point::new(0.5 * (bx.min.x + bx.max.x), 0.5 * (bx.min.y + bx.max.y));
+    let side = |a: Point, b: Point| (b - a).cross(c - a);
+    let (s0, s1, s2) = (side(t[0], t[1]), side(t[1], t[2]), side(t[2], t[0]));
+    (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
 }
 
 // -- the world of grown cells -------------------------------------------------------------
 
+/// The least growth of a cell: a billionth of a cell's side, so that a point robot may not
+/// touch a blocked cell (the seam between two blocked cells is inside the wall, and a diagonal
+/// gap between two cells is no gap).
+fn touch(g: &OccupancyGrid) -> Real {
+    1e-9 * g.resolution
+}
+
 /// Blocked cells grown by a radius (the robot's, plus any margin): the collision and coverage
-/// queries of an occupancy grid, exact.
+/// queries of an occupancy grid, exact. A radius of 0 is taken as [`touch`]: a point robot
+/// may come as near a cell as it likes but not touch it.
 pub struct CellWorld {
     grid: std::sync::Arc<OccupancyGrid>,
+    /// The rim of the blocked region ([`OccupancyGrid::rim`]), shared by the grown copies.
+    rim: std::sync::Arc<OccupancyGrid>,
     radius: Real,
     bounds: Aabb,
-    components: OnceLock<Components>,
+    /// Shared by the grown copies: growth does not change which cells are blocked.
+    components: std::sync::Arc<OnceLock<Components>>,
 }
 
 /// The 8-connected components of the blocked cells, each with the convex hull of its cells'
@@ -415,10 +537,11 @@ impl CellWorld {
     /// The cells of `grid` grown by `radius` (>= 0), the robot confined to `bounds`.
     pub fn new(grid: std::sync::Arc<OccupancyGrid>, radius: Real, bounds: Aabb) -> Self {
         CellWorld {
+            rim: std::sync::Arc::new(grid.rim()),
+            radius: radius.max(touch(&grid)),
             grid,
-            radius: radius.max(0.0),
             bounds,
-            components: OnceLock::new(),
+            components: Default::default(),
         }
     }
     /// The grid.
@@ -431,21 +554,35 @@ impl CellWorld {
     }
     /// The same cells grown by `margin` more.
     pub fn grown(&self, margin: Real) -> CellWorld {
-        CellWorld::new(self.grid.clone(), self.radius + margin, self.bounds)
+        CellWorld {
+            grid: self.grid.clone(),
+            rim: self.rim.clone(),
+            radius: (self.radius + margin).max(touch(&self.grid)),
+            bounds: self.bounds,
+            components: self.components.clone(),
+        }
     }
 
-    /// Whether the segment meets a grown cell (bounds aside).
+    /// Label the blocked components now (M-RRT's corridor asks for them on its first plan).
+    pub fn prepare_components(&self) {
+        self.components();
+    }
+
+    /// Whether the segment meets a grown cell (bounds aside). From a free start only the rim
+    /// of the blocked region can be met first.
     pub fn segment_hits(&self, a: Point, b: Point) -> bool {
         let r = self.radius;
-        self.grid
-            .visit_near_segment(a, b, r, |c, row| {
-                if segment_meets_rounded_box(a, b, &self.grid.cell_box(c, row), r) {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_break()
+        self.point_hits(a)
+            || self
+                .rim
+                .visit_near_segment(a, b, r, |c, row| {
+                    if segment_meets_rounded_box(a, b, &self.grid.cell_box(c, row), r) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+                .is_break()
     }
 
     /// Whether `p` is inside a grown cell (bounds aside).
@@ -473,27 +610,34 @@ impl CellWorld {
     /// Whether the curve meets a grown cell (bounds aside).
     pub fn curve_hits(&self, q: &QuadBezier) -> bool {
         let r = self.radius;
-        let b = q.aabb().inflate(r);
-        self.grid
-            .visit_box(&b, |c, row| {
-                if curve_meets_rounded_box(q, &self.grid.cell_box(c, row), r) {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_break()
+        // The curve lies in the triangle of its control points; from a free start only the
+        // rim can be met first.
+        self.point_hits(q.p0)
+            || self
+                .rim
+                .visit_near_convex(&[q.p0, q.p1, q.p2], r, |c, row| {
+                    if curve_meets_rounded_box(q, &self.grid.cell_box(c, row), r) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+                .is_break()
     }
 
     /// Distance from `p` to the nearest blocked cell (unbounded: `INFINITY` with none), no
     /// farther than `limit` sought: squares of cells around `p`, doubled until the nearest
     /// found is nearer than every cell outside the square or `limit` is passed.
     pub fn cell_distance(&self, p: Point, limit: Real) -> Real {
-        let g = &*self.grid;
+        let g = &*self.rim;
         if g.blocked == 0 {
             return Real::INFINITY;
         }
         let (pc, pr) = (g.col_of(p.x), g.row_of(p.y));
+        if pc >= 0 && pr >= 0 && self.grid.is_blocked(pc as usize, pr as usize) {
+            return 0.0;
+        }
+        // From outside the blocked region the nearest blocked cell is on its rim.
         let span = g.width.max(g.height) as i64;
         let mut best2 = Real::INFINITY;
         let mut k: i64 = 1;
@@ -519,14 +663,14 @@ impl CellWorld {
     }
 
     fn components(&self) -> &Components {
-        self.components.get_or_init(|| Components::of(&self.grid))
+        self.components.get_or_init(|| Components::of(&self.grid, &self.rim))
     }
 
     /// The blocked cells whose grown square meets the segment `a`–`b`.
     fn cells_on_segment(&self, a: Point, b: Point) -> Vec<(usize, usize)> {
         let r = self.radius;
         let mut out = Vec::new();
-        let _ = self.grid.visit_near_segment(a, b, r, |c, row| {
+        let _ = self.rim.visit_near_segment(a, b, r, |c, row| {
             if segment_meets_rounded_box(a, b, &self.grid.cell_box(c, row), r) {
                 out.push((c, row));
             }
@@ -537,7 +681,8 @@ impl CellWorld {
 }
 
 impl Components {
-    fn of(g: &OccupancyGrid) -> Components {
+    /// Label the components of `g`; only `rim` cells can be corners of a component's hull.
+    fn of(g: &OccupancyGrid, rim: &OccupancyGrid) -> Components {
         let n = g.width * g.height;
         let mut label = vec![u32::MAX; n];
         let mut hulls = Vec::new();
@@ -552,7 +697,9 @@ impl Components {
                 label[row * g.width + c] = id;
                 stack.push((c, row));
                 while let Some((x, y)) = stack.pop() {
-                    corners.extend(g.cell_box(x, y).corners());
+                    if rim.is_blocked(x, y) {
+                        corners.extend(g.cell_box(x, y).corners());
+                    }
                     for dy in -1i64..=1 {
                         for dx in -1i64..=1 {
                             let (nx, ny) = (x as i64 + dx, y as i64 + dy);

@@ -33,6 +33,9 @@ impl MapWorld {
     /// Build the clusters of overlapping disks now (M-RRT asks for them on its first plan).
     pub fn prepare_clusters(&self) {
         self.disks.prepare_clusters();
+        if let Some(c) = &self.cells {
+            c.prepare_components();
+        }
     }
     /// The same world with every disk and cell grown by `margin` more (the bounds unchanged).
     pub fn grown(&self, margin: Real) -> MapWorld {

@@ -637,10 +637,10 @@ impl World {
                 return Err(ScenarioError::new(
                     name,
                     format!(
-                        "({}, {}) is {} of a blocked cell of the grid ({} x {} cells of {} m), nearer than the robot radius {}: move it to a free cell at least that far from every blocked one",
+                        "({}, {}) is {} a blocked cell of the grid ({} x {} cells of {} m), nearer than the robot radius {}: move it to a free cell at least that far from every blocked one",
                         p.x,
                         p.y,
-                        if d == 0.0 { "inside".to_string() } else { format!("{d:.4} m") },
+                        if d == 0.0 { "inside".to_string() } else { format!("{d:.4} m from") },
                         g.width(),
                         g.height(),
                         g.resolution(),

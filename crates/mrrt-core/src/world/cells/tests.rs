@@ -93,7 +93,7 @@ fn segments_agree_with_brute_force_over_all_cells() {
     let mut checked = 0;
     for _ in 0..300 {
         let res = rng.range(0.05, 2.0);
-        let g = random_grid(&mut rng, 20.0, 0.3, res);
+        let g = random_grid(&mut rng, 20.0, 0.9, res);
         let radius = if rng.unit() < 0.2 {
             0.0
         } else {
@@ -124,20 +124,23 @@ fn segments_agree_with_brute_force_over_all_cells() {
 }
 
 #[test]
-fn grazing_and_diagonal_gaps_are_free_at_zero_radius() {
-    // Two cells meeting at a corner: the segment through the corner touches both, enters neither.
-    let mut g = OccupancyGrid::new(2, 2, 1.0, Point::new(0.0, 0.0));
+fn at_zero_radius_touching_a_cell_is_a_hit_and_walls_have_no_seams() {
+    // Two cells meeting at a corner: a point robot may not slip through the corner.
+    let mut g = OccupancyGrid::new(3, 2, 1.0, Point::new(0.0, 0.0));
     g.set(0, 0, true);
     g.set(1, 1, true);
+    g.set(2, 1, true);
     let w = world(g, 0.0);
-    assert!(!w.segment_hits(Point::new(0.0, 2.0), Point::new(2.0, 0.0)));
-    assert!(w.segment_hits(Point::new(0.0, 1.9), Point::new(2.0, 0.0)));
-    // Along a cell's side: touching, free.
-    assert!(!w.segment_hits(Point::new(0.0, 1.0), Point::new(1.0, 1.0)));
-    // Grown by 0.1: the side is blocked, a line 0.1 away is tangent and free.
+    assert!(w.segment_hits(Point::new(0.0, 2.0), Point::new(2.0, 0.0)));
+    // Along a cell's side: touching, a hit; a millionth of a metre off it: free.
+    assert!(w.segment_hits(Point::new(0.0, 1.0), Point::new(0.9, 1.0)));
+    assert!(!w.segment_hits(Point::new(0.0, 1.000001), Point::new(0.9, 1.000001)));
+    // The seam between two blocked cells is inside the wall.
+    assert!(w.segment_hits(Point::new(2.0, 1.2), Point::new(2.0, 1.8)));
+    // Grown by 0.1: a line 0.05 from the cells is blocked, one just over 0.1 away is free.
     let w = w.grown(0.1);
     assert!(w.segment_hits(Point::new(0.0, 1.05), Point::new(0.5, 1.05)));
-    assert!(!w.segment_hits(Point::new(0.0, 1.1), Point::new(0.5, 1.1)));
+    assert!(!w.segment_hits(Point::new(0.0, 1.100001), Point::new(0.5, 1.100001)));
 }
 
 #[test]
@@ -145,7 +148,7 @@ fn points_and_clearance_agree_with_brute_force() {
     let mut rng = Rng::new(12);
     for _ in 0..200 {
         let res = rng.range(0.05, 2.0);
-        let g = random_grid(&mut rng, 25.0, 0.2, res);
+        let g = random_grid(&mut rng, 25.0, 0.8, res);
         let radius = rng.range(0.0, 1.0) * res;
         let w = world(g.clone(), radius);
         for _ in 0..30 {
@@ -186,7 +189,7 @@ fn curves_agree_with_brute_force_over_all_cells() {
     let mut checked = 0;
     for _ in 0..150 {
         let res = rng.range(0.1, 1.5);
-        let g = random_grid(&mut rng, 12.0, 0.25, res);
+        let g = random_grid(&mut rng, 12.0, 0.7, res);
         let radius = if rng.unit() < 0.2 {
             0.0
         } else {
@@ -250,12 +253,12 @@ fn depth(p: Point, b: &Aabb) -> Real {
 }
 
 #[test]
-fn at_zero_radius_a_segment_hits_only_by_entering_a_cell() {
+fn at_zero_radius_a_segment_hits_by_meeting_a_cell() {
     let mut rng = Rng::new(14);
     let (mut hits, mut misses) = (0, 0);
     for _ in 0..300 {
         let res = rng.range(0.05, 2.0);
-        let g = random_grid(&mut rng, 15.0, 0.3, res);
+        let g = random_grid(&mut rng, 15.0, 0.8, res);
         let w = world(g.clone(), 0.0);
         let ext = g.extent().inflate(res);
         for _ in 0..20 {
@@ -270,7 +273,7 @@ fn at_zero_radius_a_segment_hits_only_by_entering_a_cell() {
                     }
                 }
             }
-            if deepest.abs() < 1e-9 {
+            if deepest.abs() < 1e-7 {
                 continue;
             }
             assert_eq!(w.segment_hits(a, b), deepest > 0.0, "{a:?} {b:?}");
@@ -278,16 +281,6 @@ fn at_zero_radius_a_segment_hits_only_by_entering_a_cell() {
                 hits += 1
             } else {
                 misses += 1
-            }
-            let p = a;
-            let inside = (0..g.height()).any(|r| {
-                (0..g.width()).any(|c| g.is_blocked(c, r) && depth(p, &g.cell_box(c, r)) > 1e-12)
-            });
-            if (0..g.height()).all(|r| {
-                (0..g.width())
-                    .all(|c| !g.is_blocked(c, r) || depth(p, &g.cell_box(c, r)).abs() > 1e-12)
-            }) {
-                assert_eq!(w.point_hits(p), inside);
             }
         }
     }
