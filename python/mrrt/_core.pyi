@@ -6,6 +6,7 @@ record, a log the ``mrrt-sim/1`` one, a report the ``mrrt-wsn/1`` one (``None`` 
 has ``null``, keys in the file's order).
 """
 
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -24,6 +25,13 @@ _Params = Mapping[str, Any] | None
 def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]:
     """The scenario validated (start and goal free) and normalised (defaults filled in)."""
 
+def read_map(
+    path: str | os.PathLike[str], unknown: str | None = None, cells: bool = False
+) -> dict[str, Any]:
+    """A map file (Nav2 map_server YAML or MovingAI ``.map``) described: ``width``, ``height``,
+    ``resolution``, ``origin``, ``bounds``, ``blocked``, and with ``cells`` its cells (bytes,
+    1 blocked, top row first)."""
+
 def paper_scenario(seed: int, map: str | None = None) -> dict[str, Any]:
     """A built-in scenario drawn with ``seed``: ``low_density`` (default), ``hundred``,
     ``series1`` .. ``series5``, the hard families ``walls``, ``dense200``, ``dense400``,
@@ -38,6 +46,8 @@ class World:
     def info(self) -> dict[str, Any]:
         """``rho``, ``robot_radius``, ``min_turn_radius``, ``free_bounds`` and the inflated
         ``disks`` (``center``, ``radius``, ``kind``, ``index``)."""
+    def grid(self) -> dict[str, Any] | None:
+        """The occupancy grid (as :func:`read_map` with ``cells``), or ``None``."""
     def prepare(self, planner: str, params: _Params = None) -> None:
         """Build what a plan with these parameters would build on its first call."""
     def plan(self, planner: str, seed: int, params: _Params = None) -> Plan: ...

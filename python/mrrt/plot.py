@@ -186,9 +186,7 @@ def _draw_grid(ax: Axes, scenario: Scenario) -> list[Any]:
     rgba = np.zeros(cells.shape + (4,), dtype=float)
     rgba[band] = (*_hex_rgb(_INFLATED), 0.35)
     rgba[cells] = (*_hex_rgb(_OBSTACLE_EDGE), 1.0)
-    ax.imshow(
-        rgba, extent=(x0, x1, y0, y1), origin="upper", interpolation="nearest", zorder=2
-    )
+    ax.imshow(rgba, extent=(x0, x1, y0, y1), origin="upper", interpolation="nearest", zorder=2)
     return [
         Patch(facecolor=_OBSTACLE_EDGE, label=f"blocked cell ({g['blocked']:,} of {g['width']} x {g['height']}, {g['resolution']:g} m)"),
         Patch(facecolor=_INFLATED, alpha=0.35, label=f"cells within robot radius {robot_r:g} m"),

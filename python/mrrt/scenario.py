@@ -153,7 +153,9 @@ class Scenario:
             data["robot"] = rob
         data["start"] = start
         data["goal"] = goal
-        data["grid"] = {"file": file} if unknown == "blocked" else {"file": file, "unknown": unknown}
+        data["grid"] = (
+            {"file": file} if unknown == "blocked" else {"file": file, "unknown": unknown}
+        )
         data.update(fields)
         return cls.from_dict(data)
 

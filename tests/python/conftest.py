@@ -41,6 +41,7 @@ def pytest_runtest_makereport(item, call):
         report.outcome = "failed"
         report.longrepr = f"skipped in CI (install what it needs instead): {reason}"
 
+
 # Budgets that keep a plan on a small world well under a second.
 FAST = {"max_iterations": 4000, "time_limit": 5.0}
 

@@ -585,6 +585,35 @@ impl CellWorld {
                 .is_break()
     }
 
+    /// Whether the corner region of a smoothing cut is free of grown cells (bounds aside): the
+    /// closed region bounded by the legs `apex`–`q.p0`, `apex`–`q.p2` and the curve `q` (whose
+    /// middle control point is `apex`). Exact on the boundary (legs and curve), and for the
+    /// inside conservative by the triangle `q.p0, apex, q.p2` that holds the region: a grown
+    /// cell that meets the region but not its boundary lies wholly inside, its centre too; and
+    /// a blocked component inside has rim cells inside.
+    pub fn corner_region_free(&self, q: &QuadBezier) -> bool {
+        let apex = q.p1;
+        if self.segment_hits(apex, q.p0) || self.segment_hits(apex, q.p2) || self.curve_hits(q) {
+            return false;
+        }
+        self.no_cell_centre_in(&[q.p0, q.p1, q.p2])
+    }
+
+    /// Whether no rim cell of the blocked region has its centre in the closed triangle `t`.
+    pub fn no_cell_centre_in(&self, t: &[Point; 3]) -> bool {
+        let h = 0.5 * self.grid.resolution;
+        self.rim
+            .visit_near_convex(t, 0.0, |c, row| {
+                let b = self.grid.cell_box(c, row);
+                if super::map::in_triangle(Point::new(b.min.x + h, b.min.y + h), t) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
+    }
+
     /// Whether `p` is inside a grown cell (bounds aside).
     pub fn point_hits(&self, p: Point) -> bool {
         let r = self.radius;
