@@ -183,14 +183,15 @@ def _draw_grid(ax: Axes, scenario: Scenario) -> list[Any]:
     x0, y0, x1, y1 = g["bounds"]
     robot_r = scenario.world_info()["robot_radius"]
     band = _grown(cells, robot_r / g["resolution"]) & ~cells
-    rgba = np.zeros(cells.shape + (4,), dtype=float)
+    rgba = np.zeros((*cells.shape, 4), dtype=float)
     rgba[band] = (*_hex_rgb(_INFLATED), 0.35)
     rgba[cells] = (*_hex_rgb(_OBSTACLE_EDGE), 1.0)
     ax.imshow(rgba, extent=(x0, x1, y0, y1), origin="upper", interpolation="nearest", zorder=2)
+    size = f"{g['width']} x {g['height']}, {g['resolution']:g} m"
     return [
-        Patch(facecolor=_OBSTACLE_EDGE, label=f"blocked cell ({g['blocked']:,} of {g['width']} x {g['height']}, {g['resolution']:g} m)"),
+        Patch(facecolor=_OBSTACLE_EDGE, label=f"blocked cell ({g['blocked']:,} of {size})"),
         Patch(facecolor=_INFLATED, alpha=0.35, label=f"cells within robot radius {robot_r:g} m"),
-    ]  # fmt: skip
+    ]
 
 
 def _grown(cells: np.ndarray, radius_cells: float) -> np.ndarray:
