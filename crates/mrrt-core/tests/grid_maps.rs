@@ -5,7 +5,7 @@
 use mrrt_core::geometry::{Point, Real};
 use mrrt_core::registry;
 use mrrt_core::world::{maps, GridSpec, RobotSpec, Scenario, World, SCENARIO_FORMAT};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn map_path(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -14,7 +14,7 @@ fn map_path(rel: &str) -> PathBuf {
 }
 
 /// Blocked squares of the map, read by this test: (x0, y0, side).
-fn squares(path: &PathBuf) -> (Vec<(Real, Real)>, Real, Point, usize, usize) {
+fn squares(path: &Path) -> (Vec<(Real, Real)>, Real, Point, usize, usize) {
     let g = maps::load_map(path, maps::Unknown::Blocked).unwrap();
     let mut out = Vec::new();
     for r in 0..g.height() {
@@ -40,7 +40,7 @@ fn free_points(
     need: Real,
 ) -> Vec<Point> {
     let mut out = Vec::new();
-    let step = ((w.max(h) / 12).max(1)) as usize;
+    let step = (w.max(h) / 12).max(1);
     for r in (step / 2..h).step_by(step) {
         for c in (step / 2..w).step_by(step) {
             let p = Point::new(
@@ -73,7 +73,7 @@ fn min_distance(sq: &[(Real, Real)], res: Real, p: Point) -> Real {
         .fold(Real::INFINITY, Real::min)
 }
 
-fn scenario(file: &PathBuf, radius: Real, start: Point, goal: Point, ext: [Real; 4]) -> Scenario {
+fn scenario(file: &Path, radius: Real, start: Point, goal: Point, ext: [Real; 4]) -> Scenario {
     Scenario {
         format: SCENARIO_FORMAT.into(),
         name: None,

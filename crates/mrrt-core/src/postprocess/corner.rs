@@ -6,6 +6,7 @@
 
 mod cut;
 mod disks;
+mod map;
 mod relax;
 mod scope;
 

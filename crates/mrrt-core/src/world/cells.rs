@@ -503,6 +503,13 @@ fn triangle_near_box(t: [Point; 3], bx: &Aabb, r: Real) -> bool {
     (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
 }
 
+/// Whether `p` is in the closed triangle `t` (either orientation).
+pub(crate) fn in_triangle(p: Point, t: &[Point; 3]) -> bool {
+    let side = |a: Point, b: Point| (b - a).cross(p - a);
+    let (s0, s1, s2) = (side(t[0], t[1]), side(t[1], t[2]), side(t[2], t[0]));
+    (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
+}
+
 // -- the world of grown cells -------------------------------------------------------------
 
 /// The least growth of a cell: a billionth of a cell's side, so that a point robot may not
@@ -605,7 +612,7 @@ impl CellWorld {
         self.rim
             .visit_near_convex(t, 0.0, |c, row| {
                 let b = self.grid.cell_box(c, row);
-                if super::map::in_triangle(Point::new(b.min.x + h, b.min.y + h), t) {
+                if in_triangle(Point::new(b.min.x + h, b.min.y + h), t) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
@@ -692,7 +699,8 @@ impl CellWorld {
     }
 
     fn components(&self) -> &Components {
-        self.components.get_or_init(|| Components::of(&self.grid, &self.rim))
+        self.components
+            .get_or_init(|| Components::of(&self.grid, &self.rim))
     }
 
     /// The blocked cells whose grown square meets the segment `a`–`b`.

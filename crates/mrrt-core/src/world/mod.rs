@@ -12,6 +12,7 @@ mod map;
 pub mod maps;
 mod scenario;
 
+pub(crate) use cells::in_triangle;
 pub use cells::{CellWorld, OccupancyGrid};
 pub use checker::{CollisionChecker, CoverageQueries, Interval};
 pub use disks::DiskWorld;
