@@ -61,6 +61,8 @@ def _what(c: timecheck.Contact) -> str:
         return f"with moving obstacle {c.j - 1}"
     if c.kind == "static":
         return f"with static disk {c.j}"
+    if c.kind == "cell":
+        return "with a blocked cell of the grid"
     return "with the walls"
 
 
@@ -94,6 +96,7 @@ def check_log(
     contacts = timecheck.check_tracks(
         [(t, xy, radius, max(speeds)), *moving],
         static_disks=timecheck.static_disks(scenario),
+        grid=timecheck.static_grid(scenario),
         bounds=scenario["bounds"],
         pairs="first",
         static_for=[0],

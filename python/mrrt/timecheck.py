@@ -1,5 +1,5 @@
 """The independent in-time collision check: timed disk tracks against each other, against
-static disks and against the workspace walls.
+static disks, against the blocked cells of an occupancy grid and against the workspace walls.
 
 Plain numpy over plain values. It shares no code with the Rust core (nor with the rest of this
 package), so a bug in the core's moving-obstacle model or its time-indexed collision queries
@@ -53,6 +53,7 @@ __all__ = [
     "moving_obstacle_tracks",
     "obstacle_positions",
     "static_disks",
+    "static_grid",
 ]
 
 
@@ -180,6 +181,7 @@ def check_tracks(
     *,
     static_for: Iterable[int] | None = None,
     bounds_for: Iterable[int] | None = None,
+    grid: tuple[np.ndarray, float, tuple[float, float]] | None = None,
 ) -> list[Contact]:
     """Every span where a track may touch another track, a static disk or the walls.
 
@@ -190,6 +192,10 @@ def check_tracks(
     ``static_for`` and ``bounds_for`` restrict the static and wall checks to some tracks
     (default: all; obstacles that reflect off the walls touch them by design, so a caller
     checking a node among them passes ``bounds_for=[0]``).
+
+    ``grid`` is ``(cells, resolution, origin)`` (:func:`static_grid`): the tracks of
+    ``static_for`` must keep their disk off every blocked square (a ``"cell"`` contact; ``j``
+    is -1).
 
     A contact is reported where the lower bound is ``< 0``: exact tangency passes. Cost: O(n m)
     per track against m static disks and O(n) per pair, for n samples.
@@ -220,6 +226,15 @@ def check_tracks(
                     gap = (gap[:-1] + gap[1:] - v * np.diff(t)[:, None]) / 2.0
                 for c in np.flatnonzero(np.any(gap < 0, axis=0)):
                     contacts += _spans(t, gap[:, c], "static", i, lo + int(c))
+
+    if grid is not None:
+        cells, res, origin = grid
+        for i in _indices(static_for, len(parsed), "static_for"):
+            t, xy, r, v = parsed[i]
+            step = float(np.max(np.diff(t))) if len(t) > 1 else 0.0
+            d = _cell_distance(xy, cells, float(res), origin, r + v * step + float(res))
+            gap = d - r
+            contacts += _spans(t, _interval_bound(gap, t, v), "cell", i, -1)
 
     if bounds is not None:
         x0, y0, x1, y1 = (float(b) for b in bounds)
@@ -329,6 +344,96 @@ def static_disks(scenario: Any) -> np.ndarray:
         r = float(nodes.get("radius", default))
         rows += [[float(x), float(y), r] for x, y in nodes.get("positions", [])]
     return np.asarray(rows, dtype=float).reshape(-1, 3)
+
+
+def _cell_distance(
+    xy: np.ndarray, cells: np.ndarray, res: float, origin: Sequence[float], reach: float
+) -> np.ndarray:
+    """Distance from each point to the nearest blocked square, exact up to ``reach`` (every
+    blocked cell within it is looked at; farther ones count as ``reach``: a lower bound)."""
+    h, w = cells.shape
+    ox, oy = float(origin[0]), float(origin[1])
+    col = np.floor((xy[:, 0] - ox) / res).astype(np.int64)
+    row = np.floor((xy[:, 1] - oy) / res).astype(np.int64)  # from the bottom
+    best = np.full(len(xy), reach)
+    k = math.ceil(reach / res) + 1
+    zero = np.zeros(len(xy))
+    for dy in range(-k, k + 1):
+        for dx in range(-k, k + 1):
+            c, r = col + dx, row + dy
+            inside = (c >= 0) & (c < w) & (r >= 0) & (r < h)
+            blocked = np.zeros(len(xy), dtype=bool)
+            blocked[inside] = cells[h - 1 - r[inside], c[inside]]
+            if not blocked.any():
+                continue
+            x0, y0 = ox + c * res, oy + r * res
+            ex = np.maximum.reduce([x0 - xy[:, 0], zero, xy[:, 0] - x0 - res])
+            ey = np.maximum.reduce([y0 - xy[:, 1], zero, xy[:, 1] - y0 - res])
+            best = np.where(blocked, np.minimum(best, np.hypot(ex, ey)), best)
+    return best
+
+
+def static_grid(scenario: Any) -> tuple[np.ndarray, float, tuple[float, float]] | None:
+    """The scenario's occupancy grid, read here from its own description: ``(cells,
+    resolution, origin)`` with ``cells`` a (height, width) boolean array, ``True`` blocked,
+    row 0 the top; ``None`` without one. Inline ``rows`` are read as they are; a MovingAI
+    ``.map`` by its characters (``@ O T W`` blocked); a Nav2 map_server YAML by map_server's
+    rule (occupancy ``1 - shade``, or ``shade`` with ``negate``; above ``occupied_thresh``
+    occupied, below ``free_thresh`` free, else unknown, which is blocked unless the grid says
+    ``unknown: free``)."""
+    data = _scenario_mapping(scenario)
+    spec = data.get("grid")
+    if not spec:
+        return None
+    if "rows" in spec:
+        rows = spec["rows"]
+        cells = np.array([[ch == "#" for ch in row] for row in rows], dtype=bool)
+        o = spec.get("origin") or [0.0, 0.0]
+        return cells, float(spec.get("resolution", 1.0)), (float(o[0]), float(o[1]))
+    path = str(spec["file"])
+    if path.lower().endswith(".map"):
+        with open(path) as f:
+            lines = f.read().splitlines()
+        h = int(lines[1].split()[1])
+        body = lines[4 : 4 + h]
+        return np.array([[ch in "@OTW" for ch in row] for row in body], dtype=bool), 1.0, (0.0, 0.0)
+    return _nav2_cells(path, spec.get("unknown", "blocked") == "free")
+
+
+def _nav2_cells(path: str, unknown_free: bool) -> tuple[np.ndarray, float, tuple[float, float]]:
+    import os
+
+    import yaml
+    from PIL import Image
+
+    with open(path) as f:
+        meta = yaml.safe_load(f)
+    image = Image.open(os.path.join(os.path.dirname(path), meta["image"]))
+    mode = meta.get("mode", "trinary")
+    has_alpha = image.mode in ("RGBA", "LA") or "transparency" in image.info
+    rgba = np.asarray(image.convert("RGBA"), dtype=float) / 255.0
+    colour = rgba[..., :3].mean(axis=2)
+    shade = (
+        (rgba[..., :3].sum(axis=2) + rgba[..., 3]) / 4
+        if mode == "trinary" and has_alpha
+        else colour
+    )
+    occ = shade if int(meta["negate"]) else 1.0 - shade
+    hi, lo = float(meta["occupied_thresh"]), float(meta["free_thresh"])
+    if mode == "raw":
+        value = np.round(shade * 255.0)
+        occupied = value == 100
+        unknown = value > 100
+    elif mode == "scale":
+        # Between the thresholds a value of 1..99: a cost, not an obstacle.
+        unknown = has_alpha & (rgba[..., 3] < 1.0)
+        occupied = (occ > hi) & ~unknown
+    else:
+        occupied = occ > hi
+        unknown = ~occupied & ~(occ < lo)
+    cells = occupied | (unknown & (not unknown_free))
+    ox, oy = float(meta["origin"][0]), float(meta["origin"][1])
+    return cells, float(meta["resolution"]), (ox, oy)
 
 
 def moving_obstacle_tracks(scenario: Any, times: Any) -> list[Track]:

@@ -313,3 +313,32 @@ def test_planners_that_cannot_plan_on_grids_say_so():
     s = mrrt.Scenario.from_grid(cells, start=[1, 1], goal=[8, 8])
     with pytest.raises(ParameterError, match=r"^planner: visibility plans among disks only"):
         mrrt.plan(s, planner="visibility")
+
+
+# -- the independent in-time check knows the grid ----------------------------------------------
+
+
+@pytest.mark.parametrize(("path", "radius"), real_maps(), ids=lambda v: getattr(v, "name", str(v)))
+def test_two_independent_readers_of_every_shipped_map_agree(path, radius):
+    """The core's loader and the in-time check's own (numpy and PIL) read the same cells."""
+    from mrrt import timecheck
+
+    info = mrrt._core.read_map(str(path), None, True)
+    core = np.frombuffer(info["cells"], dtype=np.uint8).reshape(info["height"], info["width"])
+    cells, res, origin = timecheck.static_grid({"grid": {"file": str(path)}})
+    assert np.array_equal(core == 1, cells)
+    assert res == info["resolution"] and origin == tuple(info["origin"])
+
+
+def test_the_in_time_check_catches_a_track_through_a_blocked_cell():
+    from mrrt import timecheck
+
+    cells = np.zeros((5, 10), dtype=bool)
+    cells[:, 5] = True  # a wall at x in [5, 6]
+    grid = (cells, 1.0, (0.0, 0.0))
+    t = np.linspace(0.0, 8.0, 81)
+    through = (t, np.column_stack([0.5 + t, np.full_like(t, 2.5)]), 0.2, 1.0)
+    short = (t, np.column_stack([0.5 + 0.5 * t, np.full_like(t, 2.5)]), 0.2, 0.5)
+    hits = timecheck.check_tracks([through], grid=grid, pairs="none")
+    assert [c.kind for c in hits] == ["cell"] and hits[0].t0 <= 4.3 and hits[0].t1 >= 5.7
+    assert timecheck.check_tracks([short], grid=grid, pairs="none") == []
