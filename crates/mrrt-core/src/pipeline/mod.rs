@@ -30,7 +30,7 @@ use crate::planners::{Density, Mrrt, Rrt, RrtConnect, RrtStar, SearchOutcome, St
 use crate::postprocess::{
     self, CornerQueries, PostConfig, RepairReport, Scoped, SmoothMode, SmoothOptions,
 };
-use crate::reference::{Visibility, VisibilityConfig};
+use crate::reference::{grid_shortest_path, Visibility, VisibilityConfig};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, CoverageQueries, MapWorld, World};
 use std::time::Instant;
@@ -162,8 +162,11 @@ fn exact_plan(
     seed: u64,
 ) -> PlanResult {
     let t0 = Instant::now();
-    // The registry refuses the exact planner on a world with a grid.
-    let exact = Visibility::new(cfg.clone()).solve(world.disks(), start, goal);
+    // On a grid (the registry refuses a grid with disks) the grid's own exact search.
+    let exact = match world.checker().cells() {
+        Some(cells) => grid_shortest_path(cells, start, goal, cfg.time_limit),
+        None => Visibility::new(cfg.clone()).solve(world.disks(), start, goal),
+    };
     let max_curvature = if exact.ok() {
         exact.max_curvature()
     } else {

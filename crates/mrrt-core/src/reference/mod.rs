@@ -78,6 +78,9 @@ use crate::path::{pieces_length, Piece};
 // The status vocabulary is shared with the planners (a plain enum, no planning code).
 use crate::planners::Status;
 use crate::world::{CollisionChecker, DiskWorld};
+
+mod cells;
+pub use cells::grid_shortest_path;
 use node::Ending;
 use search::Search;
 use serde::Serialize;

@@ -309,10 +309,13 @@ pub fn plan_between(
     params: &Map<String, Value>,
 ) -> Result<PlanResult, ParameterError> {
     let (cfg, post) = resolve(planner, params)?;
-    if world.has_grid() && matches!(cfg, PlannerConfig::Visibility(_)) {
+    if world.has_grid()
+        && !world.inflated_disks().is_empty()
+        && matches!(cfg, PlannerConfig::Visibility(_))
+    {
         return Err(ParameterError::UnfitPlanner {
             planner: "visibility",
-            needs: "visibility plans among disks only in this version; on a grid use mrrt, rrt, rrt_connect or rrt_star",
+            needs: "visibility plans among disks, or on a grid without disks, not both in this version; use mrrt, rrt, rrt_connect or rrt_star",
         });
     }
     Ok(pipeline::plan(world, start, goal, &cfg, &post, seed))

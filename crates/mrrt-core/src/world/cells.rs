@@ -621,6 +621,51 @@ impl CellWorld {
             .is_continue()
     }
 
+    /// Whether the circular arc of centre `c`, radius `rho`, from angle `lo` to `hi` (radians,
+    /// `lo <= hi`) keeps at least this world's radius from every blocked cell (bounds aside).
+    /// Exact: along the arc the distance to a square is smooth between the angles where the arc
+    /// crosses the lines of the square's sides, and there is least at an end, at an angle where
+    /// the arc is axis-extreme (beside a side) or where it points at a corner of the square.
+    pub fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
+        let r = self.radius;
+        let at = |t: Real| c + Point::new(t.cos(), t.sin()) * rho;
+        let b = Aabb::new(c, c).inflate(rho + r);
+        self.rim
+            .visit_box(&b, |col, row| {
+                let bx = self.grid.cell_box(col, row);
+                let mut ts = vec![lo, hi];
+                for k in 0..8 {
+                    ts.push(k as Real * std::f64::consts::FRAC_PI_2);
+                }
+                for q in bx.corners() {
+                    ts.push((q.y - c.y).atan2(q.x - c.x));
+                }
+                for x in [bx.min.x, bx.max.x] {
+                    let u = (x - c.x) / rho;
+                    if u.abs() <= 1.0 {
+                        ts.extend([u.acos(), -u.acos()]);
+                    }
+                }
+                for y in [bx.min.y, bx.max.y] {
+                    let u = (y - c.y) / rho;
+                    if u.abs() <= 1.0 {
+                        ts.extend([u.asin(), std::f64::consts::PI - u.asin()]);
+                    }
+                }
+                let near = ts.iter().any(|&t0| {
+                    [t0, t0 + std::f64::consts::TAU, t0 - std::f64::consts::TAU]
+                        .iter()
+                        .any(|&t| t >= lo && t <= hi && dist2_point_box(at(t), &bx) < r * r)
+                });
+                if near {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_continue()
+    }
+
     /// Whether `p` is inside a grown cell (bounds aside).
     pub fn point_hits(&self, p: Point) -> bool {
         let r = self.radius;
