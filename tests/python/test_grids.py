@@ -35,6 +35,12 @@ def sample(pieces, step: float) -> np.ndarray:
     out = []
     for piece in pieces:
         p = np.asarray(piece.points, dtype=float)
+        if piece.kind == "arc":
+            cx, cy, r, a0, a1 = piece.arc
+            n = max(2, math.ceil(abs(a1 - a0) * r / step) + 1)
+            a = np.linspace(a0, a1, n)
+            out.append(np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)]))
+            continue
         n = max(2, math.ceil(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)) / step) + 1)
         t = np.linspace(0.0, 1.0, n)[:, None]
         if piece.kind == "line":
@@ -183,6 +189,13 @@ def test_far_apart_queries_on_every_shipped_map(path, radius):
         if r.ok:
             found += 1
             check_path(r, cells, res, origin, radius, s.bounds)
+        if path.suffix == ".map":
+            # The exact reference: valid by the cells, and never longer than a valid path.
+            v = mrrt.plan(s, planner="visibility")
+            assert v.ok, v.status
+            check_path(v, cells, res, origin, radius, s.bounds)
+            if r.ok:
+                assert v.length <= r.length + 1e-9
     assert tried == 6 and found >= 4, f"{found} of {tried}"
 
 
@@ -310,8 +323,9 @@ def test_bad_grids_from_python_name_the_field():
 
 def test_planners_that_cannot_plan_on_grids_say_so():
     cells = np.zeros((10, 10), dtype=bool)
-    s = mrrt.Scenario.from_grid(cells, start=[1, 1], goal=[8, 8])
-    with pytest.raises(ParameterError, match=r"^planner: visibility plans among disks only"):
+    disk = [{"type": "circle", "center": [5, 5], "radius": 1}]
+    s = mrrt.Scenario.from_grid(cells, start=[1, 1], goal=[8, 8], obstacles=disk)
+    with pytest.raises(ParameterError, match=r"^planner: visibility plans among disks, or on a"):
         mrrt.plan(s, planner="visibility")
 
 

@@ -4,7 +4,7 @@
 
 use mrrt_core::geometry::{Point, Real};
 use mrrt_core::registry;
-use mrrt_core::world::{maps, GridSpec, RobotSpec, Scenario, World, SCENARIO_FORMAT};
+use mrrt_core::world::{maps, GridSpec, ObstacleSpec, RobotSpec, Scenario, World, SCENARIO_FORMAT};
 use std::path::{Path, PathBuf};
 
 fn map_path(rel: &str) -> PathBuf {
@@ -178,20 +178,24 @@ fn a_start_in_a_blocked_cell_is_refused_naming_it() {
 }
 
 #[test]
-fn the_exact_planner_and_missions_refuse_grids_clearly() {
+fn the_exact_planner_refuses_a_grid_with_disks_clearly() {
     let path = map_path("movingai/room-64-64-8.map");
-    let s = scenario(
+    let mut s = scenario(
         &path,
         0.05,
         Point::new(1.5, 1.5),
         Point::new(2.5, 2.5),
         [0.0, 0.0, 64.0, 64.0],
     );
+    s.obstacles.push(ObstacleSpec::Circle {
+        center: Point::new(5.0, 5.0),
+        radius: 0.2,
+    });
     let world = World::new(s).unwrap();
     let e = registry::plan(&world, "visibility", 0, &Default::default()).unwrap_err();
     assert!(
         e.to_string()
-            .starts_with("planner: visibility plans among disks only"),
+            .starts_with("planner: visibility plans among disks, or on a grid"),
         "{e}"
     );
 }
