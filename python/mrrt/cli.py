@@ -239,6 +239,28 @@ def _add_bench(sub: Any) -> None:
     be.add_argument(
         "--reps", type=_positive_int, metavar="N", help="with --dynamic: runs per map (100)"
     )
+    be.add_argument(
+        "--grids",
+        nargs="*",
+        metavar="MAP",
+        help="instead: real maps (docs/maps.md): M-RRT and RRT-Connect against the exact "
+        "shortest path and pyastar2d on these map files (default: every map under "
+        "examples/maps); with --report FILE.md, write the table there",
+    )
+    be.add_argument(
+        "--queries",
+        type=_positive_int,
+        default=10,
+        metavar="N",
+        help="with --grids: far-apart queries drawn per map (default 10)",
+    )
+    be.add_argument(
+        "--scen",
+        action="append",
+        default=[],
+        metavar="FILE.scen",
+        help="with --grids: also run the queries of this MovingAI scenario file (repeatable)",
+    )
     _add_quiet(be)
     be.set_defaults(run=_bench)
 
@@ -534,6 +556,29 @@ def free_name(source: str, suffix: str) -> str:
     return name
 
 
+def _bench_grids(args: argparse.Namespace) -> int:
+    from .bench import grids
+
+    maps = args.grids or grids.default_maps()
+    for m in maps:
+        if not os.path.exists(m):
+            raise ScenarioError(f"{m}: no such map file")
+    queries = [q for i, m in enumerate(maps) for q in grids.draw_queries(m, args.queries, i)]
+    for scen in args.scen:
+        queries += grids.read_scen(scen)
+    records = grids.run(queries, time_limit=args.time_limit)
+    text = grids.summary(records)
+    if args.report is not None:
+        _io.prepare_output(args.report)
+        _io.write_text(args.report, grids.report(records, maps, args.queries))
+    if not args.quiet:
+        print(text)
+        if args.report is not None:
+            print(f"{'report written':<16}{args.report}")
+    bad = [r for r in records if not (r["mrrt_valid"] and r["rrt_connect_valid"])]
+    return 3 if bad else EXIT_FOUND
+
+
 def _bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -543,6 +588,8 @@ def _bench(args: argparse.Namespace) -> int:
         from .bench import dynamic
 
         return dynamic.cli(args)
+    if args.grids is not None:
+        return _bench_grids(args)
     if args.report is not None:
         doc.write_doc(Path(args.report), jobs=args.jobs, quiet=args.quiet)
         if not args.quiet:

@@ -49,6 +49,7 @@ Pairs = Union[str, Iterable[tuple[int, int]]]
 __all__ = [
     "Contact",
     "Track",
+    "cell_distance",
     "check_tracks",
     "moving_obstacle_tracks",
     "obstacle_positions",
@@ -232,7 +233,7 @@ def check_tracks(
         for i in _indices(static_for, len(parsed), "static_for"):
             t, xy, r, v = parsed[i]
             step = float(np.max(np.diff(t))) if len(t) > 1 else 0.0
-            d = _cell_distance(xy, cells, float(res), origin, r + v * step + float(res))
+            d = cell_distance(xy, cells, float(res), origin, r + v * step + float(res))
             gap = d - r
             contacts += _spans(t, _interval_bound(gap, t, v), "cell", i, -1)
 
@@ -346,7 +347,7 @@ def static_disks(scenario: Any) -> np.ndarray:
     return np.asarray(rows, dtype=float).reshape(-1, 3)
 
 
-def _cell_distance(
+def cell_distance(
     xy: np.ndarray, cells: np.ndarray, res: float, origin: Sequence[float], reach: float
 ) -> np.ndarray:
     """Distance from each point to the nearest blocked square, exact up to ``reach`` (every

@@ -1,0 +1,270 @@
+"""The benchmark on real maps (``mrrt bench --grids``): occupancy grids read from map files,
+queries drawn far apart (or read from MovingAI ``.scen`` files), every planner's path checked
+against the cells by :mod:`mrrt.timecheck` (numpy, sharing no code with the core), lengths
+divided by the exact shortest path (``visibility``), and the anchor a Python user reaches for,
+``pyastar2d`` (A* on the cells, 8-connected), timed beside them in the same run.
+
+The robot radius is 0.05 cells on MovingAI maps and 0.2 m on Nav2 maps. A query's start and goal
+are cell centres at least the radius from every blocked cell, at least 40 % of the diagonal of
+the free space's box apart.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import api, timecheck
+from .._text import count
+
+#: The maps shipped with the package's examples.
+EXAMPLE_MAPS = Path(__file__).resolve().parents[3] / "examples" / "maps"
+
+#: Planners run on every query: ours, with their defaults.
+PLANNERS = ("mrrt", "rrt_connect")
+
+
+@dataclass(frozen=True)
+class Query:
+    """One start-goal pair on a map file, with the robot radius."""
+
+    map: str
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    radius: float
+
+
+def default_maps() -> list[str]:
+    """Every map file shipped under examples/maps (MovingAI, then Nav2)."""
+    out = sorted(str(p) for p in (EXAMPLE_MAPS / "movingai").glob("*.map"))
+    return out + sorted(str(p) for p in (EXAMPLE_MAPS / "ros").glob("*.yaml"))
+
+
+def robot_radius(map_file: str) -> float:
+    """0.05 cells (1 m) on a MovingAI map, 0.2 m on a Nav2 map."""
+    return 0.05 if map_file.lower().endswith(".map") else 0.2
+
+
+def _grid(map_file: str) -> tuple[np.ndarray, float, tuple[float, float]]:
+    g = timecheck.static_grid({"grid": {"file": map_file}})
+    assert g is not None
+    return g
+
+
+def _free_centres(cells: np.ndarray, res: float, origin, radius: float, limit: int) -> np.ndarray:
+    h, w = cells.shape
+    rr, cc = np.nonzero(~cells)
+    if len(rr) > limit:
+        keep = np.linspace(0, len(rr) - 1, limit).astype(int)
+        rr, cc = rr[keep], cc[keep]
+    pts = np.stack([origin[0] + (cc + 0.5) * res, origin[1] + (h - 1 - rr + 0.5) * res], axis=1)
+    d = timecheck.cell_distance(pts, cells, res, origin, radius + res)
+    edge = np.minimum.reduce(
+        [pts[:, 0] - origin[0], origin[0] + w * res - pts[:, 0], pts[:, 1] - origin[1],
+         origin[1] + h * res - pts[:, 1]]
+    )  # fmt: skip
+    return pts[(d > radius + 1e-6) & (edge > radius + 1e-6)]
+
+
+def draw_queries(map_file: str, n: int, seed: int) -> list[Query]:
+    """``n`` queries on ``map_file`` drawn with ``seed``, far apart (see the module doc)."""
+    cells, res, origin = _grid(map_file)
+    radius = robot_radius(map_file)
+    free = _free_centres(cells, res, origin, radius, 20_000)
+    if len(free) < 2:
+        return []
+    diag = float(np.hypot(*(free.max(axis=0) - free.min(axis=0))))
+    rng = np.random.default_rng(seed)
+    out: list[Query] = []
+    for _ in range(200 * n):
+        if len(out) == n:
+            break
+        a, b = free[rng.choice(len(free), 2, replace=False)]
+        if np.linalg.norm(a - b) >= 0.4 * diag:
+            out.append(
+                Query(map_file, (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), radius)
+            )
+    return out
+
+
+def read_scen(path: str, map_dir: str | None = None) -> list[Query]:
+    """The queries of a MovingAI ``.scen`` file (``version 1``, then ``bucket map width height
+    start_x start_y goal_x goal_y optimal`` per line, cells counted from the top-left): each
+    start and goal the centre of its cell in mrrt's frame (y up). The map is looked up beside
+    the file, or in ``map_dir``."""
+    lines = Path(path).read_text().splitlines()
+    out = []
+    base = Path(map_dir) if map_dir else Path(path).parent
+    for k, line in enumerate(lines):
+        parts = line.split()
+        if not parts or parts[0] == "version":
+            continue
+        if len(parts) != 9:
+            raise api.ScenarioError(
+                f"{path}: line {k + 1}: a .scen line has 9 fields "
+                "(bucket map width height sx sy gx gy optimal), got {len(parts)}"
+            )
+        _, name, _, h, sx, sy, gx, gy, _ = parts
+        height = int(h)
+        m = str(base / name)
+        start = (int(sx) + 0.5, height - int(sy) - 0.5)
+        goal = (int(gx) + 0.5, height - int(gy) - 0.5)
+        out.append(Query(m, start, goal, 0.05))
+    return out
+
+
+def _valid(pieces: Sequence[Any], grid, radius: float, bounds: Sequence[float]) -> bool:
+    cells, res, origin = grid
+    pts = []
+    step = res * 0.05
+    for piece in pieces:
+        p = np.asarray(piece.points, dtype=float)
+        if piece.kind == "arc":
+            cx, cy, r, a0, a1 = piece.arc
+            a = np.linspace(a0, a1, max(2, math.ceil(abs(a1 - a0) * r / step) + 1))
+            pts.append(np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)]))
+            continue
+        poly = float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
+        t = np.linspace(0.0, 1.0, max(2, math.ceil(poly / step) + 1))[:, None]
+        if piece.kind == "line":
+            pts.append(p[0] + t * (p[1] - p[0]))
+        else:
+            pts.append((1 - t) ** 2 * p[0] + 2 * (1 - t) * t * p[1] + t**2 * p[2])
+    xy = np.concatenate(pts)
+    d = timecheck.cell_distance(xy, cells, res, origin, radius + res)
+    x0, y0, x1, y1 = bounds
+    inside = (
+        (xy[:, 0] >= x0 + radius - 1e-9).all()
+        and (xy[:, 0] <= x1 - radius + 1e-9).all()
+        and (xy[:, 1] >= y0 + radius - 1e-9).all()
+        and (xy[:, 1] <= y1 - radius + 1e-9).all()
+    )
+    return bool(inside and d.min() >= radius - 1e-9)
+
+
+def _astar(grid, radius: float, start, goal) -> tuple[float, float] | None:
+    """pyastar2d on the cells whose centre is within ``radius`` of a blocked cell (grown by
+    the robot): (length in metres through cell centres, seconds), or ``None`` without a
+    path or without pyastar2d."""
+    try:
+        import pyastar2d
+    except ImportError:
+        return None
+    cells, res, origin = grid
+    h, w = cells.shape
+    rr, cc = np.mgrid[0:h, 0:w]
+    centres = np.stack(
+        [origin[0] + (cc.ravel() + 0.5) * res, origin[1] + (h - 1 - rr.ravel() + 0.5) * res], axis=1
+    )
+    d = timecheck.cell_distance(centres, cells, res, origin, radius + res).reshape(h, w)
+    weights = np.where(d < radius, np.inf, 1.0).astype(np.float32)
+
+    def cell(p):
+        return (h - 1 - int((p[1] - origin[1]) // res), int((p[0] - origin[0]) // res))
+
+    t0 = time.perf_counter()
+    path = pyastar2d.astar_path(weights, cell(start), cell(goal), allow_diagonal=True)
+    seconds = time.perf_counter() - t0
+    if path is None:
+        return None
+    steps = np.linalg.norm(np.diff(path.astype(float), axis=0), axis=1)
+    return float(steps.sum() * res), seconds
+
+
+def run_query(q: Query, time_limit: float) -> dict[str, Any]:
+    """One query: every planner, the exact path, pyastar2d; lengths, times, validity."""
+    s = api.Scenario.from_map(q.map, start=q.start, goal=q.goal, robot_radius=q.radius)
+    grid = _grid(q.map)
+    rec: dict[str, Any] = {"map": os.path.basename(q.map), "start": q.start, "goal": q.goal}
+    v = api.plan(s, planner="visibility", time_limit=time_limit)
+    rec["optimum"] = v.length if v.ok else math.nan
+    rec["visibility_s"] = v.timing["total"]
+    rec["visibility_valid"] = (not v.ok) or _valid(v.pieces, grid, q.radius, s.bounds)
+    for name in PLANNERS:
+        r = api.plan(s, planner=name, seed=0, time_limit=time_limit)
+        rec[f"{name}_ok"] = r.ok
+        rec[f"{name}_length"] = r.length if r.ok else math.nan
+        rec[f"{name}_s"] = r.timing["total"]
+        rec[f"{name}_valid"] = (not r.ok) or _valid(r.pieces, grid, q.radius, s.bounds)
+        rec[f"{name}_curvature_ok"] = r.curvature_ok
+    a = _astar(grid, q.radius, q.start, q.goal)
+    rec["astar_length"], rec["astar_s"] = a if a else (math.nan, math.nan)
+    return rec
+
+
+def run(queries: Iterable[Query], time_limit: float = 10.0) -> list[dict[str, Any]]:
+    return [run_query(q, time_limit) for q in queries]
+
+
+def _med(xs: Iterable[float]) -> float:
+    a = np.array([x for x in xs if math.isfinite(x)])
+    return float(np.median(a)) if len(a) else math.nan
+
+
+def _p95(xs: Iterable[float]) -> float:
+    a = np.array([x for x in xs if math.isfinite(x)])
+    return float(np.percentile(a, 95)) if len(a) else math.nan
+
+
+def table(records: Sequence[dict[str, Any]]) -> str:
+    """A markdown table per map: validity, length over the optimum, median times."""
+    head = (
+        "| map | queries | valid | M-RRT found | M-RRT / optimum median, p95 | "
+        "RRT-Connect / optimum median, p95 | M-RRT ms | RRT-Connect ms | visibility ms | "
+        "pyastar2d ms | pyastar2d / optimum median |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    )
+    rows = [head]
+    by_map: dict[str, list[dict[str, Any]]] = {}
+    for r in records:
+        by_map.setdefault(r["map"], []).append(r)
+    for name, rs in [*by_map.items(), ("all", list(records))]:
+        valid = sum(all(r[f"{p}_valid"] for p in PLANNERS) and r["visibility_valid"] for r in rs)
+        found = sum(r["mrrt_ok"] for r in rs)
+
+        def ratio(key: str, rs=rs) -> list[float]:
+            return [r[key] / r["optimum"] for r in rs]
+
+        m, c, a = ratio("mrrt_length"), ratio("rrt_connect_length"), ratio("astar_length")
+        rows.append(
+            f"| {name} | {len(rs)} | {valid}/{len(rs)} | {found}/{len(rs)} | "
+            f"{_med(m):.4f}, {_p95(m):.4f} | {_med(c):.4f}, {_p95(c):.4f} | "
+            f"{1e3 * _med(r['mrrt_s'] for r in rs):.2f} | "
+            f"{1e3 * _med(r['rrt_connect_s'] for r in rs):.2f} | "
+            f"{1e3 * _med(r['visibility_s'] for r in rs):.2f} | "
+            f"{1e3 * _med(r['astar_s'] for r in rs):.2f} | {_med(a):.4f} |"
+        )
+    return "\n".join(rows)
+
+
+def summary(records: Sequence[dict[str, Any]]) -> str:
+    invalid = [r for r in records if not (r["mrrt_valid"] and r["rrt_connect_valid"])]
+    return (
+        f"{count(len(records), 'query')} on {count(len({r['map'] for r in records}), 'map')}; "
+        f"{len(invalid)} with an invalid path\n\n" + table(records)
+    )
+
+
+def report(records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int) -> str:
+    """The document ``mrrt bench --grids --report FILE.md`` writes."""
+    import platform
+
+    names = ", ".join(os.path.basename(m) for m in maps)
+    return (
+        "# Real maps: M-RRT against the exact shortest path and pyastar2d\n\n"
+        "Generated by `mrrt bench --grids --report` (python/mrrt/bench/grids.py); do not edit.\n\n"
+        f"Maps: {names}; {queries} far-apart queries per map (at least 40 % of the free "
+        "space's diagonal apart), robot radius 0.05 cells (MovingAI) or 0.2 m (Nav2). "
+        "Every path is checked against the cells by `mrrt.timecheck` (numpy); lengths are "
+        "divided by the exact shortest path (`visibility`; `nan` where it ran out of time). "
+        "pyastar2d runs 8-connected A* on the cells grown by the robot radius; its length is "
+        "through cell centres. Times are medians of one run each, on "
+        f"{platform.machine()} with {os.cpu_count()} cores.\n\n" + table(records) + "\n"
+    )
