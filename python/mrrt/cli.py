@@ -472,6 +472,14 @@ def summary(scenario: Scenario, result: Result) -> str:
         ("mobile_nodes", "mobile node"),
     ):
         counts.append(count(sum(1 for d in info["disks"] if d["kind"] == key), label))
+    grid = scenario.grid
+    if grid is not None:
+        share = grid["blocked"] / (grid["width"] * grid["height"])
+        counts.insert(
+            0,
+            f"grid of {grid['width']} x {grid['height']} cells of {grid['resolution']:g} m "
+            f"({share:.1%} blocked)",
+        )
     t = result.timing
     st = result.stats
     lines = [
