@@ -11,6 +11,7 @@ the free space's box apart.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import time
@@ -52,10 +53,25 @@ def robot_radius(map_file: str) -> float:
     return 0.05 if map_file.lower().endswith(".map") else 0.2
 
 
+@functools.lru_cache(maxsize=4)
 def _grid(map_file: str) -> tuple[np.ndarray, float, tuple[float, float]]:
     g = timecheck.static_grid({"grid": {"file": map_file}})
     assert g is not None
     return g
+
+
+@functools.lru_cache(maxsize=4)
+def _weights(map_file: str, radius: float) -> np.ndarray:
+    """pyastar2d's weights: infinite on the cells whose centre is within ``radius`` of a
+    blocked cell, 1 elsewhere."""
+    cells, res, origin = _grid(map_file)
+    h, w = cells.shape
+    rr, cc = np.mgrid[0:h, 0:w]
+    centres = np.stack(
+        [origin[0] + (cc.ravel() + 0.5) * res, origin[1] + (h - 1 - rr.ravel() + 0.5) * res], axis=1
+    )
+    d = timecheck.cell_distance(centres, cells, res, origin, radius + res).reshape(h, w)
+    return np.where(d < radius, np.inf, 1.0).astype(np.float32)
 
 
 def _free_centres(cells: np.ndarray, res: float, origin, radius: float, limit: int) -> np.ndarray:
@@ -149,7 +165,7 @@ def _valid(pieces: Sequence[Any], grid, radius: float, bounds: Sequence[float]) 
     return bool(inside and d.min() >= radius - 1e-9)
 
 
-def _astar(grid, radius: float, start, goal) -> tuple[float, float] | None:
+def _astar(map_file: str, radius: float, start, goal) -> tuple[float, float] | None:
     """pyastar2d on the cells whose centre is within ``radius`` of a blocked cell (grown by
     the robot): (length in metres through cell centres, seconds), or ``None`` without a
     path or without pyastar2d."""
@@ -157,14 +173,9 @@ def _astar(grid, radius: float, start, goal) -> tuple[float, float] | None:
         import pyastar2d
     except ImportError:
         return None
-    cells, res, origin = grid
-    h, w = cells.shape
-    rr, cc = np.mgrid[0:h, 0:w]
-    centres = np.stack(
-        [origin[0] + (cc.ravel() + 0.5) * res, origin[1] + (h - 1 - rr.ravel() + 0.5) * res], axis=1
-    )
-    d = timecheck.cell_distance(centres, cells, res, origin, radius + res).reshape(h, w)
-    weights = np.where(d < radius, np.inf, 1.0).astype(np.float32)
+    cells, res, origin = _grid(map_file)
+    h = cells.shape[0]
+    weights = _weights(map_file, radius)
 
     def cell(p):
         return (h - 1 - int((p[1] - origin[1]) // res), int((p[0] - origin[0]) // res))
@@ -194,7 +205,7 @@ def run_query(q: Query, time_limit: float) -> dict[str, Any]:
         rec[f"{name}_s"] = r.timing["total"]
         rec[f"{name}_valid"] = (not r.ok) or _valid(r.pieces, grid, q.radius, s.bounds)
         rec[f"{name}_curvature_ok"] = r.curvature_ok
-    a = _astar(grid, q.radius, q.start, q.goal)
+    a = _astar(q.map, q.radius, q.start, q.goal)
     rec["astar_length"], rec["astar_s"] = a if a else (math.nan, math.nan)
     return rec
 
