@@ -399,14 +399,26 @@ pub fn nav2_value(rgba: [u16; 4], has_alpha: bool, meta: &Nav2Meta) -> i8 {
 fn nav2_grid(img: &image::DynamicImage, meta: &Nav2Meta, unknown: Unknown) -> OccupancyGrid {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let has_alpha = img.color().has_alpha();
-    let px = img.to_rgba16();
     let origin = Point::new(meta.origin[0], meta.origin[1]);
     let mut grid = OccupancyGrid::new(w, h, meta.resolution, origin);
-    for (x, y, p) in px.enumerate_pixels() {
-        let v = nav2_value(p.0, has_alpha, meta);
-        let blocked = v == 100 || (v == -1 && unknown == Unknown::Blocked);
-        if blocked {
-            grid.set(x as usize, h - 1 - y as usize, true);
+    let mut mark = |x: usize, y: usize, v: i8| {
+        if v == 100 || (v == -1 && unknown == Unknown::Blocked) {
+            grid.set(x, h - 1 - y, true);
+        }
+    };
+    if let image::DynamicImage::ImageLuma8(buf) = img {
+        // The usual map: one byte a pixel, read in place (256 shades, each judged once).
+        let mut table = [0i8; 256];
+        for (v, t) in table.iter_mut().enumerate() {
+            let q = v as u16 * 257;
+            *t = nav2_value([q, q, q, u16::MAX], false, meta);
+        }
+        for (i, &p) in buf.as_raw().iter().enumerate() {
+            mark(i % w, i / w, table[p as usize]);
+        }
+    } else {
+        for (x, y, p) in img.to_rgba16().enumerate_pixels() {
+            mark(x as usize, y as usize, nav2_value(p.0, has_alpha, meta));
         }
     }
     grid
