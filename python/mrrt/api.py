@@ -93,6 +93,32 @@ class _Piecewise:
         at = np.linspace(0.0, s[-1], int(n))
         return np.column_stack([np.interp(at, s, dense[:, 0]), np.interp(at, s, dense[:, 1])])
 
+    def poses(self, step: float = 0.05) -> np.ndarray:
+        """An (n, 5) array of ``x, y, yaw, curvature, s`` along the smoothed path, rows at most
+        ``step`` metres of arc apart, start and goal included: yaw in radians (continuous),
+        curvature in 1/m (positive turning left), ``s`` the arc length from the start
+        (:mod:`mrrt.poses`). Empty (0, 5) when there is no path.
+
+        >>> import mrrt
+        >>> r = mrrt.plan(mrrt.Scenario.paper_default(), seed=0)
+        >>> p = r.poses(0.5)
+        >>> p.shape[1], bool(abs(p[-1, 4] - r.length) < 1e-9)
+        (5, True)
+        """
+        from . import poses
+
+        return poses.poses(self.pieces, step)
+
+    def to_nav_path(
+        self, frame_id: str = "map", step: float = 0.05, stamp: float = 0.0
+    ) -> dict[str, Any]:
+        """The path as the fields of a ROS 2 ``nav_msgs/Path`` (``header``, ``poses`` of
+        ``geometry_msgs/PoseStamped`` with position and quaternion orientation), a plain dict
+        ready for ``json.dump``: a ROS node can publish it without mrrt on the robot."""
+        from . import poses
+
+        return poses.nav_path(poses.poses(self.pieces, step), frame_id, stamp)
+
     def _span(self) -> float:
         return float(sum(p.span() for p in self.pieces))
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import textwrap
@@ -125,6 +126,23 @@ def _add_plan(sub: Any) -> None:
     pl.add_argument("--plot", metavar="FIG.png", help="draw the scenario and the result here")
     pl.add_argument("--dpi", type=_dpi, default=110, help="resolution of --plot (default: 110)")
     pl.add_argument("--save-scenario", metavar="FILE", help="write the scenario planned on here")
+    pl.add_argument(
+        "--poses-out",
+        metavar="F.csv",
+        help="write poses along the path here: x, y, yaw, curvature, s (docs/cli.md)",
+    )
+    pl.add_argument(
+        "--nav-path",
+        metavar="F.json",
+        help="write the path as a ROS 2 nav_msgs/Path's fields (JSON) here, frame 'map'",
+    )
+    pl.add_argument(
+        "--pose-step",
+        type=_positive_float,
+        default=0.05,
+        metavar="S",
+        help="with --poses-out/--nav-path: metres of arc between poses (default 0.05)",
+    )
     _add_quiet(pl)
     pl.set_defaults(run=_plan)
 
@@ -302,6 +320,16 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number > 0, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return value
+
+
 def _names(text: str) -> list[str]:
     names = [t.strip() for t in text.split(",") if t.strip()]
     if not names:
@@ -437,7 +465,7 @@ def _plan(args: argparse.Namespace) -> int:
     else:
         scenario = _scenario_with_endpoints(args, Scenario.load(args.scenario))
     # Refuse unwritable outputs before planning, not after.
-    for target in (args.out, args.plot, args.save_scenario):
+    for target in (args.out, args.plot, args.save_scenario, args.poses_out, args.nav_path):
         if target is not None:
             _io.prepare_output(target)
     params = dict(args.set)  # the core parses the text of each value against its declaration
@@ -450,12 +478,22 @@ def _plan(args: argparse.Namespace) -> int:
         from . import plot
 
         plot.save(args.plot, scenario, result, dpi=args.dpi)
+    if result.ok and (args.poses_out or args.nav_path):
+        from . import poses
+
+        table = result.poses(args.pose_step)
+        if args.poses_out:
+            poses.write_csv(args.poses_out, table)
+        if args.nav_path:
+            _io.write_text(args.nav_path, json.dumps(poses.nav_path(table), indent=1) + "\n")
     if not args.quiet:
         print(summary(scenario, result))
         for label, target in (
             ("result", args.out),
             ("plot", args.plot),
             ("scenario", args.save_scenario),
+            ("poses", args.poses_out if result.ok else None),
+            ("ros", args.nav_path if result.ok else None),
         ):
             if target is not None:
                 print(f"{label + ' written':<16}{target}")
