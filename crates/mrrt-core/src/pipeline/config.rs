@@ -61,4 +61,30 @@ impl PlannerConfig {
             PlannerConfig::Visibility(_) => PlannerKind::Visibility,
         }
     }
+
+    /// The wall-clock limit of the search, seconds.
+    pub fn time_limit(&self) -> crate::geometry::Real {
+        match self {
+            PlannerConfig::Rrt(c) => c.time_limit,
+            PlannerConfig::Mrrt(c) => c.time_limit,
+            PlannerConfig::RrtConnect(c) => c.time_limit,
+            PlannerConfig::RrtStar(c) => c.time_limit,
+            PlannerConfig::Visibility(c) => c.time_limit,
+        }
+    }
+
+    /// The same configuration with at most `seconds` of wall clock (never less than a
+    /// microsecond, the declared minimum).
+    pub fn with_time_left(&self, seconds: crate::geometry::Real) -> PlannerConfig {
+        let t = self.time_limit().min(seconds).max(1e-6);
+        let mut c = self.clone();
+        match &mut c {
+            PlannerConfig::Rrt(c) => c.time_limit = t,
+            PlannerConfig::Mrrt(c) => c.time_limit = t,
+            PlannerConfig::RrtConnect(c) => c.time_limit = t,
+            PlannerConfig::RrtStar(c) => c.time_limit = t,
+            PlannerConfig::Visibility(c) => c.time_limit = t,
+        }
+        c
+    }
 }

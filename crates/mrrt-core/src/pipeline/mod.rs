@@ -69,8 +69,10 @@ pub fn plan(
             if found.status == Status::Exact {
                 (found, Some(with_margin))
             } else {
-                // No path keeps the margin (a gap narrower than it): plan without.
-                (search_in(&checker), None)
+                // No path keeps the margin (a gap narrower than it): plan without, in what is
+                // left of the one time limit.
+                let left = cfg.with_time_left(cfg.time_limit() - t0.elapsed().as_secs_f64());
+                (search(density, &checker, &left, start, goal, seed), None)
             }
         }
         None => (search_in(&checker), None),

@@ -36,6 +36,7 @@ impl Grow for BiTrees {
         &mut self,
         checker: &C,
         rng: &mut Rng,
+        deadline: std::time::Instant,
         sample: &mut impl FnMut(&mut Rng) -> Point,
         admit: &impl Fn(Point) -> bool,
     ) -> Option<Vec<Point>> {
@@ -50,7 +51,14 @@ impl Grow for BiTrees {
             connect: false,
         };
         let mut fixed = |_: &mut Rng| q_rand;
-        let q_new = match grow_a.extend(checker, &mut self.trees[a], rng, &mut fixed, admit) {
+        let q_new = match grow_a.extend(
+            checker,
+            &mut self.trees[a],
+            rng,
+            deadline,
+            &mut fixed,
+            admit,
+        ) {
             Step::Rejected => {
                 self.a = 1 - a;
                 return None;
@@ -68,9 +76,14 @@ impl Grow for BiTrees {
             goal: q_new,
             connect: true,
         };
-        if let Step::Reached(joint) =
-            grow_b.extend(checker, &mut self.trees[b], rng, &mut fixed, admit)
-        {
+        if let Step::Reached(joint) = grow_b.extend(
+            checker,
+            &mut self.trees[b],
+            rng,
+            deadline,
+            &mut fixed,
+            admit,
+        ) {
             return Some(self.path_through(a, joint));
         }
         self.a = b;

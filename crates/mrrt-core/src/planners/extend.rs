@@ -37,6 +37,7 @@ impl Growth {
         checker: &C,
         tree: &mut Tree,
         rng: &mut Rng,
+        deadline: Instant,
         sample: &mut impl FnMut(&mut Rng) -> Point,
         admit: impl Fn(Point) -> bool,
     ) -> Step {
@@ -49,9 +50,15 @@ impl Growth {
         if !(to_goal && self.connect) {
             return first;
         }
-        // CONNECT: march on toward the goal while each step is free.
+        // CONNECT: march on toward the goal while each step is free, and while the budget's
+        // clock allows (read every 64 steps: a tiny step makes the march long).
         let mut last = first;
+        let mut steps: u64 = 0;
         while let Step::Added = last {
+            steps += 1;
+            if steps % 64 == 0 && Instant::now() >= deadline {
+                break;
+            }
             last = self.step_toward(checker, tree, tree.len() - 1, q_rand, &admit);
         }
         match (first, last) {
@@ -117,6 +124,7 @@ pub(crate) trait Grow {
         &mut self,
         checker: &C,
         rng: &mut Rng,
+        deadline: Instant,
         sample: &mut impl FnMut(&mut Rng) -> Point,
         admit: &impl Fn(Point) -> bool,
     ) -> Option<Vec<Point>>;
@@ -138,7 +146,7 @@ pub(crate) trait Grow {
             if !budget.tick() {
                 return Grown::BudgetSpent;
             }
-            if let Some(path) = self.iterate(checker, rng, sample, admit) {
+            if let Some(path) = self.iterate(checker, rng, budget.deadline, sample, admit) {
                 return Grown::Met(path);
             }
         }
@@ -182,12 +190,13 @@ impl Grow for OneTree {
         &mut self,
         checker: &C,
         rng: &mut Rng,
+        deadline: Instant,
         sample: &mut impl FnMut(&mut Rng) -> Point,
         admit: &impl Fn(Point) -> bool,
     ) -> Option<Vec<Point>> {
         match self
             .growth
-            .extend(checker, &mut self.tree, rng, sample, admit)
+            .extend(checker, &mut self.tree, rng, deadline, sample, admit)
         {
             Step::Reached(g) => Some(self.tree.path_to(g)),
             Step::Rejected | Step::Added => None,
