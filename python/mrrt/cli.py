@@ -33,6 +33,8 @@ from .api import (
 from .sim import sim_param_specs
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
+#: Interrupted (Ctrl-C): 128 + SIGINT, as shells report it.
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -383,6 +385,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         # The reader went away (`mrrt params | head`): stop quietly, as other tools do.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_FOUND
+    except KeyboardInterrupt:
+        print(f"mrrt {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 def _add_endpoints(p: Any) -> None:

@@ -70,12 +70,23 @@ pub(crate) fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResul
 }
 
 /// Run `f` with the GIL released (other Python threads go on meanwhile), panics guarded.
+/// Ctrl-C meanwhile stops the core's work within a few iterations and raises
+/// `KeyboardInterrupt` here ([`crate::interrupt`]).
 pub(crate) fn detached<T: Send>(
     py: Python<'_>,
     what: &str,
     f: impl FnOnce() -> PyResult<T> + Send,
 ) -> PyResult<T> {
-    py.detach(|| guarded(what, f))
+    crate::interrupt::arm();
+    let out = py.detach(|| guarded(what, f));
+    if mrrt_core::cancel::clear() {
+        // Python's own handler ran too (ours hands the signal on): raise what it asks for.
+        py.check_signals()?;
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(format!(
+            "interrupted while {what}"
+        )));
+    }
+    out
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod interrupt;
 mod missions;
 mod plan;
 mod postprocess;

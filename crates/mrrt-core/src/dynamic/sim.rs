@@ -84,7 +84,9 @@ pub fn simulate(
     loop {
         let t = k as Real * run.log.dt;
         let hit = run.contacts(&world, &pose, t);
-        if let Some(o) = run.end(sim, scenario, &pose, t, hit) {
+        // A cancelled run ends as if its time were up (the caller, who cancelled, knows).
+        let cancelled = crate::cancel::requested().then_some(super::SimOutcome::Timeout);
+        if let Some(o) = cancelled.or_else(|| run.end(sim, scenario, &pose, t, hit)) {
             run.log.outcome = o;
             run.record(&pose, t, 0.0);
             break;

@@ -56,7 +56,7 @@ impl Growth {
         let mut steps: u64 = 0;
         while let Step::Added = last {
             steps += 1;
-            if steps % 64 == 0 && Instant::now() >= deadline {
+            if steps % 64 == 0 && (crate::cancel::requested() || Instant::now() >= deadline) {
                 break;
             }
             last = self.step_toward(checker, tree, tree.len() - 1, q_rand, &admit);
@@ -232,7 +232,8 @@ impl Budget {
     }
     /// Count one iteration; false when the budget is spent. The clock is read every 64.
     pub(crate) fn tick(&mut self) -> bool {
-        if self.spent {
+        if self.spent || crate::cancel::requested() {
+            self.spent = true;
             return false;
         }
         if self.used >= self.max_iterations

@@ -329,7 +329,7 @@ fn run(
     }
     let mut done = vec![false; 0];
     while let Some(Queued(_, i)) = heap.pop() {
-        if t0.elapsed().as_secs_f64() > time_limit {
+        if crate::cancel::requested() || t0.elapsed().as_secs_f64() > time_limit {
             return Err(());
         }
         if done.len() <= i {

@@ -272,7 +272,9 @@ impl<'w> Search<'w> {
         let mut pops = 0u64;
         while let Some(e) = self.heap.pop() {
             pops += 1;
-            if pops % 512 == 0 && t0.elapsed().as_secs_f64() > time_limit {
+            if pops % 512 == 0
+                && (crate::cancel::requested() || t0.elapsed().as_secs_f64() > time_limit)
+            {
                 return Ending::Timeout;
             }
             if let Some(end) = self.take(&e) {
