@@ -9,9 +9,11 @@ them as :class:`mrrt.ScenarioError`.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
+import tempfile
 from pathlib import Path
 from typing import Any, Union
 
@@ -84,14 +86,49 @@ def _json_with_flat_leaves(data: Any) -> str:
 
 
 def write_text(path: PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` (replacing it), creating missing parent directories."""
+    """Write ``text`` to ``path``, creating missing parent directories. The text goes to a
+    temporary file beside it, flushed to disk, then renamed over ``path``: a file that was there
+    is replaced whole or not at all (a full disk leaves it as it was, and no temporary file).
+    A path that is not a regular file (``/dev/null``, ``/dev/full``) is written in place, and
+    its errors reported all the same."""
+    return write_bytes(path, text.encode("utf-8"))
+
+
+def write_bytes(path: PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` as :func:`write_text` does."""
     p = Path(path)
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
-        p.write_text(text, encoding="utf-8")
+        if p.exists() and not p.is_file():
+            with open(p, "wb") as f:
+                f.write(data)
+                f.flush()
+            return p
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, p)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
     except OSError as e:
         raise DocumentError(f"{p}: cannot write ({e.strerror or e})") from None
     return p
+
+
+def save_figure(fig: Any, path: PathLike, dpi: float) -> Path:
+    """Render a matplotlib figure in memory, in the format its suffix names (png without
+    one), and write it as :func:`write_bytes` does."""
+    import io as _bytes
+
+    suffix = Path(path).suffix.lstrip(".").lower() or "png"
+    buffer = _bytes.BytesIO()
+    fig.savefig(buffer, format=suffix, dpi=dpi)
+    return write_bytes(path, buffer.getvalue())
 
 
 def prepare_output(path: PathLike) -> Path:

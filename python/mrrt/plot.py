@@ -526,8 +526,7 @@ def save(
     suffix: png, svg, pdf)."""
     fig = figure(scenario, result, size=size)
     try:
-        target = _io.prepare_output(path)
-        fig.savefig(target, dpi=dpi)
+        _io.save_figure(fig, _io.prepare_output(path), dpi)
     except _io.DocumentError as e:
         raise ScenarioError(str(e)) from None
     except OSError as e:
@@ -594,7 +593,7 @@ def _chart(size: Sequence[float]) -> tuple[Figure, Axes]:
 
 def _write(fig: Figure, path: PathLike, dpi: float) -> None:
     try:
-        fig.savefig(_io.prepare_output(path), dpi=dpi)
+        _io.save_figure(fig, _io.prepare_output(path), dpi)
     except _io.DocumentError as e:
         raise ScenarioError(str(e)) from None
     except OSError as e:

@@ -149,7 +149,6 @@ def figure(report: WsnReport) -> Figure:
 def save(path: PathLike, report: WsnReport, dpi: float = 110) -> None:
     """Draw ``report`` to ``path`` (.png, .svg, .pdf)."""
     try:
-        _io.prepare_output(path)
-        figure(report).savefig(path, dpi=dpi)
+        _io.save_figure(figure(report), _io.prepare_output(path), dpi)
     except (_io.DocumentError, OSError) as e:
         raise ScenarioError(f"{path}: cannot write the picture ({e})") from None

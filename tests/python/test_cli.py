@@ -296,3 +296,35 @@ def test_every_status_is_documented():
     for status in statuses:
         assert f"`{status}`" in cli_doc, status
         assert f"`{status}`" in record_doc, status
+
+
+def test_outputs_replace_a_file_whole_or_not_at_all(tmp_path, monkeypatch):
+    """A write that fails halfway leaves the old file as it was and no temporary file."""
+    import os
+
+    from mrrt import io as mio
+
+    target = tmp_path / "r.json"
+    target.write_text("the good file")
+    real = os.fsync
+
+    def full_disk(fd):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full_disk)
+    with pytest.raises(mio.DocumentError, match=r"r\.json: cannot write \(No space left on device"):
+        mio.write_text(target, "x" * 100_000)
+    monkeypatch.setattr(os, "fsync", real)
+    assert target.read_text() == "the good file"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json"]
+    mio.write_text(target, "new")
+    assert target.read_text() == "new" and sorted(p.name for p in tmp_path.iterdir()) == ["r.json"]
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (Linux)")
+def test_a_write_to_a_full_device_is_reported(tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "mrrt", "plan", "--out", "/dev/full"],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert p.returncode == 2 and "/dev/full: cannot write" in p.stderr, p.stderr
