@@ -33,6 +33,45 @@ def is_yaml(path: PathLike) -> bool:
     return Path(path).suffix.lower() in YAML_SUFFIXES
 
 
+class _StrictLoader(yaml.SafeLoader):
+    """YAML as mrrt reads it: no aliases (``*name``: a few bytes could expand into gigabytes)
+    and no key given twice in one mapping (the second would silently win)."""
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(
+                None, None, "an alias (*name); write the value out instead", mark
+            )
+        return super().compose_node(parent, index)
+
+    def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if not isinstance(key, (str, int, float, bool)):
+                continue
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"the key {key!r} given twice", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+class DuplicateKey(ValueError):
+    """A JSON object with a key given twice."""
+
+
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in pairs:
+        if k in out:
+            raise DuplicateKey(k)
+        out[k] = v
+    return out
+
+
 def read_document(path: PathLike) -> Any:
     """Parse the JSON or YAML file at ``path`` into Python values."""
     p = Path(path)
@@ -48,13 +87,17 @@ def read_document(path: PathLike) -> Any:
         raise DocumentError(f"{p}: cannot read ({e.strerror or e})") from None
     if is_yaml(p):
         try:
-            return yaml.safe_load(text)
+            return yaml.load(text, Loader=_StrictLoader)
         except yaml.YAMLError as e:
             raise DocumentError(f"{p}: not valid YAML ({_yaml_problem(e)})") from None
         except RecursionError:
             raise DocumentError(f"{p}: not valid YAML (nested too deeply)") from None
     try:
-        return json.loads(text)
+        return json.loads(text, object_pairs_hook=_no_duplicates)
+    except DuplicateKey as e:
+        raise DocumentError(
+            f"{p}: the key {e.args[0]!r} is given twice in one object (give each key once)"
+        ) from None
     except json.JSONDecodeError as e:
         raise DocumentError(
             f"{p}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"

@@ -328,3 +328,29 @@ def test_a_write_to_a_full_device_is_reported(tmp_path):
         capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert p.returncode == 2 and "/dev/full: cannot write" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "says"),
+    [
+        ("bomb.yaml", "a: &a [1, 1]\nb: &b [*a, *a]\nc: [*b, *b]\n", "an alias (*name)"),
+        ("twice.yaml", "format: mrrt-scenario/1\nbounds: [0, 0, 1, 1]\nbounds: [0, 0, 9, 9]\n",
+         "the key 'bounds' given twice"),
+        ("twice.json", '{"format": "mrrt-scenario/1", "start": [1, 1], "start": [2, 2]}',
+         "the key 'start' is given twice"),
+    ],
+)  # fmt: skip
+def test_aliases_and_keys_given_twice_are_refused(tmp_path, name, text, says):
+    f = tmp_path / name
+    f.write_text(text)
+    with pytest.raises(mrrt.ScenarioError) as e:
+        mrrt.Scenario.load(f)
+    assert str(e.value).startswith(f"{f}: ") and says in str(e.value)
+
+
+def test_every_planner_returns_a_piece_when_start_is_goal():
+    s = mrrt.Scenario(bounds=[0, 0, 10, 10], start=[1, 1], goal=[1, 1])
+    for planner in mrrt.planner_names():
+        r = mrrt.plan(s, planner=planner)
+        assert r.ok and r.length == 0.0 and len(r.pieces) == 1, planner
+        assert r.sample(5).shape == (5, 2)

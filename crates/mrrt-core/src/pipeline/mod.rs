@@ -78,7 +78,9 @@ pub fn plan(
         None => (search_in(&checker), None),
     };
     let t_search = t0.elapsed().as_secs_f64();
-    let (path, t_prune, t_smooth) = if found.status == Status::Exact {
+    let (path, t_prune, t_smooth) = if found.status == Status::Exact && start == goal {
+        (PathRecord::standing(start, r_min), 0.0, 0.0)
+    } else if found.status == Status::Exact {
         let t1 = Instant::now();
         // §3.4: greedy deletion, then tightening, in the world the search used.
         let pruned = match &margin_checker {

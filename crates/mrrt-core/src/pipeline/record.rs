@@ -157,6 +157,21 @@ pub struct PathRecord {
 }
 
 impl PathRecord {
+    /// The path of a plan whose start is its goal: one line piece of length zero (so that
+    /// every planner returns a piece to sample, as the exact one does).
+    pub(crate) fn standing(at: Point, min_turn_radius: Real) -> Self {
+        PathRecord {
+            polyline: vec![at, at],
+            pieces: vec![Piece::Line { a: at, b: at }],
+            length: 0.0,
+            max_curvature: 0.0,
+            min_turn_radius,
+            curvature_ok: true,
+            corners: Vec::new(),
+            repair: RepairReport::default(),
+        }
+    }
+
     /// No path: nothing smoothed, unbounded length and curvature.
     pub(crate) fn none(min_turn_radius: Real) -> Self {
         PathRecord {
