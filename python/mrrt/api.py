@@ -83,15 +83,35 @@ class _Piecewise:
 
     def sample(self, n: int = 200) -> np.ndarray:
         """``n`` points evenly spaced by arc length along the smoothed path (an (n, 2)
-        array; empty when there is no path)."""
+        array; empty when there is no path). Every point lies on the path itself (each is
+        its piece evaluated at the parameter of that arc length), not on a chord.
+
+        >>> import mrrt
+        >>> mrrt.plan(mrrt.Scenario.paper_default(), seed=0).sample(3).shape
+        (3, 2)
+        """
         if not isinstance(n, (int, np.integer)) or n < 2:
             raise ParameterError(f"n: must be an integer >= 2, got {n!r}")
         if not self.pieces:
             return np.empty((0, 2))
-        dense = _convert.dense(self.pieces, step=1e-3 * max(self._span(), 1e-9))
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
-        at = np.linspace(0.0, s[-1], int(n))
-        return np.column_stack([np.interp(at, s, dense[:, 0]), np.interp(at, s, dense[:, 1])])
+        # Per piece, arc length against its parameter on a fine table.
+        tables = []
+        total = 0.0
+        for piece in self.pieces:
+            t = np.linspace(0.0, 1.0, 513)
+            pts = piece.eval(t)
+            s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+            tables.append((piece, t, total + s))
+            total += float(s[-1])
+        out = np.empty((int(n), 2))
+        at = np.linspace(0.0, total, int(n))
+        starts = np.array([tb[2][0] for tb in tables])
+        which = np.clip(np.searchsorted(starts, at, side="right") - 1, 0, len(tables) - 1)
+        for k, (piece, t, s) in enumerate(tables):
+            mask = which == k
+            if mask.any():
+                out[mask] = piece.eval(np.interp(at[mask], s, t))
+        return out
 
     def poses(self, step: float = 0.05) -> np.ndarray:
         """An (n, 5) array of ``x, y, yaw, curvature, s`` along the smoothed path, rows at most
