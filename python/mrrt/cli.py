@@ -647,6 +647,7 @@ def _bench(args: argparse.Namespace) -> int:
             print(f"{'report written':<16}{args.report}")
         return EXIT_FOUND
     seeds = args.seeds or (20 if args.full else 3)
+    _io.prepare_folder(args.out)
     records, files, notes = report.bench(
         Path(args.out),
         planners=args.planners or runner.default_planners(),
@@ -684,6 +685,7 @@ def _reproduce(args: argparse.Namespace) -> int:
 
     from .bench import reproduce
 
+    _io.prepare_folder(args.out)
     files = reproduce.reproduce(Path(args.out), reps=args.reps, jobs=args.jobs, quiet=args.quiet)
     if not args.quiet:
         for path in files:

@@ -13,6 +13,7 @@ import contextlib
 import json
 import os
 import re
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any, Union
@@ -31,6 +32,10 @@ class DocumentError(ValueError):
 def is_yaml(path: PathLike) -> bool:
     """Whether ``path`` is read and written as YAML (by its suffix)."""
     return Path(path).suffix.lower() in YAML_SUFFIXES
+
+
+#: The largest file :func:`read_document` reads (a result with a big tree is a few MB).
+MAX_DOCUMENT_BYTES = 512 * 1024 * 1024
 
 
 class _StrictLoader(yaml.SafeLoader):
@@ -76,6 +81,16 @@ def read_document(path: PathLike) -> Any:
     """Parse the JSON or YAML file at ``path`` into Python values."""
     p = Path(path)
     try:
+        info = p.stat()
+        if stat.S_ISDIR(info.st_mode):
+            raise IsADirectoryError
+        if not stat.S_ISREG(info.st_mode):
+            raise DocumentError(f"{p}: not a regular file (a device or a pipe); name a file")
+        if info.st_size > MAX_DOCUMENT_BYTES:
+            raise DocumentError(
+                f"{p}: {info.st_size:,} bytes, more than the {MAX_DOCUMENT_BYTES:,} a "
+                "scenario, result or log file may hold"
+            )
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise DocumentError(f"{p}: no such file") from None
@@ -172,6 +187,18 @@ def save_figure(fig: Any, path: PathLike, dpi: float) -> Path:
     buffer = _bytes.BytesIO()
     fig.savefig(buffer, format=suffix, dpi=dpi)
     return write_bytes(path, buffer.getvalue())
+
+
+def prepare_folder(path: PathLike) -> Path:
+    """Check that ``path`` is, or can become, a folder to write into, before a long job."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise DocumentError(f"{p}: is a file; --out names a folder to write into")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise DocumentError(f"{p}: cannot create the folder ({e.strerror or e})") from None
+    return p
 
 
 def prepare_output(path: PathLike) -> Path:

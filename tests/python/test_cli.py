@@ -354,3 +354,34 @@ def test_every_planner_returns_a_piece_when_start_is_goal():
         r = mrrt.plan(s, planner=planner)
         assert r.ok and r.length == 0.0 and len(r.pieces) == 1, planner
         assert r.sample(5).shape == (5, 2)
+
+
+@pytest.mark.cli
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["bench", "--out", "{file}", "--seeds", "1", "--planners", "rrt", "--maps", "series1",
+         "--ompl", "none"],
+        ["reproduce", "--out", "{file}", "--reps", "1"],
+        ["bench", "--dynamic", "--out", "{file}", "--reps", "1"],
+    ],
+    ids=["bench", "reproduce", "dynamic"],
+)  # fmt: skip
+def test_an_output_folder_that_is_a_file_is_refused_before_any_work(tmp_path, args):
+    f = tmp_path / "a-file"
+    f.write_text("keep me")
+    p = subprocess.run(
+        [sys.executable, "-m", "mrrt", *[a.format(file=f) for a in args]],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert p.returncode == 2 and "is a file; --out names a folder" in p.stderr, p.stderr
+    assert f.read_text() == "keep me"
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero (POSIX)")
+def test_a_device_as_a_scenario_is_refused_at_once():
+    p = subprocess.run(
+        [sys.executable, "-m", "mrrt", "plan", "/dev/zero"], capture_output=True, text=True,
+        timeout=60,
+    )  # fmt: skip
+    assert p.returncode == 2 and "/dev/zero: not a regular file" in p.stderr

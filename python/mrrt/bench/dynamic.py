@@ -319,6 +319,12 @@ def cli(args: Any) -> int:
             raise ParameterError(
                 f"--planners: with --dynamic, one of {', '.join(PLANNERS)}, got {p!r}"
             )
+    from .. import io as _io
+
+    if args.report is None:
+        _io.prepare_folder(args.out)
+    else:
+        _io.prepare_output(args.report)
     t0 = time.perf_counter()
     records = run_all(maps, planners, reps, jobs=args.jobs, quiet=args.quiet)
     wall = time.perf_counter() - t0
