@@ -146,13 +146,7 @@ class Scenario:
         data: dict[str, Any] = {"format": SCENARIO_FORMAT}
         data["name"] = name if name is not None else os.path.splitext(os.path.basename(file))[0]
         data["bounds"] = list(info["bounds"])
-        rob = dict(robot or {})
-        if robot_radius is not None:
-            rob["radius"] = robot_radius
-        if rob:
-            data["robot"] = rob
-        data["start"] = start
-        data["goal"] = goal
+        data.update(_robot_and_ends(robot, robot_radius, start, goal))
         data["grid"] = (
             {"file": file} if unknown == "blocked" else {"file": file, "unknown": unknown}
         )
@@ -198,13 +192,7 @@ class Scenario:
         if name is not None:
             data["name"] = name
         data["bounds"] = [ox, oy, ox + w * float(resolution), oy + h * float(resolution)]
-        rob = dict(robot or {})
-        if robot_radius is not None:
-            rob["radius"] = robot_radius
-        if rob:
-            data["robot"] = rob
-        data["start"] = start
-        data["goal"] = goal
+        data.update(_robot_and_ends(robot, robot_radius, start, goal))
         chars = np.where(a, ord("#"), ord(".")).astype(np.uint8)
         data["grid"] = {
             "rows": [row.tobytes().decode("ascii") for row in chars],
@@ -345,6 +333,17 @@ class Scenario:
             f"obstacles={len(self._data.get('obstacles', []))}, static_nodes={n_static}, "
             f"mobile_nodes={n_mobile}, start={self._data['start']}, goal={self._data['goal']})"
         )
+
+
+def _robot_and_ends(
+    robot: Mapping[str, Any] | None, radius: float | None, start: Any, goal: Any
+) -> dict[str, Any]:
+    """The ``robot`` (with ``radius`` set when given), ``start`` and ``goal`` fields of a
+    scenario made from a grid."""
+    rob = dict(robot or {})
+    if radius is not None:
+        rob["radius"] = radius
+    return {**({"robot": rob} if rob else {}), "start": start, "goal": goal}
 
 
 def _with_map_path_from(data: Any, path: PathLike) -> Any:

@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import mrrt
-from mrrt import ParameterError, ScenarioError
+from mrrt import ParameterError, ScenarioError, timecheck
 
 MAPS = Path(__file__).resolve().parents[2] / "examples" / "maps"
 
@@ -55,30 +55,8 @@ def distance_to_cells(
     points: np.ndarray, cells: np.ndarray, res: float, origin, reach: float
 ) -> np.ndarray:
     """Distance from each point to the nearest blocked square (cells row 0 at the top), exact
-    up to `reach`: every blocked cell within `reach` of a point is looked at (farther ones give
-    at least `reach`)."""
-    h, w = cells.shape
-    ox, oy = origin
-    col = np.floor((points[:, 0] - ox) / res).astype(int)
-    row_up = np.floor((points[:, 1] - oy) / res).astype(int)  # row from the bottom
-    best = np.full(len(points), np.inf)
-    k = math.ceil(reach / res) + 1
-    for dy in range(-k, k + 1):
-        for dx in range(-k, k + 1):
-            c, r = col + dx, row_up + dy
-            ok = (c >= 0) & (c < w) & (r >= 0) & (r < h)
-            blocked = np.zeros(len(points), dtype=bool)
-            blocked[ok] = cells[h - 1 - r[ok], c[ok]]
-            x0, y0 = ox + c * res, oy + r * res
-            ddx = np.maximum.reduce(
-                [x0 - points[:, 0], np.zeros(len(points)), points[:, 0] - x0 - res]
-            )
-            ddy = np.maximum.reduce(
-                [y0 - points[:, 1], np.zeros(len(points)), points[:, 1] - y0 - res]
-            )
-            d = np.where(blocked, np.hypot(ddx, ddy), np.inf)
-            best = np.minimum(best, d)
-    return best
+    up to `reach`: the in-time check's own, which shares no code with the core."""
+    return timecheck.cell_distance(points, cells, res, origin, reach)
 
 
 def check_path(result, cells, res, origin, radius, bounds) -> None:

@@ -54,6 +54,13 @@ impl Aabb {
     pub fn contains(&self, p: Point) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
     }
+    /// How far `p` is inside the box: the distance to its nearest side (negative outside).
+    pub fn depth(&self, p: Point) -> Real {
+        (p.x - self.min.x)
+            .min(self.max.x - p.x)
+            .min(p.y - self.min.y)
+            .min(self.max.y - p.y)
+    }
     /// Whether the two closed boxes share a point.
     pub fn intersects(&self, o: &Aabb) -> bool {
         self.min.x <= o.max.x

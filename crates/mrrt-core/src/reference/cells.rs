@@ -23,7 +23,7 @@ use crate::planners::Status;
 use crate::world::{CellWorld, CollisionChecker};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, TAU};
 use std::time::Instant;
 
 /// A convex corner: the centre of its circle and the quadrant its arc spans
@@ -144,8 +144,7 @@ fn in_quadrant(theta: Real, q: u8) -> Option<Real> {
     None
 }
 
-struct Search<'w> {
-    world: &'w CellWorld,
+struct Search {
     /// The cells grown by a hair less than ρ: tangent pieces touch their own corner's circle.
     check: CellWorld,
     rho: Real,
@@ -155,7 +154,7 @@ struct Search<'w> {
     stats: SearchStats,
 }
 
-impl Search<'_> {
+impl Search {
     fn segment_free(&mut self, a: Point, b: Point) -> bool {
         self.stats.segment_checks += 1;
         self.check.segment_free(a, b)
@@ -255,7 +254,6 @@ pub fn grid_shortest_path(
         out.pieces = vec![Piece::Line { a: start, b: goal }];
     } else {
         let mut s = Search {
-            world,
             check,
             rho,
             corners: corners(world),
@@ -269,26 +267,14 @@ pub fn grid_shortest_path(
             Err(()) => out.status = Status::Timeout,
         }
         out.stats = s.stats;
-        let _ = s.world;
     }
-    if out.ok() {
-        out.length = out.pieces.iter().map(Piece::length).sum();
-        out.polyline = vec![start];
-        for p in &out.pieces {
-            if out.polyline.last() != Some(&p.end()) {
-                out.polyline.push(p.end());
-            }
-        }
-        if out.polyline.len() == 1 {
-            out.polyline.push(goal);
-        }
-    }
+    out.close(start, goal);
     out.seconds = t0.elapsed().as_secs_f64();
     out
 }
 
 fn run(
-    s: &mut Search<'_>,
+    s: &mut Search,
     start: Point,
     t0: Instant,
     time_limit: Real,
@@ -382,7 +368,7 @@ fn run(
     Ok(None)
 }
 
-fn end_point(s: &Search<'_>, e: End, goal: Point) -> Point {
+fn end_point(s: &Search, e: End, goal: Point) -> Point {
     match e {
         End::Goal => goal,
         End::Arc { k, theta, .. } => {
@@ -394,7 +380,7 @@ fn end_point(s: &Search<'_>, e: End, goal: Point) -> Point {
 
 /// The lines and arcs of the chain ending at node `last`, each piece starting where the one
 /// before ends.
-fn pieces(s: &Search<'_>, nodes: &[Arrival], last: usize, start: Point) -> Vec<Piece> {
+fn pieces(s: &Search, nodes: &[Arrival], last: usize, start: Point) -> Vec<Piece> {
     let mut chain = vec![last];
     while let Some(p) = nodes[*chain.last().unwrap()].parent {
         chain.push(p);
@@ -424,12 +410,11 @@ fn pieces(s: &Search<'_>, nodes: &[Arrival], last: usize, start: Point) -> Vec<P
         });
         at = next.point;
     }
-    let _ = PI;
     out
 }
 
 /// Where the line from arrival `from` to arrival `to` starts, and its angle on `from`'s arc.
-fn line_start(s: &Search<'_>, from: &Arrival, to: &Arrival) -> (Point, Option<Real>) {
+fn line_start(s: &Search, from: &Arrival, to: &Arrival) -> (Point, Option<Real>) {
     match from.at {
         End::Goal => (from.point, None),
         End::Arc { k, s: sa, .. } => {
@@ -454,6 +439,7 @@ mod tests {
     use super::*;
     use crate::sampling::Rng;
     use crate::world::OccupancyGrid;
+    use std::f64::consts::PI;
     use std::sync::Arc;
 
     fn world(g: OccupancyGrid, rho: Real) -> CellWorld {

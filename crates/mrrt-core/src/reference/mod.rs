@@ -132,6 +132,24 @@ pub struct ShortestPath {
 }
 
 impl ShortestPath {
+    /// Once found: the length of the pieces and the polyline of their ends (start, tangent
+    /// points, goal). Nothing without a path.
+    pub(crate) fn close(&mut self, start: Point, goal: Point) {
+        if !self.ok() {
+            return;
+        }
+        self.length = pieces_length(&self.pieces);
+        self.polyline = vec![start];
+        for p in &self.pieces {
+            if self.polyline.last() != Some(&p.end()) {
+                self.polyline.push(p.end());
+            }
+        }
+        if self.polyline.len() == 1 {
+            self.polyline.push(goal);
+        }
+    }
+
     /// Whether a path was found.
     pub fn ok(&self) -> bool {
         self.status == Status::Exact
@@ -186,18 +204,7 @@ impl Visibility {
             }
             out.stats = search.stats;
         }
-        if out.ok() {
-            out.length = pieces_length(&out.pieces);
-            out.polyline = vec![start];
-            for p in &out.pieces {
-                if out.polyline.last() != Some(&p.end()) {
-                    out.polyline.push(p.end());
-                }
-            }
-            if out.polyline.len() == 1 {
-                out.polyline.push(goal);
-            }
-        }
+        out.close(start, goal);
         out.seconds = t0.elapsed().as_secs_f64();
         out
     }

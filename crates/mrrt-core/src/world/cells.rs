@@ -819,11 +819,7 @@ impl CollisionChecker for CellWorld {
         self.bounds.contains(bx.min) && self.bounds.contains(bx.max) && !self.curve_hits(q)
     }
     fn clearance(&self, p: Point) -> Real {
-        let b = self.bounds;
-        let wall = (p.x - b.min.x)
-            .min(b.max.x - p.x)
-            .min(p.y - b.min.y)
-            .min(b.max.y - p.y);
+        let wall = self.bounds.depth(p);
         if wall < 0.0 {
             return wall;
         }
