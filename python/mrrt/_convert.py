@@ -60,7 +60,18 @@ def _numbers(value: Any) -> np.ndarray | None:
         return None
     if arr.dtype.kind not in "iuf":
         return None
+    if not isinstance(value, np.ndarray) and _holds_bool(value):
+        return None
     return arr.astype(float)
+
+
+def _holds_bool(value: Any) -> bool:
+    """Whether nested lists hold a ``bool`` (numpy turns ``[1, True]`` into ``[1, 1]``)."""
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, (list, tuple)):
+        return any(_holds_bool(v) for v in value)
+    return False
 
 
 def _shape(arr: np.ndarray) -> str:

@@ -5,6 +5,7 @@ exit status 2. Never a panic, a traceback or a hang."""
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import math
 from typing import Any
@@ -87,6 +88,40 @@ SCENARIO_CASES = [
     ("string-coordinate", "start", [1.0, "two"], "start[1]"),
     ("missing-goal", "goal", ..., "goal"),
     ("huge-integer", "bounds[2]", 10**400, "bounds[2]"),
+    # booleans where numbers are meant
+    ("bool-obstacle-radius", "obstacles[0].radius", True, "obstacles[0].radius: must be a number"),
+    ("bool-coordinate", "start", [True, 5.0], "start[0]: must be a number"),
+    ("bool-bounds", "bounds[2]", False, "bounds[2]: must be a number"),
+    ("bool-robot-radius", "robot.radius", True, "robot.radius: must be a number"),
+    (
+        "bool-static-position",
+        "static_nodes.positions[0]",
+        [4.0, True],
+        "static_nodes.positions[0][1]",
+    ),
+    ("bool-failure-index", "failures", {"nodes": [True]}, "failures.nodes[0]"),
+    ("bool-in-disk-rows", "obstacles", [[10.0, 3.0, True]], "obstacles"),
+    # magnitudes beyond the range the geometry is exact in
+    ("huge-bounds", "bounds[2]", 1e155, "bounds[2]: 1e155 is out of range"),
+    ("huge-obstacle-radius", "obstacles[0].radius", 1e153, "obstacles[0].radius: 1e153 is out"),
+    ("huge-obstacle-center", "obstacles[0].center", [1e300, 3.0], "obstacles[0].center[0]"),
+    ("huge-node-position", "mobile_nodes.positions[0]", [2e6, 4.0], "mobile_nodes.positions[0]"),
+    ("tiny-bounds", "bounds", [0.0, 0.0, 20.0, 1e-7], "bounds: spans 20 x 1e-7 m"),
+    ("huge-turn-radius", "robot", {"radius": 0.2, "min_turn_radius": 1e9}, "robot.min_turn_radius"),
+    (
+        "tiny-turn-radius",
+        "robot",
+        {"radius": 0.2, "min_turn_radius": 1e-9},
+        "robot.min_turn_radius",
+    ),
+    ("huge-speed-ratio", "robot.max_angular_speed", 1e-7, "robot.max_angular_speed"),
+    # shapes and kinds, in the file's terms
+    ("long-point", "goal", [18.0, 6.0, 0.0, 1.0], "goal: must be a point [x, y], got a list of 4"),
+    ("untyped-obstacle", "obstacles[0].type", ..., "obstacles[0].type: is required"),
+    ("obstacle-not-object", "obstacles", [{"type": "circle"}, 3], "obstacles[0].center"),
+    ("negative-failure-index", "failures", {"nodes": [-1]}, "must be a whole number >= 0, got -1"),
+    ("failure-out-of-range", "failures", {"nodes": [3]}, "3 static nodes (indices 0 to 2)"),
+    ("deep-nesting", "name", functools.reduce(lambda v, _: [v], range(100), "x"), "nested deeper"),
 ]
 
 

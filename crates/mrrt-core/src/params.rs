@@ -26,7 +26,7 @@ pub enum ParameterError {
         also: Option<AlsoKnown>,
     },
     /// A value of the wrong kind.
-    #[error("{name}: expected {expected}, got {got}")]
+    #[error("{name}: expected {}, got {got}", kind_words(expected))]
     WrongKind {
         /// The parameter.
         name: String,
@@ -176,6 +176,16 @@ pub trait ParamValue: Sized + Clone {
     /// The number to check against the declared range, if any.
     fn as_number(&self) -> Option<Real> {
         None
+    }
+}
+
+/// A parameter kind (`float`, `int`, `bool`, `one of: ...`) in the words of a message.
+fn kind_words(kind: &str) -> &str {
+    match kind {
+        "float" => "a number",
+        "int" => "a whole number >= 0",
+        "bool" => "true or false",
+        k => k,
     }
 }
 

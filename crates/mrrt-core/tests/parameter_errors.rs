@@ -21,7 +21,7 @@ fn plan_parameters_are_reported_by_field() {
         ("rrt", json!({"d_free_init": 5.0}), "d_free_init", "d_free_init: unknown parameter for rrt; known: step, goal_bias, connect, max_iterations, time_limit, prune, tighten, smoothing, repair, clearance, min_turn_radius"),
         ("visibility", json!({"prune": true}), "prune", "prune: unknown parameter for visibility; known: time_limit, min_turn_radius"),
         ("mrrt", json!({"step": -1.0}), "step", "step: must be in [0.000001, 1000000000], got -1"),
-        ("mrrt", json!({"max_iterations": 1.5}), "max_iterations", "max_iterations: expected int, got 1.5"),
+        ("mrrt", json!({"max_iterations": 1.5}), "max_iterations", "max_iterations: expected a whole number >= 0, got 1.5"),
         ("mrrt", json!({"time_limit": "1e400"}), "time_limit", "time_limit: must be a finite number, got inf"),
         ("mrrt", json!({"smoothing": "spline"}), "smoothing", "smoothing: expected one of: none paper optimal, got \"spline\""),
         ("mrrt", json!({"d_free_init": "wide"}), "d_free_init", "d_free_init: expected float (metres) or \"density\", got \"wide\""),

@@ -7,7 +7,7 @@ mod common;
 use common::world_strategy;
 use mrrt_core::geometry::{Point, Real, Segment};
 use mrrt_core::registry;
-use mrrt_core::world::{ObstacleSpec, Scenario, World, SCENARIO_FORMAT};
+use mrrt_core::world::{ObstacleSpec, RobotSpec, Scenario, World, SCENARIO_FORMAT};
 use mrrt_core::Piece;
 use mrrt_core::PlanResult;
 use proptest::prelude::*;
@@ -284,4 +284,90 @@ fn a_walled_off_goal_times_out_within_budget() {
         assert_eq!(r.status.as_str(), "timeout");
         assert_eq!(r.stats.iterations, 5000);
     }
+}
+
+/// `s` scaled by `k` about the origin, then shifted by `(dx, dy)`: every coordinate, radius
+/// and turning radius, so that the same problem appears at another magnitude.
+fn moved(s: &Scenario, k: Real, dx: Real, dy: Real) -> Scenario {
+    let at = |p: Point| Point::new(p.x * k + dx, p.y * k + dy);
+    let mut out = s.clone();
+    let [x0, y0, x1, y1] = s.bounds;
+    out.bounds = [x0 * k + dx, y0 * k + dy, x1 * k + dx, y1 * k + dy];
+    out.start = at(s.start);
+    out.goal = at(s.goal);
+    out.robot = Some(RobotSpec {
+        radius: s.robot_radius() * k,
+        speed: None,
+        max_angular_speed: None,
+        min_turn_radius: Some(s.min_turn_radius() * k),
+    });
+    out.obstacles = s
+        .obstacles
+        .iter()
+        .map(|o| match o {
+            ObstacleSpec::Circle { center, radius } => ObstacleSpec::Circle {
+                center: at(*center),
+                radius: radius * k,
+            },
+        })
+        .collect();
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64), ..ProptestConfig::default() })]
+
+    /// The same worlds from 6 mm to 600 km across, near the origin and near the largest
+    /// coordinate a scenario allows: every path any planner returns is still free.
+    #[test]
+    fn paths_are_valid_at_every_allowed_magnitude(
+        s in world_strategy(),
+        seed in 0u64..1000,
+        e in -4i32..=4,
+        side in 0.0..1.0f64,
+    ) {
+        let k = 10f64.powi(e);
+        // Shift as far from the origin as the largest magnitude allows.
+        let room = mrrt_core::world::MAX_MAGNITUDE - 60.0 * k;
+        let (dx, dy) = if side < 0.5 { (0.0, 0.0) } else { (room, -room) };
+        let m = moved(&s, k, dx, dy);
+        let Ok(world) = World::new(m.clone()) else {
+            // Rounding the move may put an end on a disk's rim: nothing to plan.
+            return Ok(());
+        };
+        for name in ["rrt", "rrt_connect", "mrrt", "visibility"] {
+            let lim = if name == "visibility" { Map::new() } else { params(json!({"max_iterations": 3000})) };
+            let r = registry::plan(&world, name, seed, &lim).unwrap();
+            let checked = if name == "visibility" {
+                // Its polyline joins the ends of its arcs by chords: the pieces are the path.
+                pieces_ok(&m, &inflated(&m), &r.path.pieces, r.path.min_turn_radius, false)
+            } else {
+                check_result(&m, &r)
+            };
+            if let Err(err) = checked {
+                return Err(TestCaseError::fail(format!("{name} at scale {k}, shift {dx}: {err}")));
+            }
+        }
+    }
+}
+
+#[test]
+fn magnitudes_beyond_the_allowed_range_are_refused_by_name() {
+    let base = mrrt_core::scenarios::default_scenario();
+    for (k, dx, field) in [
+        (1.0, 2e6, "bounds[0]"),
+        (1e5, 0.0, "bounds[2]"),
+        (1e-6, 0.0, "bounds"),
+    ] {
+        let err = Scenario::validate(&moved(&base, k, dx, 0.0)).unwrap_err();
+        assert_eq!(err.field, field, "{err}");
+    }
+    let mut huge = base.clone();
+    huge.obstacles[0] = ObstacleSpec::Circle {
+        center: Point::new(5.0, 5.0),
+        radius: 1e153,
+    };
+    let err = huge.validate().unwrap_err();
+    assert_eq!(err.field, "obstacles[0].radius", "{err}");
+    assert!(err.message.contains("1e153 is out of range"), "{err}");
 }

@@ -45,9 +45,10 @@ pub(crate) fn to_py_sorted<'py>(
 
 /// A scenario dict to the core's `Scenario`, naming the field path of any error.
 pub(crate) fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+    let value = value_from_py(obj, "scenario", &mut String::new(), 0)
+        .map_err(|(field, m)| ScenarioError::new_err(format!("{field}: {m}")))?;
     guarded("reading the scenario", || {
-        let mut de = pythonize::Depythonizer::from_object(obj);
-        serde_path_to_error::deserialize(&mut de).map_err(named_scenario_error)
+        Scenario::from_value(value).map_err(|e| ScenarioError::new_err(e.to_string()))
     })
 }
 
@@ -56,38 +57,123 @@ pub(crate) fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
 pub(crate) fn mission_scenario_from_py(
     obj: &Bound<'_, PyAny>,
 ) -> PyResult<(Scenario, Vec<&'static str>)> {
+    let mut value = value_from_py(obj, "scenario", &mut String::new(), 0)
+        .map_err(|(field, m)| ScenarioError::new_err(format!("{field}: {m}")))?;
     guarded("reading the scenario", || {
-        let mut value: Value = pythonize::depythonize(obj)
-            .map_err(|e| ScenarioError::new_err(format!("scenario: {e}")))?;
         let filled = mrrt_core::wsn::fill_unused_fields(&mut value);
-        let scenario = serde_path_to_error::deserialize(value).map_err(named_scenario_error)?;
+        let scenario =
+            Scenario::from_value(value).map_err(|e| ScenarioError::new_err(e.to_string()))?;
         Ok((scenario, filled))
     })
 }
 
-fn named_scenario_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> PyErr {
-    let path = e.path().to_string();
-    // `.` is the root, `?` a key that is not a string.
-    let root = path == "." || path == "?";
-    let message = e.into_inner().to_string();
-    // serde says "missing field `start`" of the object holding it: name the field itself.
-    if let Some(name) = message
-        .strip_prefix("missing field `")
-        .and_then(|m| m.strip_suffix('`'))
-    {
-        let field = if root {
-            name.to_string()
+/// Deepest nesting of lists and dicts read from Python.
+const MAX_DEPTH: usize = 64;
+
+/// A Python value (dicts, lists, tuples, strings, numbers, booleans, `None`) as JSON, so
+/// that the core's reader sees exactly what a file would hold: a boolean stays a boolean
+/// (refused where a number is meant) and a non-finite float, which JSON cannot hold, is
+/// refused here. An error is `(field path, message)`; `path` is the path so far (empty at
+/// the root, named `root`).
+fn value_from_py(
+    obj: &Bound<'_, PyAny>,
+    root: &str,
+    path: &mut String,
+    depth: usize,
+) -> Result<Value, (String, String)> {
+    use pyo3::types::{PyBool, PyInt, PyList, PyTuple};
+    let here = |path: &String| {
+        if path.is_empty() {
+            root.to_string()
         } else {
-            format!("{path}.{name}")
-        };
-        return ScenarioError::new_err(format!("{field}: is required"));
+            path.clone()
+        }
+    };
+    if depth > MAX_DEPTH {
+        return Err((here(path), format!("nested deeper than {MAX_DEPTH} levels")));
     }
-    let field = if root { "scenario".to_string() } else { path };
-    ScenarioError::new_err(format!("{field}: {message}"))
+    if obj.is_none() {
+        return Ok(Value::Null);
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if let Ok(i) = obj.cast::<PyInt>() {
+        if let Ok(v) = i.extract::<i64>() {
+            return Ok(Value::from(v));
+        }
+        if let Ok(v) = i.extract::<u64>() {
+            return Ok(Value::from(v));
+        }
+        return Err((here(path), format!("the integer {i} is out of range")));
+    }
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        let x = f.value();
+        return serde_json::Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| (here(path), format!("must be a finite number, got {x}")));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return s
+            .to_cow()
+            .map(|s| Value::String(s.into_owned()))
+            .map_err(|_| (here(path), "is not valid text (UTF-8)".to_string()));
+    }
+    let len = path.len();
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = Map::new();
+        for (k, v) in d.iter() {
+            let Ok(key) = k.cast::<PyString>().map(|k| k.to_string()) else {
+                return Err((here(path), format!("keys must be strings, got {k}")));
+            };
+            if !path.is_empty() {
+                path.push('.');
+            }
+            path.push_str(&key);
+            let v = value_from_py(&v, root, path, depth + 1)?;
+            path.truncate(len);
+            map.insert(key, v);
+        }
+        return Ok(Value::Object(map));
+    }
+    let items: Vec<Bound<'_, PyAny>> = if let Ok(l) = obj.cast::<PyList>() {
+        l.iter().collect()
+    } else if let Ok(t) = obj.cast::<PyTuple>() {
+        t.iter().collect()
+    } else if let Some(item) = obj
+        .hasattr("dtype")
+        .unwrap_or(false)
+        .then(|| obj.call_method0("item").ok())
+        .flatten()
+    {
+        // A numpy scalar: its Python value.
+        return value_from_py(&item, root, path, depth + 1);
+    } else {
+        let kind = obj
+            .get_type()
+            .name()
+            .map_or_else(|_| "?".to_string(), |n| n.to_string());
+        return Err((
+            here(path),
+            format!("must be a number, a string, a list or a mapping, got a {kind}"),
+        ));
+    };
+    let mut out = Vec::with_capacity(items.len());
+    for (i, v) in items.iter().enumerate() {
+        path.push_str(&format!("[{i}]"));
+        out.push(value_from_py(v, root, path, depth + 1)?);
+        path.truncate(len);
+    }
+    Ok(Value::Array(out))
 }
 
 pub(crate) fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
-    obj.extract::<u64>().map_err(|_| {
+    let not_bool = if obj.is_instance_of::<pyo3::types::PyBool>() {
+        Err(())
+    } else {
+        Ok(obj)
+    };
+    not_bool.and_then(|o| o.extract::<u64>().map_err(|_| ())).map_err(|_| {
         let shown = obj
             .repr()
             .map_or_else(|_| "?".to_string(), |r| r.to_string());
@@ -107,23 +193,19 @@ pub(crate) fn params_from_py(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Map<Str
     let dict = obj.cast::<PyDict>().map_err(|_| {
         ParameterError::new_err("params: must be a dict of parameter name to value")
     })?;
+    let mut out = Map::new();
     for (k, v) in dict.iter() {
-        let name = k.cast::<PyString>().map_err(|_| {
-            ParameterError::new_err(format!("params: names must be strings, got {k}"))
-        })?;
-        if let Ok(f) = v.cast::<PyFloat>() {
-            let x = f.value();
-            if !x.is_finite() {
-                return Err(ParameterError::new_err(format!(
-                    "{name}: must be a finite number, got {x}"
-                )));
-            }
-        }
+        let name = k
+            .cast::<PyString>()
+            .map_err(|_| {
+                ParameterError::new_err(format!("params: names must be strings, got {k}"))
+            })?
+            .to_string();
+        let value = value_from_py(&v, &name, &mut String::new(), 0)
+            .map_err(|(field, m)| ParameterError::new_err(format!("{field}: {m}")))?;
+        out.insert(name, value);
     }
-    guarded("reading the parameters", || {
-        pythonize::depythonize::<Map<String, Value>>(dict)
-            .map_err(|e| ParameterError::new_err(format!("params: {e}")))
-    })
+    Ok(out)
 }
 
 /// A sequence of `[x, y]` pairs to points, all finite.

@@ -114,6 +114,35 @@ impl serde::Serialize for Point {
 }
 impl<'de> serde::Deserialize<'de> for Point {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        <[Real; 2]>::deserialize(d).map(Point::from)
+        d.deserialize_seq(PointVisitor)
+    }
+}
+
+/// Reads `[x, y]`, saying how many numbers a list of another length held.
+struct PointVisitor;
+
+impl<'de> serde::de::Visitor<'de> for PointVisitor {
+    type Value = Point;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a point [x, y]")
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Point, A::Error> {
+        let short = |n: usize| {
+            serde::de::Error::custom(format!("must be a point [x, y], got a list of {n}"))
+        };
+        let x: Real = seq.next_element()?.ok_or_else(|| short(0))?;
+        let y: Real = seq.next_element()?.ok_or_else(|| short(1))?;
+        let mut n = 2;
+        while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+            n += 1;
+        }
+        if n > 2 {
+            return Err(serde::de::Error::custom(format!(
+                "must be a point [x, y], got a list of {n}"
+            )));
+        }
+        Ok(Point::new(x, y))
     }
 }

@@ -22,5 +22,6 @@ pub use layer::{Answer, Counting, Layer, Query, RequiredOnly};
 pub use map::MapWorld;
 pub use scenario::{
     Failures, GridSpec, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario,
-    ScenarioError, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, SCENARIO_FORMAT,
+    ScenarioError, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, MAX_MAGNITUDE, MIN_EXTENT,
+    MIN_TURN_RADIUS, SCENARIO_FORMAT,
 };

@@ -14,6 +14,14 @@ pub const SCENARIO_FORMAT: &str = "mrrt-scenario/1";
 pub const DEFAULT_STATIC_RADIUS: Real = 0.1;
 /// Radius of a mobile node (and of the robot), metres, when the file gives none (§4: R = 0.2).
 pub const DEFAULT_MOBILE_RADIUS: Real = 0.2;
+/// The largest magnitude of a coordinate, a radius, a speed or a turning radius in a scenario.
+/// Within it a squared distance keeps nine digits below a millimetre of the 1e-9 tolerances
+/// the geometry uses; beyond it (UTM northings, say) shift the map to a local origin.
+pub const MAX_MAGNITUDE: Real = 1e6;
+/// The smallest width and height of the bounds, metres.
+pub const MIN_EXTENT: Real = 1e-3;
+/// The smallest turning radius a scenario may ask for, metres.
+pub const MIN_TURN_RADIUS: Real = 1e-6;
 
 /// A problem: the workspace, its obstacles and nodes, the robot, start and goal.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -168,7 +176,12 @@ fn default_mobile_radius() -> Real {
 
 /// An obstacle in the scenario file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "type",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    try_from = "ObstacleFields"
+)]
 pub enum ObstacleSpec {
     /// A circle.
     Circle {
@@ -177,6 +190,36 @@ pub enum ObstacleSpec {
         /// Radius, metres (> 0).
         radius: Real,
     },
+}
+
+/// The kinds of [`ObstacleSpec`], as the `type` field names them.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum ObstacleKind {
+    Circle,
+}
+
+/// An obstacle's fields as a file holds them, read as a plain object (so that an error names
+/// the field inside it, which an internally tagged enum's buffered reading cannot).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObstacleFields {
+    #[serde(rename = "type")]
+    kind: ObstacleKind,
+    center: Point,
+    radius: Real,
+}
+
+impl TryFrom<ObstacleFields> for ObstacleSpec {
+    type Error = std::convert::Infallible;
+    fn try_from(f: ObstacleFields) -> Result<Self, Self::Error> {
+        Ok(match f.kind {
+            ObstacleKind::Circle => ObstacleSpec::Circle {
+                center: f.center,
+                radius: f.radius,
+            },
+        })
+    }
 }
 
 /// A set of equal nodes (static sensors or mobile nodes).
@@ -216,15 +259,110 @@ impl ScenarioError {
     }
 }
 
-fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
-    if v.is_finite() {
-        Ok(())
+/// A reading error as a field and a message in the file's terms: the field itself for a
+/// missing one, "a number" where serde says `f64`, the obstacle's shape where it names the
+/// enum.
+fn serde_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> ScenarioError {
+    let path = e.path().to_string();
+    // `.` is the root, `?` a key that is not a string.
+    let root = path == "." || path == "?";
+    let message = e.into_inner().to_string();
+    if let Some(name) = message
+        .strip_prefix("missing field `")
+        .and_then(|m| m.split('`').next())
+    {
+        let field = if root {
+            name.to_string()
+        } else {
+            format!("{path}.{name}")
+        };
+        return ScenarioError::new(field, "is required");
+    }
+    let field = if root { "scenario".to_string() } else { path };
+    ScenarioError::new(field, reading_message(&message))
+}
+
+/// serde's words for a value of the wrong kind, in the file's terms.
+pub fn reading_message(message: &str) -> String {
+    // serde_json appends " at line L column C" for text; the field path already says where.
+    let message = match message.rfind(" at line ") {
+        Some(i) if message[i..].contains(" column ") => &message[..i],
+        _ => message,
+    };
+    let expected = |what: &str| -> String {
+        match what {
+            "f64" | "f32" => "a number".to_string(),
+            "u64" | "u32" | "usize" | "u16" | "u8" => "a whole number >= 0".to_string(),
+            "i64" | "i32" => "a whole number".to_string(),
+            "a boolean" | "bool" => "true or false".to_string(),
+            "internally tagged enum ObstacleSpec" => {
+                "an obstacle {\"type\": \"circle\", \"center\": [x, y], \"radius\": r}".to_string()
+            }
+            w if w.starts_with("struct ") || w.starts_with("a map") => {
+                "an object of named fields".to_string()
+            }
+            w => w.to_string(),
+        }
+    };
+    let got = |what: &str| -> String {
+        let what = what
+            .replace("boolean ", "")
+            .replace("floating point ", "")
+            .replace("integer ", "")
+            .replace("string ", "")
+            .replace('`', "");
+        match what.as_str() {
+            "map" => "an object".to_string(),
+            "sequence" => "a list".to_string(),
+            "unit value" | "null" => "null".to_string(),
+            _ => what,
+        }
+    };
+    for prefix in ["invalid type: ", "invalid value: "] {
+        if let Some(rest) = message.strip_prefix(prefix) {
+            if let Some((g, e)) = rest.split_once(", expected ") {
+                return format!("must be {}, got {}", expected(e), got(g));
+            }
+        }
+    }
+    if let Some(e) = message.strip_prefix("expected ") {
+        return format!("must be {}", expected(e));
+    }
+    if let Some(rest) = message.strip_prefix("unknown variant `") {
+        if let Some((v, e)) = rest.split_once("`, expected ") {
+            return format!("unknown type `{v}`: expected {e}");
+        }
+    }
+    message.to_string()
+}
+
+/// A number as a message shows it: in exponent form when very large or very small.
+fn shown(v: Real) -> String {
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
     } else {
-        Err(ScenarioError::new(
+        format!("{v}")
+    }
+}
+
+fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
+    if !v.is_finite() {
+        return Err(ScenarioError::new(
             field,
             format!("must be a finite number, got {v}"),
-        ))
+        ));
     }
+    if v.abs() > MAX_MAGNITUDE {
+        return Err(ScenarioError::new(
+            field,
+            format!(
+                "{} is out of range: coordinates and sizes must lie within +/-{MAX_MAGNITUDE:e} m \
+                 (shift a map with large coordinates to a local origin)",
+                shown(v)
+            ),
+        ));
+    }
+    Ok(())
 }
 fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
     finite(field, v)?;
@@ -233,6 +371,10 @@ fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
     } else {
         Err(ScenarioError::new(field, format!("must be > 0, got {v}")))
     }
+}
+/// Whether `v` is finite and within [`MAX_MAGNITUDE`] (the quick test before [`finite`]).
+fn in_range(v: Real) -> bool {
+    v.abs() <= MAX_MAGNITUDE
 }
 fn finite_point(field: &str, p: Point) -> Result<(), ScenarioError> {
     finite(&format!("{field}[0]"), p.x)?;
@@ -243,16 +385,14 @@ impl Scenario {
     /// Parse a scenario from JSON text, naming the field of any error.
     pub fn from_json_str(text: &str) -> Result<Scenario, ScenarioError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            let field = if path == "." {
-                "scenario".to_string()
-            } else {
-                path
-            };
-            ScenarioError::new(field, inner.to_string())
-        })?;
+        let s: Scenario = serde_path_to_error::deserialize(de).map_err(serde_error)?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// A scenario from a JSON value (as a file holds it), naming the field of any error.
+    pub fn from_value(value: serde_json::Value) -> Result<Scenario, ScenarioError> {
+        let s: Scenario = serde_path_to_error::deserialize(value).map_err(serde_error)?;
         s.validate()?;
         Ok(s)
     }
@@ -339,6 +479,16 @@ impl Scenario {
             finite(&format!("bounds[{i}]"), *v)?;
         }
         let [x0, y0, x1, y1] = self.bounds;
+        if x1 - x0 < MIN_EXTENT && x1 > x0 || y1 - y0 < MIN_EXTENT && y1 > y0 {
+            return Err(ScenarioError::new(
+                "bounds",
+                format!(
+                    "spans {} x {} m: the width and the height must be at least {MIN_EXTENT} m",
+                    shown(x1 - x0),
+                    shown(y1 - y0)
+                ),
+            ));
+        }
         if x1 <= x0 || y1 <= y0 {
             return Err(ScenarioError::new(
                 "bounds",
@@ -357,7 +507,10 @@ impl Scenario {
         for (i, o) in self.obstacles.iter().enumerate() {
             match o {
                 ObstacleSpec::Circle { center, radius }
-                    if !(center.is_finite() && radius.is_finite() && *radius > 0.0) =>
+                    if !(in_range(center.x)
+                        && in_range(center.y)
+                        && *radius > 0.0
+                        && *radius <= MAX_MAGNITUDE) =>
                 {
                     finite_point(&format!("obstacles[{i}].center"), *center)?;
                     positive(&format!("obstacles[{i}].radius"), *radius)?;
@@ -397,6 +550,20 @@ impl Scenario {
     }
 }
 
+/// A turning radius R_min (given, or speed / max_angular_speed) within
+/// [[`MIN_TURN_RADIUS`], [`MAX_MAGNITUDE`]].
+fn turn_radius_in_range(field: &str, r: Real) -> Result<(), ScenarioError> {
+    if (MIN_TURN_RADIUS..=MAX_MAGNITUDE).contains(&r) {
+        return Ok(());
+    }
+    Err(ScenarioError::new(
+        field,
+        format!(
+            "gives a smallest turning radius of {r:e} m: it must lie in [{MIN_TURN_RADIUS:e}, {MAX_MAGNITUDE:e}] m"
+        ),
+    ))
+}
+
 impl RobotSpec {
     /// The radius is finite and >= 0, the speeds and the turning radius are positive, and the
     /// turning limit is given one way only: `min_turn_radius`, or `speed` with
@@ -417,6 +584,7 @@ impl RobotSpec {
         }
         if let Some(m) = self.min_turn_radius {
             positive("robot.min_turn_radius", m)?;
+            turn_radius_in_range("robot.min_turn_radius", m)?;
             if self.max_angular_speed.is_some() {
                 return Err(ScenarioError::new(
                     "robot.min_turn_radius",
@@ -429,6 +597,9 @@ impl RobotSpec {
                 "robot.speed",
                 "is needed with max_angular_speed (R_min = speed / max_angular_speed)",
             ));
+        }
+        if let (Some(v), Some(u)) = (self.speed, self.max_angular_speed) {
+            turn_radius_in_range("robot.max_angular_speed", v / u)?;
         }
         Ok(())
     }
@@ -445,7 +616,7 @@ impl NodeSet {
             positive(&format!("{name}.sensing_radius"), r)?;
         }
         for (i, p) in self.positions.iter().enumerate() {
-            if !p.is_finite() {
+            if !(in_range(p.x) && in_range(p.y)) {
                 finite_point(&format!("{name}.positions[{i}]"), *p)?;
             }
         }
@@ -745,7 +916,11 @@ impl Failures {
                     if i >= n_static {
                         return Err(ScenarioError::new(
                             format!("failures.nodes[{k}]"),
-                            format!("static node {i} does not exist: there are {n_static} static nodes (indices 0..{n_static})"),
+                            match n_static {
+                                0 => format!("static node {i} does not exist: the scenario has no static nodes"),
+                                1 => format!("static node {i} does not exist: there is one static node (index 0)"),
+                                n => format!("static node {i} does not exist: there are {n} static nodes (indices 0 to {})", n - 1),
+                            },
                         ));
                     }
                     if nodes[..k].contains(&i) {
