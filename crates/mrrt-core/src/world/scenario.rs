@@ -180,7 +180,7 @@ fn default_mobile_radius() -> Real {
     tag = "type",
     rename_all = "snake_case",
     deny_unknown_fields,
-    try_from = "ObstacleFields"
+    from = "ObstacleFields"
 )]
 pub enum ObstacleSpec {
     /// A circle.
@@ -210,15 +210,14 @@ struct ObstacleFields {
     radius: Real,
 }
 
-impl TryFrom<ObstacleFields> for ObstacleSpec {
-    type Error = std::convert::Infallible;
-    fn try_from(f: ObstacleFields) -> Result<Self, Self::Error> {
-        Ok(match f.kind {
+impl From<ObstacleFields> for ObstacleSpec {
+    fn from(f: ObstacleFields) -> Self {
+        match f.kind {
             ObstacleKind::Circle => ObstacleSpec::Circle {
                 center: f.center,
                 radius: f.radius,
             },
-        })
+        }
     }
 }
 
