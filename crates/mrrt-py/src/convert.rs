@@ -173,15 +173,17 @@ pub(crate) fn seed_from_py(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
     } else {
         Ok(obj)
     };
-    not_bool.and_then(|o| o.extract::<u64>().map_err(|_| ())).map_err(|_| {
-        let shown = obj
-            .repr()
-            .map_or_else(|_| "?".to_string(), |r| r.to_string());
-        ParameterError::new_err(format!(
-            "seed: must be an integer in [0, {}], got {shown}",
-            u64::MAX
-        ))
-    })
+    not_bool
+        .and_then(|o| o.extract::<u64>().map_err(|_| ()))
+        .map_err(|_| {
+            let shown = obj
+                .repr()
+                .map_or_else(|_| "?".to_string(), |r| r.to_string());
+            ParameterError::new_err(format!(
+                "seed: must be an integer in [0, {}], got {shown}",
+                u64::MAX
+            ))
+        })
 }
 
 /// A dict of parameters to JSON values. A non-finite float would become `null` on the way,

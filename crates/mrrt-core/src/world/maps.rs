@@ -164,10 +164,16 @@ pub struct Nav2Meta {
 
 /// Read and check a Nav2 map_server YAML file's fields (the image is not read).
 pub fn read_nav2_yaml(path: &Path) -> Result<Nav2Meta, ScenarioError> {
-    use yaml_rust2::{Yaml, YamlLoader};
     let text = std::fs::read_to_string(path)
         .map_err(|e| err(path, "file", format!("cannot be read: {e}")))?;
-    let docs = YamlLoader::load_from_str(&text)
+    parse_nav2_yaml(&text, path)
+}
+
+/// Check the fields of a Nav2 map_server YAML text read from `path` (which names the file in
+/// errors and is the folder a relative `image` is taken from).
+pub fn parse_nav2_yaml(text: &str, path: &Path) -> Result<Nav2Meta, ScenarioError> {
+    use yaml_rust2::{Yaml, YamlLoader};
+    let docs = YamlLoader::load_from_str(text)
         .map_err(|e| err(path, "file", format!("is not valid YAML: {e}")))?;
     let doc = docs.into_iter().next().unwrap_or(Yaml::Null);
     let Yaml::Hash(map) = &doc else {
@@ -307,25 +313,63 @@ fn show(y: &yaml_rust2::Yaml) -> String {
 /// A Nav2 map: its YAML, then its image, each pixel read as map_server reads it.
 pub fn load_nav2(path: &Path, unknown: Unknown) -> Result<OccupancyGrid, ScenarioError> {
     let meta = read_nav2_yaml(path)?;
-    if meta.origin[2] != 0.0 {
-        return Err(err(
+    unrotated(&meta, path)?;
+    let reader = image::ImageReader::open(&meta.image).map_err(|e| {
+        err(
             path,
-            "origin",
-            format!(
-                "a rotated map (yaw {}) is not supported yet: rotate the image so that yaw is 0",
-                meta.origin[2]
-            ),
-        ));
-    }
-    let img = read_image(&meta.image, path)?;
-    Ok(nav2_grid(&img, &meta, unknown))
+            "image",
+            format!("{} cannot be read: {e}", meta.image.display()),
+        )
+    })?;
+    nav2_from_image(reader, &meta, unknown, path)
 }
 
-fn read_image(image: &Path, yaml: &Path) -> Result<image::DynamicImage, ScenarioError> {
+/// A Nav2 map from its checked fields and the bytes of its image (as the file at
+/// `meta.image` would hold them); `yaml` names the map in errors.
+pub fn nav2_from_image_bytes(
+    bytes: &[u8],
+    meta: &Nav2Meta,
+    unknown: Unknown,
+    yaml: &Path,
+) -> Result<OccupancyGrid, ScenarioError> {
+    unrotated(meta, yaml)?;
+    let reader = image::ImageReader::new(std::io::BufReader::new(std::io::Cursor::new(bytes)));
+    nav2_from_image(reader, meta, unknown, yaml)
+}
+
+/// A map whose origin has no yaw (rotated maps are refused, naming `origin`).
+fn unrotated(meta: &Nav2Meta, yaml: &Path) -> Result<(), ScenarioError> {
+    if meta.origin[2] == 0.0 {
+        return Ok(());
+    }
+    Err(err(
+        yaml,
+        "origin",
+        format!(
+            "a rotated map (yaw {}) is not supported yet: rotate the image so that yaw is 0",
+            meta.origin[2]
+        ),
+    ))
+}
+
+fn nav2_from_image<R: std::io::BufRead + std::io::Seek>(
+    reader: image::ImageReader<R>,
+    meta: &Nav2Meta,
+    unknown: Unknown,
+    yaml: &Path,
+) -> Result<OccupancyGrid, ScenarioError> {
+    let img = read_image(reader, &meta.image, yaml)?;
+    Ok(nav2_grid(&img, meta, unknown))
+}
+
+fn read_image<R: std::io::BufRead + std::io::Seek>(
+    reader: image::ImageReader<R>,
+    image: &Path,
+    yaml: &Path,
+) -> Result<image::DynamicImage, ScenarioError> {
     use image::ImageFormat;
     let field = |m: String| err(yaml, "image", m);
-    let reader = image::ImageReader::open(image)
-        .map_err(|e| field(format!("{} cannot be read: {e}", image.display())))?
+    let reader = reader
         .with_guessed_format()
         .map_err(|e| field(format!("{} cannot be read: {e}", image.display())))?;
     match reader.format() {
