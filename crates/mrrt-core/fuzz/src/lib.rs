@@ -105,18 +105,27 @@ fn check(s: &Scenario, cells: Option<&Cells>, r: &PlanResult, what: &str) {
         for k in 0..=n {
             let q = p.eval(k as Real / n as Real);
             assert!(
-                q.x >= x0 + rr - TOL && q.x <= x1 - rr + TOL && q.y >= y0 + rr - TOL && q.y <= y1 - rr + TOL,
+                q.x >= x0 + rr - TOL
+                    && q.x <= x1 - rr + TOL
+                    && q.y >= y0 + rr - TOL
+                    && q.y <= y1 - rr + TOL,
                 "{what}: piece {i} leaves the bounds at {q:?}"
             );
             if let Some((c, rad)) = disks.iter().find(|(c, rad)| q.dist(*c) < rad - TOL) {
                 panic!("{what}: piece {i} {p:?} enters the disk at {c:?} (r {rad}) at {q:?}");
             }
             if let Some(cells) = cells {
-                assert!(cells.free(q), "{what}: piece {i} {p:?} enters a grown cell at {q:?}");
+                assert!(
+                    cells.free(q),
+                    "{what}: piece {i} {p:?} enters a grown cell at {q:?}"
+                );
             }
         }
         if let (Piece::QuadBezier(_), true) = (p, r.path.curvature_ok) {
-            assert!(p.length().is_finite(), "{what}: piece {i} of infinite length");
+            assert!(
+                p.length().is_finite(),
+                "{what}: piece {i} of infinite length"
+            );
         }
     }
 }
@@ -213,10 +222,7 @@ fn plan_on_grid(grid: &OccupancyGrid, radius: Real) {
         .collect();
     let (o, res) = (grid.origin(), grid.resolution());
     let centre = |c: usize, r: usize| {
-        Point::new(
-            o.x + (c as Real + 0.5) * res,
-            o.y + (r as Real + 0.5) * res,
-        )
+        Point::new(o.x + (c as Real + 0.5) * res, o.y + (r as Real + 0.5) * res)
     };
     let mut free = (0..h).flat_map(|r| (0..w).map(move |c| (c, r)));
     let Some(a) = free.clone().find(|&(c, r)| !grid.is_blocked(c, r)) else {
