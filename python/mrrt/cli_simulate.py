@@ -3,7 +3,8 @@
 Kept apart from :mod:`mrrt.cli`, which adds the subcommand with :func:`add` and shares its
 argument parsers (seed, KEY=VALUE, dpi) so that every subcommand reads its input the same way.
 
-Exit status: 0 when the node reached the goal, 1 when it did not (collision, timeout, stuck),
+Exit status: 0 when the node reached the goal, 1 when it did not (collision, timeout, stuck,
+wall_time),
 2 on bad input, 3 when the independent check finds an avoidable collision in a run the core
 called collision-free (a bug).
 """

@@ -30,7 +30,7 @@ from .scenario import Scenario, scenario_dict
 SimCheck = simcheck.SimCheck
 
 SIM_FORMAT = "mrrt-sim/1"
-OUTCOMES = ("reached", "collision", "timeout", "stuck")
+OUTCOMES = ("reached", "collision", "timeout", "stuck", "wall_time")
 _REQUIRED = ("samples", "obstacle_positions", "replans", "outcome", "min_clearance")
 _SAMPLE_KEYS = ("t", "x", "y", "theta", "u")
 

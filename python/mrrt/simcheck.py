@@ -76,7 +76,8 @@ def check_log(
     """Check the trajectory (``t`` (n,), ``xy`` (n, 2)) of a log whose moving obstacles were
     logged at ``obstacles`` (n, k, 2), in the scenario dict ``scenario``. The node's disk has
     the scenario robot's radius; its speed bound is the largest of the scenario's, the log's
-    (``log_speed``, ``nan`` if unknown) and the fastest chord between samples."""
+    (``log_speed``, ``nan`` if unknown) and the fastest chord between samples, and zero
+    between two samples at one place (the node stood still)."""
     robot = scenario.get("robot") or {}
     radius = float(robot.get("radius", 0.2))
     chord = np.linalg.norm(np.diff(xy, axis=0), axis=1) / np.diff(t)
@@ -93,8 +94,12 @@ def check_log(
             f"the scenario {len(moving)}"
         )
     deviation = float(np.max(np.abs(recomputed - obstacles), initial=0.0))
+    # The node drives at its speed or stands still: where two samples are at one place, it
+    # did not move between them.
+    held = np.all(np.diff(xy, axis=0) == 0.0, axis=1)
+    node_speed = np.where(held, 0.0, max(speeds))
     contacts = timecheck.check_tracks(
-        [(t, xy, radius, max(speeds)), *moving],
+        [(t, xy, radius, node_speed), *moving],
         static_disks=timecheck.static_disks(scenario),
         grid=timecheck.static_grid(scenario),
         bounds=scenario["bounds"],

@@ -9,7 +9,7 @@ same instants, not against their swept area.
 
 A *track* is a tuple ``(t, xy, radius, max_speed)``: sample times ``t`` (n,), increasing;
 centres ``xy`` (n, 2); the disk's radius; and an upper bound of its speed between samples
-(metres per second). Before its first sample and after its last, a track is held still.
+(metres per second): one number, or one per sample interval (n - 1,). Before its first sample and after its last, a track is held still.
 
 **Conservative between samples.** On an interval [t_k, t_{k+1}] of length dt, two disks whose
 centres are d_k and d_{k+1} apart at its ends, moving at most v_i and v_j, are at every instant
@@ -93,16 +93,37 @@ def _track(track: Sequence[Any], index: int) -> tuple[np.ndarray, np.ndarray, fl
         raise ValueError(f"tracks[{index}]: t and xy must be finite")
     if np.any(np.diff(t) <= 0):
         raise ValueError(f"tracks[{index}]: t must be strictly increasing")
-    radius, max_speed = float(radius), float(max_speed)
+    radius = float(radius)
     if not (radius >= 0 and math.isfinite(radius)):
         raise ValueError(f"tracks[{index}]: radius must be finite and >= 0, got {radius}")
-    if not (max_speed >= 0 and math.isfinite(max_speed)):
-        raise ValueError(f"tracks[{index}]: max_speed must be finite and >= 0, got {max_speed}")
-    return t, xy, radius, max_speed
+    speed = np.asarray(max_speed, dtype=float)
+    if speed.ndim == 0:
+        speed = np.full(max(len(t) - 1, 0), float(speed))
+    if speed.shape != (max(len(t) - 1, 0),):
+        raise ValueError(
+            f"tracks[{index}]: max_speed must be a number or one per sample interval "
+            f"({max(len(t) - 1, 0)}), got shape {speed.shape}"
+        )
+    if not (np.all(speed >= 0) and np.all(np.isfinite(speed))):
+        raise ValueError(f"tracks[{index}]: max_speed must be finite and >= 0")
+    return t, xy, radius, speed
+
+
+def _speeds_at(t: np.ndarray, speed: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """The speed bound of a track on each interval of the stamps ``at`` (a refinement of the
+    track's own stamps ``t``): its own interval's bound, zero outside its time span."""
+    if len(at) < 2:
+        return np.zeros(0)
+    mid = (at[:-1] + at[1:]) / 2.0
+    k = np.searchsorted(t, mid, side="right") - 1
+    inside = (k >= 0) & (k < len(t) - 1)
+    out = np.zeros(len(mid))
+    out[inside] = speed[k[inside]]
+    return out
 
 
 def _resample(
-    t: np.ndarray, xy: np.ndarray, speed: float, at: np.ndarray
+    t: np.ndarray, xy: np.ndarray, speed: np.ndarray, at: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Positions at ``at`` (linear between samples, held outside them) and how far each may be
     from the true position (zero at the track's own stamps and outside its time span)."""
@@ -113,7 +134,7 @@ def _resample(
         dt = t[k + 1] - t[k]
         a = np.clip((at - t[k]) / dt, 0.0, 1.0)
         travel = np.linalg.norm(xy[k + 1] - xy[k], axis=1)
-        slack = np.maximum((speed * dt) ** 2 - travel**2, 0.0)
+        slack = np.maximum((speed[k] * dt) ** 2 - travel**2, 0.0)
         err = np.sqrt(a * (1.0 - a) * slack)
     return pos, err
 
@@ -137,9 +158,10 @@ def _spans(at: np.ndarray, bound: np.ndarray, kind: str, i: int, j: int) -> list
     return out
 
 
-def _interval_bound(gap: np.ndarray, at: np.ndarray, speed: float) -> np.ndarray:
-    """Lower bounds on each sample interval of a clearance known at the stamps ``at`` (one
-    bound per stamp when there is a single stamp)."""
+def _interval_bound(gap: np.ndarray, at: np.ndarray, speed: Any) -> np.ndarray:
+    """Lower bounds on each sample interval of a clearance known at the stamps ``at`` that
+    changes no faster than ``speed`` (one bound per interval, or a number; one bound per
+    stamp when there is a single stamp)."""
     if len(at) == 1:
         return gap
     dt = np.diff(at)
@@ -211,7 +233,8 @@ def check_tracks(
         pi, ei = _resample(ti, xi, vi, at)
         pj, ej = _resample(tj, xj, vj, at)
         gap = np.linalg.norm(pi - pj, axis=1) - ei - ej - (ri + rj)
-        contacts += _spans(at, _interval_bound(gap, at, vi + vj), "pair", i, j)
+        closing = _speeds_at(ti, vi, at) + _speeds_at(tj, vj, at)
+        contacts += _spans(at, _interval_bound(gap, at, closing), "pair", i, j)
 
     if static_disks is not None:
         disks = np.asarray(static_disks, dtype=float).reshape(-1, 3)
@@ -224,7 +247,7 @@ def check_tracks(
                 d = np.linalg.norm(xy[:, None, :] - block[None, :, :2], axis=2)
                 gap = d - block[None, :, 2] - r
                 if len(t) > 1:
-                    gap = (gap[:-1] + gap[1:] - v * np.diff(t)[:, None]) / 2.0
+                    gap = (gap[:-1] + gap[1:] - (v * np.diff(t))[:, None]) / 2.0
                 for c in np.flatnonzero(np.any(gap < 0, axis=0)):
                     contacts += _spans(t, gap[:, c], "static", i, lo + int(c))
 
@@ -232,8 +255,8 @@ def check_tracks(
         cells, res, origin = grid
         for i in _indices(static_for, len(parsed), "static_for"):
             t, xy, r, v = parsed[i]
-            step = float(np.max(np.diff(t))) if len(t) > 1 else 0.0
-            d = cell_distance(xy, cells, float(res), origin, r + v * step + float(res))
+            reach = float(np.max(v * np.diff(t))) if len(t) > 1 else 0.0
+            d = cell_distance(xy, cells, float(res), origin, r + reach + float(res))
             gap = d - r
             contacts += _spans(t, _interval_bound(gap, t, v), "cell", i, -1)
 

@@ -88,6 +88,15 @@ pub enum ParameterError {
         /// What is wrong with it.
         problem: &'static str,
     },
+    /// Settings each in range whose combination cannot be honoured (the field is the first
+    /// of `names`).
+    #[error("{names}: {message}")]
+    Conflict {
+        /// The settings, comma-separated.
+        names: &'static str,
+        /// Why, and what to change.
+        message: String,
+    },
 }
 
 impl ParameterError {
@@ -103,6 +112,7 @@ impl ParameterError {
                 "planner"
             }
             ParameterError::InvalidPath { .. } => "path",
+            ParameterError::Conflict { names, .. } => names.split(',').next().unwrap_or(names),
         }
     }
 }

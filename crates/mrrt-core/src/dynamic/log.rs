@@ -77,6 +77,8 @@ pub enum SimOutcome {
     Timeout,
     /// No safe plan for `stuck_s` in a row (or none at all at the start).
     Stuck,
+    /// The wall-clock limit `wall_time_s` passed (the log holds the run so far).
+    WallTime,
 }
 
 /// The `mrrt-sim/1` log.

@@ -65,6 +65,8 @@ pub fn simulate(
         }
         .into());
     }
+    check_log_size(scenario, sim)?;
+    let started = std::time::Instant::now();
     let world = World::new(scenario.clone())?;
     let obstacles = MovingObstacle::all(scenario);
     check_start(scenario, &obstacles)?;
@@ -86,7 +88,12 @@ pub fn simulate(
         let hit = run.contacts(&world, &pose, t);
         // A cancelled run ends as if its time were up (the caller, who cancelled, knows).
         let cancelled = crate::cancel::requested().then_some(super::SimOutcome::Timeout);
-        if let Some(o) = cancelled.or_else(|| run.end(sim, scenario, &pose, t, hit)) {
+        let late = (started.elapsed().as_secs_f64() > sim.wall_time_s)
+            .then_some(super::SimOutcome::WallTime);
+        if let Some(o) = cancelled
+            .or(late)
+            .or_else(|| run.end(sim, scenario, &pose, t, hit))
+        {
             run.log.outcome = o;
             run.record(&pose, t, 0.0);
             break;
@@ -105,6 +112,24 @@ pub fn simulate(
         run.log.stops.push([t0, t1]);
     }
     Ok(run.log)
+}
+
+/// The log of a run to `t_max` fits in `max_log_numbers`; a parameter error naming the
+/// settings otherwise.
+fn check_log_size(scenario: &Scenario, sim: &SimConfig) -> Result<(), ParameterError> {
+    let samples = (sim.t_max * sim.control_hz).ceil() + 1.0;
+    let per_sample = 5.0 + 2.0 * scenario.moving_obstacles.len() as Real;
+    let numbers = samples * per_sample;
+    if numbers <= sim.max_log_numbers as Real {
+        return Ok(());
+    }
+    Err(ParameterError::Conflict {
+        names: "t_max, control_hz",
+        message: format!(
+            "a run of t_max {} s at control_hz {} Hz logs {samples:.0} samples of {per_sample:.0} numbers ({numbers:.3e}), more than max_log_numbers {}: lower t_max or control_hz (or raise max_log_numbers, about 200 bytes each)",
+            sim.t_max, sim.control_hz, sim.max_log_numbers
+        ),
+    })
 }
 
 /// No moving obstacle may overlap the node at the start.
