@@ -66,7 +66,7 @@ pub fn wsn_mission(
     cfg: &WsnConfig,
     planner: &PlannerConfig,
     post: &PostConfig,
-) -> Result<WsnReport, ScenarioError> {
+) -> Result<WsnReport, WsnError> {
     let t0 = Instant::now();
     let su = setup(scenario, cfg)?;
     let m = Mission {
@@ -80,7 +80,7 @@ pub fn wsn_mission(
     let (chosen, candidates) = m.targets(&coverage.working)?;
     let targets: Vec<Point> = chosen.iter().map(|t| t.position).collect();
     let t_targets = t0.elapsed().as_secs_f64();
-    let plans = m.plans(&targets, planner, post);
+    let plans = m.plans(&targets, planner, post, t0)?;
     let cost: Vec<Vec<Option<Real>>> = plans
         .iter()
         .map(|row| {
@@ -92,6 +92,7 @@ pub fn wsn_mission(
     let t_plans = t0.elapsed().as_secs_f64() - t_targets;
     let mut assignment = assign(&cost);
     let order = priority_order(&assignment, &cost, cfg.priority);
+    m.check_trajectory_size(&order, &assignment, &cost)?;
     let moves = m.reserve(&order, &assignment, &plans);
     let nodes = m.nodes(&mut assignment, &order, &plans, &moves);
     let mut repaired = coverage.working.clone();
@@ -294,11 +295,26 @@ impl Mission<'_> {
         targets: &[Point],
         planner: &PlannerConfig,
         post: &PostConfig,
-    ) -> Vec<Vec<Option<PlanResult>>> {
+        t0: Instant,
+    ) -> Result<Vec<Vec<Option<PlanResult>>>, WsnError> {
         let (n, m) = (self.su.starts.len(), targets.len());
         let mut plans: Vec<Vec<Option<PlanResult>>> = vec![vec![None; m]; n];
         for (i, row) in plans.iter_mut().enumerate() {
             for (j, cell) in row.iter_mut().enumerate() {
+                let left = self.cfg.wall_time_s - t0.elapsed().as_secs_f64();
+                if left <= 0.0 || crate::cancel::requested() {
+                    return Err(ParameterError::Conflict {
+                        names: "wall_time_s",
+                        message: format!(
+                            "the mission passed its wall-clock limit of {} s while planning (pair {} of {}): raise wall_time_s, or lower the planner's time_limit or max_iterations",
+                            self.cfg.wall_time_s,
+                            i * m + j + 1,
+                            n * m
+                        ),
+                    }
+                    .into());
+                }
+                let planner = planner.with_time_left(left);
                 let mut others: Vec<Point> = (0..n)
                     .filter(|&k| k != i)
                     .map(|k| self.su.starts[k])
@@ -309,13 +325,40 @@ impl Mission<'_> {
                     continue;
                 };
                 let seed = pair_seed(self.cfg.seed, i, j);
-                let r = pipeline::plan(&world, from, to, planner, post, seed);
+                let r = pipeline::plan(&world, from, to, &planner, post, seed);
                 if r.ok() && r.path.length.is_finite() {
                     *cell = Some(r);
                 }
             }
         }
-        plans
+        Ok(plans)
+    }
+
+    /// The movers' trajectories, sampled every `speed * time_step` along their paths, fit in
+    /// `max_trajectory_numbers`; a parameter error naming the settings otherwise.
+    fn check_trajectory_size(
+        &self,
+        order: &[usize],
+        assignment: &[Option<usize>],
+        cost: &[Vec<Option<Real>>],
+    ) -> Result<(), ParameterError> {
+        let ds = 0.999 * self.su.speed * self.cfg.time_step;
+        let steps: Real = order
+            .iter()
+            .filter_map(|&i| assignment[i].and_then(|j| cost[i][j]))
+            .map(|length| (length / ds).ceil() + 1.0)
+            .sum();
+        let numbers = 2.0 * steps;
+        if numbers <= self.cfg.max_trajectory_numbers as Real {
+            return Ok(());
+        }
+        Err(ParameterError::Conflict {
+            names: "speed, time_step",
+            message: format!(
+                "the movers' trajectories at {} m/s sampled every {} s hold {numbers:.3e} numbers, more than max_trajectory_numbers {}: raise speed or time_step (or max_trajectory_numbers, about 200 bytes each)",
+                self.su.speed, self.cfg.time_step, self.cfg.max_trajectory_numbers
+            ),
+        })
     }
 
     /// Reservations: nodes that stay are reserved at their start for good, then the movers in
