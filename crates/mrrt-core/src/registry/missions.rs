@@ -92,7 +92,7 @@ pub fn wsn_mission(
         },
         other => other,
     })?;
-    Ok(wsn::wsn_mission(scenario, &cfg, &pcfg, &post)?)
+    wsn::wsn_mission(scenario, &cfg, &pcfg, &post)
 }
 
 /// Every parameter of a mission: its own, then the M-RRT planner's.
