@@ -30,6 +30,7 @@ from .api import (
     planner_names,
     wsn_param_specs,
 )
+from .bench.progress import WallTimeExceeded, limit_wall_time
 from .sim import sim_param_specs
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
@@ -281,8 +282,20 @@ def _add_bench(sub: Any) -> None:
         metavar="FILE.scen",
         help="with --grids: also run the queries of this MovingAI scenario file (repeatable)",
     )
+    _add_wall_time(be, 3600)
     _add_quiet(be)
     be.set_defaults(run=_bench)
+
+
+def _add_wall_time(p: Any, default: float) -> None:
+    """``--wall-time``: the whole command's wall-clock limit."""
+    p.add_argument(
+        "--wall-time",
+        type=_positive_float,
+        default=default,
+        metavar="S",
+        help=f"stop the whole command after S seconds, writing nothing more (default {default:g})",
+    )
 
 
 def _add_reproduce(sub: Any) -> None:
@@ -301,6 +314,7 @@ def _add_reproduce(sub: Any) -> None:
     rp.add_argument(
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
     )
+    _add_wall_time(rp, 7200)
     _add_quiet(rp)
     rp.set_defaults(run=_reproduce)
 
@@ -388,6 +402,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"mrrt {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except WallTimeExceeded as e:
+        print(f"mrrt {args.command}: {e}", file=sys.stderr)
+        return EXIT_NOT_FOUND
 
 
 def _add_endpoints(p: Any) -> None:
@@ -635,6 +652,7 @@ def _bench(args: argparse.Namespace) -> int:
 
     from .bench import doc, report, runner
 
+    limit_wall_time(args.wall_time)
     if args.dynamic:
         from .bench import dynamic
 
@@ -686,6 +704,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     from .bench import reproduce
 
     _io.prepare_folder(args.out)
+    limit_wall_time(args.wall_time)
     files = reproduce.reproduce(Path(args.out), reps=args.reps, jobs=args.jobs, quiet=args.quiet)
     if not args.quiet:
         for path in files:

@@ -9,7 +9,8 @@ same instants, not against their swept area.
 
 A *track* is a tuple ``(t, xy, radius, max_speed)``: sample times ``t`` (n,), increasing;
 centres ``xy`` (n, 2); the disk's radius; and an upper bound of its speed between samples
-(metres per second): one number, or one per sample interval (n - 1,). Before its first sample and after its last, a track is held still.
+(metres per second): one number, or one per sample interval (n - 1,). Before its first
+sample and after its last, a track is held still.
 
 **Conservative between samples.** On an interval [t_k, t_{k+1}] of length dt, two disks whose
 centres are d_k and d_{k+1} apart at its ends, moving at most v_i and v_j, are at every instant

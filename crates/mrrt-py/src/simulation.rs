@@ -25,7 +25,12 @@ fn simulate<'py>(
     let params = params_from_py(params)?;
     detached(py, "simulating", move || {
         scenario.validate().map_err(scenario_error)?;
-        Json::of(&registry::simulate(&scenario, &planner, seed, &params).map_err(sim_error)?)
+        let log = registry::simulate(&scenario, &planner, seed, &params).map_err(sim_error)?;
+        if mrrt_core::cancel::requested() {
+            // Interrupted: the log is dropped unread (`detached` raises KeyboardInterrupt).
+            return Ok(Json::of(&())?);
+        }
+        Json::of(&log)
     })?
     .into_py(py)
 }

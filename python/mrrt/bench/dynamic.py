@@ -110,9 +110,14 @@ def run_all(
     try:
         with cf.ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
             futures = {pool.submit(one_run, *t, params or {}): i for i, t in enumerate(todo)}
-            for fut in cf.as_completed(futures):
-                out[futures[fut]] = fut.result()
-                bar.update()
+            try:
+                for fut in cf.as_completed(futures):
+                    out[futures[fut]] = fut.result()
+                    bar.update()
+            except BaseException:
+                for fut in futures:
+                    fut.cancel()
+                raise
     finally:
         bar.close()
     host = machine()

@@ -9,6 +9,33 @@ from collections.abc import Sequence
 from typing import Any
 
 
+class WallTimeExceeded(Exception):
+    """A command passed its wall-clock limit (``--wall-time``)."""
+
+    def __init__(self, seconds: float, where: str) -> None:
+        super().__init__(
+            f"stopped at its wall-clock limit of {seconds:g} s ({where}); nothing more was "
+            "written: raise --wall-time, or give fewer seeds, maps or planners"
+        )
+
+
+_deadline: list[tuple[float, float]] = []
+
+
+def limit_wall_time(seconds: float | None) -> None:
+    """From now on, the progress of a long command stops it once ``seconds`` have passed
+    (``None``: no limit)."""
+    _deadline.clear()
+    if seconds is not None:
+        _deadline.append((time.monotonic() + seconds, seconds))
+
+
+def check_wall_time(where: str) -> None:
+    """Raise :class:`WallTimeExceeded` when the limit set by :func:`limit_wall_time` passed."""
+    if _deadline and time.monotonic() > _deadline[0][0]:
+        raise WallTimeExceeded(_deadline[0][1], where)
+
+
 class Silent:
     """A stream that drops everything (``-q``)."""
 
@@ -35,6 +62,7 @@ class Progress:
     def update(self, n: int = 1) -> None:
         self.done += n
         self._draw()
+        check_wall_time(f"{self.label or 'runs'}: {self.done} of {self.total} done")
 
     def _draw(self) -> None:
         if not self.enabled:
@@ -66,6 +94,7 @@ class Phases:
     def begin(self, name: str, detail: str = "") -> None:
         """Announce the phase ``name`` (one of ``names``)."""
         k = self.names.index(name) + 1
+        check_wall_time(f"before {name}")
         so_far = time.monotonic() - self.t0
         text = f"{self.command}: [{k}/{len(self.names)}] {name}"
         text += f": {detail}" if detail else ""

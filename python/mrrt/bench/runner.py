@@ -475,9 +475,15 @@ def _pool_map(
 ) -> list[list[dict[str, Any]]]:
     futures = {pool.submit(fn, t): i for i, t in enumerate(tasks)}
     out: list[list[dict[str, Any]]] = [[] for _ in tasks]
-    for fut in cf.as_completed(futures):
-        out[futures[fut]] = fut.result()
-        bar.update(len(tasks[futures[fut]].seeds))
+    try:
+        for fut in cf.as_completed(futures):
+            out[futures[fut]] = fut.result()
+            bar.update(len(tasks[futures[fut]].seeds))
+    except BaseException:
+        # Stopped (Ctrl-C, the wall-clock limit): the runs not yet started never start.
+        for fut in futures:
+            fut.cancel()
+        raise
     return out
 
 
@@ -517,10 +523,15 @@ def run(
             chunks = [python[k::jobs] for k in range(jobs) if python[k::jobs]]
             with cf.ThreadPoolExecutor(jobs) as pool:
                 futures = {pool.submit(run_in_process, [tasks[i] for i in c]): c for c in chunks}
-                for fut in cf.as_completed(futures):
-                    for i, g in zip(futures[fut], fut.result()):
-                        groups[i] = g
-                        bar.update(len(tasks[i].seeds))
+                try:
+                    for fut in cf.as_completed(futures):
+                        for i, g in zip(futures[fut], fut.result()):
+                            groups[i] = g
+                            bar.update(len(tasks[i].seeds))
+                except BaseException:
+                    for fut in futures:
+                        fut.cancel()
+                    raise
     finally:
         bar.close()
     host = machine()

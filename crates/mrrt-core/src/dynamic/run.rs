@@ -33,9 +33,17 @@ pub(super) struct Run<'a> {
     in_static_contact: bool,
 }
 
-/// The static planning world of the run.
-fn world_for(rp: &Replanner<'_>) -> World {
-    World::build(rp.base.clone()).expect("the base scenario is valid")
+/// The static planning world of the run from `at`: the robot grown by the tracking margin,
+/// or by the margin it has at `at` when that is less.
+fn world_for(rp: &Replanner<'_>, at: crate::geometry::Point) -> World {
+    let mut s = rp.base.clone();
+    let have = rp.real.checker().clearance(at);
+    if have < rp.track_margin + 1e-3 {
+        if let Some(robot) = &mut s.robot {
+            robot.radius = rp.robot_radius + (0.9 * have).clamp(0.0, rp.track_margin);
+        }
+    }
+    World::build(s).expect("the base scenario is valid")
 }
 
 impl<'a> Run<'a> {
@@ -96,7 +104,7 @@ impl<'a> Run<'a> {
     ) -> Option<Pose> {
         let t0 = Instant::now();
         let first = pipeline::plan(
-            &world_for(&self.rp),
+            &world_for(&self.rp, scenario.start),
             scenario.start,
             scenario.goal,
             &self.rp.cfg,

@@ -160,9 +160,11 @@ fn replanner<'a>(
 ) -> Result<Replanner<'a>, ScenarioError> {
     let rr = scenario.robot_radius();
     let checker = world.checker();
+    // The goal must stay reachable with the margin; near the start (or wherever the node has
+    // less) each plan takes the margin the node has there (`Replanner::world`), so a start
+    // touching a wall costs the margin only until the node has left it.
     let tm = sim
         .track_margin
-        .min(0.9 * checker.clearance(scenario.start))
         .min(0.9 * checker.clearance(scenario.goal))
         .max(0.0);
     let robot = scenario.robot.clone().unwrap_or(RobotSpec {
