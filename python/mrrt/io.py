@@ -37,10 +37,27 @@ def is_yaml(path: PathLike) -> bool:
 #: The largest file :func:`read_document` reads (a result with a big tree is a few MB).
 MAX_DOCUMENT_BYTES = 512 * 1024 * 1024
 
+#: How deeply lists and mappings may nest in a document (mrrt's own files nest 6 deep at most).
+MAX_DEPTH = 64
+
+_NESTED = f"lists and mappings nested more than {MAX_DEPTH} deep"
+
 
 class _StrictLoader(yaml.SafeLoader):
-    """YAML as mrrt reads it: no aliases (``*name``: a few bytes could expand into gigabytes)
-    and no key given twice in one mapping (the second would silently win)."""
+    """YAML as mrrt reads it: no aliases (``*name``: a few bytes could expand into gigabytes),
+    no key given twice in one mapping (the second would silently win), nothing nested more
+    than :data:`MAX_DEPTH` deep (the scanner's cost grows with the square of the depth of
+    ``[[[...]]]``), and numbers written as YAML 1.2 writes them (``1e-3`` is a number, which
+    YAML 1.1 reads as text)."""
+
+    def __init__(self, stream: Any) -> None:
+        super().__init__(stream)
+        self._depth = 0
+
+    def fetch_flow_collection_start(self, token_class: Any) -> None:
+        if self.flow_level >= MAX_DEPTH:
+            raise yaml.scanner.ScannerError(None, None, _NESTED, self.get_mark())
+        super().fetch_flow_collection_start(token_class)
 
     def compose_node(self, parent: Any, index: Any) -> Any:
         if self.check_event(yaml.AliasEvent):
@@ -48,7 +65,13 @@ class _StrictLoader(yaml.SafeLoader):
             raise yaml.composer.ComposerError(
                 None, None, "an alias (*name); write the value out instead", mark
             )
-        return super().compose_node(parent, index)
+        if self._depth >= MAX_DEPTH:
+            raise yaml.composer.ComposerError(None, None, _NESTED, self.peek_event().start_mark)
+        self._depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
     def construct_mapping(self, node: Any, deep: bool = False) -> Any:
         seen = set()
@@ -64,6 +87,15 @@ class _StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
+# YAML 1.2 numbers with an exponent and no point (``1e-3``, ``2E5``), which YAML 1.1 (and so
+# PyYAML) reads as text.
+_StrictLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
 class DuplicateKey(ValueError):
     """A JSON object with a key given twice."""
 
@@ -77,48 +109,94 @@ def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def read_document(path: PathLike) -> Any:
-    """Parse the JSON or YAML file at ``path`` into Python values."""
+def shown(path: PathLike) -> str:
+    """``path`` as an error message shows it: on one line, control characters escaped."""
+    text = os.fspath(path)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def check_input(path: PathLike) -> os.stat_result:
+    """Check that ``path`` names a regular file mrrt may read whole: not a directory, a device
+    or a pipe (which could block or never end), and at most :data:`MAX_DOCUMENT_BYTES`."""
     p = Path(path)
     try:
         info = p.stat()
-        if stat.S_ISDIR(info.st_mode):
-            raise IsADirectoryError
-        if not stat.S_ISREG(info.st_mode):
-            raise DocumentError(f"{p}: not a regular file (a device or a pipe); name a file")
-        if info.st_size > MAX_DOCUMENT_BYTES:
-            raise DocumentError(
-                f"{p}: {info.st_size:,} bytes, more than the {MAX_DOCUMENT_BYTES:,} a "
-                "scenario, result or log file may hold"
-            )
-        text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise DocumentError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise DocumentError(f"{p}: is a directory, not a file") from None
-    except UnicodeDecodeError as e:
-        raise DocumentError(f"{p}: not UTF-8 text (byte {e.start})") from None
+        raise DocumentError(f"{shown(p)}: no such file") from None
     except OSError as e:
-        raise DocumentError(f"{p}: cannot read ({e.strerror or e})") from None
+        raise DocumentError(f"{shown(p)}: cannot read ({e.strerror or e})") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise DocumentError(f"{shown(p)}: is a directory, not a file")
+    if not stat.S_ISREG(info.st_mode):
+        raise DocumentError(f"{shown(p)}: not a regular file (a device or a pipe); name a file")
+    if info.st_size > MAX_DOCUMENT_BYTES:
+        raise DocumentError(
+            f"{shown(p)}: {info.st_size:,} bytes, more than the {MAX_DOCUMENT_BYTES:,} a "
+            "scenario, map, result or log file may hold"
+        )
+    return info
+
+
+def read_text(path: PathLike) -> str:
+    """The UTF-8 text of the file at ``path`` (checked by :func:`check_input`), without a
+    leading byte-order mark."""
+    p = Path(path)
+    check_input(p)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise DocumentError(f"{shown(p)}: not UTF-8 text (byte {e.start})") from None
+    except OSError as e:
+        raise DocumentError(f"{shown(p)}: cannot read ({e.strerror or e})") from None
+    return text[1:] if text.startswith("\ufeff") else text
+
+
+def read_document(path: PathLike) -> Any:
+    """Parse the JSON or YAML file at ``path`` into Python values."""
+    p = Path(path)
+    text = read_text(p)
     if is_yaml(p):
         try:
             return yaml.load(text, Loader=_StrictLoader)
         except yaml.YAMLError as e:
-            raise DocumentError(f"{p}: not valid YAML ({_yaml_problem(e)})") from None
+            raise DocumentError(f"{shown(p)}: not valid YAML ({_yaml_problem(e)})") from None
         except RecursionError:
-            raise DocumentError(f"{p}: not valid YAML (nested too deeply)") from None
+            raise DocumentError(f"{shown(p)}: not valid YAML (nested too deeply)") from None
     try:
-        return json.loads(text, object_pairs_hook=_no_duplicates)
+        data = json.loads(text, object_pairs_hook=_no_duplicates)
     except DuplicateKey as e:
         raise DocumentError(
-            f"{p}: the key {e.args[0]!r} is given twice in one object (give each key once)"
+            f"{shown(p)}: the key {e.args[0]!r} is given twice in one object (give each key once)"
         ) from None
     except json.JSONDecodeError as e:
         raise DocumentError(
-            f"{p}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"
+            f"{shown(p)}: not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})"
         ) from None
     except RecursionError:
-        raise DocumentError(f"{p}: not valid JSON (nested too deeply)") from None
+        raise DocumentError(f"{shown(p)}: not valid JSON (nested too deeply)") from None
+    if _nested_deeper(data, MAX_DEPTH):
+        raise DocumentError(f"{shown(p)}: not an mrrt file ({_NESTED})")
+    return data
+
+
+def _nested_deeper(value: Any, limit: int) -> bool:
+    """Whether lists and dicts nest more than ``limit`` deep in ``value`` (without recursion,
+    visiting each container once)."""
+    level = [value] if isinstance(value, (list, dict)) else []
+    depth = 0
+    while level:
+        depth += 1
+        if depth > limit:
+            return True
+        inner = []
+        for v in level:
+            for c in v.values() if isinstance(v, dict) else v:
+                if isinstance(c, (list, dict)):
+                    inner.append(c)
+        level = inner
+    return False
 
 
 def _yaml_problem(e: yaml.YAMLError) -> str:
@@ -136,11 +214,27 @@ def scenario_text(data: Any, path: PathLike) -> str:
     return _json_with_flat_leaves(data) + "\n"
 
 
-def _json_with_flat_leaves(data: Any) -> str:
-    """Indented JSON in which each innermost list of numbers stays on one line."""
-    text = json.dumps(data, indent=2, allow_nan=False)
-    flat = re.compile(r"\[\s*((?:-?[\d.eE+-]+,\s*)*-?[\d.eE+-]+)\s*\]")
-    return flat.sub(lambda m: "[" + ", ".join(re.split(r",\s*", m.group(1))) + "]", text)
+def _json_with_flat_leaves(data: Any, indent: str = "  ") -> str:
+    """Indented JSON in which each innermost list of numbers stays on one line. Strings are
+    written by :func:`json.dumps` as they are, so they read back exactly."""
+
+    def text(value: Any, pad: str) -> str:
+        if isinstance(value, dict) and value:
+            inner = pad + indent
+            items = [f"{inner}{json.dumps(str(k))}: {text(v, inner)}" for k, v in value.items()]
+            return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+        if isinstance(value, (list, tuple)) and value:
+            if all(_is_number(v) for v in value):
+                return "[" + ", ".join(json.dumps(v, allow_nan=False) for v in value) + "]"
+            inner = pad + indent
+            return "[\n" + ",\n".join(inner + text(v, inner) for v in value) + "\n" + pad + "]"
+        return json.dumps(value, allow_nan=False)
+
+    return text(data, "")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def write_text(path: PathLike, text: str) -> Path:
