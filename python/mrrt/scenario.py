@@ -81,7 +81,7 @@ class Scenario:
             data["failures"] = failures
         if len(moving_obstacles) > 0:
             data["moving_obstacles"] = moving_obstacles
-        self._data = _core.validate_scenario(scenario_fields(data))
+        self._data = _validated(data)
         self._world: Any = None
 
     @classmethod
@@ -93,7 +93,7 @@ class Scenario:
                 f"scenario: must be a mapping of fields (a JSON object), got {kind}"
             )
         obj = cls.__new__(cls)
-        obj._data = _core.validate_scenario(scenario_fields(data))
+        obj._data = _validated(data)
         obj._world = None
         return obj
 
@@ -104,9 +104,14 @@ class Scenario:
             data = _io.read_document(path)
         except _io.DocumentError as e:
             raise ScenarioError(str(e)) from None
+        if data is None:
+            raise ScenarioError(
+                f"{_io.shown(path)}: is empty (or only comments): a scenario is a mapping of "
+                "fields (docs/scenario-format.md)"
+            )
         if isinstance(data, Mapping) and "image" in data and "format" not in data:
             raise ScenarioError(
-                f"{os.fspath(path)}: this is a Nav2 map, not a scenario: use "
+                f"{_io.shown(path)}: this is a Nav2 map, not a scenario: use "
                 "Scenario.from_map(path, start=..., goal=...) (or `mrrt plan MAP --start X Y "
                 "--goal X Y`)"
             )
@@ -114,7 +119,7 @@ class Scenario:
         try:
             return cls.from_dict(data)
         except ScenarioError as e:
-            raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+            raise ScenarioError(f"{_io.shown(path)}: {_one_line(e)}") from None
 
     @classmethod
     def from_map(
@@ -142,7 +147,7 @@ class Scenario:
         ((0.0, 0.0, 32.0, 32.0), 32, True)
         """
         file = os.path.abspath(os.fspath(path))
-        info = _core.read_map(file, unknown)
+        info = map_info(file, unknown)
         data: dict[str, Any] = {"format": SCENARIO_FORMAT}
         data["name"] = name if name is not None else os.path.splitext(os.path.basename(file))[0]
         data["bounds"] = list(info["bounds"])
@@ -151,7 +156,10 @@ class Scenario:
             {"file": file} if unknown == "blocked" else {"file": file, "unknown": unknown}
         )
         data.update(fields)
-        return cls.from_dict(data)
+        try:
+            return cls.from_dict(data)
+        except ScenarioError as e:
+            raise ScenarioError(f"{_io.shown(path)}: {_one_line(e)}") from None
 
     @classmethod
     def from_grid(
@@ -333,6 +341,80 @@ class Scenario:
             f"obstacles={len(self._data.get('obstacles', []))}, static_nodes={n_static}, "
             f"mobile_nodes={n_mobile}, start={self._data['start']}, goal={self._data['goal']})"
         )
+
+
+def map_info(path: PathLike, unknown: str = "blocked") -> dict[str, Any]:
+    """What the core reads from a map file (a Nav2 map_server YAML or a MovingAI ``.map``):
+    ``width``, ``height``, ``resolution``, ``origin``, ``bounds`` and ``blocked`` (the number of
+    blocked cells). The file, and a Nav2 map's image, must be regular files of at most
+    :data:`mrrt.io.MAX_DOCUMENT_BYTES` (a pipe or a device is refused before the core opens
+    it); any problem is a :class:`ScenarioError` naming the file and the field."""
+    _check_map_file(path)
+    return _core.read_map(os.fspath(path), unknown)
+
+
+def _check_map_file(path: PathLike) -> None:
+    """Refuse a map file, or the image a Nav2 map names, that is not a regular file of a
+    readable size, before the core opens it."""
+    try:
+        _io.check_input(path)
+    except _io.DocumentError as e:
+        raise ScenarioError(str(e)) from None
+    if not _io.is_yaml(path):
+        return
+    try:
+        meta = _io.read_document(path)
+    except _io.DocumentError:
+        return  # the core reads the YAML itself and names what is wrong with it
+    image = meta.get("image") if isinstance(meta, Mapping) else None
+    if isinstance(image, str) and image:
+        target = os.path.join(os.path.dirname(os.fspath(path)), image)
+        try:
+            _io.check_input(target)
+        except _io.DocumentError as e:
+            raise ScenarioError(f"{_io.shown(path)}: image: {e}") from None
+
+
+def _validated(data: Mapping[str, Any]) -> dict[str, Any]:
+    """The core's normalised dict of a scenario's fields, after the checks the core cannot
+    make: no ``true``/``false`` where a number is meant, and a grid's map file that can be
+    read whole."""
+    fields = scenario_fields(data)
+    _refuse_booleans(fields)
+    grid = fields.get("grid")
+    if isinstance(grid, Mapping) and isinstance(grid.get("file"), str) and grid["file"]:
+        try:
+            _check_map_file(grid["file"])
+        except ScenarioError as e:
+            raise ScenarioError(f"grid.file: {_one_line(e)}") from None
+    return _core.validate_scenario(fields)
+
+
+#: Fields whose values are text; everything else in a scenario is a number, a list or a
+#: mapping, and the core reports a boolean in these itself.
+_TEXT_FIELDS = frozenset({"format", "name", "type", "file", "unknown", "rows"})
+
+
+def _refuse_booleans(fields: Mapping[str, Any]) -> None:
+    """No field of a scenario is a boolean. Python's ``True`` is the integer 1, which the core
+    would read as a number, so a ``true`` given for a radius or a coordinate is refused here,
+    naming the field."""
+    stack: list[tuple[str, Any]] = [(str(k), v) for k, v in reversed(list(fields.items()))]
+    while stack:
+        where, value = stack.pop()
+        if isinstance(value, bool):
+            key = where.rsplit(".", 1)[-1].split("[", 1)[0]
+            if key not in _TEXT_FIELDS:
+                raise ScenarioError(f"{where}: must be a number, got {str(value).lower()}")
+        elif isinstance(value, Mapping):
+            stack.extend((f"{where}.{k}", v) for k, v in reversed(list(value.items())))
+        elif isinstance(value, (list, tuple)):
+            stack.extend((f"{where}[{i}]", v) for i, v in reversed(list(enumerate(value))))
+
+
+def _one_line(error: Exception) -> str:
+    """An error's message on one line (a key or a path holding a newline is escaped)."""
+    return _io.shown(str(error))
 
 
 def _robot_and_ends(
