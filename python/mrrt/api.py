@@ -393,6 +393,9 @@ def plan(
     planner, seed and parameters give the same result (``time_limit`` aside). The GIL is
     released while the core plans, so threads plan in parallel.
     """
+    if isinstance(seed, (bool, np.bool_)):
+        # A bool is an int to Python (True == 1): refused, as the core refuses any non-integer.
+        raise ParameterError(f"seed: must be an integer in [0, {2**64 - 1}], got {seed!r}")
     problem = as_scenario(scenario)
     return Result._from_plan(
         problem._compiled().plan(planner, seed, _convert.plain(params)), problem
