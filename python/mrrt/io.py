@@ -87,13 +87,19 @@ class _StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep)
 
 
+class _Dumper(yaml.SafeDumper):
+    """YAML as mrrt writes it: text that :class:`_StrictLoader` would read as a number
+    (``1e5``) is quoted, so that it reads back as the same text."""
+
+
 # YAML 1.2 numbers with an exponent and no point (``1e-3``, ``2E5``), which YAML 1.1 (and so
 # PyYAML) reads as text.
-_StrictLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
+for _cls in (_StrictLoader, _Dumper):
+    _cls.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"),
+    )
 
 
 class DuplicateKey(ValueError):
@@ -164,6 +170,8 @@ def read_document(path: PathLike) -> Any:
             raise DocumentError(f"{shown(p)}: not valid YAML ({_yaml_problem(e)})") from None
         except RecursionError:
             raise DocumentError(f"{shown(p)}: not valid YAML (nested too deeply)") from None
+        except ValueError as e:  # a tag's value it cannot be (`!!int abc`), an int too long
+            raise DocumentError(f"{shown(p)}: not valid YAML ({_value_problem(e)})") from None
     try:
         data = json.loads(text, object_pairs_hook=_no_duplicates)
     except DuplicateKey as e:
@@ -176,9 +184,16 @@ def read_document(path: PathLike) -> Any:
         ) from None
     except RecursionError:
         raise DocumentError(f"{shown(p)}: not valid JSON (nested too deeply)") from None
+    except ValueError as e:  # an integer of more digits than Python converts
+        raise DocumentError(f"{shown(p)}: not valid JSON ({_value_problem(e)})") from None
     if _nested_deeper(data, MAX_DEPTH):
         raise DocumentError(f"{shown(p)}: not an mrrt file ({_NESTED})")
     return data
+
+
+def _value_problem(e: ValueError) -> str:
+    """A parser's ValueError in a few words (Python's advice on its own limits left out)."""
+    return shown(str(e).split("; use sys.", 1)[0])
 
 
 def _nested_deeper(value: Any, limit: int) -> bool:
@@ -210,7 +225,7 @@ def _yaml_problem(e: yaml.YAMLError) -> str:
 def scenario_text(data: Any, path: PathLike) -> str:
     """A scenario dict as the text of a file at ``path``: YAML or indented JSON."""
     if is_yaml(path):
-        return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
+        return yaml.dump(data, Dumper=_Dumper, sort_keys=False, default_flow_style=None, width=100)
     return _json_with_flat_leaves(data) + "\n"
 
 
@@ -293,6 +308,17 @@ def prepare_folder(path: PathLike) -> Path:
     except OSError as e:
         raise DocumentError(f"{p}: cannot create the folder ({e.strerror or e})") from None
     return p
+
+
+def same_file(a: PathLike, b: PathLike) -> bool:
+    """Whether ``a`` and ``b`` name the same file (through links and ``..``, or as one file
+    under two names)."""
+    try:
+        if os.path.exists(a) and os.path.exists(b):
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return os.path.realpath(a) == os.path.realpath(b)
 
 
 def prepare_output(path: PathLike) -> Path:

@@ -382,11 +382,16 @@ def _validated(data: Mapping[str, Any]) -> dict[str, Any]:
     fields = scenario_fields(data)
     _refuse_booleans(fields)
     grid = fields.get("grid")
-    if isinstance(grid, Mapping) and isinstance(grid.get("file"), str) and grid["file"]:
-        try:
-            _check_map_file(grid["file"])
-        except ScenarioError as e:
-            raise ScenarioError(f"grid.file: {_one_line(e)}") from None
+    if isinstance(grid, Mapping):
+        # The binding reads a string as the list of its characters, each one a row.
+        if isinstance(grid.get("rows"), str):
+            raise ScenarioError("grid.rows: must be a list of rows (strings), got one string")
+        file = grid.get("file")
+        if isinstance(file, str) and file and grid.get("rows") is None:
+            try:
+                _check_map_file(file)
+            except ScenarioError as e:
+                raise ScenarioError(f"grid.file: {_one_line(e)}") from None
     return _core.validate_scenario(fields)
 
 
@@ -398,8 +403,8 @@ _TEXT_FIELDS = frozenset({"format", "name", "type", "file", "unknown", "rows"})
 def _refuse_booleans(fields: Mapping[str, Any]) -> None:
     """No field of a scenario is a boolean. Python's ``True`` is the integer 1, which the core
     would read as a number, so a ``true`` given for a radius or a coordinate is refused here,
-    naming the field."""
-    stack: list[tuple[str, Any]] = [(str(k), v) for k, v in reversed(list(fields.items()))]
+    naming the field. Every key is text (YAML allows ``1:`` or ``~:``)."""
+    stack: list[tuple[str, Any]] = [("", fields)]
     while stack:
         where, value = stack.pop()
         if isinstance(value, bool):
@@ -407,7 +412,13 @@ def _refuse_booleans(fields: Mapping[str, Any]) -> None:
             if key not in _TEXT_FIELDS:
                 raise ScenarioError(f"{where}: must be a number, got {str(value).lower()}")
         elif isinstance(value, Mapping):
-            stack.extend((f"{where}.{k}", v) for k, v in reversed(list(value.items())))
+            for k in value:
+                if not isinstance(k, str):
+                    raise ScenarioError(
+                        f"{where or 'scenario'}: the key {k!r} is not text (a field name is)"
+                    )
+            prefix = f"{where}." if where else ""
+            stack.extend((f"{prefix}{k}", v) for k, v in reversed(list(value.items())))
         elif isinstance(value, (list, tuple)):
             stack.extend((f"{where}[{i}]", v) for i, v in reversed(list(enumerate(value))))
 
