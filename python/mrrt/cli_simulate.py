@@ -19,7 +19,7 @@ from typing import Any
 
 from . import io as _io
 from ._text import count
-from .api import ParameterError, Scenario
+from .api import ParameterError, Scenario, ScenarioError
 from .sim import SimCheck, SimLog, dynamic_scenario, simulate
 
 EXIT_REACHED, EXIT_NOT_REACHED, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
@@ -131,11 +131,23 @@ def run(args: argparse.Namespace) -> int:
         if target is not None and not target.lower().endswith(suffix):
             raise ParameterError(f"{flag}: the file name must end in {suffix}, got {target!r}")
     scenario = _scenario(args)
+    outputs = {
+        "--out": args.out,
+        "--gif": args.gif,
+        "--mp4": args.mp4,
+        "--save-scenario": args.save_scenario,
+    }
+    _refuse_overwriting_inputs(args, scenario, outputs)
     # Refuse unwritable outputs before simulating, not after.
-    for target in (args.out, args.gif, args.mp4, args.save_scenario):
+    for target in outputs.values():
         if target is not None:
             _io.prepare_output(target)
-    log = simulate(scenario, planner=args.planner, seed=args.seed, **dict(args.set))
+    try:
+        log = simulate(scenario, planner=args.planner, seed=args.seed, **dict(args.set))
+    except ScenarioError as e:
+        if args.scenario is None:
+            raise
+        raise ScenarioError(f"{_io.shown(args.scenario)}: {e}") from None
     report = log.check(scenario)
     written = []
     if args.save_scenario is not None:
@@ -158,6 +170,24 @@ def run(args: argparse.Namespace) -> int:
         print(f"mrrt simulate: independent check: {report.verdict()}", file=sys.stderr)
         return EXIT_BUG
     return EXIT_REACHED if log.reached else EXIT_NOT_REACHED
+
+
+def _refuse_overwriting_inputs(
+    args: argparse.Namespace, scenario: Scenario, outputs: dict[str, str | None]
+) -> None:
+    """No output may be the scenario file or the map file it names: what the user gave is
+    never overwritten."""
+    inputs = [("the scenario file", args.scenario)]
+    grid = scenario.to_dict().get("grid") or {}
+    if isinstance(grid.get("file"), str):
+        inputs.append(("the scenario's map file", grid["file"]))
+    for flag, target in outputs.items():
+        for what, source in inputs:
+            if target is not None and source is not None and _io.same_file(target, source):
+                raise ParameterError(
+                    f"{flag}: {_io.shown(target)} is {what}; name another file (an input is "
+                    "never overwritten)"
+                )
 
 
 def summary(scenario: Scenario, log: SimLog, report: SimCheck) -> str:
