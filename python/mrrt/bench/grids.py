@@ -23,7 +23,9 @@ from typing import Any
 import numpy as np
 
 from .. import api, timecheck
+from .. import io as _io
 from .._text import count
+from ..scenario import map_info
 
 #: The maps shipped with the package's examples.
 EXAMPLE_MAPS = Path(__file__).resolve().parents[3] / "examples" / "maps"
@@ -90,7 +92,9 @@ def _free_centres(cells: np.ndarray, res: float, origin, radius: float, limit: i
 
 
 def draw_queries(map_file: str, n: int, seed: int) -> list[Query]:
-    """``n`` queries on ``map_file`` drawn with ``seed``, far apart (see the module doc)."""
+    """``n`` queries on ``map_file`` drawn with ``seed``, far apart (see the module doc). The
+    map is read and checked by the core first, so that a bad map file is reported by field."""
+    map_info(map_file)
     cells, res, origin = _grid(map_file)
     radius = robot_radius(map_file)
     free = _free_centres(cells, res, origin, radius, 20_000)
@@ -110,29 +114,69 @@ def draw_queries(map_file: str, n: int, seed: int) -> list[Query]:
     return out
 
 
+#: The fields of a line of a MovingAI ``.scen`` file.
+SCEN_FIELDS = ("bucket", "map", "width", "height", "start_x", "start_y", "goal_x", "goal_y")
+SCEN_FIELDS += ("optimal",)
+
+
 def read_scen(path: str, map_dir: str | None = None) -> list[Query]:
     """The queries of a MovingAI ``.scen`` file (``version 1``, then ``bucket map width height
     start_x start_y goal_x goal_y optimal`` per line, cells counted from the top-left): each
     start and goal the centre of its cell in mrrt's frame (y up). The map is looked up beside
-    the file, or in ``map_dir``."""
-    lines = Path(path).read_text().splitlines()
+    the file, or in ``map_dir``. Every line is checked as it is read (its numbers, the map's
+    size, start and goal free for the robot), and a problem names the file and the line."""
+    try:
+        lines = _io.read_text(path).splitlines()
+    except _io.DocumentError as e:
+        raise api.ScenarioError(str(e)) from None
     out = []
     base = Path(map_dir) if map_dir else Path(path).parent
     for k, line in enumerate(lines):
         parts = line.split()
         if not parts or parts[0] == "version":
             continue
-        if len(parts) != 9:
+        where = f"{_io.shown(path)}: line {k + 1}"
+        if len(parts) != len(SCEN_FIELDS):
             raise api.ScenarioError(
-                f"{path}: line {k + 1}: a .scen line has 9 fields "
-                "(bucket map width height sx sy gx gy optimal), got {len(parts)}"
+                f"{where}: a .scen line has 9 fields (bucket map width height start_x start_y "
+                f"goal_x goal_y optimal), got {len(parts)}"
             )
-        _, name, _, h, sx, sy, gx, gy, _ = parts
-        height = int(h)
-        m = str(base / name)
-        start = (int(sx) + 0.5, height - int(sy) - 0.5)
-        goal = (int(gx) + 0.5, height - int(gy) - 0.5)
-        out.append(Query(m, start, goal, 0.05))
+        fields = dict(zip(SCEN_FIELDS, parts))
+        cell = {}
+        for name in SCEN_FIELDS[2:8]:
+            try:
+                cell[name] = int(fields[name], 10)
+            except ValueError:
+                raise api.ScenarioError(
+                    f"{where}: {name}: must be a whole number of cells, got {fields[name]!r}"
+                ) from None
+        try:
+            optimal = float(fields["optimal"])
+        except ValueError:
+            optimal = math.nan
+        if not math.isfinite(optimal) or optimal < 0:
+            raise api.ScenarioError(
+                f"{where}: optimal: must be a length >= 0, got {fields['optimal']!r}"
+            )
+        m = str(base / fields["map"])
+        try:
+            info = map_info(m)
+        except api.ScenarioError as e:
+            raise api.ScenarioError(f"{where}: map: {e}") from None
+        if (cell["width"], cell["height"]) != (info["width"], info["height"]):
+            raise api.ScenarioError(
+                f"{where}: width, height: {cell['width']} x {cell['height']}, but "
+                f"{fields['map']} is {info['width']} x {info['height']} cells"
+            )
+        height = cell["height"]
+        start = (cell["start_x"] + 0.5, height - cell["start_y"] - 0.5)
+        goal = (cell["goal_x"] + 0.5, height - cell["goal_y"] - 0.5)
+        query = Query(m, start, goal, robot_radius(m))
+        try:
+            api.Scenario.from_map(m, start=start, goal=goal, robot_radius=query.radius)
+        except api.ScenarioError as e:
+            raise api.ScenarioError(f"{where}: {e}") from None
+        out.append(query)
     return out
 
 
