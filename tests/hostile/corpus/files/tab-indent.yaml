@@ -1,0 +1,2 @@
+robot:
+	radius: 1

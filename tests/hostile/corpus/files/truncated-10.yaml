@@ -1,0 +1,2 @@
+format: mrrt-scenario/1
+name: hostile b

@@ -1,0 +1,2 @@
+- image
+- room.pgm

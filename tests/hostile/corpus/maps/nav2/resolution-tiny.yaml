@@ -1,0 +1,7 @@
+image: room.pgm
+mode: trinary
+resolution: 1.0e-300
+origin: [0.0, 0.0, 0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.25

@@ -1,0 +1,4 @@
+format: mrrt-scenario/1
+bounds: [0, 0, 20, 12]
+start: [2, 5]
+goal: &g [18, 6]

@@ -1,0 +1,5 @@
+format: mrrt-scenario/1
+bounds: [0, 0, 20, 12]
+start: [2, 5]
+goal: [18, 6]
+robot: {radius: !!int abc}

@@ -1,0 +1,7 @@
+%TAG !p! tag:yaml.org,2002:python/
+---
+format: mrrt-scenario/1
+bounds: [0, 0, 20, 12]
+start: [2, 5]
+goal: [18, 6]
+name: !p!object:os.system {}
