@@ -31,10 +31,14 @@ def test_queries_are_far_apart_free_cell_centres():
 
 def test_a_scen_file_is_read_in_mrrts_frame(tmp_path):
     (tmp_path / "maze.map").write_text(Path(MAZE).read_text())
-    (tmp_path / "m.scen").write_text("version 1\n0\tmaze.map\t32\t32\t1\t1\t30\t30\t40.5\n")
+    (tmp_path / "m.scen").write_text("version 1\n0\tmaze.map\t32\t32\t1\t1\t29\t30\t40.5\n")
     [q] = grids.read_scen(str(tmp_path / "m.scen"))
     # Column 1, row 1 from the top of a 32-row map: the centre (1.5, 30.5).
-    assert q.start == (1.5, 30.5) and q.goal == (30.5, 1.5)
+    assert q.start == (1.5, 30.5) and q.goal == (29.5, 1.5)
+    # Column 30 of row 30 is a wall: the line is refused, named.
+    (tmp_path / "wall.scen").write_text("version 1\n0\tmaze.map\t32\t32\t1\t1\t30\t30\t40.5\n")
+    with pytest.raises(ScenarioError, match=r"wall.scen: line 2: .*goal: .* blocked cell"):
+        grids.read_scen(str(tmp_path / "wall.scen"))
     (tmp_path / "bad.scen").write_text("version 1\n0 maze.map 32 32 1 1\n")
     with pytest.raises(ScenarioError, match=r"bad.scen: line 2: a .scen line has 9 fields"):
         grids.read_scen(str(tmp_path / "bad.scen"))

@@ -198,8 +198,9 @@ def test_a_nav2_map_is_read_as_map_server_reads_it(tmp_path):
     assert info["bounds"] == (-1.0, 2.0, 1.0, 3.5)
     free = mrrt._core.read_map(str(yaml), "free", True)
     assert free["blocked"] == 2
-    # The top-left pixel is the square [-1, -0.5] x [3, 3.5]: a start there is refused.
-    with pytest.raises(ScenarioError, match=r"^start: .* blocked cell"):
+    # The top-left pixel is the square [-1, -0.5] x [3, 3.5]: a start there is refused, the
+    # map file named.
+    with pytest.raises(ScenarioError, match=r"m\.yaml: start: .* blocked cell"):
         mrrt.Scenario.from_map(yaml, start=[-0.75, 3.25], goal=[0.25, 2.75], robot_radius=0.0)
     s = mrrt.Scenario.from_map(yaml, start=[-0.75, 2.75], goal=[0.25, 3.25], robot_radius=0.0)
     assert s.grid_cells().tolist() == cells.tolist()
