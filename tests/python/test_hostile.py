@@ -90,6 +90,27 @@ def test_case(case: dict[str, Any], workdir: Path, one_parser, capfd, monkeypatc
         assert not problems, f"{case['id']} ({case['probe']}):\n  " + "\n  ".join(problems)
 
 
+def test_a_bool_seed_is_refused() -> None:
+    # plan(seed=True) planned with seed 1: a bool is an int to Python.
+    scenario = mrrt.Scenario.from_dict(json.loads((HOSTILE / "corpus/base/base.json").read_text()))
+    for seed in (True, False):
+        with pytest.raises(mrrt.ParameterError, match="seed"):
+            mrrt.plan(scenario, seed=seed)
+
+
+@pytest.mark.parametrize("name", ["[1,   2]", "[[1, 2],  [3,4]]", '{"a": [1,   2]}', "1e5"])
+@pytest.mark.parametrize("suffix", [".json", ".yaml"])
+def test_a_name_that_looks_like_data_comes_back_exactly(tmp_path: Path, name: str, suffix: str):
+    # The JSON writer flattened lists with a regex over the whole text, so the name "[1,   2]"
+    # came back as "[1, 2]"; YAML wrote the text 1e5 bare, which reads back as a number.
+    data = json.loads((HOSTILE / "corpus/base/base.json").read_text())
+    scenario = mrrt.Scenario.from_dict({**data, "name": name})
+    path = tmp_path / f"s{suffix}"
+    scenario.save(path)
+    assert mrrt.Scenario.load(path).name == name
+    assert json.loads(scenario.to_json())["name"] == name
+
+
 def test_known_failures_are_cases() -> None:
     ids = {c["id"] for c in CASES}
     assert sorted(set(KNOWN) - ids) == []
