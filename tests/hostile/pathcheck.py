@@ -195,7 +195,7 @@ def _samples(piece: dict[str, Any]) -> np.ndarray:
 
 def check_path(result: dict[str, Any], world: dict[str, Any]) -> list[str]:
     """Every sample of the result's pieces inside the bounds shrunk by the robot radius and
-    outside every inflated disk and grown cell (minus 1e-9, scaled by the world's size); the
+    outside every inflated disk and grown cell (minus 1e-9 m, or 1e-12 of the world's size); the
     pieces joined, from the start to the goal."""
     pieces = result.get("pieces") or []
     if result.get("status") != "exact" or not pieces:
@@ -203,7 +203,7 @@ def check_path(result: dict[str, Any], world: dict[str, Any]) -> list[str]:
     x0, y0, x1, y1 = world["bounds"]
     rr = world["rr"]
     scale = max(1.0, *(abs(v) for v in world["bounds"]))
-    tol = 1e-9 * scale
+    tol = max(1e-9, 1e-12 * scale)  # 1e-9 m, or what the coordinates can resolve
     problems = []
     chunks = [_samples(p) for p in pieces]
     for k in range(1, len(chunks)):

@@ -111,6 +111,28 @@ def test_a_name_that_looks_like_data_comes_back_exactly(tmp_path: Path, name: st
     assert json.loads(scenario.to_json())["name"] == name
 
 
+def test_the_path_check_sees_a_path_through_an_obstacle_a_cell_or_a_wall() -> None:
+    args = pathcheck._plan_args(["plan", str(HOSTILE / "corpus/base/base.json")])
+    world = pathcheck._world(args, HOSTILE / "corpus")
+
+    def result(*points: list[float]) -> dict[str, Any]:
+        pieces = [{"type": "line", "points": [a, b]} for a, b in zip(points, points[1:])]
+        return {"status": "exact", "pieces": pieces}
+
+    assert pathcheck.check_path(result([2, 5], [2, 11.5], [18, 11.5], [18, 6]), world) == []
+    through = pathcheck.check_path(result([2, 5], [10, 3], [18, 6]), world)  # a disk centre
+    assert any("inside the disk" in p for p in through), through
+    wall = pathcheck.check_path(result([2, 5], [2, 11.9], [18, 11.9], [18, 6]), world)
+    assert any("outside the bounds" in p for p in wall), wall
+    bezier = {"type": "quad_bezier", "points": [[2, 5], [10, 1], [18, 6]]}
+    assert pathcheck.check_path({"status": "exact", "pieces": [bezier]}, world)
+    cells = pathcheck._cells_from_rows(["....", ".#..", "...."], 1.0, [0.0, 0.0])
+    grid = {**world, "bounds": [0.0, 0.0, 4.0, 3.0], "rr": 0.2, "disks": world["disks"][:0]}
+    grid.update(cells=cells, start=[0.5, 1.5], goal=[3.5, 1.5])
+    assert pathcheck.check_path(result([0.5, 1.5], [3.5, 1.5]), grid)
+    assert pathcheck.check_path(result([0.5, 1.5], [0.5, 2.5], [3.5, 2.5], [3.5, 1.5]), grid) == []
+
+
 def test_known_failures_are_cases() -> None:
     ids = {c["id"] for c in CASES}
     assert sorted(set(KNOWN) - ids) == []
