@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _convert, _core
+from . import _convert, _core, _records
 from . import io as _io
 from ._convert import FileRecord, PathLike, Piece, RecordFile
 from .scenario import SCENARIO_FORMAT, Scenario, as_scenario, scenario_dict
@@ -32,7 +32,7 @@ from .scenario import SCENARIO_FORMAT, Scenario, as_scenario, scenario_dict
 ScenarioError = _core.ScenarioError
 ParameterError = _core.ParameterError
 
-RESULT_FORMAT = "mrrt-result/1"
+RESULT_FORMAT = _records.RESULT_FORMAT
 
 __all__ = [
     "RESULT_FORMAT",
@@ -146,24 +146,6 @@ class _Piecewise:
 # --- Results -------------------------------------------------------------------------------
 
 
-_RESULT_KEYS = (
-    "planner",
-    "seed",
-    "status",
-    "params",
-    "start",
-    "goal",
-    "raw_path",
-    "pruned_path",
-    "pieces",
-    "length",
-    "timing",
-    "stats",
-    "tree",
-    "areas",
-)
-
-
 class Result(_Piecewise, RecordFile):
     """What :func:`plan` produced: the ``mrrt-result/1`` record (docs/result-format.md) with
     its paths as numpy arrays.
@@ -185,20 +167,11 @@ class Result(_Piecewise, RecordFile):
     _scenario: Scenario | None = None
 
     def __init__(self, record: Mapping[str, Any]) -> None:
-        if record.get("format") != RESULT_FORMAT:
-            raise ScenarioError(
-                f"format: a result must have format {RESULT_FORMAT!r}, got {record.get('format')!r}"
-            )
-        missing = [k for k in _RESULT_KEYS if k not in record]
-        if missing:
-            raise ScenarioError(f"{missing[0]}: missing from the result record")
+        # Every field is checked here (mrrt._records), so that a bad file fails at once,
+        # naming the field, and its arrays are kept as the check read them.
+        arrays = _records.result(record)
         self._source: Any = FileRecord(dict(record))
-        try:
-            # A file is read whole, so that a malformed one fails here and not later.
-            _ = (self.pruned_path, self.pieces, self.start, self.goal)
-            _ = (self.raw_path, self.tree_points, self.tree_parents, self.areas)
-        except (KeyError, TypeError, ValueError) as e:
-            raise ScenarioError(f"result: malformed record ({e})") from None
+        self.__dict__.update(arrays)
 
     @classmethod
     def _from_plan(cls, plan: Any, scenario: Scenario | None = None) -> Result:

@@ -22,17 +22,15 @@ from typing import Any
 
 import numpy as np
 
-from . import _convert, _core, simcheck
+from . import _convert, _core, _records, simcheck
 from ._convert import PathLike, Piece, RecordFile
-from ._core import ParameterError, ScenarioError
+from ._core import ParameterError
 from .scenario import Scenario, scenario_dict
 
 SimCheck = simcheck.SimCheck
 
-SIM_FORMAT = "mrrt-sim/1"
-OUTCOMES = ("reached", "collision", "timeout", "stuck")
-_REQUIRED = ("samples", "obstacle_positions", "replans", "outcome", "min_clearance")
-_SAMPLE_KEYS = ("t", "x", "y", "theta", "u")
+SIM_FORMAT = _records.SIM_FORMAT
+OUTCOMES = _records.OUTCOMES
 
 
 def sim_param_specs() -> list[dict[str, Any]]:
@@ -73,16 +71,6 @@ def simulate(
 # --- The log --------------------------------------------------------------------------------
 
 
-def _bad(message: str) -> ScenarioError:
-    return ScenarioError(message)
-
-
-def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise _bad(f"{where}: must be a finite number, got {value!r}")
-    return float(value)
-
-
 class SimLog(RecordFile):
     """A ``mrrt-sim/1`` log (docs/simulate.md) with its samples as numpy arrays.
 
@@ -95,74 +83,13 @@ class SimLog(RecordFile):
     """
 
     def __init__(self, record: Mapping[str, Any]) -> None:
-        if not isinstance(record, Mapping):
-            raise _bad(f"log: must be a JSON object, got {type(record).__name__}")
-        if record.get("format") != SIM_FORMAT:
-            raise _bad(
-                f"format: a log must have format {SIM_FORMAT!r}, got {record.get('format')!r}"
-            )
-        missing = [k for k in _REQUIRED if k not in record]
-        if missing:
-            raise _bad(f"{missing[0]}: missing from the log")
+        samples, self.obstacles = _records.sim_log(record)
         self._record = copy.deepcopy(dict(record))
-        samples = record["samples"]
-        if not isinstance(samples, list) or not samples:
-            raise _bad("samples: must be a non-empty list of {t, x, y, theta, u}")
-        cols = np.empty((len(samples), 5))
-        for i, s in enumerate(samples):
-            if not isinstance(s, Mapping):
-                raise _bad(f"samples[{i}]: must be an object with t, x, y, theta, u")
-            for c, key in enumerate(_SAMPLE_KEYS):
-                if key not in s:
-                    raise _bad(f"samples[{i}].{key}: missing")
-                cols[i, c] = _number(s[key], f"samples[{i}].{key}")
-        if np.any(np.diff(cols[:, 0]) <= 0):
-            k = int(np.flatnonzero(np.diff(cols[:, 0]) <= 0)[0]) + 1
-            raise _bad(f"samples[{k}].t: times must increase strictly")
-        self.t, self.theta, self.u = cols[:, 0], cols[:, 3], cols[:, 4]
-        self.xy = cols[:, 1:3].copy()
-        self.obstacles = self._obstacle_array(record["obstacle_positions"], len(samples))
-        if record["outcome"] not in OUTCOMES:
-            raise _bad(f"outcome: must be one of {', '.join(OUTCOMES)}, got {record['outcome']!r}")
-        if not isinstance(record["replans"], list):
-            raise _bad("replans: must be a list of {t, latency_s, reason}")
-        for i, r in enumerate(record["replans"]):
-            if not isinstance(r, Mapping):
-                raise _bad(f"replans[{i}]: must be an object with t, latency_s, reason")
-            for key in ("t", "latency_s"):
-                _number(r.get(key), f"replans[{i}].{key}")
-            if not isinstance(r.get("reason"), str):
-                raise _bad(f"replans[{i}].reason: must be a string")
-        mc = record["min_clearance"]
-        if mc is not None:
-            _number(mc, "min_clearance")
-        try:
-            self.plans = [
-                (float(p["t"]), _convert.pieces(p["pieces"])) for p in record.get("plans") or []
-            ]
-        except (KeyError, TypeError, ValueError) as e:
-            raise _bad(f"plans: malformed ({e})") from None
-
-    @staticmethod
-    def _obstacle_array(positions: Any, n: int) -> np.ndarray:
-        if not isinstance(positions, list) or len(positions) != n:
-            got = len(positions) if isinstance(positions, list) else type(positions).__name__
-            raise _bad(f"obstacle_positions: must hold one list per sample ({n}), got {got}")
-        k = len(positions[0]) if isinstance(positions[0], list) else -1
-        message = f"obstacle_positions: every sample must list the same {k} [x, y] points"
-        if k == 0:
-            if any(p != [] for p in positions):
-                raise _bad(message)
-            return np.zeros((n, 0, 2))
-        try:
-            arr = np.asarray(positions, dtype=float)
-        except (TypeError, ValueError):
-            raise _bad(message) from None
-        if arr.shape != (n, k, 2):
-            raise _bad(message)
-        if not np.all(np.isfinite(arr)):
-            raise _bad("obstacle_positions: must be finite numbers")
-        return arr
+        self.t, self.theta, self.u = samples[:, 0], samples[:, 3], samples[:, 4]
+        self.xy = samples[:, 1:3].copy()
+        self.plans = [
+            (float(p["t"]), _convert.pieces(p["pieces"])) for p in self._record.get("plans") or []
+        ]
 
     # Fields.
     @property

@@ -22,40 +22,19 @@ from typing import Any
 
 import numpy as np
 
-from . import _convert, timecheck
+from . import _convert, _records, timecheck
 from ._convert import PathLike, Piece, RecordFile
-from ._core import ScenarioError
 from .api import wsn_record
 from .scenario import Scenario
 
-WSN_FORMAT = "mrrt-wsn/1"
-
-_KEYS = (
-    "params",
-    "failed",
-    "coverage_before",
-    "coverage_after_failure",
-    "coverage_after_repair",
-    "targets",
-    "assignment",
-    "nodes",
-    "trajectories",
-    "scenario",
-)
+WSN_FORMAT = _records.WSN_FORMAT
 
 
 class WsnReport(RecordFile):
     """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field)."""
 
     def __init__(self, record: Mapping[str, Any]) -> None:
-        if not isinstance(record, Mapping) or record.get("format") != WSN_FORMAT:
-            got = record.get("format") if isinstance(record, Mapping) else type(record).__name__
-            raise ScenarioError(
-                f"format: a mission report must have format {WSN_FORMAT!r}, got {got!r}"
-            )
-        missing = [k for k in _KEYS if k not in record]
-        if missing:
-            raise ScenarioError(f"{missing[0]}: missing from the mission report")
+        _records.wsn_report(record)
         self._record = dict(record)
 
     # Plain fields.

@@ -1,0 +1,443 @@
+"""The field checks a record read back from a file is made of (:mod:`mrrt._records` puts
+them together per format).
+
+Each check takes a value and its field path (``pieces[3].end_angle``), returns the value in
+the form a reader wants (a float, an (n, 2) array, ...) and raises :class:`ScenarioError`
+whose message starts with that path when the value is not what the field holds. Numbers are
+plain ints and floats (never ``bool``), finite, and at most :data:`COORD` in magnitude unless
+a field says otherwise. Arrays are checked with numpy, so that a 100,000-point tree takes a
+few tens of milliseconds; only a bad array is walked in Python, to name its first bad entry.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from itertools import chain
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ._core import ScenarioError
+
+COORD = 1e12
+"""Metres (and seconds): the largest magnitude a coordinate, length or time may have."""
+ANGLE = 1e6
+"""Radians: the largest magnitude an arc's start or end angle may have."""
+TURN = 2.0 * math.pi + 1e-9
+"""Radians: the most an arc may turn (a whole circle, and round-off)."""
+U64 = 2**64 - 1
+"""The largest seed or count a record may hold."""
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_PLAIN = frozenset((int, float))
+_WHAT = {2: "a point [x, y]", 3: "a row [t, x, y]"}
+
+
+def at(path: str, key: str | int) -> str:
+    """The path of ``key`` inside the field at ``path`` (``pieces[3]``, ``tree.points``)."""
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    name = key if _NAME.fullmatch(key) else f"[{key!r}]"
+    if not path:
+        return name
+    return f"{path}{name}" if name.startswith("[") else f"{path}.{name}"
+
+
+def bad(path: str, reason: str) -> ScenarioError:
+    """The error of the field at ``path``."""
+    return ScenarioError(f"{path}: {reason}")
+
+
+def got(value: Any) -> str:
+    """``value`` as a message shows it: short, and on one line."""
+    if isinstance(value, Mapping):
+        return "an object"
+    if isinstance(value, (list, tuple)):
+        return f"a list of {len(value)}"
+    if value is None:
+        return "null"
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _span(lo: float, hi: float, above: bool) -> str:
+    if hi == math.inf:
+        return f"> {lo:g}" if above else f">= {lo:g}"
+    return f"in ({lo:g}, {hi:g}]" if above else f"in [{lo:g}, {hi:g}]"
+
+
+# --- scalars -------------------------------------------------------------------------------
+
+
+def number(
+    value: Any,
+    path: str,
+    lo: float = -COORD,
+    hi: float = COORD,
+    *,
+    above: bool = False,
+    null: bool = False,
+) -> float | None:
+    """A finite number in ``[lo, hi]`` (``(lo, hi]`` when ``above``); ``None`` for ``null``
+    when the field allows it."""
+    if value is None and null:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        what = "a number or null" if null else "a number"
+        raise bad(path, f"must be {what}, got {got(value)}")
+    if isinstance(value, int) and abs(value) > COORD:  # float() of a huge int overflows
+        raise bad(path, f"must be {_span(lo, hi, above)}, got {got(value)}")
+    x = float(value)
+    if not math.isfinite(x):
+        unbounded = " (null when unbounded)" if null else ""
+        raise bad(path, f"must be a finite number{unbounded}, got {x}")
+    if x < lo or x > hi or (above and x <= lo):
+        raise bad(path, f"must be {_span(lo, hi, above)}, got {got(value)}")
+    return x
+
+
+def integer(
+    value: Any, path: str, lo: float = 0, hi: float = U64, *, null: bool = False
+) -> int | None:
+    """An integer (not a bool, not a float) in ``[lo, hi]``; ``None`` for ``null`` when the
+    field allows it."""
+    if value is None and null:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int):
+        what = "an integer or null" if null else "an integer"
+        raise bad(path, f"must be {what}, got {got(value)}")
+    if not lo <= value <= hi:
+        raise bad(path, f"must be an integer {_span(lo, hi, False)}, got {got(value)}")
+    return int(value)
+
+
+def boolean(value: Any, path: str) -> bool:
+    if not isinstance(value, bool):
+        raise bad(path, f"must be true or false, got {got(value)}")
+    return value
+
+
+def string(
+    value: Any, path: str, choices: Sequence[str] | None = None, *, null: bool = False
+) -> str | None:
+    """A string (one of ``choices`` when given); ``None`` for ``null`` when allowed."""
+    if value is None and null:
+        return None
+    if not isinstance(value, str):
+        raise bad(path, f"must be a string, got {got(value)}")
+    if choices is not None and value not in choices:
+        raise bad(path, f"must be one of {', '.join(choices)}, got {got(value)}")
+    return value
+
+
+def scalar(value: Any, path: str) -> None:
+    """A JSON scalar: a finite number, a string, a bool or null."""
+    if value is None or isinstance(value, (str, bool)):
+        return
+    if isinstance(value, (int, float)):
+        number(value, path, -math.inf, math.inf)
+        return
+    raise bad(path, f"must be a number, a string, true, false or null, got {got(value)}")
+
+
+def mapping(value: Any, path: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise bad(path, f"must be an object, got {got(value)}")
+    return value
+
+
+def listing(value: Any, path: str, what: str = "a list", size: int | None = None) -> Sequence[Any]:
+    """A list (or tuple), of ``size`` entries when given."""
+    if not isinstance(value, (list, tuple)):
+        raise bad(path, f"must be {what}, got {got(value)}")
+    if size is not None and len(value) != size:
+        raise bad(path, f"must hold {size} entries, got {len(value)}")
+    return value
+
+
+def get(record: Mapping[str, Any], key: str, path: str) -> Any:
+    """``record[key]``, which the field at ``path`` must have."""
+    if key not in record:
+        raise bad(at(path, key), "missing")
+    return record[key]
+
+
+def plain_json(value: Any, path: str) -> None:
+    """Plain JSON, no NaN or infinity (a key a format does not define must hold such, so that
+    the record saves as it was read)."""
+    try:
+        json.dumps(value, allow_nan=False)
+    except (TypeError, ValueError, RecursionError) as e:
+        raise bad(path, f"must hold plain JSON values, no NaN or infinity ({e})") from None
+
+
+# --- arrays --------------------------------------------------------------------------------
+
+
+def numeric(seq: Sequence[Any]) -> np.ndarray | None:
+    """``seq`` (nested lists of plain ints and floats) as a float array; ``None`` when it is
+    ragged or holds anything else (numpy reads ``True`` as 1: a bool is found by type)."""
+    try:
+        arr = np.array(seq)
+    except (ValueError, TypeError, OverflowError):
+        return None
+    if arr.dtype.kind not in "iuf" or arr.ndim == 0:
+        return None
+    flat: Iterable[Any] = seq
+    for _ in range(arr.ndim - 1):
+        flat = chain.from_iterable(flat)
+    if not set(map(type, flat)) <= _PLAIN:
+        return None
+    return arr.astype(float, copy=False)
+
+
+def rows(
+    value: Any,
+    path: str,
+    width: int = 2,
+    *,
+    lo: Sequence[float] | float = -COORD,
+    hi: float = COORD,
+) -> np.ndarray:
+    """A list of rows of ``width`` numbers (``[x, y]`` points by default) as an (n, width)
+    float array; ``lo`` may give each column its own lower bound."""
+    seq = listing(value, path, f"a list of {_WHAT.get(width, f'{width} numbers')}")
+    if not seq:
+        return np.empty((0, width))
+    arr = numeric(seq)
+    if arr is None or arr.shape != (len(seq), width):
+        arr = _rows_slowly(seq, path, width, lo, hi)
+    lows = np.broadcast_to(np.asarray(lo, dtype=float), (width,))
+    ok = (arr >= lows) & (arr <= hi)  # NaN fails both
+    if not ok.all():
+        i, k = (int(v) for v in np.argwhere(~ok)[0])
+        number(seq[i][k], f"{path}[{i}][{k}]", float(lows[k]), hi)
+    return arr
+
+
+def _rows_slowly(
+    seq: Sequence[Any], path: str, width: int, lo: Sequence[float] | float, hi: float
+) -> np.ndarray:
+    """What :func:`rows` could not read at once, entry by entry: raises naming the first bad
+    one (or returns the array, when every entry is a number numpy did not read as one)."""
+    lows = np.broadcast_to(np.asarray(lo, dtype=float), (width,))
+    for i, row in enumerate(seq):
+        where = f"{path}[{i}]"
+        if not isinstance(row, (list, tuple)) or len(row) != width:
+            what = _WHAT.get(width, f"a list of {width} numbers")
+            raise bad(where, f"must be {what}, got {got(row)}")
+        for k, c in enumerate(row):
+            number(c, f"{where}[{k}]", float(lows[k]), hi)
+    return np.array(seq, dtype=float)
+
+
+def point(value: Any, path: str) -> np.ndarray:
+    """A point ``[x, y]`` as a (2,) array."""
+    seq = listing(value, path, "a point [x, y]")
+    if len(seq) != 2:
+        raise bad(path, f"must be a point [x, y], got {got(seq)}")
+    return np.array([number(seq[0], f"{path}[0]"), number(seq[1], f"{path}[1]")])
+
+
+def numbers(value: Any, path: str, lo: float = -COORD, hi: float = COORD) -> np.ndarray:
+    """A list of numbers in ``[lo, hi]`` as an (n,) float array."""
+    seq = listing(value, path, "a list of numbers")
+    arr = numeric(seq) if seq else np.empty(0)
+    if arr is None or arr.ndim != 1:
+        for i, v in enumerate(seq):
+            number(v, f"{path}[{i}]", lo, hi)
+        arr = np.array(seq, dtype=float)
+    ok = (arr >= lo) & (arr <= hi)
+    if not ok.all():
+        i = int(np.flatnonzero(~ok)[0])
+        number(seq[i], f"{path}[{i}]", lo, hi)
+    return arr
+
+
+def integers(value: Any, path: str, lo: int = 0, hi: int = 2**63 - 1) -> np.ndarray:
+    """A list of integers in ``[lo, hi]`` as an (n,) int64 array."""
+    seq = listing(value, path, "a list of integers")
+    if not seq:
+        return np.empty(0, dtype=np.int64)
+    try:
+        arr = np.array(seq)
+    except (ValueError, TypeError, OverflowError):
+        arr = None
+    if arr is None or arr.dtype.kind not in "iu" or arr.ndim != 1 or set(map(type, seq)) != {int}:
+        for i, v in enumerate(seq):
+            integer(v, f"{path}[{i}]", lo, hi)
+        arr = np.array(seq)
+    ok = (arr >= lo) & (arr <= hi)
+    if not ok.all():
+        i = int(np.flatnonzero(~ok)[0])
+        integer(seq[i], f"{path}[{i}]", lo, hi)
+    return arr.astype(np.int64)
+
+
+# --- paths made of pieces ------------------------------------------------------------------
+
+
+class Chain(NamedTuple):
+    """What :func:`pieces` found: how many pieces, where the chain starts and ends, and
+    bounds of its exact length (a line's and an arc's own; a quadratic Bézier's between its
+    two-chord lower bound and its control polygon)."""
+
+    count: int
+    start: np.ndarray
+    end: np.ndarray
+    shortest: float
+    longest: float
+
+
+_CONTROL_POINTS = {"line": 2, "quad_bezier": 3}
+_KINDS = ("line", "quad_bezier", "arc")
+
+
+def pieces(value: Any, path: str) -> Chain:
+    """A chain of pieces (docs/result-format.md): ``line`` (2 points), ``quad_bezier``
+    (3 control points) and ``arc`` (``center``, ``radius`` > 0, ``start_angle`` and
+    ``end_angle`` at most :data:`TURN` apart), each starting where the previous one ends."""
+    seq = listing(value, path, "a list of pieces")
+    heads = np.zeros((len(seq), 2))
+    tails = np.zeros((len(seq), 2))
+    shortest = longest = 0.0
+    for i, p in enumerate(seq):
+        where = f"{path}[{i}]"
+        m = mapping(p, where)
+        kind = get(m, "type", where)
+        if kind == "arc":
+            heads[i], tails[i], lo, hi = _arc(m, where)
+        elif isinstance(kind, str) and kind in _CONTROL_POINTS:
+            heads[i], tails[i], lo, hi = _curve(m, where, kind)
+        else:
+            raise bad(f"{where}.type", f"must be one of {', '.join(_KINDS)}, got {got(kind)}")
+        shortest += lo
+        longest += hi
+    if len(seq) > 1:
+        gaps = np.linalg.norm(heads[1:] - tails[:-1], axis=1)
+        far = gaps > joint_tolerance(heads, tails)
+        if far.any():
+            i = int(np.flatnonzero(far)[0])
+            raise bad(
+                f"{path}[{i + 1}]",
+                f"starts {gaps[i]:.3g} m from where {path}[{i}] ends (pieces join end to end)",
+            )
+    start = heads[0] if len(seq) else np.zeros(2)
+    end = tails[-1] if len(seq) else np.zeros(2)
+    return Chain(len(seq), start, end, shortest, longest)
+
+
+def joint_tolerance(*points: np.ndarray) -> float:
+    """How far apart two points may be and still be one joint: round-off at the scale of
+    ``points``."""
+    scale = max((float(np.max(np.abs(p))) for p in points if p.size), default=0.0)
+    return 1e-9 * (1.0 + scale)
+
+
+def _curve(
+    m: Mapping[str, Any], where: str, kind: str
+) -> tuple[np.ndarray, np.ndarray, float, float]:
+    n = _CONTROL_POINTS[kind]
+    pts = rows(get(m, "points", where), f"{where}.points")
+    if len(pts) != n:
+        raise bad(f"{where}.points", f"a {kind} has {n} points, got {len(pts)}")
+    if kind == "line":
+        d = float(np.hypot(*(pts[1] - pts[0])))
+        return pts[0], pts[1], d, d
+    a, b = pts[1] - pts[0], pts[2] - pts[1]
+    # The curve passes through its midpoint (3a + b) / 4 past p0: two chords are a lower bound
+    # (at least half the control polygon, which is the upper one).
+    two_chords = (np.hypot(*(3 * a + b)) + np.hypot(*(a + 3 * b))) / 4
+    lo = max(float(np.hypot(*(pts[2] - pts[0]))), float(two_chords))
+    return pts[0], pts[2], lo, float(np.hypot(*a) + np.hypot(*b))
+
+
+def _arc(m: Mapping[str, Any], where: str) -> tuple[np.ndarray, np.ndarray, float, float]:
+    cx, cy = point(get(m, "center", where), f"{where}.center")
+    r = number(get(m, "radius", where), f"{where}.radius", 0.0, COORD, above=True)
+    a0 = number(get(m, "start_angle", where), f"{where}.start_angle", -ANGLE, ANGLE)
+    a1 = number(get(m, "end_angle", where), f"{where}.end_angle", -ANGLE, ANGLE)
+    assert r is not None and a0 is not None and a1 is not None
+    sweep = abs(a1 - a0)
+    if sweep > TURN:
+        raise bad(
+            f"{where}.end_angle",
+            f"{a1!r} is {sweep:.6g} rad from start_angle {a0!r}: an arc turns at most 2π",
+        )
+    ends = np.array([[cx + r * math.cos(a), cy + r * math.sin(a)] for a in (a0, a1)])
+    return ends[0], ends[1], r * sweep, r * sweep
+
+
+def chain_ends(c: Chain, path: str, start: np.ndarray, end: np.ndarray, names: str) -> None:
+    """A non-empty chain runs from ``start`` to ``end`` (``names`` says what they are, as
+    ``"start", "goal"``)."""
+    if not c.count:
+        return
+    tol = joint_tolerance(c.start, c.end, start, end)
+    first, last = names.split(",")
+    if np.hypot(*(c.start - start)) > tol:
+        raise bad(f"{path}[0]", f"starts at {_xy(c.start)}, not at {first.strip()} {_xy(start)}")
+    if np.hypot(*(c.end - end)) > tol:
+        raise bad(
+            f"{path}[{c.count - 1}]", f"ends at {_xy(c.end)}, not at {last.strip()} {_xy(end)}"
+        )
+
+
+def _xy(p: np.ndarray) -> str:
+    return f"({p[0]:.6g}, {p[1]:.6g})"
+
+
+def chain_length(value: Any, path: str, c: Chain, what: str) -> float:
+    """The length of the pieces ``what`` names: a number within the bounds of ``c``."""
+    length = number(value, path, 0.0, COORD)
+    assert length is not None
+    slack = 1e-6 * c.longest + 1e-9
+    if not c.shortest - slack <= length <= c.longest + slack:
+        raise bad(
+            path,
+            f"{length!r} m is not the length of {what} (between {c.shortest:.6g} and "
+            f"{c.longest:.6g} m)",
+        )
+    return length
+
+
+# --- parameters ----------------------------------------------------------------------------
+
+
+def params(value: Any, path: str, specs: Iterable[Mapping[str, Any]] = ()) -> Mapping[str, Any]:
+    """Parameters as resolved: an object of JSON scalars, each declared one (``specs``, as
+    :func:`mrrt.param_specs` lists them) of its kind and in its range."""
+    m = mapping(value, path)
+    declared = {s["name"]: s for s in specs}
+    for key, v in m.items():
+        where = at(path, key)
+        spec = declared.get(key)
+        kind = spec["kind"] if spec is not None else None
+        if kind == "bool":
+            boolean(v, where)
+        elif kind in ("int", "float"):
+            assert spec is not None
+            lo = -math.inf if spec["min"] is None else spec["min"]
+            hi = math.inf if spec["max"] is None else spec["max"]
+            if kind == "int":
+                integer(v, where, lo, min(hi, U64))
+            else:
+                number(v, where, lo, hi)
+        elif isinstance(kind, str) and kind.startswith("one of: "):
+            string(v, where, kind[len("one of: ") :].split())
+        else:  # undeclared, or a kind described in words: any scalar
+            scalar(v, where)
+    return m
+
+
+def timing(value: Any, path: str, phases: Sequence[str]) -> Mapping[str, Any]:
+    """Wall-clock seconds per phase: an object of finite numbers >= 0, ``phases`` among them."""
+    m = mapping(value, path)
+    for phase in phases:
+        get(m, phase, path)
+    for key, v in m.items():
+        number(v, at(path, key), 0.0, COORD)
+    return m
