@@ -23,7 +23,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
 from . import io as _io
-from ._convert import PathLike
+from ._convert import PathLike, real
 from ._core import ScenarioError
 
 if TYPE_CHECKING:  # drawn from, never imported at run time (they import this module lazily)
@@ -153,14 +153,14 @@ def _draw_tree(ax: Axes, result: Result) -> list[Any]:
 
 
 def _roots(parents: np.ndarray) -> np.ndarray:
-    """The root of every tree node (a node whose parent is negative is a root)."""
-    root = np.arange(len(parents))
-    for _ in range(len(parents)):
-        up = parents[root]
-        step = up >= 0
-        if not step.any():
+    """The root of every tree node (a node whose parent is negative is a root), by pointer
+    doubling: O(n log d) for depth d, where walking up one step at a time is O(n d)."""
+    root = np.where(parents >= 0, parents, np.arange(len(parents)))
+    for _ in range(max(len(parents), 1).bit_length() + 1):
+        up = root[root]
+        if np.array_equal(up, root):
             break
-        root = np.where(step, up, root)
+        root = up
     return root
 
 
@@ -402,8 +402,9 @@ def corner_note(result: Result) -> str | None:
             f"{corners} sharper than R_min: this planner's path is not smoothed "
             "(smoothing = none), so every turn stays a sharp corner."
         )
-    squeezed = [c for c in bad if c["max_cut"] < c["required_cut"]]
-    crowded = [c for c in bad if c["max_cut"] >= c["required_cut"]]
+    # A cut a reversal would need is unbounded: null in the record.
+    squeezed = [c for c in bad if real(c["max_cut"]) < real(c["required_cut"])]
+    crowded = [c for c in bad if real(c["max_cut"]) >= real(c["required_cut"])]
     are = "is" if n == 1 else "are"
     if mode == "paper":
         parts = [
