@@ -81,6 +81,9 @@ def _scenario(value: Any, path: str, *, endpoints: bool = True) -> Mapping[str, 
     (a mission's, which never reads its start and goal, docs/wsn.md) they are left out of the
     check; a grid's map file is not read here (it is when the scenario is used)."""
     data = mapping(value, path)
+    for key, v in data.items():
+        if key != "failures":  # node indices and a seed, not lengths
+            _magnitudes(v, at(path, key))
     probe = dict(data)
     grid = data.get("grid")
     if isinstance(grid, Mapping) and "file" in grid:
@@ -103,6 +106,21 @@ def _scenario(value: Any, path: str, *, endpoints: bool = True) -> Mapping[str, 
             where = path if field == "scenario" else f"{path}.{field}"
             raise bad(where, reason) from None
     return data
+
+
+def _magnitudes(value: Any, path: str) -> None:
+    """Every number in ``value`` (through objects and lists) finite and at most COORD in
+    magnitude: the core asks finiteness, a reader drawing or re-checking the scenario more."""
+    if isinstance(value, Mapping):
+        for key, v in value.items():
+            _magnitudes(v, at(path, key))
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _magnitudes(v, f"{path}[{i}]")
+    elif (
+        isinstance(value, (int, float)) and not isinstance(value, bool) and not abs(value) <= COORD
+    ):
+        number(value, path)
 
 
 # --- mrrt-result/1 -------------------------------------------------------------------------
@@ -481,8 +499,14 @@ def wsn_report(record: Any) -> None:
         _node(node, i, targets)
     for i, tr in enumerate(listing(r["trajectories"], "trajectories", size=n_mobile)):
         where = f"trajectories[{i}]"
-        if not rows(tr, where, 3, lo=(0.0, -COORD, -COORD)).size:
+        samples = rows(tr, where, 3, lo=(0.0, -COORD, -COORD))
+        if not samples.size:
             raise bad(where, "must hold at least one sample [t, x, y]")
+        back = np.diff(samples[:, 0]) <= 0
+        if back.any():
+            raise bad(
+                f"{where}[{int(np.flatnonzero(back)[0]) + 1}][0]", "times must increase strictly"
+            )
     for key in ("total_length", "total_energy", "makespan"):
         number(r[key], key, 0.0, COORD)
     if "timing" in r:

@@ -31,7 +31,8 @@ WSN_FORMAT = _records.WSN_FORMAT
 
 
 class WsnReport(RecordFile):
-    """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field)."""
+    """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field). Construction
+    checks every field and raises :class:`mrrt.ScenarioError` naming the first bad one."""
 
     def __init__(self, record: Mapping[str, Any]) -> None:
         _records.wsn_report(record)
