@@ -207,39 +207,45 @@ def rows(
     seq = listing(value, path, f"a list of {_WHAT.get(width, f'{width} numbers')}")
     if not seq:
         return np.empty((0, width))
+    lows = [lo] * width if isinstance(lo, (int, float)) else [float(v) for v in lo]
     arr = numeric(seq)
     if arr is None or arr.shape != (len(seq), width):
-        arr = _rows_slowly(seq, path, width, lo, hi)
-    lows = np.broadcast_to(np.asarray(lo, dtype=float), (width,))
-    ok = (arr >= lows) & (arr <= hi)  # NaN fails both
+        arr = _rows_slowly(seq, path, width, lows, hi)
+    ok = (arr >= np.array(lows)) & (arr <= hi)  # NaN fails both
     if not ok.all():
         i, k = (int(v) for v in np.argwhere(~ok)[0])
-        number(seq[i][k], f"{path}[{i}][{k}]", float(lows[k]), hi)
+        number(seq[i][k], f"{path}[{i}][{k}]", lows[k], hi)
     return arr
 
 
 def _rows_slowly(
-    seq: Sequence[Any], path: str, width: int, lo: Sequence[float] | float, hi: float
+    seq: Sequence[Any], path: str, width: int, lows: Sequence[float], hi: float
 ) -> np.ndarray:
     """What :func:`rows` could not read at once, entry by entry: raises naming the first bad
     one (or returns the array, when every entry is a number numpy did not read as one)."""
-    lows = np.broadcast_to(np.asarray(lo, dtype=float), (width,))
     for i, row in enumerate(seq):
         where = f"{path}[{i}]"
         if not isinstance(row, (list, tuple)) or len(row) != width:
             what = _WHAT.get(width, f"a list of {width} numbers")
             raise bad(where, f"must be {what}, got {got(row)}")
         for k, c in enumerate(row):
-            number(c, f"{where}[{k}]", float(lows[k]), hi)
+            number(c, f"{where}[{k}]", lows[k], hi)
     return np.array(seq, dtype=float)
+
+
+def xy(value: Any, path: str) -> tuple[float, float]:
+    """A point ``[x, y]`` as two floats."""
+    seq = listing(value, path, "a point [x, y]")
+    if len(seq) != 2:
+        raise bad(path, f"must be a point [x, y], got {got(seq)}")
+    x, y = number(seq[0], f"{path}[0]"), number(seq[1], f"{path}[1]")
+    assert x is not None and y is not None
+    return x, y
 
 
 def point(value: Any, path: str) -> np.ndarray:
     """A point ``[x, y]`` as a (2,) array."""
-    seq = listing(value, path, "a point [x, y]")
-    if len(seq) != 2:
-        raise bad(path, f"must be a point [x, y], got {got(seq)}")
-    return np.array([number(seq[0], f"{path}[0]"), number(seq[1], f"{path}[1]")])
+    return np.array(xy(value, path))
 
 
 def numbers(value: Any, path: str, lo: float = -COORD, hi: float = COORD) -> np.ndarray:
@@ -299,24 +305,53 @@ _KINDS = ("line", "quad_bezier", "arc")
 def pieces(value: Any, path: str) -> Chain:
     """A chain of pieces (docs/result-format.md): ``line`` (2 points), ``quad_bezier``
     (3 control points) and ``arc`` (``center``, ``radius`` > 0, ``start_angle`` and
-    ``end_angle`` at most :data:`TURN` apart), each starting where the previous one ends."""
+    ``end_angle`` at most :data:`TURN` apart), each starting where the previous one ends.
+
+    Each piece's keys are looked at in Python, the control points of all of them at once by
+    numpy (then, if they are bad, piece by piece to name the first bad one)."""
     seq = listing(value, path, "a list of pieces")
-    heads = np.zeros((len(seq), 2))
-    tails = np.zeros((len(seq), 2))
-    shortest = longest = 0.0
+    n = len(seq)
+    heads, tails = np.zeros((n, 2)), np.zeros((n, 2))
+    lo, hi = np.zeros(n), np.zeros(n)
+    lines: list[int] = []
+    curves: list[int] = []
+    offset = np.zeros(n, dtype=np.int64)  # of a piece's first control point in `flat`
+    flat: list[Any] = []
     for i, p in enumerate(seq):
         where = f"{path}[{i}]"
         m = mapping(p, where)
         kind = get(m, "type", where)
         if kind == "arc":
-            heads[i], tails[i], lo, hi = _arc(m, where)
-        elif isinstance(kind, str) and kind in _CONTROL_POINTS:
-            heads[i], tails[i], lo, hi = _curve(m, where, kind)
-        else:
+            h, t, lo[i] = _arc(m, where)
+            heads[i], tails[i], hi[i] = h, t, lo[i]
+            continue
+        if not (isinstance(kind, str) and kind in _CONTROL_POINTS):
             raise bad(f"{where}.type", f"must be one of {', '.join(_KINDS)}, got {got(kind)}")
-        shortest += lo
-        longest += hi
-    if len(seq) > 1:
+        pts = get(m, "points", where)
+        if not isinstance(pts, (list, tuple)) or len(pts) != _CONTROL_POINTS[kind]:
+            _curve(m, where, kind)  # names what is wrong
+        (lines if kind == "line" else curves).append(i)
+        offset[i] = len(flat)
+        flat.extend(pts)
+    if flat:
+        arr = numeric(flat)
+        if arr is None or arr.shape != (len(flat), 2) or not bool(np.all(np.abs(arr) <= COORD)):
+            for i in sorted(lines + curves):
+                _curve(seq[i], f"{path}[{i}]", seq[i]["type"])
+            arr = np.array(flat, dtype=float)
+        li = offset[lines]
+        heads[lines], tails[lines] = arr[li], arr[li + 1]
+        lo[lines] = hi[lines] = np.linalg.norm(arr[li + 1] - arr[li], axis=1)
+        ci = offset[curves]
+        p0, p1, p2 = arr[ci], arr[ci + 1], arr[ci + 2]
+        heads[curves], tails[curves] = p0, p2
+        a, b = p1 - p0, p2 - p1
+        # The curve passes through its midpoint, (3a + b) / 4 past p0: the two chords through it
+        # are a lower bound of its length (at least half the control polygon, the upper one).
+        two_chords = (np.linalg.norm(3 * a + b, axis=1) + np.linalg.norm(a + 3 * b, axis=1)) / 4
+        lo[curves] = np.maximum(np.linalg.norm(p2 - p0, axis=1), two_chords)
+        hi[curves] = np.linalg.norm(a, axis=1) + np.linalg.norm(b, axis=1)
+    if n > 1:
         gaps = np.linalg.norm(heads[1:] - tails[:-1], axis=1)
         far = gaps > joint_tolerance(heads, tails)
         if far.any():
@@ -325,9 +360,9 @@ def pieces(value: Any, path: str) -> Chain:
                 f"{path}[{i + 1}]",
                 f"starts {gaps[i]:.3g} m from where {path}[{i}] ends (pieces join end to end)",
             )
-    start = heads[0] if len(seq) else np.zeros(2)
-    end = tails[-1] if len(seq) else np.zeros(2)
-    return Chain(len(seq), start, end, shortest, longest)
+    start = heads[0] if n else np.zeros(2)
+    end = tails[-1] if n else np.zeros(2)
+    return Chain(n, start, end, float(lo.sum()), float(hi.sum()))
 
 
 def joint_tolerance(*points: np.ndarray) -> float:
@@ -337,26 +372,19 @@ def joint_tolerance(*points: np.ndarray) -> float:
     return 1e-9 * (1.0 + scale)
 
 
-def _curve(
-    m: Mapping[str, Any], where: str, kind: str
-) -> tuple[np.ndarray, np.ndarray, float, float]:
+def _curve(m: Mapping[str, Any], where: str, kind: str) -> None:
+    """A line's or a quadratic Bézier's points, one by one: raises naming the first bad one."""
     n = _CONTROL_POINTS[kind]
     pts = rows(get(m, "points", where), f"{where}.points")
     if len(pts) != n:
         raise bad(f"{where}.points", f"a {kind} has {n} points, got {len(pts)}")
-    if kind == "line":
-        d = float(np.hypot(*(pts[1] - pts[0])))
-        return pts[0], pts[1], d, d
-    a, b = pts[1] - pts[0], pts[2] - pts[1]
-    # The curve passes through its midpoint (3a + b) / 4 past p0: two chords are a lower bound
-    # (at least half the control polygon, which is the upper one).
-    two_chords = (np.hypot(*(3 * a + b)) + np.hypot(*(a + 3 * b))) / 4
-    lo = max(float(np.hypot(*(pts[2] - pts[0]))), float(two_chords))
-    return pts[0], pts[2], lo, float(np.hypot(*a) + np.hypot(*b))
 
 
-def _arc(m: Mapping[str, Any], where: str) -> tuple[np.ndarray, np.ndarray, float, float]:
-    cx, cy = point(get(m, "center", where), f"{where}.center")
+def _arc(
+    m: Mapping[str, Any], where: str
+) -> tuple[tuple[float, float], tuple[float, float], float]:
+    """An arc's two ends and its length."""
+    cx, cy = xy(get(m, "center", where), f"{where}.center")
     r = number(get(m, "radius", where), f"{where}.radius", 0.0, COORD, above=True)
     a0 = number(get(m, "start_angle", where), f"{where}.start_angle", -ANGLE, ANGLE)
     a1 = number(get(m, "end_angle", where), f"{where}.end_angle", -ANGLE, ANGLE)
@@ -367,8 +395,8 @@ def _arc(m: Mapping[str, Any], where: str) -> tuple[np.ndarray, np.ndarray, floa
             f"{where}.end_angle",
             f"{a1!r} is {sweep:.6g} rad from start_angle {a0!r}: an arc turns at most 2π",
         )
-    ends = np.array([[cx + r * math.cos(a), cy + r * math.sin(a)] for a in (a0, a1)])
-    return ends[0], ends[1], r * sweep, r * sweep
+    ends = [(cx + r * math.cos(a), cy + r * math.sin(a)) for a in (a0, a1)]
+    return ends[0], ends[1], r * sweep
 
 
 def chain_ends(c: Chain, path: str, start: np.ndarray, end: np.ndarray, names: str) -> None:

@@ -45,6 +45,7 @@ from ._fields import (
     rows,
     string,
     timing,
+    xy,
 )
 from .scenario import Scenario
 
@@ -194,7 +195,7 @@ def _corners(value: Any, vertices: int) -> None:
         assert index is not None
         if index >= vertices:
             raise bad(f"{where}.index", f"vertex {index} out of range (pruned_path has {vertices})")
-        point(get(m, "point", where), f"{where}.point")
+        xy(get(m, "point", where), f"{where}.point")
         number(get(m, "interior_angle", where), f"{where}.interior_angle", 0.0, math.pi + 1e-9)
         for key in ("required_cut", "max_cut", "curvature"):
             number(get(m, key, where), f"{where}.{key}", 0.0, math.inf, null=True)

@@ -58,6 +58,17 @@ def test_title_names_planner_length_and_time(small):
     assert "ms" in t or " s" in t
 
 
+def test_corner_note_of_a_corner_that_doubles_back(small):
+    # A corner where the path doubles back needs an unbounded cut, null in the record (as
+    # mrrt.smooth reports it); the note compared that null with the largest cut.
+    reversal = mrrt.smooth(small, [[1.0, 5.0], [3.0, 5.0], [1.5, 5.0]], repair=False).corners[0]
+    assert reversal["required_cut"] is None and not reversal["feasible"]
+    record = mrrt.plan(small, planner="mrrt", seed=0, **FAST).to_dict()
+    record["corners"] = [reversal]
+    note = plot.corner_note(mrrt.Result(record))
+    assert note is not None and "leave less room than R_min needs" in note
+
+
 def test_bad_picture_path(tmp_path, small):
     with pytest.raises(mrrt.ScenarioError, match="directory"):
         plot.save(tmp_path, small)
