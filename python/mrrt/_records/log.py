@@ -92,11 +92,11 @@ def check_log(record: Any) -> tuple[np.ndarray, np.ndarray]:
     if r.get("config") is not None:
         params(r["config"], "config", _core.sim_param_specs())
     if "planner" in r:
-        string(r["planner"], "planner")
+        string(r["planner"], "planner", null=True)
     if r.get("planner_params") is not None:
         params(r["planner_params"], "planner_params", specs(r.get("planner")))
     if "seed" in r:
-        integer(r["seed"], "seed")
+        integer(r["seed"], "seed", null=True)
     for key in _SIM_NUMBERS:
         if key in r:
             number(r[key], key, 0.0, COORD, null=True)
