@@ -519,8 +519,9 @@ CROSSING = json.loads((EXAMPLES / "crossing.json").read_text())
 
 def _loads_or_refuses(directory: Path, kind: str, record: dict, changes: list) -> None:
     """Apply ``changes`` to ``record``: the file is refused with a ScenarioError naming it, or
-    it loads, and everything about it reads, within a second each; drawing it (seconds
-    anyway, the text and the layout) within five."""
+    it loads, and everything about it reads, within a second each. Drawing it takes most of a
+    second on its own (the text, the layout) and several on a busy machine: fifteen catch a
+    drawing that would never end."""
     data = copy.deepcopy(record)
     for route, mutation, k in changes:
         _mutate(data, route, mutation, k)
@@ -539,7 +540,7 @@ def _loads_or_refuses(directory: Path, kind: str, record: dict, changes: list) -
     assert time.perf_counter() - started < 1.0
     started = time.perf_counter()
     _draw(kind, loaded, directory)
-    assert time.perf_counter() - started < 5.0
+    assert time.perf_counter() - started < 15.0
 
 
 @pytest.fixture(scope="module")
