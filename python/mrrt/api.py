@@ -169,7 +169,7 @@ class Result(_Piecewise, RecordFile):
     def __init__(self, record: Mapping[str, Any]) -> None:
         # Every field is checked here (mrrt._records), so that a bad file fails at once,
         # naming the field, and its arrays are kept as the check read them.
-        arrays = _records.check_result(record)
+        arrays = _records.validate_result(record)
         self._source: Any = FileRecord(dict(record))
         self.__dict__.update(arrays)
 

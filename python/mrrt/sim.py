@@ -83,7 +83,7 @@ class SimLog(RecordFile):
     """
 
     def __init__(self, record: Mapping[str, Any]) -> None:
-        samples, self.obstacles = _records.check_log(record)
+        samples, self.obstacles = _records.validate_log(record)
         self._record = copy.deepcopy(dict(record))
         self.t, self.theta, self.u = samples[:, 0], samples[:, 3], samples[:, 4]
         self.xy = samples[:, 1:3].copy()

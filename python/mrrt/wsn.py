@@ -35,7 +35,7 @@ class WsnReport(RecordFile):
     checks every field and raises :class:`mrrt.ScenarioError` naming the first bad one."""
 
     def __init__(self, record: Mapping[str, Any]) -> None:
-        _records.check_report(record)
+        _records.validate_report(record)
         self._record = dict(record)
 
     # Plain fields.

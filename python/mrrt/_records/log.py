@@ -61,7 +61,7 @@ _SIM_KEYS = (
 _REPLAN_RESULTS = ("detour", "full", "none")
 
 
-def check_log(record: Any) -> tuple[np.ndarray, np.ndarray]:
+def validate_log(record: Any) -> tuple[np.ndarray, np.ndarray]:
     """Check a simulation log; returns its samples as an (n, 5) array of ``t, x, y, theta,
     u`` and the moving obstacles' centres as an (n, k, 2) array."""
     r = head(record, SIM_FORMAT, "a log", SIM_REQUIRED)

@@ -66,7 +66,7 @@ _NODE_NUMBERS = ("length", "turning", "energy", "time", "wait")
 _FULL = 1.0 + 1e-9  # a covered fraction, with round-off
 
 
-def check_report(record: Any) -> None:
+def validate_report(record: Any) -> None:
     """Check a mission report, its scenario first (the counts of static and mobile nodes
     every other field is measured against)."""
     r = head(record, WSN_FORMAT, "a mission report", _WSN_REQUIRED)

@@ -51,7 +51,7 @@ _RESULT_OPTIONAL = ("max_curvature", "min_turn_radius", "curvature_ok", "corners
 _STATS_COUNTS = ("iterations", "tree_nodes", "rounds", "collision_checks")
 
 
-def check_result(record: Any) -> dict[str, Any]:
+def validate_result(record: Any) -> dict[str, Any]:
     """Check a result record; returns the arrays a :class:`mrrt.Result` keeps (``start``,
     ``goal``, ``raw_path``, ``pruned_path``, ``tree_points``, ``tree_parents``, ``areas``)."""
     r = head(record, RESULT_FORMAT, "a result", RESULT_KEYS)
