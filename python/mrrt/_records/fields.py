@@ -5,8 +5,9 @@ Each check takes a value and its field path (``pieces[3].end_angle``), returns t
 the form a reader wants (a float, an (n, 2) array, ...) and raises :class:`ScenarioError`
 whose message starts with that path when the value is not what the field holds. Numbers are
 plain ints and floats (never ``bool``), finite, and at most :data:`COORD` in magnitude unless
-a field says otherwise. Arrays are checked with numpy, so that a 100,000-point tree takes a
-few tens of milliseconds; only a bad array is walked in Python, to name its first bad entry.
+a field says otherwise. Arrays are checked with numpy, about as fast as they convert (a
+100,000-point tree in a tenth of a second or so); only a bad array is walked in Python, to
+name its first bad entry.
 """
 
 from __future__ import annotations
