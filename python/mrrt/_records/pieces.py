@@ -130,22 +130,22 @@ def _arc(
     return ends[0], ends[1], r * sweep
 
 
-def chain_ends(c: Chain, path: str, start: np.ndarray, end: np.ndarray, names: str) -> None:
+def chain_ends(
+    c: Chain, path: str, start: np.ndarray, end: np.ndarray, names: tuple[str, str]
+) -> None:
     """A non-empty chain runs from ``start`` to ``end`` (``names`` says what they are, as
-    ``"start", "goal"``)."""
+    ``("start", "goal")``)."""
     if not c.count:
         return
     tol = joint_tolerance(c.start, c.end, start, end)
-    first, last = names.split(",")
     if np.hypot(*(c.start - start)) > tol:
-        raise bad(f"{path}[0]", f"starts at {_xy(c.start)}, not at {first.strip()} {_xy(start)}")
+        raise bad(f"{path}[0]", f"starts at {_shown(c.start)}, not at {names[0]} {_shown(start)}")
     if np.hypot(*(c.end - end)) > tol:
-        raise bad(
-            f"{path}[{c.count - 1}]", f"ends at {_xy(c.end)}, not at {last.strip()} {_xy(end)}"
-        )
+        where = f"{path}[{c.count - 1}]"
+        raise bad(where, f"ends at {_shown(c.end)}, not at {names[1]} {_shown(end)}")
 
 
-def _xy(p: np.ndarray) -> str:
+def _shown(p: np.ndarray) -> str:
     return f"({p[0]:.6g}, {p[1]:.6g})"
 
 

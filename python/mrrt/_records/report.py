@@ -145,7 +145,7 @@ def _node(value: Any, i: int, targets: np.ndarray) -> None:
             raise bad(f"{where}.target", "a moved node has a target, got null")
         if not c.count:
             raise bad(f"{where}.pieces", "a moved node has a path, got no pieces")
-        chain_ends(c, f"{where}.pieces", start, targets[j], "its start, its target")
+        chain_ends(c, f"{where}.pieces", start, targets[j], ("its start", "its target"))
     if c.count:
         chain_length(get(node, "length", where), f"{where}.length", c, "its pieces")
     for key in _NODE_NUMBERS:

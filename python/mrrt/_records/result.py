@@ -68,7 +68,7 @@ def validate_result(record: Any) -> dict[str, Any]:
     if (status == "exact") != (c.count > 0):
         has = "has a path" if status == "exact" else "has no path"
         raise bad("pieces", f"a result with status {status!r} {has}, got {c.count} pieces")
-    chain_ends(c, "pieces", out["start"], out["goal"], "start, goal")
+    chain_ends(c, "pieces", out["start"], out["goal"], ("start", "goal"))
     if r["length"] is not None or c.count:
         chain_length(r["length"], "length", c, "the pieces")
     if "max_curvature" in r:
