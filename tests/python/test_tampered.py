@@ -153,6 +153,14 @@ def sweep(turns: float) -> Edit:
     return edit
 
 
+def nested(depth: int) -> Any:
+    """A number in ``depth`` lists (deep enough to pass Python's recursion limit in a copy)."""
+    value: Any = 1.0
+    for _ in range(depth):
+        value = [value]
+    return value
+
+
 def case(kind: str, field: str, edit: Edit, what: str) -> Any:
     return pytest.param(kind, edit, field, id=f"{kind}-{what}")
 
@@ -228,6 +236,7 @@ RESULT_CASES = [
     case("result", "rho", put("dense", "rho"), "rho-string"),
     case("result", "rho", put(-0.1, "rho"), "rho-negative"),
     case("result", "note", put(NAN, "note"), "extra-key-nan"),
+    case("result", "note", put(nested(900), "note"), "extra-key-deep"),
 ]
 
 LOG_CASES = [
@@ -286,6 +295,7 @@ LOG_CASES = [
         "scenario-radius",
     ),
     case("log", "obstacle_positions", put([], "scenario", "moving_obstacles"), "scenario-moving"),
+    case("log", "scenario.name", put(nested(900), "scenario", "name"), "scenario-deep"),
 ]
 
 REPORT_CASES = [

@@ -9,7 +9,7 @@ from typing import Any
 from .. import _core
 from .._core import ScenarioError
 from ..scenario import Scenario
-from .fields import COORD, at, bad, got, mapping, number, plain_json, point
+from .fields import COORD, DEPTH, at, bad, got, mapping, nested_deeper, number, plain_json, point
 
 
 def head(record: Any, fmt: str, what: str, required: Sequence[str]) -> Mapping[str, Any]:
@@ -41,6 +41,8 @@ def scenario(value: Any, path: str, *, endpoints: bool = True) -> Mapping[str, A
     check; a grid's map file is not read here (it is when the scenario is used)."""
     data = mapping(value, path)
     for key, v in data.items():
+        if nested_deeper(v, DEPTH):
+            raise bad(at(path, key), f"nested more than {DEPTH} deep")
         if key != "failures":  # node indices and a seed, not lengths
             magnitudes(v, at(path, key))
     probe = dict(data)

@@ -27,6 +27,8 @@ COORD = 1e12
 """Metres (and seconds): the largest magnitude a coordinate, length or time may have."""
 U64 = 2**64 - 1
 """The largest seed or count a record may hold."""
+DEPTH = 32
+"""The deepest lists and objects may nest where a format does not say how deep they do."""
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _PLAIN = frozenset((int, float))
@@ -165,12 +167,32 @@ def get(record: Mapping[str, Any], key: str, path: str) -> Any:
 
 
 def plain_json(value: Any, path: str) -> None:
-    """Plain JSON, no NaN or infinity (a key a format does not define must hold such, so that
-    the record saves as it was read)."""
+    """Plain JSON, no NaN or infinity, nested at most :data:`DEPTH` deep (a key a format does
+    not define must hold such, so that the record copies and saves as it was read)."""
+    if nested_deeper(value, DEPTH):
+        raise bad(path, f"nested more than {DEPTH} deep")
     try:
         json.dumps(value, allow_nan=False)
-    except (TypeError, ValueError, RecursionError) as e:
+    except (TypeError, ValueError) as e:
         raise bad(path, f"must hold plain JSON values, no NaN or infinity ({e})") from None
+
+
+def nested_deeper(value: Any, depth: int) -> bool:
+    """Whether lists and objects in ``value`` nest more than ``depth`` deep (found without
+    recursion: Python's own limit is not much deeper)."""
+    stack = [(value, 0)]
+    while stack:
+        v, d = stack.pop()
+        if isinstance(v, Mapping):
+            inner: Iterable[Any] = v.values()
+        elif isinstance(v, (list, tuple)):
+            inner = v
+        else:
+            continue
+        if d == depth:
+            return True
+        stack.extend((x, d + 1) for x in inner)
+    return False
 
 
 # --- arrays --------------------------------------------------------------------------------
