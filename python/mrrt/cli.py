@@ -19,6 +19,7 @@ import numpy as np
 
 from . import __version__, cli_simulate
 from . import io as _io
+from ._deadline import WallTimeExceeded, limit_wall_time
 from ._text import count, runs, short
 from .api import (
     ParameterError,
@@ -30,7 +31,6 @@ from .api import (
     planner_names,
     wsn_param_specs,
 )
-from .bench.progress import WallTimeExceeded, limit_wall_time
 from .sim import sim_param_specs
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_BAD_INPUT, EXIT_BUG = 0, 1, 2, 3
@@ -486,12 +486,29 @@ def _plan(args: argparse.Namespace) -> int:
         scenario = _scenario_with_endpoints(args, None)
     else:
         scenario = _scenario_with_endpoints(args, Scenario.load(args.scenario))
-    # Refuse unwritable outputs before planning, not after.
-    for target in (args.out, args.plot, args.save_scenario, args.poses_out, args.nav_path):
+    # Refuse unwritable outputs, and outputs that name an input, before planning, not after.
+    outputs = {
+        "--out": args.out,
+        "--plot": args.plot,
+        "--save-scenario": args.save_scenario,
+        "--poses-out": args.poses_out,
+        "--nav-path": args.nav_path,
+    }
+    grid = scenario.to_dict().get("grid") or {}
+    _io.refuse_overwriting(outputs, _io.input_files(args.scenario, grid.get("file")))
+    for target in outputs.values():
         if target is not None:
             _io.prepare_output(target)
     params = dict(args.set)  # the core parses the text of each value against its declaration
     result = plan(scenario, planner=args.planner, seed=args.seed, **params)
+    table = None
+    if result.ok and (args.poses_out or args.nav_path):
+        from . import poses
+
+        try:
+            table = result.poses(args.pose_step)
+        except ParameterError as e:
+            raise ParameterError(f"--pose-step: {e}") from None
     if args.save_scenario is not None:
         scenario.save(args.save_scenario)
     if args.out is not None:
@@ -500,10 +517,7 @@ def _plan(args: argparse.Namespace) -> int:
         from . import plot
 
         plot.save(args.plot, scenario, result, dpi=args.dpi)
-    if result.ok and (args.poses_out or args.nav_path):
-        from . import poses
-
-        table = result.poses(args.pose_step)
+    if table is not None:
         if args.poses_out:
             poses.write_csv(args.poses_out, table)
         if args.nav_path:
@@ -604,6 +618,13 @@ def _show(args: argparse.Namespace) -> int:
         plot.show(scenario, result)
         return EXIT_FOUND
     target = args.output if args.output is not None else free_name(args.scenario, ".png")
+    _io.refuse_overwriting(
+        {"-o": target},
+        [
+            *_io.input_files(args.scenario),
+            *(() if args.result is None else [("the result file", args.result)]),
+        ],
+    )
     plot.save(target, scenario, result, dpi=args.dpi)
     if not args.quiet:
         why = "" if args.output is not None else " (no display to open a window on)"
@@ -809,6 +830,7 @@ def _wsn(args: argparse.Namespace) -> int:
     else:
         # A mission file, read as it is: its start and goal may be left out (docs/wsn.md).
         scenario = _io.read_document(args.scenario)
+    _io.refuse_overwriting({"--out": args.out, "--plot": args.plot}, _io.input_files(args.scenario))
     for target in (args.out, args.plot):
         if target is not None:
             _io.prepare_output(target)

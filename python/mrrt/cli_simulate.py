@@ -176,19 +176,10 @@ def run(args: argparse.Namespace) -> int:
 def _refuse_overwriting_inputs(
     args: argparse.Namespace, scenario: Scenario, outputs: dict[str, str | None]
 ) -> None:
-    """No output may be the scenario file or the map file it names: what the user gave is
-    never overwritten."""
-    inputs = [("the scenario file", args.scenario)]
+    """No output may be the scenario file, the map file it names or that map's image: what
+    the user gave is never overwritten."""
     grid = scenario.to_dict().get("grid") or {}
-    if isinstance(grid.get("file"), str):
-        inputs.append(("the scenario's map file", grid["file"]))
-    for flag, target in outputs.items():
-        for what, source in inputs:
-            if target is not None and source is not None and _io.same_file(target, source):
-                raise ParameterError(
-                    f"{flag}: {_io.shown(target)} is {what}; name another file (an input is "
-                    "never overwritten)"
-                )
+    _io.refuse_overwriting(outputs, _io.input_files(args.scenario, grid.get("file")))
 
 
 def summary(scenario: Scenario, log: SimLog, report: SimCheck) -> str:

@@ -321,8 +321,46 @@ def same_file(a: PathLike, b: PathLike) -> bool:
     return os.path.realpath(a) == os.path.realpath(b)
 
 
+def input_files(scenario_file: PathLike | None, map_file: Any = None) -> list[tuple[str, str]]:
+    """What a command reads, as ``(what, path)``: the scenario file, the map file it names
+    (or that is given) and, for a Nav2 map, its image."""
+    out = []
+    if scenario_file is not None:
+        out.append(("the scenario file", os.fspath(scenario_file)))
+    if isinstance(map_file, (str, os.PathLike)) and os.fspath(map_file):
+        out.append(("the map file", os.fspath(map_file)))
+    for _, path in list(out):
+        if is_yaml(path):
+            try:
+                with open(path, encoding="utf-8") as f:
+                    image = (yaml.safe_load(f.read(1 << 20)) or {}).get("image")
+            except (OSError, ValueError, AttributeError, yaml.YAMLError):
+                continue
+            if isinstance(image, str) and image:
+                out.append(("the map's image", os.path.join(os.path.dirname(path), image)))
+    return out
+
+
+def refuse_overwriting(outputs: dict[str, Any], inputs: list[tuple[str, str]]) -> None:
+    """No output (``{flag: path or None}``) may be one of the ``inputs``: what the user gave
+    is never overwritten."""
+    for flag, target in outputs.items():
+        if target is None:
+            continue
+        if not os.fspath(target):
+            raise DocumentError(f"{flag}: is empty; name a file to write")
+        for what, source in inputs:
+            if same_file(target, source):
+                raise DocumentError(
+                    f"{flag}: {shown(target)} is {what}; name another file (an input is never "
+                    "overwritten)"
+                )
+
+
 def prepare_output(path: PathLike) -> Path:
     """Check that ``path`` can be written (creating its parent directories) before a long job."""
+    if not os.fspath(path):
+        raise DocumentError("the output file name is empty: name a file to write")
     p = Path(path)
     if p.is_dir():
         raise DocumentError(f"{p}: is a directory; name a file to write")

@@ -11,6 +11,7 @@ step (exact for lines and arcs, to about 1e-12 m for the Béziers mrrt draws).
 from __future__ import annotations
 
 import csv
+import io
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -20,6 +21,9 @@ import numpy as np
 from ._convert import Piece
 
 #: Columns of :func:`poses`.
+MAX_POSES = 10_000_000
+"""The most poses one call returns."""
+
 COLUMNS = ("x", "y", "yaw", "curvature", "s")
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
@@ -70,6 +74,14 @@ def poses(pieces: Sequence[Piece], step: float = 0.05) -> np.ndarray:
         from ._core import ParameterError
 
         raise ParameterError(f"step: must be a positive finite number of metres, got {step!r}")
+    total = sum(max(1, math.ceil(p.span() / step)) for p in pieces)
+    if total > MAX_POSES:
+        from ._core import ParameterError
+
+        raise ParameterError(
+            f"step: {step:g} m gives {total:.3g} poses along the path, more than {MAX_POSES:,}: "
+            "give a larger step"
+        )
     rows = []
     s0 = 0.0
     for i, piece in enumerate(pieces):
@@ -94,12 +106,16 @@ def poses(pieces: Sequence[Piece], step: float = 0.05) -> np.ndarray:
 
 
 def write_csv(path: Any, table: np.ndarray) -> None:
-    """The poses as CSV with a header row (``x,y,yaw,curvature,s``), full precision."""
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(COLUMNS)
-        for row in table:
-            w.writerow([repr(float(v)) for v in row])
+    """The poses as CSV with a header row (``x,y,yaw,curvature,s``), full precision, written
+    whole or not at all."""
+    from . import io as _io
+
+    text = io.StringIO()
+    w = csv.writer(text, lineterminator="\n")
+    w.writerow(COLUMNS)
+    for row in table:
+        w.writerow([repr(float(v)) for v in row])
+    _io.write_text(path, text.getvalue())
 
 
 def nav_path(table: np.ndarray, frame_id: str = "map", stamp: float = 0.0) -> dict[str, Any]:

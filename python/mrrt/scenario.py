@@ -109,6 +109,17 @@ class Scenario:
                 f"{_io.shown(path)}: is empty (or only comments): a scenario is a mapping of "
                 "fields (docs/scenario-format.md)"
             )
+        nav2 = ("resolution", "occupied_thresh", "free_thresh", "negate", "mode")
+        if (
+            isinstance(data, Mapping)
+            and "format" not in data
+            and "image" not in data
+            and any(k in data for k in nav2)
+        ):
+            raise ScenarioError(
+                f"{_io.shown(path)}: image: missing: this looks like a Nav2 map (it has "
+                f"{', '.join(k for k in nav2 if k in data)}) but names no image file"
+            )
         if isinstance(data, Mapping) and "image" in data and "format" not in data:
             raise ScenarioError(
                 f"{_io.shown(path)}: this is a Nav2 map, not a scenario: use "
@@ -369,6 +380,8 @@ def _check_map_file(path: PathLike) -> None:
     image = meta.get("image") if isinstance(meta, Mapping) else None
     if isinstance(image, str) and image:
         target = os.path.join(os.path.dirname(os.fspath(path)), image)
+        if not os.path.lexists(target):
+            return  # the core checks the YAML's fields first, then says the image is missing
         try:
             _io.check_input(target)
         except _io.DocumentError as e:

@@ -65,7 +65,7 @@ def simulate(
     data = scenario_dict(scenario)
     record = _core.simulate(data, planner, seed, _convert.plain(params))
     record.setdefault("scenario", copy.deepcopy(data))
-    return SimLog(record)
+    return SimLog._from_core(record)
 
 
 # --- The log --------------------------------------------------------------------------------
@@ -83,8 +83,19 @@ class SimLog(RecordFile):
     """
 
     def __init__(self, record: Mapping[str, Any]) -> None:
+        self._adopt(copy.deepcopy(dict(record)))
+
+    @classmethod
+    def _from_core(cls, record: dict[str, Any]) -> SimLog:
+        """A log from a record no one else holds (fresh from the core): validated, not
+        copied (a copy of a long run's record costs more than the run)."""
+        obj = cls.__new__(cls)
+        obj._adopt(record)
+        return obj
+
+    def _adopt(self, record: dict[str, Any]) -> None:
         samples, self.obstacles = _records.validate_log(record)
-        self._record = copy.deepcopy(dict(record))
+        self._record = record
         self.t, self.theta, self.u = samples[:, 0], samples[:, 3], samples[:, 4]
         self.xy = samples[:, 1:3].copy()
         self.plans = [

@@ -305,8 +305,18 @@ def _grid(v: Any) -> dict[str, Any]:
 # --- values ----------------------------------------------------------------------------------
 
 
+# The scenario format's range: every coordinate, size, speed and turning radius within
+# +/-1e6, the bounds at least 1e-3 across, a turning radius of at least 1e-6.
+MAX_MAGNITUDE, MIN_EXTENT, MIN_TURN_RADIUS = 1e6, 1e-3, 1e-6
+
+
 def _finite(v: float, field: str) -> None:
-    if not math.isfinite(v):
+    if not (math.isfinite(v) and abs(v) <= MAX_MAGNITUDE):
+        raise Refused(field)
+
+
+def _turn_radius(r: float, field: str) -> None:
+    if not MIN_TURN_RADIUS <= r <= MAX_MAGNITUDE:
         raise Refused(field)
 
 
@@ -335,7 +345,7 @@ def _values(s: dict[str, Any]) -> None:
     b = s["bounds"]
     for i, v in enumerate(b):
         _finite(v, f"bounds[{i}]")
-    if b[2] <= b[0] or b[3] <= b[1]:
+    if b[2] <= b[0] or b[3] <= b[1] or b[2] - b[0] < MIN_EXTENT or b[3] - b[1] < MIN_EXTENT:
         raise Refused("bounds")
     robot = s.get("robot")
     if robot is not None:
@@ -347,10 +357,13 @@ def _values(s: dict[str, Any]) -> None:
                 _positive(robot[k], f"robot.{k}")
         if robot.get("min_turn_radius") is not None:
             _positive(robot["min_turn_radius"], "robot.min_turn_radius")
+            _turn_radius(robot["min_turn_radius"], "robot.min_turn_radius")
             if robot.get("max_angular_speed") is not None:
                 raise Refused("robot.min_turn_radius")
         if robot.get("max_angular_speed") is not None and robot.get("speed") is None:
             raise Refused("robot.speed")
+        if robot.get("max_angular_speed") is not None:
+            _turn_radius(robot["speed"] / robot["max_angular_speed"], "robot.max_angular_speed")
     for i, o in enumerate(s.get("obstacles", [])):
         _finite_point(o["center"], f"obstacles[{i}].center")
         _positive(o["radius"], f"obstacles[{i}].radius")

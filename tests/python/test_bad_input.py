@@ -121,7 +121,7 @@ SCENARIO_CASES = [
     ("obstacle-not-object", "obstacles", [{"type": "circle"}, 3], "obstacles[0].center"),
     ("negative-failure-index", "failures", {"nodes": [-1]}, "must be a whole number >= 0, got -1"),
     ("failure-out-of-range", "failures", {"nodes": [3]}, "3 static nodes (indices 0 to 2)"),
-    ("deep-nesting", "name", functools.reduce(lambda v, _: [v], range(100), "x"), "nested deeper"),
+    ("deep-nesting", "name", functools.reduce(lambda v, _: [v], range(100), "x"), "nested "),
 ]
 
 

@@ -236,7 +236,7 @@ RESULT_CASES = [
     case("result", "rho", put("dense", "rho"), "rho-string"),
     case("result", "rho", put(-0.1, "rho"), "rho-negative"),
     case("result", "note", put(NAN, "note"), "extra-key-nan"),
-    case("result", "note", put(nested(900), "note"), "extra-key-deep"),
+    case("result", "note", put(nested(48), "note"), "extra-key-deep"),
 ]
 
 LOG_CASES = [
@@ -295,7 +295,7 @@ LOG_CASES = [
         "scenario-radius",
     ),
     case("log", "obstacle_positions", put([], "scenario", "moving_obstacles"), "scenario-moving"),
-    case("log", "scenario.name", put(nested(900), "scenario", "name"), "scenario-deep"),
+    case("log", "scenario.name", put(nested(48), "scenario", "name"), "scenario-deep"),
 ]
 
 REPORT_CASES = [

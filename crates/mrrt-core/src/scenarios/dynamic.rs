@@ -111,9 +111,10 @@ pub fn dynamic_scenario(
             "n_moving: must be at most {MAX_MOVING}, got {n_moving}"
         ));
     }
-    if !(max_speed.is_finite() && max_speed > 0.0) {
+    if !(max_speed > 0.0 && max_speed <= crate::world::MAX_MAGNITUDE) {
         return Err(format!(
-            "max_speed: must be a finite number > 0, got {max_speed}"
+            "max_speed: must be a number in (0, {:e}] m/s, got {max_speed}",
+            crate::world::MAX_MAGNITUDE
         ));
     }
     let base = match Builtin::by_name(map).map_err(|e| format!("map: {e}"))? {

@@ -8,7 +8,7 @@
 //! `origin: [ox, oy, yaw]` the pose of the lower-left pixel.
 
 use super::cells::OccupancyGrid;
-use super::scenario::ScenarioError;
+use super::scenario::{ScenarioError, MAX_MAGNITUDE};
 use crate::geometry::{Point, Real};
 use std::path::{Path, PathBuf};
 
@@ -34,6 +34,9 @@ pub enum MapMode {
     /// The pixel value itself: 0..=100 an occupancy value (100 occupied), anything else unknown.
     Raw,
 }
+
+/// The smallest cell side a map may have, metres.
+pub const MIN_RESOLUTION: Real = 1e-6;
 
 fn err(file: &Path, field: &str, message: impl Into<String>) -> ScenarioError {
     ScenarioError::new(format!("{}: {field}", file.display()), message)
@@ -220,6 +223,13 @@ pub fn parse_nav2_yaml(text: &str, path: &Path) -> Result<Nav2Meta, ScenarioErro
             format!("must be > 0 (metres per pixel), got {resolution}"),
         ));
     }
+    if !(MIN_RESOLUTION..=MAX_MAGNITUDE).contains(&resolution) {
+        return Err(err(
+            path,
+            "resolution",
+            format!("must lie in [{MIN_RESOLUTION:e}, {MAX_MAGNITUDE:e}] metres per pixel, got {resolution:e}"),
+        ));
+    }
     let origin = match required("origin", "the pose [x, y, yaw] of the lower-left pixel")? {
         Yaml::Array(v) if v.len() == 3 => [
             number("origin[0]", &v[0])?,
@@ -234,6 +244,16 @@ pub fn parse_nav2_yaml(text: &str, path: &Path) -> Result<Nav2Meta, ScenarioErro
             ))
         }
     };
+    if let Some(k) = (0..2).find(|&k| origin[k].abs() > MAX_MAGNITUDE) {
+        return Err(err(
+            path,
+            &format!("origin[{k}]"),
+            format!(
+                "{:e} is out of range: a map must lie within +/-{MAX_MAGNITUDE:e} m (shift it to a local origin)",
+                origin[k]
+            ),
+        ));
+    }
     let negate = match required("negate", "negate (0 or 1)")? {
         Yaml::Integer(i) if *i == 0 || *i == 1 => *i == 1,
         Yaml::Boolean(b) => *b,
@@ -359,6 +379,24 @@ fn nav2_from_image<R: std::io::BufRead + std::io::Seek>(
     yaml: &Path,
 ) -> Result<OccupancyGrid, ScenarioError> {
     let img = read_image(reader, &meta.image, yaml)?;
+    let far = [
+        meta.origin[0] + Real::from(img.width()) * meta.resolution,
+        meta.origin[1] + Real::from(img.height()) * meta.resolution,
+    ];
+    if far.iter().any(|v| v.abs() > MAX_MAGNITUDE) {
+        return Err(err(
+            yaml,
+            "resolution",
+            format!(
+                "{} x {} pixels of {} m from the origin reach ({:e}, {:e}): a map must lie within +/-{MAX_MAGNITUDE:e} m",
+                img.width(),
+                img.height(),
+                meta.resolution,
+                far[0],
+                far[1]
+            ),
+        ));
+    }
     Ok(nav2_grid(&img, meta, unknown))
 }
 

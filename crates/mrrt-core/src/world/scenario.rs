@@ -281,6 +281,36 @@ fn serde_error<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> Scenar
     ScenarioError::new(field, reading_message(&message))
 }
 
+/// The fields that hold objects of named fields are objects (serde would also read a struct
+/// from a list of its fields in order, which a file never means).
+fn objects_where_meant(v: &serde_json::Value) -> Result<(), ScenarioError> {
+    use serde_json::Value;
+    let object = |field: String, v: &Value| match v {
+        Value::Array(_) => Err(ScenarioError::new(
+            field,
+            "must be an object of named fields, got a list",
+        )),
+        _ => Ok(()),
+    };
+    object("scenario".into(), v)?;
+    let Value::Object(top) = v else {
+        return Ok(());
+    };
+    for key in ["robot", "static_nodes", "mobile_nodes", "failures", "grid"] {
+        if let Some(x) = top.get(key) {
+            object(key.into(), x)?;
+        }
+    }
+    for key in ["obstacles", "moving_obstacles"] {
+        if let Some(Value::Array(items)) = top.get(key) {
+            for (i, x) in items.iter().enumerate() {
+                object(format!("{key}[{i}]"), x)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// serde's words for a value of the wrong kind, in the file's terms.
 pub fn reading_message(message: &str) -> String {
     // serde_json appends " at line L column C" for text; the field path already says where.
@@ -383,14 +413,14 @@ fn finite_point(field: &str, p: Point) -> Result<(), ScenarioError> {
 impl Scenario {
     /// Parse a scenario from JSON text, naming the field of any error.
     pub fn from_json_str(text: &str) -> Result<Scenario, ScenarioError> {
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let s: Scenario = serde_path_to_error::deserialize(de).map_err(serde_error)?;
-        s.validate()?;
-        Ok(s)
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| ScenarioError::new("scenario", format!("is not valid JSON: {e}")))?;
+        Scenario::from_value(value)
     }
 
     /// A scenario from a JSON value (as a file holds it), naming the field of any error.
     pub fn from_value(value: serde_json::Value) -> Result<Scenario, ScenarioError> {
+        objects_where_meant(&value)?;
         let s: Scenario = serde_path_to_error::deserialize(value).map_err(serde_error)?;
         s.validate()?;
         Ok(s)
