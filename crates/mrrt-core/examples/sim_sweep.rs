@@ -24,7 +24,7 @@ fn main() {
                 counts[match log.outcome {
                     SimOutcome::Reached => 0,
                     SimOutcome::Collision => 1,
-                    SimOutcome::Timeout => 2,
+                    SimOutcome::Timeout | SimOutcome::WallTime => 2,
                     SimOutcome::Stuck => 3,
                 }] += 1;
                 if log.outcome != SimOutcome::Reached {
