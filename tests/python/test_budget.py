@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
 import pytest
 
 import mrrt
@@ -55,3 +56,51 @@ def test_ctrl_c_stops_a_long_search_at_once(command):
     assert p.returncode == 130, (p.returncode, err)
     assert err.strip().splitlines() == ["mrrt plan: interrupted"], err
     assert waited < 1.0, waited
+
+
+@pytest.mark.cli
+def test_bench_stops_at_its_wall_time_in_one_line(tmp_path, capsys):
+    from mrrt.cli import main
+
+    t0 = time.perf_counter()
+    code = main(
+        ["bench", "--out", str(tmp_path / "b"), "--maps", "series1", "--seeds", "40",
+         "--ompl", "none", "--wall-time", "1", "-q"]
+    )  # fmt: skip
+    wall = time.perf_counter() - t0
+    err = capsys.readouterr().err
+    assert code == 1, err
+    assert err.count("\n") == 1 and "wall-clock limit of 1 s" in err, err
+    # The runs under way finish (each within its own 2 s limit); none starts after.
+    assert wall < 1 + 2 * 2 + 1.5, wall
+
+
+def test_a_simulation_whose_log_cannot_fit_is_refused_before_it_runs():
+    s = mrrt.Scenario.load("examples/crossing.json")
+    t0 = time.perf_counter()
+    with pytest.raises(mrrt.ParameterError, match="t_max, control_hz: a run of t_max 1000000 s"):
+        mrrt.simulate(s, control_hz=1000, t_max=1e6, stuck_s=1e6)
+    assert time.perf_counter() - t0 < 1.0
+
+
+def test_a_simulation_ends_at_its_wall_time_with_its_log():
+    s = mrrt.Scenario.load("examples/crossing.json")
+    t0 = time.perf_counter()
+    log = mrrt.simulate(s, control_hz=1000, t_max=2000, stuck_s=1e6, speed=0.001,
+                        wall_time_s=0.3, max_log_numbers=20_000_000)  # fmt: skip
+    assert log.outcome == "wall_time"
+    assert 0 < log.t[-1] < 2000
+    assert time.perf_counter() - t0 < 0.3 + 5.0  # the run, then reading its log
+
+
+def test_a_mission_past_its_wall_time_is_refused_naming_the_limit():
+    with pytest.raises(mrrt.ParameterError, match="wall_time_s: the mission passed"):
+        mrrt.wsn_mission(mrrt.Scenario.load("examples/field.yaml"), wall_time_s=0.01)
+
+
+def test_a_node_that_never_moves_is_charged_with_no_contact():
+    # At 100 m/s and 10 Hz no plan is safe, so the node stands still for the whole run; the
+    # check must not take it to have moved 10 m between samples.
+    log = mrrt.simulate(mrrt.Scenario.load("examples/crossing.json"), speed=100.0, t_max=20.0)
+    assert np.all(log.xy == log.xy[0])
+    assert log.check().ok, log.check().verdict()
