@@ -66,6 +66,7 @@ pub fn simulate(
         .into());
     }
     check_log_size(scenario, sim)?;
+    check_turn_radius(scenario, sim)?;
     let started = std::time::Instant::now();
     let world = World::new(scenario.clone())?;
     let obstacles = MovingObstacle::all(scenario);
@@ -128,6 +129,23 @@ fn check_log_size(scenario: &Scenario, sim: &SimConfig) -> Result<(), ParameterE
         message: format!(
             "a run of t_max {} s at control_hz {} Hz logs {samples:.0} samples of {per_sample:.0} numbers ({numbers:.3e}), more than max_log_numbers {}: lower t_max or control_hz (or raise max_log_numbers, about 200 bytes each)",
             sim.t_max, sim.control_hz, sim.max_log_numbers
+        ),
+    })
+}
+
+/// The plans' turning radius, R_min (Eq. 10, at the speed driven) times `turn_headroom`, is
+/// one the planners take; a parameter error naming what sets it otherwise.
+fn check_turn_radius(scenario: &Scenario, sim: &SimConfig) -> Result<(), ParameterError> {
+    let drive = Drive::of(scenario, sim);
+    let r = drive.r_min * sim.turn_headroom;
+    if r <= crate::world::MAX_MAGNITUDE {
+        return Ok(());
+    }
+    Err(ParameterError::Conflict {
+        names: "turn_headroom",
+        message: format!(
+            "R_min = speed {} m/s / U_max {} rad/s = {:e} m, times turn_headroom {}, is {r:e} m, above the largest turning radius {:e} m: lower the speed or raise the robot's max_angular_speed",
+            drive.speed, drive.u_max, drive.r_min, sim.turn_headroom, crate::world::MAX_MAGNITUDE
         ),
     })
 }
