@@ -22,6 +22,7 @@ _Point = Sequence[float]
 _Params = Mapping[str, Any] | None
 
 # --- Scenarios and built worlds
+def set_deadline(seconds: float | None) -> None: ...
 def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]:
     """The scenario validated (start and goal free) and normalised (defaults filled in)."""
 

@@ -22,9 +22,13 @@ _deadline: list[tuple[float, float]] = []
 def limit_wall_time(seconds: float | None) -> None:
     """From now on, :func:`check_wall_time` stops the command once ``seconds`` have passed
     (``None``: no limit)."""
+    from . import _core
+
     _deadline.clear()
     if seconds is not None:
         _deadline.append((time.monotonic() + seconds, seconds))
+    # The core's calls under way stop at the same moment (as if their time limit had passed).
+    _core.set_deadline(seconds)
 
 
 def check_wall_time(where: str) -> None:

@@ -405,6 +405,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except WallTimeExceeded as e:
         print(f"mrrt {args.command}: {e}", file=sys.stderr)
         return EXIT_NOT_FOUND
+    finally:
+        limit_wall_time(None)
 
 
 def _add_endpoints(p: Any) -> None:

@@ -3,6 +3,7 @@
 //! handler it found (Python's, which marks the `KeyboardInterrupt` that
 //! [`crate::errors::detached`] then raises).
 
+use pyo3::prelude::*;
 use std::sync::Once;
 
 static ARMED: Once = Once::new();
@@ -17,4 +18,22 @@ pub(crate) fn arm() {
                 signal_hook::flag::register(signal_hook::consts::SIGINT, mrrt_core::cancel::flag());
         }
     });
+}
+
+/// A whole command's wall-clock limit: every core call running now or later stops once
+/// `seconds` have passed (as if its own time limit had); `None` lifts it.
+#[pyfunction]
+#[pyo3(signature = (seconds))]
+fn set_deadline(seconds: Option<f64>) -> PyResult<()> {
+    if let Some(s) = seconds.filter(|s| !(s.is_finite() && *s >= 0.0)) {
+        return Err(crate::errors::ParameterError::new_err(format!(
+            "seconds: must be a finite number >= 0, got {s}"
+        )));
+    }
+    mrrt_core::cancel::set_deadline(seconds);
+    Ok(())
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(set_deadline, m)?)
 }

@@ -31,5 +31,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     plan::register(m)?;
     missions::register(m)?;
     simulation::register(m)?;
+    interrupt::register(m)?;
     Ok(())
 }
