@@ -405,7 +405,11 @@ def _validated(data: Mapping[str, Any]) -> dict[str, Any]:
                 _check_map_file(file)
             except ScenarioError as e:
                 raise ScenarioError(f"grid.file: {_one_line(e)}") from None
-    return _core.validate_scenario(fields)
+    try:
+        return _core.validate_scenario(fields)
+    except ScenarioError as e:
+        # A field path may hold a key with a newline: the message stays on one line.
+        raise ScenarioError(_one_line(e)) from None
 
 
 #: Fields whose values are text; everything else in a scenario is a number, a list or a
@@ -423,12 +427,15 @@ def _refuse_booleans(fields: Mapping[str, Any]) -> None:
         if isinstance(value, bool):
             key = where.rsplit(".", 1)[-1].split("[", 1)[0]
             if key not in _TEXT_FIELDS:
-                raise ScenarioError(f"{where}: must be a number, got {str(value).lower()}")
+                raise ScenarioError(
+                    f"{_io.shown(where)}: must be a number, got {str(value).lower()}"
+                )
         elif isinstance(value, Mapping):
             for k in value:
                 if not isinstance(k, str):
                     raise ScenarioError(
-                        f"{where or 'scenario'}: the key {k!r} is not text (a field name is)"
+                        f"{_io.shown(where) or 'scenario'}: the key {k!r} is not text (a field "
+                        "name is)"
                     )
             prefix = f"{where}." if where else ""
             stack.extend((f"{prefix}{k}", v) for k, v in reversed(list(value.items())))

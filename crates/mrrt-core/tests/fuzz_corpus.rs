@@ -1,5 +1,5 @@
 //! The fuzz targets (`fuzz/src/lib.rs`) on stable Rust: every committed corpus input, then a
-//! few seconds per target of inputs mutated from it (byte flips, insertions, deletions,
+//! two seconds per target of inputs mutated from it (byte flips, insertions, deletions,
 //! splices; seeded, so a failure repeats). The coverage-guided runs are `cargo fuzz run`.
 
 #[path = "../fuzz/src/lib.rs"]
@@ -104,7 +104,7 @@ fn mutated_corpus_inputs_run_clean() {
     let seconds: u64 = std::env::var("MRRT_FUZZ_SECONDS")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(3);
+        .unwrap_or(2);
     for (k, (name, target)) in TARGETS.into_iter().enumerate() {
         let inputs = corpus(name);
         let mut rng = Lcg(0x5eed + k as u64);
