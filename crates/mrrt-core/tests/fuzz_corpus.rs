@@ -1,4 +1,4 @@
-//! The fuzz targets (`fuzz/src/lib.rs`) on stable Rust: every committed corpus input, then a
+//! The fuzz targets (`fuzz/src/lib.rs`) on stable Rust: every committed corpus input, then
 //! two seconds per target of inputs mutated from it (byte flips, insertions, deletions,
 //! splices; seeded, so a failure repeats). The coverage-guided runs are `cargo fuzz run`.
 
