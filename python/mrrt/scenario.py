@@ -389,58 +389,18 @@ def _check_map_file(path: PathLike) -> None:
 
 
 def _validated(data: Mapping[str, Any]) -> dict[str, Any]:
-    """The core's normalised dict of a scenario's fields, after the checks the core cannot
-    make: no ``true``/``false`` where a number is meant, and a grid's map file that can be
-    read whole."""
+    """The core's normalised dict of a scenario's fields, after the check the core cannot
+    make: a grid's map file that can be read whole (not a pipe or a device)."""
     fields = scenario_fields(data)
-    _refuse_booleans(fields)
     grid = fields.get("grid")
     if isinstance(grid, Mapping):
-        # The binding reads a string as the list of its characters, each one a row.
-        if isinstance(grid.get("rows"), str):
-            raise ScenarioError("grid.rows: must be a list of rows (strings), got one string")
         file = grid.get("file")
         if isinstance(file, str) and file and grid.get("rows") is None:
             try:
                 _check_map_file(file)
             except ScenarioError as e:
                 raise ScenarioError(f"grid.file: {_one_line(e)}") from None
-    try:
-        return _core.validate_scenario(fields)
-    except ScenarioError as e:
-        # A field path may hold a key with a newline: the message stays on one line.
-        raise ScenarioError(_one_line(e)) from None
-
-
-#: Fields whose values are text; everything else in a scenario is a number, a list or a
-#: mapping, and the core reports a boolean in these itself.
-_TEXT_FIELDS = frozenset({"format", "name", "type", "file", "unknown", "rows"})
-
-
-def _refuse_booleans(fields: Mapping[str, Any]) -> None:
-    """No field of a scenario is a boolean. Python's ``True`` is the integer 1, which the core
-    would read as a number, so a ``true`` given for a radius or a coordinate is refused here,
-    naming the field. Every key is text (YAML allows ``1:`` or ``~:``)."""
-    stack: list[tuple[str, Any]] = [("", fields)]
-    while stack:
-        where, value = stack.pop()
-        if isinstance(value, bool):
-            key = where.rsplit(".", 1)[-1].split("[", 1)[0]
-            if key not in _TEXT_FIELDS:
-                raise ScenarioError(
-                    f"{_io.shown(where)}: must be a number, got {str(value).lower()}"
-                )
-        elif isinstance(value, Mapping):
-            for k in value:
-                if not isinstance(k, str):
-                    raise ScenarioError(
-                        f"{_io.shown(where) or 'scenario'}: the key {k!r} is not text (a field "
-                        "name is)"
-                    )
-            prefix = f"{where}." if where else ""
-            stack.extend((f"{prefix}{k}", v) for k, v in reversed(list(value.items())))
-        elif isinstance(value, (list, tuple)):
-            stack.extend((f"{where}[{i}]", v) for i, v in reversed(list(enumerate(value))))
+    return _core.validate_scenario(fields)
 
 
 def _one_line(error: Exception) -> str:

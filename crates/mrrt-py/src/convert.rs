@@ -45,11 +45,34 @@ pub(crate) fn to_py_sorted<'py>(
 
 /// A scenario dict to the core's `Scenario`, naming the field path of any error.
 pub(crate) fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
-    let value = value_from_py(obj, "scenario", &mut String::new(), 0)
-        .map_err(|(field, m)| ScenarioError::new_err(format!("{field}: {m}")))?;
+    let value = scenario_value(obj)?;
     guarded("reading the scenario", || {
-        Scenario::from_value(value).map_err(|e| ScenarioError::new_err(e.to_string()))
+        Scenario::from_value(value).map_err(scenario_err)
     })
+}
+
+/// A scenario dict as JSON, an error naming the field.
+fn scenario_value(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
+    value_from_py(obj, "scenario", &mut String::new(), 0)
+        .map_err(|(field, m)| scenario_err(format!("{field}: {m}")))
+}
+
+/// A scenario error on one line: a key may hold a newline or another control character,
+/// which is escaped.
+fn scenario_err(message: impl std::fmt::Display) -> PyErr {
+    let text = message.to_string();
+    let one_line: String = text
+        .chars()
+        .flat_map(|c| {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect();
+    ScenarioError::new_err(one_line)
 }
 
 /// A mission's scenario dict: as [`scenario_from_py`], except that the fields a mission never
@@ -57,12 +80,10 @@ pub(crate) fn scenario_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Scenario> {
 pub(crate) fn mission_scenario_from_py(
     obj: &Bound<'_, PyAny>,
 ) -> PyResult<(Scenario, Vec<&'static str>)> {
-    let mut value = value_from_py(obj, "scenario", &mut String::new(), 0)
-        .map_err(|(field, m)| ScenarioError::new_err(format!("{field}: {m}")))?;
+    let mut value = scenario_value(obj)?;
     guarded("reading the scenario", || {
         let filled = mrrt_core::wsn::fill_unused_fields(&mut value);
-        let scenario =
-            Scenario::from_value(value).map_err(|e| ScenarioError::new_err(e.to_string()))?;
+        let scenario = Scenario::from_value(value).map_err(scenario_err)?;
         Ok((scenario, filled))
     })
 }
