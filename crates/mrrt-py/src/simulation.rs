@@ -28,7 +28,7 @@ fn simulate<'py>(
         let log = registry::simulate(&scenario, &planner, seed, &params).map_err(sim_error)?;
         if mrrt_core::cancel::requested() {
             // Interrupted: the log is dropped unread (`detached` raises KeyboardInterrupt).
-            return Ok(Json::of(&())?);
+            return Json::of(&());
         }
         Json::of(&log)
     })?
