@@ -28,6 +28,7 @@ from mrrt import cli
 
 HOSTILE = Path(__file__).resolve().parents[1] / "hostile"
 sys.path.insert(0, str(HOSTILE))
+import make_corpus  # noqa: E402
 import oracle  # noqa: E402
 import pathcheck  # noqa: E402
 
@@ -41,20 +42,8 @@ FUZZ = settings(
     suppress_health_check=[HealthCheck.too_slow],
 )
 
-BASE: dict[str, Any] = {
-    "format": "mrrt-scenario/1",
-    "name": "fuzz",
-    "bounds": [0, 0, 20, 12],
-    "robot": {"radius": 0.2, "speed": 1.0, "max_angular_speed": 2.0},
-    "obstacles": [
-        {"type": "circle", "center": [10, 3], "radius": 2.0},
-        {"type": "circle", "center": [10, 9], "radius": 1.5},
-    ],
-    "static_nodes": {"radius": 0.1, "positions": [[4, 2], [15, 9]], "sensing_radius": 3.0},
-    "mobile_nodes": {"radius": 0.2, "positions": [[16, 4]]},
-    "start": [2, 5],
-    "goal": [18, 6],
-}
+# The corpus's base scenario (a small world with every kind of field), named for this suite.
+BASE: dict[str, Any] = {**make_corpus.BASE, "name": "fuzz"}
 
 
 def _paths(d: Any, where: str = "") -> list[str]:
