@@ -95,7 +95,12 @@ def test_a_simulation_ends_at_its_wall_time_with_its_log():
 
 def test_a_mission_past_its_wall_time_is_refused_naming_the_limit():
     with pytest.raises(mrrt.ParameterError, match="wall_time_s: the mission passed"):
-        mrrt.wsn_mission(mrrt.Scenario.load("examples/field.yaml"), wall_time_s=0.01)
+        # Plans too slow for the limit (a tiny step, no direct try): cut short, they are no
+        # answer, and the mission is refused however fast the machine.
+        mrrt.wsn_mission(
+            mrrt.Scenario.load("examples/field.yaml"), wall_time_s=0.01, try_direct=False,
+            step=1e-4,
+        )  # fmt: skip
 
 
 def test_a_node_that_never_moves_is_charged_with_no_contact():

@@ -298,23 +298,26 @@ impl Mission<'_> {
         t0: Instant,
     ) -> Result<Vec<Vec<Option<PlanResult>>>, WsnError> {
         let (n, m) = (self.su.starts.len(), targets.len());
+        // The time left, or the error once the limit has passed (`pair` of n m, 1-based).
+        let left = |pair: usize| -> Result<Real, WsnError> {
+            let left = self.cfg.wall_time_s - t0.elapsed().as_secs_f64();
+            if left > 0.0 && !crate::cancel::requested() {
+                return Ok(left);
+            }
+            Err(ParameterError::Conflict {
+                names: "wall_time_s",
+                message: format!(
+                    "the mission passed its wall-clock limit of {} s while planning (pair {pair} of {}): raise wall_time_s, or lower the planner's time_limit or max_iterations",
+                    self.cfg.wall_time_s,
+                    n * m
+                ),
+            }
+            .into())
+        };
         let mut plans: Vec<Vec<Option<PlanResult>>> = vec![vec![None; m]; n];
         for (i, row) in plans.iter_mut().enumerate() {
             for (j, cell) in row.iter_mut().enumerate() {
-                let left = self.cfg.wall_time_s - t0.elapsed().as_secs_f64();
-                if left <= 0.0 || crate::cancel::requested() {
-                    return Err(ParameterError::Conflict {
-                        names: "wall_time_s",
-                        message: format!(
-                            "the mission passed its wall-clock limit of {} s while planning (pair {} of {}): raise wall_time_s, or lower the planner's time_limit or max_iterations",
-                            self.cfg.wall_time_s,
-                            i * m + j + 1,
-                            n * m
-                        ),
-                    }
-                    .into());
-                }
-                let planner = planner.with_time_left(left);
+                let planner = planner.with_time_left(left(i * m + j + 1)?);
                 let mut others: Vec<Point> = (0..n)
                     .filter(|&k| k != i)
                     .map(|k| self.su.starts[k])
@@ -331,6 +334,8 @@ impl Mission<'_> {
                 }
             }
         }
+        // A plan cut short by the limit is no answer about its pair.
+        left(n * m)?;
         Ok(plans)
     }
 
