@@ -15,6 +15,7 @@ import os
 import re
 import stat
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Union
 
@@ -261,20 +262,24 @@ def write_text(path: PathLike, text: str) -> Path:
     return write_bytes(path, text.encode("utf-8"))
 
 
-def write_bytes(path: PathLike, data: bytes) -> Path:
-    """Write ``data`` to ``path`` as :func:`write_text` does."""
+def write_bytes(path: PathLike, data: bytes | Sequence[bytes]) -> Path:
+    """Write ``data`` (bytes, or a list of pieces written one after another) to ``path`` as
+    :func:`write_text` does."""
+    pieces = [data] if isinstance(data, (bytes, bytearray, memoryview)) else list(data)
     p = Path(path)
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
         if p.exists() and not p.is_file():
             with open(p, "wb") as f:
-                f.write(data)
+                for piece in pieces:
+                    f.write(piece)
                 f.flush()
             return p
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
         try:
             with os.fdopen(fd, "wb") as f:
-                f.write(data)
+                for piece in pieces:
+                    f.write(piece)
                 f.flush()
                 os.fsync(f.fileno())
             os.replace(tmp, p)

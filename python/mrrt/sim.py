@@ -16,6 +16,7 @@ independent :mod:`mrrt.timecheck`.
 from __future__ import annotations
 
 import copy
+import json
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -23,8 +24,9 @@ from typing import Any
 import numpy as np
 
 from . import _convert, _core, _records, simcheck
+from . import io as _io
 from ._convert import PathLike, Piece, RecordFile
-from ._core import ParameterError
+from ._core import ParameterError, ScenarioError
 from .scenario import Scenario, scenario_dict
 
 SimCheck = simcheck.SimCheck
@@ -63,9 +65,11 @@ def simulate(
     re-checked from the file alone.
     """
     data = scenario_dict(scenario)
-    record = _core.simulate(data, planner, seed, _convert.plain(params))
+    record, samples, positions, k = _core.simulate(data, planner, seed, _convert.plain(params))
     record.setdefault("scenario", copy.deepcopy(data))
-    return SimLog._from_core(record)
+    table = np.frombuffer(samples, dtype=np.float64).reshape(-1, 5).copy()
+    obstacles = np.frombuffer(positions, dtype=np.float64).reshape(len(table), k, 2).copy()
+    return SimLog._from_arrays(record, table, obstacles)
 
 
 # --- The log --------------------------------------------------------------------------------
@@ -83,24 +87,80 @@ class SimLog(RecordFile):
     """
 
     def __init__(self, record: Mapping[str, Any]) -> None:
-        self._adopt(copy.deepcopy(dict(record)))
+        samples, obstacles = _records.validate_log(record)
+        rest = {k: copy.deepcopy(v) for k, v in record.items() if k not in _records.ARRAYS}
+        self._adopt(rest, samples, obstacles)
 
     @classmethod
-    def _from_core(cls, record: dict[str, Any]) -> SimLog:
-        """A log from a record no one else holds (fresh from the core): validated, not
-        copied (a copy of a long run's record costs more than the run)."""
+    def _from_arrays(
+        cls, record: dict[str, Any], samples: np.ndarray, obstacles: np.ndarray
+    ) -> SimLog:
+        """A log from a record no one else holds (fresh from the core), its samples and
+        obstacle centres given as arrays: validated, not copied."""
+        _records.validate_log_arrays(record, samples, obstacles)
         obj = cls.__new__(cls)
-        obj._adopt(record)
+        obj._adopt({k: v for k, v in record.items() if k not in _records.ARRAYS}, samples,
+                   obstacles)  # fmt: skip
         return obj
 
-    def _adopt(self, record: dict[str, Any]) -> None:
-        samples, self.obstacles = _records.validate_log(record)
+    def _adopt(self, record: dict[str, Any], samples: np.ndarray, obstacles: np.ndarray) -> None:
+        """Keep every field but the two long ones, which live as arrays only."""
         self._record = record
+        self._samples = samples
+        self.obstacles = obstacles
         self.t, self.theta, self.u = samples[:, 0], samples[:, 3], samples[:, 4]
         self.xy = samples[:, 1:3].copy()
         self.plans = [
             (float(p["t"]), _convert.pieces(p["pieces"])) for p in self._record.get("plans") or []
         ]
+
+    def _file_record(self) -> dict[str, Any]:
+        """The ``mrrt-sim/1`` object, samples and obstacle centres as lists, keys in the
+        order the format lists them."""
+        out: dict[str, Any] = {"format": self._record["format"]}
+        out["samples"] = [dict(zip(_records.SAMPLE_KEYS, row)) for row in self._samples.tolist()]
+        out["obstacle_positions"] = self.obstacles.tolist()
+        out.update((k, v) for k, v in self._record.items() if k != "format")
+        return out
+
+    def _json_parts(self) -> list[bytes]:
+        """The log's file as UTF-8 pieces; the samples and obstacle centres are written by the
+        core straight from the arrays (a long run's log in a fraction of a second, not tens)."""
+        samples, positions = _core.log_arrays_json(
+            np.ascontiguousarray(self._samples, dtype=np.float64).tobytes(),
+            np.ascontiguousarray(self.obstacles, dtype=np.float64).tobytes(),
+            self.obstacles.shape[1],
+        )
+        rest = {k: v for k, v in self._record.items() if k != "format"}
+        tail = json.dumps(rest, separators=(",", ":"), allow_nan=False)[1:] if rest else "}"
+        head = json.dumps({"format": self._record["format"]}, separators=(",", ":"))[:-1]
+        return [
+            f'{head},"samples":'.encode(),
+            samples,
+            b',"obstacle_positions":',
+            positions,
+            (f",{tail}" if rest else tail).encode(),
+        ]
+
+    def to_json(self) -> str:
+        """The text of the log's file."""
+        return b"".join(self._json_parts()).decode()
+
+    def save(self, path: PathLike) -> None:
+        """Write the log's file (JSON) to ``path``, piece by piece (a long run's text is
+        never held twice)."""
+        try:
+            _io.write_bytes(path, [*self._json_parts(), b"\n"])
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record as plain Python values."""
+        out = self._file_record()
+        for k, v in out.items():
+            if k not in _records.ARRAYS:
+                out[k] = copy.deepcopy(v)
+        return out
 
     # Fields.
     @property
@@ -234,7 +294,12 @@ class SimLog(RecordFile):
     # Files: to_dict, to_json, save and load come from RecordFile.
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, SimLog) and self._record == other._record
+        return (
+            isinstance(other, SimLog)
+            and self._record == other._record
+            and np.array_equal(self._samples, other._samples)
+            and np.array_equal(self.obstacles, other.obstacles)
+        )
 
     __hash__ = None  # type: ignore[assignment]
 

@@ -142,21 +142,59 @@ def _resample(
 
 def _spans(at: np.ndarray, bound: np.ndarray, kind: str, i: int, j: int) -> list[Contact]:
     """Contacts for the runs of consecutive intervals whose lower bound is negative."""
-    bad = bound < 0
+    bad = np.concatenate([[False], bound < 0, [False]])
+    edges = np.flatnonzero(bad[1:] != bad[:-1])  # a run covers edges[2k] to edges[2k + 1] - 1
     out: list[Contact] = []
-    k, n = 0, len(bound)
-    while k < n:
-        if not bad[k]:
-            k += 1
-            continue
-        e = k
-        while e + 1 < n and bad[e + 1]:
-            e += 1
+    for k, e in zip(edges[0::2].tolist(), (edges[1::2] - 1).tolist()):
         t1 = at[e + 1] if len(at) > e + 1 else at[e]
         low = float(np.min(bound[k : e + 1]))
         out.append(Contact(kind, i, j, float(at[k]), float(t1), low))
-        k = e + 1
     return out
+
+
+_CHUNK = 256
+
+
+def _static_contacts(
+    i: int, t: np.ndarray, xy: np.ndarray, r: float, v: np.ndarray, disks: np.ndarray
+) -> list[Contact]:
+    """Track ``i`` against every static disk, ``_CHUNK`` sample intervals at a time: a disk
+    farther from a chunk's bounding box than the track can close within one interval cannot
+    give a negative bound there and is skipped (the bound is computed exactly for the rest).
+    Spans that meet at a chunk's end are joined, so the contacts are those of one pass over
+    the whole track."""
+    if len(t) == 1:
+        gap = np.hypot(xy[0, 0] - disks[:, 0], xy[0, 1] - disks[:, 1]) - disks[:, 2] - r
+        return [Contact("static", i, int(c), float(t[0]), float(t[0]), float(gap[c]))
+                for c in np.flatnonzero(gap < 0)]  # fmt: skip
+    step = v * np.diff(t)
+    found: dict[int, list[Contact]] = {}
+    for c0 in range(0, len(t) - 1, _CHUNK):
+        c1 = min(c0 + _CHUNK, len(t) - 1)  # intervals c0 .. c1 - 1, samples c0 .. c1
+        seg = xy[c0 : c1 + 1]
+        lo, hi = seg.min(axis=0), seg.max(axis=0)
+        dx = np.maximum(np.maximum(lo[0] - disks[:, 0], disks[:, 0] - hi[0]), 0.0)
+        dy = np.maximum(np.maximum(lo[1] - disks[:, 1], disks[:, 1] - hi[1]), 0.0)
+        reach = float(step[c0:c1].max())
+        near = np.flatnonzero(np.hypot(dx, dy) - disks[:, 2] - r <= reach)
+        if not len(near):
+            continue
+        block = disks[near]
+        gap = (
+            np.hypot(seg[:, None, 0] - block[None, :, 0], seg[:, None, 1] - block[None, :, 1])
+            - block[None, :, 2]
+            - r
+        )
+        bound = (gap[:-1] + gap[1:] - step[c0:c1, None]) / 2.0
+        for c in np.flatnonzero(np.any(bound < 0, axis=0)):
+            spans = found.setdefault(int(near[c]), [])
+            for span in _spans(t[c0 : c1 + 1], bound[:, c], "static", i, int(near[c])):
+                if spans and spans[-1].t1 == span.t0 and span.t0 == t[c0]:
+                    last = spans.pop()
+                    low = min(last.lower_bound_clearance, span.lower_bound_clearance)
+                    span = Contact("static", i, last.j, last.t0, span.t1, low)
+                spans.append(span)
+    return [c for j in sorted(found) for c in found[j]]
 
 
 def _interval_bound(gap: np.ndarray, at: np.ndarray, speed: Any) -> np.ndarray:
@@ -242,15 +280,7 @@ def check_tracks(
         if not np.all(np.isfinite(disks)) or np.any(disks[:, 2] < 0):
             raise ValueError("static_disks: must be finite [x, y, r] rows with r >= 0")
         for i in _indices(static_for, len(parsed), "static_for"):
-            t, xy, r, v = parsed[i]
-            for lo in range(0, len(disks), 256):  # keep the (n, m) distance block small
-                block = disks[lo : lo + 256]
-                d = np.linalg.norm(xy[:, None, :] - block[None, :, :2], axis=2)
-                gap = d - block[None, :, 2] - r
-                if len(t) > 1:
-                    gap = (gap[:-1] + gap[1:] - (v * np.diff(t))[:, None]) / 2.0
-                for c in np.flatnonzero(np.any(gap < 0, axis=0)):
-                    contacts += _spans(t, gap[:, c], "static", i, lo + int(c))
+            contacts += _static_contacts(i, *parsed[i], disks)
 
     if grid is not None:
         cells, res, origin = grid

@@ -86,11 +86,33 @@ def test_a_simulation_whose_log_cannot_fit_is_refused_before_it_runs():
 def test_a_simulation_ends_at_its_wall_time_with_its_log():
     s = mrrt.Scenario.load("examples/crossing.json")
     t0 = time.perf_counter()
-    log = mrrt.simulate(s, control_hz=1000, t_max=2000, stuck_s=1e6, speed=0.001,
-                        wall_time_s=0.3, max_log_numbers=20_000_000)  # fmt: skip
+    log = mrrt.simulate(s, control_hz=1000, t_max=1400, stuck_s=1e6, speed=0.001,
+                        wall_time_s=0.3, max_log_numbers=10_000_000)  # fmt: skip
     assert log.outcome == "wall_time"
-    assert 0 < log.t[-1] < 2000
-    assert time.perf_counter() - t0 < 0.3 + 5.0  # the run, then reading its log
+    assert 0 < log.t[-1] < 1400
+    assert time.perf_counter() - t0 < 0.3 + 1.0  # the run, then handing its log over
+
+
+def test_the_simulate_command_keeps_its_check_and_log_inside_its_wall_time(tmp_path):
+    """The run stops early enough for the independent check and the log's writing, whose
+    cost grows with the log, to end inside wall_time_s too (generous slack for a busy
+    machine: before, the same command took 12 s)."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "log.json"
+    t0 = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-m", "mrrt", "simulate", "examples/crossing.json", "--out", str(out),
+         "--set", "control_hz=1000", "--set", "t_max=1400", "--set", "stuck_s=1000000",
+         "--set", "speed=0.001", "--set", "wall_time_s=1", "--set", "max_log_numbers=10000000"],
+        capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    elapsed = time.perf_counter() - t0
+    assert done.returncode == 1, done.stderr
+    assert "wall_time" in done.stdout and done.stderr == ""
+    assert len(mrrt.SimLog.load(out).t) > 1000
+    assert elapsed < 1.0 * 1.1 + 0.5 + 1.5
 
 
 def test_a_mission_past_its_wall_time_is_refused_naming_the_limit():

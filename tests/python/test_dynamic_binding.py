@@ -3,8 +3,10 @@ keys, errors by field, the declared parameters, the dynamic scenarios."""
 
 from __future__ import annotations
 
+import json
 import math
 
+import numpy as np
 import pytest
 
 import mrrt
@@ -20,28 +22,39 @@ SCENE = {
 
 
 def test_simulate_returns_the_log():
-    log = _core.simulate(SCENE, "mrrt", 1, {"t_max": 100})
+    log, samples, positions, k = _core.simulate(SCENE, "mrrt", 1, {"t_max": 100})
     assert log["format"] == "mrrt-sim/1"
     assert log["outcome"] == "reached"
-    for key in (
-        "samples",
-        "obstacle_positions",
-        "replans",
-        "min_clearance",
-        "plans",
-        "contacts",
-        "stops",
-    ):
+    for key in ("replans", "min_clearance", "plans", "contacts", "stops"):
         assert key in log
-    assert set(log["samples"][0]) == {"t", "x", "y", "theta", "u"}
-    assert len(log["obstacle_positions"]) == len(log["samples"])
+    # The long fields come apart, as the bytes of (n, 5) and (n, k, 2) f64 arrays.
+    assert log["samples"] == [] and log["obstacle_positions"] == []
+    table = np.frombuffer(samples, dtype=np.float64).reshape(-1, 5)
+    centres = np.frombuffer(positions, dtype=np.float64).reshape(len(table), k, 2)
+    assert k == 1 and len(table) > 100
+    assert np.all(np.diff(table[:, 0]) > 0)
     # The obstacle crosses the straight line at t = 18: a replan before it, and no contact.
     assert log["replans"] and log["replans"][0]["t"] < 18 and not log["contacts"]
     assert all(r["latency_s"] < 0.1 for r in log["replans"])
     # Obstacle positions as the scenario says (straight up at 0.5 m/s, no wall reached yet).
-    for s, pos in zip(log["samples"], log["obstacle_positions"]):
-        if s["t"] < 30:
-            assert math.isclose(pos[0][1], 1 + 0.5 * s["t"], abs_tol=1e-9)
+    early = table[:, 0] < 30
+    np.testing.assert_allclose(centres[early, 0, 1], 1 + 0.5 * table[early, 0], atol=1e-9)
+
+
+def test_log_arrays_are_written_as_the_file_format_says():
+    table = np.array([[0.0, 1.5, -2.0, 0.25, 1e-7], [0.1, 2.0, 3.0, -0.5, 0.0]])
+    centres = np.array([[[1.0, 2.0], [3.0, 4.0]], [[5.0, 6.0], [7.0, 8.5]]])
+    text, pos = _core.log_arrays_json(table.tobytes(), centres.tobytes(), 2)
+    samples = json.loads(text)
+    assert samples == [dict(zip(("t", "x", "y", "theta", "u"), row)) for row in table.tolist()]
+    assert json.loads(pos) == centres.tolist()
+    assert json.loads(_core.log_arrays_json(table.tobytes(), b"", 0)[1]) == [[], []]
+    with pytest.raises(mrrt.ParameterError, match="finite numbers only"):
+        _core.log_arrays_json(np.array([[0.0, math.nan, 0, 0, 0]]).tobytes(), b"", 0)
+    with pytest.raises(mrrt.ParameterError, match=r"do not make \(n, 5\)"):
+        _core.log_arrays_json(table.tobytes()[:-8], centres.tobytes(), 2)
+    with pytest.raises(mrrt.ParameterError, match=r"\(n, 3, 2\)"):
+        _core.log_arrays_json(table.tobytes(), centres.tobytes(), 3)
 
 
 def test_errors_name_the_field():

@@ -279,3 +279,33 @@ def test_never_misses_a_contact_that_dense_sampling_finds():
     assert contacts > 30  # the cases do exercise contacts
     assert missed == []
     assert false_alarms == []
+
+
+def _static_one_pass(t, xy, r, v, disks):
+    """The static-disk bound over every sample and every disk at once (no chunks, no
+    skipping): what the chunked check must report exactly."""
+    out = []
+    d = np.sqrt(((xy[:, None, :] - disks[None, :, :2]) ** 2).sum(axis=2))
+    gap = d - disks[None, :, 2] - r
+    if len(t) > 1:
+        gap = (gap[:-1] + gap[1:] - (v * np.diff(t))[:, None]) / 2.0
+    for c in np.flatnonzero(np.any(gap < 0, axis=0)):
+        out += tc._spans(t, gap[:, c], "static", 0, int(c))
+    return out
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_chunked_static_check_reports_what_one_pass_over_everything_does(seed):
+    rng = np.random.default_rng(seed)
+    for trial in range(60):
+        n, m = int(rng.integers(1, 1300)), int(rng.integers(1, 300))
+        t = np.cumsum(rng.uniform(0.001, 0.1, n))
+        xy = np.cumsum(rng.normal(0, 0.3, (n, 2)), axis=0)
+        disks = np.column_stack([rng.uniform(-10, 10, (m, 2)), rng.uniform(0, 2, m)])
+        v = rng.uniform(0, 5, max(n - 1, 0)) if trial % 2 else np.full(max(n - 1, 0), 3.0)
+        r = float(rng.uniform(0, 1))
+        want = _static_one_pass(t, xy, r, v, disks)
+        got = tc.check_tracks([(t, xy, r, v)], static_disks=disks, pairs="none")
+        assert [(c.j, c.t0, c.t1) for c in got] == [(c.j, c.t0, c.t1) for c in want]
+        low = [c.lower_bound_clearance for c in got]
+        assert low == pytest.approx([c.lower_bound_clearance for c in want], abs=1e-12)

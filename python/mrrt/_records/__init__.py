@@ -15,16 +15,19 @@ held by the core and not validated; a log or a report is built from its record, 
 too, and is.
 """
 
-from .log import OUTCOMES, SIM_FORMAT, validate_log
+from .log import ARRAYS, OUTCOMES, SAMPLE_KEYS, SIM_FORMAT, validate_log, validate_log_arrays
 from .report import WSN_FORMAT, validate_report
 from .result import RESULT_FORMAT, validate_result
 
 __all__ = [
+    "ARRAYS",
     "OUTCOMES",
     "RESULT_FORMAT",
+    "SAMPLE_KEYS",
     "SIM_FORMAT",
     "WSN_FORMAT",
     "validate_log",
+    "validate_log_arrays",
     "validate_report",
     "validate_result",
 ]

@@ -33,6 +33,7 @@ SIM_FORMAT = "mrrt-sim/1"
 SIM_REQUIRED = ("samples", "obstacle_positions", "replans", "outcome", "min_clearance")
 OUTCOMES = ("reached", "collision", "timeout", "stuck", "wall_time")
 SAMPLE_KEYS = ("t", "x", "y", "theta", "u")
+ARRAYS = ("samples", "obstacle_positions")
 _SIM_NUMBERS = (
     "driven_length",
     "speed",
@@ -62,20 +63,57 @@ _REPLAN_RESULTS = ("detour", "full", "none")
 
 
 def validate_log(record: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Check a simulation log; returns its samples as an (n, 5) array of ``t, x, y, theta,
-    u`` and the moving obstacles' centres as an (n, k, 2) array."""
+    """Check a simulation log read from a file; returns its samples as an (n, 5) array of
+    ``t, x, y, theta, u`` and the moving obstacles' centres as an (n, k, 2) array."""
     r = head(record, SIM_FORMAT, "a log", SIM_REQUIRED)
-    moving = None
+    samples = _samples(r["samples"])
+    obstacles = _obstacle_positions(r["obstacle_positions"], len(samples))
+    _fields(r, samples, obstacles)
+    return samples, obstacles
+
+
+def validate_log_arrays(record: Any, samples: np.ndarray, obstacles: np.ndarray) -> None:
+    """Check a log whose samples and obstacle centres come as arrays (the core's), against
+    the same rules as :func:`validate_log`; ``record`` holds every other field."""
+    r = head(record, SIM_FORMAT, "a log", tuple(k for k in SIM_REQUIRED if k not in ARRAYS))
+    if samples.ndim != 2 or samples.shape[1] != 5 or not len(samples):
+        raise bad("samples", "must be a non-empty list of {t, x, y, theta, u}")
+    _in_range(samples, "samples", SAMPLE_KEYS)
+    _times(samples)
+    if obstacles.ndim != 3 or obstacles.shape[0] != len(samples) or obstacles.shape[2] != 2:
+        raise bad("obstacle_positions", f"must hold one list per sample ({len(samples)})")
+    _in_range(obstacles.reshape(len(samples), -1), "obstacle_positions", None)
+    _fields(r, samples, obstacles)
+
+
+def _in_range(table: np.ndarray, path: str, keys: Sequence[str] | None) -> None:
+    ok = np.abs(table) <= COORD  # NaN fails
+    if not ok.all():
+        i, j = (int(v) for v in np.argwhere(~ok)[0])
+        where = f"{path}[{i}].{keys[j]}" if keys else f"{path}[{i}][{j // 2}][{j % 2}]"
+        raise bad(where, f"must be a finite number within +/-{COORD:g}, got {table[i, j]}")
+
+
+def _times(table: np.ndarray) -> None:
+    early = table[:, 0] < 0
+    if early.any():
+        i = int(np.flatnonzero(early)[0])
+        raise bad(f"samples[{i}].t", f"must be >= 0, got {table[i, 0]}")
+    back = np.diff(table[:, 0]) <= 0
+    if back.any():
+        raise bad(f"samples[{int(np.flatnonzero(back)[0]) + 1}].t", "times must increase strictly")
+
+
+def _fields(r: Mapping[str, Any], samples: np.ndarray, obstacles: np.ndarray) -> None:
+    """Every field but the samples and the obstacle centres (given as arrays)."""
     if "scenario" in r:
         s = scenario(r["scenario"], "scenario")
         moving = len(s.get("moving_obstacles") or [])
-    samples = _samples(r["samples"])
-    obstacles = _obstacle_positions(r["obstacle_positions"], len(samples))
-    if moving is not None and obstacles.shape[1] != moving:
-        raise bad(
-            "obstacle_positions",
-            f"{obstacles.shape[1]} obstacles per sample, but the scenario has {moving} moving",
-        )
+        if obstacles.shape[1] != moving:
+            raise bad(
+                "obstacle_positions",
+                f"{obstacles.shape[1]} obstacles per sample, but the scenario has {moving} moving",
+            )
     _replans(r["replans"])
     string(r["outcome"], "outcome", OUTCOMES)
     number(r["min_clearance"], "min_clearance", null=True)
@@ -101,7 +139,6 @@ def validate_log(record: Any) -> tuple[np.ndarray, np.ndarray]:
         if key in r:
             number(r[key], key, 0.0, COORD, null=True)
     extras(r, _SIM_KEYS)
-    return samples, obstacles
 
 
 def _samples(value: Any) -> np.ndarray:
@@ -116,9 +153,7 @@ def _samples(value: Any) -> np.ndarray:
     if early.any():
         i = int(np.flatnonzero(early)[0])
         number(seq[i]["t"], f"samples[{i}].t", 0.0, COORD)
-    back = np.diff(table[:, 0]) <= 0
-    if back.any():
-        raise bad(f"samples[{int(np.flatnonzero(back)[0]) + 1}].t", "times must increase strictly")
+    _times(table)
     return table
 
 

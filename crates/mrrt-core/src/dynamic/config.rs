@@ -23,8 +23,10 @@ declare_config! {
         retry_s: crate::geometry::Real = 0.5, unit "s", range [0.0, 60.0];
         /// Wall-clock limit of the whole run: past it the run ends as wall_time, its log kept so far.
         wall_time_s: crate::geometry::Real = 300.0, unit "s", range [0.01, 86400.0];
-        /// Largest log, in numbers held: a run of t_max * control_hz samples of 5 numbers and 2 per moving obstacle above it is refused before it starts (about 200 bytes per number from Python, so the default stays under 1 GB).
-        max_log_numbers: u64 = 3000000, unit "", range [1000, 1e8];
+        /// Part of wall_time_s kept back for the work after the run, per number logged (the independent check and writing the log take about 0.4 us each): the run ends as wall_time once its time plus this times the numbers logged so far reaches wall_time_s.
+        wall_time_per_number_us: crate::geometry::Real = 0.5, unit "us", range [0.0, 1000.0];
+        /// Largest log, in numbers held: a run of t_max * control_hz samples of 5 numbers and 2 per moving obstacle above it is refused before it starts (8 bytes a number, held a few times over while the log is handed to Python, checked and written).
+        max_log_numbers: u64 = 3000000, unit "", range [1000, 1e7];
         /// Stopped this long in a row without a safe plan ends the run as stuck.
         stuck_s: crate::geometry::Real = 60.0, unit "s", range [0.0, 1e6];
         /// Natural frequency of the tracker's error dynamics (heading gain 2w, cross-track gain w^2/v).

@@ -83,13 +83,15 @@ pub fn simulate(
         dt: run.log.dt,
         gain: sim.track_gain,
     };
+    let per_sample = 5.0 + 2.0 * scenario.moving_obstacles.len() as Real;
     let mut k: u64 = 0;
     loop {
         let t = k as Real * run.log.dt;
         let hit = run.contacts(&world, &pose, t);
         // A cancelled run ends as if its time were up (the caller, who cancelled, knows).
         let cancelled = crate::cancel::requested().then_some(super::SimOutcome::Timeout);
-        let late = (started.elapsed().as_secs_f64() > sim.wall_time_s)
+        let reserve = run.log.samples.len() as Real * per_sample * sim.wall_time_per_number_us;
+        let late = (started.elapsed().as_secs_f64() + reserve * 1e-6 > sim.wall_time_s)
             .then_some(super::SimOutcome::WallTime);
         if let Some(o) = cancelled
             .or(late)
@@ -127,7 +129,7 @@ fn check_log_size(scenario: &Scenario, sim: &SimConfig) -> Result<(), ParameterE
     Err(ParameterError::Conflict {
         names: "t_max, control_hz",
         message: format!(
-            "a run of t_max {} s at control_hz {} Hz logs {samples:.0} samples of {per_sample:.0} numbers ({numbers:.3e}), more than max_log_numbers {}: lower t_max or control_hz (or raise max_log_numbers, about 200 bytes each)",
+            "a run of t_max {} s at control_hz {} Hz logs {samples:.0} samples of {per_sample:.0} numbers ({numbers:.3e}), more than max_log_numbers {}: lower t_max or control_hz (or raise max_log_numbers, 8 bytes each)",
             sim.t_max, sim.control_hz, sim.max_log_numbers
         ),
     })
