@@ -11,6 +11,7 @@ quadratic-Bézier smoothing with a guaranteed turning radius. The algorithm is t
 'exact'
 """
 
+from . import _deadline  # noqa: F401  (first: it notes when the process started)
 from ._core import __version__
 from .api import (
     RESULT_FORMAT,

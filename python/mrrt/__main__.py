@@ -1,7 +1,5 @@
 """``python -m mrrt``: the same as the ``mrrt`` command."""
 
-import sys
+from .cli import console
 
-from .cli import main
-
-sys.exit(main())
+console()

@@ -1,9 +1,13 @@
 """A whole command's wall-clock limit (``--wall-time`` of ``mrrt bench`` and ``mrrt
-reproduce``): set once when the command starts, read as its work progresses."""
+reproduce``): set once when the command starts, read as its work progresses, and raised in
+the main thread by a timer the moment it passes, whatever the command is waiting on."""
 
 from __future__ import annotations
 
+import signal
+import threading
 import time
+from typing import Any
 
 
 class WallTimeExceeded(Exception):
@@ -16,22 +20,79 @@ class WallTimeExceeded(Exception):
         )
 
 
+#: When this module was first imported: for the ``mrrt`` command, the start of the process
+#: but for the interpreter's own few milliseconds (``mrrt`` imports it first).
+STARTED = time.monotonic()
+
 _deadline: list[tuple[float, float]] = []
+_where = ["starting"]
+_previous: list[Any] = []
+_origin: list[float] = []
+
+
+def count_from_process_start() -> None:
+    """Count every later limit from the process's start, not from the call that sets it
+    (the ``mrrt`` command: its imports are part of the time it is given)."""
+    _origin[:] = [STARTED]
 
 
 def limit_wall_time(seconds: float | None) -> None:
-    """From now on, :func:`check_wall_time` stops the command once ``seconds`` have passed
-    (``None``: no limit)."""
+    """From now on (or from the process's start, after :func:`count_from_process_start`),
+    :func:`check_wall_time` stops the command once ``seconds`` have passed,
+    and so does a timer (``SIGALRM``, when called from the main thread) that raises
+    :class:`WallTimeExceeded` there even while it waits on runs under way (``None``: no
+    limit, the timer cancelled)."""
     from . import _core
 
     _deadline.clear()
+    _where[0] = "starting"
+    left = None
     if seconds is not None:
-        _deadline.append((time.monotonic() + seconds, seconds))
+        now = time.monotonic()
+        origin = _origin[0] if _origin else now
+        _deadline.append((origin + seconds, seconds))
+        left = max(origin + seconds - now, 0.0)
     # The core's calls under way stop at the same moment (as if their time limit had passed).
-    _core.set_deadline(seconds)
+    _core.set_deadline(left)
+    _alarm(left)
+
+
+def _alarm(seconds: float | None) -> None:
+    if threading.current_thread() is not threading.main_thread():
+        return
+    if not hasattr(signal, "setitimer"):  # no POSIX timers: the checks between runs remain
+        return
+    signal.setitimer(signal.ITIMER_REAL, 0.0)
+    if _previous:
+        signal.signal(signal.SIGALRM, _previous.pop())
+    if seconds is not None:
+        _previous.append(signal.signal(signal.SIGALRM, _on_alarm))
+        signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-6))
+
+
+def _on_alarm(signum: int, frame: Any) -> None:
+    if _deadline:
+        raise WallTimeExceeded(_deadline[0][1], _where[0])
+
+
+def at(where: str) -> None:
+    """Say what the command is doing now, for the message should the limit pass."""
+    _where[0] = where
 
 
 def check_wall_time(where: str) -> None:
-    """Raise :class:`WallTimeExceeded` when the limit set by :func:`limit_wall_time` passed."""
+    """Raise :class:`WallTimeExceeded` when the limit set by :func:`limit_wall_time` passed;
+    ``where`` says what the command was doing."""
+    _where[0] = where
     if _deadline and time.monotonic() > _deadline[0][0]:
         raise WallTimeExceeded(_deadline[0][1], where)
+
+
+def wall_time_passed() -> bool:
+    """Whether the limit set by :func:`limit_wall_time` has passed."""
+    return bool(_deadline) and time.monotonic() > _deadline[0][0]
+
+
+def wall_time_exceeded() -> WallTimeExceeded:
+    """The error for the limit that passed, saying what the command was last doing."""
+    return WallTimeExceeded(_deadline[0][1] if _deadline else 0.0, _where[0])

@@ -7,11 +7,13 @@ naming the field and what is allowed), 3 on an internal error (a bug).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
 import sys
 import textwrap
+import threading
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
@@ -19,7 +21,13 @@ import numpy as np
 
 from . import __version__, cli_simulate
 from . import io as _io
-from ._deadline import WallTimeExceeded, limit_wall_time
+from ._deadline import (
+    WallTimeExceeded,
+    count_from_process_start,
+    limit_wall_time,
+    wall_time_exceeded,
+    wall_time_passed,
+)
 from ._text import count, runs, short
 from .api import (
     ParameterError,
@@ -382,31 +390,107 @@ def _assignment(text: str) -> tuple[str, str]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
-    parser = _parser()
+    args = _parse(argv)
+    return args if isinstance(args, int) else _run(args)
+
+
+def _parse(argv: Sequence[str] | None) -> argparse.Namespace | int:
+    """The parsed arguments, or the exit status of ``--help``, ``--version`` or a usage
+    error (already printed)."""
     try:
-        args = parser.parse_args(argv)
-    except SystemExit as e:  # --help, --version, or a usage error already printed
+        return _parser().parse_args(argv)
+    except SystemExit as e:
         return e.code if isinstance(e.code, int) else EXIT_BAD_INPUT
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the parsed command; every way it can fail becomes one line and an exit status."""
+    with _END_LOCK:
+        _ENDED.clear()
     try:
         return args.run(args)
     except (ScenarioError, ParameterError, _io.DocumentError) as e:
-        print(f"mrrt {args.command}: error: {e}", file=sys.stderr)
+        _last_line(f"mrrt {args.command}: error: {e}")
         return EXIT_BAD_INPUT
     except RuntimeError as e:
-        print(f"mrrt {args.command}: {e}", file=sys.stderr)
+        _last_line(f"mrrt {args.command}: {e}")
         return EXIT_BUG
     except BrokenPipeError:
         # The reader went away (`mrrt params | head`): stop quietly, as other tools do.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_FOUND
     except KeyboardInterrupt:
-        print(f"mrrt {args.command}: interrupted", file=sys.stderr)
+        _STOPPED_EARLY.append(True)
+        _last_line(f"mrrt {args.command}: interrupted")
         return EXIT_INTERRUPTED
     except WallTimeExceeded as e:
-        print(f"mrrt {args.command}: {e}", file=sys.stderr)
+        _STOPPED_EARLY.append(True)
+        _last_line(f"mrrt {args.command}: {e}")
         return EXIT_NOT_FOUND
     finally:
         limit_wall_time(None)
+
+
+#: Set when Ctrl-C or the wall-clock limit stopped the command.
+_STOPPED_EARLY: list[bool] = []
+#: Set once the command's closing line (its error, or why it stopped) is written.
+_ENDED: list[bool] = []
+_END_LOCK = threading.Lock()
+
+
+def _last_line(line: str) -> None:
+    """Write the command's one closing line on stderr, unless one was written already (by
+    the command's thread or by :func:`console`'s watch, whichever came first)."""
+    with _END_LOCK:
+        if not _ENDED:
+            _ENDED.append(True)
+            print(line, file=sys.stderr)
+
+
+def console() -> NoReturn:
+    """The ``mrrt`` command. The command runs on a thread of its own while the main thread
+    watches it: Ctrl-C (SIGINT) and the ``--wall-time`` limit end the process at once, with
+    one line, whatever the command is doing (the core's calls under way see the same stop;
+    their results are not wanted, child processes are killed and temporary files removed,
+    so nothing half-written is left). ``--wall-time`` counts from the process's start,
+    imports included."""
+    _STOPPED_EARLY.clear()
+    count_from_process_start()
+    args = _parse(None)
+    if isinstance(args, int):
+        sys.exit(args)
+    box: list[int] = []
+    worker = threading.Thread(
+        target=lambda: box.append(_run(args)), name=f"mrrt {args.command}", daemon=True
+    )
+    try:
+        worker.start()
+        while worker.is_alive():
+            worker.join(0.01)
+            if worker.is_alive() and wall_time_passed():
+                worker.join(0.05)  # the command's own stop, naming what it was doing
+                if worker.is_alive():
+                    _last_line(f"mrrt {args.command}: {wall_time_exceeded()}")
+                    _exit_now(EXIT_NOT_FOUND)
+    except KeyboardInterrupt:
+        _last_line(f"mrrt {args.command}: interrupted")
+        _exit_now(EXIT_INTERRUPTED)
+    code = box[0] if box else EXIT_BUG
+    if _STOPPED_EARLY:
+        _exit_now(code)
+    sys.exit(code)
+
+
+def _exit_now(code: int) -> NoReturn:
+    """End the process with ``code`` without waiting for threads still at work."""
+    from .bench import pool
+
+    pool.kill_children()
+    _io.remove_temporaries()
+    with contextlib.suppress(Exception):
+        sys.stdout.flush()
+        sys.stderr.flush()
+    os._exit(code)
 
 
 def _add_endpoints(p: Any) -> None:

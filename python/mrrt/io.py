@@ -15,6 +15,7 @@ import os
 import re
 import stat
 import tempfile
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Union
@@ -262,6 +263,20 @@ def write_text(path: PathLike, text: str) -> Path:
     return write_bytes(path, text.encode("utf-8"))
 
 
+_TEMPORARY: set[str] = set()
+_TEMPORARY_LOCK = threading.Lock()
+
+
+def remove_temporaries() -> None:
+    """Remove the temporary files of writes still under way (a process ending at once, on
+    Ctrl-C or at its wall-clock limit, leaves none behind)."""
+    with _TEMPORARY_LOCK:
+        left = list(_TEMPORARY)
+    for tmp in left:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+
+
 def write_bytes(path: PathLike, data: bytes | Sequence[bytes]) -> Path:
     """Write ``data`` (bytes, or a list of pieces written one after another) to ``path`` as
     :func:`write_text` does."""
@@ -276,6 +291,8 @@ def write_bytes(path: PathLike, data: bytes | Sequence[bytes]) -> Path:
                 f.flush()
             return p
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+        with _TEMPORARY_LOCK:
+            _TEMPORARY.add(tmp)
         try:
             with os.fdopen(fd, "wb") as f:
                 for piece in pieces:
@@ -287,6 +304,9 @@ def write_bytes(path: PathLike, data: bytes | Sequence[bytes]) -> Path:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
             raise
+        finally:
+            with _TEMPORARY_LOCK:
+                _TEMPORARY.discard(tmp)
     except OSError as e:
         raise DocumentError(f"{p}: cannot write ({e.strerror or e})") from None
     return p

@@ -33,16 +33,21 @@ def test_a_tiny_step_still_ends_at_the_time_limit(planner, extra):
          "--set", "time_limit=600"],
         ["plan", "--map", "hundred", "--set", "try_direct=false", "--set", "step=1e-4",
          "--set", "time_limit=600"],
+        ["bench", "--out", "{tmp}/b", "--maps", "series1", "--seeds", "40", "--ompl", "none"],
+        ["reproduce", "--out", "{tmp}/r"],
+        ["simulate", "examples/crossing.json", "--set", "control_hz=1000", "--set",
+         "t_max=1400", "--set", "stuck_s=1000000", "--set", "speed=0.001", "--set",
+         "max_log_numbers=10000000", "--out", "{tmp}/log.json"],
     ],
-    ids=["rrt_connect", "mrrt"],
+    ids=["rrt_connect", "mrrt", "bench", "reproduce", "simulate"],
 )  # fmt: skip
-def test_ctrl_c_stops_a_long_search_at_once(command):
+def test_ctrl_c_stops_a_long_search_at_once(command, tmp_path):
     import signal
     import subprocess
     import sys
 
     p = subprocess.Popen(
-        [sys.executable, "-m", "mrrt", *command],
+        [sys.executable, "-m", "mrrt", *(a.format(tmp=tmp_path) for a in command)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -54,8 +59,10 @@ def test_ctrl_c_stops_a_long_search_at_once(command):
     _, err = p.communicate(timeout=30)
     waited = time.perf_counter() - t0
     assert p.returncode == 130, (p.returncode, err)
-    assert err.strip().splitlines() == ["mrrt plan: interrupted"], err
+    assert err.strip().splitlines() == [f"mrrt {command[0]}: interrupted"], err
     assert waited < 1.0, waited
+    # Nothing half-written: no temporary file anywhere under the outputs.
+    assert not [f for f in tmp_path.rglob("*") if f.name.endswith(".tmp")]
 
 
 @pytest.mark.cli
@@ -73,6 +80,28 @@ def test_bench_stops_at_its_wall_time_in_one_line(tmp_path, capsys):
     assert err.count("\n") == 1 and "wall-clock limit of 1 s" in err, err
     # The runs under way finish (each within its own 2 s limit); none starts after.
     assert wall < 1 + 2 * 2 + 1.5, wall
+
+
+@pytest.mark.cli
+@pytest.mark.parametrize("command", ["bench", "reproduce"])
+def test_the_command_ends_at_its_wall_time_counted_from_the_process_start(tmp_path, command):
+    """The command's thread is watched: at the limit the process ends with one line, not
+    after the runs under way (generous slack for a busy machine; the floor is 10 % + 0.5 s)."""
+    import subprocess
+    import sys
+
+    argv = [sys.executable, "-m", "mrrt", command, "--out", str(tmp_path / "o"),
+            "--wall-time", "2"]  # fmt: skip
+    if command == "bench":
+        argv += ["--maps", "series1,walls", "--seeds", "40", "--ompl", "none"]
+    t0 = time.perf_counter()
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=120)
+    wall = time.perf_counter() - t0
+    assert done.returncode == 1, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "wall-clock limit of 2 s" in lines[0], done.stderr
+    assert wall < 2 * 1.1 + 0.5 + 1.0, wall
+    assert not [f for f in tmp_path.rglob("*") if f.name.endswith(".tmp")]
 
 
 def test_a_simulation_whose_log_cannot_fit_is_refused_before_it_runs():

@@ -30,7 +30,7 @@ def _run(*args: str, cwd: os.PathLike | str | None = None) -> subprocess.Complet
 
 def test_console_script_is_declared():
     scripts = {e.name: e.value for e in entry_points(group="console_scripts")}
-    assert scripts.get("mrrt") == "mrrt.cli:main"
+    assert scripts.get("mrrt") == "mrrt.cli:console"
 
 
 def test_version(capsys):

@@ -24,6 +24,7 @@ import numpy as np
 
 from .. import plot, sim
 from ..api import ParameterError
+from . import pool
 from .progress import Progress, Silent
 from .report import fmt, ms
 from .runner import PAPER_MAPS, machine
@@ -108,8 +109,8 @@ def run_all(
     bar = Progress(len(todo), "bench --dynamic", stream=Silent() if quiet else None)
     out: list[Record | None] = [None] * len(todo)
     try:
-        with cf.ThreadPoolExecutor(jobs or os.cpu_count() or 1) as pool:
-            futures = {pool.submit(one_run, *t, params or {}): i for i, t in enumerate(todo)}
+        with pool.threads(jobs or os.cpu_count() or 1) as threads:
+            futures = {threads.submit(one_run, *t, params or {}): i for i, t in enumerate(todo)}
             try:
                 for fut in cf.as_completed(futures):
                     out[futures[fut]] = fut.result()

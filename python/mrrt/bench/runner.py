@@ -19,7 +19,6 @@ import math
 import os
 import pickle
 import platform
-import subprocess
 import sys
 import time
 from collections.abc import Iterable, Mapping, Sequence
@@ -30,7 +29,7 @@ import numpy as np
 
 from .. import __version__ as MRRT_VERSION
 from .. import api
-from . import cluster, metrics
+from . import cluster, metrics, pool
 from .progress import Progress, Silent
 
 #: The five maps of the paper's Figs 19-20 (20 to 100 obstacles).
@@ -445,18 +444,12 @@ def run_in_process(tasks: Sequence[Task]) -> list[list[dict[str, Any]]]:
         "import sys; from mrrt.bench.runner import _child; "
         "_child(sys.stdin.buffer, sys.stdout.buffer)"
     )
-    done = subprocess.run(
-        [sys.executable, "-c", code],
-        input=pickle.dumps(list(tasks)),
-        capture_output=True,
-        check=False,
-    )
-    if done.returncode != 0:
+    code_, out, err = pool.run_child([sys.executable, "-c", code], pickle.dumps(list(tasks)))
+    if code_ != 0:
         raise RuntimeError(
-            f"benchmark worker failed (exit {done.returncode}): "
-            + done.stderr.decode(errors="replace").strip()
+            f"benchmark worker failed (exit {code_}): " + err.decode(errors="replace").strip()
         )
-    return pickle.loads(done.stdout)
+    return pickle.loads(out)
 
 
 def _child(stdin: Any, stdout: Any) -> None:
@@ -468,12 +461,12 @@ def _child(stdin: Any, stdout: Any) -> None:
 
 
 def _pool_map(
-    pool: cf.Executor,
+    executor: cf.Executor,
     fn: Callable[[Task], list[dict[str, Any]]],
     tasks: Sequence[Task],
     bar: Progress,
 ) -> list[list[dict[str, Any]]]:
-    futures = {pool.submit(fn, t): i for i, t in enumerate(tasks)}
+    futures = {executor.submit(fn, t): i for i, t in enumerate(tasks)}
     out: list[list[dict[str, Any]]] = [[] for _ in tasks]
     try:
         for fut in cf.as_completed(futures):
@@ -514,15 +507,15 @@ def run(
             groups = [[] for _ in tasks]
             threaded = [i for i, t in enumerate(tasks) if t.planner.backend != "ompl_py"]
             python = [i for i, t in enumerate(tasks) if t.planner.backend == "ompl_py"]
-            with cf.ThreadPoolExecutor(jobs) as pool:
+            with pool.threads(jobs) as threads:
                 for i, g in zip(
-                    threaded, _pool_map(pool, run_task, [tasks[i] for i in threaded], bar)
+                    threaded, _pool_map(threads, run_task, [tasks[i] for i in threaded], bar)
                 ):
                     groups[i] = g
             # One child process per core, each with its share of the tasks.
             chunks = [python[k::jobs] for k in range(jobs) if python[k::jobs]]
-            with cf.ThreadPoolExecutor(jobs) as pool:
-                futures = {pool.submit(run_in_process, [tasks[i] for i in c]): c for c in chunks}
+            with pool.threads(jobs) as threads:
+                futures = {threads.submit(run_in_process, [tasks[i] for i in c]): c for c in chunks}
                 try:
                     for fut in cf.as_completed(futures):
                         for i, g in zip(futures[fut], fut.result()):
