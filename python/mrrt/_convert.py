@@ -477,3 +477,16 @@ class RecordFile:
             return cls(data)  # type: ignore[call-arg]
         except ScenarioError as e:
             raise ScenarioError(f"{os.fspath(path)}: {e}") from None
+
+
+def settings(pairs: Sequence[tuple[str, str]]) -> dict[str, str]:
+    """The ``--set KEY=VALUE`` pairs as a dict; a key given twice is refused, naming both
+    values (the last one winning silently would hide a typo)."""
+    out: dict[str, str] = {}
+    for key, value in pairs:
+        if key in out:
+            raise ParameterError(
+                f"--set {key}: given twice ({out[key]!r} and {value!r}); give each parameter once"
+            )
+        out[key] = value
+    return out

@@ -120,9 +120,15 @@ def wsn_param_specs() -> list[dict[str, Any]]: ...
 # --- Moving obstacles and the closed-loop simulation (mrrt simulate)
 def simulate(
     scenario: Mapping[str, Any], planner: str, seed: int, params: _Params = None
-) -> dict[str, Any]:
-    """The ``mrrt-sim/1`` log; ``params`` mixes simulation parameters (``sim_param_specs``)
-    and planner parameters."""
+) -> tuple[dict[str, Any], bytes, bytes, int]:
+    """The ``mrrt-sim/1`` log as ``(record, samples, obstacle_positions, k)``: the record
+    without its two long fields, which come as the bytes of (n, 5) and (n, k, 2) float64
+    arrays; ``params`` mixes simulation parameters (``sim_param_specs``) and planner
+    parameters."""
+
+def log_arrays_json(samples: bytes, positions: bytes, k: int) -> tuple[bytes, bytes]:
+    """The JSON text (UTF-8) of a log's ``samples`` and ``obstacle_positions`` from the
+    bytes of their arrays."""
 
 def sim_param_specs() -> list[dict[str, Any]]: ...
 def dynamic_scenario(map: str, n_moving: int, max_speed: float, seed: int) -> dict[str, Any]:

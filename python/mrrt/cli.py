@@ -19,7 +19,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from . import __version__, cli_simulate
+from . import __version__, _convert, cli_simulate
 from . import io as _io
 from ._deadline import (
     WallTimeExceeded,
@@ -585,7 +585,8 @@ def _plan(args: argparse.Namespace) -> int:
     for target in outputs.values():
         if target is not None:
             _io.prepare_output(target)
-    params = dict(args.set)  # the core parses the text of each value against its declaration
+    # The core parses the text of each value against its declaration.
+    params = _convert.settings(args.set)
     result = plan(scenario, planner=args.planner, seed=args.seed, **params)
     table = None
     if result.ok and (args.poses_out or args.nav_path):
@@ -921,7 +922,7 @@ def _wsn(args: argparse.Namespace) -> int:
         if target is not None:
             _io.prepare_output(target)
     try:
-        report = wsn_mission(scenario, **dict(args.set))
+        report = wsn_mission(scenario, **_convert.settings(args.set))
     except ScenarioError as e:
         if args.scenario is None:
             raise

@@ -18,6 +18,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from . import _convert
 from . import io as _io
 from ._text import count
 from .api import ParameterError, Scenario, ScenarioError
@@ -144,7 +145,8 @@ def run(args: argparse.Namespace) -> int:
         if target is not None:
             _io.prepare_output(target)
     try:
-        log = simulate(scenario, planner=args.planner, seed=args.seed, **dict(args.set))
+        settings = _convert.settings(args.set)
+        log = simulate(scenario, planner=args.planner, seed=args.seed, **settings)
     except ScenarioError as e:
         if args.scenario is None:
             raise

@@ -360,7 +360,7 @@ impl Mission<'_> {
         Err(ParameterError::Conflict {
             names: "speed, time_step",
             message: format!(
-                "the movers' trajectories at {} m/s sampled every {} s hold {numbers:.3e} numbers, more than max_trajectory_numbers {}: raise speed or time_step (or max_trajectory_numbers, about 200 bytes each)",
+                "the movers' trajectories at {} m/s sampled every {} s hold {numbers:.3e} numbers, more than max_trajectory_numbers {}: raise speed or time_step (or max_trajectory_numbers, up to 3.5e6)",
                 self.su.speed, self.cfg.time_step, self.cfg.max_trajectory_numbers
             ),
         })
