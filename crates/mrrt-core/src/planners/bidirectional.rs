@@ -94,6 +94,10 @@ impl Grow for BiTrees {
         let [tree, goal_tree] = self.trees;
         (tree, Some(goal_tree))
     }
+
+    fn is_full(&self) -> bool {
+        self.trees.iter().any(Tree::is_full)
+    }
 }
 
 impl BiTrees {

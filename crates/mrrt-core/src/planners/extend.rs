@@ -56,7 +56,9 @@ impl Growth {
         let mut steps: u64 = 0;
         while let Step::Added = last {
             steps += 1;
-            if steps % 64 == 0 && (crate::cancel::requested() || Instant::now() >= deadline) {
+            if tree.is_full()
+                || (steps % 64 == 0 && (crate::cancel::requested() || Instant::now() >= deadline))
+            {
                 break;
             }
             last = self.step_toward(checker, tree, tree.len() - 1, q_rand, &admit);
@@ -132,6 +134,9 @@ pub(crate) trait Grow {
     /// The start tree, and the goal tree if there is one.
     fn into_trees(self) -> (Tree, Option<Tree>);
 
+    /// Whether a tree is full ([`Tree::is_full`]): the search can grow no further.
+    fn is_full(&self) -> bool;
+
     /// At most `iterations` iterations, within `budget`.
     fn grow<C: CollisionChecker + ?Sized>(
         &mut self,
@@ -143,7 +148,7 @@ pub(crate) trait Grow {
         admit: &impl Fn(Point) -> bool,
     ) -> Grown {
         for _ in 0..iterations {
-            if !budget.tick() {
+            if self.is_full() || !budget.tick() {
                 return Grown::BudgetSpent;
             }
             if let Some(path) = self.iterate(checker, rng, budget.deadline, sample, admit) {
@@ -205,6 +210,10 @@ impl Grow for OneTree {
 
     fn into_trees(self) -> (Tree, Option<Tree>) {
         (self.tree, None)
+    }
+
+    fn is_full(&self) -> bool {
+        self.tree.is_full()
     }
 }
 

@@ -55,7 +55,7 @@ impl RrtStar {
         }
         let mut search = Search::new(&self.config, checker, start, goal);
         let mut budget = Budget::new(self.config.max_iterations, self.config.time_limit);
-        while budget.tick() {
+        while !search.tree.is_full() && budget.tick() {
             let c_best = search.best_goal().map(|(_, cb)| cb);
             if c_best.is_some_and(|cb| cb <= search.c_min * (1.0 + 1e-12)) {
                 break; // the straight line: nothing left to improve

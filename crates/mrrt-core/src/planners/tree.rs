@@ -9,6 +9,10 @@ const ALPHA: Real = 0.7;
 /// Trees up to this size answer nearest-neighbour queries by a linear scan, which is faster
 /// than any index at that size.
 const LINEAR_SCAN_MAX: usize = 128;
+/// Most nodes a search tree takes (about 100 MB with its index): a search whose tree is full
+/// ends as if its budget were spent, so no setting (a tiny step, a huge time limit) grows a
+/// search's memory without bound.
+pub const MAX_TREE_NODES: usize = 2_500_000;
 
 /// A rooted tree of free configurations, each joined to its parent by a free segment.
 ///
@@ -109,6 +113,11 @@ impl Tree {
             .iter()
             .map(|&p| if p == NONE { -1 } else { p as i64 })
             .collect()
+    }
+
+    /// Whether the tree holds [`MAX_TREE_NODES`] nodes and takes no more.
+    pub fn is_full(&self) -> bool {
+        self.points.len() >= MAX_TREE_NODES
     }
 
     /// Add `p` as a child of node `parent`; returns its index.
