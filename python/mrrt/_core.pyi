@@ -106,8 +106,12 @@ class Plan:
         """``(phase, seconds)`` pairs: ``search``, ``prune``, ``smooth``, ``total``."""
 
 # --- Sensor-network missions (mrrt wsn)
-def wsn(scenario: Mapping[str, Any], params: _Params = None) -> dict[str, Any]:
-    """Run a mission; the ``mrrt-wsn/1`` report."""
+def wsn(scenario: Mapping[str, Any], params: _Params = None) -> tuple[dict[str, Any], list[bytes]]:
+    """Run a mission; the ``mrrt-wsn/1`` report without its trajectories, and those as the
+    bytes of one (n, 3) float64 array of ``[t, x, y]`` per mobile node."""
+
+def rows_json(data: bytes, width: int) -> bytes:
+    """The JSON text (UTF-8) of the rows of an (n, ``width``) float64 array's bytes."""
 
 def coverage(discs: Sequence[Sequence[float]], bounds: Sequence[float]) -> float:
     """Fraction of ``bounds`` covered by the union of ``[x, y, r]`` discs (exact)."""

@@ -408,16 +408,29 @@ def wsn_record(scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any)
     """Run a sensor-network mission in the core; the ``mrrt-wsn/1`` report as a dict
     (:func:`mrrt.wsn_mission` wraps it). A mission file or dict may leave ``start`` and
     ``goal`` out: a mission never reads them."""
+    record, tracks = wsn_parts(scenario, **params)
+    record["trajectories"] = [t.tolist() for t in tracks]
+    return record
+
+
+def wsn_parts(
+    scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any
+) -> tuple[dict[str, Any], list[np.ndarray]]:
+    """:func:`wsn_record` with the trajectories apart, one (n, 3) array of ``[t, x, y]`` per
+    mobile node (the record's own ``trajectories`` left empty)."""
     if isinstance(scenario, (str, os.PathLike)):
         try:
             data = _io.read_document(scenario)
         except _io.DocumentError as e:
             raise ScenarioError(str(e)) from None
         try:
-            return _core.wsn(_convert.plain(data), _convert.plain(params))
+            record, tracks = _core.wsn(_convert.plain(data), _convert.plain(params))
         except ScenarioError as e:
             raise ScenarioError(f"{os.fspath(scenario)}: {e}") from None
-    return _core.wsn(scenario_dict(scenario), _convert.plain(params))
+    else:
+        record, tracks = _core.wsn(scenario_dict(scenario), _convert.plain(params))
+    arrays = [np.frombuffer(b, dtype=np.float64).reshape(-1, 3).copy() for b in tracks]
+    return record, arrays
 
 
 def wsn_param_specs() -> list[dict[str, Any]]:

@@ -976,13 +976,12 @@ def wsn_summary(report: Any) -> str:
         else:
             text = f"stays ({n['status']})"
         lines.append((f"node {n['index']}", text))
-    rec = report.to_dict()
     k = report.params.get("turn_weight")
     lines += [
         (
             "total",
-            f"length {rec['total_length']:.2f} m, energy {rec['total_energy']:.2f} "
-            f"(e = L + {k} m/rad x turning), last arrival {rec['makespan']:.2f} s",
+            f"length {report.total_length:.2f} m, energy {report.total_energy:.2f} "
+            f"(e = L + {k} m/rad x turning), last arrival {report.makespan:.2f} s",
         ),
         ("timing", f"{_ms(report.timing.get('total', 0.0))}"),
     ]

@@ -15,6 +15,7 @@ the coverage with a rigorous numpy bracket, the joint execution with :mod:`mrrt.
 from __future__ import annotations
 
 import copy
+import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -22,9 +23,11 @@ from typing import Any
 
 import numpy as np
 
-from . import _convert, _records, timecheck
+from . import _convert, _core, _records, timecheck
+from . import io as _io
 from ._convert import PathLike, Piece, RecordFile
-from .api import wsn_record
+from ._core import ScenarioError
+from .api import wsn_parts
 from .scenario import Scenario
 
 WSN_FORMAT = _records.WSN_FORMAT
@@ -36,7 +39,57 @@ class WsnReport(RecordFile):
 
     def __init__(self, record: Mapping[str, Any]) -> None:
         _records.validate_report(record)
-        self._record = dict(record)
+        tracks = [np.asarray(t, dtype=float).reshape(-1, 3) for t in record["trajectories"]]
+        self._adopt({k: v for k, v in record.items() if k != "trajectories"}, tracks)
+
+    @classmethod
+    def _from_core(cls, record: dict[str, Any], tracks: list[np.ndarray]) -> WsnReport:
+        """A report fresh from the core, its trajectories as arrays: validated, not copied."""
+        _records.validate_report(record, tracks)
+        obj = cls.__new__(cls)
+        obj._adopt({k: v for k, v in record.items() if k != "trajectories"}, tracks)
+        return obj
+
+    def _adopt(self, record: dict[str, Any], tracks: list[np.ndarray]) -> None:
+        """Keep every field but the trajectories, which live as (n, 3) arrays only."""
+        self._record = record
+        self._tracks = tracks
+
+    def _full_record(self) -> dict[str, Any]:
+        """Every field, the trajectories as the arrays (for the check)."""
+        return {**self._record, "trajectories": self._tracks}
+
+    def _file_record(self) -> dict[str, Any]:
+        return {**self._record, "trajectories": [t.tolist() for t in self._tracks]}
+
+    def to_dict(self) -> dict[str, Any]:
+        """The record as plain Python values."""
+        out = {k: copy.deepcopy(v) for k, v in self._record.items()}
+        out["trajectories"] = [t.tolist() for t in self._tracks]
+        return out
+
+    def _json_parts(self) -> list[bytes]:
+        """The report's file as UTF-8 pieces, the trajectories written by the core straight
+        from their arrays."""
+        head = json.dumps(self._record, separators=(",", ":"), allow_nan=False)[:-1]
+        parts = [head.encode(), b',"trajectories":[']
+        for i, t in enumerate(self._tracks):
+            if i:
+                parts.append(b",")
+            parts.append(_core.rows_json(np.ascontiguousarray(t, dtype=np.float64).tobytes(), 3))
+        parts.append(b"]}")
+        return parts
+
+    def to_json(self) -> str:
+        """The text of the report's file."""
+        return b"".join(self._json_parts()).decode()
+
+    def save(self, path: PathLike) -> None:
+        """Write the report's file (JSON) to ``path``, piece by piece."""
+        try:
+            _io.write_bytes(path, [*self._json_parts(), b"\n"])
+        except _io.DocumentError as e:
+            raise ScenarioError(str(e)) from None
 
     # Plain fields.
     @property
@@ -90,14 +143,34 @@ class WsnReport(RecordFile):
 
     def trajectory(self, i: int) -> np.ndarray:
         """Mobile node ``i``'s timed trajectory, an (n, 3) array of ``[t, x, y]``."""
-        return np.asarray(self._record["trajectories"][i], dtype=float).reshape(-1, 3)
+        return self._tracks[i].copy()
+
+    @property
+    def total_length(self) -> float:
+        """Metres driven by all the mobile nodes together."""
+        return float(self._record["total_length"])
+
+    @property
+    def total_energy(self) -> float:
+        """The mission's energy, e = L + k x turning summed over the nodes."""
+        return float(self._record["total_energy"])
+
+    @property
+    def makespan(self) -> float:
+        """Seconds until the last node arrives."""
+        return float(self._record["makespan"])
 
     def check(self, strips: int = 20000) -> WsnCheck:
         """Re-check the report from its own contents (see :func:`check_report`)."""
-        return check_report(self._record, strips=strips)
+        return check_report(self._full_record(), strips=strips)
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, WsnReport) and self._record == other._record
+        return (
+            isinstance(other, WsnReport)
+            and self._record == other._record
+            and len(self._tracks) == len(other._tracks)
+            and all(np.array_equal(a, b) for a, b in zip(self._tracks, other._tracks))
+        )
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -115,7 +188,8 @@ def wsn_mission(scenario: Scenario | Mapping[str, Any] | PathLike, **params: Any
     ``params`` are the mission's parameters and any M-RRT parameter (``mrrt params wsn``
     lists the mission's). The same scenario and parameters give the same report (timing
     aside). The GIL is released while the core works."""
-    return WsnReport(wsn_record(scenario, **params))
+    record, tracks = wsn_parts(scenario, **params)
+    return WsnReport._from_core(record, tracks)
 
 
 # --- the independent re-check --------------------------------------------------------------------

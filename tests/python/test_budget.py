@@ -160,3 +160,34 @@ def test_a_node_that_never_moves_is_charged_with_no_contact():
     log = mrrt.simulate(mrrt.Scenario.load("examples/crossing.json"), speed=100.0, t_max=20.0)
     assert np.all(log.xy == log.xy[0])
     assert log.check().ok, log.check().verdict()
+
+
+def test_a_mission_without_the_time_to_hand_its_trajectories_over_is_refused():
+    t0 = time.perf_counter()
+    with pytest.raises(mrrt.ParameterError, match=r"wall_time_s: the mission took .* hand over"):
+        mrrt.wsn_mission(
+            "examples/field.yaml", time_step=0.001, speed=0.05, wall_time_s=0.5,
+            wall_time_per_number_us=1000.0,
+        )  # fmt: skip
+    assert time.perf_counter() - t0 < 0.5 + 1.0
+
+
+def test_mission_trajectories_come_as_arrays_and_write_as_the_format_says():
+    import json
+
+    from mrrt import _core
+
+    record, tracks = _core.wsn(mrrt.Scenario.load("examples/field.yaml").to_dict())
+    assert record["trajectories"] == [] and len(tracks) == len(record["nodes"])
+    arrays = [np.frombuffer(b, dtype=np.float64).reshape(-1, 3) for b in tracks]
+    assert all(a[0, 0] == 0.0 and np.all(np.diff(a[:, 0]) > 0) for a in arrays)
+    table = np.array([[0.0, 1.5, -2.0], [0.05, 1e-7, 3.0]])
+    assert json.loads(_core.rows_json(table.tobytes(), 3)) == table.tolist()
+    assert json.loads(_core.rows_json(b"", 3)) == []
+    with pytest.raises(mrrt.ParameterError, match="finite numbers only"):
+        _core.rows_json(np.array([[0.0, np.inf, 1.0]]).tobytes(), 3)
+    with pytest.raises(mrrt.ParameterError, match="rows of 3"):
+        _core.rows_json(table.tobytes()[:-8], 3)
+    report = mrrt.wsn_mission("examples/field.yaml")
+    assert mrrt.WsnReport(json.loads(report.to_json())) == report
+    assert report.to_dict()["trajectories"] == [a.tolist() for a in arrays]

@@ -8,26 +8,39 @@ use mrrt_core::registry;
 use mrrt_core::wsn::{assign as assign_rows, coverage_fraction};
 use mrrt_core::{Aabb, Disk, Point};
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 use serde_json::Value;
 
 /// Run a sensor-network mission on a scenario dict (static nodes with a `sensing_radius`,
-/// mobile nodes, optional `failures`); returns the `mrrt-wsn/1` report. `params` holds the
-/// mission's parameters and any M-RRT parameter. The scenario's `start` and `goal` may be
-/// left out (a mission never reads them); the report's scenario then leaves them out too.
-/// The GIL is released meanwhile.
+/// mobile nodes, optional `failures`); returns the `mrrt-wsn/1` report as `(record,
+/// trajectories)`: the record without its `trajectories`, which come apart as the bytes of
+/// one (n, 3) native-endian f64 array of `[t, x, y]` per mobile node (8 bytes a number, not a
+/// Python float in a list each). `params` holds the mission's parameters and any M-RRT
+/// parameter. The scenario's `start` and `goal` may be left out (a mission never reads them);
+/// the report's scenario then leaves them out too. The GIL is released meanwhile.
 #[pyfunction]
 #[pyo3(signature = (scenario, params=None))]
 fn wsn<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     params: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
+) -> PyResult<(Bound<'py, PyAny>, Vec<Bound<'py, PyBytes>>)> {
     let (scenario, filled) = mission_scenario_from_py(scenario)?;
     let params = params_from_py(params)?;
-    detached(py, "running a sensor-network mission", move || {
-        let report = registry::wsn_mission(&scenario, &params).map_err(wsn_error)?;
+    let (record, tracks) = detached(py, "running a sensor-network mission", move || {
+        let mut report = registry::wsn_mission(&scenario, &params).map_err(wsn_error)?;
+        let tracks: Vec<Vec<u8>> = std::mem::take(&mut report.trajectories)
+            .iter()
+            .map(|track| {
+                track
+                    .iter()
+                    .flatten()
+                    .flat_map(|v| v.to_ne_bytes())
+                    .collect()
+            })
+            .collect();
         if filled.is_empty() {
-            return Json::of(&report);
+            return Ok((Json::of(&report)?, tracks));
         }
         let mut value = serde_json::to_value(&report)
             .map_err(|e| internal_error(format!("a core value did not serialise: {e}")))?;
@@ -36,9 +49,46 @@ fn wsn<'py>(
                 s.remove(*name);
             }
         }
-        Json::of(&value)
-    })?
-    .into_py(py)
+        Ok((Json::of(&value)?, tracks))
+    })?;
+    let tracks = tracks.iter().map(|b| PyBytes::new(py, b)).collect();
+    Ok((record.into_py(py)?, tracks))
+}
+
+/// The JSON text, as UTF-8 bytes, of the rows of an (n, `width`) native-endian f64 array
+/// given as its bytes: `[[a, b, ...], ...]`, written at the speed of the number formatting.
+/// A non-finite number is an error (the file formats hold none).
+#[pyfunction]
+fn rows_json<'py>(py: Python<'py>, data: &[u8], width: usize) -> PyResult<Bound<'py, PyBytes>> {
+    let out = detached(py, "writing rows of numbers", move || {
+        if width == 0 || data.len() % (8 * width) != 0 {
+            return Err(ParameterError::new_err(format!(
+                "rows: {} bytes do not make rows of {width} f64",
+                data.len()
+            )));
+        }
+        let mut out = Vec::with_capacity(data.len() * 3);
+        out.push(b'[');
+        for (i, row) in data.chunks_exact(8 * width).enumerate() {
+            out.extend_from_slice(if i == 0 { b"[" } else { b",[" });
+            for (j, c) in row.chunks_exact(8).enumerate() {
+                let v = f64::from_ne_bytes(c.try_into().expect("8 bytes"));
+                if !v.is_finite() {
+                    return Err(ParameterError::new_err(format!(
+                        "rows: a file holds finite numbers only, got {v} in row {i}"
+                    )));
+                }
+                if j > 0 {
+                    out.push(b',');
+                }
+                serde_json::to_writer(&mut out, &v).expect("a finite number writes");
+            }
+            out.push(b']');
+        }
+        out.push(b']');
+        Ok(out)
+    })?;
+    Ok(PyBytes::new(py, &out))
 }
 
 /// The fraction of `bounds` (`[xmin, ymin, xmax, ymax]`) covered by the union of `discs`
@@ -104,6 +154,7 @@ fn wsn_param_specs<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(wsn, m)?)?;
+    m.add_function(wrap_pyfunction!(rows_json, m)?)?;
     m.add_function(wrap_pyfunction!(coverage, m)?)?;
     m.add_function(wrap_pyfunction!(assign, m)?)?;
     m.add_function(wrap_pyfunction!(wsn_param_specs, m)?)?;

@@ -4,6 +4,7 @@ targets."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -66,9 +67,10 @@ _NODE_NUMBERS = ("length", "turning", "energy", "time", "wait")
 _FULL = 1.0 + 1e-9  # a covered fraction, with round-off
 
 
-def validate_report(record: Any) -> None:
+def validate_report(record: Any, tracks: Sequence[np.ndarray] | None = None) -> None:
     """Check a mission report, its scenario first (the counts of static and mobile nodes
-    every other field is measured against)."""
+    every other field is measured against). ``tracks``, when given, are the trajectories as
+    (n, 3) arrays (the core's), checked in place of the record's ``trajectories``."""
     r = head(record, WSN_FORMAT, "a mission report", _WSN_REQUIRED)
     s = scenario(r["scenario"], "scenario", endpoints=False)
     n_static = len((s.get("static_nodes") or {}).get("positions") or [])
@@ -107,9 +109,16 @@ def validate_report(record: Any) -> None:
     nodes = listing(r["nodes"], "nodes", size=n_mobile)
     for i, node in enumerate(nodes):
         _node(node, i, targets)
-    for i, tr in enumerate(listing(r["trajectories"], "trajectories", size=n_mobile)):
+    if tracks is None:
+        listed = listing(r["trajectories"], "trajectories", size=n_mobile)
+        tables = (rows(tr, f"trajectories[{i}]", 3, lo=(0.0, -COORD, -COORD))
+                  for i, tr in enumerate(listed))  # fmt: skip
+    else:
+        if len(tracks) != n_mobile:
+            raise bad("trajectories", f"must hold {n_mobile} entries, got {len(tracks)}")
+        tables = (_track_array(tr, f"trajectories[{i}]") for i, tr in enumerate(tracks))
+    for i, samples in enumerate(tables):
         where = f"trajectories[{i}]"
-        samples = rows(tr, where, 3, lo=(0.0, -COORD, -COORD))
         if not samples.size:
             raise bad(where, "must hold at least one sample [t, x, y]")
         back = np.diff(samples[:, 0]) <= 0
@@ -122,6 +131,18 @@ def validate_report(record: Any) -> None:
     if "timing" in r:
         timing(r["timing"], "timing", ("targets", "plans", "schedule", "total"))
     extras(r, ("format", *_WSN_REQUIRED, "timing"))
+
+
+def _track_array(track: np.ndarray, where: str) -> np.ndarray:
+    if track.ndim != 2 or track.shape[1] != 3:
+        raise bad(where, f"must be rows of [t, x, y], got an array of shape {track.shape}")
+    ok = (np.abs(track) <= COORD) & np.concatenate(
+        [track[:, :1] >= 0, np.ones((len(track), 2), bool)], axis=1
+    )
+    if not ok.all():
+        i, j = (int(v) for v in np.argwhere(~ok)[0])
+        raise bad(f"{where}[{i}][{j}]", f"must be a finite number in range, got {track[i, j]}")
+    return track
 
 
 def _cost_matrix(value: Any, n: int, m: int) -> None:

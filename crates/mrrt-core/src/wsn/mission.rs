@@ -101,6 +101,8 @@ pub fn wsn_mission(
             .map(|j| Disk::new(targets[j], m.su.mobile_sensing))
     }));
     let moved = nodes.iter().filter(|nd| nd.status == "moved");
+    let trajectories = trajectories(&moves.positions, cfg.time_step);
+    m.check_hand_over(&trajectories, t0)?;
     let t_total = t0.elapsed().as_secs_f64();
     let rect = scenario.workspace();
     Ok(WsnReport {
@@ -131,7 +133,7 @@ pub fn wsn_mission(
         total_energy: moved.clone().map(|nd| nd.energy).sum(),
         makespan: nodes.iter().map(|nd| nd.time).fold(0.0, Real::max),
         nodes,
-        trajectories: trajectories(&moves.positions, cfg.time_step),
+        trajectories,
         timing: WsnTiming {
             targets: t_targets,
             plans: t_plans,
@@ -337,6 +339,30 @@ impl Mission<'_> {
         // A plan cut short by the limit is no answer about its pair.
         left(n * m)?;
         Ok(plans)
+    }
+
+    /// The mission, with the work after it (handing its trajectories over, checking and
+    /// writing them: `wall_time_per_number_us` each), ends inside `wall_time_s`; an error
+    /// naming the limit otherwise.
+    fn check_hand_over(
+        &self,
+        trajectories: &[Vec<[Real; 3]>],
+        t0: Instant,
+    ) -> Result<(), WsnError> {
+        let numbers: usize = trajectories.iter().map(|t| 3 * t.len()).sum();
+        let reserve = numbers as Real * self.cfg.wall_time_per_number_us * 1e-6;
+        let spent = t0.elapsed().as_secs_f64();
+        if spent + reserve <= self.cfg.wall_time_s && !crate::cancel::requested() {
+            return Ok(());
+        }
+        Err(ParameterError::Conflict {
+            names: "wall_time_s",
+            message: format!(
+                "the mission took {spent:.3} s and its trajectories ({numbers} numbers) need about {reserve:.3} s more to hand over, past its wall-clock limit of {} s: raise wall_time_s or time_step",
+                self.cfg.wall_time_s
+            ),
+        }
+        .into())
     }
 
     /// The movers' trajectories, sampled every `speed * time_step` along their paths, fit in

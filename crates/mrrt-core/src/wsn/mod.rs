@@ -56,7 +56,9 @@ declare_config! {
         time_step: Real = 0.05, unit "s", range [0.001, 0.1];
         /// Wall-clock limit of the mission: each plan gets at most the time left, and a mission that passes it while planning is refused naming this limit.
         wall_time_s: Real = 300.0, unit "s", range [0.01, 86400.0];
-        /// Largest set of trajectories, in numbers held (2 per node per time step, waits aside): a mission above it is refused before its schedule is built (about 260 bytes per number from Python, so the largest allowed stays under 1 GB).
+        /// Part of wall_time_s kept for the work after the mission, per number of its trajectories (handing them to Python, checking and writing them take about 0.15 us each): a mission that would end past the limit with it is refused naming wall_time_s.
+        wall_time_per_number_us: Real = 0.3, unit "us", range [0.0, 1000.0];
+        /// Largest set of trajectories, in numbers held (2 per node per time step, waits aside): a mission above it is refused before its schedule is built (at the largest allowed, a command peaks near 220 MB).
         max_trajectory_numbers: u64 = 3000000, unit "", range [1000, 3.5e6];
         /// Clearance kept between nodes (and from obstacles) beyond what the in-time check needs.
         extra_margin: Real = 0.02, unit "m", range [0.0, 10.0];
