@@ -391,7 +391,14 @@ def _assignment(text: str) -> tuple[str, str]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
     args = _parse(argv)
-    return args if isinstance(args, int) else _run(args)
+    if isinstance(args, int):
+        return args
+    try:
+        return _run(args)
+    except WallTimeExceeded as e:  # the in-process timer, fired as the command was ending
+        _STOPPED_EARLY.append(True)
+        _last_line(f"mrrt {args.command}: {e}")
+        return EXIT_NOT_FOUND
 
 
 def _parse(argv: Sequence[str] | None) -> argparse.Namespace | int:
