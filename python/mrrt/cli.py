@@ -587,7 +587,7 @@ def _plan(args: argparse.Namespace) -> int:
         "--poses-out": args.poses_out,
         "--nav-path": args.nav_path,
     }
-    grid = scenario.to_dict().get("grid") or {}
+    grid = scenario.get("grid") or {}
     _io.refuse_overwriting(outputs, _io.input_files(args.scenario, grid.get("file")))
     for target in outputs.values():
         if target is not None:

@@ -180,13 +180,13 @@ def _refuse_overwriting_inputs(
 ) -> None:
     """No output may be the scenario file, the map file it names or that map's image: what
     the user gave is never overwritten."""
-    grid = scenario.to_dict().get("grid") or {}
+    grid = scenario.get("grid") or {}
     _io.refuse_overwriting(outputs, _io.input_files(args.scenario, grid.get("file")))
 
 
 def summary(scenario: Scenario, log: SimLog, report: SimCheck) -> str:
     """A few lines on what a simulation did."""
-    data = scenario.to_dict()
+    data = scenario._data  # read only: a copy of a large world costs more than the summary
     st = log.stats()
     n_static = len(data.get("obstacles") or [])
     n_moving = len(data.get("moving_obstacles") or [])

@@ -232,6 +232,11 @@ class Scenario:
         """The scenario as the dict of its file, defaults filled in."""
         return copy.deepcopy(self._data)
 
+    def get(self, key: str, default: Any = None) -> Any:
+        """One field of :meth:`to_dict` (a copy), without copying the rest: a world of
+        100,000 obstacles costs a second to copy whole."""
+        return copy.deepcopy(self._data.get(key, default))
+
     def to_json(self) -> str:
         """The scenario as the JSON text of its file."""
         return _io.scenario_text(self._data, "scenario.json")

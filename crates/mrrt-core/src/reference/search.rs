@@ -37,6 +37,11 @@ use std::f64::consts::TAU;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
+/// Most departures, arrivals and open entries a search holds (about 400 MB with their
+/// indexes): a search that reaches it ends as at its time limit, so no time limit lets the
+/// tangent graph of a huge world grow without bound.
+const MAX_HELD: usize = 6_000_000;
+
 /// The rails of one disk (per turn) and the arrivals kept on each.
 struct DiskRails {
     rails: [Rail; 2],
@@ -54,6 +59,8 @@ pub(crate) struct Search<'w> {
     /// Rails per disk (index n: the start's) and the arrivals kept on each, per turn.
     rails: Vec<Option<DiskRails>>,
     heap: BinaryHeap<Entry>,
+    /// Departures held on the rails built this pass.
+    held: usize,
     seq: u32,
     /// This pass's bound U on the length, metres.
     bound: Real,
@@ -82,6 +89,7 @@ impl<'w> Search<'w> {
             rims,
             rails,
             heap: BinaryHeap::new(),
+            held: 0,
             seq: 0,
             bound: Real::INFINITY,
             candidates: Vec::new(),
@@ -202,11 +210,17 @@ impl<'w> Search<'w> {
                 &mut dropped,
             );
             self.dropped = dropped;
+            self.held += rails[0].dep.len() + rails[1].dep.len();
             self.rails[disk as usize] = Some(DiskRails {
                 rails,
                 kept: Default::default(),
             });
         }
+    }
+
+    /// Whether the search holds [`MAX_HELD`] departures, arrivals and open entries.
+    fn is_full(&self) -> bool {
+        self.held + self.arrivals.len() + self.heap.len() >= MAX_HELD
     }
 
     /// Run passes with a growing bound until the goal is reached, a pass that dropped nothing
@@ -234,6 +248,7 @@ impl<'w> Search<'w> {
         self.heap.clear();
         self.arrivals.clear();
         self.rails.iter_mut().for_each(|r| *r = None);
+        self.held = 0;
         let mut candidates = Vec::new();
         for (j, d) in self.world.disks().iter().enumerate() {
             if self.within(super::node::through_disk(start, goal, d)) {
@@ -273,7 +288,9 @@ impl<'w> Search<'w> {
         while let Some(e) = self.heap.pop() {
             pops += 1;
             if pops % 512 == 0
-                && (crate::cancel::requested() || t0.elapsed().as_secs_f64() > time_limit)
+                && (crate::cancel::requested()
+                    || t0.elapsed().as_secs_f64() > time_limit
+                    || self.is_full())
             {
                 return Ending::Timeout;
             }
