@@ -75,14 +75,17 @@ def check_log(
 ) -> SimCheck:
     """Check the trajectory (``t`` (n,), ``xy`` (n, 2)) of a log whose moving obstacles were
     logged at ``obstacles`` (n, k, 2), in the scenario dict ``scenario``. The node's disk has
-    the scenario robot's radius; its speed bound is the largest of the scenario's, the log's
-    (``log_speed``, ``nan`` if unknown) and the fastest chord between samples, and zero
-    between two samples at one place (the node stood still)."""
+    the scenario robot's radius; its speed bound is the larger of the speed it drove at (the
+    log's ``log_speed``; the scenario robot's when the log does not say, ``nan``) and the
+    fastest chord between samples, and zero between two samples at one place (the node stood
+    still). The scenario's own speed is not used when the log gives one: a run with ``--set
+    speed`` drives at that speed, and a bound 100 times too large would report contacts the
+    node never came near."""
     robot = scenario.get("robot") or {}
     radius = float(robot.get("radius", 0.2))
     chord = np.linalg.norm(np.diff(xy, axis=0), axis=1) / np.diff(t)
-    speeds = [float(robot.get("speed", 1.0)), float(chord.max()) if chord.size else 0.0]
-    speeds += [log_speed] if math.isfinite(log_speed) else []
+    driven = log_speed if math.isfinite(log_speed) else float(robot.get("speed", 1.0))
+    speeds = [driven, float(chord.max()) if chord.size else 0.0]
     try:
         moving = timecheck.moving_obstacle_tracks(scenario, t)
     except ValueError as e:

@@ -191,3 +191,18 @@ def test_mission_trajectories_come_as_arrays_and_write_as_the_format_says():
     report = mrrt.wsn_mission("examples/field.yaml")
     assert mrrt.WsnReport(json.loads(report.to_json())) == report
     assert report.to_dict()["trajectories"] == [a.tolist() for a in arrays]
+
+
+def test_a_run_at_a_set_speed_is_checked_at_that_speed_not_the_scenarios():
+    """A scenario robot of 1000 m/s driven at --set speed=10: the check bounds the motion by
+    the speed driven, so a node 10 m from the walls is not charged with touching them."""
+    s = mrrt.Scenario.from_dict({
+        "format": "mrrt-scenario/1", "bounds": [0, 0, 1000, 1000], "start": [10, 10],
+        "goal": [990, 990], "robot": {"speed": 1000},
+        "obstacles": [{"type": "circle", "center": [500, 500], "radius": 10}],
+        "moving_obstacles": [{"center": [200, 1], "radius": 0.6, "velocity": [0, 0.5]}],
+    })  # fmt: skip
+    log = mrrt.simulate(s, speed=10, t_max=20)
+    assert log.speed == 10 and log.min_clearance > 5
+    report = log.check(s)
+    assert report.ok, report.verdict()
