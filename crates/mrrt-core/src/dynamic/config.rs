@@ -43,7 +43,7 @@ declare_config! {
         max_planner_calls: u64 = 10, unit "", range [1, 1000];
         /// Predicted positions of a conflicting obstacle are added from t_c - predict_window_s to t_c + predict_window_s ...
         predict_window_s: crate::geometry::Real = 1.5, unit "s", range [0.0, 60.0];
-        /// ... every predict_step_s (each disk grown by speed * predict_step_s / 2 to cover the motion between them).
+        /// ... every predict_step_s (each disk grown by speed * predict_step_s / 2 to cover the motion between them; at most 200 disks a conflict, the step lengthened to match).
         predict_step_s: crate::geometry::Real = 0.25, unit "s", range [0.01, 10.0];
         /// Before a full replan, try a local detour: replan only to a vertex of the current plan past the conflict and keep the rest.
         detour: bool = true, unit "", range [0, 1];

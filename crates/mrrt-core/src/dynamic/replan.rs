@@ -34,6 +34,9 @@ impl Plan {
     }
 }
 
+/// Most disks one conflict adds to a replan's planning world.
+const MAX_PREDICTED: usize = 200;
+
 /// Everything a replan needs that does not change during a run.
 pub struct Replanner<'a> {
     /// The static planning scenario: the robot radius grown by the tracking margin, no moving
@@ -73,6 +76,8 @@ pub struct Replanner<'a> {
     pub spacing: Real,
     /// Try a local detour first.
     pub detour: bool,
+    /// The run's wall-clock limit: no planner call goes past it, and no round starts after.
+    pub deadline: std::time::Instant,
 }
 
 /// What a replan did.
@@ -119,13 +124,16 @@ impl Replanner<'_> {
         if o.max_speed == 0.0 {
             return vec![(o.position(now), o.radius + self.margin.base + 1e-3)];
         }
+        // At most MAX_PREDICTED disks: a longer step with disks grown to match covers the
+        // same motion, so a fine step over a long window cannot flood the planning world.
+        let step = self.step.max(2.0 * self.window / MAX_PREDICTED as Real);
         let mut out = Vec::new();
         let mut t = (tc - self.window).max(now);
         let t_end = tc + self.window;
         while t <= t_end + 1e-9 {
-            let r = o.radius + self.margin.at(t - now) + o.max_speed * self.step / 2.0 + 1e-3;
+            let r = o.radius + self.margin.at(t - now) + o.max_speed * step / 2.0 + 1e-3;
             out.push((o.position(t), r));
-            t += self.step;
+            t += step;
         }
         out
     }
@@ -200,7 +208,11 @@ impl Replanner<'_> {
             {
                 continue;
             }
-            if calls.0 >= self.max_calls {
+            let left = self
+                .deadline
+                .saturating_duration_since(std::time::Instant::now())
+                .as_secs_f64();
+            if calls.0 >= self.max_calls || left <= 0.0 {
                 return None;
             }
             let from = *lead.poly.last().expect("a lead-in has points");
@@ -209,7 +221,7 @@ impl Replanner<'_> {
                 world,
                 from,
                 target,
-                &self.cfg,
+                &self.cfg.with_time_left(left),
                 &self.post,
                 seed.wrapping_add(calls.0 as u64),
             );
@@ -298,6 +310,9 @@ impl Replanner<'_> {
         }
         let mut rounds = 0;
         for round in 0..self.rounds {
+            if std::time::Instant::now() >= self.deadline {
+                break;
+            }
             rounds = round as u32 + 1;
             let world = self.world(&disks, &[pose.p, goal]);
             let Some(p) = self.plan_once(

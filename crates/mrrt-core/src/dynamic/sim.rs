@@ -72,7 +72,9 @@ pub fn simulate(
     let obstacles = MovingObstacle::all(scenario);
     check_start(scenario, &obstacles)?;
     let drive = Drive::of(scenario, sim);
-    let rp = replanner(scenario, &world, sim, planning, &obstacles, drive)?;
+    let limit = std::time::Duration::from_secs_f64(sim.wall_time_s);
+    let deadline = started.checked_add(limit).unwrap_or(started);
+    let rp = replanner(scenario, &world, sim, planning, &obstacles, drive, deadline)?;
     let mut run = Run::new(rp, sim, planning, drive, seed);
     let Some(mut pose) = run.first_plan(scenario, planning) else {
         return Ok(run.log);
@@ -177,6 +179,7 @@ fn replanner<'a>(
     planning: &SimPlanning,
     obstacles: &'a [MovingObstacle],
     drive: Drive,
+    deadline: std::time::Instant,
 ) -> Result<Replanner<'a>, ScenarioError> {
     let rr = scenario.robot_radius();
     let checker = world.checker();
@@ -227,5 +230,6 @@ fn replanner<'a>(
         step: sim.predict_step_s,
         spacing: sim.table_spacing,
         detour: sim.detour,
+        deadline,
     })
 }
