@@ -206,3 +206,19 @@ def test_a_run_at_a_set_speed_is_checked_at_that_speed_not_the_scenarios():
     assert log.speed == 10 and log.min_clearance > 5
     report = log.check(s)
     assert report.ok, report.verdict()
+
+
+@pytest.mark.parametrize(
+    ("params", "field"),
+    [({"raster_cell": 0.01}, "raster_cell"),
+     ({"raster_cell": 10, "candidate_spacing": 0.1}, "candidate_spacing"),
+     ({"raster_cell": 10, "candidate_spacing": 100}, "bounds")],
+)  # fmt: skip
+def test_a_mission_whose_grids_cannot_fit_is_refused_before_they_are_made(params, field):
+    """A 40 km field: the coverage raster at 1 cm would take 1.5 TB (an abort, before)."""
+    data = mrrt.Scenario.load("examples/field.yaml").to_dict()
+    data["bounds"] = [0, 0, 40000, 30000]
+    t0 = time.perf_counter()
+    with pytest.raises(mrrt.ParameterError, match=rf"^{field}: .* more than"):
+        mrrt.wsn_mission(data, **params)
+    assert time.perf_counter() - t0 < 1.0

@@ -58,6 +58,11 @@ fn pair_seed(seed: u64, i: usize, j: usize) -> u64 {
     seed ^ ((i as u64 + 1) << 32 | (j as u64 + 1)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
 }
 
+/// Most cells of a grid a mission lays over its workspace (coverage raster, reachability).
+const MAX_GRID_CELLS: Real = 2e7;
+/// Most candidate target positions of the grid.
+const MAX_CANDIDATES: Real = 2e5;
+
 /// Run a mission on `scenario`: its own parameters `cfg`, every node-target pair planned with
 /// `planner` and `post` (M-RRT, as tools run it; [`crate::registry::wsn_mission`] takes them by
 /// name).
@@ -75,6 +80,7 @@ pub fn wsn_mission(
         gap: su.speed * cfg.time_step + cfg.extra_margin,
         su,
     };
+    m.check_grids()?;
     let coverage = Coverage::new(scenario, &m.su);
     m.check_starts()?;
     let (chosen, candidates) = m.targets(&coverage.working)?;
@@ -363,6 +369,53 @@ impl Mission<'_> {
             ),
         }
         .into())
+    }
+
+    /// The grids target selection lays over the workspace (the coverage raster, the
+    /// candidates, the reachability flood) stay within [`MAX_GRID_CELLS`] and
+    /// [`MAX_CANDIDATES`]; a parameter error naming the setting (or the bounds) otherwise,
+    /// before anything is allocated.
+    fn check_grids(&self) -> Result<(), ParameterError> {
+        let rect = self.scenario.workspace();
+        let (w, h) = (rect.width(), rect.height());
+        let cells = |c: Real| (w / c).ceil().max(1.0) * (h / c).ceil().max(1.0);
+        let least = |n: Real| (w * h / n).sqrt();
+        let raster = cells(self.cfg.raster_cell);
+        if raster > MAX_GRID_CELLS {
+            return Err(ParameterError::Conflict {
+                names: "raster_cell",
+                message: format!(
+                    "a coverage raster of {} m cells over the {w} x {h} m workspace has {raster:.3e} cells, more than {MAX_GRID_CELLS:.0e}: raise raster_cell to at least {:.3} m",
+                    self.cfg.raster_cell,
+                    least(MAX_GRID_CELLS)
+                ),
+            });
+        }
+        let candidates =
+            (w / self.cfg.candidate_spacing + 1.0) * (h / self.cfg.candidate_spacing + 1.0);
+        if candidates > MAX_CANDIDATES {
+            return Err(ParameterError::Conflict {
+                names: "candidate_spacing",
+                message: format!(
+                    "a grid of candidate targets every {} m over the {w} x {h} m workspace has {candidates:.3e} points, more than {MAX_CANDIDATES:.0e}: raise candidate_spacing to at least {:.3} m",
+                    self.cfg.candidate_spacing,
+                    least(MAX_CANDIDATES)
+                ),
+            });
+        }
+        let flood = (self.cfg.candidate_spacing * 0.25).clamp(0.1, 0.25);
+        if cells(flood) > MAX_GRID_CELLS {
+            return Err(ParameterError::Conflict {
+                names: "bounds",
+                message: format!(
+                    "a mission floods the workspace in cells of {flood} m to find the reachable targets; {w} x {h} m would take {:.3e} of them, more than {MAX_GRID_CELLS:.0e}: a mission's workspace is at most about {:.0} m x {:.0} m in area",
+                    cells(flood),
+                    (MAX_GRID_CELLS * 0.0625).sqrt(),
+                    (MAX_GRID_CELLS * 0.0625).sqrt()
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// The movers' trajectories, sampled every `speed * time_step` along their paths, fit in
