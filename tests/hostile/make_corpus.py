@@ -3162,6 +3162,26 @@ def gen_wsn(c: Corpus) -> None:
     ]
     for name, d, code, needles in cases:
         wsn(name, f"mission: {name}", d, code, needles)
+    # A workspace whose rasters could not be held (a 40 km field at 25 cm cells: 2e10 cells).
+    huge = put(WSN, "bounds", [0, 0, 40000, 30000])
+    rel = c.file("wsn/huge-workspace.json", json_text(huge))
+    c.case(
+        "wsn-huge-workspace",
+        "wsn",
+        "mission: a 40 km workspace (the setting to change is named)",
+        ["wsn", rel],
+        2,
+        ["raster_cell", "at least"],
+        max_seconds=5,
+    )
+    wsn(
+        "huge-coarse",
+        "mission: a 40 km workspace with coarse rasters",
+        huge,
+        2,
+        ["bounds", "at most"],
+        ["--set", "raster_cell=10", "--set", "candidate_spacing=100"],
+    )
     for spec in mrrt.wsn_param_specs()[:8]:
         for kind, value in _bad_values(spec)[:3]:
             c.case(

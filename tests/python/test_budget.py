@@ -219,6 +219,7 @@ def test_a_mission_whose_grids_cannot_fit_is_refused_before_they_are_made(params
     data = mrrt.Scenario.load("examples/field.yaml").to_dict()
     data["bounds"] = [0, 0, 40000, 30000]
     t0 = time.perf_counter()
-    with pytest.raises(mrrt.ParameterError, match=rf"^{field}: .* more than"):
+    error = mrrt.ScenarioError if field == "bounds" else mrrt.ParameterError
+    with pytest.raises(error, match=rf"^{field}: .* more than"):
         mrrt.wsn_mission(data, **params)
     assert time.perf_counter() - t0 < 1.0

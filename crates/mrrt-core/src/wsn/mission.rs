@@ -375,7 +375,7 @@ impl Mission<'_> {
     /// candidates, the reachability flood) stay within [`MAX_GRID_CELLS`] and
     /// [`MAX_CANDIDATES`]; a parameter error naming the setting (or the bounds) otherwise,
     /// before anything is allocated.
-    fn check_grids(&self) -> Result<(), ParameterError> {
+    fn check_grids(&self) -> Result<(), WsnError> {
         let rect = self.scenario.workspace();
         let (w, h) = (rect.width(), rect.height());
         let cells = |c: Real| (w / c).ceil().max(1.0) * (h / c).ceil().max(1.0);
@@ -389,7 +389,8 @@ impl Mission<'_> {
                     self.cfg.raster_cell,
                     least(MAX_GRID_CELLS)
                 ),
-            });
+            }
+            .into());
         }
         let candidates =
             (w / self.cfg.candidate_spacing + 1.0) * (h / self.cfg.candidate_spacing + 1.0);
@@ -401,19 +402,20 @@ impl Mission<'_> {
                     self.cfg.candidate_spacing,
                     least(MAX_CANDIDATES)
                 ),
-            });
+            }
+            .into());
         }
         let flood = (self.cfg.candidate_spacing * 0.25).clamp(0.1, 0.25);
         if cells(flood) > MAX_GRID_CELLS {
-            return Err(ParameterError::Conflict {
-                names: "bounds",
-                message: format!(
-                    "a mission floods the workspace in cells of {flood} m to find the reachable targets; {w} x {h} m would take {:.3e} of them, more than {MAX_GRID_CELLS:.0e}: a mission's workspace is at most about {:.0} m x {:.0} m in area",
-                    cells(flood),
-                    (MAX_GRID_CELLS * 0.0625).sqrt(),
-                    (MAX_GRID_CELLS * 0.0625).sqrt()
+            let side = (MAX_GRID_CELLS * flood * flood).sqrt();
+            return Err(ScenarioError::new(
+                "bounds",
+                format!(
+                    "a mission floods the workspace in cells of {flood} m to find the reachable targets; {w} x {h} m would take {:.3e} of them, more than {MAX_GRID_CELLS:.0e}: a mission's workspace is at most about {side:.0} m x {side:.0} m in area",
+                    cells(flood)
                 ),
-            });
+            )
+            .into());
         }
         Ok(())
     }
