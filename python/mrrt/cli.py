@@ -219,7 +219,7 @@ def _add_bench(sub: Any) -> None:
         "docs/benchmarks.md says what is measured and how.",
     )
     be.add_argument("--out", default="out/bench", metavar="DIR", help="output folder")
-    be.add_argument("--seeds", type=_positive_int, metavar="N", help="seeds 0..N-1 (default 3)")
+    be.add_argument("--seeds", type=_run_count, metavar="N", help="seeds 0..N-1 (default 3)")
     be.add_argument(
         "--time-limit", type=float, default=2.0, metavar="S", help="seconds per run (default 2)"
     )
@@ -266,7 +266,7 @@ def _add_bench(sub: Any) -> None:
         "(docs/dynamic.md); with --report FILE.md, write that document",
     )
     be.add_argument(
-        "--reps", type=_positive_int, metavar="N", help="with --dynamic: runs per map (100)"
+        "--reps", type=_run_count, metavar="N", help="with --dynamic: runs per map (100)"
     )
     be.add_argument(
         "--grids",
@@ -278,7 +278,7 @@ def _add_bench(sub: Any) -> None:
     )
     be.add_argument(
         "--queries",
-        type=_positive_int,
+        type=_run_count,
         default=10,
         metavar="N",
         help="with --grids: far-apart queries drawn per map (default 10)",
@@ -317,7 +317,7 @@ def _add_reproduce(sub: Any) -> None:
     )
     rp.add_argument("--out", default="out/reproduce", metavar="DIR", help="output folder")
     rp.add_argument(
-        "--reps", type=_positive_int, default=10, metavar="N", help="runs per map (default 10)"
+        "--reps", type=_run_count, default=10, metavar="N", help="runs per map (default 10)"
     )
     rp.add_argument(
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
@@ -341,6 +341,20 @@ def _positive_int(text: str) -> int:
     value = _seed(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return value
+
+
+#: Most seeds, repetitions or queries a benchmark takes: its list of runs is made up front,
+#: and ten thousand per map and planner keep it near 150 MB.
+MAX_RUN_COUNT = 10_000
+
+
+def _run_count(text: str) -> int:
+    value = _positive_int(text)
+    if value > MAX_RUN_COUNT:
+        raise argparse.ArgumentTypeError(
+            f"must be at most {MAX_RUN_COUNT:,} (runs per map and planner), got {text!r}"
+        )
     return value
 
 

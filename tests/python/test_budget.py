@@ -223,3 +223,19 @@ def test_a_mission_whose_grids_cannot_fit_is_refused_before_they_are_made(params
     with pytest.raises(error, match=rf"^{field}: .* more than"):
         mrrt.wsn_mission(data, **params)
     assert time.perf_counter() - t0 < 1.0
+
+
+@pytest.mark.cli
+@pytest.mark.parametrize(
+    "argv",
+    [["reproduce", "--reps", "100000000"], ["bench", "--seeds", "100000000"],
+     ["bench", "--dynamic", "--reps", "10001"], ["bench", "--grids", "--queries", "10001"]],
+)  # fmt: skip
+def test_a_benchmark_too_large_to_list_is_refused_before_it_starts(argv, tmp_path, capsys):
+    """Its runs are listed up front: 1e8 repetitions took 15.7 GB before any ran."""
+    from mrrt.cli import main
+
+    assert main([*argv, "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "at most 10,000" in err, err
+    assert not (tmp_path / "o").exists()
