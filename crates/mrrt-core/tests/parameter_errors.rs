@@ -56,7 +56,7 @@ fn tool_parameters_name_the_tool_and_its_own() {
     match registry::wsn_mission(&wsn, &params(json!({"foo": 1}))) {
         Err(WsnError::Parameter(e)) => assert_eq!(
             e.to_string(),
-            "foo: unknown parameter for wsn; known: candidate_spacing, raster_cell, turn_weight, speed, time_step, wall_time_s, max_trajectory_numbers, extra_margin, priority, seed and the M-RRT parameters ('mrrt params mrrt')"
+            "foo: unknown parameter for wsn; known: candidate_spacing, raster_cell, turn_weight, speed, time_step, wall_time_s, wall_time_per_number_us, max_trajectory_numbers, extra_margin, priority, seed and the M-RRT parameters ('mrrt params mrrt')"
         ),
         other => panic!("{other:?}"),
     }
