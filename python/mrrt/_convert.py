@@ -438,12 +438,20 @@ class RecordFile:
     """``to_dict``, ``to_json``, ``save`` and ``load`` of a record class kept as one JSON object
     (:class:`~mrrt.Result`, :class:`~mrrt.SimLog`, :class:`~mrrt.WsnReport`). A subclass is
     built from the record's dict (raising :class:`ScenarioError` naming the field) and keeps it
-    in ``_record``, or overrides :meth:`_file_record`. An object pickles as its record."""
+    in ``_record``, or overrides :meth:`_file_record`. A subclass holding long fields as arrays
+    names them in ``_FRESH`` (its ``_file_record`` builds them anew, so ``to_dict`` need not copy
+    them) and may write its file in pieces (:meth:`_json_parts`). An object pickles as its
+    record."""
 
     _record: Any
+    _FRESH: tuple[str, ...] = ()
 
     def _file_record(self) -> dict[str, Any]:
         return self._record
+
+    def _json_parts(self) -> list[bytes]:
+        """The record's file as UTF-8 pieces, written one after another."""
+        return [json.dumps(self._file_record(), separators=(",", ":"), allow_nan=False).encode()]
 
     def __reduce__(self) -> tuple[Any, ...]:
         """Pickled as the record; the copy is rebuilt (and validated) from it."""
@@ -451,16 +459,18 @@ class RecordFile:
 
     def to_dict(self) -> dict[str, Any]:
         """The record as plain Python values."""
-        return copy.deepcopy(self._file_record())
+        out = self._file_record()
+        return {k: v if k in self._FRESH else copy.deepcopy(v) for k, v in out.items()}
 
     def to_json(self) -> str:
         """The text of the record's file."""
-        return json.dumps(self._file_record(), separators=(",", ":"), allow_nan=False)
+        return b"".join(self._json_parts()).decode()
 
     def save(self, path: PathLike) -> None:
-        """Write the record's file (JSON) to ``path``."""
+        """Write the record's file (JSON) to ``path``, piece by piece (a long record's text is
+        never held twice)."""
         try:
-            _io.write_text(path, self.to_json() + "\n")
+            _io.write_bytes(path, [*self._json_parts(), b"\n"])
         except _io.DocumentError as e:
             raise ScenarioError(str(e)) from None
 

@@ -72,20 +72,15 @@ def _alarm(seconds: float | None) -> None:
 
 def _on_alarm(signum: int, frame: Any) -> None:
     if _deadline:
-        raise WallTimeExceeded(_deadline[0][1], _where[0])
-
-
-def at(where: str) -> None:
-    """Say what the command is doing now, for the message should the limit pass."""
-    _where[0] = where
+        raise wall_time_exceeded()
 
 
 def check_wall_time(where: str) -> None:
     """Raise :class:`WallTimeExceeded` when the limit set by :func:`limit_wall_time` passed;
-    ``where`` says what the command was doing."""
+    ``where`` says what the command was doing (and is kept for the timer's message)."""
     _where[0] = where
-    if _deadline and time.monotonic() > _deadline[0][0]:
-        raise WallTimeExceeded(_deadline[0][1], where)
+    if wall_time_passed():
+        raise wall_time_exceeded()
 
 
 def wall_time_passed() -> bool:

@@ -410,9 +410,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _run(args)
     except WallTimeExceeded as e:  # the in-process timer, fired as the command was ending
-        _STOPPED_EARLY.append(True)
-        _last_line(f"mrrt {args.command}: {e}")
-        return EXIT_NOT_FOUND
+        return _stopped(args, str(e), EXIT_NOT_FOUND)
 
 
 def _parse(argv: Sequence[str] | None) -> argparse.Namespace | int:
@@ -441,15 +439,18 @@ def _run(args: argparse.Namespace) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_FOUND
     except KeyboardInterrupt:
-        _STOPPED_EARLY.append(True)
-        _last_line(f"mrrt {args.command}: interrupted")
-        return EXIT_INTERRUPTED
+        return _stopped(args, "interrupted", EXIT_INTERRUPTED)
     except WallTimeExceeded as e:
-        _STOPPED_EARLY.append(True)
-        _last_line(f"mrrt {args.command}: {e}")
-        return EXIT_NOT_FOUND
+        return _stopped(args, str(e), EXIT_NOT_FOUND)
     finally:
         limit_wall_time(None)
+
+
+def _stopped(args: argparse.Namespace, why: str, code: int) -> int:
+    """A command stopped by Ctrl-C or its wall-clock limit: its one line, and ``code``."""
+    _STOPPED_EARLY.append(True)
+    _last_line(f"mrrt {args.command}: {why}")
+    return code
 
 
 #: Set when Ctrl-C or the wall-clock limit stopped the command.

@@ -24,9 +24,8 @@ from typing import Any
 import numpy as np
 
 from . import _convert, _core, _records, simcheck
-from . import io as _io
 from ._convert import PathLike, Piece, RecordFile
-from ._core import ParameterError, ScenarioError
+from ._core import ParameterError
 from .scenario import Scenario, scenario_dict
 
 SimCheck = simcheck.SimCheck
@@ -86,6 +85,8 @@ class SimLog(RecordFile):
     naming the bad field.
     """
 
+    _FRESH = _records.ARRAYS
+
     def __init__(self, record: Mapping[str, Any]) -> None:
         samples, obstacles = _records.validate_log(record)
         rest = {k: copy.deepcopy(v) for k, v in record.items() if k not in _records.ARRAYS}
@@ -131,36 +132,16 @@ class SimLog(RecordFile):
             np.ascontiguousarray(self.obstacles, dtype=np.float64).tobytes(),
             self.obstacles.shape[1],
         )
-        rest = {k: v for k, v in self._record.items() if k != "format"}
-        tail = json.dumps(rest, separators=(",", ":"), allow_nan=False)[1:] if rest else "}"
+        rest = {k: v for k, v in self._record.items() if k != "format"}  # outcome at least
+        tail = json.dumps(rest, separators=(",", ":"), allow_nan=False)[1:]
         head = json.dumps({"format": self._record["format"]}, separators=(",", ":"))[:-1]
         return [
             f'{head},"samples":'.encode(),
             samples,
             b',"obstacle_positions":',
             positions,
-            (f",{tail}" if rest else tail).encode(),
+            f",{tail}".encode(),
         ]
-
-    def to_json(self) -> str:
-        """The text of the log's file."""
-        return b"".join(self._json_parts()).decode()
-
-    def save(self, path: PathLike) -> None:
-        """Write the log's file (JSON) to ``path``, piece by piece (a long run's text is
-        never held twice)."""
-        try:
-            _io.write_bytes(path, [*self._json_parts(), b"\n"])
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
-
-    def to_dict(self) -> dict[str, Any]:
-        """The record as plain Python values."""
-        out = self._file_record()
-        for k, v in out.items():
-            if k not in _records.ARRAYS:
-                out[k] = copy.deepcopy(v)
-        return out
 
     # Fields.
     @property
@@ -291,7 +272,7 @@ class SimLog(RecordFile):
             data = scenario_dict(scenario)
         return simcheck.check_log(self.t, self.xy, self.obstacles, self.speed, data)
 
-    # Files: to_dict, to_json, save and load come from RecordFile.
+    # Files: to_dict, to_json, save and load come from RecordFile, the pieces from above.
 
     def __eq__(self, other: object) -> bool:
         return (

@@ -24,9 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import _convert, _core, _records, timecheck
-from . import io as _io
 from ._convert import PathLike, Piece, RecordFile
-from ._core import ScenarioError
 from .api import wsn_parts
 from .scenario import Scenario
 
@@ -36,6 +34,8 @@ WSN_FORMAT = _records.WSN_FORMAT
 class WsnReport(RecordFile):
     """The ``mrrt-wsn/1`` report of a mission (docs/wsn.md says every field). Construction
     checks every field and raises :class:`mrrt.ScenarioError` naming the first bad one."""
+
+    _FRESH = ("trajectories",)
 
     def __init__(self, record: Mapping[str, Any]) -> None:
         _records.validate_report(record)
@@ -62,12 +62,6 @@ class WsnReport(RecordFile):
     def _file_record(self) -> dict[str, Any]:
         return {**self._record, "trajectories": [t.tolist() for t in self._tracks]}
 
-    def to_dict(self) -> dict[str, Any]:
-        """The record as plain Python values."""
-        out = {k: copy.deepcopy(v) for k, v in self._record.items()}
-        out["trajectories"] = [t.tolist() for t in self._tracks]
-        return out
-
     def _json_parts(self) -> list[bytes]:
         """The report's file as UTF-8 pieces, the trajectories written by the core straight
         from their arrays."""
@@ -79,17 +73,6 @@ class WsnReport(RecordFile):
             parts.append(_core.rows_json(np.ascontiguousarray(t, dtype=np.float64).tobytes(), 3))
         parts.append(b"]}")
         return parts
-
-    def to_json(self) -> str:
-        """The text of the report's file."""
-        return b"".join(self._json_parts()).decode()
-
-    def save(self, path: PathLike) -> None:
-        """Write the report's file (JSON) to ``path``, piece by piece."""
-        try:
-            _io.write_bytes(path, [*self._json_parts(), b"\n"])
-        except _io.DocumentError as e:
-            raise ScenarioError(str(e)) from None
 
     # Plain fields.
     @property

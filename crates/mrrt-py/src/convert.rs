@@ -246,3 +246,38 @@ pub(crate) fn path_from_py(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Point>> {
     }
     Ok(pairs.into_iter().map(Point::from).collect())
 }
+
+/// The `i`th native-endian f64 of `bytes` (the buffer of a float64 array).
+pub(crate) fn f64_at(bytes: &[u8], i: usize) -> f64 {
+    f64::from_ne_bytes(bytes[i * 8..i * 8 + 8].try_into().expect("8 bytes"))
+}
+
+/// Append `v` to `out` as a JSON number; a non-finite number is an error (the file formats
+/// hold none).
+pub(crate) fn write_number(out: &mut Vec<u8>, v: f64) -> PyResult<()> {
+    if !v.is_finite() {
+        return Err(ParameterError::new_err(format!(
+            "a file holds finite numbers only, got {v}"
+        )));
+    }
+    serde_json::to_writer(&mut *out, &v).expect("a finite number writes");
+    Ok(())
+}
+
+/// Append the rows of the (n, `width`) f64 array whose bytes are `data` to `out` as JSON,
+/// `[[a, b, ...], ...]` (`width` > 0 and `data` whole rows: the caller checks).
+pub(crate) fn write_rows(out: &mut Vec<u8>, data: &[u8], width: usize) -> PyResult<()> {
+    out.push(b'[');
+    for i in 0..data.len() / (8 * width) {
+        out.extend_from_slice(if i == 0 { b"[" } else { b",[" });
+        for j in 0..width {
+            if j > 0 {
+                out.push(b',');
+            }
+            write_number(out, f64_at(data, i * width + j))?;
+        }
+        out.push(b']');
+    }
+    out.push(b']');
+    Ok(())
+}

@@ -2,7 +2,7 @@
 //! computations it is built on that Python also uses on their own (the covered fraction of a
 //! rectangle, the minimum-cost assignment).
 
-use crate::convert::{mission_scenario_from_py, params_from_py, Json};
+use crate::convert::{mission_scenario_from_py, params_from_py, write_rows, Json};
 use crate::errors::{detached, guarded, internal_error, wsn_error, ParameterError};
 use mrrt_core::registry;
 use mrrt_core::wsn::{assign as assign_rows, coverage_fraction};
@@ -68,24 +68,7 @@ fn rows_json<'py>(py: Python<'py>, data: &[u8], width: usize) -> PyResult<Bound<
             )));
         }
         let mut out = Vec::with_capacity(data.len() * 3);
-        out.push(b'[');
-        for (i, row) in data.chunks_exact(8 * width).enumerate() {
-            out.extend_from_slice(if i == 0 { b"[" } else { b",[" });
-            for (j, c) in row.chunks_exact(8).enumerate() {
-                let v = f64::from_ne_bytes(c.try_into().expect("8 bytes"));
-                if !v.is_finite() {
-                    return Err(ParameterError::new_err(format!(
-                        "rows: a file holds finite numbers only, got {v} in row {i}"
-                    )));
-                }
-                if j > 0 {
-                    out.push(b',');
-                }
-                serde_json::to_writer(&mut out, &v).expect("a finite number writes");
-            }
-            out.push(b']');
-        }
-        out.push(b']');
+        write_rows(&mut out, data, width)?;
         Ok(out)
     })?;
     Ok(PyBytes::new(py, &out))

@@ -1,7 +1,9 @@
 //! Moving obstacles and the closed-loop simulation (`mrrt simulate`): a scenario with moving
 //! obstacles drawn, the simulation run, and its declared parameters.
 
-use crate::convert::{params_from_py, scenario_from_py, seed_from_py, Json};
+use crate::convert::{
+    f64_at, params_from_py, scenario_from_py, seed_from_py, write_number, write_rows, Json,
+};
 use crate::errors::{detached, guarded, scenario_error, sim_error, ParameterError};
 use mrrt_core::scenarios;
 use mrrt_core::{dynamic, registry};
@@ -90,18 +92,6 @@ fn log_arrays_json<'py>(
                 positions.len()
             )));
         }
-        let value = |bytes: &[u8], i: usize| {
-            f64::from_ne_bytes(bytes[i * 8..i * 8 + 8].try_into().expect("8 bytes"))
-        };
-        let number = |out: &mut Vec<u8>, v: f64| -> PyResult<()> {
-            if !v.is_finite() {
-                return Err(ParameterError::new_err(format!(
-                    "log arrays: a log file holds finite numbers only, got {v}"
-                )));
-            }
-            serde_json::to_writer(&mut *out, &v).expect("a finite number writes");
-            Ok(())
-        };
         let mut out = Vec::with_capacity(rows * 5 * 24);
         out.push(b'[');
         for i in 0..rows {
@@ -112,7 +102,7 @@ fn log_arrays_json<'py>(
                 out.extend_from_slice(if j == 0 { b"{\"" } else { b",\"" });
                 out.extend_from_slice(key.as_bytes());
                 out.extend_from_slice(b"\":");
-                number(&mut out, value(samples, i * 5 + j))?;
+                write_number(&mut out, f64_at(samples, i * 5 + j))?;
             }
             out.push(b'}');
         }
@@ -123,18 +113,7 @@ fn log_arrays_json<'py>(
             if i > 0 {
                 pos.push(b',');
             }
-            pos.push(b'[');
-            for j in 0..k {
-                if j > 0 {
-                    pos.push(b',');
-                }
-                pos.push(b'[');
-                number(&mut pos, value(positions, (i * k + j) * 2))?;
-                pos.push(b',');
-                number(&mut pos, value(positions, (i * k + j) * 2 + 1))?;
-                pos.push(b']');
-            }
-            pos.push(b']');
+            write_rows(&mut pos, &positions[i * k * 16..(i + 1) * k * 16], 2)?;
         }
         pos.push(b']');
         Ok((out, pos))

@@ -111,14 +111,9 @@ def run_all(
     try:
         with pool.threads(jobs or os.cpu_count() or 1) as threads:
             futures = {threads.submit(one_run, *t, params or {}): i for i, t in enumerate(todo)}
-            try:
-                for fut in cf.as_completed(futures):
-                    out[futures[fut]] = fut.result()
-                    bar.update()
-            except BaseException:
-                for fut in futures:
-                    fut.cancel()
-                raise
+            for fut in cf.as_completed(futures):
+                out[futures[fut]] = fut.result()
+                bar.update()
     finally:
         bar.close()
     host = machine()

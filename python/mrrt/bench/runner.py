@@ -444,10 +444,10 @@ def run_in_process(tasks: Sequence[Task]) -> list[list[dict[str, Any]]]:
         "import sys; from mrrt.bench.runner import _child; "
         "_child(sys.stdin.buffer, sys.stdout.buffer)"
     )
-    code_, out, err = pool.run_child([sys.executable, "-c", code], pickle.dumps(list(tasks)))
-    if code_ != 0:
+    status, out, err = pool.run_child([sys.executable, "-c", code], pickle.dumps(list(tasks)))
+    if status != 0:
         raise RuntimeError(
-            f"benchmark worker failed (exit {code_}): " + err.decode(errors="replace").strip()
+            f"benchmark worker failed (exit {status}): " + err.decode(errors="replace").strip()
         )
     return pickle.loads(out)
 
@@ -468,15 +468,10 @@ def _pool_map(
 ) -> list[list[dict[str, Any]]]:
     futures = {executor.submit(fn, t): i for i, t in enumerate(tasks)}
     out: list[list[dict[str, Any]]] = [[] for _ in tasks]
-    try:
-        for fut in cf.as_completed(futures):
-            out[futures[fut]] = fut.result()
-            bar.update(len(tasks[futures[fut]].seeds))
-    except BaseException:
-        # Stopped (Ctrl-C, the wall-clock limit): the runs not yet started never start.
-        for fut in futures:
-            fut.cancel()
-        raise
+    # Stopped (Ctrl-C, the wall-clock limit), `pool.threads` cancels the runs not yet started.
+    for fut in cf.as_completed(futures):
+        out[futures[fut]] = fut.result()
+        bar.update(len(tasks[futures[fut]].seeds))
     return out
 
 
@@ -516,15 +511,10 @@ def run(
             chunks = [python[k::jobs] for k in range(jobs) if python[k::jobs]]
             with pool.threads(jobs) as threads:
                 futures = {threads.submit(run_in_process, [tasks[i] for i in c]): c for c in chunks}
-                try:
-                    for fut in cf.as_completed(futures):
-                        for i, g in zip(futures[fut], fut.result()):
-                            groups[i] = g
-                            bar.update(len(tasks[i].seeds))
-                except BaseException:
-                    for fut in futures:
-                        fut.cancel()
-                    raise
+                for fut in cf.as_completed(futures):
+                    for i, g in zip(futures[fut], fut.result()):
+                        groups[i] = g
+                        bar.update(len(tasks[i].seeds))
     finally:
         bar.close()
     host = machine()

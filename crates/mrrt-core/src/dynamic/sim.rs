@@ -85,7 +85,7 @@ pub fn simulate(
         dt: run.log.dt,
         gain: sim.track_gain,
     };
-    let per_sample = 5.0 + 2.0 * scenario.moving_obstacles.len() as Real;
+    let per_sample = numbers_per_sample(scenario);
     let mut k: u64 = 0;
     loop {
         let t = k as Real * run.log.dt;
@@ -119,11 +119,16 @@ pub fn simulate(
     Ok(run.log)
 }
 
+/// Numbers a log holds per sample: t, x, y, theta, u, and the centre of each moving obstacle.
+fn numbers_per_sample(scenario: &Scenario) -> Real {
+    5.0 + 2.0 * scenario.moving_obstacles.len() as Real
+}
+
 /// The log of a run to `t_max` fits in `max_log_numbers`; a parameter error naming the
 /// settings otherwise.
 fn check_log_size(scenario: &Scenario, sim: &SimConfig) -> Result<(), ParameterError> {
     let samples = (sim.t_max * sim.control_hz).ceil() + 1.0;
-    let per_sample = 5.0 + 2.0 * scenario.moving_obstacles.len() as Real;
+    let per_sample = numbers_per_sample(scenario);
     let numbers = samples * per_sample;
     if numbers <= sim.max_log_numbers as Real {
         return Ok(());
