@@ -515,16 +515,27 @@ def _exit_now(code: int) -> NoReturn:
     os._exit(code)
 
 
+class _EndAction(argparse.Action):
+    """``X Y`` or ``X Y YAW``: any other count is a usage error naming the option."""
+
+    def __call__(self, parser: Any, namespace: Any, values: Any, option: Any = None) -> None:
+        if len(values) not in (2, 3):
+            parser.error(f"{option}: expected X Y or X Y YAW, got {len(values)} numbers")
+        setattr(namespace, self.dest, list(values))
+
+
 def _add_endpoints(p: Any) -> None:
     """``--start``, ``--goal``, ``--robot-radius`` and ``--unknown``: what a map file needs,
     and overrides of any scenario's own."""
     for end in ("start", "goal"):
         p.add_argument(
             f"--{end}",
-            nargs=2,
+            nargs="+",
             type=float,
-            metavar=("X", "Y"),
-            help=f"the {end}, metres (needed with a map file; overrides a scenario's {end})",
+            action=_EndAction,
+            metavar=("X", "Y [YAW]"),
+            help=f"the {end}, metres, and optionally the heading there, radians (needed with a "
+            f"map file; overrides a scenario's {end})",
         )
     p.add_argument(
         "--robot-radius",

@@ -32,7 +32,8 @@ class Scenario:
     the shapes of :func:`mrrt._convert.scenario_fields`: ``obstacles`` an (n, 3) array of
     ``[x, y, r]`` (or a list of such triples), ``static_nodes`` and ``mobile_nodes`` an
     (n, 2) array of positions (or the object, its ``positions`` an array), ``start`` and
-    ``goal`` of shape (2,). The scenario is validated on construction (start and goal must be
+    ``goal`` of shape (2,), or (3,) with the heading (yaw, radians) the robot starts with or
+    must arrive with. The scenario is validated on construction (start and goal must be
     free) and raises :class:`ScenarioError` naming the bad field.
 
     A scenario pickles (for :mod:`multiprocessing`) as the dict of its file; the copy builds
@@ -293,11 +294,26 @@ class Scenario:
 
     @property
     def start(self) -> np.ndarray:
-        return np.array(self._data["start"], dtype=float)
+        """The start position, shape (2,); its heading is :attr:`start_yaw`."""
+        return np.array(self._data["start"][:2], dtype=float)
 
     @property
     def goal(self) -> np.ndarray:
-        return np.array(self._data["goal"], dtype=float)
+        """The goal position, shape (2,); its heading is :attr:`goal_yaw`."""
+        return np.array(self._data["goal"][:2], dtype=float)
+
+    @property
+    def start_yaw(self) -> float | None:
+        """The robot's heading at the start, radians (``None``: free), the file's
+        ``start: [x, y, yaw]``."""
+        end = self._data["start"]
+        return float(end[2]) if len(end) > 2 else None
+
+    @property
+    def goal_yaw(self) -> float | None:
+        """The heading asked for at the goal, radians (``None``: free)."""
+        end = self._data["goal"]
+        return float(end[2]) if len(end) > 2 else None
 
     @property
     def robot(self) -> dict[str, Any] | None:

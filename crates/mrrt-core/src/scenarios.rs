@@ -375,6 +375,8 @@ fn assemble(
         }),
         start,
         goal,
+        start_yaw: None,
+        goal_yaw: None,
         failures: None,
         moving_obstacles: Vec::new(),
         grid: None,

@@ -90,6 +90,8 @@ fn scenario(file: &Path, radius: Real, start: Point, goal: Point, ext: [Real; 4]
         start,
         goal,
         failures: None,
+        start_yaw: None,
+        goal_yaw: None,
         moving_obstacles: Vec::new(),
         grid: Some(GridSpec {
             file: Some(file.to_string_lossy().into_owned()),

@@ -266,6 +266,8 @@ fn a_walled_off_goal_times_out_within_budget() {
         start: Point::new(2.0, 2.0),
         goal: Point::new(30.0, 20.0),
         failures: None,
+        start_yaw: None,
+        goal_yaw: None,
     };
     let world = World::new(s).unwrap();
     // The exact planner proves that no path exists instead of spending a budget.

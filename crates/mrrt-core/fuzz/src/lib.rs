@@ -256,6 +256,8 @@ fn plan_on_grid(grid: &OccupancyGrid, radius: Real) {
         start: centre(a.0, a.1),
         goal: centre(b.0, b.1),
         failures: None,
+        start_yaw: None,
+        goal_yaw: None,
     };
     if s.validate().is_err() {
         return;
@@ -321,6 +323,8 @@ pub fn plan(data: &[u8]) {
         start,
         goal,
         failures: None,
+        start_yaw: None,
+        goal_yaw: None,
     };
     plan_all(&s, None);
 }

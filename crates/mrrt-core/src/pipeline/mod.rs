@@ -18,7 +18,10 @@
 //! ```
 
 mod config;
+pub mod ends;
 mod record;
+
+pub use ends::Ends;
 
 pub use config::{PlannerConfig, PlannerKind};
 pub use record::{
@@ -33,6 +36,7 @@ use crate::postprocess::{
 use crate::reference::{grid_shortest_path, Visibility, VisibilityConfig};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, CoverageQueries, MapWorld, World};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Plan from `start` to `goal` in `world` (any two states: replanning starts anywhere), as
@@ -48,65 +52,176 @@ pub fn plan(
     post: &PostConfig,
     seed: u64,
 ) -> PlanResult {
+    plan_ends(world, &Ends::points(start, goal), cfg, post, seed)
+}
+
+/// A world as a plan uses it: the scenario's own, or one grown by a margin.
+enum Held<'a> {
+    Own(&'a MapWorld),
+    Grown(Arc<MapWorld>),
+}
+
+impl std::ops::Deref for Held<'_> {
+    type Target = MapWorld;
+    fn deref(&self) -> &MapWorld {
+        match self {
+            Held::Own(w) => w,
+            Held::Grown(w) => w,
+        }
+    }
+}
+
+/// `world`'s checker grown by `margin` metres (itself for 0).
+fn grown(world: &World, margin: Real) -> Held<'_> {
+    if margin > 0.0 {
+        Held::Grown(world.with_margin(margin))
+    } else {
+        Held::Own(world.checker())
+    }
+}
+
+/// The margins a plan uses, each metres beyond the hard clearance: the search's (preferred
+/// clearance and room to turn), and for each candidate of the trade between clearance and
+/// length, the polyline's and the curves'.
+struct Margins {
+    search: Real,
+    candidates: Vec<(Real, Real)>,
+}
+
+impl Margins {
+    fn of(base: &MapWorld, ends: &Ends, post: &PostConfig, r_min: Real) -> Margins {
+        let cap = |m: Real| plan_margin(base, ends.start, ends.goal, m);
+        let turn = post.turn_margin * r_min;
+        let prefer = post.preferred_clearance;
+        let candidates = if prefer > 0.0 {
+            [1.0, 0.5, 0.0]
+                .iter()
+                .map(|k| (cap(k * prefer + turn), cap(k * prefer)))
+                .collect()
+        } else {
+            vec![(cap(turn), 0.0)]
+        };
+        Margins {
+            search: cap(prefer + turn),
+            candidates,
+        }
+    }
+}
+
+/// Plan between two ends, each with an optional heading (see [`plan`] and [`ends`]): the
+/// path keeps the hard clearance, trades the preferred one against length, leaves and arrives
+/// along the headings, and ends in the goal region.
+pub fn plan_ends(
+    world: &World,
+    ends: &Ends,
+    cfg: &PlannerConfig,
+    post: &PostConfig,
+    seed: u64,
+) -> PlanResult {
+    let (start, goal) = (ends.start, ends.goal);
     let r_min = turn_radius(world, post);
     if let PlannerConfig::Visibility(c) = cfg {
-        return exact_plan(world, start, goal, c, post, r_min, seed);
+        return exact_plan(world, ends, c, post, r_min, seed);
     }
     let t0 = Instant::now();
-    // The search, `clearance · R_min` from the obstacles where a path keeps that margin.
-    let checker = Counting::new(world.checker());
-    let margin = plan_margin(world, start, goal, post.clearance * r_min);
-    let margin_world = (margin > 0.0).then(|| world.with_margin(margin));
+    let base = grown(world, post.clearance);
+    let checker = Counting::new(&*base);
+    let margins = Margins::of(&base, ends, post, r_min);
     let density = Density {
         rho: world.coverage_density(),
         static_area: world.static_area(),
     };
-    let search_in = |c: &Counting<&MapWorld>| search(density, c, cfg, start, goal, seed);
-    let (found, margin_checker) = match &margin_world {
-        Some(mw) => {
-            let with_margin = Counting::new(&**mw);
-            let found = search_in(&with_margin);
-            if found.status == Status::Exact {
-                (found, Some(with_margin))
-            } else {
-                // No path keeps the margin (a gap narrower than it): plan without, in what is
-                // left of the one time limit.
-                let left = cfg.with_time_left(cfg.time_limit() - t0.elapsed().as_secs_f64());
-                (search(density, &checker, &left, start, goal, seed), None)
-            }
+    let mut checks = 0;
+    // The search, the margins further from the obstacles where a path keeps them.
+    let mut found = None;
+    if margins.search > 0.0 {
+        let held = grown(world, post.clearance + margins.search);
+        let with_margin = Counting::new(&*held);
+        let f = search(density, &with_margin, cfg, start, goal, seed);
+        checks += with_margin.count();
+        if f.status == Status::Exact {
+            found = Some((f, true));
         }
-        None => (search_in(&checker), None),
-    };
+    }
+    let (found, kept_margin) = found.unwrap_or_else(|| {
+        // No path keeps the margin (a gap narrower than it): plan without, in what is left
+        // of the one time limit.
+        let cfg = match margins.search > 0.0 {
+            true => cfg.with_time_left(cfg.time_limit() - t0.elapsed().as_secs_f64()),
+            false => cfg.clone(),
+        };
+        (search(density, &checker, &cfg, start, goal, seed), false)
+    });
     let t_search = t0.elapsed().as_secs_f64();
+    let mut status = found.status;
+    let mut reason = None;
     let (path, t_prune, t_smooth) = if found.status == Status::Exact && start == goal {
         (PathRecord::standing(start, r_min), 0.0, 0.0)
     } else if found.status == Status::Exact {
-        let t1 = Instant::now();
-        // §3.4: greedy deletion, then tightening, in the world the search used.
-        let pruned = match &margin_checker {
-            Some(mc) => simplify(mc, &found.path, post),
-            None => simplify(&checker, &found.path, post),
+        let candidates = match kept_margin {
+            true => margins.candidates.clone(),
+            false => vec![(0.0, 0.0)],
         };
-        let t2 = Instant::now();
-        // §3.5: smoothing within R_min in the true world, then repair.
-        let path = smooth_stage(&checker, pruned, post, r_min);
+        let (mut t_prune, mut t_smooth) = (0.0, 0.0);
+        let mut best: Option<(Real, PathRecord)> = None;
+        for (line_margin, curve_margin) in candidates {
+            let t1 = Instant::now();
+            // §3.4: greedy deletion, then tightening, in a world the found path is free in.
+            let line_world = grown(world, post.clearance + line_margin);
+            let line_checker = Counting::new(&*line_world);
+            let pruned = simplify(&line_checker, &found.path, post);
+            checks += line_checker.count();
+            let t2 = Instant::now();
+            // §3.5: smoothing within R_min, then repair.
+            let curve_world = grown(world, post.clearance + curve_margin);
+            let curve_checker = Counting::new(&*curve_world);
+            let rec = smooth_stage(&curve_checker, pruned, post, r_min);
+            checks += curve_checker.count();
+            t_prune += (t2 - t1).as_secs_f64();
+            t_smooth += t2.elapsed().as_secs_f64();
+            let cost = path_cost(world, &rec, post);
+            let better = match &best {
+                None => true,
+                Some((c, b)) => (rec.curvature_ok, -cost) > (b.curvature_ok, -*c),
+            };
+            if better {
+                best = Some((cost, rec));
+            }
+        }
+        let mut path = best.expect("one candidate at least").1;
         let t3 = Instant::now();
-        (path, (t2 - t1).as_secs_f64(), (t3 - t2).as_secs_f64())
+        if ends.has_heading() {
+            match ends::fit_headings(&checker, &path.pieces, ends, post.goal_yaw_tolerance, r_min) {
+                Ok(pieces) => path.set_pieces(pieces),
+                Err(failure) => {
+                    status = Status::NoPath;
+                    reason = Some(failure.reason(r_min));
+                    path = PathRecord::none(r_min);
+                }
+            }
+        }
+        t_smooth += t3.elapsed().as_secs_f64();
+        (path, t_prune, t_smooth)
     } else {
         (PathRecord::none(r_min), 0.0, 0.0)
     };
-    let collision_checks = checker.count() + margin_checker.as_ref().map_or(0, |c| c.count());
+    let mut path = path;
+    finish_path(world, &mut path, ends, post);
+    checks += checker.count();
     PlanResult {
         format: RESULT_FORMAT,
         planner: cfg.kind().name(),
         seed,
-        status: found.status,
+        status,
+        reason,
         params: Params {
             config: cfg.clone(),
             post: post.clone(),
         },
         start,
         goal,
+        start_yaw: ends.start_yaw,
+        goal_yaw: ends.goal_yaw,
         raw_path: found.path,
         path,
         stats: Stats {
@@ -114,7 +229,7 @@ pub fn plan(
             tree_nodes: found.tree.len() + found.goal_tree.as_ref().map_or(0, |t| t.len()),
             rounds: found.rounds,
             round_widths: found.round_widths,
-            collision_checks,
+            collision_checks: checks,
         },
         tree: TreeRecord::from_trees(&found.tree, found.goal_tree.as_ref()),
         areas: found.areas,
@@ -126,6 +241,51 @@ pub fn plan(
             total: t0.elapsed().as_secs_f64(),
         },
     }
+}
+
+/// The goal region's cut and the measured clearance of a found path.
+fn finish_path(world: &World, path: &mut PathRecord, ends: &Ends, post: &PostConfig) {
+    if path.pieces.is_empty() {
+        return;
+    }
+    if post.goal_radius > 0.0 {
+        let cut = ends::cut_at_goal(
+            &path.pieces,
+            ends.goal,
+            post.goal_radius,
+            ends.goal_yaw,
+            post.goal_yaw_tolerance,
+        );
+        path.set_pieces(cut);
+    }
+    path.min_clearance = ends::min_clearance(world.checker(), &path.pieces, CLEARANCE_TOLERANCE);
+}
+
+/// How closely a path's reported clearance is measured, metres.
+const CLEARANCE_TOLERANCE: Real = 1e-4;
+
+/// A smoothed path's cost in the trade between length and the preferred clearance: its
+/// length plus `clearance_weight` times the integral of how far it falls short of
+/// `clearance + preferred_clearance` (the integral by the midpoint rule, a few hundred
+/// samples along the path).
+fn path_cost(world: &World, rec: &PathRecord, post: &PostConfig) -> Real {
+    let wanted = post.clearance + post.preferred_clearance;
+    if post.preferred_clearance <= 0.0 || post.clearance_weight <= 0.0 || !rec.length.is_finite() {
+        return rec.length;
+    }
+    const SAMPLES: usize = 400;
+    let step = (rec.length / SAMPLES as Real).max(1e-3);
+    let mut shortfall = 0.0;
+    for piece in &rec.pieces {
+        let len = piece.length();
+        let n = (len / step).ceil().max(1.0) as usize;
+        for k in 0..n {
+            let p = piece.eval((k as Real + 0.5) / n as Real);
+            let d = world.checker().obstacle_clearance(p);
+            shortfall += (wanted - d).max(0.0) * len / n as Real;
+        }
+    }
+    rec.length + post.clearance_weight * shortfall
 }
 
 /// One search of a sampling planner in any world that answers the collision and coverage
@@ -158,46 +318,53 @@ fn search<C: CoverageQueries + ?Sized>(
 /// tangent points, goal) as raw and pruned path, no tree and no post-processing.
 fn exact_plan(
     world: &World,
-    start: Point,
-    goal: Point,
+    ends: &Ends,
     cfg: &VisibilityConfig,
     post: &PostConfig,
     r_min: Real,
     seed: u64,
 ) -> PlanResult {
+    let (start, goal) = (ends.start, ends.goal);
     let t0 = Instant::now();
+    let base = grown(world, post.clearance);
     // On a grid (the registry refuses a grid with disks) the grid's own exact search.
-    let exact = match world.checker().cells() {
+    let exact = match base.cells() {
         Some(cells) => grid_shortest_path(cells, start, goal, cfg.time_limit),
-        None => Visibility::new(cfg.clone()).solve(world.disks(), start, goal),
+        None => Visibility::new(cfg.clone()).solve(base.disks(), start, goal),
     };
     let max_curvature = if exact.ok() {
         exact.max_curvature()
     } else {
         Real::INFINITY
     };
+    let mut path = PathRecord {
+        polyline: exact.polyline.clone(),
+        pieces: exact.pieces,
+        length: exact.length,
+        max_curvature,
+        min_turn_radius: r_min,
+        curvature_ok: exact.status == Status::Exact && max_curvature <= 1.0 / r_min,
+        corners: Vec::new(),
+        repair: RepairReport::default(),
+        min_clearance: Real::INFINITY,
+    };
+    finish_path(world, &mut path, ends, post);
     PlanResult {
         format: RESULT_FORMAT,
         planner: PlannerKind::Visibility.name(),
         seed,
         status: exact.status,
+        reason: None,
         params: Params {
             config: PlannerConfig::Visibility(cfg.clone()),
             post: post.clone(),
         },
         start,
         goal,
-        raw_path: exact.polyline.clone(),
-        path: PathRecord {
-            polyline: exact.polyline,
-            pieces: exact.pieces,
-            length: exact.length,
-            max_curvature,
-            min_turn_radius: r_min,
-            curvature_ok: exact.status == Status::Exact && max_curvature <= 1.0 / r_min,
-            corners: Vec::new(),
-            repair: RepairReport::default(),
-        },
+        start_yaw: None,
+        goal_yaw: None,
+        raw_path: exact.polyline,
+        path,
         timing: Timing {
             search: exact.seconds,
             total: t0.elapsed().as_secs_f64(),
@@ -228,10 +395,10 @@ pub fn turn_radius(world: &World, post: &PostConfig) -> Real {
 /// How far from the obstacles the polyline is planned: `wanted` (`clearance · R_min`, so that
 /// the smoother has room to turn; the curves may use it), never more than the start and goal
 /// allow.
-fn plan_margin(world: &World, start: Point, goal: Point, wanted: Real) -> Real {
+fn plan_margin(world: &MapWorld, start: Point, goal: Point, wanted: Real) -> Real {
     wanted
-        .min(0.999 * world.checker().clearance(start))
-        .min(0.999 * world.checker().clearance(goal))
+        .min(0.999 * world.clearance(start))
+        .min(0.999 * world.clearance(goal))
 }
 
 /// Build, ahead of planning, what a plan from `start` to `goal` with these configurations
@@ -242,20 +409,21 @@ pub fn prepare(world: &World, start: Point, goal: Point, cfg: &PlannerConfig, po
     if matches!(cfg, PlannerConfig::Visibility(_)) {
         return;
     }
-    let margin = plan_margin(
-        world,
-        start,
-        goal,
-        post.clearance * turn_radius(world, post),
+    let base = grown(world, post.clearance);
+    let margins = Margins::of(
+        &base,
+        &Ends::points(start, goal),
+        post,
+        turn_radius(world, post),
     );
     let mrrt = matches!(cfg, PlannerConfig::Mrrt(_));
-    if margin > 0.0 {
-        let w = world.with_margin(margin);
-        if mrrt {
-            w.prepare_clusters();
-        }
-    } else if mrrt {
-        world.checker().prepare_clusters();
+    let search = grown(world, post.clearance + margins.search);
+    if mrrt {
+        search.prepare_clusters();
+    }
+    for (line, curve) in margins.candidates {
+        grown(world, post.clearance + line);
+        grown(world, post.clearance + curve);
     }
 }
 

@@ -154,6 +154,9 @@ pub struct PathRecord {
     pub corners: Vec<CornerReport>,
     /// What the repair step did.
     pub repair: RepairReport,
+    /// The path's smallest distance to the grown obstacles, metres (measured to within
+    /// 1e-4 m below; infinite with no path or no obstacle).
+    pub min_clearance: Real,
 }
 
 impl PathRecord {
@@ -169,6 +172,7 @@ impl PathRecord {
             curvature_ok: true,
             corners: Vec::new(),
             repair: RepairReport::default(),
+            min_clearance: Real::INFINITY,
         }
     }
 
@@ -183,6 +187,7 @@ impl PathRecord {
             curvature_ok: false,
             corners: Vec::new(),
             repair: RepairReport::default(),
+            min_clearance: Real::INFINITY,
         }
     }
 
@@ -202,7 +207,17 @@ impl PathRecord {
             curvature_ok: smoothed.curvature_ok,
             corners: smoothed.corners,
             repair,
+            min_clearance: Real::INFINITY,
         }
+    }
+
+    /// Replace the pieces (a lead-in, a lead-out, a cut at the goal region), their length and
+    /// curvature measured again.
+    pub(crate) fn set_pieces(&mut self, pieces: Vec<Piece>) {
+        self.length = crate::path::pieces_length(&pieces);
+        self.max_curvature = pieces.iter().map(Piece::max_curvature).fold(0.0, Real::max);
+        self.curvature_ok = self.curvature_ok && self.max_curvature <= 1.0 / self.min_turn_radius;
+        self.pieces = pieces;
     }
 
     /// Write the fields into `m`, the polyline under `polyline_key`; the corner reports only
@@ -219,6 +234,7 @@ impl PathRecord {
         m.serialize_field("max_curvature", &finite(self.max_curvature))?;
         m.serialize_field("min_turn_radius", &self.min_turn_radius)?;
         m.serialize_field("curvature_ok", &self.curvature_ok)?;
+        m.serialize_field("min_clearance", &finite(self.min_clearance))?;
         if whole {
             m.serialize_field("corners", &self.corners)?;
         }
@@ -245,12 +261,19 @@ pub struct PlanResult {
     pub seed: u64,
     /// How the search ended.
     pub status: Status,
+    /// Why there is no path, when the search found one that the ends' headings could not be
+    /// joined to.
+    pub reason: Option<String>,
     /// The resolved parameters.
     pub params: Params,
     /// Start.
     pub start: Point,
     /// Goal.
     pub goal: Point,
+    /// The heading asked for at the start, radians.
+    pub start_yaw: Option<Real>,
+    /// The heading asked for at the goal, radians.
+    pub goal_yaw: Option<Real>,
     /// The tree path.
     pub raw_path: Vec<Point>,
     /// The path after greedy deletion (and tightening, when on), smoothed: its polyline is the
@@ -289,16 +312,19 @@ impl PlanResult {
 
     /// Write the record, in the file's order; the bulk only when `whole`.
     fn write<S: Serializer>(&self, s: S, whole: bool) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_struct("PlanResult", if whole { 21 } else { 16 })?;
+        let mut m = s.serialize_struct("PlanResult", if whole { 25 } else { 20 })?;
         m.serialize_field("format", self.format)?;
         m.serialize_field("planner", self.planner)?;
         m.serialize_field("seed", &self.seed)?;
         m.serialize_field("status", &self.status)?;
+        m.serialize_field("reason", &self.reason)?;
         if whole {
             m.serialize_field("params", &self.params)?;
         }
         m.serialize_field("start", &self.start)?;
         m.serialize_field("goal", &self.goal)?;
+        m.serialize_field("start_yaw", &self.start_yaw)?;
+        m.serialize_field("goal_yaw", &self.goal_yaw)?;
         if whole {
             m.serialize_field("raw_path", &self.raw_path)?;
         }

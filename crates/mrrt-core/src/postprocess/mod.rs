@@ -43,8 +43,18 @@ declare_config! {
         smoothing: SmoothMode = SmoothMode::Optimal, unit "", range [f64::NEG_INFINITY, f64::INFINITY];
         /// When a corner cannot meet the turning radius, try to repair the path (split the corner, move it off the obstacle) before reporting it.
         repair: bool = true, unit "", range [0, 1];
-        /// Clearance kept between the planned polyline and the obstacles, as a multiple of R_min, so the smoother has room to turn (the curves may use it); falls back to 0 where no path keeps it.
-        clearance: crate::geometry::Real = 0.25, unit "x R_min", range [0.0, 100.0];
+        /// Room to turn: the polyline is planned and tightened this far (a multiple of R_min) further from the obstacles than the curves must stay, so the smoother has room to turn; falls back to 0 where no path keeps it.
+        turn_margin: crate::geometry::Real = 0.25, unit "x R_min", range [0.0, 100.0];
+        /// Hard clearance: every point of the path stays at least this far from every grown obstacle (the bounds are not obstacles); no_path when no path keeps it.
+        clearance: crate::geometry::Real = 0.0, unit "m", range [0.0, 1e6];
+        /// Preferred clearance beyond the hard one (soft, like Nav2's inflation radius): paths are planned this much further from the obstacles where they can be, and traded against length by `clearance_weight`.
+        preferred_clearance: crate::geometry::Real = 0.0, unit "m", range [0.0, 1e6];
+        /// Weight of the preferred clearance (like Nav2's cost scaling): a path's cost is its length plus this weight times the integral, along the path, of how far it falls short of the preferred clearance.
+        clearance_weight: crate::geometry::Real = 1.0, unit "", range [0.0, 1e3];
+        /// Goal region: the path may end at its first point within this distance of the goal (with the goal's heading within `goal_yaw_tolerance` when the goal has one).
+        goal_radius: crate::geometry::Real = 0.0, unit "m", range [0.0, 1e6];
+        /// Heading tolerance at the goal when the goal has a yaw.
+        goal_yaw_tolerance: crate::geometry::Real = 0.0, unit "rad", range [0.0, std::f64::consts::PI];
         /// Smallest turning radius R_min; 0 takes the scenario's (v / U_max, or R_move + R_static).
         min_turn_radius: crate::geometry::Real = 0.0, unit "m", range [0.0, 1e6];
     }

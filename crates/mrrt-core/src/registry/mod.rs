@@ -9,11 +9,11 @@ pub use missions::{simulate, wsn_mission, wsn_param_specs};
 
 use crate::geometry::{Point, Real};
 use crate::params::{ParamSpec, ParameterError};
-use crate::pipeline::{self, PathRecord, PlanResult, PlannerConfig, PlannerKind};
+use crate::pipeline::{self, Ends, PathRecord, PlanResult, PlannerConfig, PlannerKind};
 use crate::planners::{MrrtConfig, RrtConfig, RrtConnectConfig, RrtStarConfig};
 use crate::postprocess::{PostConfig, SmoothMode};
 use crate::reference::VisibilityConfig;
-use crate::world::World;
+use crate::world::{CollisionChecker, World};
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::borrow::Cow;
@@ -50,6 +50,10 @@ fn no_post() -> PostConfig {
     }
 }
 
+/// The post-processing parameters the exact planner takes: its path is final, but it keeps a
+/// hard clearance, ends in a goal region and is judged against R_min.
+const EXACT_POST: [&str; 3] = ["clearance", "goal_radius", "min_turn_radius"];
+
 /// The planners tools can name, in the order they are listed.
 const PLANNERS: [Entry; 6] = [
     Entry {
@@ -61,7 +65,7 @@ const PLANNERS: [Entry; 6] = [
             // parameter change away: prune=true tighten=true smoothing=optimal repair=true).
             config: || {
                 let post = PostConfig {
-                    clearance: 0.0,
+                    turn_margin: 0.0,
                     ..no_post()
                 };
                 (PlannerConfig::Rrt(RrtConfig::default()), post)
@@ -87,7 +91,7 @@ const PLANNERS: [Entry; 6] = [
                     let post = PostConfig {
                         prune: true,
                         smoothing: SmoothMode::Paper,
-                        clearance: 0.0,
+                        turn_margin: 0.0,
                         ..no_post()
                     };
                     (PlannerConfig::Mrrt(MrrtConfig::paper()), post)
@@ -206,7 +210,8 @@ fn apply(
             PlannerConfig::RrtStar(c) => c.set(k, v),
             PlannerConfig::Visibility(c) => c.set(k, v),
         };
-        let post_applies = !matches!(cfg, PlannerConfig::Visibility(_)) || k == "min_turn_radius";
+        let post_applies =
+            !matches!(cfg, PlannerConfig::Visibility(_)) || EXACT_POST.contains(&k.as_str());
         match set {
             Err(ParameterError::UnknownName { .. }) if post_applies => post.set(k, v),
             other => other,
@@ -280,7 +285,7 @@ pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
     let exact = matches!(cfg, PlannerConfig::Visibility(_));
     for mut s in PostConfig::specs()
         .into_iter()
-        .filter(|s| !exact || s.name == "min_turn_radius")
+        .filter(|s| !exact || EXACT_POST.contains(&s.name))
     {
         s.default = defaults[s.name].clone();
         specs.push(s);
@@ -288,7 +293,8 @@ pub fn param_specs(planner: &str) -> Result<Vec<ParamSpec>, ParameterError> {
     Ok(specs)
 }
 
-/// Plan from the scenario's start to its goal with the planner named `planner`.
+/// Plan from the scenario's start to its goal (with their headings, when given) with the
+/// planner named `planner`.
 pub fn plan(
     world: &World,
     planner: &str,
@@ -296,7 +302,13 @@ pub fn plan(
     params: &Map<String, Value>,
 ) -> Result<PlanResult, ParameterError> {
     let s = world.scenario();
-    plan_between(world, s.start, s.goal, planner, seed, params)
+    let ends = Ends {
+        start: s.start,
+        goal: s.goal,
+        start_yaw: s.start_yaw,
+        goal_yaw: s.goal_yaw,
+    };
+    plan_ends(world, &ends, planner, seed, params)
 }
 
 /// Plan between any two states of the world (replanning starts anywhere).
@@ -308,17 +320,54 @@ pub fn plan_between(
     seed: u64,
     params: &Map<String, Value>,
 ) -> Result<PlanResult, ParameterError> {
+    plan_ends(world, &Ends::points(start, goal), planner, seed, params)
+}
+
+/// Plan between two ends, each with an optional heading.
+pub fn plan_ends(
+    world: &World,
+    ends: &Ends,
+    planner: &str,
+    seed: u64,
+    params: &Map<String, Value>,
+) -> Result<PlanResult, ParameterError> {
     let (cfg, post) = resolve(planner, params)?;
-    if world.has_grid()
-        && !world.inflated_disks().is_empty()
-        && matches!(cfg, PlannerConfig::Visibility(_))
-    {
+    let exact = matches!(cfg, PlannerConfig::Visibility(_));
+    if world.has_grid() && !world.inflated_disks().is_empty() && exact {
         return Err(ParameterError::UnfitPlanner {
             planner: "visibility",
             needs: "visibility plans among disks, or on a grid without disks, not both in this version; use mrrt, rrt, rrt_connect or rrt_star",
         });
     }
-    Ok(pipeline::plan(world, start, goal, &cfg, &post, seed))
+    if exact && ends.has_heading() {
+        return Err(ParameterError::UnfitPlanner {
+            planner: "visibility",
+            needs: "visibility finds the shortest path of a point and cannot honour a start or goal yaw; give [x, y] ends, or use mrrt, rrt, rrt_connect or rrt_star",
+        });
+    }
+    check_clearance(world, ends, &post)?;
+    Ok(pipeline::plan_ends(world, ends, &cfg, &post, seed))
+}
+
+/// A hard clearance must leave the start and the goal free.
+fn check_clearance(world: &World, ends: &Ends, post: &PostConfig) -> Result<(), ParameterError> {
+    if post.clearance <= 0.0 {
+        return Ok(());
+    }
+    for (name, p) in [("start", ends.start), ("goal", ends.goal)] {
+        let have = world.checker().obstacle_clearance(p);
+        // Only a free end can be judged: an end inside an obstacle is its own status.
+        if world.checker().point_free(p) && have <= post.clearance {
+            return Err(ParameterError::Conflict {
+                names: "clearance",
+                message: format!(
+                    "{} m leaves no free space at the {name} ({}, {}), which is {have:.4} m from the nearest obstacle; lower the clearance below that or move the {name}",
+                    post.clearance, p.x, p.y
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Build ahead of planning what a plan from the scenario's start to its goal with these

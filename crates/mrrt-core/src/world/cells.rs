@@ -825,6 +825,10 @@ impl CollisionChecker for CellWorld {
         }
         wall.min(self.cell_distance(p, wall + self.radius) - self.radius)
     }
+
+    fn obstacle_clearance(&self, p: Point) -> Real {
+        self.cell_distance(p, Real::INFINITY) - self.radius
+    }
 }
 
 impl CoverageQueries for CellWorld {

@@ -32,6 +32,12 @@ pub trait CollisionChecker {
     /// Distance from `p` to the nearest obstacle boundary or workspace edge (negative inside an
     /// obstacle or outside the bounds).
     fn clearance(&self, p: Point) -> Real;
+    /// Distance from `p` to the nearest obstacle boundary, the workspace edges not counted
+    /// (infinite with no obstacle; negative inside one). By default [`Self::clearance`], a
+    /// lower bound.
+    fn obstacle_clearance(&self, p: Point) -> Real {
+        self.clearance(p)
+    }
 
     /// Whether a path piece is free: the segment, curve or arc query of its kind.
     fn piece_free(&self, piece: &Piece) -> bool {

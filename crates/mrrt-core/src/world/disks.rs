@@ -354,7 +354,17 @@ impl CollisionChecker for DiskWorld {
         if wall < 0.0 {
             return wall;
         }
-        let mut best = wall;
+        self.nearest_disk(p, wall)
+    }
+
+    fn obstacle_clearance(&self, p: Point) -> Real {
+        self.nearest_disk(p, Real::INFINITY)
+    }
+}
+
+impl DiskWorld {
+    /// The smaller of `best` and the distance from `p` to the nearest disk boundary.
+    fn nearest_disk(&self, p: Point, mut best: Real) -> Real {
         self.grid.visit_rings(p, |ids, reach| {
             for &id in ids {
                 let d = &self.disks[id as usize];
@@ -366,6 +376,12 @@ impl CollisionChecker for DiskWorld {
                 ControlFlow::Continue(())
             }
         });
+        // Beyond the grid's last ring the nearest disk can only be measured directly.
+        if best.is_infinite() {
+            for d in &self.disks {
+                best = best.min(p.dist(d.center) - d.radius);
+            }
+        }
         best
     }
 }

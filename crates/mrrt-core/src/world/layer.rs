@@ -141,6 +141,10 @@ where
             .and_then(Answer::clearance)
             .unwrap_or_else(|| self.inner().clearance(p))
     }
+    #[inline]
+    fn obstacle_clearance(&self, p: Point) -> Real {
+        self.inner().obstacle_clearance(p)
+    }
 }
 
 impl<L: Layer> CoverageQueries for L

@@ -82,6 +82,14 @@ impl CollisionChecker for MapWorld {
             Some(c) => d.min(c.clearance(p)),
         }
     }
+
+    fn obstacle_clearance(&self, p: Point) -> Real {
+        let d = self.disks.obstacle_clearance(p);
+        match &self.cells {
+            None => d,
+            Some(c) => d.min(c.obstacle_clearance(p)),
+        }
+    }
 }
 
 impl CoverageQueries for MapWorld {

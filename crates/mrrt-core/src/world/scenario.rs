@@ -24,8 +24,12 @@ pub const MIN_EXTENT: Real = 1e-3;
 pub const MIN_TURN_RADIUS: Real = 1e-6;
 
 /// A problem: the workspace, its obstacles and nodes, the robot, start and goal.
+///
+/// In the file, `start` and `goal` are `[x, y]` or `[x, y, yaw]`: the yaw (radians,
+/// counter-clockwise from +x) is kept in [`Scenario::start_yaw`] and [`Scenario::goal_yaw`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[serde(from = "ScenarioFile", into = "ScenarioFile")]
 pub struct Scenario {
     /// Always `"mrrt-scenario/1"`.
     pub format: String,
@@ -50,6 +54,12 @@ pub struct Scenario {
     pub start: Point,
     /// Goal, metres.
     pub goal: Point,
+    /// The robot's heading at the start, radians; `None` leaves it free.
+    #[serde(skip)]
+    pub start_yaw: Option<Real>,
+    /// The heading asked for at the goal, radians; `None` leaves it free.
+    #[serde(skip)]
+    pub goal_yaw: Option<Real>,
     /// Static nodes that have failed (sensor-network missions, `mrrt wsn`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failures: Option<Failures>,
@@ -60,6 +70,141 @@ pub struct Scenario {
     /// An occupancy grid beside the disks: a map file, or rows of cells given inline.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grid: Option<GridSpec>,
+}
+
+/// The scenario as its file spells it: `start` and `goal` with an optional yaw.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    format: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    name: Option<String>,
+    bounds: [Real; 4],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    robot: Option<RobotSpec>,
+    #[serde(default)]
+    obstacles: Vec<ObstacleSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    static_nodes: Option<NodeSet>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mobile_nodes: Option<NodeSet>,
+    start: Endpoint,
+    goal: Endpoint,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    failures: Option<Failures>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    moving_obstacles: Vec<MovingObstacleSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    grid: Option<GridSpec>,
+}
+
+impl From<ScenarioFile> for Scenario {
+    fn from(f: ScenarioFile) -> Self {
+        Scenario {
+            format: f.format,
+            name: f.name,
+            bounds: f.bounds,
+            robot: f.robot,
+            obstacles: f.obstacles,
+            static_nodes: f.static_nodes,
+            mobile_nodes: f.mobile_nodes,
+            failures: f.failures,
+            moving_obstacles: f.moving_obstacles,
+            grid: f.grid,
+            start: f.start.at,
+            goal: f.goal.at,
+            start_yaw: f.start.yaw,
+            goal_yaw: f.goal.yaw,
+        }
+    }
+}
+
+impl From<Scenario> for ScenarioFile {
+    fn from(s: Scenario) -> Self {
+        ScenarioFile {
+            format: s.format,
+            name: s.name,
+            bounds: s.bounds,
+            robot: s.robot,
+            obstacles: s.obstacles,
+            static_nodes: s.static_nodes,
+            mobile_nodes: s.mobile_nodes,
+            failures: s.failures,
+            moving_obstacles: s.moving_obstacles,
+            grid: s.grid,
+            start: Endpoint {
+                at: s.start,
+                yaw: s.start_yaw,
+            },
+            goal: Endpoint {
+                at: s.goal,
+                yaw: s.goal_yaw,
+            },
+        }
+    }
+}
+
+/// A start or goal in a file: `[x, y]`, or `[x, y, yaw]` with the heading in radians.
+#[derive(Clone, Copy)]
+struct Endpoint {
+    at: Point,
+    yaw: Option<Real>,
+}
+
+impl Serialize for Endpoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self.yaw {
+            Some(yaw) => [self.at.x, self.at.y, yaw].serialize(s),
+            None => [self.at.x, self.at.y].serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Endpoint {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_seq(EndpointVisitor)
+    }
+}
+
+/// Reads `[x, y]` or `[x, y, yaw]`, saying how many numbers a list of another length held.
+struct EndpointVisitor;
+
+impl<'de> serde::de::Visitor<'de> for EndpointVisitor {
+    type Value = Endpoint;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a point [x, y] or a pose [x, y, yaw]")
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Endpoint, A::Error> {
+        let mut values: Vec<Real> = Vec::with_capacity(3);
+        let mut n = 0;
+        while let Some(v) = seq.next_element::<serde_json::Value>()? {
+            n += 1;
+            if n <= 3 {
+                let x = v.as_f64().ok_or_else(|| {
+                    serde::de::Error::custom(format!(
+                        "must be [x, y] or [x, y, yaw] (numbers), got {v} at index {}",
+                        n - 1
+                    ))
+                })?;
+                values.push(x);
+            }
+        }
+        match values[..] {
+            [x, y] => Ok(Endpoint {
+                at: Point::new(x, y),
+                yaw: None,
+            }),
+            [x, y, yaw] if n == 3 => Ok(Endpoint {
+                at: Point::new(x, y),
+                yaw: Some(yaw),
+            }),
+            _ => Err(serde::de::Error::custom(format!(
+                "must be a point [x, y] or a pose [x, y, yaw], got a list of {n}"
+            ))),
+        }
+    }
 }
 
 /// An occupancy grid in a scenario: a map file (`file`), or its rows inline (`rows`, top row
@@ -559,6 +704,11 @@ impl Scenario {
                 "robot.radius",
                 "is larger than half the workspace: nothing is free",
             ));
+        }
+        for (name, yaw) in [("start", self.start_yaw), ("goal", self.goal_yaw)] {
+            if let Some(yaw) = yaw {
+                finite(&format!("{name}[2]"), yaw)?;
+            }
         }
         for (name, p) in [("start", self.start), ("goal", self.goal)] {
             finite_point(name, p)?;

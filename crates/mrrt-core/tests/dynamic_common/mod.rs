@@ -41,6 +41,8 @@ pub fn scenario(
         moving_obstacles: moving,
         grid: None,
         failures: None,
+        start_yaw: None,
+        goal_yaw: None,
     }
 }
 
