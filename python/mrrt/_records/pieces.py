@@ -131,18 +131,24 @@ def _arc(
 
 
 def chain_ends(
-    c: Chain, path: str, start: np.ndarray, end: np.ndarray, names: tuple[str, str]
+    c: Chain,
+    path: str,
+    start: np.ndarray,
+    end: np.ndarray,
+    names: tuple[str, str],
+    end_within: float = 0.0,
 ) -> None:
     """A non-empty chain runs from ``start`` to ``end`` (``names`` says what they are, as
-    ``("start", "goal")``)."""
+    ``("start", "goal")``), or to a point within ``end_within`` of ``end`` (a goal region)."""
     if not c.count:
         return
     tol = joint_tolerance(c.start, c.end, start, end)
     if np.hypot(*(c.start - start)) > tol:
         raise bad(f"{path}[0]", f"starts at {_shown(c.start)}, not at {names[0]} {_shown(start)}")
-    if np.hypot(*(c.end - end)) > tol:
+    if np.hypot(*(c.end - end)) > tol + end_within:
         where = f"{path}[{c.count - 1}]"
-        raise bad(where, f"ends at {_shown(c.end)}, not at {names[1]} {_shown(end)}")
+        region = f" or within {end_within:g} m of it" if end_within > 0 else ""
+        raise bad(where, f"ends at {_shown(c.end)}, not at {names[1]} {_shown(end)}{region}")
 
 
 def _shown(p: np.ndarray) -> str:

@@ -47,7 +47,18 @@ RESULT_KEYS = (
     "tree",
     "areas",
 )
-_RESULT_OPTIONAL = ("max_curvature", "min_turn_radius", "curvature_ok", "corners", "repair", "rho")
+_RESULT_OPTIONAL = (
+    "max_curvature",
+    "min_turn_radius",
+    "curvature_ok",
+    "corners",
+    "repair",
+    "rho",
+    "reason",
+    "start_yaw",
+    "goal_yaw",
+    "min_clearance",
+)
 _STATS_COUNTS = ("iterations", "tree_nodes", "rounds", "collision_checks")
 
 
@@ -68,7 +79,17 @@ def validate_result(record: Any) -> dict[str, Any]:
     if (status == "exact") != (c.count > 0):
         has = "has a path" if status == "exact" else "has no path"
         raise bad("pieces", f"a result with status {status!r} {has}, got {c.count} pieces")
-    chain_ends(c, "pieces", out["start"], out["goal"], ("start", "goal"))
+    for end in ("start_yaw", "goal_yaw"):
+        if end in r:
+            number(r[end], end, -COORD, COORD, null=True)
+    if "reason" in r and r["reason"] is not None:
+        string(r["reason"], "reason")
+    if "min_clearance" in r:
+        number(r["min_clearance"], "min_clearance", -COORD, math.inf, null=True)
+    goal_radius = r["params"].get("goal_radius", 0.0) if isinstance(r["params"], dict) else 0.0
+    chain_ends(
+        c, "pieces", out["start"], out["goal"], ("start", "goal"), end_within=goal_radius or 0.0
+    )
     if r["length"] is not None or c.count:
         chain_length(r["length"], "length", c, "the pieces")
     if "max_curvature" in r:

@@ -163,7 +163,7 @@ pub fn plan_ends(
             false => vec![(0.0, 0.0)],
         };
         let (mut t_prune, mut t_smooth) = (0.0, 0.0);
-        let mut best: Option<(Real, PathRecord)> = None;
+        let mut best: Option<(Real, PathRecord, Real)> = None;
         for (line_margin, curve_margin) in candidates {
             let t1 = Instant::now();
             // §3.4: greedy deletion, then tightening, in a world the found path is free in.
@@ -182,16 +182,30 @@ pub fn plan_ends(
             let cost = path_cost(world, &rec, post);
             let better = match &best {
                 None => true,
-                Some((c, b)) => (rec.curvature_ok, -cost) > (b.curvature_ok, -*c),
+                Some((c, b, _)) => (rec.curvature_ok, -cost) > (b.curvature_ok, -*c),
             };
             if better {
-                best = Some((cost, rec));
+                best = Some((cost, rec, curve_margin));
             }
         }
-        let mut path = best.expect("one candidate at least").1;
+        let (_, mut path, curve_margin) = best.expect("one candidate at least");
         let t3 = Instant::now();
         if ends.has_heading() {
-            match ends::fit_headings(&checker, &path.pieces, ends, post.goal_yaw_tolerance, r_min) {
+            // The lead-in and lead-out keep the curves' margin where they can, else only the
+            // hard clearance.
+            let fit = |c: &dyn CollisionChecker| {
+                ends::fit_headings(c, &path.pieces, ends, post.goal_yaw_tolerance, r_min)
+            };
+            let kept = if curve_margin > 0.0 {
+                let held = grown(world, post.clearance + curve_margin);
+                let with_margin = Counting::new(&*held);
+                let fitted = fit(&with_margin).ok();
+                checks += with_margin.count();
+                fitted
+            } else {
+                None
+            };
+            match kept.map_or_else(|| fit(&checker), Ok) {
                 Ok(pieces) => path.set_pieces(pieces),
                 Err(failure) => {
                     status = Status::NoPath;
