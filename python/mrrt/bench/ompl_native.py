@@ -51,7 +51,7 @@ __all__ = ["PLANNERS", "OmplUnavailableError", "available", "binary", "run_batch
 
 BACKEND = "native"
 SOURCE = "mrrt_ompl_bench.cpp"
-HEADERS = ("disk_grid.h", "json_lines.h")
+HEADERS = ("disk_grid.h", "json_lines.h", "ompl_glue.h")
 INSTALL_HINT = (
     "apt-get install -y --no-install-recommends libompl-dev libboost-serialization-dev "
     "libboost-filesystem-dev libboost-system-dev"
@@ -67,14 +67,19 @@ def cache_dir() -> Path:
     return Path.home() / ".cache" / "mrrt"
 
 
-def source_path() -> Path | None:
-    """The program's source file, or ``None`` when it cannot be found."""
+def source_path(source: str = SOURCE) -> Path | None:
+    """The source file of program ``source`` (this module's, or :mod:`.ompl_dubins`'s
+    ``mrrt_ompl_dubins.cpp``), or ``None`` when it cannot be found. ``$MRRT_OMPL_BENCH_SRC``
+    names a file for this module's program; a folder, for either."""
     given = os.environ.get("MRRT_OMPL_BENCH_SRC")
     if given:
         p = Path(given)
-        p = p / SOURCE if p.is_dir() else p
+        if p.is_dir():
+            p = p / source
+        elif source != SOURCE:
+            p = p.parent / source
         return p if p.is_file() else None
-    p = Path(__file__).resolve().parent / "native" / SOURCE
+    p = Path(__file__).resolve().parent / "native" / source
     return p if p.is_file() else None
 
 
@@ -97,37 +102,38 @@ def compile_flags() -> list[str]:
     return [f for f in out.split() if "NOTFOUND" not in f]
 
 
-def _missing() -> str | None:
+def _missing(source: str) -> str | None:
     """Why the program cannot be built here, or ``None``."""
     for tool in ("g++", "pkg-config"):
         if shutil.which(tool) is None:
             return f"{tool} is not installed"
     if _command(["pkg-config", "--exists", "ompl"])[0] != 0:
         return f"OMPL's development files are not installed; install them: {INSTALL_HINT}"
-    if source_path() is None:
+    if source_path(source) is None:
         if os.environ.get("MRRT_OMPL_BENCH_SRC"):
-            return f"MRRT_OMPL_BENCH_SRC={os.environ['MRRT_OMPL_BENCH_SRC']} holds no {SOURCE}"
-        return f"{SOURCE} is missing from the installed package; reinstall mrrt"
+            return f"MRRT_OMPL_BENCH_SRC={os.environ['MRRT_OMPL_BENCH_SRC']} holds no {source}"
+        return f"{source} is missing from the installed package; reinstall mrrt"
     return None
 
 
-def binary(rebuild: bool = False) -> Path:
-    """The compiled program, built first if the cache has none for this source, compiler and
-    OMPL (or when ``rebuild``). Raises :class:`OmplUnavailableError` when it cannot be built."""
-    why = _missing()
+def binary(rebuild: bool = False, source: str = SOURCE) -> Path:
+    """The compiled program ``source`` (a ``.cpp`` file of ``native/`` including
+    :data:`HEADERS`), built first if the cache has none for this source, compiler and OMPL (or
+    when ``rebuild``). Raises :class:`OmplUnavailableError` when it cannot be built."""
+    why = _missing(source)
     if why is not None:
         raise OmplUnavailableError(f"native OMPL benchmark unavailable: {why}")
-    src = source_path()
+    src = source_path(source)
     assert src is not None
     flags = compile_flags()
     key = hashlib.sha256()
-    for name in (SOURCE, *HEADERS):
+    for name in (source, *HEADERS):
         p = src.parent / name
         key.update(name.encode() + b"\0" + (p.read_bytes() if p.is_file() else b""))
     key.update(" ".join(flags).encode())
     key.update(_command(["g++", "--version"])[1].encode())
     key.update(_command(["pkg-config", "--modversion", "ompl"])[1].encode())
-    out = cache_dir() / f"mrrt_ompl_bench-{key.hexdigest()[:16]}"
+    out = cache_dir() / f"{Path(source).stem}-{key.hexdigest()[:16]}"
     if out.is_file() and not rebuild:
         return out
     out.parent.mkdir(parents=True, exist_ok=True)

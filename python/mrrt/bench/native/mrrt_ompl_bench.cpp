@@ -1,6 +1,7 @@
 // mrrt_ompl_bench: OMPL's RRT, RRTConnect, RRTstar and InformedRRTstar on mrrt's disk worlds,
 // the native anchor of the benchmark (python/mrrt/bench/ompl_native.py builds and drives it).
-// disk_grid.h holds the world and its exact queries, json_lines.h the input and output.
+// disk_grid.h holds the world and its exact queries, json_lines.h the input and output,
+// ompl_glue.h what this program shares with mrrt_ompl_dubins.cpp (the reading loop, clocks).
 //
 // Build (the Python helper does this on demand and caches the binary):
 //   g++ -O2 -std=c++17 mrrt_ompl_bench.cpp -o mrrt_ompl_bench $(pkg-config --cflags --libs ompl)
@@ -66,8 +67,6 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include <time.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -75,7 +74,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -87,6 +85,7 @@
 
 #include "disk_grid.h"
 #include "json_lines.h"
+#include "ompl_glue.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -185,21 +184,7 @@ Problem readProblem(const Json &obj)
     std::copy(b.begin(), b.end(), p.bounds.begin());
     if (!(p.bounds[0] <= p.bounds[2] && p.bounds[1] <= p.bounds[3]))
         throw std::runtime_error("free_bounds: must be [xmin, ymin, xmax, ymax] with min <= max");
-    const Json *disks = obj.find("disks");
-    if (disks == nullptr || disks->kind != Json::Kind::Array)
-        throw std::runtime_error("disks: must be a list of [cx, cy, r]");
-    for (const auto &d : disks->items)
-    {
-        if (d.kind != Json::Kind::Array || d.items.size() != 3)
-            throw std::runtime_error("disks: each disk must be [cx, cy, r]");
-        Disk k{d.items[0].number, d.items[1].number, d.items[2].number};
-        for (const auto &v : d.items)
-            if (v.kind != Json::Kind::Number || !std::isfinite(v.number))
-                throw std::runtime_error("disks: each disk must be three finite numbers");
-        if (k.r < 0.0)
-            throw std::runtime_error("disks: a radius must be >= 0");
-        p.disks.push_back(k);
-    }
+    p.disks = disksField(obj);
     const auto s = numbersField(obj, "start", 2), g = numbersField(obj, "goal", 2);
     p.start[0] = s[0], p.start[1] = s[1], p.goal[0] = g[0], p.goal[1] = g[1];
     const Json *planner = obj.find("planner");
@@ -255,21 +240,6 @@ ob::PlannerPtr makePlanner(const Problem &p, const ob::SpaceInformationPtr &si)
     }
     throw std::runtime_error("planner: must be RRT, RRTConnect, RRTstar or InformedRRTstar, got \"" +
                              p.planner + "\"");
-}
-
-std::string omplVersion()
-{
-    return std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." +
-           std::to_string(OMPL_PATCH_VERSION);
-}
-
-// CPU seconds of the calling thread: with the wall clock, tells how much of a run was lost to
-// other processes on a busy machine.
-double threadCpu()
-{
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string run(const Problem &p)
@@ -371,64 +341,9 @@ std::string run(const Problem &p)
     return out.str();
 }
 
-// OMPL's messages go to stderr (its default handler prints info to stdout, which carries our
-// results), warnings and errors only.
-class StderrHandler : public ompl::msg::OutputHandler
-{
-public:
-    void log(const std::string &text, ompl::msg::LogLevel level, const char *filename, int line) override
-    {
-        if (level >= ompl::msg::LOG_WARN)
-            std::cerr << "ompl: " << text << " (" << filename << ":" << line << ")\n";
-    }
-};
-
 int main(int argc, char **argv)
 {
-    const std::string arg = argc > 1 ? argv[1] : "-";
-    if (arg == "-h" || arg == "--help")
-    {
-        std::cout << "usage: mrrt_ompl_bench [FILE|-]   (JSON problems, one per line; see the source)\n";
-        return 0;
-    }
-    if (arg == "--version")
-    {
-        std::cout << "{\"ompl_version\":\"" << omplVersion() << "\"}\n";
-        return 0;
-    }
-    std::ifstream file;
-    if (arg != "-")
-    {
-        file.open(arg);
-        if (!file)
-        {
-            std::cerr << "mrrt_ompl_bench: " << arg << ": cannot open\n";
-            return 2;
-        }
-    }
-    std::istream &in = arg == "-" ? std::cin : file;
-
-    StderrHandler handler;
-    ompl::msg::useOutputHandler(&handler);
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-
-    std::string line;
-    while (std::getline(in, line))
-    {
-        if (line.find_first_not_of(" \t\r") == std::string::npos)
-            continue;
-        std::string id = "null";
-        try
-        {
-            const Json obj = JsonReader(line).document();
-            if (obj.kind == Json::Kind::Object)
-                id = jsonEcho(obj.find("id"));
-            std::cout << run(readProblem(obj)) << "\n" << std::flush;
-        }
-        catch (const std::exception &e)
-        {
-            std::cout << "{\"id\":" << id << ",\"error\":" << jsonString(e.what()) << "}\n" << std::flush;
-        }
-    }
-    return 0;
+    return serveJsonLines(argc, argv, "mrrt_ompl_bench",
+                          "usage: mrrt_ompl_bench [FILE|-]   (JSON problems, one per line; see the source)",
+                          [](const Json &obj) { return run(readProblem(obj)); });
 }
