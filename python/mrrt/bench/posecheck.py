@@ -351,6 +351,7 @@ def _failures(
     position_tol: float,
     g1_tol: float,
     curvature_limit: float | None,
+    clearance_tol: float = 0.0,
 ) -> list[str]:
     """One line per value of ``r`` outside its tolerance."""
     bad = []
@@ -366,7 +367,7 @@ def _failures(
         bad.append(f"pieces {r['g0_max_gap']:.6g} m apart at a joint (tolerance {position_tol:g})")
     for key in ("min_clearance", "grid_clearance", "bounds_clearance"):
         v = r.get(key)
-        if v is not None and v < 0.0:
+        if v is not None and v < -clearance_tol:
             bad.append(f"{key} {v:.6g} m: the path enters an obstacle")
     if curvature_limit is not None and not r["max_curvature"] <= curvature_limit:
         bad.append(f"curvature {r['max_curvature']:.6g} 1/m above the limit {curvature_limit:g}")
@@ -383,13 +384,15 @@ def check_poses(
     heading_tol: float = 1e-3,
     position_tol: float = 1e-6,
     max_spacing: float | None = None,
+    clearance_tol: float = 0.0,
 ) -> dict[str, Any]:
     """Check dense poses ((n, 3) ``[x, y, yaw]`` rows) against the grown ``disks``, the asked
     ``start`` and ``goal`` poses and the free ``bounds``: the first and last pose's position and
     heading errors (keys as :func:`check`), ``min_clearance`` and ``bounds_clearance`` of the
     positions, ``max_spacing`` (the longest step between consecutive positions, m; a failure
     above the ``max_spacing`` argument when given), ``length`` (the polyline's), ``ok`` and
-    ``failures``."""
+    ``failures`` (a clearance below ``-clearance_tol`` fails: what a path checked only at
+    discrete states may cut into a disk)."""
     p = np.asarray(poses, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0:
         raise ValueError(f"poses: must be an (n, 3) array of [x, y, yaw], got shape {p.shape}")
@@ -412,7 +415,7 @@ def check_poses(
         "max_spacing": float(steps.max()) if steps.size else 0.0,
         "length": float(steps.sum()),
     }
-    failures = _failures(out, heading_tol, position_tol, math.inf, None)
+    failures = _failures(out, heading_tol, position_tol, math.inf, None, clearance_tol)
     if max_spacing is not None and out["max_spacing"] > max_spacing:
         failures.append(f"poses {out['max_spacing']:.6g} m apart (at most {max_spacing:g})")
     out["ok"], out["failures"] = not failures, failures
