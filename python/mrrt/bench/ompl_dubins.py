@@ -134,7 +134,8 @@ def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict
     ``time_total``, ``cpu_solve``, ``cpu_simplify`` in seconds, ``length`` in metres of Dubins
     length, ``inf`` without a path, ``poses`` as ``[[x, y, yaw], ...]``, ``n_vertices``,
     ``simplified_valid``, ``ompl_version``), the run's ``turning_radius``,
-    ``motion_resolution`` and ``pose_step``, ``lower_bound`` (the obstacle-free shortest Dubins
+    ``motion_resolution``, ``pose_step`` and ``clearance_allowance`` (its
+    :func:`discrete_allowance`), ``lower_bound`` (the obstacle-free shortest Dubins
     distance, m), ``check`` (:func:`~mrrt.bench.posecheck.check_poses` of the poses, ``None``
     without a path) and ``verified``: found, the poses collision-free (within
     :func:`discrete_allowance`), no more than ``pose_step`` apart (plus rounding), on the asked
@@ -143,7 +144,7 @@ def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict
     length = raw.get("length")
     poses = [[float(v) for v in p] for p in raw.get("poses") or []]
     lower = dubins_distance.shortest(job["start"], job["goal"], job["turning_radius"]).length
-    check = None
+    check, allowance = None, discrete_allowance(job)
     if success and poses:
         check = posecheck.check_poses(
             poses,
@@ -154,7 +155,7 @@ def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict
             heading_tol=1e-6,
             position_tol=1e-6,
             max_spacing=job["pose_step"] * (1.0 + 1e-6),
-            clearance_tol=discrete_allowance(job),
+            clearance_tol=allowance,
         )
     length = math.inf if length is None else float(length)
     return {
@@ -176,6 +177,7 @@ def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict
         "turning_radius": job["turning_radius"],
         "motion_resolution": job["motion_resolution"],
         "pose_step": job["pose_step"],
+        "clearance_allowance": allowance,
         "lower_bound": lower,
         "check": check,
         "verified": bool(check and check["ok"] and length >= lower * (1.0 - 1e-9)),
