@@ -101,7 +101,7 @@ def test_the_library_imports_nothing_from_the_benchmark():
 
 
 def test_the_ompl_runners_load_on_first_use():
-    runners = {"mrrt.bench.ompl_native", "mrrt.bench.ompl_py"}
+    runners = {"mrrt.bench.ompl_native", "mrrt.bench.ompl_py", "mrrt.bench.ompl_dubins"}
     for m, p in MODULES.items():
         if m not in runners and not m.startswith("mrrt.bench._ompl"):
             loaded = runners & _imports(m, p, top_level_only=True)
