@@ -180,3 +180,14 @@ def test_native_program_reports_bad_lines_and_goes_on(native: Any) -> None:
     first, second = (json.loads(line) for line in out.splitlines())
     assert first == {"id": 0, "error": "turning_radius: must be > 0 metres"}
     assert second["id"] == 1 and second["success"] and len(second["poses"][0]) == 3
+
+
+def test_poses_stay_within_pose_step_on_a_long_path(anchor: Any) -> None:
+    # OMPL's PathGeometric.interpolate(count) shares the states among the edges by length and
+    # left some edges' poses 0.02001 m apart on a 140 m path; each edge is now cut on its own.
+    scenario = mrrt.Scenario.paper_default(seed=0, map="low_density")
+    start, goal = [*scenario.start, 0.0], [*scenario.goal, 0.0]
+    rec = anchor(scenario, start, goal, 1.0, seed=0, time_limit=2.0)
+    assert rec["success"] and rec["verified"], rec["check"]
+    steps = np.linalg.norm(np.diff(np.asarray(rec["poses"])[:, :2], axis=0), axis=1)
+    assert steps.max() <= rec["pose_step"] * (1 + 1e-9) and rec["length"] > 100.0

@@ -11,7 +11,7 @@ smallest disk radius, as :func:`~mrrt.bench._ompl_common.discrete_resolution` ch
 point anchors.
 
 Every record is verified here, with nothing from OMPL or the planner: the path's dense poses
-(interpolated along its Dubins curves, at most ``pose_step`` apart) are checked by
+(along its Dubins curves, at most ``pose_step`` apart) are checked by
 :func:`mrrt.bench.posecheck.check_poses` against the disks, the bounds and the asked start and
 goal poses, and the closed-form shortest Dubins distance ignoring obstacles
 (:func:`mrrt.bench.dubins_distance.shortest`) is recorded as ``lower_bound``.
@@ -187,6 +187,19 @@ def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict
 # --- Python OMPL ----------------------------------------------------------------------------
 
 
+def _dense_poses(space: Any, vertices: Sequence[Any], step: float, work: Any) -> list[list[float]]:
+    """The poses along the Dubins curves between consecutive ``vertices``, each curve cut into
+    equal parts no longer than ``step`` (metres of Dubins length), the vertices included."""
+    poses = [[vertices[0].getX(), vertices[0].getY(), vertices[0].getYaw()]]
+    for a, b in zip(vertices, vertices[1:]):
+        n = max(1, math.ceil(space.distance(a, b) / step))
+        for k in range(1, n):
+            space.interpolate(a, b, k / n, work)
+            poses.append([work.getX(), work.getY(), work.getYaw()])
+        poses.append([b.getX(), b.getY(), b.getYaw()])
+    return poses
+
+
 def _solve_py(job: Mapping[str, Any]) -> dict[str, Any]:
     ob, og, ou = ompl_py._ompl()
     ompl_seed = job["seed"] + 1
@@ -243,9 +256,7 @@ def _solve_py(job: Mapping[str, Any]) -> dict[str, Any]:
             time_simplify, cpu_simplify = t3 - t2, c3 - c2
         length = solution.length()
         vertices = solution.getStateCount()
-        # interpolate(n) spreads n states over the path by length, keeping the vertices.
-        solution.interpolate(math.ceil(length / job["pose_step"]) + vertices)
-        poses = [[s.getX(), s.getY(), s.getYaw()] for s in solution.getStates()]
+        poses = _dense_poses(space, solution.getStates(), job["pose_step"], si.allocState())
     return {
         "seed": job["seed"],
         "ompl_seed": ompl_seed,

@@ -24,9 +24,10 @@
 //    "simplified_valid", "poses": [[x, y, yaw], ...], "turning_radius", "motion_resolution",
 //    "ompl_version"}
 // `length` is the path's length in the Dubins space (the sum of the Dubins distances between
-// its vertices, metres); `poses` are the path interpolated along its Dubins curves, at most
-// `pose_step` metres apart, the vertices among them. Times as in mrrt_ompl_bench.cpp: solve()
-// and simplifyMax() only. A line that cannot be read gives {"id": ..., "error": "..."}.
+// its vertices, metres); `poses` are the path's vertices and, between consecutive ones, the
+// states cutting their Dubins curve into equal parts of at most `pose_step` metres. Times as
+// in mrrt_ompl_bench.cpp: solve() and simplifyMax() only. A line that cannot be read gives
+// {"id": ..., "error": "..."} and the batch goes on.
 //
 // Collision model: a state is free when its position lies in free_bounds and in no disk's open
 // interior (touching counts as free), exactly, through the grid of disk_grid.h. A motion is
@@ -144,6 +145,13 @@ Problem readProblem(const Json &obj)
     return p;
 }
 
+void writePose(std::ostream &out, const ob::State *state, bool first)
+{
+    const auto *s = state->as<Se2>();
+    out << (first ? "" : ",") << "[" << jsonNumber(s->getX()) << "," << jsonNumber(s->getY()) << ","
+        << jsonNumber(s->getYaw()) << "]";
+}
+
 std::string run(const Problem &p)
 {
     using Clock = std::chrono::steady_clock;
@@ -212,14 +220,19 @@ std::string run(const Problem &p)
         }
         length = solution.length();
         vertices = solution.getStateCount();
-        // interpolate(n) spreads n states over the path by length, keeping the vertices.
-        const auto count = static_cast<unsigned int>(std::ceil(length / p.poseStep)) + vertices;
-        solution.interpolate(count);
-        for (std::size_t k = 0; k < solution.getStateCount(); ++k)
+        // Each Dubins curve between consecutive vertices in equal parts of at most poseStep.
+        ob::ScopedState<ob::DubinsStateSpace> work(space);
+        writePose(poses, solution.getState(0), true);
+        for (std::size_t i = 0; i + 1 < vertices; ++i)
         {
-            const auto *s = solution.getState(k)->as<Se2>();
-            poses << (k ? "," : "") << "[" << jsonNumber(s->getX()) << "," << jsonNumber(s->getY())
-                  << "," << jsonNumber(s->getYaw()) << "]";
+            const ob::State *a = solution.getState(i), *b = solution.getState(i + 1);
+            const auto n = std::max(1.0, std::ceil(space->distance(a, b) / p.poseStep));
+            for (double k = 1.0; k < n; k += 1.0)
+            {
+                space->interpolate(a, b, k / n, work.get());
+                writePose(poses, work.get(), false);
+            }
+            writePose(poses, b, false);
         }
     }
 
