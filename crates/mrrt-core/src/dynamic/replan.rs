@@ -11,7 +11,8 @@ use super::timed::{first_conflict, Conflict, Margin, TimedPath};
 use super::tracker::Pose;
 use crate::geometry::{Point, Real};
 use crate::path::Piece;
-use crate::pipeline::{self, PlannerConfig};
+use crate::pipeline::ends::fit_headings;
+use crate::pipeline::{self, Ends, PlannerConfig};
 use crate::planners::Status;
 use crate::postprocess::{smooth, PostConfig, SmoothMode, SmoothOptions};
 use crate::world::{CollisionChecker, ObstacleSpec, Scenario, World};
@@ -243,6 +244,22 @@ impl Replanner<'_> {
             if sm.curvature_ok && sm.max_curvature <= (1.0 + 1e-9) / self.r_min && leaves_tangent {
                 let mut pieces = lead.prefix.clone();
                 pieces.extend(sm.pieces);
+                // A plan to the goal arrives along the goal's heading, when it has one.
+                if let Some(yaw) = self.base.goal_yaw {
+                    if pieces.last().is_some_and(|p| p.end() == self.base.goal) {
+                        let ends = Ends {
+                            start: pose.p,
+                            goal: self.base.goal,
+                            start_yaw: None,
+                            goal_yaw: Some(yaw),
+                        };
+                        let tol = self.post.goal_yaw_tolerance;
+                        match fit_headings(checker, &pieces, &ends, tol, r) {
+                            Ok(fitted) => pieces = fitted,
+                            Err(_) => continue,
+                        }
+                    }
+                }
                 let table = PathTable::new(&pieces, self.spacing);
                 let mut polyline = lead
                     .prefix

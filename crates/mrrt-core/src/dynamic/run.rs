@@ -114,12 +114,14 @@ impl<'a> Run<'a> {
         self.log.planner_params = first.params.to_value();
         let pose = Pose {
             p: scenario.start,
-            theta: first
-                .path
-                .pieces
-                .first()
-                .and_then(|p| p.start_tangent())
-                .map_or(0.0, |t| t.y.atan2(t.x)),
+            theta: scenario.start_yaw.unwrap_or_else(|| {
+                first
+                    .path
+                    .pieces
+                    .first()
+                    .and_then(|p| p.start_tangent())
+                    .map_or(0.0, |t| t.y.atan2(t.x))
+            }),
         };
         if first.ok() {
             let out = self.rp.replan(&pose, 0.0, None, None, self.seed);
