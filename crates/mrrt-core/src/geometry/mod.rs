@@ -1,12 +1,14 @@
 //! Plane geometry: points, segments, axis-aligned boxes, disks, circular arcs and quadratic
 //! Bézier pieces, with the exact closest-distance queries the collision layer is built on;
-//! clipping to a box, the convex hull, and bisection on a monotone predicate.
+//! clipping to a box, the convex hull, and bisection on a monotone predicate; Dubins curves
+//! (the shortest forward paths of bounded curvature between two poses).
 
 mod aabb;
 mod arc;
 mod bezier;
 mod bisect;
 mod clip;
+mod dubins;
 mod hull;
 mod point;
 mod segment;
@@ -16,6 +18,7 @@ pub use arc::CircleArc;
 pub use bezier::QuadBezier;
 pub use bisect::bisect;
 pub use clip::{clip_polygon, clip_segment, ray_in_box};
+pub use dubins::{dubins_paths, dubins_shortest, wrap_angle, DubinsPath, DubinsWord, Pose};
 pub use hull::convex_hull;
 pub use point::Point;
 pub use segment::Segment;
