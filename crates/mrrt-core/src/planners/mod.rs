@@ -3,6 +3,7 @@
 //! (see [`crate::postprocess`] and [`crate::pipeline`]).
 
 mod bidirectional;
+mod dubins_connect;
 mod extend;
 mod mrrt;
 mod rrt;
@@ -10,6 +11,7 @@ mod rrt_connect;
 mod rrt_star;
 mod tree;
 
+pub use dubins_connect::{dubins_connect, shortcut, DubinsConnectConfig, DubinsOutcome};
 pub use mrrt::{Density, Mrrt, MrrtConfig};
 pub use rrt::{Rrt, RrtConfig};
 pub use rrt_connect::{RrtConnect, RrtConnectConfig};
