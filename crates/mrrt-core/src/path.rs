@@ -1,7 +1,7 @@
 //! Paths as the planners return them: a polyline, or a chain of pieces (lines, quadratic
 //! Béziers and circular arcs) joined end to end.
 
-use crate::geometry::{CircleArc, Point, QuadBezier, Real};
+use crate::geometry::{CircleArc, DubinsPart, DubinsPath, Point, QuadBezier, Real};
 use serde::ser::SerializeStruct;
 
 /// One piece of a smoothed path.
@@ -119,6 +119,28 @@ impl Piece {
     }
 }
 
+impl From<DubinsPart> for Piece {
+    fn from(part: DubinsPart) -> Self {
+        match part {
+            DubinsPart::Line(s) => Piece::Line { a: s.a, b: s.b },
+            DubinsPart::Arc(arc) => Piece::Arc {
+                center: arc.center,
+                radius: arc.radius,
+                start_angle: arc.start_angle,
+                end_angle: arc.end_angle,
+            },
+        }
+    }
+}
+
+impl DubinsPath {
+    /// The path as pieces: [`DubinsPath::parts`], arcs as [`Piece::Arc`] and the straight
+    /// piece as [`Piece::Line`].
+    pub fn pieces(&self) -> Vec<Piece> {
+        self.parts().into_iter().map(Piece::from).collect()
+    }
+}
+
 impl serde::Serialize for Piece {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
@@ -190,5 +212,39 @@ mod tests {
             json,
             serde_json::json!({"type": "arc", "center": [1.0, 2.0], "radius": 2.0, "start_angle": PI / 2.0, "end_angle": -PI / 2.0})
         );
+    }
+
+    #[test]
+    fn dubins_pieces_join_with_a_common_tangent_and_keep_the_length() {
+        use crate::geometry::{dubins_paths, Pose};
+        let mut rng = crate::Rng::new(5);
+        for _ in 0..2000 {
+            let mut pose = || {
+                Pose::new(
+                    rng.range(-20.0, 20.0),
+                    rng.range(-20.0, 20.0),
+                    rng.range(-4.0, 4.0),
+                )
+            };
+            let (a, b) = (pose(), pose());
+            let r = rng.range(0.1, 8.0);
+            for path in dubins_paths(a, b, r) {
+                let pieces = path.pieces();
+                assert_eq!(pieces.len(), path.parts().len());
+                assert!((pieces_length(&pieces) - path.length()).abs() < 1e-9);
+                let (first, last) = (pieces[0], *pieces.last().unwrap());
+                assert!(first.start().dist(a.p) < 1e-9 && last.end().dist(b.p) < 1e-9);
+                assert!(first.start_tangent().unwrap().dist(a.heading()) < 1e-9);
+                assert!(last.end_tangent().unwrap().dist(b.heading()) < 1e-9);
+                for w in pieces.windows(2) {
+                    assert!(w[0].end().dist(w[1].start()) < 1e-9, "{w:?}");
+                    let (t0, t1) = (w[0].end_tangent().unwrap(), w[1].start_tangent().unwrap());
+                    assert!(t0.dist(t1) < 1e-9, "{w:?}");
+                }
+                for p in &pieces {
+                    assert!(p.max_curvature() == 0.0 || p.max_curvature() == 1.0 / r);
+                }
+            }
+        }
     }
 }

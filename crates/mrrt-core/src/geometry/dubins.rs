@@ -20,11 +20,10 @@
 //!
 //! Cost: O(1) per word; all six words take a few dozen trigonometric calls.
 
-use super::{Point, Real};
-use crate::path::Piece;
+use super::{CircleArc, Point, Real, Segment};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-/// Pieces shorter than this (metres) are left out of [`DubinsPath::pieces`].
+/// Parts shorter than this (metres) are left out of [`DubinsPath::parts`].
 const MIN_PIECE: Real = 1e-12;
 /// A turn this close to a full circle (radians) is no turn: round-off of a zero turn.
 const FULL_TURN_SLACK: Real = 1e-12;
@@ -119,6 +118,15 @@ impl DubinsWord {
     }
 }
 
+/// One part of a Dubins path: a straight line or a turn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DubinsPart {
+    /// The straight piece.
+    Line(Segment),
+    /// A turn: counter-clockwise (`end_angle > start_angle`) for L, clockwise for R.
+    Arc(CircleArc),
+}
+
 /// A path of one Dubins word: from `start`, the three pieces of `word` with lengths `lengths`
 /// (metres, each ≥ 0), turning at radius `radius`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -160,27 +168,25 @@ impl DubinsPath {
         }
     }
 
-    /// The path as pieces: an arc of radius `radius` for each turn and a line for the straight
-    /// piece, joined with a common tangent; pieces shorter than 1e-12 m are left out.
-    pub fn pieces(&self) -> Vec<Piece> {
+    /// The path as lines and arcs: an arc of radius `radius` for each turn and a segment for
+    /// the straight piece, each tangent to the next; parts shorter than 1e-12 m are left out.
+    /// ([`DubinsPath::pieces`] gives them as path pieces.)
+    pub fn parts(&self) -> Vec<DubinsPart> {
         let mut out = Vec::with_capacity(3);
         let mut pose = self.start;
         for (&k, &len) in self.word.turns().iter().zip(&self.lengths) {
             let next = advance(pose, k, len, self.radius);
             if len >= MIN_PIECE {
                 out.push(if k == 0.0 {
-                    Piece::Line {
-                        a: pose.p,
-                        b: next.p,
-                    }
+                    DubinsPart::Line(Segment::new(pose.p, next.p))
                 } else {
                     let start_angle = pose.yaw - k * FRAC_PI_2;
-                    Piece::Arc {
-                        center: pose.p + unit(pose.yaw).perp() * (k * self.radius),
-                        radius: self.radius,
+                    DubinsPart::Arc(CircleArc::new(
+                        pose.p + unit(pose.yaw).perp() * (k * self.radius),
+                        self.radius,
                         start_angle,
-                        end_angle: start_angle + k * len / self.radius,
-                    }
+                        start_angle + k * len / self.radius,
+                    ))
                 });
             }
             pose = next;

@@ -18,7 +18,9 @@ pub use arc::CircleArc;
 pub use bezier::QuadBezier;
 pub use bisect::bisect;
 pub use clip::{clip_polygon, clip_segment, ray_in_box};
-pub use dubins::{dubins_paths, dubins_shortest, wrap_angle, DubinsPath, DubinsWord, Pose};
+pub use dubins::{
+    dubins_paths, dubins_shortest, wrap_angle, DubinsPart, DubinsPath, DubinsWord, Pose,
+};
 pub use hull::convex_hull;
 pub use point::Point;
 pub use segment::Segment;

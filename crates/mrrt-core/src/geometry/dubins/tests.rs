@@ -1,8 +1,54 @@
 use super::*;
-use crate::path::pieces_length;
 use proptest::prelude::*;
 
 const TOL: Real = 1e-9;
+
+fn part_start(p: &DubinsPart) -> Point {
+    match p {
+        DubinsPart::Line(s) => s.a,
+        DubinsPart::Arc(a) => a.start(),
+    }
+}
+fn part_end(p: &DubinsPart) -> Point {
+    match p {
+        DubinsPart::Line(s) => s.b,
+        DubinsPart::Arc(a) => a.end(),
+    }
+}
+fn part_length(p: &DubinsPart) -> Real {
+    match p {
+        DubinsPart::Line(s) => s.a.dist(s.b),
+        DubinsPart::Arc(a) => a.length(),
+    }
+}
+/// Unit tangents at the start and at the end.
+fn part_tangents(p: &DubinsPart) -> (Point, Point) {
+    match p {
+        DubinsPart::Line(s) => {
+            let t = (s.b - s.a).normalized().unwrap();
+            (t, t)
+        }
+        DubinsPart::Arc(a) => (
+            a.tangent_at(a.start_angle).unwrap(),
+            a.tangent_at(a.end_angle).unwrap(),
+        ),
+    }
+}
+fn point_at(parts: &[DubinsPart], s: Real) -> Option<Point> {
+    let mut left = s;
+    for p in parts {
+        let l = part_length(p);
+        if left <= l {
+            let t = left / l;
+            return Some(match p {
+                DubinsPart::Line(seg) => seg.a.lerp(seg.b, t),
+                DubinsPart::Arc(a) => a.eval(t),
+            });
+        }
+        left -= l;
+    }
+    None
+}
 
 /// Headings `x` and `y` agree modulo 2π.
 fn same_heading(x: Real, y: Real) -> bool {
@@ -13,7 +59,7 @@ fn close(x: Pose, y: Pose) -> bool {
     x.p.dist(y.p) < TOL && same_heading(x.yaw, y.yaw)
 }
 
-/// The checks every path must pass: it ends at `b`; its pieces start at the start, end at the
+/// The checks every path must pass: it ends at `b`; its parts start at the start, end at the
 /// end, join with a common tangent, have the path's length, and turn at exactly the radius.
 fn check_path(path: &DubinsPath, a: Pose, b: Pose) -> Result<(), String> {
     let end = path.end();
@@ -23,31 +69,32 @@ fn check_path(path: &DubinsPath, a: Pose, b: Pose) -> Result<(), String> {
     if path.start != a || !path.lengths.iter().all(|&l| l >= 0.0) {
         return Err(format!("{path:?}"));
     }
-    let pieces = path.pieces();
-    if (pieces_length(&pieces) - path.length()).abs() > TOL {
-        return Err(format!("pieces measure {}", pieces_length(&pieces)));
+    let parts = path.parts();
+    let total: Real = parts.iter().map(part_length).sum();
+    if (total - path.length()).abs() > TOL {
+        return Err(format!("parts measure {total}"));
     }
-    if let (Some(first), Some(last)) = (pieces.first(), pieces.last()) {
-        let (t0, t1) = (first.start_tangent().unwrap(), last.end_tangent().unwrap());
-        if first.start().dist(a.p) > TOL || t0.dist(a.heading()) > TOL {
-            return Err(format!("first piece {first:?} does not leave {a:?}"));
+    if let (Some(first), Some(last)) = (parts.first(), parts.last()) {
+        let (t0, t1) = (part_tangents(first).0, part_tangents(last).1);
+        if part_start(first).dist(a.p) > TOL || t0.dist(a.heading()) > TOL {
+            return Err(format!("first part {first:?} does not leave {a:?}"));
         }
-        if last.end().dist(b.p) > TOL || t1.dist(b.heading()) > TOL {
-            return Err(format!("last piece {last:?} does not reach {b:?}"));
+        if part_end(last).dist(b.p) > TOL || t1.dist(b.heading()) > TOL {
+            return Err(format!("last part {last:?} does not reach {b:?}"));
         }
     } else if a.p.dist(b.p) > TOL {
-        return Err("no pieces".into());
+        return Err("no parts".into());
     }
-    for w in pieces.windows(2) {
-        let (t0, t1) = (w[0].end_tangent().unwrap(), w[1].start_tangent().unwrap());
-        if w[0].end().dist(w[1].start()) > TOL || t0.dist(t1) > TOL {
-            return Err(format!("pieces do not join: {w:?}"));
+    for w in parts.windows(2) {
+        let (t0, t1) = (part_tangents(&w[0]).1, part_tangents(&w[1]).0);
+        if part_end(&w[0]).dist(part_start(&w[1])) > TOL || t0.dist(t1) > TOL {
+            return Err(format!("parts do not join: {w:?}"));
         }
     }
-    for p in &pieces {
-        if let Piece::Arc { radius, .. } = p {
-            if *radius != path.radius {
-                return Err(format!("arc of radius {radius}"));
+    for p in &parts {
+        if let DubinsPart::Arc(arc) = p {
+            if arc.radius != path.radius {
+                return Err(format!("arc of radius {}", arc.radius));
             }
         }
     }
@@ -130,16 +177,9 @@ proptest! {
         prop_assert!(close(head.end(), path.pose_at(s)));
         prop_assert!(close(tail.start, path.pose_at(s)));
         prop_assert!(close(tail.end(), b));
-        // `pose_at` walks the pieces: the point at arc length s is on them.
-        let mut left = s;
-        for piece in path.pieces() {
-            let l = piece.length();
-            if left <= l {
-                prop_assert!(piece.eval(left / l).dist(path.pose_at(s).p) < TOL);
-                break;
-            }
-            left -= l;
-        }
+        // `pose_at` walks the parts: the point at arc length s is on them.
+        let on = point_at(&path.parts(), s).unwrap();
+        prop_assert!(on.dist(path.pose_at(s).p) < TOL);
     }
 }
 
@@ -149,7 +189,7 @@ fn the_same_pose_is_reached_by_the_empty_path() {
         let a = Pose::new(3.0, -2.0, yaw);
         let paths = check_all(a, a, 1.5).unwrap();
         assert_eq!(paths[0].length(), 0.0);
-        assert!(paths[0].pieces().is_empty());
+        assert!(paths[0].parts().is_empty());
     }
 }
 
@@ -171,7 +211,7 @@ fn headings_a_full_turn_apart_are_the_same() {
     let c = Pose::new(7.0, 0.0, 0.0);
     let best = dubins_shortest(Pose::new(0.0, 0.0, TAU), c, 2.0).unwrap();
     assert!((best.length() - 7.0).abs() < 1e-12, "{best:?}");
-    assert_eq!(best.pieces().len(), 1);
+    assert_eq!(best.parts().len(), 1);
 }
 
 #[test]
