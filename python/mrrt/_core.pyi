@@ -121,6 +121,18 @@ def assign(cost: Sequence[Sequence[float | None]]) -> list[int | None]:
 
 def wsn_param_specs() -> list[dict[str, Any]]: ...
 
+# --- Dubins curves: a pose is (x, y, yaw), metres and radians; a path (word, length, lengths)
+def dubins_shortest(
+    start: Sequence[float], goal: Sequence[float], radius: float
+) -> tuple[str, float, list[float]]:
+    """The shortest Dubins path at turning radius ``radius``: its word (``"LSL"``), length
+    and the lengths of its three pieces, metres."""
+
+def dubins_paths(
+    start: Sequence[float], goal: Sequence[float], radius: float
+) -> list[tuple[str, float, list[float]]]:
+    """Every Dubins word joining the two poses, shortest first."""
+
 # --- Moving obstacles and the closed-loop simulation (mrrt simulate)
 def simulate(
     scenario: Mapping[str, Any], planner: str, seed: int, params: _Params = None

@@ -9,12 +9,14 @@
 //!
 //! One module per concept: `world` (scenarios and built worlds), `plan` (planners, plans),
 //! `postprocess` (prune, tighten, smooth), `simulation` (moving obstacles), `missions`
-//! (sensor networks), `errors` (exceptions and panics) and `convert` (values both ways).
+//! (sensor networks), `curves` (Dubins curves), `errors` (exceptions and panics) and
+//! `convert` (values both ways).
 #![forbid(unsafe_code)]
 
 use pyo3::prelude::*;
 
 mod convert;
+mod curves;
 mod errors;
 mod interrupt;
 mod missions;
@@ -30,6 +32,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     world::register(m)?;
     plan::register(m)?;
     missions::register(m)?;
+    curves::register(m)?;
     simulation::register(m)?;
     interrupt::register(m)?;
     Ok(())
