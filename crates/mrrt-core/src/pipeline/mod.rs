@@ -28,8 +28,12 @@ pub use record::{
     Params, PathRecord, PlanResult, Stats, Summary, Timing, TreeRecord, RESULT_FORMAT,
 };
 
-use crate::geometry::{Point, Real};
-use crate::planners::{Density, Mrrt, Rrt, RrtConnect, RrtStar, SearchOutcome, Status};
+use crate::geometry::{Point, Pose, Real};
+use crate::path::Piece;
+use crate::planners::{
+    dubins_connect, Density, DubinsConnectConfig, Mrrt, Rrt, RrtConnect, RrtConnectConfig, RrtStar,
+    SearchOutcome, Status, Steering,
+};
 use crate::postprocess::{
     self, CornerQueries, PostConfig, RepairReport, Scoped, SmoothMode, SmoothOptions,
 };
@@ -122,6 +126,11 @@ pub fn plan_ends(
     let r_min = turn_radius(world, post);
     if let PlannerConfig::Visibility(c) = cfg {
         return exact_plan(world, ends, c, post, r_min, seed);
+    }
+    if let PlannerConfig::RrtConnect(c) = cfg {
+        if c.steering == Steering::Dubins {
+            return dubins_plan(world, ends, cfg, c, post, r_min, seed);
+        }
     }
     let t0 = Instant::now();
     let base = grown(world, post.clearance);
@@ -253,6 +262,96 @@ pub fn plan_ends(
             prune: t_prune,
             smooth: t_smooth,
             total: t0.elapsed().as_secs_f64(),
+        },
+    }
+}
+
+/// The car-like baseline's record: RRT-Connect over Dubins curves between poses in the world
+/// grown by the hard clearance, shortcut, its lines and arcs final. An end without a yaw faces
+/// the other end.
+fn dubins_plan(
+    world: &World,
+    ends: &Ends,
+    cfg: &PlannerConfig,
+    c: &RrtConnectConfig,
+    post: &PostConfig,
+    r_min: Real,
+    seed: u64,
+) -> PlanResult {
+    let t0 = Instant::now();
+    let (start, goal) = (ends.start, ends.goal);
+    let base = grown(world, post.clearance);
+    let checker = Counting::new(&*base);
+    let toward = (goal - start).normalized().map_or(0.0, |d| d.y.atan2(d.x));
+    let from = Pose {
+        p: start,
+        yaw: ends.start_yaw.unwrap_or(toward),
+    };
+    let to = Pose {
+        p: goal,
+        yaw: ends.goal_yaw.unwrap_or(toward),
+    };
+    let dc = DubinsConnectConfig {
+        radius: r_min,
+        max_iterations: c.max_iterations,
+        time_limit: c.time_limit,
+        ..DubinsConnectConfig::default()
+    };
+    let out = dubins_connect(&checker, from, to, &dc, &mut Rng::new(seed));
+    let polyline: Vec<Point> = out.poses.iter().map(|q| q.p).collect();
+    let found = out.status == Status::Exact;
+    let mut path = if found {
+        let max_curvature = out
+            .pieces
+            .iter()
+            .map(Piece::max_curvature)
+            .fold(0.0, Real::max);
+        PathRecord {
+            polyline: polyline.clone(),
+            length: out.length,
+            max_curvature,
+            min_turn_radius: r_min,
+            curvature_ok: max_curvature <= 1.0 / r_min,
+            corners: Vec::new(),
+            repair: RepairReport::default(),
+            min_clearance: Real::INFINITY,
+            pieces: out.pieces,
+        }
+    } else {
+        PathRecord::none(r_min)
+    };
+    finish_path(world, &mut path, ends, post);
+    let total = t0.elapsed().as_secs_f64();
+    PlanResult {
+        format: RESULT_FORMAT,
+        planner: cfg.kind().name(),
+        seed,
+        status: out.status,
+        reason: None,
+        params: Params {
+            config: cfg.clone(),
+            post: post.clone(),
+        },
+        start,
+        goal,
+        start_yaw: ends.start_yaw,
+        goal_yaw: ends.goal_yaw,
+        raw_path: polyline,
+        path,
+        stats: Stats {
+            iterations: out.iterations,
+            tree_nodes: out.tree_nodes,
+            rounds: 0,
+            round_widths: Vec::new(),
+            collision_checks: checker.count(),
+        },
+        tree: TreeRecord::default(),
+        areas: Vec::new(),
+        rho: world.coverage_density(),
+        timing: Timing {
+            search: total,
+            total,
+            ..Timing::default()
         },
     }
 }

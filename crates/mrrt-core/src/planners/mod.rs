@@ -14,7 +14,7 @@ mod tree;
 pub use dubins_connect::{dubins_connect, shortcut, DubinsConnectConfig, DubinsOutcome};
 pub use mrrt::{Density, Mrrt, MrrtConfig};
 pub use rrt::{Rrt, RrtConfig};
-pub use rrt_connect::{RrtConnect, RrtConnectConfig};
+pub use rrt_connect::{RrtConnect, RrtConnectConfig, Steering};
 pub use rrt_star::{RrtStar, RrtStarConfig};
 pub use tree::Tree;
 

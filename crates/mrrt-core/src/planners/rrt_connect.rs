@@ -5,9 +5,21 @@ use super::bidirectional::BiTrees;
 use super::extend::{Budget, Grow};
 use super::{settled, SearchOutcome};
 use crate::geometry::{Point, Real};
-use crate::params::{check_range, declare_config, finite_or_none};
+use crate::params::{check_range, declare_choice, declare_config, finite_or_none};
 use crate::sampling::Rng;
 use crate::world::CollisionChecker;
+
+declare_choice! {
+    /// How RRT-Connect's trees grow.
+    pub enum Steering {
+        /// Straight segments between points, then the post-processing of every planner.
+        Straight = "straight",
+        /// Dubins curves between poses (forward only, arcs of radius R_min): the car-like
+        /// baseline, its path final after shortcutting, like OMPL's RRTConnect in a
+        /// `DubinsStateSpace` with `simplifyMax`.
+        Dubins = "dubins",
+    }
+}
 
 declare_config! {
     /// Configuration of [`RrtConnect`].
@@ -18,6 +30,8 @@ declare_config! {
         max_iterations: u64 = 200_000, unit "", range [1, 1e12];
         /// Wall-clock limit of the search before giving up with status timeout.
         time_limit: Real = 10.0, unit "s", range [1e-6, 1e9];
+        /// Straight segments (then post-processing), or Dubins curves between poses (a start or goal without a yaw faces the other end).
+        steering: Steering = Steering::Straight, unit "", range [f64::NEG_INFINITY, f64::INFINITY];
     }
 }
 
