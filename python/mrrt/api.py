@@ -243,7 +243,8 @@ class Result(_Piecewise, RecordFile):
 
     @property
     def status(self) -> str:
-        """``exact``, ``timeout``, ``invalid_start`` or ``invalid_goal``."""
+        """``exact``, ``timeout``, ``invalid_start``, ``invalid_goal`` or ``no_path`` (see
+        :attr:`reason`)."""
         return self._source.status
 
     @property
@@ -282,6 +283,28 @@ class Result(_Piecewise, RecordFile):
     def curvature_ok(self) -> bool:
         """Whether every corner meets the turning radius and is collision-free."""
         return self._source.curvature_ok
+
+    @property
+    def min_clearance(self) -> float:
+        """The path's smallest distance to the grown obstacles, metres (to within 1e-4 m
+        below; ``inf`` without a path or with no obstacle)."""
+        c = self._summary.get("min_clearance")
+        return math.inf if c is None else float(c)
+
+    @property
+    def start_yaw(self) -> float | None:
+        """The heading asked for at the start, radians (``None``: none)."""
+        return self._summary.get("start_yaw")
+
+    @property
+    def goal_yaw(self) -> float | None:
+        """The heading asked for at the goal, radians (``None``: none)."""
+        return self._summary.get("goal_yaw")
+
+    @property
+    def reason(self) -> str | None:
+        """Why there is no path when a heading could not be met (``None`` otherwise)."""
+        return self._summary.get("reason")
 
     @property
     def corners(self) -> list[dict[str, Any]]:

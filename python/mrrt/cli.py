@@ -682,8 +682,16 @@ def summary(scenario: Scenario, result: Result) -> str:
             f"{scenario.name or 'unnamed'}: " + ", ".join(counts) + f", rho {info['rho']:.4f}",
         ),
         ("planner", f"{result.planner} (seed {result.seed})"),
-        ("status", result.status + ("" if result.ok else "  (no path found)")),
+        (
+            "status",
+            result.status + ("" if result.ok else f"  ({result.reason or 'no path found'})"),
+        ),
     ]
+    yaws = [
+        (e, y) for e, y in (("start", result.start_yaw), ("goal", result.goal_yaw)) if y is not None
+    ]
+    if yaws:
+        lines.append(("headings", ", ".join(f"{e} {y:.4g} rad" for e, y in yaws)))
     if result.ok:
         lines.append(
             (
@@ -701,6 +709,10 @@ def summary(scenario: Scenario, result: Result) -> str:
                 f"R_min {result.min_turn_radius:g} m)",
             )
         )
+        if math.isfinite(result.min_clearance):
+            lines.append(
+                ("clearance", f"{result.min_clearance:.4f} m (smallest, to the obstacles)")
+            )
     widths = runs(st.get("round_widths", []), "{:.2f}")
     rounds = f"{st.get('rounds', 0)}" + (f" (d_free {widths} m)" if widths else "")
     lines += [

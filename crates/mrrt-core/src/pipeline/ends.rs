@@ -257,6 +257,8 @@ pub fn fit_headings<C: CollisionChecker + ?Sized>(
     r_min: Real,
 ) -> Result<Vec<Piece>, HeadingFailure> {
     let mut path = pieces.to_vec();
+    // How many leading pieces are the lead-in's.
+    let mut keep = 0;
     if let Some(yaw) = ends.start_yaw {
         let from = Pose { p: ends.start, yaw };
         let total = pieces_length(&path);
@@ -268,16 +270,13 @@ pub fn fit_headings<C: CollisionChecker + ?Sized>(
         }
         let (d, j) = first_free(checker, candidates).ok_or(HeadingFailure::Start)?;
         let mut out = d.pieces();
+        keep = out.len();
         out.extend(after(&path, &j));
         path = out;
     }
     if let Some(yaw) = ends.goal_yaw {
         let mut candidates = Vec::new();
         // The lead-in's own pieces stay: join points only on the path after it.
-        let keep = match ends.start_yaw {
-            Some(_) => lead_in_len(&path, pieces),
-            None => 0,
-        };
         let (head, tail) = path.split_at(keep);
         let head_len = pieces_length(head);
         for goal_yaw in goal_headings(yaw, goal_tolerance) {
@@ -321,22 +320,26 @@ pub fn fit_headings<C: CollisionChecker + ?Sized>(
     Ok(path)
 }
 
-/// How many leading pieces of `fitted` are the lead-in (the rest are the original path's).
-fn lead_in_len(fitted: &[Piece], original: &[Piece]) -> usize {
-    // The original's pieces end the fitted path unchanged, but for the first, which is cut.
-    let kept = fitted
-        .iter()
-        .rev()
-        .zip(original.iter().rev())
-        .take_while(|(a, b)| a == b)
-        .count();
-    let rest = fitted.len() - kept;
-    // A cut piece (part of an original piece) belongs to the path, not the lead-in.
-    if rest > 0 && kept < original.len() {
-        rest - 1
-    } else {
-        rest
+/// A plan whose start is its goal: nothing to drive (`None`) unless both ends have a yaw and
+/// they differ, and then the shortest free Dubins loop from the start pose to the goal pose.
+pub fn turn_in_place<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    ends: &Ends,
+    r_min: Real,
+) -> Result<Option<Vec<Piece>>, HeadingFailure> {
+    let (Some(a), Some(b)) = (ends.start_yaw, ends.goal_yaw) else {
+        return Ok(None);
+    };
+    if angle_gap(a, b) <= 1e-12 {
+        return Ok(None);
     }
+    let from = Pose { p: ends.start, yaw: a };
+    let to = Pose { p: ends.goal, yaw: b };
+    dubins_paths(from, to, r_min)
+        .into_iter()
+        .find(|d| dubins_free(checker, d))
+        .map(|d| Some(d.pieces()))
+        .ok_or(HeadingFailure::Goal)
 }
 
 /// The path cut at its first point within `radius` of `goal` (with, when `yaw` is given, its

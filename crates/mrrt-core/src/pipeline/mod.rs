@@ -165,7 +165,20 @@ pub fn plan_ends(
     let mut status = found.status;
     let mut reason = None;
     let (path, t_prune, t_smooth) = if found.status == Status::Exact && start == goal {
-        (PathRecord::standing(start, r_min), 0.0, 0.0)
+        // Standing at the goal, or turning on the spot by the shortest free Dubins loop.
+        match ends::turn_in_place(&checker, ends, r_min) {
+            Ok(None) => (PathRecord::standing(start, r_min), 0.0, 0.0),
+            Ok(Some(pieces)) => {
+                let mut path = PathRecord::standing(start, r_min);
+                path.set_pieces(pieces);
+                (path, 0.0, 0.0)
+            }
+            Err(failure) => {
+                status = Status::NoPath;
+                reason = Some(failure.reason(r_min));
+                (PathRecord::none(r_min), 0.0, 0.0)
+            }
+        }
     } else if found.status == Status::Exact {
         let candidates = match kept_margin {
             true => margins.candidates.clone(),
@@ -300,7 +313,9 @@ fn dubins_plan(
     let out = dubins_connect(&checker, from, to, &dc, &mut Rng::new(seed));
     let polyline: Vec<Point> = out.poses.iter().map(|q| q.p).collect();
     let found = out.status == Status::Exact;
-    let mut path = if found {
+    let mut path = if found && out.pieces.is_empty() {
+        PathRecord::standing(start, r_min)
+    } else if found {
         let max_curvature = out
             .pieces
             .iter()
