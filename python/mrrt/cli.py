@@ -290,6 +290,21 @@ def _add_bench(sub: Any) -> None:
         metavar="FILE.scen",
         help="with --grids: also run the queries of this MovingAI scenario file (repeatable)",
     )
+    be.add_argument(
+        "--poses",
+        action="store_true",
+        help="instead: random start and goal headings on the built-in maps (--maps) and the "
+        "real maps (--real-maps), M-RRT against Dubins baselines (ours, OMPL), every path "
+        "of ours judged independently, and the preferred clearance on the paper maps "
+        "(default 5 seeds); writes poses.json, summary.md and plots in DIR",
+    )
+    be.add_argument(
+        "--real-maps",
+        type=_names,
+        metavar="A,B",
+        help="with --poses: the real maps by file name (default: every map under "
+        "examples/maps; none: no real map)",
+    )
     _add_wall_time(be, 3600)
     _add_quiet(be)
     be.set_defaults(run=_bench)
@@ -788,6 +803,43 @@ def _bench_grids(args: argparse.Namespace) -> int:
     return 3 if bad else EXIT_FOUND
 
 
+def _bench_poses(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .bench import poses, poses_report, runner
+
+    built_in = args.maps if args.maps is not None else list(runner.ALL_MAPS)
+    for m in built_in:
+        Scenario.paper_default(0, map=m)  # the core names a bad map
+    names = None if args.real_maps is None else [n for n in args.real_maps if n != "none"]
+    maps = poses.real_maps(names)
+    missing = sorted(set(names or ()) - {os.path.basename(m) for m in maps})
+    if missing:
+        raise ScenarioError(f"--real-maps: {missing[0]}: no such map under examples/maps")
+    _io.prepare_folder(args.out)
+    rows, files, notes = poses_report.bench(
+        Path(args.out),
+        built_in=built_in,
+        maps=maps,
+        seeds=range(args.seeds or 5),
+        time_limit=args.time_limit,
+        ompl=args.ompl,
+    )
+    bad = poses_report.failed(rows)
+    if not args.quiet:
+        for note in notes:
+            print(f"{'note':<16}{note}")
+        for path in files.values():
+            print(f"{'written':<16}{path}")
+    for r in bad:
+        print(
+            f"mrrt bench: FAILED CHECK: {r['planner']} on {r['world']} seed {r['seed']}: "
+            + "; ".join(r["failures"]),
+            file=sys.stderr,
+        )
+    return EXIT_BUG if bad else EXIT_FOUND
+
+
 def _bench(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -800,6 +852,8 @@ def _bench(args: argparse.Namespace) -> int:
         return dynamic.cli(args)
     if args.grids is not None:
         return _bench_grids(args)
+    if args.poses:
+        return _bench_poses(args)
     if args.report is not None:
         doc.write_doc(Path(args.report), jobs=args.jobs, quiet=args.quiet)
         if not args.quiet:
