@@ -227,17 +227,18 @@ def write_plots(rows: Sequence[Row], out: Path) -> list[Path]:
     )  # fmt: skip
     written = [out / "times.png"]
     native = poses.OMPL["native"]
-    ratios = {
-        f: {
-            p: [a["length"] / b["length"] for a, b in pairs(
-                [r for r in rows if r["family"] == f], p, native)]
+    ratios: dict[str, dict[str, list[float]]] = {}
+    for f in fams:
+        in_family = [r for r in rows if r["family"] == f]
+        panel = {
+            p: [a["length"] / b["length"] for a, b in pairs(in_family, p, native)]
             for p in poses.OURS
             if p in planners
         }
-        for f in fams
-        if any(r["family"] == f and r["planner"] == native for r in rows)
-    }  # fmt: skip
-    if any(v for panel in ratios.values() for v in panel.values()):
+        panel = {p: v for p, v in panel.items() if v}
+        if panel:  # a family where OMPL never found a path has nothing to compare
+            ratios[f] = panel
+    if ratios:
         plot.distributions(
             out / "length_ratio.png", ratios, xlabel="length / OMPL native Dubins length",
             title="Path length over OMPL's Dubins RRTConnect + simplifyMax, same world and seed",
