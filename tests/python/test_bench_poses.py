@@ -76,3 +76,10 @@ def test_a_tiny_run_writes_its_tables_and_every_path_passes(tmp_path):
         assert heading in text
     assert "| paper | mrrt | 2 |" in text and "| movingai | mrrt | 2 |" in text
     assert "| series1 | " in text and "FAILED" not in text
+
+
+def test_docstring_examples():
+    import doctest
+
+    failures, tried = doctest.testmod(poses)
+    assert tried > 0 and failures == 0

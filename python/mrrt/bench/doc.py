@@ -393,7 +393,7 @@ def write_doc(
     ]
     if rows:
         parts += ["## Scale", "", scale_section(rows, rel(figs / "scale.png"), pair), ""]
-    parts += [DEFINITIONS]
+    parts += [DEFINITIONS, POSES_TEXT]
     path.write_text("\n".join(parts), encoding="utf-8")
     return path
 
@@ -625,6 +625,41 @@ DEFINITIONS = """## What is measured
   free when it enters no disk deeper than 1e-9 m.
 - **widening rounds**: M-RRT's search rounds after the first (each widens the corridor).
 - **vertices**: points of the polyline that was smoothed (OMPL: of the simplified path).
+"""
+
+
+POSES_TEXT = """## Poses: `mrrt bench --poses`
+
+A separate run, not part of the protocol above:
+
+<!-- doc: synopsis -->
+```text
+mrrt bench --poses [--seeds N] [--time-limit S] [--maps A,B] [--real-maps A,B]
+                   [--ompl native,python|none] [--out DIR]
+```
+
+On the paper maps, the hard families and the real maps (each map's seed-th far-apart query of
+`mrrt bench --grids`), every world and seed gets a start and a goal heading drawn uniformly in
+[-π, π) by a generator seeded with the seed and the world's name. Side by side, in one run:
+M-RRT with its defaults and those headings; our RRT-Connect with `steering=dubins` when the
+core has it; and OMPL's RRTConnect in its Dubins space with `simplifyMax`, native and from
+pip, with the world's turning radius R_min on the same inflated disks the point anchors get
+(OMPL is given disks only, so it does not run on the grid maps). Every path of ours is judged
+by `mrrt.bench.posecheck`, which recomputes everything from the pieces of the result record:
+the heading error at both ends must be at most 1e-9 rad, the curvature at most 1/R_min + 1e-9,
+the clearance to the grown disks, to the grid's cells (less the robot radius) and to the free
+bounds at least the hard `clearance` (0 by default), every joint G1. A path that fails makes
+the command exit with status 3. OMPL's paths are judged by their own dense poses
+(`verified`). A second part plans the paper maps without headings, once plain and once with
+`preferred_clearance=1.0`, and pairs the two per world and seed.
+
+`summary.md` in `DIR` has, per family and planner, the runs, successes, paths that passed,
+the largest heading error, the largest curvature x R_min, and the length and time (median,
+p95); paired with OMPL on the same world, seed and headings, our length over OMPL's (median,
+p95) and OMPL's time over ours (median); and the preferred-clearance table (median clearance
+plain and preferred, the length cost preferred / plain - 1, median and p95). `poses.json` holds
+every row; `times.png` and `length_ratio.png` draw the times and the length ratios. The
+default, 5 seeds with a 2 s limit per run, takes a few minutes on 2 cores.
 """
 
 
