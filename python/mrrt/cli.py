@@ -808,6 +808,9 @@ def _bench_poses(args: argparse.Namespace) -> int:
 
     from .bench import poses, poses_report, runner
 
+    for flag, value in (("--planners", args.planners), ("--report", args.report)):
+        if value is not None:
+            raise ParameterError(f"{flag}: not an option of --poses (it runs a fixed set)")
     built_in = args.maps if args.maps is not None else list(runner.ALL_MAPS)
     for m in built_in:
         Scenario.paper_default(0, map=m)  # the core names a bad map

@@ -83,3 +83,13 @@ def test_docstring_examples():
 
     failures, tried = doctest.testmod(poses)
     assert tried > 0 and failures == 0
+
+
+@pytest.mark.cli
+def test_a_real_map_that_is_not_there_is_named(tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "mrrt", "bench", "--poses", "--real-maps", "nowhere.map",
+         "--out", str(tmp_path / "o")],
+        capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert p.returncode == 2 and "--real-maps: nowhere.map: no such map" in p.stderr
