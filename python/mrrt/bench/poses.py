@@ -178,6 +178,7 @@ def _ours(w: World, planner: str, scenario: api.Scenario, r_min: float, **params
         success=r.ok,
         length=r.length if r.ok else math.inf,
         time=float(r.timing["total"]),
+        curvature_ok=bool(r.curvature_ok) if r.ok else None,
     )
     if r.ok:
         rec.update(judge(d, scenario.to_dict(), w.grid, r_min))

@@ -162,7 +162,8 @@ def summary(
     if bad:
         parts += ["## FAILED THE INDEPENDENT CHECK", ""]
         parts += [
-            f"- {r['planner']} on {r['world']} seed {r['seed']}: {'; '.join(r['failures'])}"
+            f"- {r['planner']} on {r['world']} seed {r['seed']}: {'; '.join(r['failures'])} "
+            f"(the record's own curvature_ok: {str(r['curvature_ok']).lower()})"
             for r in bad
         ]
         parts.append("")
