@@ -177,33 +177,25 @@ impl<'de> serde::de::Visitor<'de> for EndpointVisitor {
     }
 
     fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Endpoint, A::Error> {
-        let mut values: Vec<Real> = Vec::with_capacity(3);
-        let mut n = 0;
-        while let Some(v) = seq.next_element::<serde_json::Value>()? {
-            n += 1;
-            if n <= 3 {
-                let x = v.as_f64().ok_or_else(|| {
-                    serde::de::Error::custom(format!(
-                        "must be [x, y] or [x, y, yaw] (numbers), got {v} at index {}",
-                        n - 1
-                    ))
-                })?;
-                values.push(x);
-            }
-        }
-        match values[..] {
-            [x, y] => Ok(Endpoint {
-                at: Point::new(x, y),
-                yaw: None,
-            }),
-            [x, y, yaw] if n == 3 => Ok(Endpoint {
-                at: Point::new(x, y),
-                yaw: Some(yaw),
-            }),
-            _ => Err(serde::de::Error::custom(format!(
+        let wrong = |n: usize| {
+            serde::de::Error::custom(format!(
                 "must be a point [x, y] or a pose [x, y, yaw], got a list of {n}"
-            ))),
+            ))
+        };
+        let x: Real = seq.next_element()?.ok_or_else(|| wrong(0))?;
+        let y: Real = seq.next_element()?.ok_or_else(|| wrong(1))?;
+        let yaw: Option<Real> = seq.next_element()?;
+        let mut n = 2 + usize::from(yaw.is_some());
+        while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+            n += 1;
         }
+        if n > 3 {
+            return Err(wrong(n));
+        }
+        Ok(Endpoint {
+            at: Point::new(x, y),
+            yaw,
+        })
     }
 }
 
