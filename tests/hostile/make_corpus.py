@@ -1333,7 +1333,10 @@ def gen_params(c: Corpus) -> None:
         ("mrrt", "cross_margin=1000000000"),
         ("mrrt", "goal_bias=1"),
         ("mrrt", "goal_bias=0"),
-        ("mrrt", "clearance=100"),
+        ("mrrt", "turn_margin=100"),
+        ("mrrt", "preferred_clearance=1000000"),
+        ("mrrt", "goal_radius=1000000"),
+        ("mrrt", "goal_yaw_tolerance=3.141592653589793"),
         ("mrrt", "min_turn_radius=1000000"),
         ("mrrt", "step=1000000000"),
         ("mrrt", "preset=paper"),
@@ -1345,7 +1348,8 @@ def gen_params(c: Corpus) -> None:
         ("rrt", "prune=yes"),
         ("rrt_star", "rewire_factor=100"),
         ("rrt_star", "informed=true"),
-        ("rrt_connect", "clearance=100"),
+        ("rrt_connect", "turn_margin=100"),
+        ("rrt_connect", "steering=dubins"),
         ("visibility", "min_turn_radius=1000000"),
     ]
     for planner, setting in extremes:

@@ -143,6 +143,13 @@ def _point(v: Any, field: str) -> tuple[float, float]:
     return (_num(v[0], f"{field}[0]"), _num(v[1], f"{field}[1]"))
 
 
+def _end(v: Any, field: str) -> tuple[tuple[float, float], float | None]:
+    """A start or goal: a point ``[x, y]`` or a pose ``[x, y, yaw]``."""
+    if isinstance(v, list) and len(v) == 3:
+        return _point(v[:2], field), _num(v[2], f"{field}[2]")
+    return _point(v, field), None
+
+
 def _str(v: Any, field: str) -> str:
     if not isinstance(v, str):
         raise Refused(field)
@@ -183,7 +190,7 @@ def _typed(data: dict[str, Any]) -> dict[str, Any]:
         elif key in ("static_nodes", "mobile_nodes"):
             s[key] = None if v is None else _nodes(v, key)
         elif key in ("start", "goal"):
-            s[key] = _point(v, key)
+            s[key], s[f"{key}_yaw"] = _end(v, key)
         elif key == "failures":
             s[key] = None if v is None else _failures(v)
         elif key == "moving_obstacles":
@@ -388,6 +395,9 @@ def _values(s: dict[str, Any]) -> None:
     free = _shrunk(b, rr)
     if free[2] - free[0] < 0 or free[3] - free[1] < 0:
         raise Refused("robot.radius")
+    for name in ("start", "goal"):
+        if s.get(f"{name}_yaw") is not None:
+            _finite(s[f"{name}_yaw"], f"{name}[2]")
     for name in ("start", "goal"):
         _finite_point(s[name], name)
         if not _inside(free, s[name]):

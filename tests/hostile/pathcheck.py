@@ -213,7 +213,7 @@ def check_path(result: dict[str, Any], world: dict[str, Any]) -> list[str]:
         ("start", world["start"], chunks[0][0]),
         ("goal", world["goal"], chunks[-1][-1]),
     ):
-        if end is not None and np.hypot(*(np.asarray(end, dtype=float) - at)) > tol:
+        if end is not None and np.hypot(*(np.asarray(end[:2], dtype=float) - at)) > tol:
             problems.append(f"the path does not reach the {name} {end}: {at.tolist()}")
     pts = np.concatenate(chunks)
     if not np.isfinite(pts).all():
