@@ -125,9 +125,16 @@ class _Piecewise:
         >>> p.shape[1], bool(abs(p[-1, 4] - r.length) < 1e-9)
         (5, True)
         """
+        return self._poses(step)
+
+    def _poses(self, step: float) -> np.ndarray:
+        """:meth:`poses`; a path of length zero (standing at the goal) faces the start yaw."""
         from . import poses
 
-        return poses.poses(self.pieces, step)
+        table = poses.poses(self.pieces, step)
+        if self.length == 0.0 and len(table) and self.start_yaw is not None:
+            table[:, 2] = self.start_yaw
+        return table
 
     def to_nav_path(
         self, frame_id: str = "map", step: float = 0.05, stamp: float = 0.0
@@ -137,7 +144,7 @@ class _Piecewise:
         ready for ``json.dump``: a ROS node can publish it without mrrt on the robot."""
         from . import poses
 
-        return poses.nav_path(poses.poses(self.pieces, step), frame_id, stamp)
+        return poses.nav_path(self._poses(step), frame_id, stamp)
 
     def _span(self) -> float:
         return float(sum(p.span() for p in self.pieces))

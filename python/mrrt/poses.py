@@ -92,7 +92,8 @@ def poses(pieces: Sequence[Piece], step: float = 0.05) -> np.ndarray:
         speed = np.linalg.norm(d1, axis=1)
         yaw = np.arctan2(d1[:, 1], d1[:, 0])
         cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        curv = np.where(speed > 0, cross / np.maximum(speed, 1e-300) ** 3, 0.0)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            curv = np.where(speed > 0, cross / speed**3, 0.0)
         s = s0 + _lengths(piece, t)
         block = np.column_stack([pos, yaw, curv, s])
         # Each piece starts where the one before ends: its first row is that one's last.

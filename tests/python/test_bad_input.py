@@ -116,7 +116,12 @@ SCENARIO_CASES = [
     ),
     ("huge-speed-ratio", "robot.max_angular_speed", 1e-7, "robot.max_angular_speed"),
     # shapes and kinds, in the file's terms
-    ("long-point", "goal", [18.0, 6.0, 0.0, 1.0], "goal: must be a point [x, y] or a pose [x, y, yaw], got a list of 4"),
+    (
+        "long-point",
+        "goal",
+        [18.0, 6.0, 0.0, 1.0],
+        "goal: must be a point [x, y] or a pose [x, y, yaw], got a list of 4",
+    ),
     ("untyped-obstacle", "obstacles[0].type", ..., "obstacles[0].type: is required"),
     ("obstacle-not-object", "obstacles", [{"type": "circle"}, 3], "obstacles[0].center"),
     ("negative-failure-index", "failures", {"nodes": [-1]}, "must be a whole number >= 0, got -1"),

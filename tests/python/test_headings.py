@@ -135,7 +135,8 @@ def test_goal_region(d: dict[str, Any], radius: float, tol: float, seed: int) ->
     gap = math.hypot(poses[-1, 0] - d["goal"][0], poses[-1, 1] - d["goal"][1])
     assert gap <= radius + 1e-9
     assert posecheck.wrap_angle(poses[-1, 2] - d["goal"][2]) <= tol + 1e-9
-    assert end["start_heading_error"] <= HEADING_TOL
+    if r.length > 0:
+        assert end["start_heading_error"] <= HEADING_TOL
     # No longer than the plan to the goal itself.
     whole = mrrt.plan(d, planner="mrrt", seed=seed)
     if whole.ok:
