@@ -170,7 +170,7 @@ def test_a_goal_yaw_that_cannot_be_met_is_no_path_with_the_reason() -> None:
         "start": [2.0, 5.0, 0.0],
         "goal": [28.0, 5.0, math.pi],
     }
-    r = mrrt.plan(d, planner="mrrt", seed=0)
+    r = mrrt.plan(d, planner="mrrt", seed=0, time_limit=1.0)
     assert r.status == "no_path"
     assert r.to_dict()["reason"].startswith("goal yaw: ")
     assert not r.curvature_ok

@@ -31,7 +31,7 @@ pub use record::{
 use crate::geometry::{Point, Pose, Real};
 use crate::path::Piece;
 use crate::planners::{
-    dubins_connect, Density, DubinsConnectConfig, Mrrt, Rrt, RrtConnect, RrtConnectConfig, RrtStar,
+    dubins_connect, Density, DubinsConnectConfig, DubinsOutcome, Mrrt, Rrt, RrtConnect, RrtConnectConfig, RrtStar,
     SearchOutcome, Status, Steering,
 };
 use crate::postprocess::{
@@ -236,6 +236,27 @@ pub fn plan_ends(
                 }
             }
         }
+        // A heading no lead-in meets, or corners the smoother could not bring within R_min,
+        // with headings asked for: a car needs a path it can drive, so the car-like search
+        // (Dubins curves between poses) gets what is left of the time limit.
+        if ends.has_heading() && (status == Status::NoPath || !path.curvature_ok) {
+            let left = cfg.time_limit() - t0.elapsed().as_secs_f64();
+            if left > 0.0 {
+                let (out, dubins) = dubins_search(
+                    &checker,
+                    ends,
+                    r_min,
+                    DubinsConnectConfig::default().max_iterations,
+                    left,
+                    seed,
+                );
+                if out.status == Status::Exact {
+                    status = Status::Exact;
+                    reason = None;
+                    path = dubins;
+                }
+            }
+        }
         t_smooth += t3.elapsed().as_secs_f64();
         (path, t_prune, t_smooth)
     } else {
@@ -295,46 +316,8 @@ fn dubins_plan(
     let (start, goal) = (ends.start, ends.goal);
     let base = grown(world, post.clearance);
     let checker = Counting::new(&*base);
-    let toward = (goal - start).normalized().map_or(0.0, |d| d.y.atan2(d.x));
-    let from = Pose {
-        p: start,
-        yaw: ends.start_yaw.unwrap_or(toward),
-    };
-    let to = Pose {
-        p: goal,
-        yaw: ends.goal_yaw.unwrap_or(toward),
-    };
-    let dc = DubinsConnectConfig {
-        radius: r_min,
-        max_iterations: c.max_iterations,
-        time_limit: c.time_limit,
-        ..DubinsConnectConfig::default()
-    };
-    let out = dubins_connect(&checker, from, to, &dc, &mut Rng::new(seed));
-    let polyline: Vec<Point> = out.poses.iter().map(|q| q.p).collect();
-    let found = out.status == Status::Exact;
-    let mut path = if found && out.pieces.is_empty() {
-        PathRecord::standing(start, r_min)
-    } else if found {
-        let max_curvature = out
-            .pieces
-            .iter()
-            .map(Piece::max_curvature)
-            .fold(0.0, Real::max);
-        PathRecord {
-            polyline: polyline.clone(),
-            length: out.length,
-            max_curvature,
-            min_turn_radius: r_min,
-            curvature_ok: max_curvature <= 1.0 / r_min,
-            corners: Vec::new(),
-            repair: RepairReport::default(),
-            min_clearance: Real::INFINITY,
-            pieces: out.pieces,
-        }
-    } else {
-        PathRecord::none(r_min)
-    };
+    let (out, mut path) = dubins_search(&checker, ends, r_min, c.max_iterations, c.time_limit, seed);
+    let polyline = path.polyline.clone();
     finish_path(world, &mut path, ends, post);
     let total = t0.elapsed().as_secs_f64();
     PlanResult {
@@ -369,6 +352,56 @@ fn dubins_plan(
             ..Timing::default()
         },
     }
+}
+
+/// RRT-Connect over Dubins curves from the start pose to the goal pose in `checker` (an end
+/// without a yaw faces the other end), and its path's record.
+fn dubins_search<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    ends: &Ends,
+    r_min: Real,
+    max_iterations: u64,
+    time_limit: Real,
+    seed: u64,
+) -> (DubinsOutcome, PathRecord) {
+    let (start, goal) = (ends.start, ends.goal);
+    let toward = (goal - start).normalized().map_or(0.0, |d| d.y.atan2(d.x));
+    let from = Pose {
+        p: start,
+        yaw: ends.start_yaw.unwrap_or(toward),
+    };
+    let to = Pose {
+        p: goal,
+        yaw: ends.goal_yaw.unwrap_or(toward),
+    };
+    let dc = DubinsConnectConfig {
+        radius: r_min,
+        max_iterations,
+        time_limit: time_limit.max(1e-6),
+        ..DubinsConnectConfig::default()
+    };
+    let out = dubins_connect(checker, from, to, &dc, &mut Rng::new(seed));
+    let polyline: Vec<Point> = out.poses.iter().map(|q| q.p).collect();
+    let found = out.status == Status::Exact;
+    let path = if found && out.pieces.is_empty() {
+        PathRecord::standing(start, r_min)
+    } else if found {
+        let max_curvature = out.pieces.iter().map(Piece::max_curvature).fold(0.0, Real::max);
+        PathRecord {
+            polyline,
+            length: out.length,
+            max_curvature,
+            min_turn_radius: r_min,
+            curvature_ok: max_curvature <= 1.0 / r_min,
+            corners: Vec::new(),
+            repair: RepairReport::default(),
+            min_clearance: Real::INFINITY,
+            pieces: out.pieces.clone(),
+        }
+    } else {
+        PathRecord::none(r_min)
+    };
+    (out, path)
 }
 
 /// The goal region's cut and the measured clearance of a found path.
