@@ -293,8 +293,8 @@ class Result(_Piecewise, RecordFile):
 
     @property
     def min_clearance(self) -> float:
-        """The path's smallest distance to the grown obstacles, metres (to within 1e-4 m
-        below; ``inf`` without a path or with no obstacle)."""
+        """The path's smallest distance to the grown obstacles, metres (exact to disks,
+        to within 1e-4 m below to grid cells; ``inf`` without a path or with no obstacle)."""
         c = self._summary.get("min_clearance")
         return math.inf if c is None else float(c)
 

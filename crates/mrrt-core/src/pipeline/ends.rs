@@ -14,10 +14,12 @@
 //! point after the lead-in to the goal pose (with a heading tolerance, to goal headings spread
 //! over it). A start yaw whose every candidate meets an obstacle is reported, not faked.
 
+use crate::geometry::Segment;
 use crate::geometry::{dubins_paths, DubinsPath, Point, Pose, QuadBezier, Real};
 use crate::path::{pieces_length, Piece};
-use crate::world::CollisionChecker;
+use crate::world::{CollisionChecker, MapWorld};
 use std::f64::consts::PI;
+use std::ops::ControlFlow;
 
 /// Join points tried on a path: at most this many, spread by arc length.
 const JOIN_POINTS: usize = 160;
@@ -333,8 +335,14 @@ pub fn turn_in_place<C: CollisionChecker + ?Sized>(
     if angle_gap(a, b) <= 1e-12 {
         return Ok(None);
     }
-    let from = Pose { p: ends.start, yaw: a };
-    let to = Pose { p: ends.goal, yaw: b };
+    let from = Pose {
+        p: ends.start,
+        yaw: a,
+    };
+    let to = Pose {
+        p: ends.goal,
+        yaw: b,
+    };
     dubins_paths(from, to, r_min)
         .into_iter()
         .find(|d| dubins_free(checker, d))
@@ -412,6 +420,44 @@ pub fn end_headings(pieces: &[Piece]) -> (Option<Real>, Option<Real>) {
     let first = pieces.iter().find_map(Piece::start_tangent);
     let last = pieces.iter().rev().find_map(Piece::end_tangent);
     (first.map(|t| t.y.atan2(t.x)), last.map(|t| t.y.atan2(t.x)))
+}
+
+/// The path's smallest distance to the obstacles of `world`: exact to the disks (each piece's
+/// distance to the centres of the disks near it, found through the disk grid), and to a grid's
+/// cells to within `tolerance` below ([`min_clearance`]).
+pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Real {
+    let disks = world.disks();
+    // An upper bound first (the ends of the pieces), which bounds the disks to look at.
+    let mut best = pieces
+        .iter()
+        .flat_map(|p| [p.start(), p.end()])
+        .map(|p| disks.obstacle_clearance(p))
+        .fold(Real::INFINITY, Real::min);
+    if best.is_finite() {
+        for piece in pieces {
+            let (bx, dist): (_, Box<dyn Fn(Point) -> Real>) = match piece {
+                Piece::Line { a, b } => {
+                    let s = Segment::new(*a, *b);
+                    (s.aabb(), Box::new(move |c| s.dist_to_point(c)))
+                }
+                Piece::QuadBezier(q) => (q.aabb(), Box::new(move |c| q.dist_to_point(c))),
+                Piece::Arc { .. } => {
+                    let arc = piece.as_arc().expect("an arc piece");
+                    (arc.aabb(), Box::new(move |c| arc.dist_to_point(c)))
+                }
+            };
+            let all = disks.disks();
+            let _ = disks.visit_near_box(&bx.inflate(best.max(0.0)), |id| {
+                let d = &all[id as usize];
+                best = best.min(dist(d.center) - d.radius);
+                ControlFlow::Continue(())
+            });
+        }
+    }
+    match world.cells() {
+        Some(cells) => best.min(min_clearance(cells, pieces, tolerance)),
+        None => best,
+    }
 }
 
 /// The path's smallest distance to the obstacles ([`CollisionChecker::obstacle_clearance`]),

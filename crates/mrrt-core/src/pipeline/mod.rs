@@ -31,8 +31,8 @@ pub use record::{
 use crate::geometry::{Point, Pose, Real};
 use crate::path::Piece;
 use crate::planners::{
-    dubins_connect, Density, DubinsConnectConfig, DubinsOutcome, Mrrt, Rrt, RrtConnect, RrtConnectConfig, RrtStar,
-    SearchOutcome, Status, Steering,
+    dubins_connect, Density, DubinsConnectConfig, DubinsOutcome, Mrrt, Rrt, RrtConnect,
+    RrtConnectConfig, RrtStar, SearchOutcome, Status, Steering,
 };
 use crate::postprocess::{
     self, CornerQueries, PostConfig, RepairReport, Scoped, SmoothMode, SmoothOptions,
@@ -316,7 +316,8 @@ fn dubins_plan(
     let (start, goal) = (ends.start, ends.goal);
     let base = grown(world, post.clearance);
     let checker = Counting::new(&*base);
-    let (out, mut path) = dubins_search(&checker, ends, r_min, c.max_iterations, c.time_limit, seed);
+    let (out, mut path) =
+        dubins_search(&checker, ends, r_min, c.max_iterations, c.time_limit, seed);
     let polyline = path.polyline.clone();
     finish_path(world, &mut path, ends, post);
     let total = t0.elapsed().as_secs_f64();
@@ -386,7 +387,11 @@ fn dubins_search<C: CollisionChecker + ?Sized>(
     let path = if found && out.pieces.is_empty() {
         PathRecord::standing(start, r_min)
     } else if found {
-        let max_curvature = out.pieces.iter().map(Piece::max_curvature).fold(0.0, Real::max);
+        let max_curvature = out
+            .pieces
+            .iter()
+            .map(Piece::max_curvature)
+            .fold(0.0, Real::max);
         PathRecord {
             polyline,
             length: out.length,
@@ -419,7 +424,7 @@ fn finish_path(world: &World, path: &mut PathRecord, ends: &Ends, post: &PostCon
         );
         path.set_pieces(cut);
     }
-    path.min_clearance = ends::min_clearance(world.checker(), &path.pieces, CLEARANCE_TOLERANCE);
+    path.min_clearance = ends::path_clearance(world.checker(), &path.pieces, CLEARANCE_TOLERANCE);
 }
 
 /// How closely a path's reported clearance is measured, metres.

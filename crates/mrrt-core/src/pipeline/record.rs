@@ -154,8 +154,8 @@ pub struct PathRecord {
     pub corners: Vec<CornerReport>,
     /// What the repair step did.
     pub repair: RepairReport,
-    /// The path's smallest distance to the grown obstacles, metres (measured to within
-    /// 1e-4 m below; infinite with no path or no obstacle).
+    /// The path's smallest distance to the grown obstacles, metres (exact to disks, to
+    /// within 1e-4 m below to grid cells; infinite with no path or no obstacle).
     pub min_clearance: Real,
 }
 
