@@ -251,7 +251,67 @@ impl HeadingFailure {
 /// `pieces` (a free, G1 path from `ends.start` to `ends.goal`) with a Dubins lead-in that
 /// leaves along the start yaw and a lead-out that arrives along the goal yaw (within
 /// `goal_tolerance`), each the shortest free one found, every piece checked in `checker`.
+///
+/// With both yaws (and no goal tolerance) the lead-out is also fitted first, on the path
+/// driven backwards (a curve driven the other way, every heading turned by π, is as
+/// drivable), and the shorter of the two results is kept.
 pub fn fit_headings<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    pieces: &[Piece],
+    ends: &Ends,
+    goal_tolerance: Real,
+    r_min: Real,
+) -> Result<Vec<Piece>, HeadingFailure> {
+    let forward = fit_in_order(checker, pieces, ends, goal_tolerance, r_min);
+    let (Some(a), Some(b)) = (ends.start_yaw, ends.goal_yaw) else {
+        return forward;
+    };
+    if goal_tolerance > 0.0 {
+        return forward;
+    }
+    let flipped = Ends {
+        start: ends.goal,
+        goal: ends.start,
+        start_yaw: Some(b + PI),
+        goal_yaw: Some(a + PI),
+    };
+    let back = fit_in_order(checker, &reversed(pieces), &flipped, 0.0, r_min).map(|p| reversed(&p));
+    match (forward, back) {
+        (Ok(f), Ok(b)) => Ok(if pieces_length(&b) < pieces_length(&f) {
+            b
+        } else {
+            f
+        }),
+        (Err(_), Ok(b)) => Ok(b),
+        (f, _) => f,
+    }
+}
+
+/// The chain driven from its end to its start.
+fn reversed(pieces: &[Piece]) -> Vec<Piece> {
+    pieces
+        .iter()
+        .rev()
+        .map(|p| match *p {
+            Piece::Line { a, b } => Piece::Line { a: b, b: a },
+            Piece::QuadBezier(q) => Piece::QuadBezier(QuadBezier::new(q.p2, q.p1, q.p0)),
+            Piece::Arc {
+                center,
+                radius,
+                start_angle,
+                end_angle,
+            } => Piece::Arc {
+                center,
+                radius,
+                start_angle: end_angle,
+                end_angle: start_angle,
+            },
+        })
+        .collect()
+}
+
+/// [`fit_headings`] in one order: the lead-in first, then the lead-out on what follows it.
+fn fit_in_order<C: CollisionChecker + ?Sized>(
     checker: &C,
     pieces: &[Piece],
     ends: &Ends,
