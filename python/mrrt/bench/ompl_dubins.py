@@ -1,19 +1,21 @@
 """OMPL Dubins anchors for pose benchmarks: RRTConnect in OMPL's ``DubinsStateSpace`` (a car
 that drives forward only, turning radius bounded) from a start pose to a goal pose among mrrt's
-disks, then ``PathSimplifier.simplifyMax``; in Python (pip's ``ompl`` 2.0.1, :func:`run_py`)
-or in C++ (Debian's ``libompl-dev``, the program ``native/mrrt_ompl_dubins.cpp``, built and
-cached like :mod:`.ompl_native`'s, :func:`run_native`).
+disks and, on a map, its occupancy grid's cells grown by the robot radius, then
+``PathSimplifier.simplifyMax``; in Python (pip's ``ompl`` 2.0.1, :func:`run_py`) or in C++
+(Debian's ``libompl-dev``, the program ``native/mrrt_ompl_dubins.cpp``, built and cached like
+:mod:`.ompl_native`'s, :func:`run_native`).
 
-Both check a state exactly (its position in the free bounds and in no disk's open interior,
-touching counts as free) and a motion by OMPL's ``DiscreteMotionValidator``: states
-``motion_resolution`` metres apart along the Dubins curve, by default a tenth of the world's
-smallest disk radius, as :func:`~mrrt.bench._ompl_common.discrete_resolution` chooses for the
-point anchors.
+Both check a state exactly (its position in the free bounds, in no disk's open interior and
+in no grown cell of :mod:`.ompl_cells`, touching counts as free) and a motion by OMPL's
+``DiscreteMotionValidator``: states ``motion_resolution`` metres apart along the Dubins curve,
+by default a tenth of the world's smallest disk radius, as
+:func:`~mrrt.bench._ompl_common.discrete_resolution` chooses for the point anchors, or of the
+cell side on a grid when that is smaller.
 
 Every record is verified here, with nothing from OMPL or the planner: the path's dense poses
 (along its Dubins curves, at most ``pose_step`` apart) are checked by
-:func:`mrrt.bench.posecheck.check_poses` against the disks, the bounds and the asked start and
-goal poses, and the closed-form shortest Dubins distance ignoring obstacles
+:func:`mrrt.bench.posecheck.check_poses` against the disks, the grid's cells, the bounds and the
+asked start and goal poses, and the closed-form shortest Dubins distance ignoring obstacles
 (:func:`mrrt.bench.dubins_distance.shortest`) is recorded as ``lower_bound``.
 
 Use::
@@ -33,9 +35,18 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+import numpy as np
+
 from .. import api
-from . import dubins_distance, ompl_native, ompl_py, posecheck
-from ._ompl_common import OmplUnavailableError, ProblemLike, discrete_resolution, rrt_default, world
+from . import dubins_distance, ompl_cells, ompl_native, ompl_py, posecheck
+from ._ompl_common import (
+    DISCRETE_FRACTION,
+    OmplUnavailableError,
+    ProblemLike,
+    discrete_resolution,
+    rrt_default,
+    world,
+)
 
 __all__ = ["OmplUnavailableError", "run_native", "run_native_batch", "run_py"]
 
@@ -46,7 +57,7 @@ PLANNER = "RRTConnect"
 #: ``time_limit`` (seconds of ``solve()``), ``simplify`` (run ``simplifyMax``), ``step``
 #: (RRTConnect's range, metres of Dubins length; ``None``: the step of mrrt's RRT),
 #: ``motion_resolution`` (metres between the states of a motion check; ``None``: a tenth of the
-#: smallest disk radius) and ``pose_step`` (metres between the output poses).
+#: smallest disk radius or cell side) and ``pose_step`` (metres between the output poses).
 OPTIONS: dict[str, Any] = {
     "seed": 0,
     "time_limit": 1.0,
@@ -58,15 +69,36 @@ OPTIONS: dict[str, Any] = {
 
 
 def _world(problem: ProblemLike | Mapping[str, Any]) -> dict[str, Any]:
-    """``free_bounds`` and ``disks`` of a world dict as it is, or of a scenario (the core's
-    inflated world, as the point anchors are given it)."""
+    """``free_bounds``, ``disks`` and ``grid`` (:meth:`.ompl_cells.Cells.to_json`, ``None``
+    without one) of a world dict as it is (its ``grid`` a :class:`.ompl_cells.Cells`, that
+    dict or absent), or of a scenario (the core's inflated world, as the point anchors are
+    given it, and its grid grown by the robot radius)."""
     if isinstance(problem, Mapping) and "free_bounds" in problem and "disks" in problem:
+        grid = problem.get("grid")
         return {
             "free_bounds": [float(v) for v in problem["free_bounds"]],
             "disks": [[float(v) for v in d] for d in problem["disks"]],
+            "grid": grid.to_json() if isinstance(grid, ompl_cells.Cells) else grid,
         }
-    w = world(problem)
-    return {"free_bounds": w["free_bounds"], "disks": w["disks"]}
+    scenario = problem if isinstance(problem, api.Scenario) else api.Scenario.from_dict(problem)
+    w, cells = world(scenario), ompl_cells.Cells.of(scenario)
+    grid = None if cells is None else cells.to_json()
+    return {"free_bounds": w["free_bounds"], "disks": w["disks"], "grid": grid}
+
+
+def _resolution(w: Mapping[str, Any]) -> float:
+    """The default ``motion_resolution`` (m): a tenth of the smallest disk radius or, on a
+    grid, of the cell side when that is smaller."""
+    if w["grid"] is None:
+        return discrete_resolution(w)
+    cell = DISCRETE_FRACTION * float(w["grid"]["resolution"])
+    return min(cell, discrete_resolution(w)) if w["disks"] else cell
+
+
+def _grid_arrays(grid: Mapping[str, Any]) -> tuple[np.ndarray, float, tuple[float, float]]:
+    """A ``grid`` field as :func:`mrrt.bench.posecheck.check_poses` takes it."""
+    cells = ompl_cells.Cells.from_json(dict(grid))
+    return cells.blocked, cells.resolution, cells.origin
 
 
 def _pose(value: Sequence[float], name: str) -> list[float]:
@@ -104,7 +136,7 @@ def _job(
             raise api.ParameterError(f"{name}: must be a positive number, got {v!r}")
     w = _world(problem)
     res = opt["motion_resolution"]
-    res = float(res) if res else discrete_resolution(w)
+    res = float(res) if res else _resolution(w)
     return {
         **w,
         "start": _pose(start, "start"),
@@ -122,10 +154,17 @@ def _job(
 def discrete_allowance(job: Mapping[str, Any]) -> float:
     """How deep (metres) a path checked only at states ``h = motion_resolution`` apart may cut
     into a disk of radius ``r`` to first order: the sagitta ``h^2 / (8 r)`` of a chord of the
-    smallest disk, plus the path's own bulge ``h^2 / (8 rho)`` with turning radius ``rho``."""
+    smallest disk, plus the path's own bulge ``h^2 / (8 rho)`` with turning radius ``rho``. A
+    cell grown by ``g`` is a rounded square whose corners are arcs of radius ``g`` and whose
+    sides are flat: a chord cuts it by at most ``h^2 / (8 g)`` when ``h <= 2 g``, and by at
+    most ``h / 2`` (the depth of a right angle) otherwise."""
     h = job["motion_resolution"]
     radii = [d[2] for d in job["disks"] if d[2] > 0]
-    return h * h / 8.0 * ((1.0 / min(radii) if radii else 0.0) + 1.0 / job["turning_radius"])
+    cut = h * h / (8.0 * min(radii)) if radii else 0.0
+    if job.get("grid") is not None:
+        g = float(job["grid"]["radius"])
+        cut = max(cut, h * h / (8.0 * g) if h <= 2.0 * g else h / 2.0)
+    return cut + h * h / (8.0 * job["turning_radius"])
 
 
 def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict[str, Any]:
@@ -152,6 +191,8 @@ def record(backend: str, job: Mapping[str, Any], raw: Mapping[str, Any]) -> dict
             start=job["start"],
             goal=job["goal"],
             bounds=job["free_bounds"],
+            grid=None if job.get("grid") is None else _grid_arrays(job["grid"]),
+            grid_radius=0.0 if job.get("grid") is None else float(job["grid"]["radius"]),
             heading_tol=1e-6,
             position_tol=1e-6,
             max_spacing=job["pose_step"] * (1.0 + 1e-6),
@@ -218,7 +259,13 @@ def _solve_py(job: Mapping[str, Any]) -> dict[str, Any]:
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
     point_free = ompl_py.DiskGrid(job["free_bounds"], job["disks"]).point_free
-    si.setStateValidityChecker(lambda s: point_free(s.getX(), s.getY()))
+    if job["grid"] is None:
+        si.setStateValidityChecker(lambda s: point_free(s.getX(), s.getY()))
+    else:
+        hits = ompl_cells.Cells.from_json(job["grid"]).hits
+        si.setStateValidityChecker(
+            lambda s: point_free(s.getX(), s.getY()) and not hits(s.getX(), s.getY())
+        )
     # OMPL's DiscreteMotionValidator spaces its states by a fraction of the largest extent.
     extent = space.getMaximumExtent()
     si.setStateValidityCheckingResolution(
@@ -284,8 +331,9 @@ def run_py(
 ) -> dict[str, Any]:
     """Plan with pip's OMPL from pose ``start`` to pose ``goal`` (``[x, y, yaw]``) with
     ``turning_radius`` (m) in ``problem``: a world dict (``free_bounds``, ``disks`` as
-    ``[x, y, r]`` rows already grown by the robot) or a scenario (its inflated world from the
-    core); ``options`` as :data:`OPTIONS`. Returns :func:`record`'s dict."""
+    ``[x, y, r]`` rows already grown by the robot, optionally ``grid``: a
+    :class:`.ompl_cells.Cells`) or a scenario (its inflated world from the core, its grid grown
+    by the robot radius); ``options`` as :data:`OPTIONS`. Returns :func:`record`'s dict."""
     job = _job(problem, start, goal, turning_radius, **options)
     ou = ompl_py._ompl()[2]
     level = ou.getLogLevel()

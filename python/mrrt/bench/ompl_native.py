@@ -51,7 +51,7 @@ __all__ = ["PLANNERS", "OmplUnavailableError", "available", "binary", "run_batch
 
 BACKEND = "native"
 SOURCE = "mrrt_ompl_bench.cpp"
-HEADERS = ("disk_grid.h", "json_lines.h", "ompl_glue.h")
+HEADERS = ("cell_grid.h", "disk_grid.h", "json_lines.h", "ompl_glue.h")
 INSTALL_HINT = (
     "apt-get install -y --no-install-recommends libompl-dev libboost-serialization-dev "
     "libboost-filesystem-dev libboost-system-dev"

@@ -211,6 +211,41 @@ def _cell_clearance(
     return best
 
 
+def _near_cell_clearance(
+    pts: np.ndarray,
+    cells: np.ndarray,
+    resolution: float,
+    origin: Sequence[float],
+    reach: float,
+) -> float:
+    """Smallest distance from ``pts`` to a blocked square of the grid (as
+    :func:`_cell_clearance`), exact when below ``reach`` (m), ``reach`` otherwise. Only the
+    cells within ``reach`` of a point are visited, by their offset from the point's own cell:
+    O(points x (reach / resolution)^2), whatever the size of the map."""
+    h, w = cells.shape
+    up = np.asarray(cells, dtype=bool)[::-1]
+    s = float(resolution)
+    ox, oy = float(origin[0]), float(origin[1])
+    k = math.ceil(reach / s) + 1
+    col = np.floor((pts[:, 0] - ox) / s).astype(np.int64)
+    row = np.floor((pts[:, 1] - oy) / s).astype(np.int64)
+    best = float(reach)
+    for dr in range(-k, k + 1):
+        for dc in range(-k, k + 1):
+            c, r = col + dc, row + dr
+            inside = (c >= 0) & (c < w) & (r >= 0) & (r < h)
+            hit = np.zeros(len(pts), dtype=bool)
+            hit[inside] = up[r[inside], c[inside]]
+            if not hit.any():
+                continue
+            x0, y0 = ox + c[hit] * s, oy + r[hit] * s
+            px, py = pts[hit, 0], pts[hit, 1]
+            dx = np.maximum(np.maximum(x0 - px, 0.0), px - (x0 + s))
+            dy = np.maximum(np.maximum(y0 - py, 0.0), py - (y0 + s))
+            best = min(best, float(np.hypot(dx, dy).min()))
+    return best
+
+
 def _bounds_clearance(pts: np.ndarray, bounds: Sequence[float]) -> float:
     """Smallest distance from ``pts`` to the edge of the box ``[x0, y0, x1, y1]`` (negative
     outside it)."""
@@ -381,18 +416,24 @@ def check_poses(
     start: Sequence[float] | None = None,
     goal: Sequence[float] | None = None,
     bounds: Sequence[float] | None = None,
+    grid: tuple[np.ndarray, float, Sequence[float]] | None = None,
+    grid_radius: float = 0.0,
     heading_tol: float = 1e-3,
     position_tol: float = 1e-6,
     max_spacing: float | None = None,
     clearance_tol: float = 0.0,
 ) -> dict[str, Any]:
     """Check dense poses ((n, 3) ``[x, y, yaw]`` rows) against the grown ``disks``, the asked
-    ``start`` and ``goal`` poses and the free ``bounds``: the first and last pose's position and
-    heading errors (keys as :func:`check`), ``min_clearance`` and ``bounds_clearance`` of the
-    positions, ``max_spacing`` (the longest step between consecutive positions, m; a failure
-    above the ``max_spacing`` argument when given), ``length`` (the polyline's), ``ok`` and
-    ``failures`` (a clearance below ``-clearance_tol`` fails: what a path checked only at
-    discrete states may cut into a disk)."""
+    ``start`` and ``goal`` poses, the free ``bounds`` and an optional occupancy ``grid``
+    ``(cells, resolution, origin)`` (as :func:`check`'s) whose cells are grown by
+    ``grid_radius`` (m): the first and last pose's position and heading errors (keys as
+    :func:`check`), ``min_clearance``, ``bounds_clearance`` and ``grid_clearance`` (m from the
+    grown cells, the distance to the nearest blocked square less ``grid_radius``; exact up to
+    ``grid_radius`` + one cell, that much beyond; ``None`` without a grid) of the positions,
+    ``max_spacing`` (the longest step between consecutive positions, m; a failure above the
+    ``max_spacing`` argument when given), ``length`` (the polyline's), ``ok`` and ``failures``
+    (a clearance below ``-clearance_tol`` fails: what a path checked only at discrete states
+    may cut into an obstacle)."""
     p = np.asarray(poses, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0:
         raise ValueError(f"poses: must be an (n, 3) array of [x, y, yaw], got shape {p.shape}")
@@ -405,6 +446,10 @@ def check_poses(
         dist = _point_distance(p[:, :2], disk_rows[:, :2]) - disk_rows[None, :, 2]
         min_clearance = float(dist.min())
     bounds_clearance = None if bounds is None else _bounds_clearance(p[:, :2], bounds)
+    grid_clearance = None
+    if grid is not None:
+        reach = float(grid_radius) + float(grid[1])
+        grid_clearance = _near_cell_clearance(p[:, :2], *grid, reach) - float(grid_radius)
     out: dict[str, Any] = {
         "start_heading_error": start_yaw,
         "goal_heading_error": goal_yaw,
@@ -412,6 +457,7 @@ def check_poses(
         "goal_position_error": goal_pos,
         "min_clearance": min_clearance,
         "bounds_clearance": bounds_clearance,
+        "grid_clearance": grid_clearance,
         "max_spacing": float(steps.max()) if steps.size else 0.0,
         "length": float(steps.sum()),
     }

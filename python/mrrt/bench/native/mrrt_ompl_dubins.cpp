@@ -1,5 +1,5 @@
 // mrrt_ompl_dubins: OMPL's RRTConnect in the Dubins car's state space (x, y, yaw; forward only,
-// turning radius bounded) on mrrt's disk worlds, the native anchor of pose benchmarks
+// turning radius bounded) on mrrt's disk worlds and occupancy grids, the native anchor of pose benchmarks
 // (python/mrrt/bench/ompl_dubins.py builds and drives it). The world, the input and the output
 // are those of mrrt_ompl_bench.cpp, with poses for points.
 //
@@ -13,10 +13,11 @@
 //   {"id": 0, "free_bounds": [x0, y0, x1, y1], "disks": [[cx, cy, r], ...],
 //    "start": [x, y, yaw], "goal": [x, y, yaw], "turning_radius": 1.0, "seed": 0,
 //    "time_limit": 1.0, "simplify": true, "range": 3.0, "motion_resolution": 0.03,
-//    "pose_step": 0.02}
+//    "pose_step": 0.02, "grid": null}
 // `planner` may be given and must be "RRTConnect". `time_limit`, `simplify`, `range` (metres of
 // Dubins length) and `pose_step` may be left out (defaults as above); `motion_resolution`
-// (metres, > 0) is required.
+// (metres, > 0) is required. `grid` (cell_grid.h's gridField) adds an occupancy grid, its
+// cells grown by the robot radius, beside the disks.
 //
 // Output: one JSON object per problem, in input order, flushed line by line:
 //   {"id", "planner", "seed", "ompl_seed", "status", "success", "exact", "time_solve",
@@ -30,7 +31,8 @@
 // {"id": ..., "error": "..."} and the batch goes on.
 //
 // Collision model: a state is free when its position lies in free_bounds and in no disk's open
-// interior (touching counts as free), exactly, through the grid of disk_grid.h. A motion is
+// interior (touching counts as free), exactly, through the grid of disk_grid.h, and, with a
+// `grid`, in no grown cell (cell_grid.h: closer than the radius to no blocked square). A motion is
 // checked by OMPL's DiscreteMotionValidator: states `motion_resolution` metres apart along the
 // Dubins curve, each through that check (there is no exact test for a Dubins curve here).
 //
@@ -63,6 +65,7 @@
 #include <utility>
 #include <vector>
 
+#include "cell_grid.h"
 #include "disk_grid.h"
 #include "json_lines.h"
 #include "ompl_glue.h"
@@ -75,19 +78,21 @@ using Se2 = ob::SE2StateSpace::StateType;
 class PoseValidityChecker : public ob::StateValidityChecker
 {
 public:
-    PoseValidityChecker(const ob::SpaceInformationPtr &si, std::shared_ptr<const DiskGrid> grid)
-      : ob::StateValidityChecker(si), grid_(std::move(grid))
+    PoseValidityChecker(const ob::SpaceInformationPtr &si, std::shared_ptr<const DiskGrid> grid,
+                        std::shared_ptr<const CellGrid> cells)
+      : ob::StateValidityChecker(si), grid_(std::move(grid)), cells_(std::move(cells))
     {
     }
 
     bool isValid(const ob::State *s) const override
     {
         const auto *p = s->as<Se2>();
-        return grid_->pointFree(p->getX(), p->getY());
+        return grid_->pointFree(p->getX(), p->getY()) && !(cells_ && cells_->hits(p->getX(), p->getY()));
     }
 
 private:
     std::shared_ptr<const DiskGrid> grid_;
+    std::shared_ptr<const CellGrid> cells_;  // null without an occupancy grid
 };
 
 struct Problem
@@ -95,6 +100,7 @@ struct Problem
     std::string id = "null";  // echoed as JSON
     std::array<double, 4> bounds{};
     std::vector<Disk> disks;
+    std::shared_ptr<const CellGrid> cells;  // null without an occupancy grid
     double start[3]{}, goal[3]{};  // x, y (metres), yaw (radians)
     double turningRadius = 1.0;    // metres
     std::uint32_t seed = 0;
@@ -116,6 +122,7 @@ Problem readProblem(const Json &obj)
     if (!(p.bounds[0] <= p.bounds[2] && p.bounds[1] <= p.bounds[3]))
         throw std::runtime_error("free_bounds: must be [xmin, ymin, xmax, ymax] with min <= max");
     p.disks = disksField(obj);
+    p.cells = gridField(obj);
     const auto s = numbersField(obj, "start", 3), g = numbersField(obj, "goal", 3);
     std::copy(s.begin(), s.end(), p.start);
     std::copy(g.begin(), g.end(), p.goal);
@@ -171,7 +178,7 @@ std::string run(const Problem &p)
     space->setBounds(bounds);
     auto si = std::make_shared<ob::SpaceInformation>(space);
     auto grid = std::make_shared<const DiskGrid>(p.bounds, p.disks);
-    si->setStateValidityChecker(std::make_shared<PoseValidityChecker>(si, grid));
+    si->setStateValidityChecker(std::make_shared<PoseValidityChecker>(si, grid, p.cells));
     // OMPL's DiscreteMotionValidator (what setup() installs) spaces its states by a fraction of
     // the space's largest extent, hence the division.
     const double extent = space->getMaximumExtent();
