@@ -15,8 +15,9 @@ Per world and seed the planners run one after the other:
   that parameter;
 * ``ompl_native_dubins`` and ``ompl_py_dubins``: OMPL's RRTConnect in its Dubins space and
   ``simplifyMax`` (:mod:`.ompl_dubins`), with the world's turning radius R_min, on the inflated
-  disks every point anchor is given. OMPL is given disks only, so it does not run on the grid
-  maps.
+  disks every point anchor is given and, on a real map, its cells grown by the robot radius.
+  Their dense poses are verified by the anchor itself and, on a real map, once more against
+  the cells read from the map file by :func:`mrrt.timecheck.static_grid`.
 
 >>> rows = run_poses(["series1"], seeds=[0], time_limit=2.0, ompl=())
 >>> [(r["planner"], r["passed"]) for r in rows if r["ours"]][:1]
@@ -187,9 +188,25 @@ def _ours(w: World, planner: str, scenario: api.Scenario, r_min: float, **params
     return rec
 
 
+def _map_check(w: World, record: Mapping[str, Any], radius: float) -> list[str]:
+    """What is wrong with an OMPL record's poses against the cells of ``w``'s map file, grown
+    by ``radius``, within the record's ``clearance_allowance`` (nothing without a grid or a
+    path)."""
+    if w.grid is None or not record["success"] or not record["poses"]:
+        return []
+    c = posecheck.check_poses(
+        record["poses"], grid=w.grid, grid_radius=radius,
+        clearance_tol=record["clearance_allowance"],
+    )  # fmt: skip
+    return [f"against the map file: {f}" for f in c["failures"]]
+
+
 def _ompl_row(w: World, planner: str, raw: Mapping[str, Any], r_min: float) -> dict:
     rec = _base(w, planner, list(raw["start"]), list(raw["goal"]), r_min)
     check = raw["record"]["check"] or {}
+    radius = float(w.scenario.world_info()["robot_radius"])
+    failures = list(check.get("failures") or []) + _map_check(w, raw["record"], radius)
+    gaps = [check.get("min_clearance"), check.get("grid_clearance")]
     rec.update(
         status=raw["record"]["status"],
         reason=None,
@@ -198,9 +215,9 @@ def _ompl_row(w: World, planner: str, raw: Mapping[str, Any], r_min: float) -> d
         time=raw["record"]["time_total"],
         start_heading_error=check.get("start_heading_error"),
         goal_heading_error=check.get("goal_heading_error"),
-        min_clearance=check.get("min_clearance"),
-        passed=raw["record"]["verified"] if raw["record"]["success"] else None,
-        failures=list(check.get("failures") or []),
+        min_clearance=min((g for g in gaps if g is not None), default=None),
+        passed=(raw["record"]["verified"] and not failures) if raw["record"]["success"] else None,
+        failures=failures,
     )
     return rec
 
@@ -245,7 +262,7 @@ def run_poses(
             rows.append(
                 _ours(w, "rrt_connect_dubins", s, r_min, steering="dubins", time_limit=time_limit)
             )
-        if w.grid is None and ompl:
+        if ompl:
             start = [*map(float, s.start), yaws[0]]
             goal = [*map(float, s.goal), yaws[1]]
             jobs.append((w, start, goal, r_min, s))

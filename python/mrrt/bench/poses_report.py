@@ -154,7 +154,8 @@ def summary(
         f"- judged by `mrrt.bench.posecheck` (ours): headings within {poses.HEADING_TOL:g} rad, "
         f"curvature at most 1/R_min + {poses.CURVATURE_TOL:g}, clearance at least the hard "
         "clearance (grid cells count, less the robot radius), G1 joints; OMPL: its record's "
-        "`verified` (dense poses checked against the disks and the asked poses)",
+        "`verified` (dense poses checked against the disks, the grid's grown cells and the asked "
+        "poses; on a real map again against the cells read from the map file)",
         *[f"- {n}" for n in notes],
         "",
     ]
@@ -179,8 +180,8 @@ def summary(
         "",
         "## Paired against OMPL's Dubins RRTConnect + simplifyMax",
         "",
-        "Same world, seed and headings, both found a path. OMPL is given disks only: the real "
-        "maps have no pairs.",
+        "Same world, seed and headings, both found a path. On the real maps OMPL is given the "
+        "cells grown by the robot radius.",
         "",
         paired_table(rows),
         "",
