@@ -293,10 +293,10 @@ def _add_bench(sub: Any) -> None:
     be.add_argument(
         "--poses",
         action="store_true",
-        help="instead: random start and goal headings on the built-in maps (--maps) and the "
-        "real maps (--real-maps), M-RRT against Dubins baselines (ours, OMPL), every path "
-        "of ours judged independently, and the preferred clearance on the paper maps "
-        "(default 5 seeds); writes poses.json, summary.md and plots in DIR",
+        help="instead: random start and goal headings on the built-in maps (--maps; none: "
+        "no built-in map) and the real maps (--real-maps), M-RRT against Dubins baselines "
+        "(ours, OMPL), every path of ours judged independently, and the preferred clearance "
+        "on the paper maps (default 5 seeds); writes poses.json, summary.md and plots in DIR",
     )
     be.add_argument(
         "--real-maps",
@@ -823,7 +823,7 @@ def _bench_poses(args: argparse.Namespace) -> int:
     for flag, value in (("--planners", args.planners), ("--report", args.report)):
         if value is not None:
             raise ParameterError(f"{flag}: not an option of --poses (it runs a fixed set)")
-    built_in = args.maps if args.maps is not None else list(runner.ALL_MAPS)
+    built_in = list(runner.ALL_MAPS) if args.maps is None else [m for m in args.maps if m != "none"]
     for m in built_in:
         Scenario.paper_default(0, map=m)  # the core names a bad map
     names = None if args.real_maps is None else [n for n in args.real_maps if n != "none"]
