@@ -69,6 +69,11 @@ def test_a_tiny_run_writes_its_tables_and_every_path_passes(tmp_path):
             assert r["curvature_r_min"] <= 1.0 + 1e-9 * r["turning_radius"] + 1e-12
             assert r["min_clearance"] >= r["hard_clearance"] - 1e-9
     assert sum(r["success"] for r in ours if r["planner"] == "mrrt") >= 4
+    # OMPL's Dubins anchors run on the real map too, their poses checked against its cells.
+    backends, _ = poses.ompl_available(["native", "python"])
+    on_map = [r for r in doc["runs"] if not r["ours"] and r["world"] == "maze-32-32-2.map"]
+    assert len(on_map) == 2 * len(backends)
+    assert all(r["passed"] for r in on_map if r["success"]), [r["failures"] for r in on_map]
     assert len(doc["clearance"]) == 2  # series1, two seeds
     text = (out / "summary.md").read_text()
     for heading in ("## Per family and planner", "## Paired against OMPL",
