@@ -252,9 +252,10 @@ impl HeadingFailure {
 /// leaves along the start yaw and a lead-out that arrives along the goal yaw (within
 /// `goal_tolerance`), each the shortest free one found, every piece checked in `checker`.
 ///
-/// With both yaws (and no goal tolerance) the lead-out is also fitted first, on the path
-/// driven backwards (a curve driven the other way, every heading turned by π, is as
-/// drivable), and the shorter of the two results is kept.
+/// With both yaws the lead-out is also fitted first, on the path driven backwards (a curve
+/// driven the other way, every heading turned by π, is as drivable), to the goal yaw itself
+/// (which any tolerance admits); the Dubins curve from the start pose to the goal pose is a
+/// third candidate, and the shortest free one is kept.
 pub fn fit_headings<C: CollisionChecker + ?Sized>(
     checker: &C,
     pieces: &[Piece],
@@ -266,9 +267,6 @@ pub fn fit_headings<C: CollisionChecker + ?Sized>(
     let (Some(a), Some(b)) = (ends.start_yaw, ends.goal_yaw) else {
         return forward;
     };
-    if goal_tolerance > 0.0 {
-        return forward;
-    }
     let flipped = Ends {
         start: ends.goal,
         goal: ends.start,
@@ -276,14 +274,27 @@ pub fn fit_headings<C: CollisionChecker + ?Sized>(
         goal_yaw: Some(a + PI),
     };
     let back = fit_in_order(checker, &reversed(pieces), &flipped, 0.0, r_min).map(|p| reversed(&p));
-    match (forward, back) {
-        (Ok(f), Ok(b)) => Ok(if pieces_length(&b) < pieces_length(&f) {
-            b
-        } else {
-            f
-        }),
-        (Err(_), Ok(b)) => Ok(b),
-        (f, _) => f,
+    // The Dubins curve from the start pose straight to the goal pose, when it is free.
+    let from = Pose {
+        p: ends.start,
+        yaw: a,
+    };
+    let mut direct = Vec::new();
+    for yaw in goal_headings(b, goal_tolerance) {
+        let to = Pose { p: ends.goal, yaw };
+        for d in dubins_paths(from, to, r_min) {
+            direct.push((d.length(), d, ()));
+        }
+    }
+    let direct = first_free(checker, direct).map(|(d, ())| d.pieces());
+    let shortest = [forward.as_ref().ok(), back.as_ref().ok(), direct.as_ref()]
+        .into_iter()
+        .flatten()
+        .min_by(|x, y| pieces_length(x).total_cmp(&pieces_length(y)))
+        .cloned();
+    match shortest {
+        Some(p) => Ok(p),
+        None => forward,
     }
 }
 
