@@ -64,7 +64,7 @@ fn tool_parameters_name_the_tool_and_its_own() {
     match registry::simulate(&moving, "rrt_connect", 1, &params(json!({"foo": 1}))) {
         Err(SimError::Parameter(e)) => {
             let text = e.to_string();
-            assert!(text.starts_with("foo: unknown parameter for rrt_connect; known: step, max_iterations, time_limit, prune, tighten, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius; simulation: control_hz, horizon_s, "), "{text}");
+            assert!(text.starts_with("foo: unknown parameter for rrt_connect; known: step, max_iterations, time_limit, steering, prune, tighten, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius; simulation: control_hz, horizon_s, "), "{text}");
         }
         other => panic!("{other:?}"),
     }

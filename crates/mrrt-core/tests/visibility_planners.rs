@@ -145,7 +145,10 @@ fn the_facade_record_of_the_exact_planner() {
         .iter()
         .map(|p| p.name)
         .collect();
-    assert_eq!(names, vec!["time_limit", "min_turn_radius"]);
+    assert_eq!(
+        names,
+        vec!["time_limit", "clearance", "goal_radius", "min_turn_radius"]
+    );
     let bad = registry::resolve("visibility", &params(json!({"prune": true}))).unwrap_err();
     assert!(
         matches!(&bad, ParameterError::UnknownName { owner: Some(o), .. } if o == "visibility"),
