@@ -191,3 +191,45 @@ def test_poses_stay_within_pose_step_on_a_long_path(anchor: Any) -> None:
     assert rec["success"] and rec["verified"], rec["check"]
     steps = np.linalg.norm(np.diff(np.asarray(rec["poses"])[:, :2], axis=0), axis=1)
     assert steps.max() <= rec["pose_step"] * (1 + 1e-9) and rec["length"] > 100.0
+
+
+_ABORTING_RUNNER = """#!{python}
+import json, os, signal, sys
+for line in sys.stdin:
+    job = json.loads(line)
+    if job["seed"] == 7:
+        sys.stderr.write("DubinsStateSpace.cpp:89: Assertion failed\\n")
+        sys.stderr.flush()
+        os.kill(os.getpid(), signal.SIGABRT)
+    print(json.dumps({{
+        "id": job["id"], "seed": job["seed"], "ompl_seed": job["seed"] + 1,
+        "status": "Timeout", "success": False, "time_solve": 0.1, "time_simplify": 0.0,
+        "time_total": 0.1, "cpu_solve": 0.1, "cpu_simplify": 0.0, "length": None,
+        "poses": [], "n_vertices": 0, "simplified_valid": None, "ompl_version": "test",
+    }}), flush=True)
+"""
+
+
+def test_a_run_the_native_process_dies_on_is_recorded_and_the_rest_go_on(
+    tmp_path: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import sys
+
+    exe = tmp_path / "aborting"
+    exe.write_text(_ABORTING_RUNNER.format(python=sys.executable))
+    exe.chmod(0o755)
+    monkeypatch.setattr(ompl_dubins, "binary", lambda rebuild=False: exe)
+    w = {"free_bounds": [0.0, 0.0, 20.0, 12.0], "disks": []}
+    jobs = [
+        {"problem": w, "start": START, "goal": GOAL, "turning_radius": 1.0, "seed": s}
+        for s in (3, 7, 4, 7, 5)
+    ]
+    recs = ompl_dubins.run_native_batch(jobs)
+    assert [r["seed"] for r in recs] == [3, 7, 4, 7, 5]
+    for r in recs:
+        assert not r["success"] and not r["verified"]
+        if r["seed"] == 7:
+            assert r["status"] == "crashed (signal 6): DubinsStateSpace.cpp:89: Assertion failed"
+            assert math.isnan(r["time_total"])
+        else:
+            assert r["status"] == "Timeout" and r["time_total"] == 0.1

@@ -373,26 +373,61 @@ def run_native_batch(jobs: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
         json.dumps({"id": k, "planner": PLANNER, **j}, allow_nan=False)
         for k, j in enumerate(checked)
     ]
-    timeout = 60.0 + sum(j["time_limit"] + 5.0 for j in checked)
-    done = subprocess.run(
-        [str(exe)],
-        input="\n".join(lines) + "\n",
-        capture_output=True,
-        text=True,
-        check=False,
-        timeout=timeout,
-    )
-    if done.returncode != 0:
-        raise RuntimeError(f"{exe} failed (exit {done.returncode}): {done.stderr.strip()}")
-    out = [json.loads(line) for line in done.stdout.splitlines() if line.strip()]
-    if len(out) != len(lines):
-        raise RuntimeError(f"{exe} answered {len(out)} of {len(lines)} runs: {done.stderr.strip()}")
-    records = []
-    for k, raw in enumerate(out):
-        if "error" in raw or raw.get("id") != k:
-            raise RuntimeError(f"{exe} rejected run {k}: {raw.get('error', raw)}")
-        records.append(record(ompl_native.BACKEND, checked[k], raw))
-    return records
+    raws: list[dict[str, Any]] = []
+    # OMPL can abort inside its own code (an assertion in its Dubins curves fails on some
+    # poses): the run it was on is recorded as crashed and the rest go to a new process.
+    while len(raws) < len(lines):
+        rest = lines[len(raws) :]
+        timeout = 60.0 + sum(j["time_limit"] + 5.0 for j in checked[len(raws) :])
+        done = subprocess.run(
+            [str(exe)],
+            input="\n".join(rest) + "\n",
+            capture_output=True,
+            text=True,
+            check=False,
+            timeout=timeout,
+        )
+        out = [json.loads(line) for line in done.stdout.splitlines() if line.strip()]
+        for raw in out:
+            k = len(raws)
+            if "error" in raw or raw.get("id") != k:
+                raise RuntimeError(f"{exe} rejected run {k}: {raw.get('error', raw)}")
+            raws.append(raw)
+        if done.returncode == 0:
+            if len(raws) != len(lines):
+                raise RuntimeError(
+                    f"{exe} answered {len(raws)} of {len(lines)} runs: {done.stderr.strip()}"
+                )
+        elif done.returncode < 0 and len(raws) < len(lines):
+            raws.append(_crashed(checked[len(raws)], len(raws), done))
+        else:
+            raise RuntimeError(f"{exe} failed (exit {done.returncode}): {done.stderr.strip()}")
+    return [record(ompl_native.BACKEND, checked[k], raw) for k, raw in enumerate(raws)]
+
+
+def _crashed(job: Mapping[str, Any], k: int, done: subprocess.CompletedProcess) -> dict[str, Any]:
+    """The answer of a run the native process died on (killed by signal ``-returncode``):
+    no path, times unknown, the status naming the signal and OMPL's last words."""
+    said = done.stderr.strip().splitlines()
+    last = said[-1] if said else ""
+    nan = math.nan
+    return {
+        "id": k,
+        "seed": job["seed"],
+        "ompl_seed": -1,
+        "status": f"crashed (signal {-done.returncode}): {last}",
+        "success": False,
+        "time_solve": nan,
+        "time_simplify": nan,
+        "time_total": nan,
+        "cpu_solve": nan,
+        "cpu_simplify": nan,
+        "length": None,
+        "poses": [],
+        "n_vertices": 0,
+        "simplified_valid": None,
+        "ompl_version": "",
+    }
 
 
 def run_native(

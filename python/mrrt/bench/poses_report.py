@@ -168,6 +168,14 @@ def summary(
             for r in bad
         ]
         parts.append("")
+    crashed = [r for r in rows if str(r.get("status", "")).startswith("crashed")]
+    if crashed:
+        parts += ["## Anchor runs that crashed", ""]
+        parts += [
+            f"- {r['planner']} on {r['world']} seed {r['seed']}: {r['status']} (counted as no path)"
+            for r in crashed
+        ]
+        parts.append("")
     parts += [
         "## Per family and planner",
         "",
