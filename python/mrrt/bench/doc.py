@@ -644,7 +644,9 @@ On the paper maps, the hard families and the real maps (each map's seed-th far-a
 M-RRT with its defaults and those headings; our RRT-Connect with `steering=dubins` when the
 core has it; and OMPL's RRTConnect in its Dubins space with `simplifyMax`, native and from
 pip, with the world's turning radius R_min on the same inflated disks the point anchors get
-(OMPL is given disks only, so it does not run on the grid maps). Every path of ours is judged
+and, on a real map, its blocked cells grown by the robot radius, checked exactly. A run the
+native process dies on (OMPL 1.5.2 aborts on an assertion inside its Dubins curves for some
+poses) counts as no path and is listed in the summary. Every path of ours is judged
 by `mrrt.bench.posecheck`, which recomputes everything from the pieces of the result record:
 the heading error at both ends must be at most 1e-9 rad, the curvature at most 1/R_min + 1e-9,
 the clearance to the grown disks, to the grid's cells (less the robot radius) and to the free
