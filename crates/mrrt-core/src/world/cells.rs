@@ -8,7 +8,8 @@
 //! squares themselves, not of a distance transform.
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
-use crate::geometry::{convex_hull, Aabb, Point, QuadBezier, Real};
+use crate::geometry::{convex_hull, Aabb, CircleArc, Point, QuadBezier, Real};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::ControlFlow;
 use std::sync::OnceLock;
 
@@ -446,6 +447,91 @@ fn curve_meets_open_box(q: &QuadBezier, bx: &Aabb) -> bool {
         || inside(q.p2)
 }
 
+/// Pushes the parameters `t` in [0, 1] of `arc` (angle `start + t * sweep`) at which the
+/// circle's x (`along_x`) or y coordinate equals `v`.
+fn arc_params_at(arc: &CircleArc, along_x: bool, v: Real, ts: &mut Vec<Real>) {
+    let (c, r) = (arc.center, arc.radius);
+    let sweep = arc.sweep();
+    if r <= 0.0 || sweep == 0.0 {
+        return;
+    }
+    let u = (v - if along_x { c.x } else { c.y }) / r;
+    if !(-1.0..=1.0).contains(&u) {
+        return;
+    }
+    let roots = if along_x {
+        let a = u.acos();
+        [a, -a]
+    } else {
+        let a = u.asin();
+        [a, PI - a]
+    };
+    let (lo, hi) = if sweep > 0.0 {
+        (arc.start_angle, arc.end_angle)
+    } else {
+        (arc.end_angle, arc.start_angle)
+    };
+    for theta in roots {
+        let mut k = ((lo - theta) / TAU).ceil();
+        while theta + k * TAU <= hi {
+            ts.push(((theta + k * TAU - arc.start_angle) / sweep).clamp(0.0, 1.0));
+            k += 1.0;
+        }
+    }
+}
+
+/// Whether the arc has a point inside the open box: between consecutive parameters where the
+/// arc crosses a line of the box's sides it is wholly inside or wholly outside, so the
+/// midpoint of each such piece decides, and the ends.
+fn arc_meets_open_box(arc: &CircleArc, bx: &Aabb) -> bool {
+    if bx.min.x >= bx.max.x || bx.min.y >= bx.max.y {
+        return false;
+    }
+    let inside = |p: Point| p.x > bx.min.x && p.x < bx.max.x && p.y > bx.min.y && p.y < bx.max.y;
+    if inside(arc.start()) || inside(arc.end()) {
+        return true;
+    }
+    let mut ts = vec![0.0, 1.0];
+    for (along_x, v) in [
+        (true, bx.min.x),
+        (true, bx.max.x),
+        (false, bx.min.y),
+        (false, bx.max.y),
+    ] {
+        arc_params_at(arc, along_x, v, &mut ts);
+    }
+    ts.sort_unstable_by(Real::total_cmp);
+    ts.windows(2)
+        .any(|w| w[1] > w[0] && inside(arc.eval(0.5 * (w[0] + w[1]))))
+}
+
+/// Whether the circular arc meets the open set of points nearer than `r` to the box (the
+/// box grown by `r` across x, across y, and the open disks of radius `r` at its corners).
+pub(crate) fn arc_meets_rounded_box(arc: &CircleArc, bx: &Aabb, r: Real) -> bool {
+    let near = arc.aabb();
+    if near.max.x <= bx.min.x - r
+        || near.min.x >= bx.max.x + r
+        || near.max.y <= bx.min.y - r
+        || near.min.y >= bx.max.y + r
+    {
+        return false;
+    }
+    if r <= 0.0 {
+        return arc_meets_open_box(arc, bx);
+    }
+    let wide = Aabb::new(
+        Point::new(bx.min.x - r, bx.min.y),
+        Point::new(bx.max.x + r, bx.max.y),
+    );
+    let tall = Aabb::new(
+        Point::new(bx.min.x, bx.min.y - r),
+        Point::new(bx.max.x, bx.max.y + r),
+    );
+    arc_meets_open_box(arc, &wide)
+        || arc_meets_open_box(arc, &tall)
+        || bx.corners().iter().any(|&c| arc.dist_to_point(c) < r)
+}
+
 /// Whether the quadratic Bézier meets the open set of points nearer than `r` to the box: the
 /// union of the box grown by `r` across x, the box grown by `r` across y (both open) and the
 /// four open disks of radius `r` at its corners.
@@ -706,6 +792,36 @@ impl CellWorld {
                 .is_break()
     }
 
+    /// Whether the circular arc comes nearer than the robot radius to a blocked cell (meets
+    /// one, at radius 0), exactly: the arc cut into pieces of at most a quarter turn, each in
+    /// the triangle of its ends and its end tangents' meeting point, the rim cells near that
+    /// triangle tested by [`arc_meets_rounded_box`].
+    pub fn arc_hits(&self, arc: &CircleArc) -> bool {
+        let r = self.radius;
+        if self.point_hits(arc.start()) {
+            return true;
+        }
+        let sweep = arc.sweep();
+        let n = (sweep.abs() / FRAC_PI_2).ceil().max(1.0) as usize;
+        (0..n).any(|k| {
+            let a0 = arc.start_angle + sweep * k as Real / n as Real;
+            let a1 = arc.start_angle + sweep * (k + 1) as Real / n as Real;
+            let piece = CircleArc::new(arc.center, arc.radius, a0, a1);
+            let half = 0.5 * (a1 - a0).abs();
+            let mid = 0.5 * (a0 + a1);
+            let apex = arc.center + Point::new(mid.cos(), mid.sin()) * (arc.radius / half.cos());
+            self.rim
+                .visit_near_convex(&[piece.start(), apex, piece.end()], r, |c, row| {
+                    if arc_meets_rounded_box(&piece, &self.grid.cell_box(c, row), r) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+                .is_break()
+        })
+    }
+
     /// Distance from `p` to the nearest blocked cell (unbounded: `INFINITY` with none), no
     /// farther than `limit` sought: squares of cells around `p`, doubled until the nearest
     /// found is nearer than every cell outside the square or `limit` is passed.
@@ -817,6 +933,10 @@ impl CollisionChecker for CellWorld {
     fn bezier_free(&self, q: &QuadBezier) -> bool {
         let bx = q.aabb();
         self.bounds.contains(bx.min) && self.bounds.contains(bx.max) && !self.curve_hits(q)
+    }
+    fn arc_free(&self, arc: &CircleArc) -> bool {
+        let bx = arc.aabb();
+        self.bounds.contains(bx.min) && self.bounds.contains(bx.max) && !self.arc_hits(arc)
     }
     fn clearance(&self, p: Point) -> Real {
         let wall = self.bounds.depth(p);

@@ -286,3 +286,72 @@ fn at_zero_radius_a_segment_hits_by_meeting_a_cell() {
     }
     assert!(hits > 1000 && misses > 1000, "{hits} {misses}");
 }
+
+/// The distance from the arc to the nearest blocked cell, over every cell: dense sampling
+/// along the arc, refined around the nearest sample by golden-section search.
+fn arc_oracle(g: &OccupancyGrid, arc: &CircleArc) -> Real {
+    let mut best = Real::INFINITY;
+    for r in 0..g.height() {
+        for c in 0..g.width() {
+            if !g.is_blocked(c, r) {
+                continue;
+            }
+            let bx = g.cell_box(c, r);
+            let f = |t: Real| box_distance(arc.eval(t.clamp(0.0, 1.0)), &bx);
+            let n = 400;
+            let (mut k, mut m) = (0, Real::INFINITY);
+            for i in 0..=n {
+                let v = f(i as Real / n as Real);
+                if v < m {
+                    (k, m) = (i, v);
+                }
+            }
+            let (lo, hi) = ((k as Real - 1.0) / n as Real, (k as Real + 1.0) / n as Real);
+            best = best
+                .min(m)
+                .min(golden_min(|t| f(lo + t * (hi - lo)), 0.0, 1.0));
+        }
+    }
+    best
+}
+
+#[test]
+fn arcs_agree_with_brute_force_over_all_cells() {
+    let mut rng = Rng::new(17);
+    let mut checked = 0;
+    let (mut hits, mut misses) = (0, 0);
+    for _ in 0..150 {
+        let res = rng.range(0.1, 1.5);
+        let g = random_grid(&mut rng, 12.0, 0.6, res);
+        let radius = if rng.unit() < 0.2 {
+            0.0
+        } else {
+            rng.range(0.0, 1.0) * res
+        };
+        let ext = g.extent().inflate(res);
+        let w = world(g.clone(), radius);
+        for _ in 0..10 {
+            let centre = rng.point_in(ext);
+            let rad = rng.range(0.05, 0.6) * ext.width().max(ext.height());
+            let a0 = rng.range(-7.0, 7.0);
+            let sweep = rng.range(-6.5, 6.5);
+            let arc = CircleArc::new(centre, rad, a0, a0 + sweep);
+            let d = arc_oracle(&g, &arc);
+            if (d - radius).abs() < 1e-6 || (radius == 0.0 && d < 1e-6) {
+                continue;
+            }
+            let hit = w.arc_hits(&arc);
+            assert_eq!(hit, d < radius, "{arc:?} r {radius} d {d}");
+            if hit {
+                hits += 1;
+            } else {
+                misses += 1;
+            }
+            checked += 1;
+        }
+    }
+    assert!(
+        checked > 1000 && hits > 100 && misses > 100,
+        "{hits} {misses}"
+    );
+}
