@@ -2,6 +2,7 @@
 //! goal open; the choices are documented in `docs/scenarios.md`).
 
 mod dynamic;
+mod families;
 
 pub use dynamic::{dynamic_scenario, DynamicMap, MAX_MOVING};
 
@@ -115,23 +116,53 @@ pub enum HardMap {
     /// A C-shaped trap of overlapping disks around the start, open away from the goal: the
     /// corridor must widen many times before the tree can leave through the back.
     Trap,
+    /// 3–6 walls of overlapping disks across the start–goal line, each with one or two narrow
+    /// gaps at varying heights, drawn so that the optimum is about 1.2–1.4 times the straight
+    /// line (start (5, 50), goal (95, 50)).
+    Gaps,
+    /// Nested C-shaped traps (2 or 3 concentric rings, openings facing varying ways) around
+    /// the start, the goal or both (start (20, 50), goal (80, 50)).
+    Nested,
+    /// A maze of 8 × 8 cells whose walls are rows of overlapping disks, with a few loops;
+    /// start and goal in cells of the left and right columns.
+    Maze,
+    /// 4–7 walls each with gaps symmetric about the start–goal line: 2^walls nearly equal
+    /// corridors.
+    Corridors,
+    /// Five walls of about 500 disks in all, one or two gaps each, as [`HardMap::Gaps`].
+    Walls500,
+    /// Paper-style maps drawn independently: 20–100 disks of radius 1–3 m, start and goal at
+    /// corners or edge middles (moved along their edge) across the map from each other.
+    Scatter,
 }
 
 impl HardMap {
-    /// The families as the benchmark runs them.
-    pub const ALL: [HardMap; 4] = [
+    /// Every hard family, by the names [`Builtin::by_name`] knows.
+    pub const ALL: [HardMap; 10] = [
         HardMap::Walls,
         HardMap::Dense(200),
         HardMap::Dense(400),
         HardMap::Trap,
+        HardMap::Gaps,
+        HardMap::Nested,
+        HardMap::Maze,
+        HardMap::Corridors,
+        HardMap::Walls500,
+        HardMap::Scatter,
     ];
 
-    /// Short name (`walls`, `dense200`, `trap`).
+    /// Short name (`walls`, `dense200`, `trap`, `gaps`, `walls500`, ...).
     pub fn name(&self) -> String {
         match self {
             HardMap::Walls => "walls".into(),
             HardMap::Dense(n) => format!("dense{n}"),
             HardMap::Trap => "trap".into(),
+            HardMap::Gaps => "gaps".into(),
+            HardMap::Nested => "nested".into(),
+            HardMap::Maze => "maze".into(),
+            HardMap::Corridors => "corridors".into(),
+            HardMap::Walls500 => "walls500".into(),
+            HardMap::Scatter => "scatter".into(),
         }
     }
 
@@ -179,6 +210,13 @@ impl HardMap {
                     a += 2.0 / radius; // 2 m apart along the arc: overlapping disks
                 }
             }
+            // The later families draw from streams of their own.
+            HardMap::Gaps => return families::drawn(self, seed, families::gaps),
+            HardMap::Nested => return families::drawn(self, seed, families::nested),
+            HardMap::Maze => return families::drawn(self, seed, families::maze),
+            HardMap::Corridors => return families::drawn(self, seed, families::corridors),
+            HardMap::Walls500 => return families::drawn(self, seed, families::walls500),
+            HardMap::Scatter => return families::scatter(seed),
         }
         let blocked = |c: Point, r: Real, obs: &[ObstacleSpec]| {
             c.dist(start) <= r + rr + 1.0
@@ -244,7 +282,8 @@ impl PaperMap {
 
 impl Builtin {
     /// `low_density` (Figs 15–16), `hundred` (Figs 17–18), `series1` .. `series5` (Figs
-    /// 19–20), `walls`, `dense200`, `dense400`, `trap` (hard families), `dynamic` and
+    /// 19–20), `walls`, `dense200`, `dense400`, `trap`, `gaps`, `nested`, `maze`,
+    /// `corridors`, `walls500`, `scatter` (hard families), `dynamic` and
     /// `dynamic_hundred` (those maps plus 10 moving obstacles), `scaled<N>`.
     pub fn by_name(name: &str) -> Result<Builtin, String> {
         let series = |i: usize| Builtin::Paper(PaperMap::series(i));
@@ -273,7 +312,7 @@ impl Builtin {
                 }
                 Err(format!(
                     "unknown map {other:?}; known: low_density (Figs 15-16), hundred (Figs 17-18), series1 .. series5 (Figs 19-20), \
-                     walls, dense200, dense400, trap (hard families), wsn (the sensor-network mission), dynamic, dynamic_hundred (low_density / hundred plus 10 moving obstacles), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
+                     walls, dense200, dense400, trap, gaps, nested, maze, corridors, walls500, scatter (hard families), wsn (the sensor-network mission), dynamic, dynamic_hundred (low_density / hundred plus 10 moving obstacles), scaled<N> (the hundred map's density with N obstacles, 1 <= N <= {MAX_SCALED_OBSTACLES})"
                 ))
             }
         }
@@ -421,7 +460,12 @@ mod tests {
     #[test]
     fn hard_maps_block_the_straight_line_and_are_valid() {
         use crate::world::CollisionChecker;
-        for m in HardMap::ALL {
+        for m in [
+            HardMap::Walls,
+            HardMap::Dense(200),
+            HardMap::Dense(400),
+            HardMap::Trap,
+        ] {
             for seed in 0..5 {
                 let s = m.generate(seed);
                 assert_eq!(s, m.generate(seed));

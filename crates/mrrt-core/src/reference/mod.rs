@@ -71,8 +71,10 @@ mod search;
 mod tangent;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod union_tests;
 
-use crate::geometry::{CircleArc, Point, Real};
+use crate::geometry::{CircleArc, Disk, Point, Real, Segment};
 use crate::params::{check_range, declare_config, finite_or_none};
 use crate::path::{pieces_length, Piece};
 // The status vocabulary is shared with the planners (a plain enum, no planning code).
@@ -91,6 +93,12 @@ use tangent::Turn;
 /// bounds, and still count as free: tangent paths touch the disks, and rounding must not
 /// block them.
 pub const TOLERANCE: Real = 1e-9;
+
+/// Whether segment `s` enters disk `d` deeper than [`TOLERANCE`].
+pub(crate) fn segment_enters(s: &Segment, d: &Disk) -> bool {
+    let r = d.radius - TOLERANCE;
+    r > 0.0 && s.dist2_to_point(d.center) < r * r
+}
 
 declare_config! {
     /// Configuration of [`Visibility`].
@@ -179,6 +187,17 @@ impl Visibility {
     /// The shortest free path from `start` to `goal` in `world`. Cost: see the module doc
     /// (O(k n log n) for the k of n disks the search reaches).
     pub fn solve(&self, world: &DiskWorld, start: Point, goal: Point) -> ShortestPath {
+        self.solve_with(world, start, goal, Graph::Union)
+    }
+
+    /// [`Visibility::solve`] over the tangent graph `graph`.
+    fn solve_with(
+        &self,
+        world: &DiskWorld,
+        start: Point,
+        goal: Point,
+        graph: Graph,
+    ) -> ShortestPath {
         let t0 = Instant::now();
         let mut out = ShortestPath {
             status: Status::Exact,
@@ -196,7 +215,7 @@ impl Visibility {
         } else if start == goal {
             out.pieces = vec![Piece::Line { a: start, b: goal }];
         } else {
-            let mut search = Search::new(world, start, goal);
+            let mut search = Search::new(world, start, goal, graph);
             match search.run(self.config.time_limit) {
                 Ending::Found(last, to_goal) => out.pieces = chain(&search, last, to_goal),
                 Ending::Exhausted => out.status = Status::NoPath,
@@ -208,6 +227,25 @@ impl Visibility {
         out.seconds = t0.elapsed().as_secs_f64();
         out
     }
+}
+
+/// Which tangents the search's graph holds (both give the same shortest paths).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Graph {
+    /// Along the boundary of the union of the disks only: tangents between disks with a free
+    /// part of their circle, leaving and reaching free points, and clear of the disks that
+    /// overlap either end. What [`Visibility::solve`] searches.
+    Union,
+    /// Every tangent leaving a free point, to every disk near the ellipse of the bound: the
+    /// plain tangent graph, kept for tests to compare with.
+    #[cfg(test)]
+    Plain,
+}
+
+/// The shortest path over the plain tangent graph ([`Graph::Plain`]).
+#[cfg(test)]
+pub(crate) fn shortest_path_plain(world: &DiskWorld, start: Point, goal: Point) -> ShortestPath {
+    Visibility::default().solve_with(world, start, goal, Graph::Plain)
 }
 
 /// The shortest path with the default configuration.

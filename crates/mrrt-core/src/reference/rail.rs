@@ -91,15 +91,44 @@ impl Rail {
     }
 }
 
+/// Whether a tangent `t` from the disk with rim `from` (`None`: the start) to disk `target`
+/// (or the goal, [`NONE`]) lies along the boundary of the union of the disks, as far as the
+/// rims tell: it reaches a free point of the target's rim, and enters none of the disks that
+/// overlap either end. Every tangent segment of a shortest path passes; a segment refused
+/// here would fail its full check in the search. O(disks overlapping the two ends).
+fn along_union(
+    world: &DiskWorld,
+    rims: &[Option<Rim>],
+    from: Option<(&Rim, u32)>,
+    target: u32,
+    t: &Tangent,
+) -> bool {
+    let source = from.map_or(NONE, |(_, id)| id);
+    let skip = [source, target];
+    if from.is_some_and(|(rim, _)| rim.segment_enters_overlap(world, t.from, t.to, skip)) {
+        return false;
+    }
+    if target == NONE {
+        return true;
+    }
+    let to = rims[target as usize]
+        .as_ref()
+        .expect("every candidate of the union graph has its rim");
+    to.is_free(diamond(t.to_normal)) && !to.segment_enters_overlap(world, t.from, t.to, skip)
+}
+
 /// The two rails of `disk` (its rim `rim`): a tangent to every candidate disk for each pair of
 /// turns, and to the goal, kept when it leaves from the free rim and its lower bound
 /// `|s − from| + len + |to − g|` is within `bound` (the smallest one dropped is noted in
-/// `dropped`). O(m log m) for the m candidates.
+/// `dropped`), and, given the candidates' rims `union`, when it lies along the union's
+/// boundary ([`along_union`]). O(m log m) for the m candidates.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn build_rails(
     world: &DiskWorld,
     rim: &Rim,
     disk: u32,
     candidates: &[u32],
+    union: Option<&[Option<Rim>]>,
     ends: (Point, Point),
     bound: Real,
     dropped: &mut Real,
@@ -117,7 +146,9 @@ pub(crate) fn build_rails(
             // A departure on a covered part could only be reached through it, which the room
             // check refuses anyway; dropping it here keeps the rail short.
             let p = diamond(t.from_normal);
-            if rim.is_free(p) {
+            let along =
+                || union.is_none_or(|rims| along_union(world, rims, Some((rim, disk)), target, &t));
+            if rim.is_free(p) && along() {
                 let tau = travel(t.from_normal, ta);
                 let alpha = travel_angle(t.from_normal, ta, tau);
                 list.push(Departure {
@@ -158,10 +189,12 @@ pub(crate) fn build_rails(
 }
 
 /// The start's rail: straight to the goal, and a tangent to every candidate disk each way
-/// within the bound. O(m).
+/// within the bound (and, given the candidates' rims `union`, along the union's boundary).
+/// O(m).
 pub(crate) fn start_rail(
     world: &DiskWorld,
     candidates: &[u32],
+    union: Option<&[Option<Rim>]>,
     ends: (Point, Point),
     bound: Real,
     dropped: &mut Real,
@@ -183,7 +216,7 @@ pub(crate) fn start_rail(
                 let lb = t.len + t.to.dist(goal);
                 if lb > bound {
                     *dropped = dropped.min(lb);
-                } else {
+                } else if union.is_none_or(|rims| along_union(world, rims, None, j, &t)) {
                     list.push(Departure {
                         tau: 0.0,
                         alpha: 0.0,

@@ -2,8 +2,8 @@
 //! disk and not outside the bounds.
 
 use super::tangent::Turn;
-use super::TOLERANCE;
-use crate::geometry::{Point, Real};
+use super::{segment_enters, TOLERANCE};
+use crate::geometry::{Point, Real, Segment};
 use crate::world::{CollisionChecker, DiskWorld};
 use std::f64::consts::{PI, TAU};
 use std::ops::ControlFlow;
@@ -106,6 +106,9 @@ pub(crate) struct Rim {
     blocked: Vec<(Real, Real)>,
     /// The whole circle is blocked.
     whole: bool,
+    /// The other disks that reach into this one (those that block part of its circle, and
+    /// concentric ones), in id order.
+    overlapping: Vec<u32>,
 }
 
 impl Rim {
@@ -118,6 +121,7 @@ impl Rim {
             radius: r,
             blocked: Vec::new(),
             whole: false,
+            overlapping: Vec::new(),
         };
         // The walls: outside the bounds where n · u > (inside distance + tolerance) / r.
         let b = world.bounds();
@@ -147,6 +151,7 @@ impl Rim {
             if rho <= 0.0 || d >= r + rho {
                 continue;
             }
+            rim.overlapping.push(j);
             if d == 0.0 {
                 rim.whole |= rho > r;
                 continue;
@@ -176,10 +181,26 @@ impl Rim {
         }
     }
 
-    /// Whether no point of the circle is free.
-    #[cfg(test)]
+    /// Whether no point of the circle is free: the disk lies inside the union of the others
+    /// (or outside the bounds), and no shortest path touches it.
     pub(crate) fn is_whole(&self) -> bool {
         self.whole
+    }
+
+    /// Whether the segment `a`–`b` enters one of the disks that reach into this one (other
+    /// than `skip`) deeper than the tolerance: the test of a full segment check on those disks
+    /// alone, so a segment it refuses is refused by the full check too. O(overlapping disks).
+    pub(crate) fn segment_enters_overlap(
+        &self,
+        world: &DiskWorld,
+        a: Point,
+        b: Point,
+        skip: [u32; 2],
+    ) -> bool {
+        let s = Segment::new(a, b);
+        self.overlapping
+            .iter()
+            .any(|&j| !skip.contains(&j) && segment_enters(&s, &world.disks()[j as usize]))
     }
 
     /// Whether the rim point with counter-clockwise coordinate `p` ([`diamond`]) is free.

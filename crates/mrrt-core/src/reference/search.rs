@@ -29,7 +29,7 @@ use super::node::{Arrival, Ending, Entry, NONE};
 use super::rail::{build_rails, start_rail, Departure, Rail};
 use super::rim::{advance, arc_sweep, diamond, travel, travel_angle, Rim, PERIOD};
 use super::tangent::Turn;
-use super::{SearchStats, TOLERANCE};
+use super::{segment_enters, Graph, SearchStats, TOLERANCE};
 use crate::geometry::{Point, Real, Segment};
 use crate::world::DiskWorld;
 use std::collections::BinaryHeap;
@@ -51,6 +51,7 @@ struct DiskRails {
 /// The search state: rims and rails of the disks reached, the open list and the arrivals.
 pub(crate) struct Search<'w> {
     world: &'w DiskWorld,
+    graph: Graph,
     /// Where the path starts.
     pub start: Point,
     /// Where it ends.
@@ -75,8 +76,8 @@ pub(crate) struct Search<'w> {
 }
 
 impl<'w> Search<'w> {
-    /// A search from `start` to `goal` (both free) in `world`.
-    pub(crate) fn new(world: &'w DiskWorld, start: Point, goal: Point) -> Self {
+    /// A search from `start` to `goal` (both free) in `world` over the tangent graph `graph`.
+    pub(crate) fn new(world: &'w DiskWorld, start: Point, goal: Point, graph: Graph) -> Self {
         let n = world.disks().len();
         let mut rims = Vec::new();
         rims.resize_with(n, || None);
@@ -84,6 +85,7 @@ impl<'w> Search<'w> {
         rails.resize_with(n + 1, || None);
         Search {
             world,
+            graph,
             start,
             goal,
             rims,
@@ -176,9 +178,7 @@ impl<'w> Search<'w> {
         let disks = self.world.disks();
         self.world
             .visit_near_segment(a, b, |id| {
-                let d = &disks[id as usize];
-                let r = d.radius - TOLERANCE;
-                if id != skip[0] && id != skip[1] && r > 0.0 && s.dist2_to_point(d.center) < r * r {
+                if id != skip[0] && id != skip[1] && segment_enters(&s, &disks[id as usize]) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
@@ -205,6 +205,7 @@ impl<'w> Search<'w> {
                 rim,
                 disk,
                 &self.candidates,
+                self.union_rims(),
                 (self.start, self.goal),
                 self.bound,
                 &mut dropped,
@@ -216,6 +217,12 @@ impl<'w> Search<'w> {
                 kept: Default::default(),
             });
         }
+    }
+
+    /// The rims of the candidates, when the graph is [`Graph::Union`] (rails then keep only
+    /// tangents along the union's boundary).
+    fn union_rims(&self) -> Option<&[Option<Rim>]> {
+        (self.graph == Graph::Union).then_some(&self.rims[..])
     }
 
     /// Whether the search holds [`MAX_HELD`] departures, arrivals and open entries.
@@ -252,7 +259,10 @@ impl<'w> Search<'w> {
         let mut candidates = Vec::new();
         for (j, d) in self.world.disks().iter().enumerate() {
             if self.within(super::node::through_disk(start, goal, d)) {
-                candidates.push(j as u32);
+                // Of the union graph, only disks with a free part of their circle.
+                if self.graph != Graph::Union || !self.ensure_rim(j as u32).is_whole() {
+                    candidates.push(j as u32);
+                }
             }
         }
         self.candidates = candidates;
@@ -260,6 +270,7 @@ impl<'w> Search<'w> {
         let rail = start_rail(
             self.world,
             &self.candidates,
+            self.union_rims(),
             (start, goal),
             bound,
             &mut dropped,

@@ -1,0 +1,142 @@
+//! The union graph ([`Graph::Union`], what the planner searches) against the plain tangent
+//! graph ([`Graph::Plain`]): the same status and the same length (to 10⁻⁹ relative) on random
+//! worlds of every kind that makes the union's boundary differ from the disks' circles (walls,
+//! traps, dense fields, mixed radii, touching and nested disks) and on the hard families.
+
+use super::*;
+use crate::geometry::{Aabb, Disk};
+use crate::sampling::Rng;
+use crate::scenarios::HardMap;
+use crate::world::World;
+use proptest::prelude::*;
+use std::f64::consts::TAU;
+
+/// Side of the random worlds, metres.
+const W: Real = 40.0;
+const H: Real = 30.0;
+
+/// A world of kind `kind` drawn from `seed`: 0 scattered disks of mixed radii, 1 walls of
+/// overlapping disks with gaps, 2 a C-shaped trap, 3 a dense field of small disks, 4 chains of
+/// touching disks and disks nested in others, 5 all of them at once.
+fn random_world(kind: u8, seed: u64) -> (DiskWorld, Point, Point) {
+    let mut rng = Rng::new(seed);
+    let area = Aabb::new(Point::new(-2.0, -2.0), Point::new(W + 2.0, H + 2.0));
+    let mut disks = Vec::new();
+    let mut start = None;
+    let k = if kind == 5 { 0..5 } else { kind..kind + 1 };
+    for kind in k {
+        match kind {
+            0 => {
+                let n = (rng.next_u64() % 25) as usize;
+                disks.extend(rng.disks(n, area, (0.2, 5.0)));
+            }
+            1 => {
+                for _ in 0..1 + rng.next_u64() % 3 {
+                    let x = rng.range(5.0, W - 5.0);
+                    let r = rng.range(0.5, 2.0);
+                    let step = r * rng.range(0.6, 2.0);
+                    let gap = rng.range(0.0, H);
+                    let half = rng.range(0.0, 3.0);
+                    let tilt = rng.range(-0.3, 0.3);
+                    let mut y = -r;
+                    while y <= H + r {
+                        if (y - gap).abs() > half {
+                            disks.push(Disk::new(Point::new(x + tilt * (y - H / 2.0), y), r));
+                        }
+                        y += step;
+                    }
+                }
+            }
+            2 => {
+                let c = Point::new(rng.range(5.0, W - 5.0), rng.range(5.0, H - 5.0));
+                if rng.unit() < 0.5 {
+                    start = Some(c);
+                }
+                let radius = rng.range(3.0, 9.0);
+                let r = rng.range(0.5, 1.5);
+                let open = rng.range(0.1, 1.2);
+                let facing = rng.range(0.0, TAU);
+                let mut a = facing + open;
+                while a < facing + TAU - open {
+                    disks.push(Disk::new(c + Point::new(a.cos(), a.sin()) * radius, r));
+                    a += rng.range(0.8, 1.9) * r / radius;
+                }
+            }
+            3 => {
+                let n = 30 + (rng.next_u64() % 90) as usize;
+                disks.extend(rng.disks(n, area, (0.2, 1.2)));
+            }
+            _ => {
+                for _ in 0..1 + rng.next_u64() % 4 {
+                    let mut at = rng.point_in(area);
+                    let mut r = rng.range(0.3, 3.0);
+                    let along = if rng.unit() < 0.5 {
+                        Point::new(1.0, 0.0)
+                    } else {
+                        Point::new(0.0, 1.0)
+                    };
+                    for _ in 0..2 + rng.next_u64() % 5 {
+                        disks.push(Disk::new(at, r));
+                        if rng.unit() < 0.3 {
+                            disks.push(Disk::new(at, r * rng.range(0.2, 1.0)));
+                        }
+                        let next = rng.range(0.3, 3.0);
+                        at = at + along * (r + next);
+                        r = next;
+                    }
+                }
+            }
+        }
+    }
+    let b = Aabb::new(Point::new(0.0, 0.0), Point::new(W, H));
+    let w = DiskWorld::new(b, disks, 0.0);
+    // Free ends where a few draws find them (the rest test the invalid statuses).
+    let mut free_point = |rng: &mut Rng| {
+        let mut p = rng.point_in(b);
+        for _ in 0..20 {
+            if w.point_free(p) {
+                break;
+            }
+            p = rng.point_in(b);
+        }
+        p
+    };
+    let s = start.unwrap_or_else(|| free_point(&mut rng));
+    let g = free_point(&mut rng);
+    (w, s, g)
+}
+
+fn same(w: &DiskWorld, s: Point, g: Point) -> Result<(), String> {
+    let (union, plain) = (shortest_path(w, s, g), shortest_path_plain(w, s, g));
+    if union.status != plain.status {
+        return Err(format!(
+            "status {:?}, plain {:?}",
+            union.status, plain.status
+        ));
+    }
+    if union.ok() && (union.length - plain.length).abs() > 1e-9 * plain.length.max(1.0) {
+        return Err(format!("length {}, plain {}", union.length, plain.length));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+    #[test]
+    fn the_union_graph_finds_the_plain_graphs_lengths(kind in 0u8..6, seed in any::<u64>()) {
+        let (w, s, g) = random_world(kind, seed);
+        prop_assert_eq!(same(&w, s, g), Ok(()));
+    }
+}
+
+#[test]
+fn the_union_graph_finds_the_plain_graphs_lengths_on_the_hard_maps() {
+    for map in HardMap::ALL {
+        for seed in 0..4 {
+            let sc = map.generate(seed);
+            let w = World::new(sc.clone()).expect("a generated map is valid");
+            let r = same(w.disks(), sc.start, sc.goal);
+            assert_eq!(r, Ok(()), "{} seed {seed}", map.name());
+        }
+    }
+}
