@@ -81,7 +81,7 @@ fn random_world(kind: u8, seed: u64) -> (DiskWorld, Point, Point) {
                             disks.push(Disk::new(at, r * rng.range(0.2, 1.0)));
                         }
                         let next = rng.range(0.3, 3.0);
-                        at = at + along * (r + next);
+                        at += along * (r + next);
                         r = next;
                     }
                 }
@@ -91,7 +91,7 @@ fn random_world(kind: u8, seed: u64) -> (DiskWorld, Point, Point) {
     let b = Aabb::new(Point::new(0.0, 0.0), Point::new(W, H));
     let w = DiskWorld::new(b, disks, 0.0);
     // Free ends where a few draws find them (the rest test the invalid statuses).
-    let mut free_point = |rng: &mut Rng| {
+    let free_point = |rng: &mut Rng| {
         let mut p = rng.point_in(b);
         for _ in 0..20 {
             if w.point_free(p) {
