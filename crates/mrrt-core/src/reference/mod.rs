@@ -65,6 +65,7 @@
 //! ```
 
 mod node;
+mod pocket;
 mod rail;
 mod rim;
 mod search;

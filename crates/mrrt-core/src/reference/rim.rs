@@ -87,6 +87,14 @@ pub(crate) fn travel_angle(n: Point, turn: Turn, tau: Real) -> Real {
     }
 }
 
+/// A free arc of a rim: the blocker (`None`: a wall) and unit normal where it begins and where
+/// it ends, counter-clockwise.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FreeArc {
+    pub from: (Option<u32>, Point),
+    pub to: (Option<u32>, Point),
+}
+
 /// The boundary circle of one disk with the open intervals of rim coordinate where it is
 /// blocked.
 ///
@@ -104,6 +112,9 @@ pub(crate) struct Rim {
     /// Blocked open intervals `(start, length)` of the counter-clockwise coordinate
     /// ([`diamond`]), `start ∈ [0, PERIOD)`.
     blocked: Vec<(Real, Real)>,
+    /// Per blocked interval: the disk that blocks it (`None`: a wall of the bounds) and the
+    /// unit normals at its two ends, counter-clockwise.
+    ends: Vec<(Option<u32>, Point, Point)>,
     /// The whole circle is blocked.
     whole: bool,
     /// The other disks that reach into this one (those that block part of its circle, and
@@ -120,6 +131,7 @@ impl Rim {
             center: c,
             radius: r,
             blocked: Vec::new(),
+            ends: Vec::new(),
             whole: false,
             overlapping: Vec::new(),
         };
@@ -131,7 +143,7 @@ impl Rim {
             (Point::new(0.0, -1.0), c.y - b.min.y),
             (Point::new(0.0, 1.0), b.max.y - c.y),
         ] {
-            rim.block(u, (inside + TOLERANCE) / r);
+            rim.block(u, (inside + TOLERANCE) / r, None);
         }
         // The other disks, shrunk by the tolerance: |c + r n − c'| < ρ ⇔ n · u > (d² + r² − ρ²) / (2 r d).
         let mut near = Vec::new();
@@ -156,14 +168,14 @@ impl Rim {
                 rim.whole |= rho > r;
                 continue;
             }
-            rim.block(dv / d, (d * d + r * r - rho * rho) / (2.0 * r * d));
+            rim.block(dv / d, (d * d + r * r - rho * rho) / (2.0 * r * d), Some(j));
         }
         rim
     }
 
     /// Block the normals with `n · u > q` (`u` a unit vector): the open arc of half-angle
     /// `acos q` around `u`, its ends `u` rotated by ∓ that angle.
-    fn block(&mut self, u: Point, q: Real) {
+    fn block(&mut self, u: Point, q: Real, by: Option<u32>) {
         if q.is_nan() || q <= -1.0 {
             self.whole = true;
         } else if q < 1.0 {
@@ -178,6 +190,7 @@ impl Rim {
                 len = PERIOD;
             }
             self.blocked.push((start, len));
+            self.ends.push((by, lo, hi));
         }
     }
 
@@ -185,6 +198,11 @@ impl Rim {
     /// (or outside the bounds), and no shortest path touches it.
     pub(crate) fn is_whole(&self) -> bool {
         self.whole
+    }
+
+    /// Whether some part of the circle is blocked.
+    pub(crate) fn is_blocked(&self) -> bool {
+        self.whole || !self.blocked.is_empty()
     }
 
     /// Whether the segment `a`–`b` enters one of the disks that reach into this one (other
@@ -201,6 +219,43 @@ impl Rim {
         self.overlapping
             .iter()
             .any(|&j| !skip.contains(&j) && segment_enters(&s, &world.disks()[j as usize]))
+    }
+
+    /// The free arcs of the circle between blocked intervals, counter-clockwise, each as the
+    /// blocker and the unit normal where it begins, and the blocker and the normal where it
+    /// ends (a blocker `None` is a wall of the bounds); empty when nothing or everything
+    /// blocks. O(k log k) for the k blocked intervals.
+    pub(crate) fn free_arcs(&self) -> Vec<FreeArc> {
+        if self.whole || self.blocked.is_empty() {
+            return Vec::new();
+        }
+        let mut order: Vec<usize> = (0..self.blocked.len()).collect();
+        order.sort_unstable_by(|&a, &b| self.blocked[a].0.total_cmp(&self.blocked[b].0));
+        // Sweep two turns from the first start: runs of overlapping intervals, and the gaps
+        // between runs that begin within the first turn.
+        let first = self.blocked[order[0]].0;
+        let mut arcs = Vec::new();
+        let (mut end, mut last) = (Real::NEG_INFINITY, order[0]);
+        for turn in 0..2 {
+            for &i in &order {
+                let (s, l) = self.blocked[i];
+                let s = s + turn as Real * PERIOD;
+                if end > Real::NEG_INFINITY && s >= end {
+                    if end >= first + PERIOD {
+                        return arcs;
+                    }
+                    arcs.push(FreeArc {
+                        from: (self.ends[last].0, self.ends[last].2),
+                        to: (self.ends[i].0, self.ends[i].1),
+                    });
+                }
+                if s + l > end {
+                    end = s + l;
+                    last = i;
+                }
+            }
+        }
+        arcs
     }
 
     /// Whether the rim point with counter-clockwise coordinate `p` ([`diamond`]) is free.

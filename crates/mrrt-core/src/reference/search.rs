@@ -26,6 +26,7 @@
 //! fourfold per pass, so the last pass dominates the cost.
 
 use super::node::{Arrival, Ending, Entry, NONE};
+use super::pocket::recessed;
 use super::rail::{build_rails, start_rail, Departure, Rail};
 use super::rim::{advance, arc_sweep, diamond, travel, travel_angle, Rim, PERIOD};
 use super::tangent::Turn;
@@ -57,6 +58,9 @@ pub(crate) struct Search<'w> {
     /// Where it ends.
     pub goal: Point,
     rims: Vec<Option<Rim>>,
+    /// Per disk, whether the union graph takes it in (`None`: not yet decided): its circle has
+    /// a free part and not all of it lies in pockets (see `pocket.rs`).
+    on_rim: Vec<Option<bool>>,
     /// Rails per disk (index n: the start's) and the arrivals kept on each, per turn.
     rails: Vec<Option<DiskRails>>,
     heap: BinaryHeap<Entry>,
@@ -86,6 +90,7 @@ impl<'w> Search<'w> {
         Search {
             world,
             graph,
+            on_rim: vec![None; n],
             start,
             goal,
             rims,
@@ -194,6 +199,19 @@ impl<'w> Search<'w> {
         self.rim(disk)
     }
 
+    /// Whether disk `disk` enters the union graph: part of its circle is free, and not all of
+    /// that in pockets of the union ([`recessed`]).
+    fn is_on_rim(&mut self, disk: u32) -> bool {
+        if let Some(on) = self.on_rim[disk as usize] {
+            return on;
+        }
+        let (world, start, goal) = (self.world, self.start, self.goal);
+        let rim = self.ensure_rim(disk);
+        let on = !rim.is_whole() && !recessed(world, rim, start, goal);
+        self.on_rim[disk as usize] = Some(on);
+        on
+    }
+
     fn ensure_rails(&mut self, disk: u32) {
         if self.rails[disk as usize].is_none() {
             self.stats.disks_reached += 1;
@@ -258,11 +276,10 @@ impl<'w> Search<'w> {
         self.held = 0;
         let mut candidates = Vec::new();
         for (j, d) in self.world.disks().iter().enumerate() {
-            if self.within(super::node::through_disk(start, goal, d)) {
-                // Of the union graph, only disks with a free part of their circle.
-                if self.graph != Graph::Union || !self.ensure_rim(j as u32).is_whole() {
-                    candidates.push(j as u32);
-                }
+            if self.within(super::node::through_disk(start, goal, d))
+                && (self.graph != Graph::Union || self.is_on_rim(j as u32))
+            {
+                candidates.push(j as u32);
             }
         }
         self.candidates = candidates;
