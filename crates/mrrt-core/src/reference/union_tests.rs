@@ -140,3 +140,32 @@ fn the_union_graph_finds_the_plain_graphs_lengths_on_the_hard_maps() {
         }
     }
 }
+
+#[test]
+fn a_straight_wall_keeps_its_end_disks_and_a_ring_its_outer_face() {
+    // A wall of 11 overlapping disks across x = 20 (y = 5 .. 25), start and goal either side.
+    let wall: Vec<Disk> = (0..11)
+        .map(|k| Disk::new(Point::new(20.0, 5.0 + 2.0 * k as Real), 1.5))
+        .collect();
+    let w = DiskWorld::new(Aabb::new(Point::new(0.0, 0.0), Point::new(W, H)), wall, 0.0);
+    let (s, g) = (Point::new(5.0, 15.0), Point::new(35.0, 15.0));
+    let recessed: Vec<bool> = (0..11)
+        .map(|k| super::pocket::recessed(&w, &super::rim::Rim::new(&w, k), s, g))
+        .collect();
+    assert_eq!(
+        recessed,
+        [vec![false], vec![true; 9], vec![false]].concat(),
+        "only the end disks stay"
+    );
+    assert_eq!(same(&w, s, g), Ok(()));
+    // A ring of overlapping disks round the start: every disk keeps its outer face.
+    let c = Point::new(20.0, 15.0);
+    let ring: Vec<Disk> = (0..24)
+        .map(|k| {
+            let a = TAU * k as Real / 24.0;
+            Disk::new(c + Point::new(a.cos(), a.sin()) * 8.0, 1.5)
+        })
+        .collect();
+    let w = DiskWorld::new(Aabb::new(Point::new(0.0, 0.0), Point::new(W, H)), ring, 0.0);
+    assert!((0..24).all(|k| !super::pocket::recessed(&w, &super::rim::Rim::new(&w, k), c, g)));
+}
