@@ -25,6 +25,13 @@
 //! at all, and disks that only touch pass the path through their contact point (touching is
 //! free).
 //!
+//! The graph follows the boundary of the union of the disks only: a disk enters it when part
+//! of its circle is free and not all of that part lies in a pocket between two neighbours
+//! (`pocket.rs`: the stretch of a straight wall between its ends, the inner face of a ring),
+//! and a tangent enters it when it reaches a free point of its target and enters none of the
+//! disks that overlap either of its ends. A test keeps the plain graph (every tangent from a
+//! free point to every disk) and checks that both give the same lengths.
+//!
 //! # The bounds
 //!
 //! The path stays in the closed rectangle of the bounds. Tangent points and arcs outside it

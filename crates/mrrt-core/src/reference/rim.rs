@@ -29,6 +29,16 @@ pub(crate) fn diamond(n: Point) -> Real {
     }
 }
 
+/// `x.rem_euclid(PERIOD)` for `|x| < PERIOD` (the difference of two rim coordinates), bit for
+/// bit, without the division.
+fn wrap(x: Real) -> Real {
+    if x < 0.0 {
+        x + PERIOD
+    } else {
+        x
+    }
+}
+
 /// The travel coordinate of the rim point with outward normal `n` for a path turning `turn`:
 /// it grows in the direction of travel, in `[0, PERIOD)`.
 pub(crate) fn travel(n: Point, turn: Turn) -> Real {
@@ -263,7 +273,7 @@ impl Rim {
     pub(crate) fn is_free(&self, p: Real) -> bool {
         !self.whole
             && self.blocked.iter().all(|&(s, l)| {
-                let o = (p - s).rem_euclid(PERIOD);
+                let o = wrap(p - s);
                 !(o > 0.0 && o < l)
             })
     }
@@ -278,7 +288,7 @@ impl Rim {
         self.blocked
             .iter()
             .map(|&(s, l)| match turn {
-                Turn::Ccw => (s - p).rem_euclid(PERIOD),
+                Turn::Ccw => wrap(s - p),
                 Turn::Cw => (p - (s + l)).rem_euclid(PERIOD),
             })
             .fold(Real::INFINITY, Real::min)
