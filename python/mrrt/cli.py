@@ -234,7 +234,8 @@ def _add_bench(sub: Any) -> None:
         "--maps",
         type=_names,
         metavar="A,B",
-        help="maps (default: series1..series5 walls dense200 dense400 trap)",
+        help="maps (default: series1..series5 walls dense200 dense400 trap gaps nested maze "
+        "corridors walls500 scatter)",
     )
     be.add_argument(
         "--jobs", type=_positive_int, metavar="N", help="parallel runs (default: cores)"
@@ -818,12 +819,12 @@ def _bench_grids(args: argparse.Namespace) -> int:
 def _bench_poses(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .bench import poses, poses_report, runner
+    from .bench import poses, poses_report
 
     for flag, value in (("--planners", args.planners), ("--report", args.report)):
         if value is not None:
             raise ParameterError(f"{flag}: not an option of --poses (it runs a fixed set)")
-    built_in = list(runner.ALL_MAPS) if args.maps is None else [m for m in args.maps if m != "none"]
+    built_in = list(poses.BUILT_IN) if args.maps is None else [m for m in args.maps if m != "none"]
     for m in built_in:
         Scenario.paper_default(0, map=m)  # the core names a bad map
     names = None if args.real_maps is None else [n for n in args.real_maps if n != "none"]

@@ -44,8 +44,8 @@ CURVATURE_TOL = 1e-9
 #: Rounding allowed below the required clearance (m).
 CLEARANCE_TOL = 1e-9
 
-#: The built-in maps run by default: the paper's five and the hard families.
-BUILT_IN = runner.ALL_MAPS
+#: The built-in maps run by default: the paper's five and the first hard families.
+BUILT_IN = runner.PAPER_MAPS + runner.HARD_MAPS
 
 #: The preferred clearance (m) of the second part, on the paper maps.
 PREFERRED = 1.0

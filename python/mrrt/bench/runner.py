@@ -34,9 +34,12 @@ from .progress import Progress, Silent
 
 #: The five maps of the paper's Figs 19-20 (20 to 100 obstacles).
 PAPER_MAPS = ("series1", "series2", "series3", "series4", "series5")
-#: Our hard families.
+#: Our first hard families (with the paper maps, the protocol of docs/benchmarks.md).
 HARD_MAPS = ("walls", "dense200", "dense400", "trap")
-ALL_MAPS = PAPER_MAPS + HARD_MAPS
+#: Our later hard families (docs/scenarios.md).
+MORE_HARD_MAPS = ("gaps", "nested", "maze", "corridors", "walls500", "scatter")
+#: What ``mrrt bench`` runs by default.
+ALL_MAPS = PAPER_MAPS + HARD_MAPS + MORE_HARD_MAPS
 
 #: The turning radii, besides the world's own, that curvature_ok is also checked at (metres).
 EXTRA_TURN_RADII = (1.0, 2.0)
