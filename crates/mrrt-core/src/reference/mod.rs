@@ -59,7 +59,10 @@
 //! reached, not the O(n³) of building the whole graph; the passes grow geometrically, so the
 //! last one dominates. Measured by `examples/visibility_paper_maps.rs` on a shared 2-core Xeon:
 //! a median of 0.05–0.5 ms on the paper's five maps (144–224 disks), about 20 ms with 1,656
-//! disks and 0.6 s with 6,624.
+//! disks and 0.6 s with 6,624. Where the optimum is far longer than the straight line (the
+//! hard families, `examples/visibility_hard_maps.rs`), the ellipse takes in most of the map:
+//! medians of 8–30 ms on walls, gaps, nested, maze and walls500 (p95 up to 90 ms on maze),
+//! under 1.5 ms on the others.
 //!
 //! ```
 //! use mrrt_core::geometry::{Aabb, Disk, Point};
