@@ -61,8 +61,8 @@
 //! a median of 0.05–0.5 ms on the paper's five maps (144–224 disks), about 20 ms with 1,656
 //! disks and 0.6 s with 6,624. Where the optimum is far longer than the straight line (the
 //! hard families, `examples/visibility_hard_maps.rs`), the ellipse takes in most of the map:
-//! medians of 8–30 ms on walls, gaps, nested, maze and walls500 (p95 up to 90 ms on maze),
-//! under 1.5 ms on the others.
+//! medians of 4–17 ms on walls, gaps, nested, maze and walls500 (p95 up to 42 ms, on maze),
+//! under 1 ms on the others.
 //!
 //! ```
 //! use mrrt_core::geometry::{Aabb, Disk, Point};
