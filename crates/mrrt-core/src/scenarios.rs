@@ -380,6 +380,7 @@ fn assemble(
         failures: None,
         moving_obstacles: Vec::new(),
         grid: None,
+        polygons: None,
     }
 }
 

@@ -100,6 +100,7 @@ fn scenario(file: &Path, radius: Real, start: Point, goal: Point, ext: [Real; 4]
             origin: None,
             unknown: None,
         }),
+        polygons: None,
     }
 }
 

@@ -263,6 +263,7 @@ fn a_walled_off_goal_times_out_within_budget() {
         mobile_nodes: None,
         moving_obstacles: Vec::new(),
         grid: None,
+        polygons: None,
         start: Point::new(2.0, 2.0),
         goal: Point::new(30.0, 20.0),
         failures: None,

@@ -525,10 +525,13 @@ pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Re
             });
         }
     }
-    match world.cells() {
-        Some(cells) => best.min(min_clearance(cells, pieces, tolerance)),
-        None => best,
+    if let Some(cells) = world.cells() {
+        best = best.min(min_clearance(cells, pieces, tolerance));
     }
+    if let Some(polygons) = world.polygons() {
+        best = best.min(min_clearance(polygons, pieces, tolerance));
+    }
+    best
 }
 
 /// The path's smallest distance to the obstacles ([`CollisionChecker::obstacle_clearance`]),

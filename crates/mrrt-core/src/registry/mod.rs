@@ -333,6 +333,12 @@ pub fn plan_ends(
 ) -> Result<PlanResult, ParameterError> {
     let (cfg, post) = resolve(planner, params)?;
     let exact = matches!(cfg, PlannerConfig::Visibility(_));
+    if world.has_polygons() && exact {
+        return Err(ParameterError::UnfitPlanner {
+            planner: "visibility",
+            needs: "visibility does not plan among polygons in this version; use mrrt, rrt, rrt_connect, rrt_star or informed_rrt_star",
+        });
+    }
     if world.has_grid() && !world.inflated_disks().is_empty() && exact {
         return Err(ParameterError::UnfitPlanner {
             planner: "visibility",

@@ -10,6 +10,7 @@ mod grid;
 mod layer;
 mod map;
 pub mod maps;
+pub mod polygons;
 mod scenario;
 
 pub(crate) use cells::in_triangle;
@@ -20,8 +21,9 @@ pub(crate) use disks::{curve_meets, SegmentHit};
 pub(crate) use grid::Grid;
 pub use layer::{Answer, Counting, Layer, Query, RequiredOnly};
 pub use map::MapWorld;
+pub use polygons::{Polygon, PolygonMap, PolygonWorld};
 pub use scenario::{
-    Failures, GridSpec, MovingObstacleSpec, NodeSet, ObstacleSpec, RobotSpec, Scenario,
-    ScenarioError, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, MAX_MAGNITUDE, MIN_EXTENT,
-    MIN_TURN_RADIUS, SCENARIO_FORMAT,
+    Failures, GridSpec, MovingObstacleSpec, NodeSet, ObstacleSpec, PolygonSpec, RobotSpec,
+    Scenario, ScenarioError, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, MAX_MAGNITUDE,
+    MIN_EXTENT, MIN_TURN_RADIUS, SCENARIO_FORMAT,
 };

@@ -5,6 +5,7 @@ use super::checker::CoverageQueries;
 use super::disks::DiskWorld;
 use super::map::MapWorld;
 use super::maps::{self, Unknown};
+use super::polygons::{load, Polygon, PolygonMap, PolygonWorld};
 use crate::geometry::{Aabb, Disk, Point, Real};
 use serde::{Deserialize, Serialize};
 
@@ -70,6 +71,10 @@ pub struct Scenario {
     /// An occupancy grid beside the disks: a map file, or rows of cells given inline.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grid: Option<GridSpec>,
+    /// Polygon obstacles beside the disks (and the grid): a GeoJSON or WKT file, or the
+    /// polygons inline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygons: Option<PolygonSpec>,
 }
 
 /// The scenario as its file spells it: `start` and `goal` with an optional yaw.
@@ -96,6 +101,8 @@ struct ScenarioFile {
     moving_obstacles: Vec<MovingObstacleSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     grid: Option<GridSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    polygons: Option<PolygonSpec>,
 }
 
 impl From<ScenarioFile> for Scenario {
@@ -111,6 +118,7 @@ impl From<ScenarioFile> for Scenario {
             failures: f.failures,
             moving_obstacles: f.moving_obstacles,
             grid: f.grid,
+            polygons: f.polygons,
             start: f.start.at,
             goal: f.goal.at,
             start_yaw: f.start.yaw,
@@ -132,6 +140,7 @@ impl From<Scenario> for ScenarioFile {
             failures: s.failures,
             moving_obstacles: s.moving_obstacles,
             grid: s.grid,
+            polygons: s.polygons,
             start: Endpoint {
                 at: s.start,
                 yaw: s.start_yaw,
@@ -289,6 +298,56 @@ impl GridSpec {
     }
 }
 
+/// Polygon obstacles in a scenario: a polygon file (`file`: GeoJSON or WKT), or the polygons
+/// inline (`shapes`: each a list of rings `[[x, y], ...]`, the shell first, then the holes).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonSpec {
+    /// A GeoJSON (`.geojson`, `.json`) or WKT (`.wkt`) file; a relative path is taken from the
+    /// folder the scenario file is in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// The polygons inline: each a list of rings, the shell first, each ring a list of
+    /// `[x, y]` points (closed or not).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shapes: Option<Vec<Vec<Vec<[Real; 2]>>>>,
+}
+
+impl PolygonSpec {
+    fn validate(&self) -> Result<(), ScenarioError> {
+        match (&self.file, &self.shapes) {
+            (Some(_), Some(_)) | (None, None) => Err(ScenarioError::new(
+                "polygons",
+                "give either `file` (a GeoJSON or WKT file) or `shapes` (the polygons inline), not both or neither",
+            )),
+            (Some(f), None) if f.is_empty() => Err(ScenarioError::new(
+                "polygons.file",
+                "must name a GeoJSON or WKT file",
+            )),
+            (None, Some(shapes)) if shapes.is_empty() => Err(ScenarioError::new(
+                "polygons.shapes",
+                "must hold at least one polygon",
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// Read the polygons (the file, or the inline shapes), each checked.
+    pub fn load(&self) -> Result<Vec<Polygon>, ScenarioError> {
+        self.validate()?;
+        if let Some(f) = &self.file {
+            return Ok(load::load_polygons(std::path::Path::new(f))?.polygons);
+        }
+        let mut out = Vec::new();
+        for (i, rings) in self.shapes.iter().flatten().enumerate() {
+            let p = load::check_polygon(rings.clone())
+                .map_err(|(k, m)| ScenarioError::new(format!("polygons.shapes[{i}][{k}]"), m))?;
+            out.push(p);
+        }
+        Ok(out)
+    }
+}
+
 /// The robot: its radius and its turning limit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -433,7 +492,14 @@ fn objects_where_meant(v: &serde_json::Value) -> Result<(), ScenarioError> {
     let Value::Object(top) = v else {
         return Ok(());
     };
-    for key in ["robot", "static_nodes", "mobile_nodes", "failures", "grid"] {
+    for key in [
+        "robot",
+        "static_nodes",
+        "mobile_nodes",
+        "failures",
+        "grid",
+        "polygons",
+    ] {
         if let Some(x) = top.get(key) {
             object(key.into(), x)?;
         }
@@ -610,6 +676,9 @@ impl Scenario {
         self.validate_obstacles()?;
         if let Some(g) = &self.grid {
             g.validate()?;
+        }
+        if let Some(p) = &self.polygons {
+            p.validate()?;
         }
         for (i, m) in self.moving_obstacles.iter().enumerate() {
             m.validate(&format!("moving_obstacles[{i}]"), self.workspace())?;
@@ -945,8 +1014,17 @@ impl World {
             Some(g) => Some(CellWorld::new(std::sync::Arc::new(g.load()?), rr, free)),
             None => None,
         };
+        let polygons = match &scenario.polygons {
+            Some(p) => Some(PolygonWorld::new(
+                std::sync::Arc::new(PolygonMap::new(p.load()?)),
+                rr,
+                free,
+                scenario.workspace(),
+            )),
+            None => None,
+        };
         Ok(World {
-            map: MapWorld::new(DiskWorld::new(free, disks, area), cells),
+            map: MapWorld::new(DiskWorld::new(free, disks, area), cells).with_polygons(polygons),
             origins,
             scenario,
             margins: Default::default(),
@@ -991,6 +1069,21 @@ impl World {
                 ));
             }
         }
+        if let Some(polygons) = self.map.polygons() {
+            if polygons.point_hits(p) {
+                let d = polygons.signed_distance(p);
+                return Err(ScenarioError::new(
+                    name,
+                    format!(
+                        "({}, {}) is {} a polygon, nearer than the robot radius {}: move it to free space at least that far from every polygon",
+                        p.x,
+                        p.y,
+                        if d <= 0.0 { "inside".to_string() } else { format!("{d:.4} m from") },
+                        self.scenario.robot_radius()
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -1015,6 +1108,10 @@ impl World {
     /// Whether the world has an occupancy grid.
     pub fn has_grid(&self) -> bool {
         self.map.cells().is_some()
+    }
+    /// Whether the world has polygon obstacles.
+    pub fn has_polygons(&self) -> bool {
+        self.map.polygons().is_some()
     }
     /// The checker with every inflated disk and grown cell grown by a further `margin` metres
     /// (the bounds unchanged), for planning a polyline that leaves the smoother room to turn.

@@ -57,6 +57,12 @@ pub(super) fn setup(s: &Scenario, cfg: &WsnConfig) -> Result<Setup, ScenarioErro
             "mrrt wsn plans among disks only in this version: remove the grid, or give its walls as obstacles",
         ));
     }
+    if s.polygons.is_some() {
+        return Err(ScenarioError::new(
+            "polygons",
+            "mrrt wsn plans among disks only in this version: remove the polygons",
+        ));
+    }
     let Some(st) = &s.static_nodes else {
         return Err(ScenarioError::new(
             "static_nodes",

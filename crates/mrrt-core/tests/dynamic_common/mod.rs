@@ -40,6 +40,7 @@ pub fn scenario(
         goal,
         moving_obstacles: moving,
         grid: None,
+        polygons: None,
         failures: None,
         start_yaw: None,
         goal_yaw: None,

@@ -1,6 +1,6 @@
 //! Corner queries of the world a scenario builds: the disks' exact answers when it has no
-//! grid; with a grid, answers built on the exact collision queries of both (corner cuts
-//! bisected over their region, corners slid until their legs are tangent).
+//! grid and no polygons; with either, answers built on the exact collision queries of all
+//! (corner cuts bisected over their region, corners slid until their legs are tangent).
 
 use super::{CornerQueries, CornerScope};
 use crate::geometry::{bisect, Point, QuadBezier, Real};
@@ -8,34 +8,34 @@ use crate::world::{in_triangle, CollisionChecker, MapWorld, RequiredOnly};
 
 /// Whether moving the corner `v` of the free legs `a`–`v`–`b` to `w` (inside the triangle
 /// `a v b`) sweeps only free space: the new legs are free and no obstacle lies inside the
-/// region between the two corners (a grown cell or disk there that meets neither leg lies
-/// wholly inside, its centre too).
+/// region between the two corners (a grown cell, polygon or disk there that meets neither leg
+/// lies wholly inside, its centre or vertices too).
 fn swept_free(world: &MapWorld, a: Point, v: Point, b: Point, w: Point) -> bool {
     if !(world.segment_free(a, w) && world.segment_free(w, b)) {
         return false;
     }
     let tris = [[a, v, w], [v, b, w]];
     let inside = |p: Point| tris.iter().any(|t| in_triangle(p, t));
-    let cells_clear = world
-        .cells()
-        .is_none_or(|c| tris.iter().all(|t| c.no_cell_centre_in(t)));
-    cells_clear && !world.disks().disks().iter().any(|d| inside(d.center))
+    let map_clear = tris.iter().all(|t| world.map_clear_inside(t));
+    map_clear && !world.disks().disks().iter().any(|d| inside(d.center))
 }
 
 impl CornerQueries for MapWorld {
     fn chamfer_limit(&self, v: Point, a: Point, b: Point) -> Real {
-        match self.cells() {
-            None => self.disks().chamfer_limit(v, a, b),
-            Some(_) => RequiredOnly(self).chamfer_limit(v, a, b),
+        if self.has_map() {
+            RequiredOnly(self).chamfer_limit(v, a, b)
+        } else {
+            self.disks().chamfer_limit(v, a, b)
         }
     }
-    /// Without cells, the disks' exact answer. With cells, the disks' limit, then within it
-    /// the largest cut whose region the cells leave free ([`CellWorld::corner_region_free`],
-    /// bisected: freedom is monotone in the cut), inside the bounds.
+    /// Without cells or polygons, the disks' exact answer. With them, the disks' limit, then
+    /// within it the largest cut whose region they leave free
+    /// ([`MapWorld::map_corner_region_free`], bisected: freedom is monotone in the cut), inside
+    /// the bounds.
     fn corner_cut_limit(&self, apex: Point, u_in: Point, u_out: Point, max_cut: Real) -> Real {
-        let Some(cells) = self.cells() else {
+        if !self.has_map() {
             return self.disks().corner_cut_limit(apex, u_in, u_out, max_cut);
-        };
+        }
         let limit = self.disks().corner_cut_limit(apex, u_in, u_out, max_cut);
         if limit.is_nan() || limit <= 0.0 || u_in.cross(u_out) == 0.0 {
             return 0.0;
@@ -47,19 +47,19 @@ impl CornerQueries for MapWorld {
                 || (bounds.contains(q.p0)
                     && bounds.contains(q.p2)
                     && bounds.contains(apex)
-                    && cells.corner_region_free(&q))
+                    && self.map_corner_region_free(&q))
         };
         if free(limit) {
             return limit;
         }
         bisect(limit, 50, free)
     }
-    /// Without cells, the disks' exact answer. With cells, the corner slides as far as the
+    /// Without cells or polygons, the disks' exact answer. With them, the corner slides as far as the
     /// obstacles let it: toward the side `a`–`b`, then along each leg's line toward the far
     /// end, each move bisected on the freedom of the region it sweeps (monotone: the triangle
     /// `a v' b` shrinks as `v'` moves), so the legs end tangent to what they go around.
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
-        if self.cells().is_none() {
+        if !self.has_map() {
             return self.disks().relax_corner(a, v, b);
         }
         let (la, lb) = (a.dist(v), v.dist(b));
@@ -87,21 +87,20 @@ impl CornerQueries for MapWorld {
         (shorter && cur != a && cur != b).then_some(cur)
     }
     fn relaxes_corners(&self) -> bool {
-        match self.cells() {
-            None => self.disks().relaxes_corners(),
-            Some(_) => true,
-        }
+        self.has_map() || self.disks().relaxes_corners()
     }
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
-        match self.cells() {
-            None => self.disks().flip_chain(a, vs, b),
-            Some(_) => None,
+        if self.has_map() {
+            None
+        } else {
+            self.disks().flip_chain(a, vs, b)
         }
     }
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
-        match self.cells() {
-            None => self.disks().corner_scope(pts),
-            Some(_) => None,
+        if self.has_map() {
+            None
+        } else {
+            self.disks().corner_scope(pts)
         }
     }
 }
