@@ -33,6 +33,14 @@ def read_map(
     ``resolution``, ``origin``, ``bounds``, ``blocked``, and with ``cells`` its cells (bytes,
     1 blocked, top row first)."""
 
+def read_polygons(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """A polygon file (GeoJSON or WKT) read: ``shapes`` (each polygon a list of rings, the
+    shell first, each ring a list of ``(x, y)``) and ``bounds`` (the file's ``bbox``, or
+    ``None``)."""
+
+def padded_bounds(shapes: Sequence[Any], robot_radius: float) -> list[float]:
+    """The polygons' bounding box grown by 5 % of its larger side plus the robot's diameter."""
+
 def paper_scenario(seed: int, map: str | None = None) -> dict[str, Any]:
     """A built-in scenario drawn with ``seed``: ``low_density`` (default), ``hundred``,
     ``series1`` .. ``series5``, the hard families ``walls``, ``dense200``, ``dense400``,
@@ -49,6 +57,9 @@ class World:
         ``disks`` (``center``, ``radius``, ``kind``, ``index``)."""
     def grid(self) -> dict[str, Any] | None:
         """The occupancy grid (as :func:`read_map` with ``cells``), or ``None``."""
+    def polygons(self) -> dict[str, Any] | None:
+        """The polygon obstacles (``shapes`` as :func:`read_polygons`, ``radius`` of growth),
+        or ``None``."""
     def prepare(self, planner: str, params: _Params = None) -> None:
         """Build what a plan with these parameters would build on its first call."""
     def plan(self, planner: str, seed: int, params: _Params = None) -> Plan: ...

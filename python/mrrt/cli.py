@@ -96,8 +96,9 @@ def _add_plan(sub: Any) -> None:
         "scenario",
         nargs="?",
         metavar="SCENARIO",
-        help="scenario file (.json, .yaml, .yml), or a map file: a Nav2 map_server YAML or a "
-        "MovingAI .map (then --start and --goal are needed)",
+        help="scenario file (.json, .yaml, .yml), or a map file: a Nav2 map_server YAML, a "
+        "MovingAI .map, or polygons in GeoJSON (.geojson) or WKT (.wkt) (then --start and "
+        "--goal are needed)",
     )
     _add_endpoints(pl)
     pl.add_argument(
@@ -579,15 +580,40 @@ def _is_map_file(path: str) -> bool:
     return isinstance(data, dict) and "image" in data and "format" not in data
 
 
+def _is_polygon_file(path: str) -> bool:
+    """A WKT file (``.wkt``), or a GeoJSON one: ``.geojson``, or ``.json`` holding a GeoJSON
+    object (its ``type`` a FeatureCollection, Feature or geometry) rather than a scenario."""
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix in (".geojson", ".wkt"):
+        return True
+    if suffix != ".json":
+        return False
+    try:
+        data = _io.read_document(path)
+    except _io.DocumentError:
+        return False  # Scenario.load reports it
+    geojson = ("FeatureCollection", "Feature", "Polygon", "MultiPolygon", "GeometryCollection")
+    return isinstance(data, dict) and "format" not in data and data.get("type") in geojson
+
+
 def _scenario_with_endpoints(args: argparse.Namespace, scenario: Scenario | None) -> Scenario:
     """The scenario with ``--start``/``--goal``/``--robot-radius`` applied, or the scenario on
-    the map file ``args.scenario``."""
+    the map or polygon file ``args.scenario``."""
     if scenario is None:
         missing = [f"--{e}" for e in ("start", "goal") if getattr(args, e) is None]
         if missing:
             raise ScenarioError(
                 f"{args.scenario}: a map file has no start or goal: give "
                 + " and ".join(f"{m} X Y" for m in missing)
+            )
+        if _is_polygon_file(args.scenario):
+            if args.unknown is not None:
+                raise ParameterError("--unknown: applies to a Nav2 map file given as SCENARIO")
+            return Scenario.from_polygons(
+                args.scenario,
+                start=args.start,
+                goal=args.goal,
+                robot_radius=args.robot_radius,
             )
         return Scenario.from_map(
             args.scenario,
@@ -616,7 +642,7 @@ def _plan(args: argparse.Namespace) -> int:
         scenario = _scenario_with_endpoints(args, scenario)
     elif args.map is not None or args.world_seed is not None:
         raise ParameterError("--map/--world-seed: choose a paper world or give SCENARIO, not both")
-    elif _is_map_file(args.scenario):
+    elif _is_map_file(args.scenario) or _is_polygon_file(args.scenario):
         scenario = _scenario_with_endpoints(args, None)
     else:
         scenario = _scenario_with_endpoints(args, Scenario.load(args.scenario))
@@ -629,7 +655,10 @@ def _plan(args: argparse.Namespace) -> int:
         "--nav-path": args.nav_path,
     }
     grid = scenario.get("grid") or {}
-    _io.refuse_overwriting(outputs, _io.input_files(args.scenario, grid.get("file")))
+    polygons = scenario.get("polygons") or {}
+    _io.refuse_overwriting(
+        outputs, _io.input_files(args.scenario, grid.get("file"), polygons.get("file"))
+    )
     for target in outputs.values():
         if target is not None:
             _io.prepare_output(target)

@@ -346,14 +346,18 @@ def same_file(a: PathLike, b: PathLike) -> bool:
     return os.path.realpath(a) == os.path.realpath(b)
 
 
-def input_files(scenario_file: PathLike | None, map_file: Any = None) -> list[tuple[str, str]]:
-    """What a command reads, as ``(what, path)``: the scenario file, the map file it names
-    (or that is given) and, for a Nav2 map, its image."""
+def input_files(
+    scenario_file: PathLike | None, map_file: Any = None, polygon_file: Any = None
+) -> list[tuple[str, str]]:
+    """What a command reads, as ``(what, path)``: the scenario file, the map file and the
+    polygon file it names (or that are given) and, for a Nav2 map, its image."""
     out = []
     if scenario_file is not None:
         out.append(("the scenario file", os.fspath(scenario_file)))
     if isinstance(map_file, (str, os.PathLike)) and os.fspath(map_file):
         out.append(("the map file", os.fspath(map_file)))
+    if isinstance(polygon_file, (str, os.PathLike)) and os.fspath(polygon_file):
+        out.append(("the polygon file", os.fspath(polygon_file)))
     for _, path in list(out):
         if is_yaml(path):
             try:

@@ -20,7 +20,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Circle, Patch, Polygon, Rectangle
+from matplotlib.patches import Circle, Patch, PathPatch, Polygon, Rectangle
+from matplotlib.path import Path as MplPath
 
 from . import io as _io
 from ._convert import PathLike, real
@@ -75,6 +76,7 @@ def draw(ax: Axes, scenario: Scenario, result: Result | None = None) -> list[Any
         handles += _draw_areas(ax, result)
         handles += _draw_tree(ax, result)
     handles += _draw_grid(ax, scenario)
+    handles += _draw_polygons(ax, scenario)
     handles += _draw_obstacles(ax, scenario)
     handles += _draw_nodes(ax, scenario)
     if result is not None:
@@ -192,6 +194,68 @@ def _draw_grid(ax: Axes, scenario: Scenario) -> list[Any]:
         Patch(facecolor=_OBSTACLE_EDGE, label=f"blocked cell ({g['blocked']:,} of {size})"),
         Patch(facecolor=_INFLATED, alpha=0.35, label=f"cells within robot radius {robot_r:g} m"),
     ]
+
+
+def _draw_polygons(ax: Axes, scenario: Scenario) -> list[Any]:
+    """The polygon obstacles filled (their holes open), and the outline of the region the
+    robot radius grows them to (dashed; drawn from shapely's buffer, for the picture: the
+    planner's test is exact)."""
+    polygons = scenario.polygons
+    if polygons is None:
+        return []
+    import shapely
+
+    def path_of(rings: list[Any]) -> MplPath:
+        verts: list[Any] = []
+        codes: list[int] = []
+        for ring in rings:
+            pts = list(ring)
+            verts += [*pts, pts[0]]
+            codes += [MplPath.MOVETO] + [MplPath.LINETO] * (len(pts) - 1) + [MplPath.CLOSEPOLY]
+        return MplPath(verts, codes)
+
+    shapes = polygons["shapes"]
+    for rings in shapes:
+        ax.add_patch(
+            PathPatch(
+                path_of(rings),
+                facecolor=_OBSTACLE,
+                edgecolor=_OBSTACLE_EDGE,
+                linewidth=0.6,
+                zorder=3,
+            )
+        )
+    robot_r = scenario.world_info()["robot_radius"]
+    if robot_r > 0:
+        union = shapely.union_all([shapely.Polygon(r[0], r[1:]) for r in shapes])
+        grown = union.buffer(robot_r, quad_segs=16)
+        parts = getattr(grown, "geoms", [grown])
+        for part in parts:
+            rings = [part.exterior.coords[:-1]] + [h.coords[:-1] for h in part.interiors]
+            ax.add_patch(
+                PathPatch(
+                    path_of(rings),
+                    facecolor="none",
+                    edgecolor=_INFLATED,
+                    linestyle="--",
+                    linewidth=0.8,
+                    zorder=3,
+                )
+            )
+    handles: list[Any] = [
+        Patch(facecolor=_OBSTACLE, edgecolor=_OBSTACLE_EDGE, label=f"polygon ({len(shapes)})")
+    ]
+    if robot_r > 0:
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=_INFLATED,
+                linestyle="--",
+                label=f"grown by robot radius {robot_r:g} m",
+            )
+        )
+    return handles
 
 
 def _grown(cells: np.ndarray, radius_cells: float) -> np.ndarray:

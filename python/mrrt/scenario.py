@@ -222,6 +222,70 @@ class Scenario:
         data.update(fields)
         return cls.from_dict(data)
 
+    @classmethod
+    def from_polygons(
+        cls,
+        geoms: Any,
+        *,
+        start: Sequence[float] | np.ndarray,
+        goal: Sequence[float] | np.ndarray,
+        robot_radius: float | None = None,
+        bounds: Sequence[float] | None = None,
+        disks: Sequence[Sequence[float]] | np.ndarray = (),
+        robot: Mapping[str, Any] | None = None,
+        name: str | None = None,
+        **fields: Any,
+    ) -> Scenario:
+        """A scenario among polygon obstacles with holes (each obstacle is its shell minus
+        its holes, grown by the robot radius). ``geoms`` is a GeoJSON (``.geojson``,
+        ``.json``) or WKT (``.wkt``) file, a shapely ``Polygon`` or ``MultiPolygon`` (or a
+        list of them), or a list of polygons given as coordinate rings: each polygon a ring
+        ``[[x, y], ...]`` or a list of rings, the shell first, then the holes. ``bounds``
+        default to the file's GeoJSON ``bbox``, else to the polygons' bounding box grown by
+        5 % of its larger side plus the robot's diameter. ``disks`` adds circular obstacles
+        ``[x, y, r]``; ``fields`` any other scenario field.
+
+        >>> s = Scenario.from_polygons([[[2, 0], [3, 0], [3, 8], [2, 8]]],
+        ...                            start=[0.5, 4], goal=[5, 4], robot_radius=0.2)
+        >>> [round(v, 2) for v in s.bounds], len(s.polygons["shapes"])
+        ([1.2, -0.8, 3.8, 8.8], 1)
+        """
+        data: dict[str, Any] = {"format": SCENARIO_FORMAT}
+        radius = 0.2 if robot_radius is None else float(robot_radius)
+        if robot is not None and robot_radius is None and "radius" in robot:
+            radius = float(robot["radius"])
+        source = geoms
+        if isinstance(geoms, (str, os.PathLike)):
+            file = os.path.abspath(os.fspath(geoms))
+            try:
+                _io.check_input(file)
+            except _io.DocumentError as e:
+                raise ScenarioError(str(e)) from None
+            info = _core.read_polygons(file)
+            data["name"] = name if name is not None else os.path.splitext(os.path.basename(file))[0]
+            data["polygons"] = {"file": file}
+            shapes = info["shapes"]
+            file_bounds = info["bounds"]
+        else:
+            if name is not None:
+                data["name"] = name
+            shapes = polygon_shapes(geoms)
+            data["polygons"] = {"shapes": shapes}
+            file_bounds = None
+        if bounds is None:
+            bounds = file_bounds if file_bounds is not None else _core.padded_bounds(shapes, radius)
+        data["bounds"] = [float(v) for v in bounds]
+        data.update(_robot_and_ends(robot, robot_radius, start, goal))
+        if len(disks):
+            data["obstacles"] = np.asarray(disks, dtype=float)
+        data.update(fields)
+        try:
+            return cls.from_dict(data)
+        except ScenarioError as e:
+            if isinstance(source, (str, os.PathLike)):
+                raise ScenarioError(f"{_io.shown(source)}: {_one_line(e)}") from None
+            raise
+
     def save(self, path: PathLike) -> None:
         """Write the scenario to ``path`` (YAML by a ``.yaml``/``.yml`` suffix, else JSON)."""
         try:
@@ -356,6 +420,15 @@ class Scenario:
         return np.frombuffer(g["cells"], dtype=np.uint8).reshape(g["height"], g["width"]) == 1
 
     @property
+    def polygons(self) -> dict[str, Any] | None:
+        """The polygon obstacles, if the scenario has some: ``shapes`` (each polygon a list of
+        rings, the shell first, each ring a list of ``(x, y)``) and ``radius`` (how far they
+        are grown: the robot radius)."""
+        if "polygons" not in self._data:
+            return None
+        return self._compiled().polygons()
+
+    @property
     def moving_obstacles(self) -> list[dict[str, Any]]:
         """The obstacles that move (docs/closed-loop.md); the planners never see them."""
         return copy.deepcopy(self._data.get("moving_obstacles", []))
@@ -421,7 +494,58 @@ def _validated(data: Mapping[str, Any]) -> dict[str, Any]:
                 _check_map_file(file)
             except ScenarioError as e:
                 raise ScenarioError(f"grid.file: {_one_line(e)}") from None
+    polygons = fields.get("polygons")
+    if isinstance(polygons, Mapping) and isinstance(polygons.get("file"), str):
+        try:
+            _io.check_input(polygons["file"])
+        except _io.DocumentError as e:
+            raise ScenarioError(f"polygons.file: {_one_line(e)}") from None
     return _core.validate_scenario(fields)
+
+
+def polygon_shapes(geoms: Any) -> list[list[list[list[float]]]]:
+    """Polygons as the core takes them (each a list of rings, the shell first, each ring a
+    list of ``[x, y]``) from a shapely ``Polygon`` or ``MultiPolygon``, a list of them, or a
+    list of polygons given as rings (a polygon is one ring ``[[x, y], ...]`` or a list of
+    rings). Anything else raises :class:`ScenarioError` naming the item."""
+
+    def ring(r: Any, where: str) -> list[list[float]]:
+        a = np.asarray(r, dtype=float)
+        if a.ndim != 2 or a.shape[1] < 2:
+            raise ScenarioError(f"{where}: a ring is a list of [x, y] points, got shape {a.shape}")
+        return a[:, :2].tolist()
+
+    def one(g: Any, where: str) -> list[list[list[list[float]]]]:
+        kind = getattr(g, "geom_type", None)
+        if kind == "Polygon":
+            return [
+                [ring(g.exterior.coords, f"{where}.exterior")]
+                + [ring(h.coords, f"{where}.interiors[{k}]") for k, h in enumerate(g.interiors)]
+            ]
+        if kind in ("MultiPolygon", "GeometryCollection"):
+            return [p for k, part in enumerate(g.geoms) for p in one(part, f"{where}.geoms[{k}]")]
+        if kind is not None:
+            raise ScenarioError(
+                f"{where}: is a {kind}: obstacles are Polygon or MultiPolygon geometries"
+            )
+        try:
+            depth = np.asarray(g, dtype=float).ndim
+        except ValueError:
+            depth = 3  # rings of different lengths: a shell with holes
+        if depth == 2:
+            return [[ring(g, where)]]
+        if depth == 3:
+            return [[ring(r, f"{where}[{k}]") for k, r in enumerate(g)]]
+        raise ScenarioError(
+            f"{where}: a polygon is a shapely geometry, a ring [[x, y], ...] or a list of rings"
+        )
+
+    if getattr(geoms, "geom_type", None) is not None:
+        return one(geoms, "polygons")
+    out = [p for i, g in enumerate(geoms) for p in one(g, f"polygons[{i}]")]
+    if not out:
+        raise ScenarioError("polygons: must hold at least one polygon")
+    return out
 
 
 def _one_line(error: Exception) -> str:
@@ -441,16 +565,18 @@ def _robot_and_ends(
 
 
 def _with_map_path_from(data: Any, path: PathLike) -> Any:
-    """A scenario file's ``grid.file``, when relative, taken from the file's own folder."""
+    """A scenario file's ``grid.file`` and ``polygons.file``, when relative, taken from the
+    file's own folder."""
     if not isinstance(data, Mapping):
         return data
-    grid = data.get("grid")
-    if isinstance(grid, Mapping) and isinstance(grid.get("file"), str):
-        file = grid["file"]
-        if not os.path.isabs(file):
-            base = os.path.dirname(os.path.abspath(os.fspath(path)))
-            data = dict(data)
-            data["grid"] = {**grid, "file": os.path.normpath(os.path.join(base, file))}
+    for key in ("grid", "polygons"):
+        spec = data.get(key)
+        if isinstance(spec, Mapping) and isinstance(spec.get("file"), str):
+            file = spec["file"]
+            if not os.path.isabs(file):
+                base = os.path.dirname(os.path.abspath(os.fspath(path)))
+                data = dict(data)
+                data[key] = {**spec, "file": os.path.normpath(os.path.join(base, file))}
     return data
 
 

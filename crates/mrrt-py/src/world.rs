@@ -9,7 +9,8 @@ use crate::postprocess::{self, PolylineStep};
 use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
 use mrrt_core::world::maps::{self, Unknown};
-use mrrt_core::world::OccupancyGrid;
+use mrrt_core::world::polygons::load;
+use mrrt_core::world::{OccupancyGrid, Polygon};
 use mrrt_core::World;
 use pyo3::prelude::*;
 
@@ -48,6 +49,19 @@ impl PyWorld {
             return Ok(None);
         };
         grid_dict(py, cells.grid(), true).map(Some)
+    }
+
+    /// The polygon obstacles, when the scenario has some: `shapes` (each polygon a list of
+    /// rings, the shell first, each ring a list of `(x, y)`, open) and `radius` (how far they
+    /// are grown); `None` otherwise.
+    fn polygons<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let Some(p) = self.world.checker().polygons() else {
+            return Ok(None);
+        };
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("shapes", shapes(p.map().polygons()))?;
+        d.set_item("radius", p.radius())?;
+        Ok(Some(d.into_any()))
     }
 
     /// Build now what a plan with these parameters would build on its first call (the world
@@ -188,9 +202,52 @@ fn read_map<'py>(
     grid_dict(py, &grid, cells)
 }
 
+type Shapes = Vec<Vec<Vec<(f64, f64)>>>;
+
+fn shapes(polygons: &[Polygon]) -> Shapes {
+    polygons
+        .iter()
+        .map(|p| {
+            p.rings()
+                .map(|r| r.iter().map(|q| (q.x, q.y)).collect())
+                .collect()
+        })
+        .collect()
+}
+
+/// Read a polygon file (GeoJSON `.geojson`/`.json`, or WKT `.wkt`): `shapes` (as
+/// `World.polygons`) and `bounds`, the file's own (a GeoJSON `bbox`) or `None`. Raises
+/// `ScenarioError` naming the file and field.
+#[pyfunction]
+fn read_polygons<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let file = detached(py, "reading polygons", move || {
+        load::load_polygons(&path).map_err(scenario_error)
+    })?;
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("shapes", shapes(&file.polygons))?;
+    d.set_item("bounds", file.bounds)?;
+    Ok(d.into_any())
+}
+
+/// The bounds of a scenario made from polygons that give none (`shapes` as `World.polygons`,
+/// each ring checked): their bounding box grown on every side by 5 % of its larger side plus
+/// the robot's diameter.
+#[pyfunction]
+fn padded_bounds(shapes: Vec<Vec<Vec<[f64; 2]>>>, robot_radius: f64) -> PyResult<[f64; 4]> {
+    let mut polys = Vec::with_capacity(shapes.len());
+    for (i, rings) in shapes.into_iter().enumerate() {
+        polys.push(load::check_polygon(rings).map_err(|(k, m)| {
+            crate::errors::ScenarioError::new_err(format!("polygons.shapes[{i}][{k}]: {m}"))
+        })?);
+    }
+    Ok(load::padded_bounds(&polys, robot_radius))
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
     m.add_function(wrap_pyfunction!(read_map, m)?)?;
+    m.add_function(wrap_pyfunction!(read_polygons, m)?)?;
+    m.add_function(wrap_pyfunction!(padded_bounds, m)?)?;
     m.add_function(wrap_pyfunction!(validate_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(paper_scenario, m)?)?;
     Ok(())
