@@ -718,6 +718,12 @@ def summary(scenario: Scenario, result: Result) -> str:
             f"grid of {grid['width']} x {grid['height']} cells of {grid['resolution']:g} m "
             f"({share:.1%} blocked)",
         )
+    polygons = scenario.polygons
+    if polygons is not None:
+        shapes = polygons["shapes"]
+        holes = sum(len(rings) - 1 for rings in shapes)
+        edges = sum(len(ring) for rings in shapes for ring in rings)
+        counts.insert(0, f"{count(len(shapes), 'polygon')} ({holes} holes, {edges} edges)")
     t = result.timing
     st = result.stats
     lines = [
