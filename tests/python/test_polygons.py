@@ -198,11 +198,68 @@ def test_bad_polygons_from_python_name_the_item():
         mrrt.Scenario.from_polygons([box(0, 0, 4, 4)], start=[2, 2], goal=[4.3, 4.3])
 
 
-def test_visibility_on_polygons_is_refused_naming_the_planner():
+def brute_shortest(union, radius: float, start, goal) -> float:
+    """The shortest path by a visibility graph built with shapely alone: the vertices of the
+    obstacles (grown by `radius` with shapely's buffer, whose chords lie inside the true grown
+    region, so the graph is never longer than the exact path by more than rounding), start and
+    goal, every pair joined whose segment keeps out of the interior."""
+    grown = union.buffer(radius, quad_segs=16) if radius > 0 else union
+    parts = getattr(grown, "geoms", [grown])
+    pts = [tuple(start), tuple(goal)]
+    for part in parts:
+        for ring in [part.exterior, *part.interiors]:
+            pts += [tuple(c) for c in ring.coords[:-1]]
+    xy = np.asarray(pts)
+    n = len(pts)
+    dist = np.full(n, np.inf)
+    dist[0] = 0.0
+    done = np.zeros(n, dtype=bool)
+    for _ in range(n):
+        i = int(np.argmin(np.where(done, np.inf, dist)))
+        if done[i] or not np.isfinite(dist[i]):
+            break
+        done[i] = True
+        todo = np.nonzero(~done)[0]
+        segs = shapely.linestrings(
+            np.stack([np.broadcast_to(xy[i], (len(todo), 2)), xy[todo]], axis=1)
+        )
+        ok = shapely.relate_pattern(segs, grown, "F********")
+        step = np.linalg.norm(xy[todo] - xy[i], axis=1)
+        dist[todo[ok]] = np.minimum(dist[todo[ok]], dist[i] + step[ok])
+    return float(dist[1])
+
+
+@settings(max_examples=60)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([0.0, 0.15]))
+def test_visibility_among_polygons_is_the_shortest_path(seed, radius):
+    rng = np.random.default_rng(seed)
+    polys = []
+    for _ in range(int(rng.integers(1, 5))):
+        cx, cy = rng.uniform(2, 8, 2)
+        shell = star(rng, cx, cy, rng.uniform(0.5, 1.5), int(rng.integers(3, 7)))
+        polys.append(Polygon(shell))
+    union = shapely.union_all(polys)
+    cand = rng.uniform(0, 10, (200, 2))
+    free = cand[shapely.distance(union, shapely.points(cand)) > radius + 1e-3]
+    if len(free) < 2:
+        return
+    start, goal = free[0], free[-1]
     s = mrrt.Scenario.from_polygons(
-        [box(4, 0, 5, 6)], start=[1, 1], goal=[9, 1], bounds=[0, 0, 10, 8]
+        polys, start=start, goal=goal, robot_radius=radius, bounds=[-6, -6, 16, 16]
     )
-    with pytest.raises(ParameterError, match="planner: visibility does not plan among polygons"):
+    r = mrrt.plan(s, planner="visibility")
+    assert r.ok, r.status
+    check_path(r, union, radius - 1e-7, s.bounds)
+    want = brute_shortest(union, radius, start, goal)
+    assert want <= r.length + 1e-7, (r.length, want)
+    assert r.length <= want * (1 + 1e-3) + 1e-3, (r.length, want)
+
+
+def test_visibility_with_polygons_and_disks_is_refused_naming_the_planner():
+    s = mrrt.Scenario.from_polygons(
+        [box(4, 0, 5, 6)], start=[1, 1], goal=[9, 1], bounds=[0, 0, 10, 8], disks=[[7, 6, 0.5]]
+    )
+    with pytest.raises(ParameterError, match="planner: visibility plans among polygons alone"):
         mrrt.plan(s, planner="visibility")
 
 

@@ -37,7 +37,7 @@ use crate::planners::{
 use crate::postprocess::{
     self, CornerQueries, PostConfig, RepairReport, Scoped, SmoothMode, SmoothOptions,
 };
-use crate::reference::{grid_shortest_path, Visibility, VisibilityConfig};
+use crate::reference::{grid_shortest_path, polygon_shortest_path, Visibility, VisibilityConfig};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, CoverageQueries, MapWorld, World};
 use std::sync::Arc;
@@ -493,10 +493,12 @@ fn exact_plan(
     let (start, goal) = (ends.start, ends.goal);
     let t0 = Instant::now();
     let base = grown(world, post.clearance);
-    // On a grid (the registry refuses a grid with disks) the grid's own exact search.
-    let exact = match base.cells() {
-        Some(cells) => grid_shortest_path(cells, start, goal, cfg.time_limit),
-        None => Visibility::new(cfg.clone()).solve(base.disks(), start, goal),
+    // On a grid or among polygons (the registry refuses either with anything else) their own
+    // exact search.
+    let exact = match (base.cells(), base.polygons()) {
+        (Some(cells), _) => grid_shortest_path(cells, start, goal, cfg.time_limit),
+        (None, Some(polygons)) => polygon_shortest_path(polygons, start, goal, cfg.time_limit),
+        (None, None) => Visibility::new(cfg.clone()).solve(base.disks(), start, goal),
     };
     let max_curvature = if exact.ok() {
         exact.max_curvature()

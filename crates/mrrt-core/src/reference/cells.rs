@@ -1,10 +1,12 @@
-//! The exact shortest path among the blocked cells of an occupancy grid grown by the robot
-//! radius ρ: lines tangent to, and arcs around, the circles of radius ρ at the convex corners of
-//! the blocked region, the only places a taut path can bend.
+//! The exact shortest path among obstacles with straight sides grown by the robot radius ρ
+//! (the blocked cells of an occupancy grid, polygons with holes): lines tangent to, and arcs
+//! around, the circles of radius ρ at the convex corners of the obstacles, the only places a
+//! taut path can bend.
 //!
-//! Each convex corner of a blocked cell (both cells beside it across the corner's two edges
-//! free) carries a quarter circle: the arc of the grown cell's rounded corner, facing away from
-//! the cell. A shortest path between two free points is a chain of tangent segments between
+//! Each convex corner carries an arc: the grown obstacle's rounded corner, facing away from
+//! it, from the outward normal of one side to that of the other (a quarter circle at a convex
+//! corner of the blocked cells: both cells beside it across the corner's two edges free; at a
+//! polygon's vertex, the turn of its boundary there). A shortest path between two free points is a chain of tangent segments between
 //! such arcs (and the two points), with arcs along them where it turns, each turning the way
 //! the arc curves. The search is Dijkstra's over arrivals on the arcs (A*, with the straight
 //! distance to the goal as the estimate), the departures of a corner built when the corner is
@@ -20,18 +22,91 @@ use super::{SearchStats, ShortestPath};
 use crate::geometry::{Point, Real};
 use crate::path::Piece;
 use crate::planners::Status;
-use crate::world::{CellWorld, CollisionChecker};
+use crate::world::{CellWorld, CollisionChecker, PolygonWorld};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::time::Instant;
 
-/// A convex corner: the centre of its circle and the quadrant its arc spans
-/// (`[q π/2, (q+1) π/2]`).
+/// A convex corner: the centre of its circle and the angles its arc spans,
+/// `[lo, lo + span]` (radians, `span` in `(0, π)`).
 #[derive(Clone, Copy, Debug)]
-struct Corner {
+pub(crate) struct Corner {
     p: Point,
-    q: u8,
+    lo: Real,
+    span: Real,
+}
+
+/// What the corner search asks of a world of grown obstacles with straight sides.
+pub(crate) trait CornerWorld: CollisionChecker + Sized {
+    /// How far the obstacles are grown (ρ > 0).
+    fn radius(&self) -> Real;
+    /// The same obstacles grown by `margin` more.
+    fn grown(&self, margin: Real) -> Self;
+    /// The convex corners of the obstacles.
+    fn convex_corners(&self) -> Vec<Corner>;
+    /// Whether the arc of centre `c`, radius `rho`, from angle `lo` to `hi` (`lo <= hi`)
+    /// keeps at least this world's radius from every obstacle (bounds aside).
+    fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool;
+}
+
+impl CornerWorld for CellWorld {
+    fn radius(&self) -> Real {
+        CellWorld::radius(self)
+    }
+    fn grown(&self, margin: Real) -> Self {
+        CellWorld::grown(self, margin)
+    }
+    fn convex_corners(&self) -> Vec<Corner> {
+        corners(self)
+    }
+    fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
+        CellWorld::arc_clear(self, c, rho, lo, hi)
+    }
+}
+
+impl CornerWorld for PolygonWorld {
+    fn radius(&self) -> Real {
+        PolygonWorld::radius(self)
+    }
+    fn grown(&self, margin: Real) -> Self {
+        PolygonWorld::grown(self, margin)
+    }
+    /// The vertices where the boundary turns toward the obstacle (its inside on the side it
+    /// turns to), each with the arc between its sides' outward normals.
+    fn convex_corners(&self) -> Vec<Corner> {
+        let mut out = Vec::new();
+        for poly in self.map().polygons() {
+            for (k, ring) in poly.rings().enumerate() {
+                let n = ring.len();
+                let area2: Real = (0..n).map(|i| ring[i].cross(ring[(i + 1) % n])).sum();
+                // Whether the obstacle lies to the left of the ring's direction.
+                let left = (k == 0) == (area2 > 0.0);
+                for i in 0..n {
+                    let (u, v, w) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
+                    let (e1, e2) = (v - u, w - v);
+                    let turn = e1.cross(e2).atan2(e1.dot(e2));
+                    let side = if left { 1.0 } else { -1.0 };
+                    if turn * side <= 0.0 {
+                        continue;
+                    }
+                    // Outward normals: to the right of the direction when the obstacle is on
+                    // the left. The arc runs counter-clockwise from one normal to the other.
+                    let out_n = |e: Point| if left { -e.perp() } else { e.perp() };
+                    let from = if left { out_n(e1) } else { out_n(e2) };
+                    out.push(Corner {
+                        p: v,
+                        lo: angle(from),
+                        span: turn.abs(),
+                    });
+                }
+            }
+        }
+        out
+    }
+    fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
+        PolygonWorld::arc_clear(self, c, rho, lo, hi)
+    }
 }
 
 /// Where a tangent ends: a corner's arc (with the orientation the path turns on it: +1
@@ -93,7 +168,12 @@ fn corners(w: &CellWorld) -> Vec<Corner> {
                         if dx == 1 { b.max.x } else { b.min.x },
                         if dy == 1 { b.max.y } else { b.min.y },
                     );
-                    out.push(Corner { p, q });
+                    let lo = Real::from(q) * FRAC_PI_2;
+                    out.push(Corner {
+                        p,
+                        lo,
+                        span: FRAC_PI_2,
+                    });
                 }
             }
         }
@@ -103,8 +183,10 @@ fn corners(w: &CellWorld) -> Vec<Corner> {
 
 /// The tangent from a circle of signed radius `sa·rho` at `a` to one of signed radius
 /// `sb·rho` at `b` (a point when its sign is 0; +1 keeps the centre on the path's left): its
-/// two ends, or `None` when the circles are too close for it.
-fn tangent(a: Point, sa: i8, b: Point, sb: i8, rho: Real) -> Option<(Point, Point)> {
+/// two ends and the line's unit normal `n`, or `None` when the circles are too close for it.
+/// The ends are `a - n·sa·ρ` and `b - n·sb·ρ`, so the direction from a circle's centre to its
+/// end is `-n·s` exactly (no cancellation when ρ is tiny beside the coordinates).
+fn tangent_normal(a: Point, sa: i8, b: Point, sb: i8, rho: Real) -> Option<(Point, Point, Point)> {
     let d = b - a;
     let len = d.norm();
     if len == 0.0 {
@@ -119,6 +201,7 @@ fn tangent(a: Point, sa: i8, b: Point, sb: i8, rho: Real) -> Option<(Point, Poin
     Some((
         a - n * (Real::from(sa) * rho),
         b - n * (Real::from(sb) * rho),
+        n,
     ))
 }
 
@@ -132,21 +215,21 @@ fn angle(v: Point) -> Real {
     }
 }
 
-/// `theta` as an angle of quadrant `q`'s span `[q π/2, (q+1) π/2]` (within a hair), or `None`.
-fn in_quadrant(theta: Real, q: u8) -> Option<Real> {
-    let lo = Real::from(q) * FRAC_PI_2;
+/// `theta` as an angle of the corner's span `[lo, lo + span]` (within a hair), or `None`.
+fn in_span(theta: Real, c: &Corner) -> Option<Real> {
     let eps = 1e-12;
-    for t in [theta, theta + TAU, theta - TAU] {
-        if t >= lo - eps && t <= lo + FRAC_PI_2 + eps {
-            return Some(t.clamp(lo, lo + FRAC_PI_2));
+    for t in [theta, theta + TAU, theta - TAU, theta + 2.0 * TAU] {
+        if t >= c.lo - eps && t <= c.lo + c.span + eps {
+            return Some(t.clamp(c.lo, c.lo + c.span));
         }
     }
     None
 }
 
-struct Search {
-    /// The cells grown by a hair less than ρ: tangent pieces touch their own corner's circle.
-    check: CellWorld,
+struct Search<W> {
+    /// The obstacles grown by a hair less than ρ: tangent pieces touch their own corner's
+    /// circle.
+    check: W,
     rho: Real,
     corners: Vec<Corner>,
     goal: Point,
@@ -154,7 +237,7 @@ struct Search {
     stats: SearchStats,
 }
 
-impl Search {
+impl<W: CornerWorld> Search<W> {
     fn segment_free(&mut self, a: Point, b: Point) -> bool {
         self.stats.segment_checks += 1;
         self.check.segment_free(a, b)
@@ -165,10 +248,10 @@ impl Search {
     fn tangents_from(&mut self, a: Point, from: Option<(usize, i8)>) -> Vec<Departure> {
         let sa = from.map_or(0, |f| f.1);
         let mut out = Vec::new();
-        let mut push = |me: &mut Self, ta: Point, to: End, tb: Point| {
+        let mut push = |me: &mut Self, ta: Point, to: End, tb: Point, n: Point| {
             if let Some((k, _)) = from {
                 let c = me.corners[k];
-                let Some(theta) = in_quadrant(angle(ta - c.p), c.q) else {
+                let Some(theta) = in_span(angle(n * -Real::from(sa)), &c) else {
                     return;
                 };
                 if me.segment_free(ta, tb) {
@@ -188,8 +271,8 @@ impl Search {
                 });
             }
         };
-        if let Some((ta, tb)) = tangent(a, sa, self.goal, 0, self.rho) {
-            push(self, ta, End::Goal, tb);
+        if let Some((ta, tb, n)) = tangent_normal(a, sa, self.goal, 0, self.rho) {
+            push(self, ta, End::Goal, tb, n);
         }
         for j in 0..self.corners.len() {
             if from.is_some_and(|f| f.0 == j) {
@@ -197,13 +280,13 @@ impl Search {
             }
             let cj = self.corners[j];
             for sb in [1i8, -1] {
-                let Some((ta, tb)) = tangent(a, sa, cj.p, sb, self.rho) else {
+                let Some((ta, tb, n)) = tangent_normal(a, sa, cj.p, sb, self.rho) else {
                     continue;
                 };
-                let Some(theta) = in_quadrant(angle(tb - cj.p), cj.q) else {
+                let Some(theta) = in_span(angle(n * -Real::from(sb)), &cj) else {
                     continue;
                 };
-                push(self, ta, End::Arc { k: j, s: sb, theta }, tb);
+                push(self, ta, End::Arc { k: j, s: sb, theta }, tb, n);
             }
         }
         out
@@ -220,7 +303,7 @@ impl Search {
     }
 
     /// Whether the arc of corner `k` from `t0` to `t1` (turning with `s`) is free of every
-    /// other cell.
+    /// other obstacle.
     fn arc_free(&self, k: usize, t0: Real, t1: Real) -> bool {
         let c = self.corners[k];
         let (lo, hi) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
@@ -235,6 +318,25 @@ pub fn grid_shortest_path(
     goal: Point,
     time_limit: Real,
 ) -> ShortestPath {
+    corner_shortest_path(world, start, goal, time_limit)
+}
+
+/// The exact shortest free path from `start` to `goal` among the grown polygons of `world`.
+pub fn polygon_shortest_path(
+    world: &PolygonWorld,
+    start: Point,
+    goal: Point,
+    time_limit: Real,
+) -> ShortestPath {
+    corner_shortest_path(world, start, goal, time_limit)
+}
+
+fn corner_shortest_path<W: CornerWorld>(
+    world: &W,
+    start: Point,
+    goal: Point,
+    time_limit: Real,
+) -> ShortestPath {
     let t0 = Instant::now();
     let mut out = ShortestPath {
         status: Status::Exact,
@@ -245,7 +347,13 @@ pub fn grid_shortest_path(
         seconds: 0.0,
     };
     let rho = world.radius();
-    let check = world.grown(-rho * 1e-9);
+    // A hair less than ρ, and more than the rounding of the coordinates (a point robot's ρ is
+    // a billionth of the map).
+    let b = world.bounds();
+    let scale = [b.min.x, b.min.y, b.max.x, b.max.y]
+        .iter()
+        .fold(1.0, |m: Real, v| m.max(v.abs()));
+    let check = world.grown(-(rho * 1e-9).max((64.0 * Real::EPSILON * scale).min(0.5 * rho)));
     if !world.point_free(start) {
         out.status = Status::InvalidStart;
     } else if !world.point_free(goal) {
@@ -256,7 +364,7 @@ pub fn grid_shortest_path(
         let mut s = Search {
             check,
             rho,
-            corners: corners(world),
+            corners: world.convex_corners(),
             goal,
             departures: HashMap::new(),
             stats: SearchStats::default(),
@@ -273,8 +381,8 @@ pub fn grid_shortest_path(
     out
 }
 
-fn run(
-    s: &mut Search,
+fn run<W: CornerWorld>(
+    s: &mut Search<W>,
     start: Point,
     t0: Instant,
     time_limit: Real,
@@ -368,7 +476,7 @@ fn run(
     Ok(None)
 }
 
-fn end_point(s: &Search, e: End, goal: Point) -> Point {
+fn end_point<W>(s: &Search<W>, e: End, goal: Point) -> Point {
     match e {
         End::Goal => goal,
         End::Arc { k, theta, .. } => {
@@ -380,7 +488,7 @@ fn end_point(s: &Search, e: End, goal: Point) -> Point {
 
 /// The lines and arcs of the chain ending at node `last`, each piece starting where the one
 /// before ends.
-fn pieces(s: &Search, nodes: &[Arrival], last: usize, start: Point) -> Vec<Piece> {
+fn pieces<W>(s: &Search<W>, nodes: &[Arrival], last: usize, start: Point) -> Vec<Piece> {
     let mut chain = vec![last];
     while let Some(p) = nodes[*chain.last().unwrap()].parent {
         chain.push(p);
@@ -414,7 +522,7 @@ fn pieces(s: &Search, nodes: &[Arrival], last: usize, start: Point) -> Vec<Piece
 }
 
 /// Where the line from arrival `from` to arrival `to` starts, and its angle on `from`'s arc.
-fn line_start(s: &Search, from: &Arrival, to: &Arrival) -> (Point, Option<Real>) {
+fn line_start<W>(s: &Search<W>, from: &Arrival, to: &Arrival) -> (Point, Option<Real>) {
     match from.at {
         End::Goal => (from.point, None),
         End::Arc { k, s: sa, .. } => {
@@ -427,8 +535,9 @@ fn line_start(s: &Search, from: &Arrival, to: &Arrival) -> (Point, Option<Real>)
                 End::Goal => to.point,
                 End::Arc { k: j, .. } => s.corners[j].p,
             };
-            let (ta, _) = tangent(c, sa, target, sb, s.rho).expect("a tangent the search used");
-            let theta = in_quadrant(angle(ta - c), s.corners[k].q).expect("on the arc");
+            let (ta, _, n) =
+                tangent_normal(c, sa, target, sb, s.rho).expect("a tangent the search used");
+            let theta = in_span(angle(n * -Real::from(sa)), &s.corners[k]).expect("on the arc");
             (ta, Some(theta))
         }
     }
@@ -451,12 +560,14 @@ mod tests {
     /// a little wider than each corner's (so that its chords stay outside the circle), every
     /// free pair joined. Never shorter than the exact path, and longer by at most the chords'
     /// excess.
-    fn brute(w: &CellWorld, s: Point, g: Point) -> Real {
+    fn brute<W: CornerWorld>(w: &W, s: Point, g: Point) -> Real {
         let n = 48;
         let rho = w.radius();
-        let wide = rho / (PI / n as Real).cos() * (1.0 + 1e-9);
+        // At least a millionth of a metre: a point robot's circles are below the rounding of
+        // segments between their points.
+        let wide = (rho / (PI / n as Real).cos() * (1.0 + 1e-9)).max(1e-6);
         let mut pts = vec![s, g];
-        for c in corners(w) {
+        for c in w.convex_corners() {
             for i in 0..n {
                 let t = TAU * i as Real / n as Real;
                 let p = c.p + Point::new(t.cos(), t.sin()) * wide;
@@ -489,7 +600,7 @@ mod tests {
         dist[1]
     }
 
-    fn check_pieces(w: &CellWorld, p: &ShortestPath, s: Point, g: Point) {
+    fn check_pieces<W: CornerWorld>(w: &W, p: &ShortestPath, s: Point, g: Point) {
         assert_eq!(p.pieces.first().unwrap().start(), s);
         assert!(p.pieces.last().unwrap().end().dist(g) < 1e-12);
         for win in p.pieces.windows(2) {
@@ -568,6 +679,117 @@ mod tests {
             let slack = (1.0 / (PI / 48.0).cos() - 1.0) * rho * 4.0 * corners(&w).len() as Real;
             assert!(
                 b <= p.length + slack + 1e-9,
+                "graph {b} vs exact {}",
+                p.length
+            );
+            compared += 1;
+        }
+        assert!(compared > 50, "{compared}");
+    }
+
+    /// A random world of polygons: stars (sometimes with a hole), boxes, and pairs of boxes
+    /// sharing a side.
+    fn polygon_world(rng: &mut Rng, rho: Real) -> PolygonWorld {
+        use crate::world::{Polygon, PolygonMap};
+        let mut polys = Vec::new();
+        for _ in 0..1 + (rng.unit() * 5.0) as usize {
+            let c = Point::new(rng.range(1.0, 9.0), rng.range(1.0, 9.0));
+            let size = rng.range(0.5, 2.0);
+            match (rng.unit() * 3.0) as usize {
+                0 => {
+                    let n = 3 + (rng.unit() * 5.0) as usize;
+                    let shell: Vec<Point> = (0..n)
+                        .map(|k| {
+                            let t = (k as Real + rng.range(0.0, 0.7)) / n as Real * TAU;
+                            c + Point::new(t.cos(), t.sin()) * (size * rng.range(0.6, 1.0))
+                        })
+                        .collect();
+                    let hole: Vec<Point> = (0..4)
+                        .map(|k| {
+                            c + Point::new(0.0, 0.0).lerp(
+                                Point::new(
+                                    (-(k as Real) * FRAC_PI_2).cos(),
+                                    (-(k as Real) * FRAC_PI_2).sin(),
+                                ),
+                                0.2 * size,
+                            )
+                        })
+                        .collect();
+                    let holes = if rng.unit() < 0.5 {
+                        vec![hole]
+                    } else {
+                        Vec::new()
+                    };
+                    polys.push(Polygon::new(shell, holes));
+                }
+                k => {
+                    let (w, h) = (size, rng.range(0.3, 2.0));
+                    let bx = |x0: Real| {
+                        vec![
+                            Point::new(x0, c.y),
+                            Point::new(x0 + w, c.y),
+                            Point::new(x0 + w, c.y + h),
+                            Point::new(x0, c.y + h),
+                        ]
+                    };
+                    polys.push(Polygon::new(bx(c.x), Vec::new()));
+                    if k == 2 {
+                        polys.push(Polygon::new(bx(c.x + w), Vec::new()));
+                    }
+                }
+            }
+        }
+        let ext = crate::geometry::Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0));
+        PolygonWorld::new(
+            Arc::new(PolygonMap::new(polys)),
+            rho,
+            ext.inflate(-rho),
+            ext,
+        )
+    }
+
+    #[test]
+    fn among_random_polygons_it_is_never_longer_than_a_dense_visibility_graph() {
+        let mut rng = Rng::new(22);
+        let mut compared = 0;
+        for _ in 0..150 {
+            let rho = if rng.unit() < 0.3 {
+                0.0
+            } else {
+                rng.range(0.05, 0.4)
+            };
+            let w = polygon_world(&mut rng, rho);
+            let ext = w.bounds();
+            let (s, e) = (rng.point_in(ext), rng.point_in(ext));
+            if !w.point_free(s) || !w.point_free(e) {
+                continue;
+            }
+            let p = polygon_shortest_path(&w, s, e, 10.0);
+            let b = brute(&w, s, e);
+            if b.is_infinite() {
+                assert!(p.status == Status::NoPath || p.ok());
+                continue;
+            }
+            assert!(
+                p.ok(),
+                "no path ({:?}), but the graph found {b}; rho {rho}, {s:?} -> {e:?}, {:?}",
+                p.status,
+                w.map().polygons()
+            );
+            check_pieces(&w, &p, s, e);
+            assert!(
+                p.length <= b + 1e-9,
+                "exact {} longer than the graph {b}: rho {rho} {s:?} {e:?} {:?}",
+                p.length,
+                w.map().polygons()
+            );
+            let slack = (1.0 / (PI / 48.0).cos() - 1.0)
+                * w.radius()
+                * 4.0
+                * w.convex_corners().len() as Real
+                + 4e-6 * w.convex_corners().len() as Real;
+            assert!(
+                b <= p.length + slack + 1e-7,
                 "graph {b} vs exact {}",
                 p.length
             );

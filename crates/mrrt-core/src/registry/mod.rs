@@ -333,10 +333,10 @@ pub fn plan_ends(
 ) -> Result<PlanResult, ParameterError> {
     let (cfg, post) = resolve(planner, params)?;
     let exact = matches!(cfg, PlannerConfig::Visibility(_));
-    if world.has_polygons() && exact {
+    if world.has_polygons() && (world.has_grid() || !world.inflated_disks().is_empty()) && exact {
         return Err(ParameterError::UnfitPlanner {
             planner: "visibility",
-            needs: "visibility does not plan among polygons in this version; use mrrt, rrt, rrt_connect, rrt_star or informed_rrt_star",
+            needs: "visibility plans among polygons alone, not with disks or a grid too, in this version; use mrrt, rrt, rrt_connect, rrt_star or informed_rrt_star",
         });
     }
     if world.has_grid() && !world.inflated_disks().is_empty() && exact {

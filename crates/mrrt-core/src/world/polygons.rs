@@ -166,18 +166,31 @@ impl PolygonMap {
     }
 
     /// The polygons containing `p` (closed: a point on an edge may or may not count), by the
-    /// parity of the crossings of the ray from `p` to the right, per polygon.
+    /// parity of the crossings of the horizontal ray from `p` to the nearer side of the
+    /// polygons' box, per polygon.
     fn containing(&self, p: Point) -> Vec<u32> {
         if !self.extent.contains(p) {
             return Vec::new();
         }
-        let ray = AABB::from_corners([p.x, p.y], [self.extent.max.x, p.y]);
+        let right = self.extent.max.x - p.x <= p.x - self.extent.min.x;
+        let end = if right {
+            self.extent.max.x
+        } else {
+            self.extent.min.x
+        };
+        let ray = AABB::from_corners([p.x, p.y], [end, p.y]);
         let mut ids: Vec<u32> = self
             .edges
             .locate_in_envelope_intersecting(ray)
             .filter(|e| {
-                (e.a.y > p.y) != (e.b.y > p.y)
-                    && p.x < e.a.x + (p.y - e.a.y) / (e.b.y - e.a.y) * (e.b.x - e.a.x)
+                (e.a.y > p.y) != (e.b.y > p.y) && {
+                    let x = e.a.x + (p.y - e.a.y) / (e.b.y - e.a.y) * (e.b.x - e.a.x);
+                    if right {
+                        p.x < x
+                    } else {
+                        x < p.x
+                    }
+                }
             })
             .map(|e| e.poly)
             .collect();
@@ -306,11 +319,13 @@ impl PolygonWorld {
     pub fn radius(&self) -> Real {
         self.radius
     }
-    /// The same polygons grown by `margin` more.
+    /// The same polygons grown by `margin` more (a negative margin may shrink them below
+    /// [`touch`], but not to 0).
     pub fn grown(&self, margin: Real) -> PolygonWorld {
+        let r = self.radius + margin;
         PolygonWorld {
             map: self.map.clone(),
-            radius: (self.radius + margin).max(touch(&self.map)),
+            radius: if r > 0.0 { r } else { touch(&self.map) },
             bounds: self.bounds,
             workspace: self.workspace,
             area: self.area.clone(),
@@ -371,6 +386,19 @@ impl PolygonWorld {
     pub fn corner_region_free(&self, q: &QuadBezier) -> bool {
         !(self.segment_hits(q.p1, q.p0) || self.segment_hits(q.p1, q.p2) || self.curve_hits(q))
             && self.no_vertex_in(&[q.p0, q.p1, q.p2])
+    }
+
+    /// Whether the circular arc of centre `c`, radius `rho`, from angle `lo` to `hi` (radians,
+    /// `lo <= hi`) keeps at least this world's radius from every edge (bounds aside; an arc
+    /// that starts outside the obstacles stays outside then). Exact
+    /// ([`distance::dist2_arc_segment`]).
+    pub fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
+        let (r, rr) = (self.radius, self.radius * self.radius);
+        let near = Aabb::new(c, c).inflate(rho + r);
+        !self
+            .map
+            .near(move |b| b.intersects(&near))
+            .any(|e| distance::dist2_arc_segment(c, rho, lo, hi, e.a, e.b) < rr)
     }
 
     /// Signed distance from `p` to the obstacles (negative inside one), the radius not

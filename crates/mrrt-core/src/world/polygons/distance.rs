@@ -113,6 +113,53 @@ pub(crate) fn dist2_curve_segment(q: &QuadBezier, a: Point, b: Point) -> Real {
     best
 }
 
+/// Squared distance between the circular arc of centre `c`, radius `rho`, angles `lo..=hi`
+/// (`lo <= hi`) and the segment `a`–`b`, exact up to rounding: as for a curve
+/// ([`dist2_curve_segment`]), the least of the arc's distances to the segment's ends (least at
+/// an end of the arc or where it points at the end) and of the distance to the segment's line
+/// where the projection falls on the segment (least at an end of such an interval, where the
+/// arc crosses the line, or where it is farthest along the line's normal).
+pub(crate) fn dist2_arc_segment(
+    c: Point,
+    rho: Real,
+    lo: Real,
+    hi: Real,
+    a: Point,
+    b: Point,
+) -> Real {
+    use std::f64::consts::{PI, TAU};
+    let at = |t: Real| c + Point::new(t.cos(), t.sin()) * rho;
+    let mut ts = vec![lo, hi];
+    let ang = |v: Point| v.y.atan2(v.x);
+    ts.push(ang(a - c));
+    ts.push(ang(b - c));
+    let d = b - a;
+    let len = d.norm();
+    if len > 0.0 && rho > 0.0 {
+        let u = d * (1.0 / len);
+        let n = u.perp();
+        let (pu, pn) = (ang(u), ang(n));
+        // s(θ) = u·(c - a) + ρ cos(θ - φu), f(θ) = n·(c - a) + ρ cos(θ - φn).
+        let (su, fn_) = (u.dot(c - a), n.dot(c - a));
+        for (phi, k) in [(pu, -su / rho), (pu, (len - su) / rho), (pn, -fn_ / rho)] {
+            if k.abs() <= 1.0 {
+                let w = k.acos();
+                ts.extend([phi + w, phi - w]);
+            }
+        }
+        ts.extend([pn, pn + PI]);
+    }
+    let mut best = Real::INFINITY;
+    for t0 in ts {
+        for t in [t0, t0 + TAU, t0 - TAU, t0 + 2.0 * TAU, t0 - 2.0 * TAU] {
+            if t >= lo && t <= hi {
+                best = best.min(dist2_point_segment(at(t), a, b));
+            }
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +178,28 @@ mod tests {
             let n = 4000;
             let sampled = (0..=n)
                 .map(|i| dist2_point_segment(q.eval(i as Real / n as Real), a, b).sqrt())
+                .fold(Real::INFINITY, Real::min);
+            assert!(exact <= sampled + 1e-9, "{exact} > {sampled}");
+            assert!(sampled - exact <= 30.0 / n as Real, "{exact} << {sampled}");
+        }
+    }
+
+    #[test]
+    fn arc_to_segment_distance_matches_dense_sampling() {
+        let mut rng = Rng::new(6);
+        for _ in 0..2000 {
+            let mut p = || Point::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
+            let (c, a, b) = (p(), p(), p());
+            let rho = rng.range(0.1, 4.0);
+            let lo = rng.range(-7.0, 7.0);
+            let hi = lo + rng.range(0.0, 6.0);
+            let exact = dist2_arc_segment(c, rho, lo, hi, a, b).sqrt();
+            let n = 4000;
+            let sampled = (0..=n)
+                .map(|i| {
+                    let t = lo + (hi - lo) * i as Real / n as Real;
+                    dist2_point_segment(c + Point::new(t.cos(), t.sin()) * rho, a, b).sqrt()
+                })
                 .fold(Real::INFINITY, Real::min);
             assert!(exact <= sampled + 1e-9, "{exact} > {sampled}");
             assert!(sampled - exact <= 30.0 / n as Real, "{exact} << {sampled}");
