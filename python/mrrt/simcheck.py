@@ -63,6 +63,8 @@ def _what(c: timecheck.Contact) -> str:
         return f"with static disk {c.j}"
     if c.kind == "cell":
         return "with a blocked cell of the grid"
+    if c.kind == "polygon":
+        return "with a polygon"
     return "with the walls"
 
 
@@ -105,6 +107,7 @@ def check_log(
         [(t, xy, radius, node_speed), *moving],
         static_disks=timecheck.static_disks(scenario),
         grid=timecheck.static_grid(scenario),
+        polygons=timecheck.static_polygons(scenario),
         bounds=scenario["bounds"],
         pairs="first",
         static_for=[0],

@@ -56,6 +56,7 @@ __all__ = [
     "obstacle_positions",
     "static_disks",
     "static_grid",
+    "static_polygons",
 ]
 
 
@@ -64,7 +65,9 @@ class Contact:
     """A time span where a disk may touch or overlap something.
 
     ``kind`` is ``"pair"`` (track ``i`` against track ``j``), ``"static"`` (track ``i``
-    against static disk ``j``) or ``"bounds"`` (track ``i`` leaves the workspace; ``j`` is -1).
+    against static disk ``j``), ``"cell"`` (a blocked cell of a grid), ``"polygon"`` (a
+    polygon obstacle) or ``"bounds"`` (track ``i`` leaves the workspace); ``j`` is -1 but for
+    the first two.
     [``t0``, ``t1``] is the union of the consecutive sample intervals where the lower bound of
     the clearance is negative, and ``lower_bound_clearance`` its smallest value there (metres;
     negative).
@@ -244,6 +247,7 @@ def check_tracks(
     static_for: Iterable[int] | None = None,
     bounds_for: Iterable[int] | None = None,
     grid: tuple[np.ndarray, float, tuple[float, float]] | None = None,
+    polygons: Any = None,
 ) -> list[Contact]:
     """Every span where a track may touch another track, a static disk or the walls.
 
@@ -258,6 +262,9 @@ def check_tracks(
     ``grid`` is ``(cells, resolution, origin)`` (:func:`static_grid`): the tracks of
     ``static_for`` must keep their disk off every blocked square (a ``"cell"`` contact; ``j``
     is -1).
+
+    ``polygons`` is a shapely geometry (:func:`static_polygons`): the tracks of ``static_for``
+    must keep their disk off it (a ``"polygon"`` contact; ``j`` is -1).
 
     A contact is reported where the lower bound is ``< 0``: exact tangency passes. Cost: O(n m)
     per track against m static disks and O(n) per pair, for n samples.
@@ -290,6 +297,16 @@ def check_tracks(
             d = cell_distance(xy, cells, float(res), origin, r + reach + float(res))
             gap = d - r
             contacts += _spans(t, _interval_bound(gap, t, v), "cell", i, -1)
+
+    if polygons is not None:
+        import shapely
+
+        for i in _indices(static_for, len(parsed), "static_for"):
+            t, xy, r, v = parsed[i]
+            points = shapely.points(xy)
+            d = shapely.distance(polygons, points)
+            d = np.where(shapely.contains_properly(polygons, points), -1.0, d)
+            contacts += _spans(t, _interval_bound(d - r, t, v), "polygon", i, -1)
 
     if bounds is not None:
         x0, y0, x1, y1 = (float(b) for b in bounds)
@@ -453,6 +470,37 @@ def static_grid(scenario: Any) -> tuple[np.ndarray, float, tuple[float, float]] 
         body = lines[4 : 4 + h]
         return np.array([[ch in "@OTW" for ch in row] for row in body], dtype=bool), 1.0, (0.0, 0.0)
     return _nav2_cells(path, spec.get("unknown", "blocked") == "free")
+
+
+def static_polygons(scenario: Any) -> Any:
+    """The scenario's polygon obstacles as one shapely geometry (their union), read here from
+    its own description (inline ``shapes``, or a GeoJSON or WKT file read by shapely);
+    ``None`` without any."""
+    import json
+
+    import shapely
+    from shapely.geometry import shape
+
+    data = _scenario_mapping(scenario)
+    spec = data.get("polygons")
+    if not spec:
+        return None
+    if "shapes" in spec:
+        parts = [shapely.Polygon(rings[0], rings[1:]) for rings in spec["shapes"]]
+        return shapely.union_all(parts)
+    path = str(spec["file"])
+    with open(path) as f:
+        text = f.read()
+    if path.lower().endswith(".wkt"):
+        return shapely.union_all([shapely.from_wkt(text.strip())])
+    doc = json.loads(text)
+    if doc.get("type") == "FeatureCollection":
+        geoms = [shape(f["geometry"]) for f in doc["features"] if f.get("geometry")]
+    elif doc.get("type") == "Feature":
+        geoms = [shape(doc["geometry"])] if doc.get("geometry") else []
+    else:
+        geoms = [shape(doc)]
+    return shapely.union_all(geoms)
 
 
 def _nav2_cells(path: str, unknown_free: bool) -> tuple[np.ndarray, float, tuple[float, float]]:

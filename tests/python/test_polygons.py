@@ -284,3 +284,34 @@ def test_the_cli_plans_on_a_polygon_file_and_draws_it(tmp_path):
     p = run_cli("plan", str(bad), "--start", "0", "0", "--goal", "1", "1")
     assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
     assert "bad.geojson: geometry.type: is LineString" in p.stderr
+
+
+@pytest.mark.cli
+def test_simulate_drives_among_polygons_and_its_check_reads_them(tmp_path):
+    sc = tmp_path / "s.json"
+    sc.write_text(
+        json.dumps(
+            {
+                "format": "mrrt-scenario/1",
+                "bounds": [0, 0, 30, 12],
+                "robot": {"radius": 0.2, "speed": 1.0, "max_angular_speed": 1.0},
+                "polygons": {"file": str(tmp_path / "w.wkt")},
+                "moving_obstacles": [{"center": [15, 1.45], "radius": 1.0, "velocity": [0, 0.35]}],
+                "start": [2, 6],
+                "goal": [28, 6],
+            }
+        )
+    )
+    (tmp_path / "w.wkt").write_text(
+        "MULTIPOLYGON(((8 2,10 2,10 7,8 7,8 2)),((20 0,21 0,21 5,20 5,20 0)))"
+    )
+    p = run_cli("simulate", str(sc), "--out", str(tmp_path / "log.json"))
+    assert p.returncode == 0, p.stderr
+    assert "check             ok" in p.stdout
+    walls = mrrt.timecheck.static_polygons(mrrt.Scenario.load(sc))
+    assert walls.area == pytest.approx(15.0)
+    # A track through a wall is a polygon contact.
+    t = np.linspace(0, 10, 101)
+    xy = np.column_stack([np.linspace(5, 13, 101), np.full(101, 4.0)])
+    contacts = mrrt.timecheck.check_tracks([(t, xy, 0.2, 1.0)], polygons=walls)
+    assert [c.kind for c in contacts] == ["polygon"]

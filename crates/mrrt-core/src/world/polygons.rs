@@ -99,6 +99,32 @@ pub struct PolygonMap {
     hulls: Vec<Vec<Point>>,
     /// The connected groups of polygons (touching or overlapping), built on first use.
     components: OnceLock<Components>,
+    /// Whether each cell of a uniform grid over the extent lies wholly outside the
+    /// obstacles, wholly inside one, or meets an edge (then the ray decides).
+    cells: CellIndex,
+}
+
+/// A uniform grid over the polygons' box: per cell, whether it meets no edge and lies
+/// outside every obstacle (`OUT`), meets no edge and lies inside one (`IN`), or meets an edge
+/// (`MIXED`). The inside test of a point in an `OUT` or `IN` cell is one lookup.
+struct CellIndex {
+    n: usize,
+    origin: Point,
+    size: Point,
+    state: Vec<u8>,
+}
+
+const OUT: u8 = 0;
+const IN: u8 = 1;
+const MIXED: u8 = 2;
+
+impl CellIndex {
+    fn cell(&self, p: Point) -> Option<usize> {
+        let cx = ((p.x - self.origin.x) / self.size.x).floor();
+        let cy = ((p.y - self.origin.y) / self.size.y).floor();
+        let n = self.n as Real;
+        (cx >= 0.0 && cy >= 0.0 && cx < n && cy < n).then(|| cy as usize * self.n + cx as usize)
+    }
 }
 
 /// Polygons that touch or overlap, grouped: the component of each polygon, and the convex
@@ -140,12 +166,54 @@ impl PolygonMap {
         let extent = Aabb::from_points(&pts)
             .unwrap_or_else(|| Aabb::new(Point::default(), Point::default()));
         let hulls = polygons.iter().map(|p| convex_hull(&p.shell)).collect();
-        PolygonMap {
+        let n = ((edges.len() as Real).sqrt() * 4.0).clamp(8.0, 256.0) as usize;
+        let mut map = PolygonMap {
             polygons,
             edges: RTree::bulk_load(edges),
             extent,
             hulls,
             components: OnceLock::new(),
+            cells: CellIndex {
+                n: 0,
+                origin: extent.min,
+                size: Point::new(1.0, 1.0),
+                state: Vec::new(),
+            },
+        };
+        map.cells = map.cell_index(n);
+        map
+    }
+
+    /// Classify the cells of an `n × n` grid over the extent. Cost: one R-tree query per
+    /// cell, and a ray for each cell that meets no edge.
+    fn cell_index(&self, n: usize) -> CellIndex {
+        let e = self.extent;
+        let size = Point::new(
+            (e.width() / n as Real).max(Real::MIN_POSITIVE),
+            (e.height() / n as Real).max(Real::MIN_POSITIVE),
+        );
+        let mut state = vec![MIXED; n * n];
+        for cy in 0..n {
+            for cx in 0..n {
+                let lo = Point::new(e.min.x + cx as Real * size.x, e.min.y + cy as Real * size.y);
+                // Grown by a hair, so that a cell whose side an edge runs along is mixed.
+                let bx = Aabb::new(lo, lo + size).inflate(1e-9 * (size.x + size.y));
+                let env = AABB::from_corners([bx.min.x, bx.min.y], [bx.max.x, bx.max.y]);
+                let meets = self
+                    .edges
+                    .locate_in_envelope_intersecting(env)
+                    .any(|ed| crate::geometry::clip_segment(ed.a, ed.b, &bx).is_some());
+                if !meets {
+                    let inside = !self.ray_containing(lo + size * 0.5).is_empty();
+                    state[cy * n + cx] = if inside { IN } else { OUT };
+                }
+            }
+        }
+        CellIndex {
+            n,
+            origin: e.min,
+            size,
+            state,
         }
     }
     /// The polygons.
@@ -168,7 +236,7 @@ impl PolygonMap {
     /// The polygons containing `p` (closed: a point on an edge may or may not count), by the
     /// parity of the crossings of the horizontal ray from `p` to the nearer side of the
     /// polygons' box, per polygon.
-    fn containing(&self, p: Point) -> Vec<u32> {
+    fn ray_containing(&self, p: Point) -> Vec<u32> {
         if !self.extent.contains(p) {
             return Vec::new();
         }
@@ -204,9 +272,13 @@ impl PolygonMap {
         out
     }
 
-    /// Whether `p` is in an obstacle.
+    /// Whether `p` is in an obstacle: one lookup in a cell that meets no edge, else the ray.
     pub fn inside(&self, p: Point) -> bool {
-        !self.containing(p).is_empty()
+        match self.cells.cell(p).map(|i| self.cells.state[i]) {
+            None | Some(OUT) => false,
+            Some(IN) => true,
+            Some(_) => !self.ray_containing(p).is_empty(),
+        }
     }
 
     /// Distance from `p` to the nearest edge (`INFINITY` with none).
@@ -421,7 +493,7 @@ impl PolygonWorld {
             .filter(|e| dist2_segment_segment(a, b, e.a, e.b) < rr)
             .map(|e| e.poly)
             .collect();
-        ids.extend(self.map.containing(a));
+        ids.extend(self.map.ray_containing(a));
         ids.sort_unstable();
         ids.dedup();
         ids
@@ -451,6 +523,20 @@ impl CollisionChecker for PolygonWorld {
     }
     fn obstacle_clearance(&self, p: Point) -> Real {
         self.signed_distance(p) - self.radius
+    }
+    /// Exact: the arc inside the bounds (its box), its start free, and no point of it nearer
+    /// than the radius to an edge ([`Self::arc_clear`]).
+    fn arc_free(&self, arc: &crate::geometry::CircleArc) -> bool {
+        let bx = arc.aabb();
+        let (lo, hi) = if arc.start_angle <= arc.end_angle {
+            (arc.start_angle, arc.end_angle)
+        } else {
+            (arc.end_angle, arc.start_angle)
+        };
+        self.bounds.contains(bx.min)
+            && self.bounds.contains(bx.max)
+            && !self.point_hits(arc.start())
+            && self.arc_clear(arc.center, arc.radius, lo, hi)
     }
 }
 

@@ -249,3 +249,43 @@ fn bad_polygon_files_name_the_file_and_the_field() {
         0
     );
 }
+
+// The exact arc query against dense sampling, and never freer than the clearance walk says.
+#[test]
+fn arc_queries_match_dense_sampling() {
+    use crate::geometry::CircleArc;
+    use crate::world::RequiredOnly;
+    let w = world(7, 0.3);
+    let mut rng = Rng::new(300);
+    let (mut free, mut hit) = (0, 0);
+    for _ in 0..1500 {
+        let c = Point::new(rng.range(1.0, 19.0), rng.range(1.0, 19.0));
+        let arc = CircleArc {
+            center: c,
+            radius: rng.range(0.2, 2.0),
+            start_angle: rng.range(-4.0, 4.0),
+            end_angle: rng.range(-4.0, 4.0),
+        };
+        let exact = w.arc_free(&arc);
+        let n = 1500;
+        let least = (0..=n)
+            .map(|i| {
+                let p = arc.eval(i as Real / n as Real);
+                brute_signed(&w, p) - w.radius()
+            })
+            .fold(Real::INFINITY, Real::min);
+        let inside = w.bounds().contains(arc.aabb().min) && w.bounds().contains(arc.aabb().max);
+        if exact {
+            free += 1;
+            assert!(least >= -1e-12 && inside, "free but {least}");
+        } else {
+            hit += 1;
+            assert!(
+                least < 3.0 * 6.0 / n as Real || !inside,
+                "blocked but {least}"
+            );
+        }
+        assert!(!RequiredOnly(&w).arc_free(&arc) || exact);
+    }
+    assert!(free > 100 && hit > 100, "{free} free, {hit} hit");
+}
