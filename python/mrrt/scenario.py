@@ -246,7 +246,7 @@ class Scenario:
         ``[x, y, r]``; ``fields`` any other scenario field.
 
         >>> s = Scenario.from_polygons([[[2, 0], [3, 0], [3, 8], [2, 8]]],
-        ...                            start=[0.5, 4], goal=[5, 4], robot_radius=0.2)
+        ...                            start=[1.5, 4], goal=[3.5, 4], robot_radius=0.2)
         >>> [round(v, 2) for v in s.bounds], len(s.polygons["shapes"])
         ([1.2, -0.8, 3.8, 8.8], 1)
         """
