@@ -419,6 +419,7 @@ fn assemble(
         failures: None,
         moving_obstacles: Vec::new(),
         grid: None,
+        polygons: None,
     }
 }
 
