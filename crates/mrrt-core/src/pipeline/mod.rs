@@ -593,7 +593,7 @@ pub fn prepare(world: &World, start: Point, goal: Point, cfg: &PlannerConfig, po
     }
 }
 
-/// Greedy deletion then tightening, as `post` asks.
+/// Greedy deletion, tightening and escaping to a shorter homotopy class, as `post` asks.
 fn simplify<C: CornerQueries + ?Sized>(
     checker: &C,
     raw: &[Point],
@@ -605,6 +605,9 @@ fn simplify<C: CornerQueries + ?Sized>(
     }
     if post.tighten {
         p = postprocess::tighten(checker, &p).0;
+    }
+    if post.escape {
+        p = postprocess::escape(checker, &p).0;
     }
     p
 }

@@ -5,6 +5,7 @@
 //! [`CornerLayer`], as they forward the world's queries by [`Layer`].
 
 mod cut;
+mod detour;
 mod disks;
 mod map;
 mod relax;
@@ -112,6 +113,18 @@ pub trait CornerQueries: CollisionChecker {
         None
     }
 
+    /// A corner `t` that takes the segment `p`–`q` around the first group of obstacles it meets
+    /// from `p` (for disks: the cluster of mutually overlapping disks), on its left (`left`,
+    /// seen from `p` toward `q`) or its right: the legs `p`–`t` and `t`–`q` touch the group
+    /// and leave it on that side, and `t` lies in the bounds. The legs may meet other
+    /// obstacles. `None` when `p`–`q` is free, when one corner cannot pass the group on that
+    /// side (it reaches round `p` or `q`, or the corner would leave the bounds), or when the
+    /// world offers none (this default).
+    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
+        let _ = (p, q, left);
+        None
+    }
+
     /// A short list of the obstacles that matter to the segment, curve, cut-limit, relaxation
     /// and flip queries inside the convex hull of `pts`, answering those exactly as this
     /// checker would (an optional speed-up for the many local queries of one tightening or
@@ -178,6 +191,15 @@ pub enum CornerQuery<'q> {
         /// The point after the chain.
         b: Point,
     },
+    /// [`CornerQueries::detour`].
+    Detour {
+        /// The start of the segment.
+        p: Point,
+        /// The end of the segment.
+        q: Point,
+        /// Around the group's left side (seen from `p` toward `q`), else its right.
+        left: bool,
+    },
     /// [`CornerQueries::corner_scope`], of the hull of these points.
     Scope(&'q [Point]),
 }
@@ -190,7 +212,8 @@ impl CornerQuery<'_> {
             CornerQuery::Chamfer { .. }
             | CornerQuery::CornerCut { .. }
             | CornerQuery::Relax { .. }
-            | CornerQuery::Flip { .. } => true,
+            | CornerQuery::Flip { .. }
+            | CornerQuery::Detour { .. } => true,
             CornerQuery::RelaxesCorners | CornerQuery::Scope(_) => false,
         }
     }
@@ -201,7 +224,7 @@ impl CornerQuery<'_> {
 pub enum CornerAnswer<'s> {
     /// To the chamfer and cut limits.
     Limit(Real),
-    /// To a relaxation or a flip.
+    /// To a relaxation, a flip or a detour.
     Corner(Option<Point>),
     /// To [`CornerQuery::RelaxesCorners`].
     Exact(bool),
@@ -288,6 +311,12 @@ where
         self.corner_hook(CornerQuery::Flip { a, vs, b })
             .and_then(CornerAnswer::corner)
             .unwrap_or_else(|| self.inner().flip_chain(a, vs, b))
+    }
+    #[inline]
+    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
+        self.corner_hook(CornerQuery::Detour { p, q, left })
+            .and_then(CornerAnswer::corner)
+            .unwrap_or_else(|| self.inner().detour(p, q, left))
     }
     #[inline]
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {

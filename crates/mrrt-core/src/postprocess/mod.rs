@@ -5,12 +5,14 @@
 //! of a world about corners is [`CornerQueries`].
 
 mod corner;
+mod escape;
 mod prune;
 mod repair;
 mod smooth;
 mod tighten;
 
 pub use corner::{CornerAnswer, CornerLayer, CornerQueries, CornerQuery, CornerScope, Scoped};
+pub use escape::escape;
 pub use prune::prune;
 pub use repair::{smooth_with_repair, RepairReport};
 pub use smooth::{smooth, CornerReport, SmoothOptions, Smoothed};
@@ -39,6 +41,8 @@ declare_config! {
         prune: bool = true, unit "", range [0, 1];
         /// Tighten the pruned path toward the locally shortest path by cutting each corner as far as free space allows, then pruning again, until the length stops improving.
         tighten: bool = true, unit "", range [0, 1];
+        /// After tightening, try passing groups of obstacles on their other side (a bridge of detours round the first group each shortcut meets, tightened) and keep what is shorter: moves the path out of a homotopy class the search chose badly (the far gap of a wall, the long way round a node).
+        escape: bool = false, unit "", range [0, 1];
         /// Corner smoothing with quadratic Béziers (§3.5): none, paper or optimal.
         smoothing: SmoothMode = SmoothMode::Optimal, unit "", range [f64::NEG_INFINITY, f64::INFINITY];
         /// When a corner cannot meet the turning radius, try to repair the path (split the corner, move it off the obstacle) before reporting it.

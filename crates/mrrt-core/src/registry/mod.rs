@@ -80,7 +80,11 @@ const PLANNERS: [Entry; 6] = [
                 doc: "default (our best)",
                 config: || {
                     let cfg = PlannerConfig::Mrrt(MrrtConfig::default());
-                    (cfg, PostConfig::default())
+                    let post = PostConfig {
+                        escape: true,
+                        ..PostConfig::default()
+                    };
+                    (cfg, post)
                 },
             },
             Preset {

@@ -1,6 +1,7 @@
 //! The disk world's exact corner queries.
 
 use super::cut::disk_cut_limit;
+use super::detour::detour_around;
 use super::relax::{flip_chain, relax_corner, Indexed};
 use super::{chamfer_by_bisection, CornerQueries, CornerScope};
 use crate::geometry::{Aabb, Point, Real};
@@ -86,6 +87,13 @@ impl CornerQueries for DiskWorld {
     fn flip_chain(&self, a: Point, vs: &[Point], b: Point) -> Option<Point> {
         let x = flip_chain(&indexed(self), a, vs, b)?;
         (self.segment_free(a, x) && self.segment_free(x, b)).then_some(x)
+    }
+
+    /// Around the cluster of overlapping disks that `p`–`q` meets first: the ray from `p` and
+    /// the ray from `q` tangent to the cluster's outermost disks on that side, where they meet.
+    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
+        let group = self.first_cluster_on_segment(p, q)?;
+        detour_around(self.disks(), group, &self.bounds(), p, q, left)
     }
 
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {

@@ -98,6 +98,12 @@ impl CornerQueries for MapWorld {
             Some(_) => None,
         }
     }
+    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
+        match self.cells() {
+            None => self.disks().detour(p, q, left),
+            Some(_) => None,
+        }
+    }
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
         match self.cells() {
             None => self.disks().corner_scope(pts),
