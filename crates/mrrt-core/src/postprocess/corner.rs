@@ -113,15 +113,15 @@ pub trait CornerQueries: CollisionChecker {
         None
     }
 
-    /// A corner `t` that takes the segment `p`–`q` around the first group of obstacles it meets
-    /// from `p` (for disks: the cluster of mutually overlapping disks), on its left (`left`,
-    /// seen from `p` toward `q`) or its right: the legs `p`–`t` and `t`–`q` touch the group
-    /// and leave it on that side, and `t` lies in the bounds. The legs may meet other
-    /// obstacles. `None` when `p`–`q` is free, when one corner cannot pass the group on that
-    /// side (it reaches round `p` or `q`, or the corner would leave the bounds), or when the
-    /// world offers none (this default).
-    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
-        let _ = (p, q, left);
+    /// The corners that take the segment `p`–`q` around the first group of obstacles it meets
+    /// from `p` (for disks: the cluster of mutually overlapping disks), on its left and on its
+    /// right (seen from `p` toward `q`): for each side, a corner `t` whose legs `p`–`t` and
+    /// `t`–`q` touch the group and leave it on that side, `t` in the bounds (the legs may meet
+    /// other obstacles). A side is `None` when one corner cannot pass the group there (the
+    /// group reaches round `p` or `q`, or the corner would leave the bounds). The whole answer
+    /// is `None` when `p`–`q` is free, or when the world offers no detours (this default).
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
+        let _ = (p, q);
         None
     }
 
@@ -191,14 +191,12 @@ pub enum CornerQuery<'q> {
         /// The point after the chain.
         b: Point,
     },
-    /// [`CornerQueries::detour`].
-    Detour {
+    /// [`CornerQueries::detours`].
+    Detours {
         /// The start of the segment.
         p: Point,
         /// The end of the segment.
         q: Point,
-        /// Around the group's left side (seen from `p` toward `q`), else its right.
-        left: bool,
     },
     /// [`CornerQueries::corner_scope`], of the hull of these points.
     Scope(&'q [Point]),
@@ -213,7 +211,7 @@ impl CornerQuery<'_> {
             | CornerQuery::CornerCut { .. }
             | CornerQuery::Relax { .. }
             | CornerQuery::Flip { .. }
-            | CornerQuery::Detour { .. } => true,
+            | CornerQuery::Detours { .. } => true,
             CornerQuery::RelaxesCorners | CornerQuery::Scope(_) => false,
         }
     }
@@ -224,8 +222,10 @@ impl CornerQuery<'_> {
 pub enum CornerAnswer<'s> {
     /// To the chamfer and cut limits.
     Limit(Real),
-    /// To a relaxation, a flip or a detour.
+    /// To a relaxation or a flip.
     Corner(Option<Point>),
+    /// To [`CornerQuery::Detours`].
+    Detours(Option<[Option<Point>; 2]>),
     /// To [`CornerQuery::RelaxesCorners`].
     Exact(bool),
     /// To [`CornerQuery::Scope`].
@@ -242,6 +242,12 @@ impl<'s> CornerAnswer<'s> {
     fn corner(self) -> Option<Option<Point>> {
         match self {
             CornerAnswer::Corner(x) => Some(x),
+            _ => None,
+        }
+    }
+    fn detours(self) -> Option<Option<[Option<Point>; 2]>> {
+        match self {
+            CornerAnswer::Detours(d) => Some(d),
             _ => None,
         }
     }
@@ -313,10 +319,10 @@ where
             .unwrap_or_else(|| self.inner().flip_chain(a, vs, b))
     }
     #[inline]
-    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
-        self.corner_hook(CornerQuery::Detour { p, q, left })
-            .and_then(CornerAnswer::corner)
-            .unwrap_or_else(|| self.inner().detour(p, q, left))
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
+        self.corner_hook(CornerQuery::Detours { p, q })
+            .and_then(CornerAnswer::detours)
+            .unwrap_or_else(|| self.inner().detours(p, q))
     }
     #[inline]
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {

@@ -2,15 +2,10 @@ use super::corner::CornerQueries;
 use super::tighten::tighten;
 use crate::geometry::{Point, Real};
 use crate::path::polyline_length;
+use std::collections::HashSet;
 
-/// Longest run of consecutive corners replaced at once.
-const MAX_CHAIN: usize = 3;
 /// Sweeps over the corners at most.
 const MAX_SWEEPS: usize = 3;
-/// A candidate is tightened only when, before tightening, it is no longer than the path by
-/// more than this fraction: its corners still sit where the old class put them, and
-/// relaxing them recovers about this much.
-const SLACK: Real = 0.02;
 /// Detours at most in the repair of one bridge, and how deeply they nest.
 const MAX_DETOURS: usize = 12;
 const MAX_DEPTH: usize = 6;
@@ -23,33 +18,38 @@ const WINDOW: usize = 2;
 /// Tightening only slides corners toward tangency, so it keeps the side on which the search
 /// happened to pass each obstacle; its flips change the side of the obstacles inside one
 /// corner's triangle, but not of an obstacle group that reaches beyond it (the far gap of a
-/// wall, a node the path went round the long way because a neighbouring corner was placed for
-/// the old class). For each run of one to three consecutive corners `v_i..v_j`, between `a`
-/// and `b`:
+/// wall, a node passed the long way because the neighbouring corner sits where the old class
+/// put it). For each corner `v`, and each pair of consecutive corners that turn the same way
+/// (one group wrapped by two corners), between `a` and `b`:
 ///
-/// 1. the run is removed and `a`–`b` bridged around the first obstacle group it meets, on
-///    each side in turn ([`CornerQueries::detour`]: one corner tangent to the group);
+/// 1. the corners are removed and `a`–`b` bridged around the first obstacle group it meets, on each
+///    side in turn ([`CornerQueries::detours`]: one corner tangent to the group);
 /// 2. the bridge's legs are repaired the same way, around each group they still meet, the
 ///    shorter side first, until every leg is free (at most 12 detours, nested 6 deep);
-/// 3. a bridge no longer than the path by more than 2 % is tightened with the two corners on
-///    either side of it, and kept when the result is shorter than the path.
+/// 3. a bridge that makes the path shorter as it stands (its corners still where the old
+///    class put them) is checked leg by leg, tightened with the two corners on either side
+///    of it, and kept when that is shorter still than the path.
 ///
-/// Sweeps over all runs repeat while one improves the path (3 at most); a last tightening of
-/// the whole path settles the corners next to the changes. Never lengthens the path, keeps
-/// its end points, and only ever adds free segments (each bridge leg is checked). A checker
-/// that offers no detours leaves the path as it is. Returns the path and whether it changed.
+/// Sweeps over the corners repeat while one improves the path (3 at most), each corner
+/// between the same neighbours tried once. Never lengthens the path, keeps its end points,
+/// and only ever adds free segments. A checker that offers no detours leaves the path as it
+/// is. Returns the path and whether it changed.
 ///
-/// Cost: per run, two detours and their repairs (a segment query and one cluster's size
-/// each) and, for the few bridges that pass the 2 % test, one local tightening.
+/// Cost: per corner, the detours of its bridges and their repairs (a segment query and one
+/// obstacle group's size each) and, for the few bridges that shorten the path, one local
+/// tightening.
 pub fn escape<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
     let mut best = path.to_vec();
     let mut len = polyline_length(&best);
     let mut changed = false;
+    // A corner tried once between the same neighbours gives the same answer: whether its
+    // bridges beat the path does not depend on the rest of the path.
+    let mut tried = HashSet::new();
     for _ in 0..MAX_SWEEPS {
         let mut improved = false;
         let mut i = 1;
         while i + 1 < best.len() {
-            match improve_at(checker, &best, i, len) {
+            match improve_at(checker, &best, i, len, &mut tried) {
                 Some(better) => {
                     best = better;
                     len = polyline_length(&best);
@@ -63,42 +63,58 @@ pub fn escape<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Po
         }
         changed = true;
     }
-    if !changed {
-        return (path.to_vec(), false);
-    }
-    let (settled, _) = tighten(checker, &best);
-    if polyline_length(&settled) < len {
-        best = settled;
-    }
-    (best, true)
+    (best, changed)
 }
 
-/// The shortest of the paths that replace a run of corners starting at `best[i]` by a bridge
-/// of detours and tighten it, when one is shorter than `len`.
+/// Whether the two corners of `p[0..4]` turn the same way.
+fn same_turn(p: &[Point]) -> bool {
+    let turn = |a: Point, v: Point, b: Point| (v - a).cross(b - v);
+    turn(p[0], p[1], p[2]) * turn(p[1], p[2], p[3]) > 0.0
+}
+
+/// Points of a path, bit for bit, as a key.
+fn key(run: &[Point]) -> Vec<u64> {
+    run.iter()
+        .flat_map(|p| [p.x.to_bits(), p.y.to_bits()])
+        .collect()
+}
+
+/// The shortest of the paths that replace corner `best[i]` (or it and the next, when both turn
+/// the same way) by a bridge of detours and tighten it, when one is shorter than `len`.
 fn improve_at<C: CornerQueries + ?Sized>(
     checker: &C,
     best: &[Point],
     i: usize,
     len: Real,
+    tried: &mut HashSet<Vec<u64>>,
 ) -> Option<Vec<Point>> {
     let n = best.len();
     let mut found: Option<(Real, Vec<Point>)> = None;
-    for k in 1..=MAX_CHAIN {
-        if i + k >= n {
+    for k in 1..=2 {
+        // A pair only when both corners turn the same way: one group wrapped by two corners
+        // (a wide corner split for the smoother), which a bridge must pass whole.
+        if i + k >= n || (k == 2 && !same_turn(&best[i - 1..=i + 2])) {
             break;
         }
+        if !tried.insert(key(&best[i - 1..=i + k])) {
+            continue;
+        }
         let (a, b) = (best[i - 1], best[i + k]);
-        for left in [true, false] {
-            let Some(bridge) = bridge(checker, a, b, left) else {
-                continue;
-            };
+        // A bridge must be shorter than the corners it replaces (and than the best so far).
+        let run = polyline_length(&best[i - 1..=i + k]);
+        let bar = found.as_ref().map_or(len, |(l, _)| *l);
+        for bridge in bridges(checker, a, b, run - (len - bar)) {
             let mut cand = Vec::with_capacity(n + bridge.len());
             cand.extend_from_slice(&best[..i]);
             cand.extend_from_slice(&bridge);
             cand.extend_from_slice(&best[i + k..]);
-            let raw = polyline_length(&cand);
             let bar = found.as_ref().map_or(len, |(l, _)| *l);
-            if raw >= bar * (1.0 + SLACK) {
+            if polyline_length(&cand) >= bar {
+                continue;
+            }
+            // Every leg of the bridge, by the checker's own segment query.
+            let legs = &cand[i - 1..=i + bridge.len()];
+            if !legs.windows(2).all(|s| checker.segment_free(s[0], s[1])) {
                 continue;
             }
             // Tighten the new stretch with a few fixed corners around it.
@@ -118,62 +134,81 @@ fn improve_at<C: CornerQueries + ?Sized>(
     found.map(|(_, p)| p)
 }
 
-/// The corners of a free path from `a` to `b` that first passes the group of obstacles
-/// blocking `a`–`b` on the side `left` asks for, then repairs its legs (none when `a`–`b` is
-/// free); `None` when no repair within the limits frees every leg.
-fn bridge<C: CornerQueries + ?Sized>(
+/// The corners of free paths from `a` to `b`, each shorter than `limit`, that first pass the
+/// group of obstacles blocking `a`–`b` on its left, then on its right, their legs repaired:
+/// the empty bridge when `a`–`b` is free; a side is left out when no repair within the limits
+/// frees every leg. A detour never shortens a leg (the triangle inequality), so a side is
+/// given up as soon as its length so far reaches `limit`.
+fn bridges<C: CornerQueries + ?Sized>(
     checker: &C,
     a: Point,
     b: Point,
-    left: bool,
-) -> Option<Vec<Point>> {
-    if checker.segment_free(a, b) {
-        return left.then(Vec::new);
-    }
-    let t = checker.detour(a, b, left)?;
+    limit: Real,
+) -> Vec<Vec<Point>> {
+    let Some(sides) = checker.detours(a, b) else {
+        return vec![Vec::new()];
+    };
     let mut out = Vec::new();
-    let mut budget = MAX_DETOURS;
-    (repair(checker, a, t, MAX_DEPTH, &mut budget, &mut out) && {
-        out.push(t);
-        repair(checker, t, b, MAX_DEPTH, &mut budget, &mut out)
-    })
-    .then_some(out)
+    for t in sides.into_iter().flatten() {
+        let mut slack = limit - a.dist(t) - t.dist(b);
+        if slack <= 0.0 {
+            continue;
+        }
+        let mut corners = Vec::new();
+        let mut budget = MAX_DETOURS;
+        let mut repair = |p, q, corners: &mut Vec<Point>| {
+            repair(checker, p, q, MAX_DEPTH, &mut budget, &mut slack, corners)
+        };
+        if repair(a, t, &mut corners) && {
+            corners.push(t);
+            repair(t, b, &mut corners)
+        } {
+            out.push(corners);
+        }
+    }
+    out
 }
 
-/// Append to `out` the corners of a free path from `a` to `b` (neither end included): none
-/// when `a`–`b` is free, else a detour around the first group blocking it, the shorter side
-/// first, its legs repaired in turn.
+/// Append to `out` the corners of a path from `a` to `b` (neither end included) whose legs
+/// meet no obstacle group and that is longer than `a`–`b` by less than `slack` (which it
+/// spends): none when `a`–`b` is free, else a detour around the first group blocking it, the
+/// shorter side first, its legs repaired in turn.
 fn repair<C: CornerQueries + ?Sized>(
     checker: &C,
     a: Point,
     b: Point,
     depth: usize,
     budget: &mut usize,
+    slack: &mut Real,
     out: &mut Vec<Point>,
 ) -> bool {
-    if checker.segment_free(a, b) {
+    let Some(sides) = checker.detours(a, b) else {
         return true;
-    }
+    };
     if depth == 0 || *budget == 0 {
         return false;
     }
     *budget -= 1;
-    let mut sides: Vec<(Real, Point)> = [true, false]
+    let direct = a.dist(b);
+    let mut sides: Vec<(Real, Point)> = sides
         .into_iter()
-        .filter_map(|left| checker.detour(a, b, left))
-        .map(|t| (a.dist(t) + t.dist(b), t))
+        .flatten()
+        .map(|t| (a.dist(t) + t.dist(b) - direct, t))
+        .filter(|&(extra, _)| extra < *slack)
         .collect();
     sides.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mark = out.len();
-    for (_, t) in sides {
-        if repair(checker, a, t, depth - 1, budget, out) && {
+    let (mark, left) = (out.len(), *slack);
+    for (extra, t) in sides {
+        *slack = left - extra;
+        if repair(checker, a, t, depth - 1, budget, slack, out) && {
             out.push(t);
-            repair(checker, t, b, depth - 1, budget, out)
+            repair(checker, t, b, depth - 1, budget, slack, out)
         } {
             return true;
         }
         out.truncate(mark);
     }
+    *slack = left;
     false
 }
 
@@ -199,7 +234,7 @@ mod tests {
         assert!(far.windows(2).all(|q| w.segment_free(q[0], q[1])));
         let (tight, _) = tighten(&w, &far);
         let (out, changed) = escape(&w, &tight);
-        assert!(changed);
+        assert!(changed, "{tight:?}");
         assert!(out.windows(2).all(|q| w.segment_free(q[0], q[1])));
         assert_eq!((out[0], *out.last().unwrap()), (s, g));
         // Through the near gap, round the top of the disk below it (centre (50, 34)).

@@ -180,24 +180,28 @@ impl DiskWorld {
     /// first from `a`, `None` when the segment meets no disk. Cost: one segment query and the
     /// cluster's size (the clusters are found on first need).
     pub(crate) fn first_cluster_on_segment(&self, a: Point, b: Point) -> Option<&[u32]> {
+        let hit = SegmentHit::new(a, b);
         let ab = b - a;
         let len2 = ab.norm2();
         let mut first: Option<(Real, u32)> = None;
-        for id in self.ids_on_segment(a, b) {
+        let _ = self.grid.visit_segment(a, b, |id| {
             let d = &self.disks[id as usize];
-            // Where the segment enters the disk (its parameter, 0 when `a` is inside).
-            let w = a - d.center;
-            let t = if len2 > 0.0 {
-                let (qb, qc) = (w.dot(ab), w.norm2() - d.radius * d.radius);
-                let disc = (qb * qb - len2 * qc).max(0.0);
-                ((-qb - disc.sqrt()) / len2).max(0.0)
-            } else {
-                0.0
-            };
-            if first.is_none_or(|(tf, _)| t < tf) {
-                first = Some((t, id));
+            if hit.meets(d) {
+                // Where the segment enters the disk (its parameter, 0 when `a` is inside).
+                let w = a - d.center;
+                let t = if len2 > 0.0 {
+                    let (qb, qc) = (w.dot(ab), w.norm2() - d.radius * d.radius);
+                    let disc = (qb * qb - len2 * qc).max(0.0);
+                    ((-qb - disc.sqrt()) / len2).max(0.0)
+                } else {
+                    0.0
+                };
+                if first.is_none_or(|(tf, _)| t < tf) {
+                    first = Some((t, id));
+                }
             }
-        }
+            ControlFlow::Continue(())
+        });
         let (_, id) = first?;
         let clusters = self.clusters();
         Some(clusters.members(clusters.of[id as usize]))

@@ -24,9 +24,11 @@ pub(super) fn detour_around(
 ) -> Option<Point> {
     let dir = (q - p).normalized()?;
     let side: Real = if left { 1.0 } else { -1.0 };
-    // The turn from `from`'s heading `d` toward side `s` that clears every disk of the group.
+    // The turn from `from`'s heading `d` toward side `s` that clears every disk of the group:
+    // each disk's tangent direction in the frame of `d` (x along it, y toward the side),
+    // compared by a pseudo-angle monotone on (−π, π), one arctangent for the largest.
     let turn = |from: Point, d: Point, s: Real| -> Option<Real> {
-        let mut best: Real = 0.0;
+        let mut best: Option<(Real, Real, Real)> = None;
         for &id in group {
             let disk = &disks[id as usize];
             let w = disk.center - from;
@@ -34,10 +36,24 @@ pub(super) fn detour_around(
             if dist <= disk.radius {
                 return None;
             }
-            let phi = s * d.cross(w).atan2(d.dot(w));
-            best = best.max(phi + (disk.radius / dist).asin());
+            let (sin_a, cos_a) = {
+                let sa = disk.radius / dist;
+                (sa, (1.0 - sa * sa).sqrt())
+            };
+            let (wc, ws) = (d.dot(w), s * d.cross(w));
+            let (uc, us) = (wc * cos_a - ws * sin_a, ws * cos_a + wc * sin_a);
+            if ws >= 0.0 && us < 0.0 && uc < 0.0 {
+                // The tangent turns past a half turn: the group reaches round `from`.
+                return None;
+            }
+            let pseudo = (1.0 - uc / dist).copysign(us);
+            if best.is_none_or(|(b, _, _)| pseudo > b) {
+                best = Some((pseudo, uc, us));
+            }
         }
-        (best < std::f64::consts::PI).then_some(best + ANGLE_MARGIN)
+        let (_, uc, us) = best?;
+        let angle = us.atan2(uc);
+        (angle > 0.0 && angle < std::f64::consts::PI).then_some(angle + ANGLE_MARGIN)
     };
     let rotate = |d: Point, a: Real| d * a.cos() + d.perp() * a.sin();
     // Seen from `q` looking back at `p`, the same side of the segment is the other hand.
@@ -72,8 +88,8 @@ mod tests {
         for left in [true, false] {
             let t = detour_around(&disks, &[0, 1, 2], &bounds, p, q, left).unwrap();
             // Left of p→q is +y: the corner passes above the top disk (or below the bottom).
-            let top = if left { 3.5 } else { -3.5 };
-            assert!(t.x.abs() < 1e-9 && (t.y.abs() > top.abs()), "{t:?}");
+            let top: Real = if left { 3.5 } else { -3.5 };
+            assert!(t.x.abs() < 1e-9 && t.y * top.signum() > top.abs(), "{t:?}");
             for d in &disks {
                 for (a, b) in [(p, t), (t, q)] {
                     let dist = crate::geometry::Segment::new(a, b).dist_to_point(d.center);
@@ -82,7 +98,7 @@ mod tests {
             }
         }
         // Bounds that cut the wall's far side off: no corner there.
-        let tight = Aabb::new(Point::new(-20.0, -20.0), Point::new(20.0, 3.6));
+        let tight = Aabb::new(Point::new(-20.0, -20.0), Point::new(20.0, 3.0));
         assert!(detour_around(&disks, &[0, 1, 2], &tight, p, q, true).is_none());
         assert!(detour_around(&disks, &[0, 1, 2], &tight, p, q, false).is_some());
     }

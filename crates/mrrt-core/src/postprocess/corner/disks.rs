@@ -91,9 +91,10 @@ impl CornerQueries for DiskWorld {
 
     /// Around the cluster of overlapping disks that `p`–`q` meets first: the ray from `p` and
     /// the ray from `q` tangent to the cluster's outermost disks on that side, where they meet.
-    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
         let group = self.first_cluster_on_segment(p, q)?;
-        detour_around(self.disks(), group, &self.bounds(), p, q, left)
+        let around = |left| detour_around(self.disks(), group, &self.bounds(), p, q, left);
+        Some([around(true), around(false)])
     }
 
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {

@@ -98,9 +98,9 @@ impl CornerQueries for MapWorld {
             Some(_) => None,
         }
     }
-    fn detour(&self, p: Point, q: Point, left: bool) -> Option<Point> {
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
         match self.cells() {
-            None => self.disks().detour(p, q, left),
+            None => self.disks().detours(p, q),
             Some(_) => None,
         }
     }
