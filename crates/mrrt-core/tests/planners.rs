@@ -373,3 +373,35 @@ fn magnitudes_beyond_the_allowed_range_are_refused_by_name() {
     assert_eq!(err.field, "obstacles[0].radius", "{err}");
     assert!(err.message.contains("1e153 is out of range"), "{err}");
 }
+
+proptest! {
+    // 150 walls worlds; PROPTEST_CASES raises it.
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(150), ..ProptestConfig::default() })]
+
+    /// M-RRT's default pipeline on walls worlds, where the escape from the search's homotopy
+    /// class rebuilds much of the path: every path is free by the linear scan, the same seed
+    /// gives the same path bit for bit, and escaping never lengthens the polyline.
+    #[test]
+    fn mrrt_default_on_walls_is_free_deterministic_and_no_longer_for_escaping(
+        s in common::walls_strategy(),
+        seed in 0u64..1000,
+    ) {
+        let world = World::new(s.clone()).unwrap();
+        let on = registry::plan(&world, "mrrt", seed, &Map::new()).unwrap();
+        if let Err(e) = check_result(&s, &on) {
+            return Err(TestCaseError::fail(format!("mrrt default: {e}")));
+        }
+        let again = registry::plan(&world, "mrrt", seed, &Map::new()).unwrap();
+        let bits = |r: &PlanResult| -> Vec<u64> {
+            r.path.polyline.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits()]).chain([r.path.length.to_bits()]).collect()
+        };
+        prop_assert_eq!(bits(&on), bits(&again));
+        prop_assert_eq!(&on.path.pieces, &again.path.pieces);
+        let off = registry::plan(&world, "mrrt", seed, &params(json!({"escape": false}))).unwrap();
+        prop_assert_eq!(on.status, off.status);
+        // A repaired polyline may be longer: feasibility of the turns comes first.
+        if on.ok() && !on.path.repair.needed && !off.path.repair.needed {
+            prop_assert!(length(&on.path.polyline) <= length(&off.path.polyline) + 1e-9);
+        }
+    }
+}

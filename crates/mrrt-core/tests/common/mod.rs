@@ -110,3 +110,72 @@ pub fn world_strategy() -> impl Strategy<Value = Scenario> {
             World::new(s.clone()).ok().map(|_| s)
         })
 }
+
+/// Random walls worlds on 100 x 60 m: 2-5 walls of overlapping disks (radius 1.2-2 m, 1.6
+/// radii apart) across the width, each at a random place and slant with one or two gaps of
+/// 1.5-8 m, 0-30 small posts anywhere, start on the left and goal on the right (worlds where
+/// either is blocked are filtered out). The homotopy class is the choice of gap in each wall
+/// and of side of each post.
+pub fn walls_strategy() -> impl Strategy<Value = Scenario> {
+    let wall = (
+        0.0..1.0f64,                                                // place across the width
+        -0.35..0.35f64,                                             // slant, radians from vertical
+        1.2..2.0f64,                                                // disk radius
+        prop::collection::vec((0.05..0.95f64, 1.5..8.0f64), 1..=2), // gaps: centre, width
+    );
+    let post = (0.0..100.0f64, 0.0..60.0f64, 0.2..0.8f64);
+    (
+        prop::collection::vec(wall, 2..=5),
+        prop::collection::vec(post, 0..30),
+        0.05..0.95f64,
+        0.05..0.95f64,
+    )
+        .prop_filter_map("start or goal blocked", |(walls, posts, sy, gy)| {
+            let n = walls.len() as Real;
+            let mut obstacles = Vec::new();
+            for (k, (place, slant, r, gaps)) in walls.iter().enumerate() {
+                let x0 = 15.0 + 70.0 * (k as Real + 0.2 + 0.6 * place) / n;
+                let (dx, dy) = (slant.sin(), slant.cos());
+                let mut t = -5.0;
+                while t < 65.0 {
+                    let y = t * dy;
+                    let open = gaps
+                        .iter()
+                        .any(|&(c, w)| (y - 60.0 * c).abs() < w / 2.0 + r);
+                    if !open {
+                        obstacles.push(ObstacleSpec::Circle {
+                            center: Point::new(x0 + (t - 30.0) * dx, y),
+                            radius: *r,
+                        });
+                    }
+                    t += 1.6 * r;
+                }
+            }
+            obstacles.extend(posts.iter().map(|&(x, y, r)| ObstacleSpec::Circle {
+                center: Point::new(x, y),
+                radius: r,
+            }));
+            let s = Scenario {
+                format: SCENARIO_FORMAT.into(),
+                name: None,
+                bounds: [0.0, 0.0, 100.0, 60.0],
+                robot: Some(RobotSpec {
+                    radius: 0.2,
+                    speed: None,
+                    max_angular_speed: None,
+                    min_turn_radius: None,
+                }),
+                obstacles,
+                static_nodes: None,
+                mobile_nodes: None,
+                moving_obstacles: Vec::new(),
+                grid: None,
+                start: Point::new(3.0, 60.0 * sy),
+                goal: Point::new(97.0, 60.0 * gy),
+                failures: None,
+                start_yaw: None,
+                goal_yaw: None,
+            };
+            World::new(s.clone()).ok().map(|_| s)
+        })
+}
