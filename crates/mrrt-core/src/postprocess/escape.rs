@@ -63,7 +63,54 @@ pub fn escape<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Po
         }
         changed = true;
     }
+    if changed {
+        // The local tightenings kept their windows' ends: settle the whole path once.
+        let (settled, _) = tighten(checker, &best);
+        if polyline_length(&settled) < len {
+            best = settled;
+        }
+        collapse_close(checker, &mut best);
+    }
     (best, changed)
+}
+
+/// Corners closer together than this (metres) are one bend to a robot: two tangents round a
+/// small disk a few millimetres apart leave the smoother a sliver of a line between two
+/// curves, which a tracker cannot follow.
+const CLOSE: Real = 0.05;
+
+/// Replace each pair of corners closer than [`CLOSE`] by one corner, when its legs are free:
+/// either of the two or where the outer legs meet, whichever leaves the shorter path.
+fn collapse_close<C: CornerQueries + ?Sized>(checker: &C, p: &mut Vec<Point>) {
+    let mut i = 1;
+    while i + 2 < p.len() {
+        if p[i].dist(p[i + 1]) >= CLOSE {
+            i += 1;
+            continue;
+        }
+        let (a, b) = (p[i - 1], p[i + 2]);
+        // Where the outer legs meet, when they do ahead of both.
+        let (d1, d3) = (p[i] - a, b - p[i + 1]);
+        let det = d1.cross(d3);
+        let meet = (det.abs() > 1e-15)
+            .then(|| {
+                let t = (p[i + 1] - p[i]).cross(d3) / det;
+                let u = d1.cross(p[i + 1] - p[i]) / det;
+                (t >= 0.0 && u >= 0.0).then(|| p[i] + d1 * t)
+            })
+            .flatten();
+        let keep = [Some(p[i]), Some(p[i + 1]), meet]
+            .into_iter()
+            .flatten()
+            .filter(|&v| checker.segment_free(a, v) && checker.segment_free(v, b))
+            .min_by(|&u, &v| (a.dist(u) + u.dist(b)).total_cmp(&(a.dist(v) + v.dist(b))));
+        match keep {
+            Some(v) => {
+                p.splice(i..i + 2, [v]);
+            }
+            None => i += 1,
+        }
+    }
 }
 
 /// Whether the two corners of `p[0..4]` turn the same way.
