@@ -18,7 +18,7 @@ fn plan_parameters_are_reported_by_field() {
     let world = World::new(Builtin::by_name("low_density").unwrap().generate(0)).unwrap();
     let cases = [
         ("rrt*", json!({}), "planner", "planner: unknown planner \"rrt*\"; known: rrt, mrrt, rrt_connect, rrt_star, informed_rrt_star, visibility"),
-        ("rrt", json!({"d_free_init": 5.0}), "d_free_init", "d_free_init: unknown parameter for rrt; known: step, goal_bias, connect, max_iterations, time_limit, prune, tighten, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius"),
+        ("rrt", json!({"d_free_init": 5.0}), "d_free_init", "d_free_init: unknown parameter for rrt; known: step, goal_bias, connect, max_iterations, time_limit, prune, tighten, escape, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius"),
         ("visibility", json!({"prune": true}), "prune", "prune: unknown parameter for visibility; known: time_limit, clearance, goal_radius, min_turn_radius"),
         ("mrrt", json!({"step": -1.0}), "step", "step: must be in [0.000001, 1000000000], got -1"),
         ("mrrt", json!({"max_iterations": 1.5}), "max_iterations", "max_iterations: expected a whole number >= 0, got 1.5"),
@@ -38,7 +38,7 @@ fn plan_parameters_are_reported_by_field() {
     let e = registry::smooth_path(&world, &[s.start, s.goal], &params(json!({"step": 3.0})));
     assert_eq!(
         e.unwrap_err().to_string(),
-        "step: unknown parameter; known: prune, tighten, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius"
+        "step: unknown parameter; known: prune, tighten, escape, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius"
     );
     let e = registry::smooth_path(&world, &[s.start], &Map::new()).unwrap_err();
     assert_eq!(
@@ -64,7 +64,7 @@ fn tool_parameters_name_the_tool_and_its_own() {
     match registry::simulate(&moving, "rrt_connect", 1, &params(json!({"foo": 1}))) {
         Err(SimError::Parameter(e)) => {
             let text = e.to_string();
-            assert!(text.starts_with("foo: unknown parameter for rrt_connect; known: step, max_iterations, time_limit, prune, tighten, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius; simulation: control_hz, horizon_s, "), "{text}");
+            assert!(text.starts_with("foo: unknown parameter for rrt_connect; known: step, max_iterations, time_limit, steering, prune, tighten, escape, smoothing, repair, turn_margin, clearance, preferred_clearance, clearance_weight, goal_radius, goal_yaw_tolerance, min_turn_radius; simulation: control_hz, horizon_s, "), "{text}");
         }
         other => panic!("{other:?}"),
     }
