@@ -1,9 +1,12 @@
 use super::corner::CornerQueries;
-use super::tighten::tighten;
+use super::tighten::tighten_with;
 use crate::geometry::{Point, Real};
 use crate::path::polyline_length;
 use std::collections::HashSet;
 
+/// Corners that lengthen the path over the straight line between their neighbours by less than
+/// this fraction of its length are not bridged.
+const MIN_GAIN: Real = 1e-4;
 /// Sweeps over the corners at most.
 const MAX_SWEEPS: usize = 3;
 /// Detours at most in the repair of one bridge, and how deeply they nest.
@@ -27,8 +30,8 @@ const WINDOW: usize = 2;
 /// 2. the bridge's legs are repaired the same way, around each group they still meet, the
 ///    shorter side first, until every leg is free (at most 12 detours, nested 6 deep);
 /// 3. a bridge that makes the path shorter as it stands (its corners still where the old
-///    class put them) is checked leg by leg, tightened with the two corners on either side
-///    of it, and kept when that is shorter still than the path.
+///    class put them) is checked leg by leg, tightened (without flips: the bridge chose the
+///    sides) with the two corners on either side of it, and kept.
 ///
 /// Sweeps over the corners repeat while one improves the path (3 at most), each corner
 /// between the same neighbours tried once. Never lengthens the path, keeps its end points,
@@ -64,11 +67,6 @@ pub fn escape<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Po
         changed = true;
     }
     if changed {
-        // The local tightenings kept their windows' ends: settle the whole path once.
-        let (settled, _) = tighten(checker, &best);
-        if polyline_length(&settled) < len {
-            best = settled;
-        }
         collapse_close(checker, &mut best);
     }
     (best, changed)
@@ -147,8 +145,13 @@ fn improve_at<C: CornerQueries + ?Sized>(
             continue;
         }
         let (a, b) = (best[i - 1], best[i + k]);
-        // A bridge must be shorter than the corners it replaces (and than the best so far).
+        // A bridge must be shorter than the corners it replaces (and than the best so far),
+        // and is no shorter than `a`–`b`: corners that bend the path by less than a hair
+        // cannot gain enough to be worth a bridge.
         let run = polyline_length(&best[i - 1..=i + k]);
+        if run - a.dist(b) <= MIN_GAIN * len {
+            continue;
+        }
         let bar = found.as_ref().map_or(len, |(l, _)| *l);
         for bridge in bridges(checker, a, b, run - (len - bar)) {
             let mut cand = Vec::with_capacity(n + bridge.len());
@@ -167,7 +170,7 @@ fn improve_at<C: CornerQueries + ?Sized>(
             // Tighten the new stretch with a few fixed corners around it.
             let lo = (i - 1).saturating_sub(WINDOW);
             let hi = (i + bridge.len() + WINDOW).min(cand.len() - 1);
-            let (local, _) = tighten(checker, &cand[lo..=hi]);
+            let (local, _) = tighten_with(checker, &cand[lo..=hi], 0);
             let mut t = Vec::with_capacity(cand.len());
             t.extend_from_slice(&cand[..lo]);
             t.extend_from_slice(&local);
@@ -263,6 +266,7 @@ fn repair<C: CornerQueries + ?Sized>(
 mod tests {
     use super::*;
     use crate::geometry::{Aabb, Disk};
+    use crate::postprocess::tighten;
     use crate::world::{CollisionChecker, DiskWorld};
 
     #[test]

@@ -52,6 +52,15 @@ const MOVE_TOL: Real = 1e-6;
 ///
 /// Cost: a few passes of one local, exact query per corner.
 pub fn tighten<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<Point>, bool) {
+    tighten_with(checker, path, MAX_FLIPS)
+}
+
+/// [`tighten`] with at most `flips` rounds of flips (stage 3; none when 0).
+pub(super) fn tighten_with<C: CornerQueries + ?Sized>(
+    checker: &C,
+    path: &[Point],
+    flips: usize,
+) -> (Vec<Point>, bool) {
     if path.len() <= 2 {
         // No corner: nothing to tighten (an empty or one-point path included).
         return (path.to_vec(), false);
@@ -82,7 +91,7 @@ pub fn tighten<C: CornerQueries + ?Sized>(checker: &C, path: &[Point]) -> (Vec<P
     }
     // A corner around one obstacle may be shorter on its other side: flip, relax, again.
     let mut tried: Option<Snapshot> = None;
-    for _ in 0..MAX_FLIPS {
+    for _ in 0..flips {
         let mut flipped = false;
         q.refresh(&cur);
         let start = Snapshot::new(&cur, &[]);
