@@ -89,7 +89,7 @@ OURS = {
             "mrrt",
             "mrrt",
             (("preset", "default"),),
-            "M-RRT complete, default preset (prune, tighten, optimal smoothing, repair)",
+            "M-RRT complete, default preset (prune, tighten, escape, optimal smoothing, repair)",
         ),
         PlannerSpec(
             "rrt_connect", "mrrt", "rrt_connect", (), "RRT-Connect, default post-processing"
