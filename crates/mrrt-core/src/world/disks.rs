@@ -26,6 +26,10 @@ struct Clusters {
     /// Cluster `c` holds `members[start[c]..start[c + 1]]`.
     start: Vec<u32>,
     members: Vec<u32>,
+    /// The members that can touch a line supporting the cluster's union, cluster by cluster
+    /// like `members` (see [`outline`]): every tangent from outside touches one of them.
+    outline_start: Vec<u32>,
+    outline: Vec<u32>,
 }
 
 impl Clusters {
@@ -35,6 +39,79 @@ impl Clusters {
     fn members(&self, c: u32) -> &[u32] {
         &self.members[self.start[c as usize] as usize..self.start[c as usize + 1] as usize]
     }
+    fn outline(&self, c: u32) -> &[u32] {
+        let (a, b) = (
+            self.outline_start[c as usize],
+            self.outline_start[c as usize + 1],
+        );
+        &self.outline[a as usize..b as usize]
+    }
+}
+
+/// The disks of `ids` that can touch a line supporting their union: those whose centre is a
+/// vertex of the convex hull of the centres, and any other whose radius exceeds the smallest
+/// radius among those vertices by more than its centre's depth inside the hull. For any
+/// direction `u`, the hull reaches `depth` beyond such a centre, so a disk left out never
+/// reaches further along `u` than a vertex disk does. Cost: O(n log n + n h) for `h` hull
+/// vertices.
+fn outline(disks: &[Disk], ids: &[u32]) -> Vec<u32> {
+    if ids.len() <= 3 {
+        return ids.to_vec();
+    }
+    let c = |i: u32| disks[i as usize].center;
+    // Andrew's monotone chain over the centres.
+    let mut pts: Vec<u32> = ids.to_vec();
+    pts.sort_by(|&a, &b| c(a).x.total_cmp(&c(b).x).then(c(a).y.total_cmp(&c(b).y)));
+    let mut hull: Vec<u32> = Vec::with_capacity(2 * pts.len());
+    for pass in 0..2 {
+        let base = hull.len();
+        let order: Vec<u32> = match pass {
+            0 => pts.clone(),
+            _ => pts.iter().rev().copied().collect(),
+        };
+        for &q in &order {
+            while hull.len() >= base + 2 {
+                let (o, a) = (c(hull[hull.len() - 2]), c(hull[hull.len() - 1]));
+                if (a - o).cross(c(q) - o) <= 0.0 {
+                    hull.pop();
+                } else {
+                    break;
+                }
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    let r_min = hull
+        .iter()
+        .map(|&i| disks[i as usize].radius)
+        .fold(Real::INFINITY, Real::min);
+    let mut out = hull.clone();
+    for &j in ids {
+        if hull.contains(&j) {
+            continue;
+        }
+        let p = c(j);
+        // The centre's depth inside the (counter-clockwise) hull: the nearest edge line; 0
+        // when the centres are collinear (the hull is the segment between its two ends).
+        if hull.len() < 3 {
+            if disks[j as usize].radius > r_min {
+                out.push(j);
+            }
+            continue;
+        }
+        let depth = (0..hull.len())
+            .map(|k| {
+                let (a, b) = (c(hull[k]), c(hull[(k + 1) % hull.len()]));
+                (b - a).cross(p - a) / a.dist(b).max(Real::MIN_POSITIVE)
+            })
+            .fold(Real::INFINITY, Real::min);
+        if disks[j as usize].radius > r_min + depth.max(0.0) {
+            out.push(j);
+        }
+    }
+    out.sort_unstable();
+    out
 }
 
 impl DiskWorld {
@@ -107,7 +184,20 @@ impl DiskWorld {
                 members[fill[c as usize] as usize] = i as u32;
                 fill[c as usize] += 1;
             }
-            Clusters { of, start, members }
+            let mut outline_start = vec![0u32];
+            let mut outlines = Vec::new();
+            for c in 0..count as usize {
+                let ids = &members[start[c] as usize..start[c + 1] as usize];
+                outlines.extend(outline(&self.disks, ids));
+                outline_start.push(outlines.len() as u32);
+            }
+            Clusters {
+                of,
+                start,
+                members,
+                outline_start,
+                outline: outlines,
+            }
         })
     }
 
@@ -176,9 +266,11 @@ impl DiskWorld {
         out
     }
 
-    /// The cluster of mutually overlapping disks (their ids) that the segment `a`–`b` meets
-    /// first from `a`, `None` when the segment meets no disk. Cost: one segment query and the
-    /// cluster's size (the clusters are found on first need).
+    /// The cluster of mutually overlapping disks that the segment `a`–`b` meets first from
+    /// `a`, as the ids of its outline (the members that can touch a line supporting the
+    /// cluster: every tangent to the cluster from outside touches one of them); `None` when
+    /// the segment meets no disk. Cost: one segment query (the clusters and their outlines
+    /// are found on first need).
     pub(crate) fn first_cluster_on_segment(&self, a: Point, b: Point) -> Option<&[u32]> {
         let hit = SegmentHit::new(a, b);
         let ab = b - a;
@@ -204,7 +296,7 @@ impl DiskWorld {
         });
         let (_, id) = first?;
         let clusters = self.clusters();
-        Some(clusters.members(clusters.of[id as usize]))
+        Some(clusters.outline(clusters.of[id as usize]))
     }
 
     /// The disks that overlap disk `id` (sharing interior points).
@@ -471,6 +563,42 @@ mod tests {
     fn random_world(seed: u64, n: usize) -> DiskWorld {
         let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
         DiskWorld::new(bounds, Rng::new(seed).disks(n, bounds, (0.2, 4.2)), 0.0)
+    }
+
+    #[test]
+    fn a_cluster_outline_reaches_as_far_as_the_whole_cluster_in_every_direction() {
+        // Dense random worlds (large clusters of unequal disks) and walls of equal disks: the
+        // support of the outline equals the support of all members along 720 directions.
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+        let wall: Vec<Disk> = (0..40)
+            .map(|i| Disk::new(Point::new(50.0, 2.0 * i as Real), 1.5))
+            .collect();
+        let worlds = [
+            random_world(11, 600),
+            random_world(12, 1200),
+            DiskWorld::new(bounds, wall, 0.0),
+        ];
+        let mut shrunk = 0;
+        for w in &worlds {
+            let cl = w.clusters();
+            for c in 0..cl.count() as u32 {
+                let (all, out) = (cl.members(c), cl.outline(c));
+                shrunk += all.len() - out.len();
+                for k in 0..720 {
+                    let a = k as Real * std::f64::consts::TAU / 720.0;
+                    let u = Point::new(a.cos(), a.sin());
+                    let reach = |ids: &[u32]| {
+                        ids.iter()
+                            .map(|&i| {
+                                w.disks[i as usize].center.dot(u) + w.disks[i as usize].radius
+                            })
+                            .fold(Real::NEG_INFINITY, Real::max)
+                    };
+                    assert!((reach(all) - reach(out)).abs() < 1e-9, "cluster {c}");
+                }
+            }
+        }
+        assert!(shrunk > 100, "outlines leave out only {shrunk} disks");
     }
 
     // The index against a linear scan over every disk (the kiddo habit: 1,000+ random queries).
