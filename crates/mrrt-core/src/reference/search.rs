@@ -26,10 +26,11 @@
 //! fourfold per pass, so the last pass dominates the cost.
 
 use super::node::{Arrival, Ending, Entry, NONE};
+use super::pocket::recessed;
 use super::rail::{build_rails, start_rail, Departure, Rail};
 use super::rim::{advance, arc_sweep, diamond, travel, travel_angle, Rim, PERIOD};
 use super::tangent::Turn;
-use super::{SearchStats, TOLERANCE};
+use super::{segment_enters, Graph, SearchStats, TOLERANCE};
 use crate::geometry::{Point, Real, Segment};
 use crate::world::DiskWorld;
 use std::collections::BinaryHeap;
@@ -51,11 +52,15 @@ struct DiskRails {
 /// The search state: rims and rails of the disks reached, the open list and the arrivals.
 pub(crate) struct Search<'w> {
     world: &'w DiskWorld,
+    graph: Graph,
     /// Where the path starts.
     pub start: Point,
     /// Where it ends.
     pub goal: Point,
     rims: Vec<Option<Rim>>,
+    /// Per disk, whether the union graph takes it in (`None`: not yet decided): its circle has
+    /// a free part and not all of it lies in pockets (see `pocket.rs`).
+    on_rim: Vec<Option<bool>>,
     /// Rails per disk (index n: the start's) and the arrivals kept on each, per turn.
     rails: Vec<Option<DiskRails>>,
     heap: BinaryHeap<Entry>,
@@ -75,8 +80,8 @@ pub(crate) struct Search<'w> {
 }
 
 impl<'w> Search<'w> {
-    /// A search from `start` to `goal` (both free) in `world`.
-    pub(crate) fn new(world: &'w DiskWorld, start: Point, goal: Point) -> Self {
+    /// A search from `start` to `goal` (both free) in `world` over the tangent graph `graph`.
+    pub(crate) fn new(world: &'w DiskWorld, start: Point, goal: Point, graph: Graph) -> Self {
         let n = world.disks().len();
         let mut rims = Vec::new();
         rims.resize_with(n, || None);
@@ -84,6 +89,8 @@ impl<'w> Search<'w> {
         rails.resize_with(n + 1, || None);
         Search {
             world,
+            graph,
+            on_rim: vec![None; n],
             start,
             goal,
             rims,
@@ -176,9 +183,7 @@ impl<'w> Search<'w> {
         let disks = self.world.disks();
         self.world
             .visit_near_segment(a, b, |id| {
-                let d = &disks[id as usize];
-                let r = d.radius - TOLERANCE;
-                if id != skip[0] && id != skip[1] && r > 0.0 && s.dist2_to_point(d.center) < r * r {
+                if id != skip[0] && id != skip[1] && segment_enters(&s, &disks[id as usize]) {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
@@ -194,6 +199,19 @@ impl<'w> Search<'w> {
         self.rim(disk)
     }
 
+    /// Whether disk `disk` enters the union graph: part of its circle is free, and not all of
+    /// that in pockets of the union ([`recessed`]).
+    fn is_on_rim(&mut self, disk: u32) -> bool {
+        if let Some(on) = self.on_rim[disk as usize] {
+            return on;
+        }
+        let (world, start, goal) = (self.world, self.start, self.goal);
+        let rim = self.ensure_rim(disk);
+        let on = !rim.is_whole() && !recessed(world, rim, start, goal);
+        self.on_rim[disk as usize] = Some(on);
+        on
+    }
+
     fn ensure_rails(&mut self, disk: u32) {
         if self.rails[disk as usize].is_none() {
             self.stats.disks_reached += 1;
@@ -205,6 +223,7 @@ impl<'w> Search<'w> {
                 rim,
                 disk,
                 &self.candidates,
+                self.union_rims(),
                 (self.start, self.goal),
                 self.bound,
                 &mut dropped,
@@ -216,6 +235,12 @@ impl<'w> Search<'w> {
                 kept: Default::default(),
             });
         }
+    }
+
+    /// The rims of the candidates, when the graph is [`Graph::Union`] (rails then keep only
+    /// tangents along the union's boundary).
+    fn union_rims(&self) -> Option<&[Option<Rim>]> {
+        (self.graph == Graph::Union).then_some(&self.rims[..])
     }
 
     /// Whether the search holds [`MAX_HELD`] departures, arrivals and open entries.
@@ -251,7 +276,9 @@ impl<'w> Search<'w> {
         self.held = 0;
         let mut candidates = Vec::new();
         for (j, d) in self.world.disks().iter().enumerate() {
-            if self.within(super::node::through_disk(start, goal, d)) {
+            if self.within(super::node::through_disk(start, goal, d))
+                && (self.graph != Graph::Union || self.is_on_rim(j as u32))
+            {
                 candidates.push(j as u32);
             }
         }
@@ -260,6 +287,7 @@ impl<'w> Search<'w> {
         let rail = start_rail(
             self.world,
             &self.candidates,
+            self.union_rims(),
             (start, goal),
             bound,
             &mut dropped,
