@@ -1,3 +1,10 @@
+//! M-RRT's default pipeline with and without escaping the search's homotopy class
+//! (`escape`), over the exact optimum, on built-in families: length ratio (median, p95, max)
+//! and plan time (the fastest of REPS runs per world, median, p95, max), in ms.
+//!
+//! `REPS=5 cargo run --release -p mrrt-core --example escape_gain walls,gaps,series3 20`
+//! (families, then seeds 0..N-1).
+
 use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
 use mrrt_core::World;
