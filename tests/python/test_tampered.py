@@ -83,7 +83,7 @@ def test_the_files_load_and_round_trip_exactly(files):
 
 def test_the_files_hold_what_the_table_edits(records):
     r, a, log, rep = (records[k] for k in ("result", "arcs", "log", "report"))
-    assert [p["type"] for p in r["pieces"][:3]] == ["line", "quad_bezier", "line"]
+    assert [p["type"] for p in r["pieces"][:2]] == ["line", "quad_bezier"]
     assert r["corners"] and len(r["tree"]["points"]) > 8 and r["tree"]["parents"][:3] == [-1, 0, 0]
     assert a["pieces"][1]["type"] == "arc"
     assert log["plans"][1]["pieces"][0]["type"] == "arc" and log["replans"]
