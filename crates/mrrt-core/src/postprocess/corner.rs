@@ -5,6 +5,7 @@
 //! [`CornerLayer`], as they forward the world's queries by [`Layer`].
 
 mod cut;
+mod detour;
 mod disks;
 mod map;
 mod relax;
@@ -112,6 +113,18 @@ pub trait CornerQueries: CollisionChecker {
         None
     }
 
+    /// The corners that take the segment `p`–`q` around the first group of obstacles it meets
+    /// from `p` (for disks: the cluster of mutually overlapping disks), on its left and on its
+    /// right (seen from `p` toward `q`): for each side, a corner `t` whose legs `p`–`t` and
+    /// `t`–`q` touch the group and leave it on that side, `t` in the bounds (the legs may meet
+    /// other obstacles). A side is `None` when one corner cannot pass the group there (the
+    /// group reaches round `p` or `q`, or the corner would leave the bounds). The whole answer
+    /// is `None` when `p`–`q` is free, or when the world offers no detours (this default).
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
+        let _ = (p, q);
+        None
+    }
+
     /// A short list of the obstacles that matter to the segment, curve, cut-limit, relaxation
     /// and flip queries inside the convex hull of `pts`, answering those exactly as this
     /// checker would (an optional speed-up for the many local queries of one tightening or
@@ -178,6 +191,13 @@ pub enum CornerQuery<'q> {
         /// The point after the chain.
         b: Point,
     },
+    /// [`CornerQueries::detours`].
+    Detours {
+        /// The start of the segment.
+        p: Point,
+        /// The end of the segment.
+        q: Point,
+    },
     /// [`CornerQueries::corner_scope`], of the hull of these points.
     Scope(&'q [Point]),
 }
@@ -190,7 +210,8 @@ impl CornerQuery<'_> {
             CornerQuery::Chamfer { .. }
             | CornerQuery::CornerCut { .. }
             | CornerQuery::Relax { .. }
-            | CornerQuery::Flip { .. } => true,
+            | CornerQuery::Flip { .. }
+            | CornerQuery::Detours { .. } => true,
             CornerQuery::RelaxesCorners | CornerQuery::Scope(_) => false,
         }
     }
@@ -203,6 +224,8 @@ pub enum CornerAnswer<'s> {
     Limit(Real),
     /// To a relaxation or a flip.
     Corner(Option<Point>),
+    /// To [`CornerQuery::Detours`].
+    Detours(Option<[Option<Point>; 2]>),
     /// To [`CornerQuery::RelaxesCorners`].
     Exact(bool),
     /// To [`CornerQuery::Scope`].
@@ -219,6 +242,12 @@ impl<'s> CornerAnswer<'s> {
     fn corner(self) -> Option<Option<Point>> {
         match self {
             CornerAnswer::Corner(x) => Some(x),
+            _ => None,
+        }
+    }
+    fn detours(self) -> Option<Option<[Option<Point>; 2]>> {
+        match self {
+            CornerAnswer::Detours(d) => Some(d),
             _ => None,
         }
     }
@@ -288,6 +317,12 @@ where
         self.corner_hook(CornerQuery::Flip { a, vs, b })
             .and_then(CornerAnswer::corner)
             .unwrap_or_else(|| self.inner().flip_chain(a, vs, b))
+    }
+    #[inline]
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
+        self.corner_hook(CornerQuery::Detours { p, q })
+            .and_then(CornerAnswer::detours)
+            .unwrap_or_else(|| self.inner().detours(p, q))
     }
     #[inline]
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {

@@ -96,6 +96,12 @@ impl CornerQueries for MapWorld {
             self.disks().flip_chain(a, vs, b)
         }
     }
+    fn detours(&self, p: Point, q: Point) -> Option<[Option<Point>; 2]> {
+        match self.cells() {
+            None => self.disks().detours(p, q),
+            Some(_) => None,
+        }
+    }
     fn corner_scope(&self, pts: &[Point]) -> Option<CornerScope<'_>> {
         if self.has_map() {
             None
