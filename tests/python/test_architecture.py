@@ -59,8 +59,18 @@ def imports_of(module: str) -> set[str]:
     its test modules)."""
     path = CORE / module
     files = sorted(path.rglob("*.rs")) if path.is_dir() else [CORE / f"{module}.rs"]
+    # Files that are test modules of their own (`#[cfg(test)] mod name;` in the module
+    # above them) hold no code of the module.
+    declared = re.compile(r"#\[cfg\(test\)\]\s*(?:pub(?:\([a-z]+\))?\s+)?mod\s+(\w+)\s*;")
+    tests = {
+        (f.parent if f.name == "mod.rs" else f.parent / f.stem) / f"{name}.rs"
+        for f in files
+        for name in declared.findall(f.read_text())
+    }
     used = set()
     for f in files:
+        if f in tests:
+            continue
         code = f.read_text().split("#[cfg(test)]", 1)[0]
         for line in code.splitlines():
             if not line.strip().startswith("//"):
