@@ -171,6 +171,7 @@ pub fn walls_strategy() -> impl Strategy<Value = Scenario> {
                 mobile_nodes: None,
                 moving_obstacles: Vec::new(),
                 grid: None,
+                polygons: None,
                 start: Point::new(3.0, 60.0 * sy),
                 goal: Point::new(97.0, 60.0 * gy),
                 failures: None,
