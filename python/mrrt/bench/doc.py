@@ -661,7 +661,7 @@ p95); paired with OMPL on the same world, seed and headings, our length over OMP
 p95) and OMPL's time over ours (median); and the preferred-clearance table (median clearance
 plain and preferred, the length cost preferred / plain - 1, median and p95). `poses.json` holds
 every row; `times.png` and `length_ratio.png` draw the times and the length ratios. The
-default, 5 seeds with a 2 s limit per run, took 7 minutes on 2 cores.
+default, 5 seeds with a 2 s limit per run, took 16 minutes on 2 cores shared with other work.
 """
 
 
