@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -52,9 +53,16 @@ def test_the_installed_package_ships_the_native_source(monkeypatch):
     src = ompl_native.source_path()
     assert src is not None
     assert src.is_relative_to(Path(mrrt.__file__).resolve().parent)
-    for header in ompl_native.HEADERS:
-        assert (src.parent / header).is_file()
-        assert f'#include "{header}"' in src.read_text(encoding="utf-8")
+    shipped = {p.name for p in src.parent.iterdir()}
+    assert set(ompl_native.HEADERS) <= shipped
+    # Every local include of every shipped source names a shipped file, and every header is
+    # used by one of them.
+    included = set()
+    for f in src.parent.iterdir():
+        if f.suffix in (".cpp", ".h"):
+            included |= set(re.findall(r'#include "([^"]+)"', f.read_text(encoding="utf-8")))
+    assert included <= shipped
+    assert set(ompl_native.HEADERS) <= included
     monkeypatch.setenv("MRRT_OMPL_BENCH_SRC", str(REPO / "no-such-folder"))
     assert ompl_native.source_path() is None
     ok, why = ompl_native.available()
