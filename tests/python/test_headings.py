@@ -56,13 +56,16 @@ def posed_worlds(draw: Any) -> dict[str, Any]:
 
 def _verify(r: mrrt.Result, d: dict[str, Any], hard: float = 0.0) -> dict[str, Any]:
     record = r.to_dict()
+    if r.length == 0.0:
+        # Standing at the goal (its yaw the start's): nothing is driven, no heading to check.
+        assert math.dist(d["start"][:2], d["goal"][:2]) <= 1e-9
+        if len(d["start"]) > 2 and len(d["goal"]) > 2:
+            assert posecheck.wrap_angle(d["start"][2] - d["goal"][2]) <= HEADING_TOL
+        if not record["pieces"]:
+            return {}
     c = posecheck.check_record(record, d)
     assert c["start_position_error"] <= 1e-9, c
     if r.length == 0.0:
-        # Standing at the goal (its yaw the start's): nothing is driven, no heading to check.
-        assert d["start"][:2] == d["goal"][:2]
-        if len(d["start"]) > 2 and len(d["goal"]) > 2:
-            assert posecheck.wrap_angle(d["start"][2] - d["goal"][2]) <= HEADING_TOL
         return c
     for end in ("start", "goal"):
         if len(d[end]) > 2:

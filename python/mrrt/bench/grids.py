@@ -27,8 +27,17 @@ from .. import io as _io
 from .._text import count
 from ..scenario import map_info
 
-#: The maps shipped with the package's examples.
-EXAMPLE_MAPS = Path(__file__).resolve().parents[3] / "examples" / "maps"
+
+def _example_maps() -> Path:
+    """The repository's examples/maps: beside the package's source tree when it runs from a
+    checkout (editable install), else under the current folder (an installed package run
+    from the repository's root)."""
+    beside = Path(__file__).resolve().parents[3] / "examples" / "maps"
+    return beside if beside.is_dir() else Path.cwd() / "examples" / "maps"
+
+
+#: The maps shipped with the repository's examples.
+EXAMPLE_MAPS = _example_maps()
 
 #: Planners run on every query: ours, with their defaults.
 PLANNERS = ("mrrt", "rrt_connect")
