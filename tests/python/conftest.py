@@ -177,3 +177,35 @@ def without_timing(record: dict[str, Any]) -> dict[str, Any]:
     r = dict(record)
     r.pop("timing", None)
     return r
+
+
+# -- OMPL's Dubins anchors ----------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def dubins_python() -> Any:
+    """OMPL's Dubins RRTConnect from pip (skipped where it is not installed)."""
+    from mrrt.bench import ompl_dubins, ompl_py
+
+    ok, why = ompl_py.available()
+    if not ok:
+        pytest.skip(f"Python OMPL not available: {why}")
+    return ompl_dubins.run_py
+
+
+@pytest.fixture(scope="module")
+def dubins_native() -> Any:
+    """OMPL's Dubins RRTConnect in Debian's C++ OMPL (skipped where it cannot be built)."""
+    from mrrt.bench import ompl_dubins
+
+    try:
+        ompl_dubins.binary()
+    except ompl_dubins.OmplUnavailableError as e:
+        pytest.skip(f"native OMPL not available: {e}")
+    return ompl_dubins.run_native
+
+
+@pytest.fixture(scope="module", params=["native", "python"])
+def dubins_anchor(request: pytest.FixtureRequest) -> Any:
+    """Each of the two Dubins anchors in turn."""
+    return request.getfixturevalue(f"dubins_{request.param}")

@@ -19,31 +19,9 @@ import pytest
 
 import mrrt
 from conftest import small_scenario_dict
-from mrrt.bench import dubins_distance, ompl_dubins, ompl_py, posecheck
+from mrrt.bench import dubins_distance, ompl_dubins, posecheck
 
 START, GOAL = [2.0, 5.0, 0.0], [18.0, 6.0, math.pi / 2]
-
-
-@pytest.fixture(scope="module")
-def python_ompl() -> Any:
-    ok, why = ompl_py.available()
-    if not ok:
-        pytest.skip(f"Python OMPL not available: {why}")
-    return ompl_dubins.run_py
-
-
-@pytest.fixture(scope="module")
-def native() -> Any:
-    try:
-        ompl_dubins.binary()
-    except ompl_dubins.OmplUnavailableError as e:
-        pytest.skip(f"native OMPL not available: {e}")
-    return ompl_dubins.run_native
-
-
-@pytest.fixture(scope="module", params=["native", "python"])
-def anchor(request: pytest.FixtureRequest) -> Any:
-    return request.getfixturevalue("native" if request.param == "native" else "python_ompl")
 
 
 # --- the closed form ------------------------------------------------------------------------
@@ -107,9 +85,9 @@ def numpy_clearance(poses: np.ndarray, d: dict[str, Any]) -> float:
     return float(dist.min())
 
 
-def test_both_anchors_find_verified_dubins_paths(anchor: Any) -> None:
+def test_both_anchors_find_verified_dubins_paths(dubins_anchor: Any) -> None:
     d = small_scenario_dict()
-    rec = anchor(mrrt.Scenario.from_dict(d), START, GOAL, 1.0, seed=0, time_limit=2.0)
+    rec = dubins_anchor(mrrt.Scenario.from_dict(d), START, GOAL, 1.0, seed=0, time_limit=2.0)
     assert rec["success"] and rec["verified"], rec["check"]
     poses = np.asarray(rec["poses"])
     # Motions checked at discrete states may cut a disk by a fraction of a millimetre.
@@ -128,23 +106,23 @@ def test_both_anchors_find_verified_dubins_paths(anchor: Any) -> None:
     assert rec["time_total"] == pytest.approx(rec["time_solve"] + rec["time_simplify"])
 
 
-def test_a_tight_turning_radius_can_take_a_shorter_path(anchor: Any) -> None:
+def test_a_tight_turning_radius_can_take_a_shorter_path(dubins_anchor: Any) -> None:
     w = {"free_bounds": [0.0, 0.0, 20.0, 12.0], "disks": []}
-    wide = anchor(w, START, GOAL, 3.0, seed=1)
-    tight = anchor(w, START, GOAL, 0.5, seed=1)
+    wide = dubins_anchor(w, START, GOAL, 3.0, seed=1)
+    tight = dubins_anchor(w, START, GOAL, 0.5, seed=1)
     assert wide["verified"] and tight["verified"]
     assert wide["lower_bound"] > tight["lower_bound"]
     assert wide["length"] >= wide["lower_bound"] and tight["length"] >= tight["lower_bound"]
 
 
-def test_a_goal_inside_a_disk_is_no_success(anchor: Any) -> None:
+def test_a_goal_inside_a_disk_is_no_success(dubins_anchor: Any) -> None:
     w = {"free_bounds": [0.0, 0.0, 20.0, 12.0], "disks": [[18.0, 6.0, 1.0]]}
-    rec = anchor(w, START, GOAL, 1.0, seed=0, time_limit=0.2)
+    rec = dubins_anchor(w, START, GOAL, 1.0, seed=0, time_limit=0.2)
     assert not rec["success"] and not rec["verified"] and rec["poses"] == []
     assert rec["length"] == math.inf and rec["check"] is None
 
 
-def test_equal_seeds_reproduce_native_runs(native: Any) -> None:
+def test_equal_seeds_reproduce_native_runs(dubins_native: Any) -> None:
     d = small_scenario_dict()
     runs = ompl_dubins.run_native_batch(
         [{"problem": d, "start": START, "goal": GOAL, "turning_radius": 1.0, "seed": 5}] * 2
@@ -162,7 +140,7 @@ def test_unknown_options_and_bad_poses_are_refused() -> None:
         ompl_dubins.run_py(w, START, GOAL, -1.0)
 
 
-def test_native_program_reports_bad_lines_and_goes_on(native: Any) -> None:
+def test_native_program_reports_bad_lines_and_goes_on(dubins_native: Any) -> None:
     good = {
         "id": 1,
         "free_bounds": [0, 0, 10, 10],
@@ -182,12 +160,12 @@ def test_native_program_reports_bad_lines_and_goes_on(native: Any) -> None:
     assert second["id"] == 1 and second["success"] and len(second["poses"][0]) == 3
 
 
-def test_poses_stay_within_pose_step_on_a_long_path(anchor: Any) -> None:
+def test_poses_stay_within_pose_step_on_a_long_path(dubins_anchor: Any) -> None:
     # OMPL's PathGeometric.interpolate(count) shares the states among the edges by length and
     # left some edges' poses 0.02001 m apart on a 140 m path; each edge is now cut on its own.
     scenario = mrrt.Scenario.paper_default(seed=0, map="low_density")
     start, goal = [*scenario.start, 0.0], [*scenario.goal, 0.0]
-    rec = anchor(scenario, start, goal, 1.0, seed=0, time_limit=2.0)
+    rec = dubins_anchor(scenario, start, goal, 1.0, seed=0, time_limit=2.0)
     assert rec["success"] and rec["verified"], rec["check"]
     steps = np.linalg.norm(np.diff(np.asarray(rec["poses"])[:, :2], axis=0), axis=1)
     assert steps.max() <= rec["pose_step"] * (1 + 1e-9) and rec["length"] > 100.0

@@ -17,32 +17,10 @@ import pytest
 
 import mrrt
 from mrrt import timecheck
-from mrrt.bench import grids, ompl_cells, ompl_dubins, ompl_py
+from mrrt.bench import grids, ompl_cells
 
 RES, RADIUS = 0.25, 0.2  # metres
 START, GOAL = [1.0, 5.0, 0.0], [14.0, 5.0, 0.0]
-
-
-@pytest.fixture(scope="module")
-def python_ompl() -> Any:
-    ok, why = ompl_py.available()
-    if not ok:
-        pytest.skip(f"Python OMPL not available: {why}")
-    return ompl_dubins.run_py
-
-
-@pytest.fixture(scope="module")
-def native() -> Any:
-    try:
-        ompl_dubins.binary()
-    except ompl_dubins.OmplUnavailableError as e:
-        pytest.skip(f"native OMPL not available: {e}")
-    return ompl_dubins.run_native
-
-
-@pytest.fixture(scope="module", params=["native", "python"])
-def anchor(request: pytest.FixtureRequest) -> Any:
-    return request.getfixturevalue("native" if request.param == "native" else "python_ompl")
 
 
 def wall_cells() -> np.ndarray:
@@ -64,12 +42,12 @@ def brute_distance(pts: np.ndarray, cells: np.ndarray, res: float) -> np.ndarray
     return np.hypot(dx, dy).min(axis=1)
 
 
-def test_both_anchors_avoid_every_grown_cell(anchor: Any) -> None:
+def test_both_anchors_avoid_every_grown_cell(dubins_anchor: Any) -> None:
     cells = wall_cells()
     s = mrrt.Scenario.from_grid(
         cells, resolution=RES, start=START[:2], goal=GOAL[:2], robot_radius=RADIUS
     )
-    rec = anchor(s, START, GOAL, 1.0, seed=0, time_limit=5.0)
+    rec = dubins_anchor(s, START, GOAL, 1.0, seed=0, time_limit=5.0)
     assert rec["success"] and rec["verified"], rec["check"]
     poses = np.asarray(rec["poses"])
     allowance = rec["clearance_allowance"]
@@ -83,7 +61,7 @@ def test_both_anchors_avoid_every_grown_cell(anchor: Any) -> None:
     assert rec["motion_resolution"] == pytest.approx(0.1 * RES)
 
 
-def test_a_walled_in_goal_is_no_success(anchor: Any) -> None:
+def test_a_walled_in_goal_is_no_success(dubins_anchor: Any) -> None:
     cells = wall_cells()
     # A ring of blocked cells around the goal (14, 5): columns 52..59, rows from the bottom 17..22.
     ring = np.zeros_like(cells)
@@ -94,7 +72,7 @@ def test_a_walled_in_goal_is_no_success(anchor: Any) -> None:
     )
     grown = ompl_cells.Cells.of(s)
     assert grown is not None and not grown.hits(*GOAL[:2])  # the goal itself is free
-    rec = anchor(s, START, GOAL, 1.0, seed=0, time_limit=0.5)
+    rec = dubins_anchor(s, START, GOAL, 1.0, seed=0, time_limit=0.5)
     assert not rec["success"] and not rec["verified"]
     assert rec["length"] == math.inf and rec["poses"] == []
 
