@@ -57,6 +57,13 @@ fn segment_oracle(g: &OccupancyGrid, a: Point, b: Point) -> Real {
 }
 
 fn curve_oracle(g: &OccupancyGrid, q: &QuadBezier) -> Real {
+    path_oracle(g, |t| q.eval(t))
+}
+
+/// The distance from the curve `at(t)`, `t` in [0, 1], to the nearest blocked cell, over
+/// every cell: dense sampling along it, refined around the nearest sample by golden-section
+/// search.
+fn path_oracle(g: &OccupancyGrid, at: impl Fn(Real) -> Point) -> Real {
     let mut best = Real::INFINITY;
     for r in 0..g.height() {
         for c in 0..g.width() {
@@ -64,7 +71,7 @@ fn curve_oracle(g: &OccupancyGrid, q: &QuadBezier) -> Real {
                 continue;
             }
             let bx = g.cell_box(c, r);
-            let f = |t: Real| box_distance(q.eval(t.clamp(0.0, 1.0)), &bx);
+            let f = |t: Real| box_distance(at(t.clamp(0.0, 1.0)), &bx);
             let n = 400;
             let (mut k, mut m) = (0, Real::INFINITY);
             for i in 0..=n {
@@ -287,34 +294,6 @@ fn at_zero_radius_a_segment_hits_by_meeting_a_cell() {
     assert!(hits > 1000 && misses > 1000, "{hits} {misses}");
 }
 
-/// The distance from the arc to the nearest blocked cell, over every cell: dense sampling
-/// along the arc, refined around the nearest sample by golden-section search.
-fn arc_oracle(g: &OccupancyGrid, arc: &CircleArc) -> Real {
-    let mut best = Real::INFINITY;
-    for r in 0..g.height() {
-        for c in 0..g.width() {
-            if !g.is_blocked(c, r) {
-                continue;
-            }
-            let bx = g.cell_box(c, r);
-            let f = |t: Real| box_distance(arc.eval(t.clamp(0.0, 1.0)), &bx);
-            let n = 400;
-            let (mut k, mut m) = (0, Real::INFINITY);
-            for i in 0..=n {
-                let v = f(i as Real / n as Real);
-                if v < m {
-                    (k, m) = (i, v);
-                }
-            }
-            let (lo, hi) = ((k as Real - 1.0) / n as Real, (k as Real + 1.0) / n as Real);
-            best = best
-                .min(m)
-                .min(golden_min(|t| f(lo + t * (hi - lo)), 0.0, 1.0));
-        }
-    }
-    best
-}
-
 #[test]
 fn arcs_agree_with_brute_force_over_all_cells() {
     let mut rng = Rng::new(17);
@@ -336,7 +315,7 @@ fn arcs_agree_with_brute_force_over_all_cells() {
             let a0 = rng.range(-7.0, 7.0);
             let sweep = rng.range(-6.5, 6.5);
             let arc = CircleArc::new(centre, rad, a0, a0 + sweep);
-            let d = arc_oracle(&g, &arc);
+            let d = path_oracle(&g, |t| arc.eval(t));
             if (d - radius).abs() < 1e-6 || (radius == 0.0 && d < 1e-6) {
                 continue;
             }
