@@ -505,6 +505,21 @@ fn arc_meets_open_box(arc: &CircleArc, bx: &Aabb) -> bool {
         .any(|w| w[1] > w[0] && inside(arc.eval(0.5 * (w[0] + w[1]))))
 }
 
+/// The box grown by `r` across x and the box grown by `r` across y: with the open disks of
+/// radius `r` at its corners, they make up the box grown by `r`.
+fn cross_boxes(bx: &Aabb, r: Real) -> [Aabb; 2] {
+    [
+        Aabb::new(
+            Point::new(bx.min.x - r, bx.min.y),
+            Point::new(bx.max.x + r, bx.max.y),
+        ),
+        Aabb::new(
+            Point::new(bx.min.x, bx.min.y - r),
+            Point::new(bx.max.x, bx.max.y + r),
+        ),
+    ]
+}
+
 /// Whether the circular arc meets the open set of points nearer than `r` to the box (the
 /// box grown by `r` across x, across y, and the open disks of radius `r` at its corners).
 pub(crate) fn arc_meets_rounded_box(arc: &CircleArc, bx: &Aabb, r: Real) -> bool {
@@ -519,14 +534,7 @@ pub(crate) fn arc_meets_rounded_box(arc: &CircleArc, bx: &Aabb, r: Real) -> bool
     if r <= 0.0 {
         return arc_meets_open_box(arc, bx);
     }
-    let wide = Aabb::new(
-        Point::new(bx.min.x - r, bx.min.y),
-        Point::new(bx.max.x + r, bx.max.y),
-    );
-    let tall = Aabb::new(
-        Point::new(bx.min.x, bx.min.y - r),
-        Point::new(bx.max.x, bx.max.y + r),
-    );
+    let [wide, tall] = cross_boxes(bx, r);
     arc_meets_open_box(arc, &wide)
         || arc_meets_open_box(arc, &tall)
         || bx.corners().iter().any(|&c| arc.dist_to_point(c) < r)
@@ -544,14 +552,7 @@ pub(crate) fn curve_meets_rounded_box(q: &QuadBezier, bx: &Aabb, r: Real) -> boo
     if r <= 0.0 {
         return curve_meets_open_box(q, bx);
     }
-    let wide = Aabb::new(
-        Point::new(bx.min.x - r, bx.min.y),
-        Point::new(bx.max.x + r, bx.max.y),
-    );
-    let tall = Aabb::new(
-        Point::new(bx.min.x, bx.min.y - r),
-        Point::new(bx.max.x, bx.max.y + r),
-    );
+    let [wide, tall] = cross_boxes(bx, r);
     let near = q.aabb();
     curve_meets_open_box(q, &wide)
         || curve_meets_open_box(q, &tall)
@@ -708,48 +709,10 @@ impl CellWorld {
     }
 
     /// Whether the circular arc of centre `c`, radius `rho`, from angle `lo` to `hi` (radians,
-    /// `lo <= hi`) keeps at least this world's radius from every blocked cell (bounds aside).
-    /// Exact: along the arc the distance to a square is smooth between the angles where the arc
-    /// crosses the lines of the square's sides, and there is least at an end, at an angle where
-    /// the arc is axis-extreme (beside a side) or where it points at a corner of the square.
+    /// `lo <= hi`) keeps at least this world's radius from every blocked cell (bounds aside):
+    /// [`Self::arc_hits`] of that arc.
     pub fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
-        let r = self.radius;
-        let at = |t: Real| c + Point::new(t.cos(), t.sin()) * rho;
-        let b = Aabb::new(c, c).inflate(rho + r);
-        self.rim
-            .visit_box(&b, |col, row| {
-                let bx = self.grid.cell_box(col, row);
-                let mut ts = vec![lo, hi];
-                for k in 0..8 {
-                    ts.push(k as Real * std::f64::consts::FRAC_PI_2);
-                }
-                for q in bx.corners() {
-                    ts.push((q.y - c.y).atan2(q.x - c.x));
-                }
-                for x in [bx.min.x, bx.max.x] {
-                    let u = (x - c.x) / rho;
-                    if u.abs() <= 1.0 {
-                        ts.extend([u.acos(), -u.acos()]);
-                    }
-                }
-                for y in [bx.min.y, bx.max.y] {
-                    let u = (y - c.y) / rho;
-                    if u.abs() <= 1.0 {
-                        ts.extend([u.asin(), std::f64::consts::PI - u.asin()]);
-                    }
-                }
-                let near = ts.iter().any(|&t0| {
-                    [t0, t0 + std::f64::consts::TAU, t0 - std::f64::consts::TAU]
-                        .iter()
-                        .any(|&t| t >= lo && t <= hi && dist2_point_box(at(t), &bx) < r * r)
-                });
-                if near {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_continue()
+        !self.arc_hits(&CircleArc::new(c, rho, lo, hi))
     }
 
     /// Whether `p` is inside a grown cell (bounds aside).
