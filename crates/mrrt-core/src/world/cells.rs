@@ -924,19 +924,7 @@ impl CoverageQueries for CellWorld {
             return Vec::new();
         };
         let normal = dir.perp();
-        let r = self.radius;
-        let extent = |pts: &[Point]| {
-            let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
-            for p in pts {
-                let v = (*p - a).dot(normal);
-                lo = lo.min(v);
-                hi = hi.max(v);
-            }
-            Interval {
-                lo: lo - r,
-                hi: hi + r,
-            }
-        };
+        let extent = |pts: &[Point]| Interval::across(pts, a, normal, self.radius);
         let hits = self.cells_on_segment(a, b);
         if !merge_touching {
             return hits

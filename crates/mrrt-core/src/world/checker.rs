@@ -75,6 +75,23 @@ pub struct Interval {
     pub hi: Real,
 }
 
+impl Interval {
+    /// The offsets along the unit `normal` from `a` that the points `pts` span, widened by
+    /// `r` on both sides (a convex shape grown by `r` spans the same offsets).
+    pub(crate) fn across(pts: &[Point], a: Point, normal: Point, r: Real) -> Interval {
+        let (mut lo, mut hi) = (Real::INFINITY, Real::NEG_INFINITY);
+        for p in pts {
+            let v = (*p - a).dot(normal);
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        Interval {
+            lo: lo - r,
+            hi: hi + r,
+        }
+    }
+}
+
 /// What M-RRT's corridor (Eqs. 1–8) asks of a world beyond [`CollisionChecker`]: how much of
 /// it the obstacles cover, and which obstacles a line crosses, how far to either side.
 pub trait CoverageQueries: CollisionChecker {
