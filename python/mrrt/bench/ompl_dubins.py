@@ -242,22 +242,12 @@ def _dense_poses(space: Any, vertices: Sequence[Any], step: float, work: Any) ->
 
 
 def _solve_py(job: Mapping[str, Any]) -> dict[str, Any]:
-    ob, og, ou = ompl_py._ompl()
+    modules = ompl_py._ompl()
+    ob, og, _ = modules
     ompl_seed = job["seed"] + 1
-    # Seed first: every RNG built below takes its seed from the generator set here.
-    ou.noOutputHandler()
-    ou.RNG.setSeed(ompl_seed)
-    ou.restorePreviousOutputHandler()
-
-    space = ob.DubinsStateSpace(job["turning_radius"])
-    bounds = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = job["free_bounds"]
-    bounds.setLow(0, x0)
-    bounds.setLow(1, y0)
-    bounds.setHigh(0, x1)
-    bounds.setHigh(1, y1)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
+    space, si = ompl_py.seeded_space(
+        modules, lambda: ob.DubinsStateSpace(job["turning_radius"]), job["free_bounds"], ompl_seed
+    )
     point_free = ompl_py.DiskGrid(job["free_bounds"], job["disks"]).point_free
     if job["grid"] is None:
         si.setStateValidityChecker(lambda s: point_free(s.getX(), s.getY()))

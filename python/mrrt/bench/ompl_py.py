@@ -168,6 +168,28 @@ def _planner(og: Any, si: Any, name: str, step: float, goal_bias: float) -> Any:
     return planner
 
 
+def seeded_space(
+    modules: tuple[Any, Any, Any], make_space: Any, free_bounds: Sequence[float], ompl_seed: int
+) -> tuple[Any, Any]:
+    """OMPL's generator seeded with ``ompl_seed``, then the state space ``make_space()``
+    bounded in x and y by ``free_bounds`` ``[x0, y0, x1, y1]``, and its SpaceInformation.
+    The seed comes first: every RNG built afterwards (sampler, nearest neighbours,
+    simplifier) takes its seed from it."""
+    ob, _, ou = modules
+    ou.noOutputHandler()
+    ou.RNG.setSeed(ompl_seed)
+    ou.restorePreviousOutputHandler()
+    space = make_space()
+    bounds = ob.RealVectorBounds(2)
+    x0, y0, x1, y1 = free_bounds
+    bounds.setLow(0, x0)
+    bounds.setLow(1, y0)
+    bounds.setHigh(0, x1)
+    bounds.setHigh(1, y1)
+    space.setBounds(bounds)
+    return space, ob.SpaceInformation(space)
+
+
 def _run(
     modules: tuple[Any, Any, Any],
     w: dict[str, Any],
@@ -180,23 +202,11 @@ def _run(
     first_solution: bool,
     motion_resolution: float,
 ) -> dict[str, Any]:
-    ob, og, ou = modules
+    ob, og, _ = modules
     ompl_seed = seed + 1
-    # Seed first: every RNG built below (sampler, nearest neighbours, simplifier) takes its seed
-    # from the generator set here.
-    ou.noOutputHandler()
-    ou.RNG.setSeed(ompl_seed)
-    ou.restorePreviousOutputHandler()
-
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = w["free_bounds"]
-    bounds.setLow(0, x0)
-    bounds.setLow(1, y0)
-    bounds.setHigh(0, x1)
-    bounds.setHigh(1, y1)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
+    space, si = seeded_space(
+        modules, lambda: ob.RealVectorStateSpace(2), w["free_bounds"], ompl_seed
+    )
     grid = DiskGrid(w["free_bounds"], w["disks"])
     point_free = grid.point_free
     si.setStateValidityChecker(lambda s: point_free(s[0], s[1]))
