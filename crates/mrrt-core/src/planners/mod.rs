@@ -5,6 +5,7 @@
 mod bidirectional;
 mod dubins_connect;
 mod extend;
+pub mod guide;
 mod mrrt;
 mod rrt;
 mod rrt_connect;

@@ -5,6 +5,7 @@
 
 use super::bidirectional::BiTrees;
 use super::extend::{Budget, Grow, Grown, Growth, OneTree};
+use super::guide::guide_path;
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
 use crate::geometry::{clip_segment, Aabb, Point, Real};
@@ -42,6 +43,8 @@ declare_config! {
         bidirectional: bool = true, unit "", range [0, 1];
         /// Try the straight segment start–goal before growing a tree.
         try_direct: bool = true, unit "", range [0, 1];
+        /// When the first rounds find no path, take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly; see docs/algorithm.md) before widening the area; the rounds go on if it finds none.
+        guide: bool = true, unit "", range [0, 1];
         /// Iterations (samples) in all rounds before giving up with status timeout.
         max_iterations: u64 = 200_000, unit "", range [1, 1e12];
         /// Wall-clock limit of the search before giving up with status timeout.
@@ -66,11 +69,16 @@ impl MrrtConfig {
             r_exp: 20.0,
             s_max: 0.0,
             try_direct: false,
+            guide: false,
             bidirectional: false,
             ..Self::default()
         }
     }
 }
+
+/// Failed rounds after which the guide is asked (once): by then the corridor has been widened
+/// three times and still holds no path, so the obstacles in the way are more than local.
+const GUIDE_AFTER: usize = 4;
 
 /// What Eqs. 1, 2 and 7 need to know of the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,6 +121,7 @@ impl Mrrt {
         if let Some(done) = settled(checker, start, goal) {
             return done;
         }
+        let t0 = std::time::Instant::now();
         let c = &self.config;
         if c.try_direct && checker.segment_free(start, goal) {
             let mut direct = SearchOutcome::empty(Status::Exact, start);
@@ -138,6 +147,14 @@ impl Mrrt {
             let admit = |p: Point| area.contains(p) && bounds.contains(p);
             let n = c.iterations_per_round;
             match trees.grow_round(checker, rng, &mut budget, n, &mut sample, &admit) {
+                // The guide, once: the way round the obstacles that keep blocking the corridor.
+                Grown::RoundOver if c.guide && round_widths.len() == GUIDE_AFTER => {
+                    let deadline = t0 + std::time::Duration::from_secs_f64(c.time_limit);
+                    match guide_path(checker, start, goal, Some(deadline)) {
+                        Some(path) => break Grown::Met(path),
+                        None => self.widen(checker, start, goal, bounds, &mut width),
+                    }
+                }
                 // 3. Extend(d_free): Eqs. 6–8.
                 Grown::RoundOver => self.widen(checker, start, goal, bounds, &mut width),
                 end => break end,

@@ -8,6 +8,7 @@
 //! squares themselves, not of a distance transform.
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
+use super::raster::Raster;
 use crate::geometry::{convex_hull, Aabb, CircleArc, Point, QuadBezier, Real};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::ControlFlow;
@@ -617,6 +618,8 @@ pub struct CellWorld {
     bounds: Aabb,
     /// Shared by the grown copies: growth does not change which cells are blocked.
     components: std::sync::Arc<OnceLock<Components>>,
+    /// The guide's raster, once asked for, with the cell count it was asked with.
+    guide: OnceLock<(usize, std::sync::Arc<Raster>)>,
 }
 
 /// The 8-connected components of the blocked cells, each with the convex hull of its cells'
@@ -636,6 +639,7 @@ impl CellWorld {
             grid,
             bounds,
             components: Default::default(),
+            guide: OnceLock::new(),
         }
     }
     /// The grid.
@@ -654,7 +658,37 @@ impl CellWorld {
             radius: (self.radius + margin).max(touch(&self.grid)),
             bounds: self.bounds,
             components: self.components.clone(),
+            guide: OnceLock::new(),
         }
+    }
+
+    /// The guide's raster (see [`CoverageQueries::guide_raster`]): the grid's own cells, or
+    /// squares of several when the grid has more than `2.5 × cells` along a side. On the grid's
+    /// own cells a centre is blocked when it lies within the growth of a blocked cell; on
+    /// coarser squares, within half a square more.
+    fn build_raster(&self, cells: usize) -> Raster {
+        let g = &*self.grid;
+        let cap = (5 * cells).div_ceil(2).max(1);
+        let f = g.width.max(g.height).div_ceil(cap).max(1);
+        let side = f as Real * g.resolution;
+        let pad = if f == 1 { 0.0 } else { 0.5 * side };
+        let mut r = Raster::new(self.bounds, g.origin, side, pad);
+        for j in 0..r.ny {
+            for i in 0..r.nx {
+                let p = r.centre(i, j);
+                let (c, row) = (g.col_of(p.x), g.row_of(p.y));
+                if c >= 0 && row >= 0 && g.is_blocked(c as usize, row as usize) {
+                    r.block(i, j);
+                }
+            }
+        }
+        for row in 0..self.rim.height {
+            let _ = self.rim.visit_row(row, 0, self.rim.width - 1, &mut |c, _| {
+                r.block_box(g.cell_box(c, row), self.radius);
+                ControlFlow::Continue(())
+            });
+        }
+        r
     }
 
     /// Label the blocked components now (M-RRT's corridor asks for them on its first plan).
@@ -915,6 +949,16 @@ impl CollisionChecker for CellWorld {
 }
 
 impl CoverageQueries for CellWorld {
+    fn guide_raster(&self, cells: usize) -> Option<std::sync::Arc<Raster>> {
+        let (n, r) = self
+            .guide
+            .get_or_init(|| (cells, std::sync::Arc::new(self.build_raster(cells))));
+        Some(match *n == cells {
+            true => r.clone(),
+            false => std::sync::Arc::new(self.build_raster(cells)),
+        })
+    }
+
     fn obstacle_area(&self) -> Real {
         self.grid.blocked as Real * self.grid.resolution * self.grid.resolution
     }

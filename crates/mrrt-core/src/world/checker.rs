@@ -1,5 +1,7 @@
+use super::raster::Raster;
 use crate::geometry::{Aabb, CircleArc, Point, QuadBezier, Real};
 use crate::path::Piece;
+use std::sync::Arc;
 
 /// The queries every world answers: where the robot may be, and whether a point, a segment or
 /// a curve is free. Every planner and post-processing step asks these.
@@ -101,4 +103,12 @@ pub trait CoverageQueries: CollisionChecker {
     /// covers across the line `a`→`b` (positive to the left). With `merge_touching`, obstacles
     /// that overlap each other are merged first, so a wall of overlapping disks counts as one.
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval>;
+    /// A coarse raster of the free space for M-RRT's guide: about `cells` cells along the
+    /// longer side of the bounds (a grid world's own cells where the grid is not much finer),
+    /// each blocked when its centre is near a grown obstacle. `None`, this default, when the
+    /// world has no raster (the guide is then skipped).
+    fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
+        let _ = cells;
+        None
+    }
 }

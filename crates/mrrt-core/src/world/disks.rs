@@ -1,5 +1,6 @@
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
 use super::grid::Grid;
+use super::raster::Raster;
 use crate::geometry::{Aabb, CircleArc, Disk, Point, QuadBezier, Real};
 use std::ops::ControlFlow;
 
@@ -486,6 +487,13 @@ impl CollisionChecker for DiskWorld {
 }
 
 impl DiskWorld {
+    /// Block the cells of `r` whose centres lie near a disk.
+    pub(crate) fn block_raster(&self, r: &mut Raster) {
+        for d in &self.disks {
+            r.block_disk(d.center, d.radius);
+        }
+    }
+
     /// The smaller of `best` and the distance from `p` to the nearest disk boundary.
     fn nearest_disk(&self, p: Point, mut best: Real) -> Real {
         self.grid.visit_rings(p, |ids, reach| {
@@ -510,6 +518,12 @@ impl DiskWorld {
 }
 
 impl CoverageQueries for DiskWorld {
+    fn guide_raster(&self, cells: usize) -> Option<std::sync::Arc<Raster>> {
+        let mut r = Raster::over(self.bounds, cells);
+        self.block_raster(&mut r);
+        Some(std::sync::Arc::new(r))
+    }
+
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
         let Some(dir) = (b - a).normalized() else {
             return Vec::new();

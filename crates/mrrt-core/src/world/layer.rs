@@ -5,8 +5,10 @@
 //! direct calls of the innermost world.
 
 use super::checker::{arc_free_by_clearance, CollisionChecker, CoverageQueries, Interval};
+use super::raster::Raster;
 use crate::geometry::{Aabb, CircleArc, Point, QuadBezier, Real};
 use std::cell::Cell;
+use std::sync::Arc;
 
 /// A query of [`CollisionChecker`], as the value a layer's [`hook`](Layer::hook) sees.
 #[derive(Clone, Copy, Debug)]
@@ -158,6 +160,10 @@ where
     #[inline]
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
         self.inner().crossing_extents(a, b, merge_touching)
+    }
+    #[inline]
+    fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
+        self.inner().guide_raster(cells)
     }
 }
 

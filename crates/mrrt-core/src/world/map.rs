@@ -6,7 +6,9 @@ use super::cells::CellWorld;
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
 use super::disks::DiskWorld;
 use super::polygons::PolygonWorld;
+use super::raster::Raster;
 use crate::geometry::{Aabb, CircleArc, Point, QuadBezier, Real};
+use std::sync::Arc;
 
 /// Disks, and the grown cells of an occupancy grid and grown polygons when there are some.
 /// With neither every query is the disk world's own (its exact corner queries included);
@@ -140,6 +142,22 @@ impl CoverageQueries for MapWorld {
         self.disks.obstacle_area()
             + self.cells.as_ref().map_or(0.0, |c| c.obstacle_area())
             + self.polygons.as_ref().map_or(0.0, |c| c.obstacle_area())
+    }
+    fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
+        if self.polygons.is_some() {
+            return None;
+        }
+        let Some(c) = &self.cells else {
+            return self.disks.guide_raster(cells);
+        };
+        let grid = c.guide_raster(cells)?;
+        if self.disks.disks().is_empty() {
+            return Some(grid);
+        }
+        let mut r = Arc::unwrap_or_clone(grid);
+        r.pad = r.pad.max(0.5 * r.cell);
+        self.disks.block_raster(&mut r);
+        Some(Arc::new(r))
     }
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
         let mut out = self.disks.crossing_extents(a, b, merge_touching);

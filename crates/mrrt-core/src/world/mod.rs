@@ -11,6 +11,7 @@ mod layer;
 mod map;
 pub mod maps;
 pub mod polygons;
+mod raster;
 mod scenario;
 
 pub(crate) use cells::in_triangle;
@@ -22,6 +23,7 @@ pub(crate) use grid::Grid;
 pub use layer::{Answer, Counting, Layer, Query, RequiredOnly};
 pub use map::MapWorld;
 pub use polygons::{Polygon, PolygonMap, PolygonWorld};
+pub use raster::Raster;
 pub use scenario::{
     Failures, GridSpec, MovingObstacleSpec, NodeSet, ObstacleSpec, PolygonSpec, RobotSpec,
     Scenario, ScenarioError, World, DEFAULT_MOBILE_RADIUS, DEFAULT_STATIC_RADIUS, MAX_MAGNITUDE,

@@ -1,0 +1,217 @@
+//! M-RRT's guide: a first connection from a coarse raster of the free space, for when the
+//! corridor around the straight baseline holds no path.
+//!
+//! The world gives a raster ([`CoverageQueries::guide_raster`]) whose cells are blocked in the
+//! grown obstacles and tight near them. A* over its free cells (8-connected, a diagonal step
+//! only between two free side neighbours, octile distance as heuristic, a step to or from a
+//! tight cell taken only when the world finds the segment free) finds the shortest chain of
+//! cell centres from the cell of the start to the cell of the goal. Runs of steps in one direction
+//! become one segment, and every segment of the polyline start, centres, goal is then checked
+//! exactly by the world: the raster only chooses the way round the obstacles (the homotopy
+//! class), and the path is free by the same queries as every other path. A chain through the
+//! raster is within 8 % of the shortest path at the raster's resolution, so the class it takes
+//! is the shortest one or one nearly as short; greedy deletion and tightening then pull it
+//! straight as they do a tree's path.
+
+use crate::geometry::{Point, Real};
+use crate::world::{CoverageQueries, Raster};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+/// The cells the guide asks for along the longer side of a world of disks (a grid world's own
+/// cells are used up to 2.5 times as many).
+pub const GUIDE_CELLS: usize = 128;
+
+/// A free polyline from `start` to `goal` through the raster, or `None` when the raster has no
+/// chain between their cells, a segment of it is not free, or `deadline` passes.
+pub fn guide_path<C: CoverageQueries + ?Sized>(
+    checker: &C,
+    start: Point,
+    goal: Point,
+    deadline: Option<Instant>,
+) -> Option<Vec<Point>> {
+    let raster = checker.guide_raster(GUIDE_CELLS)?;
+    let from = entry(checker, &raster, start)?;
+    let to = entry(checker, &raster, goal)?;
+    let chain = astar(&raster, from, to, deadline, |a, b| {
+        checker.segment_free(a, b)
+    })?;
+    let mut path = vec![start];
+    let mut last_dir = None;
+    for w in chain.windows(2) {
+        let dir = (w[1].0 as i64 - w[0].0 as i64, w[1].1 as i64 - w[0].1 as i64);
+        if last_dir != Some(dir) {
+            path.push(raster.centre(w[0].0, w[0].1));
+            last_dir = Some(dir);
+        }
+    }
+    let end = chain.last().expect("a chain holds its first cell");
+    path.push(raster.centre(end.0, end.1));
+    path.push(goal);
+    path.dedup();
+    path.windows(2)
+        .all(|s| checker.segment_free(s[0], s[1]))
+        .then_some(path)
+}
+
+/// The free cell nearest `p` (within two cells) whose centre `p` sees.
+fn entry<C: CoverageQueries + ?Sized>(
+    checker: &C,
+    raster: &Raster,
+    p: Point,
+) -> Option<(usize, usize)> {
+    let (i, j) = raster.cell_of(p)?;
+    let mut near = Vec::new();
+    for dj in -2i64..=2 {
+        for di in -2i64..=2 {
+            let (x, y) = (i as i64 + di, j as i64 + dj);
+            if x >= 0 && y >= 0 && !raster.is_blocked(x as usize, y as usize) {
+                let c = raster.centre(x as usize, y as usize);
+                near.push((c.dist(p), x as usize, y as usize));
+            }
+        }
+    }
+    near.sort_by(|a, b| a.0.total_cmp(&b.0));
+    near.into_iter()
+        .find(|&(_, x, y)| checker.segment_free(p, raster.centre(x, y)))
+        .map(|(_, x, y)| (x, y))
+}
+
+/// Octile distance between two cells, in cells.
+fn octile(a: (usize, usize), b: (usize, usize)) -> Real {
+    let dx = (a.0 as Real - b.0 as Real).abs();
+    let dy = (a.1 as Real - b.1 as Real).abs();
+    dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)
+}
+
+/// The shortest 8-connected chain of free cells from `from` to `to`, both included.
+fn astar(
+    r: &Raster,
+    from: (usize, usize),
+    to: (usize, usize),
+    deadline: Option<Instant>,
+    step_free: impl Fn(Point, Point) -> bool,
+) -> Option<Vec<(usize, usize)>> {
+    // The cells with a blocked border one cell wide, so no step needs a bounds test; per
+    // cell, whether it is free and whether it is tight.
+    let w = r.nx + 2;
+    let n = w * (r.ny + 2);
+    let mut free = vec![false; n];
+    let mut tight = vec![false; n];
+    for j in 0..r.ny {
+        for i in 0..r.nx {
+            free[(j + 1) * w + i + 1] = !r.is_blocked(i, j);
+            tight[(j + 1) * w + i + 1] = r.is_tight(i, j);
+        }
+    }
+    let id = |c: (usize, usize)| (c.1 + 1) * w + c.0 + 1;
+    let cell = |k: usize| (k % w - 1, k / w - 1);
+    let wi = w as isize;
+    // The side steps, then each diagonal with the two side steps it passes between.
+    let sides = [1isize, -1, wi, -wi];
+    let diagonals = [
+        (wi + 1, 1, wi),
+        (-wi + 1, 1, -wi),
+        (wi - 1, -1, wi),
+        (-wi - 1, -1, -wi),
+    ];
+    let mut g = vec![f32::INFINITY; n];
+    let mut parent = vec![u32::MAX; n];
+    let goal = to;
+    let h = |k: usize| octile(cell(k), goal) as f32;
+    // Keys: f (non-negative, so its bits order as the number) above the cell's index.
+    let key = |f: f32, k: usize| Reverse(((f.to_bits() as u64) << 32) | k as u64);
+    let mut heap = BinaryHeap::new();
+    let (k0, k1) = (id(from), id(to));
+    g[k0] = 0.0;
+    heap.push(key(h(k0), k0));
+    let mut pops = 0u64;
+    while let Some(Reverse(top)) = heap.pop() {
+        let k = (top & 0xffff_ffff) as usize;
+        let f = f32::from_bits((top >> 32) as u32);
+        let gk = g[k];
+        if f > gk + h(k) {
+            continue;
+        }
+        pops += 1;
+        if pops % 4096 == 0 && deadline.is_some_and(|d| Instant::now() > d) {
+            return None;
+        }
+        if k == k1 {
+            let mut chain = vec![cell(k)];
+            let mut at = k;
+            while parent[at] != u32::MAX {
+                at = parent[at] as usize;
+                chain.push(cell(at));
+            }
+            chain.reverse();
+            return Some(chain);
+        }
+        let centre = |k: usize| {
+            let (i, j) = cell(k);
+            r.centre(i, j)
+        };
+        let mut relax = |kn: usize, step: f32| {
+            let gn = gk + step;
+            if gn < g[kn] && (!(tight[k] || tight[kn]) || step_free(centre(k), centre(kn))) {
+                g[kn] = gn;
+                parent[kn] = k as u32;
+                heap.push(key(gn + h(kn), kn));
+            }
+        };
+        for d in sides {
+            let kn = k.wrapping_add_signed(d);
+            if free[kn] {
+                relax(kn, 1.0);
+            }
+        }
+        for (d, dx, dy) in diagonals {
+            let kn = k.wrapping_add_signed(d);
+            if free[kn] && free[k.wrapping_add_signed(dx)] && free[k.wrapping_add_signed(dy)] {
+                relax(kn, std::f32::consts::SQRT_2);
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Aabb, Disk};
+    use crate::world::{CollisionChecker, DiskWorld};
+
+    #[test]
+    fn goes_round_a_wall_through_its_gap_and_is_free() {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+        // A wall at x = 50 with a gap at y in (70, 76).
+        let disks = (0..40)
+            .map(|i| Point::new(50.0, 1.25 + 2.5 * i as Real))
+            .filter(|c| !(68.0..78.0).contains(&c.y))
+            .map(|c| Disk::new(c, 1.6))
+            .collect();
+        let w = DiskWorld::new(bounds, disks, 0.0);
+        let (s, g) = (Point::new(10.0, 20.0), Point::new(90.0, 20.0));
+        let path = guide_path(&w, s, g, None).expect("a way through the gap");
+        assert_eq!((path[0], *path.last().unwrap()), (s, g));
+        assert!(path.windows(2).all(|p| w.segment_free(p[0], p[1])));
+        assert!(path.iter().any(|p| p.y > 66.0), "{path:?}");
+    }
+
+    #[test]
+    fn no_chain_into_a_closed_ring() {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+        let disks = (0..36)
+            .map(|i| {
+                let t = i as Real * std::f64::consts::TAU / 36.0;
+                Disk::new(
+                    Point::new(50.0, 50.0) + Point::new(t.cos(), t.sin()) * 10.0,
+                    2.0,
+                )
+            })
+            .collect();
+        let w = DiskWorld::new(bounds, disks, 0.0);
+        assert!(guide_path(&w, Point::new(10.0, 10.0), Point::new(50.0, 50.0), None).is_none());
+    }
+}

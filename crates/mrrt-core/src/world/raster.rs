@@ -1,0 +1,180 @@
+//! A coarse raster of the free space: square cells over the bounds. A cell is *blocked* when
+//! its centre lies in a grown obstacle or outside the bounds, *tight* when it lies within a pad
+//! of one, and open otherwise. M-RRT's guide searches it (see `planners/guide.rs`): a step
+//! between open cells needs no check (the pad of half a cell holds it), a step to or from a
+//! tight cell is checked exactly, and every path is checked again at the end.
+
+use crate::geometry::{Aabb, Point, Real};
+
+/// Square cells of side `cell` from `origin`, `nx × ny` of them, blocked or not.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Raster {
+    /// The lower-left corner of cell (0, 0).
+    pub origin: Point,
+    /// The side of a cell, metres.
+    pub cell: Real,
+    /// Columns.
+    pub nx: usize,
+    /// Rows.
+    pub ny: usize,
+    /// How near an obstacle's grown boundary a centre is tight, metres.
+    pub pad: Real,
+    /// Per cell: 0 open, 1 tight, 2 blocked.
+    state: Vec<u8>,
+}
+
+impl Raster {
+    /// Cells of side `cell` covering `bounds`, centres aligned to `origin` (a cell's corner),
+    /// each blocked when its centre is outside the bounds and tight within `pad` of their edge.
+    pub fn new(bounds: Aabb, origin: Point, cell: Real, pad: Real) -> Self {
+        let first = |lo: Real, o: Real| o + ((lo - o) / cell).floor() * cell;
+        let origin = Point::new(first(bounds.min.x, origin.x), first(bounds.min.y, origin.y));
+        let count = |hi: Real, o: Real| (((hi - o) / cell).ceil() as usize).max(1);
+        let (nx, ny) = (count(bounds.max.x, origin.x), count(bounds.max.y, origin.y));
+        let mut r = Raster {
+            origin,
+            cell,
+            nx,
+            ny,
+            pad,
+            state: vec![OPEN; nx * ny],
+        };
+        for j in 0..ny {
+            for i in 0..nx {
+                let depth = bounds.depth(r.centre(i, j));
+                r.mark(i, j, depth, 0.0);
+            }
+        }
+        r
+    }
+
+    /// A raster of about `cells` cells along the longer side of `bounds`, padded by half a
+    /// cell (an obstacle between two free centres a cell apart then touches neither step).
+    pub fn over(bounds: Aabb, cells: usize) -> Self {
+        let side = bounds.width().max(bounds.height()) / cells.max(1) as Real;
+        Raster::new(bounds, bounds.min, side, 0.5 * side)
+    }
+
+    /// The centre of cell `(i, j)`.
+    pub fn centre(&self, i: usize, j: usize) -> Point {
+        Point::new(
+            self.origin.x + (i as Real + 0.5) * self.cell,
+            self.origin.y + (j as Real + 0.5) * self.cell,
+        )
+    }
+
+    /// The cell that holds `p`, if it lies over the raster.
+    pub fn cell_of(&self, p: Point) -> Option<(usize, usize)> {
+        let i = ((p.x - self.origin.x) / self.cell).floor();
+        let j = ((p.y - self.origin.y) / self.cell).floor();
+        (i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny)
+            .then(|| (i as usize, j as usize))
+    }
+
+    /// Whether cell `(i, j)` is blocked (cells off the raster are).
+    pub fn is_blocked(&self, i: usize, j: usize) -> bool {
+        i >= self.nx || j >= self.ny || self.state[j * self.nx + i] == BLOCKED
+    }
+
+    /// Whether cell `(i, j)` is tight: free, but within the pad of an obstacle.
+    pub fn is_tight(&self, i: usize, j: usize) -> bool {
+        i < self.nx && j < self.ny && self.state[j * self.nx + i] == TIGHT
+    }
+
+    /// Mark cell `(i, j)` blocked.
+    pub fn block(&mut self, i: usize, j: usize) {
+        if i < self.nx && j < self.ny {
+            self.state[j * self.nx + i] = BLOCKED;
+        }
+    }
+
+    /// Mark cell `(i, j)` by its centre's distance `d` beyond an obstacle grown by `grow`
+    /// (negative inside): blocked inside, tight within the pad; a cell never gets freer.
+    fn mark(&mut self, i: usize, j: usize, d: Real, grow: Real) {
+        let s = if d < grow {
+            BLOCKED
+        } else if d < grow + self.pad {
+            TIGHT
+        } else {
+            OPEN
+        };
+        let at = &mut self.state[j * self.nx + i];
+        *at = (*at).max(s);
+    }
+
+    /// The index range of the cells whose centres may lie in `[lo, hi]` along one axis.
+    fn span(&self, lo: Real, hi: Real, o: Real, n: usize) -> std::ops::Range<usize> {
+        let a = ((lo - o) / self.cell - 0.5).ceil().max(0.0) as usize;
+        let b = (((hi - o) / self.cell - 0.5).floor() + 1.0).clamp(0.0, n as Real) as usize;
+        a.min(b)..b
+    }
+
+    /// Mark the cells near the disk of `radius` about `centre` (a grown disk): blocked when
+    /// their centres lie in it, tight within the pad of it.
+    pub fn block_disk(&mut self, centre: Point, radius: Real) {
+        let reach = radius + self.pad;
+        let xs = self.span(centre.x - reach, centre.x + reach, self.origin.x, self.nx);
+        let ys = self.span(centre.y - reach, centre.y + reach, self.origin.y, self.ny);
+        for j in ys {
+            for i in xs.clone() {
+                let d = self.centre(i, j).dist(centre);
+                self.mark(i, j, d, radius);
+            }
+        }
+    }
+
+    /// Mark the cells near the box `b` grown by `radius` (a grown cell: a rounded square),
+    /// as [`Raster::block_disk`] does.
+    pub fn block_box(&mut self, b: Aabb, radius: Real) {
+        let reach = radius + self.pad;
+        let xs = self.span(b.min.x - reach, b.max.x + reach, self.origin.x, self.nx);
+        let ys = self.span(b.min.y - reach, b.max.y + reach, self.origin.y, self.ny);
+        for j in ys {
+            for i in xs.clone() {
+                let p = self.centre(i, j);
+                let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
+                let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
+                self.mark(i, j, (dx * dx + dy * dy).sqrt(), radius);
+            }
+        }
+    }
+}
+
+const OPEN: u8 = 0;
+const TIGHT: u8 = 1;
+const BLOCKED: u8 = 2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn marks_exactly_the_centres_within_reach() {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0));
+        let mut r = Raster::new(bounds, bounds.min, 1.0, 0.25);
+        let (c, rad) = (Point::new(4.3, 6.1), 1.7);
+        r.block_disk(c, rad);
+        let b = Aabb::new(Point::new(7.0, 1.0), Point::new(8.0, 2.0));
+        r.block_box(b, 0.6);
+        for j in 0..r.ny {
+            for i in 0..r.nx {
+                let p = r.centre(i, j);
+                let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
+                let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
+                // Distances beyond the disk, the grown box and the bounds' edge.
+                let ds = [
+                    p.dist(c) - rad,
+                    (dx * dx + dy * dy).sqrt() - 0.6,
+                    bounds.depth(p),
+                ];
+                let inside = ds.iter().any(|&d| d < 0.0);
+                let near = ds.iter().any(|&d| d < 0.25);
+                assert_eq!(r.is_blocked(i, j), inside, "{p:?}");
+                assert_eq!(r.is_tight(i, j), near && !inside, "{p:?}");
+            }
+        }
+        assert_eq!((r.nx, r.ny), (10, 10));
+        assert_eq!(r.cell_of(Point::new(9.99, 0.0)), Some((9, 0)));
+        assert_eq!(r.cell_of(Point::new(10.5, 0.0)), None);
+    }
+}
