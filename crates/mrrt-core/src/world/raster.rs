@@ -68,7 +68,7 @@ impl Raster {
         let i = ((p.x - self.origin.x) / self.cell).floor();
         let j = ((p.y - self.origin.y) / self.cell).floor();
         (i >= 0.0 && j >= 0.0 && (i as usize) < self.nx && (j as usize) < self.ny)
-            .then(|| (i as usize, j as usize))
+            .then_some((i as usize, j as usize))
     }
 
     /// Whether cell `(i, j)` is blocked (cells off the raster are).
