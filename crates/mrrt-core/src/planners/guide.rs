@@ -21,7 +21,7 @@ use std::time::Instant;
 
 /// The cells the guide asks for along the longer side of a world of disks (a grid world's own
 /// cells are used up to 2.5 times as many).
-pub const GUIDE_CELLS: usize = 128;
+pub const GUIDE_CELLS: usize = 96;
 
 /// A free polyline from `start` to `goal` through the raster, or `None` when the raster has no
 /// chain between their cells, a segment of it is not free, or `deadline` passes.

@@ -43,7 +43,7 @@ declare_config! {
         bidirectional: bool = true, unit "", range [0, 1];
         /// Try the straight segment start–goal before growing a tree.
         try_direct: bool = true, unit "", range [0, 1];
-        /// When the first rounds find no path, take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly; see docs/algorithm.md) before widening the area; the rounds go on if it finds none.
+        /// When the first round finds no path, take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly; see docs/algorithm.md) before widening the area; the rounds go on if it finds none.
         guide: bool = true, unit "", range [0, 1];
         /// Iterations (samples) in all rounds before giving up with status timeout.
         max_iterations: u64 = 200_000, unit "", range [1, 1e12];
@@ -75,10 +75,6 @@ impl MrrtConfig {
         }
     }
 }
-
-/// Failed rounds after which the guide is asked (once): by then the corridor has been widened
-/// three times and still holds no path, so the obstacles in the way are more than local.
-const GUIDE_AFTER: usize = 4;
 
 /// What Eqs. 1, 2 and 7 need to know of the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,8 +143,8 @@ impl Mrrt {
             let admit = |p: Point| area.contains(p) && bounds.contains(p);
             let n = c.iterations_per_round;
             match trees.grow_round(checker, rng, &mut budget, n, &mut sample, &admit) {
-                // The guide, once: the way round the obstacles that keep blocking the corridor.
-                Grown::RoundOver if c.guide && round_widths.len() == GUIDE_AFTER => {
+                // The guide, once: the way round the obstacles that blocked the corridor.
+                Grown::RoundOver if c.guide && round_widths.len() == 1 => {
                     let deadline = t0 + std::time::Duration::from_secs_f64(c.time_limit);
                     match guide_path(checker, start, goal, Some(deadline)) {
                         Some(path) => break Grown::Met(path),
