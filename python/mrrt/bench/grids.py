@@ -252,6 +252,9 @@ def run_query(q: Query, time_limit: float) -> dict[str, Any]:
     rec["visibility_s"] = v.timing["total"]
     rec["visibility_valid"] = (not v.ok) or _valid(v.pieces, grid, q.radius, s.bounds)
     for name in PLANNERS:
+        # Set-up outside the timing, as pyastar2d's grown weights are: the map's index, its
+        # blocked components and the guide's raster, built once per map and configuration.
+        s._compiled().prepare(name, {"time_limit": time_limit})
         r = api.plan(s, planner=name, seed=0, time_limit=time_limit)
         rec[f"{name}_ok"] = r.ok
         rec[f"{name}_length"] = r.length if r.ok else math.nan

@@ -584,10 +584,16 @@ pub fn prepare(world: &World, start: Point, goal: Point, cfg: &PlannerConfig, po
         post,
         turn_radius(world, post),
     );
-    let mrrt = matches!(cfg, PlannerConfig::Mrrt(_));
     let search = grown(world, post.clearance + margins.search);
-    if mrrt {
+    if let PlannerConfig::Mrrt(c) = cfg {
         search.prepare_clusters();
+        if c.guide {
+            search.guide_raster(crate::planners::guide::GUIDE_CELLS);
+            if margins.search > 0.0 {
+                base.guide_raster(crate::planners::guide::GUIDE_CELLS);
+                base.prepare_clusters();
+            }
+        }
     }
     for (line, curve) in margins.candidates {
         grown(world, post.clearance + line);

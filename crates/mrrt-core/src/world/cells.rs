@@ -618,9 +618,16 @@ pub struct CellWorld {
     bounds: Aabb,
     /// Shared by the grown copies: growth does not change which cells are blocked.
     components: std::sync::Arc<OnceLock<Components>>,
-    /// The guide's raster, once asked for, with the cell count it was asked with.
-    guide: OnceLock<(usize, std::sync::Arc<Raster>)>,
+    /// The guide's rasters built so far, by cell count and growth; shared by the grown copies
+    /// (a plan grows the world by its margins afresh each time).
+    guides: std::sync::Arc<std::sync::Mutex<Vec<GuideRaster>>>,
 }
+
+/// A guide raster of a cell world: the cell count asked for, the growth, the raster.
+type GuideRaster = (usize, Real, std::sync::Arc<Raster>);
+
+/// Guide rasters kept per cell world and its grown copies (a few margins each).
+const GUIDES_KEPT: usize = 8;
 
 /// The 8-connected components of the blocked cells, each with the convex hull of its cells'
 /// corners (what its extent across any line needs).
@@ -639,7 +646,7 @@ impl CellWorld {
             grid,
             bounds,
             components: Default::default(),
-            guide: OnceLock::new(),
+            guides: Default::default(),
         }
     }
     /// The grid.
@@ -658,7 +665,7 @@ impl CellWorld {
             radius: (self.radius + margin).max(touch(&self.grid)),
             bounds: self.bounds,
             components: self.components.clone(),
-            guide: OnceLock::new(),
+            guides: self.guides.clone(),
         }
     }
 
@@ -950,13 +957,18 @@ impl CollisionChecker for CellWorld {
 
 impl CoverageQueries for CellWorld {
     fn guide_raster(&self, cells: usize) -> Option<std::sync::Arc<Raster>> {
-        let (n, r) = self
-            .guide
-            .get_or_init(|| (cells, std::sync::Arc::new(self.build_raster(cells))));
-        Some(match *n == cells {
-            true => r.clone(),
-            false => std::sync::Arc::new(self.build_raster(cells)),
-        })
+        let key = (cells, self.radius);
+        let lock = || self.guides.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, _, r)) = lock().iter().find(|(n, g, _)| (*n, *g) == key) {
+            return Some(r.clone());
+        }
+        let r = std::sync::Arc::new(self.build_raster(cells));
+        let mut kept = lock();
+        if kept.len() >= GUIDES_KEPT {
+            kept.remove(0);
+        }
+        kept.push((cells, self.radius, r.clone()));
+        Some(r)
     }
 
     fn obstacle_area(&self) -> Real {
