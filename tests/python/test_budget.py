@@ -13,7 +13,11 @@ import mrrt
 
 @pytest.mark.parametrize(
     ("planner", "extra"),
-    [("rrt_connect", {}), ("mrrt", {"try_direct": False}), ("rrt", {"connect": True})],
+    [
+        ("rrt_connect", {}),
+        ("mrrt", {"try_direct": False, "guide": False}),
+        ("rrt", {"connect": True}),
+    ],
 )
 def test_a_tiny_step_still_ends_at_the_time_limit(planner, extra):
     s = mrrt.Scenario.paper_default(seed=1, map="hundred")
@@ -31,7 +35,8 @@ def test_a_tiny_step_still_ends_at_the_time_limit(planner, extra):
     [
         ["plan", "--map", "hundred", "--planner", "rrt_connect", "--set", "step=1e-4",
          "--set", "time_limit=600"],
-        ["plan", "--map", "hundred", "--set", "try_direct=false", "--set", "step=1e-4",
+        ["plan", "--map", "hundred", "--set", "try_direct=false", "--set", "guide=false",
+         "--set", "step=1e-4",
          "--set", "time_limit=600"],
         ["bench", "--out", "{tmp}/b", "--maps", "series1", "--seeds", "40", "--ompl", "none"],
         ["reproduce", "--out", "{tmp}/r"],

@@ -43,7 +43,7 @@ declare_config! {
         bidirectional: bool = true, unit "", range [0, 1];
         /// Try the straight segment start–goal before growing a tree.
         try_direct: bool = true, unit "", range [0, 1];
-        /// When the first round finds no path, take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly; see docs/algorithm.md) before widening the area; the rounds go on if it finds none.
+        /// Take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly; see docs/algorithm.md) when the first round finds no path, or before any round on a grid map; the rounds go on if it finds none.
         guide: bool = true, unit "", range [0, 1];
         /// Iterations (samples) in all rounds before giving up with status timeout.
         max_iterations: u64 = 200_000, unit "", range [1, 1e12];
@@ -125,6 +125,17 @@ impl Mrrt {
             direct.tree.add(goal, 0);
             return direct;
         }
+        let deadline = t0 + std::time::Duration::from_secs_f64(c.time_limit);
+        // The guide before any round where the world asks for it (a map of walls and rooms).
+        let mut guide = c.guide;
+        if guide && checker.guide_first() {
+            if let Some(path) = guide_path(checker, start, goal, Some(deadline)) {
+                let mut guided = SearchOutcome::empty(Status::Exact, start);
+                guided.path = path;
+                return guided;
+            }
+            guide = false;
+        }
         let bounds = checker.bounds();
         // 1. Init d_free: the given width or Eq. 2, then Eqs. 3–5.
         let mut width = self.initial_width(checker, start, goal);
@@ -144,8 +155,7 @@ impl Mrrt {
             let n = c.iterations_per_round;
             match trees.grow_round(checker, rng, &mut budget, n, &mut sample, &admit) {
                 // The guide, once: the way round the obstacles that blocked the corridor.
-                Grown::RoundOver if c.guide && round_widths.len() == 1 => {
-                    let deadline = t0 + std::time::Duration::from_secs_f64(c.time_limit);
+                Grown::RoundOver if guide && round_widths.len() == 1 => {
                     match guide_path(checker, start, goal, Some(deadline)) {
                         Some(path) => break Grown::Met(path),
                         None => self.widen(checker, start, goal, bounds, &mut width),

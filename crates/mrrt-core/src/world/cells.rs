@@ -956,6 +956,9 @@ impl CollisionChecker for CellWorld {
 }
 
 impl CoverageQueries for CellWorld {
+    fn guide_first(&self) -> bool {
+        true
+    }
     fn guide_raster(&self, cells: usize) -> Option<std::sync::Arc<Raster>> {
         let key = (cells, self.radius);
         let lock = || self.guides.lock().unwrap_or_else(|e| e.into_inner());

@@ -111,4 +111,10 @@ pub trait CoverageQueries: CollisionChecker {
         let _ = cells;
         None
     }
+    /// Whether M-RRT's guide goes before the corridor's first round: in a map of walls and
+    /// rooms (a grid world) the first path the corridor holds often goes round the wrong side
+    /// of a wall. `false`, this default: the guide comes after a round that found nothing.
+    fn guide_first(&self) -> bool {
+        false
+    }
 }

@@ -165,6 +165,10 @@ where
     fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
         self.inner().guide_raster(cells)
     }
+    #[inline]
+    fn guide_first(&self) -> bool {
+        self.inner().guide_first()
+    }
 }
 
 /// A borrowed checker answers as the checker does.

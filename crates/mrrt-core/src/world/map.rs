@@ -143,6 +143,9 @@ impl CoverageQueries for MapWorld {
             + self.cells.as_ref().map_or(0.0, |c| c.obstacle_area())
             + self.polygons.as_ref().map_or(0.0, |c| c.obstacle_area())
     }
+    fn guide_first(&self) -> bool {
+        self.cells.is_some()
+    }
     fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
         if self.polygons.is_some() {
             return None;
