@@ -20,7 +20,7 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 /// The cells the guide asks for along the longer side of a world of disks (a grid world's own
-/// cells are used up to 2.5 times as many).
+/// cells are used up to 4 times as many).
 pub const GUIDE_CELLS: usize = 96;
 
 /// A free polyline from `start` to `goal` through the raster, or `None` when the raster has no

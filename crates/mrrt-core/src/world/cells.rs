@@ -670,16 +670,15 @@ impl CellWorld {
     }
 
     /// The guide's raster (see [`CoverageQueries::guide_raster`]): the grid's own cells, or
-    /// squares of several when the grid has more than `2.5 × cells` along a side. On the grid's
-    /// own cells a centre is blocked when it lies within the growth of a blocked cell; on
-    /// coarser squares, within half a square more.
+    /// squares of several when the grid has more than `4 × cells` along a side. A centre is
+    /// blocked when it lies within the growth of a blocked cell, tight within half a square
+    /// more.
     fn build_raster(&self, cells: usize) -> Raster {
         let g = &*self.grid;
-        let cap = (5 * cells).div_ceil(2).max(1);
+        let cap = (4 * cells).max(1);
         let f = g.width.max(g.height).div_ceil(cap).max(1);
         let side = f as Real * g.resolution;
-        let pad = if f == 1 { 0.0 } else { 0.5 * side };
-        let mut r = Raster::new(self.bounds, g.origin, side, pad);
+        let mut r = Raster::new(self.bounds, g.origin, side, 0.5 * side);
         for j in 0..r.ny {
             for i in 0..r.nx {
                 let p = r.centre(i, j);

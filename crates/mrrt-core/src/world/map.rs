@@ -158,7 +158,6 @@ impl CoverageQueries for MapWorld {
             return Some(grid);
         }
         let mut r = Arc::unwrap_or_clone(grid);
-        r.pad = r.pad.max(0.5 * r.cell);
         self.disks.block_raster(&mut r);
         Some(Arc::new(r))
     }
