@@ -146,7 +146,7 @@ pub fn plan_ends(
     if margins.search > 0.0 {
         let held = grown(world, post.clearance + margins.search);
         let with_margin = Counting::new(&*held);
-        let f = search(density, &with_margin, cfg, start, goal, seed);
+        let f = search(density, &with_margin, cfg, start, goal, seed, true);
         checks += with_margin.count();
         if f.status == Status::Exact {
             found = Some((f, true));
@@ -159,7 +159,10 @@ pub fn plan_ends(
             true => cfg.with_time_left(cfg.time_limit() - t0.elapsed().as_secs_f64()),
             false => cfg.clone(),
         };
-        (search(density, &checker, &cfg, start, goal, seed), false)
+        (
+            search(density, &checker, &cfg, start, goal, seed, false),
+            false,
+        )
     });
     let t_search = t0.elapsed().as_secs_f64();
     let mut status = found.status;
@@ -455,7 +458,8 @@ fn path_cost(world: &World, rec: &PathRecord, post: &PostConfig) -> Real {
 }
 
 /// One search of a sampling planner in any world that answers the collision and coverage
-/// queries, its random numbers drawn from `seed`; `density` is the world's Eq. 1 figures.
+/// queries, its random numbers drawn from `seed`; `density` is the world's Eq. 1 figures;
+/// `optional` when the plan falls back to another world if it fails (see [`Mrrt::optional`]).
 fn search<C: CoverageQueries + ?Sized>(
     density: Density,
     checker: &C,
@@ -463,6 +467,7 @@ fn search<C: CoverageQueries + ?Sized>(
     start: Point,
     goal: Point,
     seed: u64,
+    optional: bool,
 ) -> SearchOutcome {
     let mut rng = Rng::new(seed);
     match cfg {
@@ -470,6 +475,7 @@ fn search<C: CoverageQueries + ?Sized>(
         PlannerConfig::Mrrt(c) => Mrrt {
             config: c.clone(),
             density: Some(density),
+            optional,
         }
         .solve(checker, start, goal, &mut rng),
         PlannerConfig::RrtConnect(c) => {

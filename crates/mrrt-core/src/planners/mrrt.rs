@@ -93,6 +93,11 @@ pub struct Mrrt {
     /// The world's density figures; when `None`, rho is the checker's obstacle area over its
     /// bounds and A_Static that of a node of the default radius 0.1 m.
     pub density: Option<Density>,
+    /// Whether the plan can do without this search's path (a search in the world grown by a
+    /// margin, which falls back to the world without it): where the guide goes first and
+    /// finds no chain, the search then ends at once (status timeout) instead of widening the
+    /// corridor round after round in a world where the margin closed every way.
+    pub optional: bool,
 }
 
 impl Mrrt {
@@ -101,6 +106,7 @@ impl Mrrt {
         Self {
             config,
             density: None,
+            optional: false,
         }
     }
 
@@ -133,6 +139,9 @@ impl Mrrt {
                 let mut guided = SearchOutcome::empty(Status::Exact, start);
                 guided.path = path;
                 return guided;
+            }
+            if self.optional {
+                return SearchOutcome::empty(Status::Timeout, start);
             }
             guide = false;
         }
