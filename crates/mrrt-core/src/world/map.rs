@@ -144,16 +144,16 @@ impl CoverageQueries for MapWorld {
             + self.polygons.as_ref().map_or(0.0, |c| c.obstacle_area())
     }
     fn guide_first(&self) -> bool {
-        self.cells.is_some()
+        self.has_map()
     }
     fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
-        if self.polygons.is_some() {
-            return None;
-        }
-        let Some(c) = &self.cells else {
-            return self.disks.guide_raster(cells);
+        let grid = match (&self.cells, &self.polygons) {
+            (None, None) => return self.disks.guide_raster(cells),
+            (Some(c), None) => c.guide_raster(cells)?,
+            (None, Some(p)) => p.guide_raster(cells)?,
+            // A grid and polygons together: no raster (the rounds search).
+            (Some(_), Some(_)) => return None,
         };
-        let grid = c.guide_raster(cells)?;
         if self.disks.disks().is_empty() {
             return Some(grid);
         }

@@ -12,6 +12,7 @@ mod distance;
 pub mod load;
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
+use super::raster::Raster;
 use crate::geometry::{convex_hull, Aabb, Point, QuadBezier, Real};
 pub(crate) use distance::{dist2_curve_segment, dist2_point_segment, dist2_segment_segment};
 use rstar::{PointDistance, RTree, RTreeObject, SelectionFunction, AABB};
@@ -369,7 +370,12 @@ pub struct PolygonWorld {
     bounds: Aabb,
     workspace: Aabb,
     area: Arc<OnceLock<Real>>,
+    /// The guide's rasters built so far, by cell count and growth; shared by the grown copies.
+    guides: Arc<std::sync::Mutex<Vec<(usize, Real, Arc<Raster>)>>>,
 }
+
+/// Guide rasters kept per polygon world and its grown copies.
+const GUIDES_KEPT: usize = 8;
 
 impl PolygonWorld {
     /// The polygons of `map` grown by `radius` (>= 0), the robot confined to `bounds`; the
@@ -381,6 +387,7 @@ impl PolygonWorld {
             bounds,
             workspace,
             area: Default::default(),
+            guides: Default::default(),
         }
     }
     /// The polygons and their index.
@@ -401,7 +408,30 @@ impl PolygonWorld {
             bounds: self.bounds,
             workspace: self.workspace,
             area: self.area.clone(),
+            guides: self.guides.clone(),
         }
+    }
+
+    /// The guide's raster (see [`CoverageQueries::guide_raster`]): `2 × cells` squares along
+    /// the longer side of the bounds; a centre inside a polygon or within the growth of an
+    /// edge is blocked, within half a square more tight.
+    fn build_raster(&self, cells: usize) -> Raster {
+        let mut r = Raster::over(self.bounds, 2 * cells);
+        for j in 0..r.ny {
+            for i in 0..r.nx {
+                if self.map.inside(r.centre(i, j)) {
+                    r.block(i, j);
+                }
+            }
+        }
+        for poly in self.map.polygons() {
+            for ring in poly.rings() {
+                for (k, &a) in ring.iter().enumerate() {
+                    r.block_segment(a, ring[(k + 1) % ring.len()], self.radius);
+                }
+            }
+        }
+        r
     }
     /// Group the touching polygons now (M-RRT's corridor asks for them on its first plan).
     pub fn prepare_components(&self) {
@@ -541,6 +571,24 @@ impl CollisionChecker for PolygonWorld {
 }
 
 impl CoverageQueries for PolygonWorld {
+    fn guide_first(&self) -> bool {
+        true
+    }
+    fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
+        let key = (cells, self.radius);
+        let lock = || self.guides.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, _, r)) = lock().iter().find(|(n, g, _)| (*n, *g) == key) {
+            return Some(r.clone());
+        }
+        let r = Arc::new(self.build_raster(cells));
+        let mut kept = lock();
+        if kept.len() >= GUIDES_KEPT {
+            kept.remove(0);
+        }
+        kept.push((cells, self.radius, r.clone()));
+        Some(r)
+    }
+
     fn obstacle_area(&self) -> Real {
         *self
             .area

@@ -140,6 +140,39 @@ impl Raster {
     }
 }
 
+impl Raster {
+    /// Mark the cells near the segment `a`–`b` grown by `radius` (an edge of a grown polygon:
+    /// a capsule), as [`Raster::block_disk`] does.
+    pub fn block_segment(&mut self, a: Point, b: Point, radius: Real) {
+        let reach = radius + self.pad;
+        let xs = self.span(
+            a.x.min(b.x) - reach,
+            a.x.max(b.x) + reach,
+            self.origin.x,
+            self.nx,
+        );
+        let ys = self.span(
+            a.y.min(b.y) - reach,
+            a.y.max(b.y) + reach,
+            self.origin.y,
+            self.ny,
+        );
+        let ab = b - a;
+        let len2 = ab.dot(ab);
+        for j in ys {
+            for i in xs.clone() {
+                let p = self.centre(i, j);
+                let t = if len2 > 0.0 {
+                    ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                self.mark(i, j, p.dist(a + ab * t), radius);
+            }
+        }
+    }
+}
+
 const OPEN: u8 = 0;
 const TIGHT: u8 = 1;
 const BLOCKED: u8 = 2;
@@ -156,16 +189,23 @@ mod tests {
         r.block_disk(c, rad);
         let b = Aabb::new(Point::new(7.0, 1.0), Point::new(8.0, 2.0));
         r.block_box(b, 0.6);
+        let (s0, s1) = (Point::new(1.0, 8.0), Point::new(6.0, 9.5));
+        r.block_segment(s0, s1, 0.3);
         for j in 0..r.ny {
             for i in 0..r.nx {
                 let p = r.centre(i, j);
                 let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
                 let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
                 // Distances beyond the disk, the grown box and the bounds' edge.
+                // The segment's distance by dense sampling (to 1e-4 m).
+                let seg = (0..=50_000)
+                    .map(|k| p.dist(s0 + (s1 - s0) * (k as Real / 50_000.0)))
+                    .fold(Real::INFINITY, Real::min);
                 let ds = [
                     p.dist(c) - rad,
                     (dx * dx + dy * dy).sqrt() - 0.6,
                     bounds.depth(p),
+                    seg - 0.3,
                 ];
                 let inside = ds.iter().any(|&d| d < 0.0);
                 let near = ds.iter().any(|&d| d < 0.25);
