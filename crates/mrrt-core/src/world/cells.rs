@@ -8,7 +8,7 @@
 //! squares themselves, not of a distance transform.
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
-use super::raster::Raster;
+use super::raster::{Raster, RasterCache};
 use crate::geometry::{convex_hull, Aabb, CircleArc, Point, QuadBezier, Real};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::ControlFlow;
@@ -618,16 +618,9 @@ pub struct CellWorld {
     bounds: Aabb,
     /// Shared by the grown copies: growth does not change which cells are blocked.
     components: std::sync::Arc<OnceLock<Components>>,
-    /// The guide's rasters built so far, by cell count and growth; shared by the grown copies
-    /// (a plan grows the world by its margins afresh each time).
-    guides: std::sync::Arc<std::sync::Mutex<Vec<GuideRaster>>>,
+    /// The guide's rasters built so far, shared by the grown copies.
+    guides: std::sync::Arc<RasterCache>,
 }
-
-/// A guide raster of a cell world: the cell count asked for, the growth, the raster.
-type GuideRaster = (usize, Real, std::sync::Arc<Raster>);
-
-/// Guide rasters kept per cell world and its grown copies (a few margins each).
-const GUIDES_KEPT: usize = 8;
 
 /// The 8-connected components of the blocked cells, each with the convex hull of its cells'
 /// corners (what its extent across any line needs).
@@ -959,18 +952,8 @@ impl CoverageQueries for CellWorld {
         true
     }
     fn guide_raster(&self, cells: usize) -> Option<std::sync::Arc<Raster>> {
-        let key = (cells, self.radius);
-        let lock = || self.guides.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, _, r)) = lock().iter().find(|(n, g, _)| (*n, *g) == key) {
-            return Some(r.clone());
-        }
-        let r = std::sync::Arc::new(self.build_raster(cells));
-        let mut kept = lock();
-        if kept.len() >= GUIDES_KEPT {
-            kept.remove(0);
-        }
-        kept.push((cells, self.radius, r.clone()));
-        Some(r)
+        let build = || self.build_raster(cells);
+        Some(self.guides.get_or_build(cells, self.radius, build))
     }
 
     fn obstacle_area(&self) -> Real {

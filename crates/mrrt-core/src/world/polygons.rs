@@ -12,7 +12,7 @@ mod distance;
 pub mod load;
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
-use super::raster::Raster;
+use super::raster::{Raster, RasterCache};
 use crate::geometry::{convex_hull, Aabb, Point, QuadBezier, Real};
 pub(crate) use distance::{dist2_curve_segment, dist2_point_segment, dist2_segment_segment};
 use rstar::{PointDistance, RTree, RTreeObject, SelectionFunction, AABB};
@@ -370,12 +370,9 @@ pub struct PolygonWorld {
     bounds: Aabb,
     workspace: Aabb,
     area: Arc<OnceLock<Real>>,
-    /// The guide's rasters built so far, by cell count and growth; shared by the grown copies.
-    guides: Arc<std::sync::Mutex<Vec<(usize, Real, Arc<Raster>)>>>,
+    /// The guide's rasters built so far, shared by the grown copies.
+    guides: Arc<RasterCache>,
 }
-
-/// Guide rasters kept per polygon world and its grown copies.
-const GUIDES_KEPT: usize = 8;
 
 impl PolygonWorld {
     /// The polygons of `map` grown by `radius` (>= 0), the robot confined to `bounds`; the
@@ -575,18 +572,8 @@ impl CoverageQueries for PolygonWorld {
         true
     }
     fn guide_raster(&self, cells: usize) -> Option<Arc<Raster>> {
-        let key = (cells, self.radius);
-        let lock = || self.guides.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, _, r)) = lock().iter().find(|(n, g, _)| (*n, *g) == key) {
-            return Some(r.clone());
-        }
-        let r = Arc::new(self.build_raster(cells));
-        let mut kept = lock();
-        if kept.len() >= GUIDES_KEPT {
-            kept.remove(0);
-        }
-        kept.push((cells, self.radius, r.clone()));
-        Some(r)
+        let build = || self.build_raster(cells);
+        Some(self.guides.get_or_build(cells, self.radius, build))
     }
 
     fn obstacle_area(&self) -> Real {

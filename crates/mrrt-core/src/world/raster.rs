@@ -5,6 +5,7 @@
 //! tight cell is checked exactly, and every path is checked again at the end.
 
 use crate::geometry::{Aabb, Point, Real};
+use std::sync::{Arc, Mutex};
 
 /// Square cells of side `cell` from `origin`, `nx × ny` of them, blocked or not.
 #[derive(Clone, Debug, PartialEq)]
@@ -137,6 +138,36 @@ impl Raster {
                 self.mark(i, j, (dx * dx + dy * dy).sqrt(), radius);
             }
         }
+    }
+}
+
+/// The rasters a world and its grown copies have built, by cell count and growth (a plan
+/// grows the world by its margins afresh each time, and the guide asks again each plan).
+#[derive(Debug, Default)]
+pub struct RasterCache(Mutex<Vec<(usize, Real, Arc<Raster>)>>);
+
+/// Rasters a cache keeps (a few margins per world).
+const KEPT: usize = 8;
+
+impl RasterCache {
+    /// The raster of `cells` for growth `growth`, built by `build` the first time.
+    pub fn get_or_build(
+        &self,
+        cells: usize,
+        growth: Real,
+        build: impl FnOnce() -> Raster,
+    ) -> Arc<Raster> {
+        let lock = || self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, _, r)) = lock().iter().find(|(n, g, _)| (*n, *g) == (cells, growth)) {
+            return r.clone();
+        }
+        let r = Arc::new(build());
+        let mut kept = lock();
+        if kept.len() >= KEPT {
+            kept.remove(0);
+        }
+        kept.push((cells, growth, r.clone()));
+        r
     }
 }
 
