@@ -201,17 +201,7 @@ mod tests {
 
     #[test]
     fn no_chain_into_a_closed_ring() {
-        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
-        let disks = (0..36)
-            .map(|i| {
-                let t = i as Real * std::f64::consts::TAU / 36.0;
-                Disk::new(
-                    Point::new(50.0, 50.0) + Point::new(t.cos(), t.sin()) * 10.0,
-                    2.0,
-                )
-            })
-            .collect();
-        let w = DiskWorld::new(bounds, disks, 0.0);
+        let w = crate::planners::closed_ring();
         assert!(guide_path(&w, Point::new(10.0, 10.0), Point::new(50.0, 50.0), None).is_none());
     }
 }

@@ -151,3 +151,21 @@ fn check_ends<C: crate::world::CollisionChecker + ?Sized>(
         None
     }
 }
+
+/// A world for tests whose point (50, 50) no path reaches: a closed ring of 36 disks of
+/// radius 2 round it, 10 m out, in [0, 100]².
+#[cfg(test)]
+pub(crate) fn closed_ring() -> crate::world::DiskWorld {
+    use crate::geometry::{Aabb, Disk};
+    let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+    let disks = (0..36)
+        .map(|i| {
+            let t = i as Real * std::f64::consts::TAU / 36.0;
+            Disk::new(
+                Point::new(50.0, 50.0) + Point::new(t.cos(), t.sin()) * 10.0,
+                2.0,
+            )
+        })
+        .collect();
+    crate::world::DiskWorld::new(bounds, disks, 0.0)
+}

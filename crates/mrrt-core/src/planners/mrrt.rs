@@ -434,18 +434,8 @@ mod tests {
 
     #[test]
     fn an_unreachable_goal_spends_the_whole_budget_with_one_tree_or_two() {
-        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
         // The goal inside a closed ring of disks.
-        let disks = (0..36)
-            .map(|i| {
-                let t = i as Real * std::f64::consts::TAU / 36.0;
-                Disk::new(
-                    Point::new(50.0, 50.0) + Point::new(t.cos(), t.sin()) * 10.0,
-                    2.0,
-                )
-            })
-            .collect();
-        let w = DiskWorld::new(bounds, disks, 0.0);
+        let w = crate::planners::closed_ring();
         let (s, g) = (Point::new(10.0, 10.0), Point::new(50.0, 50.0));
         // Two trees stop with the round that used the last iteration; one tree opens one more
         // round and stops at its first tick.
