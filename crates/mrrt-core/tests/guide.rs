@@ -1,0 +1,178 @@
+//! M-RRT's guide on random worlds: every polyline it returns runs from start to goal and is
+//! free by dense sampling against the obstacles as this test grows them itself (disks from
+//! the scenario spec; the blocked squares of a random occupancy grid), never through the
+//! planner's own queries; on walls worlds it finds a way in most worlds that have one.
+
+mod common;
+
+use common::{walls_strategy, world_strategy, Lcg};
+use mrrt_core::geometry::{Aabb, Point, Real};
+use mrrt_core::planners::guide::guide_path;
+use mrrt_core::reference::shortest_path;
+use mrrt_core::world::{CellWorld, ObstacleSpec, OccupancyGrid, Scenario, World};
+use proptest::prelude::*;
+use std::sync::Arc;
+
+/// The scenario's disks grown by the robot radius, and the bounds shrunk by it.
+fn grown(s: &Scenario) -> (Vec<(Point, Real)>, Aabb) {
+    let rr = s.robot.as_ref().map_or(0.0, |r| r.radius);
+    let disks = s
+        .obstacles
+        .iter()
+        .map(|o| match o {
+            ObstacleSpec::Circle { center, radius } => (*center, radius + rr),
+        })
+        .collect();
+    let [x0, y0, x1, y1] = s.bounds;
+    let b = Aabb::new(Point::new(x0 + rr, y0 + rr), Point::new(x1 - rr, y1 - rr));
+    (disks, b)
+}
+
+/// Dense samples (every 5 mm) of every segment of `path`, each handed to `hits`.
+fn first_hit(path: &[Point], hits: impl Fn(Point) -> bool) -> Option<Point> {
+    path.windows(2).find_map(|w| {
+        let n = ((w[0].dist(w[1]) / 0.005).ceil() as usize).max(1);
+        (0..=n)
+            .map(|k| w[0] + (w[1] - w[0]) * (k as Real / n as Real))
+            .find(|&q| hits(q))
+    })
+}
+
+fn check_disks(s: &Scenario, path: &[Point]) -> Result<(), TestCaseError> {
+    let (disks, b) = grown(s);
+    prop_assert_eq!((path[0], *path.last().unwrap()), (s.start, s.goal));
+    let bad = first_hit(path, |q| {
+        !b.inflate(1e-9).contains(q) || disks.iter().any(|&(c, r)| q.dist(c) < r - 1e-9)
+    });
+    prop_assert!(
+        bad.is_none(),
+        "the guide's path meets an obstacle at {:?}",
+        bad
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn guide_paths_are_free_in_random_disk_worlds(s in world_strategy()) {
+        let w = World::new(s.clone()).unwrap();
+        if let Some(path) = guide_path(w.checker(), s.start, s.goal, None) {
+            check_disks(&s, &path)?;
+        }
+    }
+
+    #[test]
+    fn guide_paths_are_free_in_walls_worlds(s in walls_strategy()) {
+        let w = World::new(s.clone()).unwrap();
+        let path = guide_path(w.checker(), s.start, s.goal, None);
+        let exact = shortest_path(w.disks(), s.start, s.goal);
+        if let Some(path) = &path {
+            check_disks(&s, path)?;
+            // Never better than the exact optimum (it is a free path).
+            let len: Real = path.windows(2).map(|p| p[0].dist(p[1])).sum();
+            prop_assert!(len >= exact.length - 1e-6, "{len} < optimum {}", exact.length);
+        }
+        prop_assert!(path.is_none() || exact.ok());
+    }
+}
+
+/// On walls worlds the guide misses only gaps narrower than its cells (about 1 m; the gaps
+/// are 1.5-8 m before the robot's growth): it finds a way in most worlds the exact planner
+/// finds one in.
+#[test]
+fn the_guide_finds_most_ways_through_walls() {
+    use proptest::strategy::{Strategy, ValueTree};
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let (mut ways, mut found) = (0, 0);
+    for _ in 0..200 {
+        let s = walls_strategy().new_tree(&mut runner).unwrap().current();
+        let w = World::new(s.clone()).unwrap();
+        if shortest_path(w.disks(), s.start, s.goal).ok() {
+            ways += 1;
+            found += guide_path(w.checker(), s.start, s.goal, None).is_some() as usize;
+        }
+    }
+    assert!(ways > 100 && found * 10 >= ways * 9, "{found} of {ways}");
+}
+
+/// A random grid of `w × h` cells of side `res` at `origin`, about `fill` of them blocked in
+/// clumps (random rectangles).
+fn random_grid(rng: &mut Lcg, w: usize, h: usize, res: Real, fill: Real) -> OccupancyGrid {
+    let mut g = OccupancyGrid::new(w, h, res, Point::new(-3.0, 2.0));
+    while (g.blocked_count() as Real) < fill * (w * h) as Real {
+        let (c, r) = (
+            (rng.next() * w as Real) as usize,
+            (rng.next() * h as Real) as usize,
+        );
+        let (cw, ch) = (
+            1 + (rng.next() * 6.0) as usize,
+            1 + (rng.next() * 6.0) as usize,
+        );
+        for y in r..(r + ch).min(h) {
+            for x in c..(c + cw).min(w) {
+                g.set(x, y, true);
+            }
+        }
+    }
+    g
+}
+
+#[test]
+fn guide_paths_are_free_on_random_grids() {
+    let mut rng = Lcg(7);
+    let mut found = 0;
+    for case in 0..300 {
+        let (w, h) = (20 + case % 60, 15 + (case * 7) % 50);
+        let res = [0.05, 1.0, 0.3][case % 3];
+        let fill = 0.1 + 0.3 * rng.next();
+        let g = Arc::new(random_grid(&mut rng, w, h, res, fill));
+        let radius = res * [0.05, 0.5, 2.0, 4.0][case % 4];
+        let ext = g.extent();
+        let b = Aabb::new(
+            Point::new(ext.min.x + radius, ext.min.y + radius),
+            Point::new(ext.max.x - radius, ext.max.y - radius),
+        );
+        let world = CellWorld::new(g.clone(), radius, b);
+        // Squares of the blocked cells, read back by this test.
+        let mut squares = Vec::new();
+        for r in 0..h {
+            for c in 0..w {
+                if g.is_blocked(c, r) {
+                    squares.push(g.cell_box(c, r));
+                }
+            }
+        }
+        let clear = |q: Point| {
+            squares.iter().all(|s| {
+                let dx = (s.min.x - q.x).max(q.x - s.max.x).max(0.0);
+                let dy = (s.min.y - q.y).max(q.y - s.max.y).max(0.0);
+                (dx * dx + dy * dy).sqrt() >= radius - 1e-9
+            })
+        };
+        let mut pick = || {
+            (0..200)
+                .map(|_| {
+                    Point::new(
+                        b.min.x + rng.next() * b.width(),
+                        b.min.y + rng.next() * b.height(),
+                    )
+                })
+                .find(|&p| clear(p) && b.contains(p))
+        };
+        let (Some(s), Some(t)) = (pick(), pick()) else {
+            continue;
+        };
+        if let Some(path) = guide_path(&world, s, t, None) {
+            found += 1;
+            assert_eq!((path[0], *path.last().unwrap()), (s, t));
+            let bad = first_hit(&path, |q| !b.inflate(1e-9).contains(q) || !clear(q));
+            assert!(
+                bad.is_none(),
+                "case {case}: the guide's path meets a cell at {bad:?}"
+            );
+        }
+    }
+    assert!(found > 100, "the guide found only {found} paths");
+}
