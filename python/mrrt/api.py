@@ -328,7 +328,9 @@ class Result(_Piecewise, RecordFile):
 
     @property
     def stats(self) -> dict[str, Any]:
-        """``iterations``, ``tree_nodes``, ``rounds``, ``round_widths``, ``collision_checks``."""
+        """``iterations``, ``tree_nodes``, ``rounds``, ``round_widths``, ``collision_checks``,
+        ``guided`` (the search's path is M-RRT's guide's, a chain through a raster of the free
+        space, not a tree's)."""
         return copy.deepcopy(self._summary["stats"])
 
     @property

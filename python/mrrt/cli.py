@@ -766,6 +766,8 @@ def summary(scenario: Scenario, result: Result) -> str:
             )
     widths = runs(st.get("round_widths", []), "{:.2f}")
     rounds = f"{st.get('rounds', 0)}" + (f" (d_free {widths} m)" if widths else "")
+    if st.get("guided"):
+        rounds += ", then the guide's path (A* through a raster of the free space)"
     lines += [
         ("rounds", rounds),
         (

@@ -147,7 +147,9 @@ def _stats(value: Any) -> None:
     for key in _STATS_COUNTS:
         integer(get(m, key, "stats"), f"stats.{key}")
     numbers(get(m, "round_widths", "stats"), "stats.round_widths", 0.0, COORD)
-    extras(m, (*_STATS_COUNTS, "round_widths"), "stats")
+    if "guided" in m:
+        boolean(m["guided"], "stats.guided")
+    extras(m, (*_STATS_COUNTS, "round_widths", "guided"), "stats")
 
 
 def _tree(value: Any) -> tuple[np.ndarray, np.ndarray]:

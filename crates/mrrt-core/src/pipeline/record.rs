@@ -53,6 +53,8 @@ pub struct Stats {
     pub round_widths: Vec<Real>,
     /// Point, segment and curve collision queries, all phases.
     pub collision_checks: u64,
+    /// Whether the search's path came from M-RRT's guide (a raster's chain) and not a tree.
+    pub guided: bool,
 }
 
 /// The tree as the result file stores it.

@@ -80,6 +80,9 @@ pub struct SearchOutcome {
     pub round_widths: Vec<Real>,
     /// The search area polygon of each round (empty for plain RRT).
     pub areas: Vec<Vec<Point>>,
+    /// Whether the path is M-RRT's guide's (a chain through a raster of the free space) rather
+    /// than a tree's.
+    pub guided: bool,
 }
 
 impl SearchOutcome {
@@ -94,6 +97,7 @@ impl SearchOutcome {
             rounds: 0,
             round_widths: Vec::new(),
             areas: Vec::new(),
+            guided: false,
         }
     }
 
@@ -117,6 +121,7 @@ impl SearchOutcome {
             rounds: 1,
             round_widths: Vec::new(),
             areas: Vec::new(),
+            guided: false,
         }
     }
 }

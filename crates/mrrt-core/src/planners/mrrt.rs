@@ -136,9 +136,11 @@ impl Mrrt {
         let mut guide = c.guide;
         if guide && checker.guide_first() {
             if let Some(path) = guide_path(checker, start, goal, Some(deadline)) {
-                let mut guided = SearchOutcome::empty(Status::Exact, start);
-                guided.path = path;
-                return guided;
+                return SearchOutcome {
+                    path,
+                    guided: true,
+                    ..SearchOutcome::empty(Status::Exact, start)
+                };
             }
             if self.optional {
                 return SearchOutcome::empty(Status::Timeout, start);
@@ -152,6 +154,7 @@ impl Mrrt {
         let mut trees = Trees::new(c, start, goal);
         let mut budget = Budget::new(c.max_iterations, c.time_limit);
         let (mut round_widths, mut areas) = (Vec::new(), Vec::new());
+        let mut guided = false;
         // 2. While no path: search the restricted area for N iterations.
         let end = loop {
             // The area of half-width d_free around the baseline (§3.1), kept for plots.
@@ -166,7 +169,10 @@ impl Mrrt {
                 // The guide, once: the way round the obstacles that blocked the corridor.
                 Grown::RoundOver if guide && round_widths.len() == 1 => {
                     match guide_path(checker, start, goal, Some(deadline)) {
-                        Some(path) => break Grown::Met(path),
+                        Some(path) => {
+                            guided = true;
+                            break Grown::Met(path);
+                        }
                         None => self.widen(checker, start, goal, bounds, &mut width),
                     }
                 }
@@ -179,6 +185,7 @@ impl Mrrt {
             rounds: round_widths.len() as u32,
             round_widths,
             areas,
+            guided,
             ..SearchOutcome::grown(end, trees.into_trees(), budget.used)
         }
     }
