@@ -111,18 +111,23 @@ def resolution(motion: str, motion_resolution: float | None, w: Mapping[str, Any
 
 def world(problem: ProblemLike) -> dict[str, Any]:
     """The world of a scenario as OMPL is given it: ``free_bounds`` ``[x0, y0, x1, y1]``,
-    ``disks`` ``[[cx, cy, r], ...]`` (inflated), ``start`` and ``goal``. The scenario is
-    validated by the core."""
+    ``disks`` ``[[cx, cy, r], ...]`` (inflated), ``start``, ``goal`` and ``grid`` (the
+    occupancy grid grown by the robot radius, :meth:`.ompl_cells.Cells.to_json`; ``None``
+    without one). The scenario is validated by the core."""
     scenario = problem if isinstance(problem, api.Scenario) else api.Scenario.from_dict(problem)
     info = scenario.world_info()
     disks = [
         [float(d["center"][0]), float(d["center"][1]), float(d["radius"])] for d in info["disks"]
     ]
+    from .ompl_cells import Cells
+
+    cells = Cells.of(scenario)
     return {
         "free_bounds": [float(v) for v in info["free_bounds"]],
         "disks": disks,
         "start": [float(v) for v in scenario.start],
         "goal": [float(v) for v in scenario.goal],
+        "grid": cells.to_json() if cells is not None else None,
     }
 
 

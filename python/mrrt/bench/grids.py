@@ -26,6 +26,7 @@ from .. import api, timecheck
 from .. import io as _io
 from .._text import count
 from ..scenario import map_info
+from . import ompl_native
 
 
 def _example_maps() -> Path:
@@ -190,6 +191,18 @@ def read_scen(path: str, map_dir: str | None = None) -> list[Query]:
     return out
 
 
+@dataclass(frozen=True)
+class _Line:
+    """A straight piece of a polyline, as :func:`_valid` reads pieces."""
+
+    points: tuple[tuple[float, float], tuple[float, float]]
+    kind: str = "line"
+
+
+def _lines(path: Sequence[Sequence[float]]) -> list[_Line]:
+    return [_Line(((a[0], a[1]), (b[0], b[1]))) for a, b in zip(path[:-1], path[1:])]
+
+
 def _valid(pieces: Sequence[Any], grid, radius: float, bounds: Sequence[float]) -> bool:
     cells, res, origin = grid
     pts = []
@@ -254,8 +267,9 @@ def _astar(map_file: str, radius: float, start, goal) -> tuple[float, float] | N
     return float(steps.sum() * res), seconds
 
 
-def run_query(q: Query, time_limit: float) -> dict[str, Any]:
-    """One query: every planner, the exact path, pyastar2d; lengths, times, validity."""
+def run_query(q: Query, time_limit: float, ompl: bool = False) -> dict[str, Any]:
+    """One query: every planner, the exact path, pyastar2d and, with ``ompl``, native OMPL;
+    lengths, times, validity."""
     s = api.Scenario.from_map(q.map, start=q.start, goal=q.goal, robot_radius=q.radius)
     grid = _grid(q.map)
     rec: dict[str, Any] = {"map": os.path.basename(q.map), "start": q.start, "goal": q.goal}
@@ -275,11 +289,27 @@ def run_query(q: Query, time_limit: float) -> dict[str, Any]:
         rec[f"{name}_curvature_ok"] = r.curvature_ok
     a = _astar(q.map, q.radius, q.start, q.goal)
     rec["astar_length"], rec["astar_s"] = a if a else (math.nan, math.nan)
+    rec["ompl_ok"], rec["ompl_length"], rec["ompl_s"], rec["ompl_valid"] = (
+        False,
+        math.nan,
+        math.nan,
+        True,
+    )
+    if ompl:
+        # Native OMPL RRTConnect + simplifyMax, its motions checked exactly against the same
+        # grown cells (native/cell_grid.h); solve() and simplifyMax() timed, set-up not.
+        o = ompl_native.run_batch([s], "RRTConnect", [0], time_limit, simplify=True)[0]
+        rec["ompl_ok"] = bool(o["success"])
+        if o["success"]:
+            rec["ompl_length"], rec["ompl_s"] = float(o["length"]), float(o["time_total"])
+            rec["ompl_valid"] = _valid(_lines(o["path"]), grid, q.radius, s.bounds)
     return rec
 
 
 def run(queries: Iterable[Query], time_limit: float = 10.0) -> list[dict[str, Any]]:
-    return [run_query(q, time_limit) for q in queries]
+    """Every query (:func:`run_query`), with native OMPL when it is installed."""
+    ompl, _ = ompl_native.available()
+    return [run_query(q, time_limit, ompl) for q in queries]
 
 
 def _med(xs: Iterable[float]) -> float:
@@ -297,28 +327,35 @@ def table(records: Sequence[dict[str, Any]]) -> str:
     head = (
         "| map | queries | valid | M-RRT found | M-RRT / optimum median, p95 | "
         "RRT-Connect / optimum median, p95 | M-RRT ms | RRT-Connect ms | visibility ms | "
-        "pyastar2d ms | pyastar2d / optimum median |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        "pyastar2d ms | pyastar2d / optimum median | OMPL RRTConnect / optimum median, p95 | "
+        "OMPL ms | OMPL ms / M-RRT ms |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     )
     rows = [head]
     by_map: dict[str, list[dict[str, Any]]] = {}
     for r in records:
         by_map.setdefault(r["map"], []).append(r)
     for name, rs in [*by_map.items(), ("all", list(records))]:
-        valid = sum(all(r[f"{p}_valid"] for p in PLANNERS) and r["visibility_valid"] for r in rs)
+        valid = sum(
+            all(r[f"{p}_valid"] for p in PLANNERS) and r["visibility_valid"] and r["ompl_valid"]
+            for r in rs
+        )
         found = sum(r["mrrt_ok"] for r in rs)
 
         def ratio(key: str, rs=rs) -> list[float]:
             return [r[key] / r["optimum"] for r in rs]
 
         m, c, a = ratio("mrrt_length"), ratio("rrt_connect_length"), ratio("astar_length")
+        o = ratio("ompl_length")
+        ours, theirs = _med(r["mrrt_s"] for r in rs), _med(r["ompl_s"] for r in rs)
         rows.append(
             f"| {name} | {len(rs)} | {valid}/{len(rs)} | {found}/{len(rs)} | "
             f"{_med(m):.4f}, {_p95(m):.4f} | {_med(c):.4f}, {_p95(c):.4f} | "
             f"{1e3 * _med(r['mrrt_s'] for r in rs):.2f} | "
             f"{1e3 * _med(r['rrt_connect_s'] for r in rs):.2f} | "
             f"{1e3 * _med(r['visibility_s'] for r in rs):.2f} | "
-            f"{1e3 * _med(r['astar_s'] for r in rs):.2f} | {_med(a):.4f} |"
+            f"{1e3 * _med(r['astar_s'] for r in rs):.2f} | {_med(a):.4f} | "
+            f"{_med(o):.4f}, {_p95(o):.4f} | {1e3 * theirs:.2f} | {theirs / ours:.1f} |"
         )
     return "\n".join(rows)
 
@@ -337,13 +374,16 @@ def report(records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int)
 
     names = ", ".join(os.path.basename(m) for m in maps)
     return (
-        "# Real maps: M-RRT against the exact shortest path and pyastar2d\n\n"
+        "# Real maps: M-RRT against the exact shortest path, OMPL and pyastar2d\n\n"
         "Generated by `mrrt bench --grids --report` (python/mrrt/bench/grids.py); do not edit.\n\n"
         f"Maps: {names}; {queries} far-apart queries per map (joined, at least 40 % of the free "
         "space's diagonal apart), robot radius 0.05 cells (MovingAI) or 0.2 m (Nav2). "
         "Every path is checked against the cells by `mrrt.timecheck` (numpy); lengths are "
         "divided by the exact shortest path (`visibility`; `nan` where it ran out of time). "
         "pyastar2d runs 8-connected A* on the cells grown by the robot radius; its length is "
-        "through cell centres. Times are medians of one run each, on "
+        "through cell centres. OMPL is native RRTConnect + simplifyMax (seed 0), every motion "
+        "checked exactly against the same grown cells; its times are solve() + simplifyMax(). "
+        "Every planner's set-up (indexes, grown weights) is outside its timing. "
+        "Times are medians of one run each, on "
         f"{platform.machine()} with {os.cpu_count()} cores.\n\n" + table(records) + "\n"
     )

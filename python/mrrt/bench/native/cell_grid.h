@@ -57,9 +57,95 @@ public:
         return false;
     }
 
+    // Whether some point of the segment (ax, ay)-(bx, by) is strictly closer than the radius to
+    // a blocked cell's square. The segment is walked in steps of a cell; at each step the
+    // blocked cells within reach of that stretch are measured exactly (segment to square).
+    bool segmentHits(double ax, double ay, double bx, double by) const
+    {
+        const double len = std::hypot(bx - ax, by - ay);
+        const long steps = std::max(1L, static_cast<long>(std::ceil(len / s_)));
+        const double reach = r_ + s_;
+        for (long k = 0; k < steps; ++k)
+        {
+            const double t0 = static_cast<double>(k) / steps, t1 = static_cast<double>(k + 1) / steps;
+            const double px = ax + (bx - ax) * t0, py = ay + (by - ay) * t0;
+            const double qx = ax + (bx - ax) * t1, qy = ay + (by - ay) * t1;
+            const long c0 = std::max(col(std::min(px, qx) - reach), 0L);
+            const long c1 = std::min(col(std::max(px, qx) + reach), static_cast<long>(w_) - 1);
+            const long j0 = std::max(row(std::min(py, qy) - reach), 0L);
+            const long j1 = std::min(row(std::max(py, qy) + reach), static_cast<long>(h_) - 1);
+            for (long j = j0; j <= j1; ++j)
+            {
+                const std::uint8_t *line = &top_[static_cast<std::size_t>(h_ - 1 - j) * w_];
+                for (long c = c0; c <= c1; ++c)
+                    if (line[c] && segmentBoxDistance(px, py, qx, qy, c, j) < r_)
+                        return true;
+            }
+        }
+        return false;
+    }
+
+    // The largest fraction t of the segment (ax, ay)-(bx, by) with [0, t] in no grown cell
+    // (bisection to a millionth; the start is taken as free).
+    double firstContact(double ax, double ay, double bx, double by) const
+    {
+        double lo = 0.0, hi = 1.0;
+        for (int i = 0; i < 20; ++i)
+        {
+            const double mid = 0.5 * (lo + hi);
+            if (segmentHits(ax, ay, ax + (bx - ax) * mid, ay + (by - ay) * mid))
+                hi = mid;
+            else
+                lo = mid;
+        }
+        return lo;
+    }
+
 private:
     int w_, h_;
     double s_, ox_, oy_, r_;
+
+    // Distance from the segment (px, py)-(qx, qy) to the square of cell (c, j): 0 when they
+    // meet, else the least of the ends' distances to the square and the corners' to the
+    // segment.
+    double segmentBoxDistance(double px, double py, double qx, double qy, long c, long j) const
+    {
+        const double x0 = ox_ + static_cast<double>(c) * s_, x1 = x0 + s_;
+        const double y0 = oy_ + static_cast<double>(j) * s_, y1 = y0 + s_;
+        // Liang-Barsky clip: does the segment enter the square?
+        double t0 = 0.0, t1 = 1.0;
+        const double dx = qx - px, dy = qy - py;
+        const double pv[4] = {-dx, dx, -dy, dy}, qv[4] = {px - x0, x1 - px, py - y0, y1 - py};
+        bool meets = true;
+        for (int i = 0; i < 4 && meets; ++i)
+        {
+            if (pv[i] == 0.0)
+                meets = qv[i] >= 0.0;
+            else
+            {
+                const double t = qv[i] / pv[i];
+                if (pv[i] < 0.0)
+                    t0 = std::max(t0, t);
+                else
+                    t1 = std::min(t1, t);
+                meets = t0 <= t1;
+            }
+        }
+        if (meets)
+            return 0.0;
+        auto toBox = [&](double x, double y) {
+            const double ex = std::max({x0 - x, 0.0, x - x1}), ey = std::max({y0 - y, 0.0, y - y1});
+            return std::hypot(ex, ey);
+        };
+        const double len2 = dx * dx + dy * dy;
+        auto toSegment = [&](double x, double y) {
+            const double u = len2 > 0.0 ? ((x - px) * dx + (y - py) * dy) / len2 : 0.0;
+            const double t = std::min(1.0, std::max(0.0, u));
+            return std::hypot(px + t * dx - x, py + t * dy - y);
+        };
+        return std::min({toBox(px, py), toBox(qx, qy), toSegment(x0, y0), toSegment(x1, y0),
+                         toSegment(x0, y1), toSegment(x1, y1)});
+    }
     std::vector<std::uint8_t> top_;  // 1 blocked, row 0 the top
 
     long col(double x) const { return static_cast<long>(std::floor((x - ox_) / s_)); }

@@ -1,6 +1,7 @@
-// mrrt_ompl_bench: OMPL's RRT, RRTConnect, RRTstar and InformedRRTstar on mrrt's disk worlds,
-// the native anchor of the benchmark (python/mrrt/bench/ompl_native.py builds and drives it).
-// disk_grid.h holds the world and its exact queries, json_lines.h the input and output,
+// mrrt_ompl_bench: OMPL's RRT, RRTConnect, RRTstar and InformedRRTstar on mrrt's disk worlds and
+// occupancy grids, the native anchor of the benchmarks (python/mrrt/bench/ompl_native.py builds
+// and drives it). disk_grid.h holds the disks and their exact queries, cell_grid.h the grid's,
+// json_lines.h the input and output,
 // ompl_glue.h what this program shares with mrrt_ompl_dubins.cpp (the reading loop, clocks).
 //
 // Build (the Python helper does this on demand and caches the binary):
@@ -15,6 +16,8 @@
 //    "start": [x, y], "goal": [x, y], "planner": "RRTConnect", "seed": 0,
 //    "time_limit": 1.0, "simplify": true, "range": 3.0, "goal_bias": 0.05,
 //    "first_solution": false, "motion_resolution": 0}
+// An optional `grid` (cell_grid.h's gridField: the blocked cells as run lengths, grown by the
+// robot radius) adds an occupancy grid to the disks.
 // `range` (metres), `goal_bias`, `time_limit` (seconds), `simplify`, `first_solution` and
 // `motion_resolution` may be left out (defaults as above). `first_solution` stops RRTstar / InformedRRTstar at their first
 // exact solution instead of refining until `time_limit`; RRT and RRTConnect always stop there.
@@ -34,7 +37,8 @@
 // are exact for circles, through a uniform grid:
 //   * StateValidityChecker: the disks listed in the point's cell, squared-distance test.
 //   * MotionValidator: the disks listed in every cell the segment crosses, each tested once by
-//     the exact point-to-segment distance. No discretisation resolution is involved, so OMPL is
+//     the exact point-to-segment distance; with a grid, every blocked cell within reach of the
+//     segment by the exact segment-to-square distance. No discretisation resolution is involved, so OMPL is
 //     neither slowed down by fine sampling nor let through thin walls by coarse sampling.
 //   * With `motion_resolution` > 0 (metres), OMPL's own DiscreteMotionValidator instead: the
 //     states that far apart along a motion, each through the StateValidityChecker above (the
@@ -83,6 +87,7 @@
 #include <utility>
 #include <vector>
 
+#include "cell_grid.h"
 #include "disk_grid.h"
 #include "json_lines.h"
 #include "ompl_glue.h"
@@ -100,19 +105,21 @@ inline const double *xy(const ob::State *s)
 class DiskValidityChecker : public ob::StateValidityChecker
 {
 public:
-    DiskValidityChecker(const ob::SpaceInformationPtr &si, std::shared_ptr<const DiskGrid> grid)
-      : ob::StateValidityChecker(si), grid_(std::move(grid))
+    DiskValidityChecker(const ob::SpaceInformationPtr &si, std::shared_ptr<const DiskGrid> grid,
+                        std::shared_ptr<const CellGrid> cells)
+      : ob::StateValidityChecker(si), grid_(std::move(grid)), cells_(std::move(cells))
     {
     }
 
     bool isValid(const ob::State *s) const override
     {
         const double *p = xy(s);
-        return grid_->pointFree(p[0], p[1]);
+        return grid_->pointFree(p[0], p[1]) && !(cells_ && cells_->hits(p[0], p[1]));
     }
 
 private:
     std::shared_ptr<const DiskGrid> grid_;
+    std::shared_ptr<const CellGrid> cells_;  // null without an occupancy grid
 };
 
 // Exact straight-line motions: valid when the end state is free and the segment misses every
@@ -120,8 +127,9 @@ private:
 class DiskMotionValidator : public ob::MotionValidator
 {
 public:
-    DiskMotionValidator(const ob::SpaceInformationPtr &si, std::shared_ptr<const DiskGrid> grid)
-      : ob::MotionValidator(si), grid_(std::move(grid))
+    DiskMotionValidator(const ob::SpaceInformationPtr &si, std::shared_ptr<const DiskGrid> grid,
+                        std::shared_ptr<const CellGrid> cells)
+      : ob::MotionValidator(si), grid_(std::move(grid)), cells_(std::move(cells))
     {
     }
 
@@ -143,6 +151,8 @@ public:
         ++invalid_;
         const double *a = xy(s1), *b = xy(s2);
         lastValid.second = grid_->firstContact(a[0], a[1], b[0], b[1]);
+        if (cells_)
+            lastValid.second = std::min(lastValid.second, cells_->firstContact(a[0], a[1], b[0], b[1]));
         if (lastValid.first != nullptr)
             si_->getStateSpace()->interpolate(s1, s2, lastValid.second, lastValid.first);
         return false;
@@ -150,11 +160,13 @@ public:
 
 private:
     std::shared_ptr<const DiskGrid> grid_;
+    std::shared_ptr<const CellGrid> cells_;  // null without an occupancy grid
 
     bool free(const ob::State *s1, const ob::State *s2) const
     {
         const double *a = xy(s1), *b = xy(s2);
-        return grid_->pointFree(b[0], b[1]) && grid_->segmentFree(a[0], a[1], b[0], b[1]);
+        return grid_->pointFree(b[0], b[1]) && grid_->segmentFree(a[0], a[1], b[0], b[1]) &&
+               !(cells_ && (cells_->hits(b[0], b[1]) || cells_->segmentHits(a[0], a[1], b[0], b[1])));
     }
 };
 
@@ -163,6 +175,7 @@ struct Problem
     std::string id = "null";  // echoed as JSON
     std::array<double, 4> bounds{};
     std::vector<Disk> disks;
+    std::shared_ptr<const CellGrid> cells;  // null without an occupancy grid
     double start[2]{}, goal[2]{};
     std::string planner;
     std::uint32_t seed = 0;
@@ -185,6 +198,7 @@ Problem readProblem(const Json &obj)
     if (!(p.bounds[0] <= p.bounds[2] && p.bounds[1] <= p.bounds[3]))
         throw std::runtime_error("free_bounds: must be [xmin, ymin, xmax, ymax] with min <= max");
     p.disks = disksField(obj);
+    p.cells = gridField(obj);
     const auto s = numbersField(obj, "start", 2), g = numbersField(obj, "goal", 2);
     p.start[0] = s[0], p.start[1] = s[1], p.goal[0] = g[0], p.goal[1] = g[1];
     const Json *planner = obj.find("planner");
@@ -261,7 +275,7 @@ std::string run(const Problem &p)
     space->setBounds(bounds);
     auto si = std::make_shared<ob::SpaceInformation>(space);
     auto grid = std::make_shared<const DiskGrid>(p.bounds, p.disks);
-    si->setStateValidityChecker(std::make_shared<DiskValidityChecker>(si, grid));
+    si->setStateValidityChecker(std::make_shared<DiskValidityChecker>(si, grid, p.cells));
     if (p.motionResolution > 0.0)
     {
         // OMPL's own DiscreteMotionValidator (what setup() installs): states every
@@ -271,7 +285,7 @@ std::string run(const Problem &p)
         si->setStateValidityCheckingResolution(extent > 0.0 ? std::min(1.0, p.motionResolution / extent) : 1.0);
     }
     else
-        si->setMotionValidator(std::make_shared<DiskMotionValidator>(si, grid));
+        si->setMotionValidator(std::make_shared<DiskMotionValidator>(si, grid, p.cells));
     si->setup();
 
     ob::ScopedState<> start(space), goal(space);
