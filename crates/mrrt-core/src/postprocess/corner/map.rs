@@ -6,6 +6,12 @@ use super::{CornerQueries, CornerScope};
 use crate::geometry::{bisect, Point, QuadBezier, Real};
 use crate::world::{in_triangle, CollisionChecker, MapWorld, RequiredOnly};
 
+/// Bisection steps of a corner's slide (a 2⁻ⁿ fraction of the move is left: 15 µm of a
+/// 1 m move).
+const RELAX_STEPS: u32 = 16;
+/// Bisection steps of a corner cut's depth.
+const CUT_STEPS: u32 = 20;
+
 /// Whether moving the corner `v` of the free legs `a`–`v`–`b` to `w` (inside the triangle
 /// `a v b`) sweeps only free space: the new legs are free and no obstacle lies inside the
 /// region between the two corners (a grown cell, polygon or disk there that meets neither leg
@@ -52,7 +58,7 @@ impl CornerQueries for MapWorld {
         if free(limit) {
             return limit;
         }
-        bisect(limit, 50, free)
+        bisect(limit, CUT_STEPS, free)
     }
     /// Without cells or polygons, the disks' exact answer. With them, the corner slides as far as the
     /// obstacles let it: toward the side `a`–`b`, then along each leg's line toward the far
@@ -77,7 +83,7 @@ impl CornerQueries for MapWorld {
             let s = if reach(1.0) {
                 1.0
             } else {
-                bisect(1.0, 40, reach)
+                bisect(1.0, RELAX_STEPS, reach)
             };
             if s > 0.0 {
                 cur = from.lerp(target, s);
