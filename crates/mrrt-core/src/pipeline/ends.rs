@@ -534,9 +534,10 @@ pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Re
     best
 }
 
-/// The path's smallest distance to the obstacles ([`CollisionChecker::obstacle_clearance`]),
-/// to within `tolerance` metres below: branch and bound on each piece, the clearance being
-/// 1-Lipschitz along the arc length.
+/// The smallest distance of a free path to the obstacles
+/// ([`CollisionChecker::obstacle_clearance`]), to within `tolerance` metres below: branch and
+/// bound on each piece, the clearance being 1-Lipschitz along the arc length, and never
+/// negative on a free path (a value within `tolerance` of 0 ends the search).
 pub fn min_clearance<C: CollisionChecker + ?Sized>(
     checker: &C,
     pieces: &[Piece],
@@ -560,7 +561,10 @@ pub fn min_clearance<C: CollisionChecker + ?Sized>(
             best = best.min(d);
             // The farthest point of the span from its middle, along the curve.
             let half = 0.5 * (t1 - t0) * speed_bound(piece, t0, t1, len);
-            if d - half < best - tolerance && half > 0.5 * tolerance {
+            // A free path's clearance is not negative: once `best` is within the tolerance of
+            // 0 nothing more can be found (a taut path along a wall would otherwise be split
+            // into spans of the tolerance all along it).
+            if d - half < best - tolerance && best > tolerance && half > 0.5 * tolerance {
                 stack.push((t0, tm));
                 stack.push((tm, t1));
             }
