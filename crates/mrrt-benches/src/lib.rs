@@ -1,6 +1,8 @@
 //! Fixtures shared by the benchmarks: seeded worlds and query sets (rstar-benches' habit:
 //! fixed seeds, so two runs measure the same work).
 
+pub mod anchor;
+
 use mrrt_core::scenarios::PaperMap;
 use mrrt_core::{Point, Rng, World};
 
