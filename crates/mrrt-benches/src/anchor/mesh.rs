@@ -7,15 +7,62 @@
 //! falls inside a rectangle's side is a vertex of that side too (collinear vertices split the
 //! side into the pieces each neighbour shares).
 //!
-//! Coordinates are in cells, counted from the grid's origin: integers, exact in `f32` whatever
-//! the map's origin and resolution.
+//! Coordinates are in cells counted from the grid's origin ([`Frame::Cells`]: integers, exact
+//! in `f32` whatever the map's origin and resolution), or in metres ([`Frame::Metres`]: as a
+//! user with a map in metres would build it, rounded to `f32`).
 
 use glam::Vec2;
 use mrrt_core::world::OccupancyGrid;
+use mrrt_core::{Point, Real};
 use polyanya::{Mesh, MeshError, Polygon, Vertex};
 
 /// Polygon index of a cell outside the mesh (polyanya's own marker).
 const OUTSIDE: u32 = u32::MAX;
+
+/// The coordinates of the mesh.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Frame {
+    /// Cells from the grid's origin.
+    #[default]
+    Cells,
+    /// The map's own metres.
+    Metres,
+}
+
+impl Frame {
+    /// Metres a unit of the mesh, and where its zero is (metres).
+    fn unit(self, g: &OccupancyGrid) -> (Real, Point) {
+        match self {
+            Frame::Cells => (g.resolution(), g.origin()),
+            Frame::Metres => (1.0, Point::new(0.0, 0.0)),
+        }
+    }
+    /// Point `p` (metres) in the mesh's coordinates.
+    pub fn to_mesh(self, g: &OccupancyGrid, p: Point) -> Vec2 {
+        let (s, o) = self.unit(g);
+        Vec2::new(((p.x - o.x) / s) as f32, ((p.y - o.y) / s) as f32)
+    }
+    /// Point `v` of the mesh in metres.
+    pub fn to_metres(self, g: &OccupancyGrid, v: Vec2) -> Point {
+        let (s, o) = self.unit(g);
+        Point::new(o.x + v.x as Real * s, o.y + v.y as Real * s)
+    }
+    /// Lattice point `(i, j)`, the lower-left corner of cell `(i, j)`, in the mesh's
+    /// coordinates.
+    fn lattice(self, g: &OccupancyGrid, i: usize, j: usize) -> Vec2 {
+        match self {
+            Frame::Cells => Vec2::new(i as f32, j as f32),
+            Frame::Metres => {
+                let p = g.origin() + Point::new(i as Real, j as Real) * g.resolution();
+                self.to_mesh(g, p)
+            }
+        }
+    }
+    /// Metres a unit of the mesh's coordinates.
+    pub fn scale(self, g: &OccupancyGrid) -> Real {
+        self.unit(g).0
+    }
+}
 
 /// A maximal run of free cells in one row: columns `c0..c1` of row `row`.
 #[derive(Clone, Copy, Debug)]
@@ -70,9 +117,10 @@ fn ends_between(runs: &[Run], lo: usize, hi: usize) -> Vec<usize> {
     out
 }
 
-/// Builds the rectangle mesh of `g`'s free cells (a point moves between two free cells that
-/// share a side; cells that touch only at a corner are not joined). Cost: O(width × height).
-pub fn grid_mesh(g: &OccupancyGrid) -> Result<GridMesh, MeshError> {
+/// Builds the rectangle mesh of `g`'s free cells in coordinates `frame` (a point moves between
+/// two free cells that share a side; cells that touch only at a corner are not joined). Cost:
+/// O(width × height).
+pub fn grid_mesh(g: &OccupancyGrid, frame: Frame) -> Result<GridMesh, MeshError> {
     let (w, h) = (g.width(), g.height());
     let rows = runs_by_row(g);
     let runs: Vec<Run> = rows.iter().flatten().copied().collect();
@@ -109,7 +157,7 @@ pub fn grid_mesh(g: &OccupancyGrid) -> Result<GridMesh, MeshError> {
             if around.len() > 1 && around.first() == around.last() {
                 around.pop();
             }
-            vertices.push(Vertex::new(Vec2::new(i as f32, j as f32), around));
+            vertices.push(Vertex::new(frame.lattice(g, i, j), around));
         }
         *slot
     };

@@ -12,14 +12,13 @@ pub mod mesh;
 use std::sync::Arc;
 use std::time::Instant;
 
-use glam::Vec2;
 use mrrt_core::planners::Status;
 use mrrt_core::reference::grid_shortest_path;
 use mrrt_core::world::{CellWorld, OccupancyGrid};
 use mrrt_core::{Aabb, Point, Real};
 
 pub use check::penetration;
-pub use mesh::{grid_mesh, GridMesh};
+pub use mesh::{grid_mesh, Frame, GridMesh};
 
 /// The polyanya release pinned in this crate's `Cargo.toml`.
 pub const POLYANYA_VERSION: &str = "0.16.1";
@@ -141,7 +140,7 @@ pub struct QueryRecord {
     pub theirs_path: Option<Vec<Point>>,
     /// Length of polyanya's path summed in `f64`, metres (infinite without a path).
     pub theirs_length: Real,
-    /// The length polyanya reports (`f32`, in cells), converted to metres.
+    /// The length polyanya reports (`f32`, in the mesh's units), in metres.
     pub theirs_reported: Real,
     /// Deepest point of polyanya's path in a blocked cell, metres.
     pub theirs_depth: Real,
@@ -194,6 +193,8 @@ pub struct AnchorConfig {
     pub seed: u64,
     /// Our robot's radius, in cells.
     pub radius_cells: Real,
+    /// The coordinates of polyanya's mesh.
+    pub frame: Frame,
 }
 
 impl Default for AnchorConfig {
@@ -202,6 +203,7 @@ impl Default for AnchorConfig {
             queries: 10,
             seed: 2024,
             radius_cells: RADIUS_CELLS,
+            frame: Frame::Cells,
         }
     }
 }
@@ -213,24 +215,27 @@ pub fn run_map(
     cfg: &AnchorConfig,
 ) -> Result<MapRecord, polyanya::MeshError> {
     let grid = Arc::new(grid);
-    let (res, origin) = (grid.resolution(), grid.origin());
+    let res = grid.resolution();
     let t = Instant::now();
-    let built = grid_mesh(&grid)?;
+    let built = grid_mesh(&grid, cfg.frame)?;
     let mesh_ms = ms(t);
     let t = Instant::now();
     let radius = cfg.radius_cells * res;
     let world = CellWorld::new(grid.clone(), radius, grid.extent().inflate(-radius));
     let world_ms = ms(t);
 
-    let metres = |v: Vec2| Point::new(origin.x + v.x as Real * res, origin.y + v.y as Real * res);
+    let centre = |c: usize, r: usize| {
+        let b = grid.cell_box(c, r);
+        (b.min + b.max) * 0.5
+    };
     let queries = far_pairs(&grid, cfg.queries, cfg.seed)
         .into_iter()
         .map(|[(c0, r0), (c1, r1)]| {
+            let (start, goal) = (centre(c0, r0), centre(c1, r1));
             let (a, b) = (
-                Vec2::new(c0 as f32 + 0.5, r0 as f32 + 0.5),
-                Vec2::new(c1 as f32 + 0.5, r1 as f32 + 0.5),
+                cfg.frame.to_mesh(&grid, start),
+                cfg.frame.to_mesh(&grid, goal),
             );
-            let (start, goal) = (metres(a), metres(b));
 
             let t = Instant::now();
             let ours = grid_shortest_path(&world, start, goal, TIME_LIMIT);
@@ -240,12 +245,12 @@ pub fn run_map(
             let theirs = built.mesh.path(a, b);
             let theirs_ms = ms(t);
 
-            let theirs_reported = theirs
-                .as_ref()
-                .map_or(Real::INFINITY, |p| p.length as Real * res);
+            let theirs_reported = theirs.as_ref().map_or(Real::INFINITY, |p| {
+                p.length as Real * cfg.frame.scale(&grid)
+            });
             let theirs_path = theirs.map(|p| {
                 let mut pts = vec![start];
-                pts.extend(p.path.iter().map(|&v| metres(v)));
+                pts.extend(p.path.iter().map(|&v| cfg.frame.to_metres(&grid, v)));
                 pts
             });
             let theirs_length = theirs_path
@@ -300,7 +305,7 @@ fn summary_row(name: &str, qs: &[&QueryRecord], mesh_ms: &[Real]) -> String {
     let both: Vec<&&QueryRecord> = qs.iter().filter(|q| q.both()).collect();
     let free = |d: Real| d <= DEPTH_TOLERANCE;
     format!(
-        "| {} | {} | {:.3} | {:.3} | {:.3} | {:.2e} | {:.9} | {} / {} | {} / {} |",
+        "| {} | {} | {:.3} | {:.3} | {:.3} | {:.2e} | {:.12} | {} / {} | {} / {} |",
         name,
         qs.len(),
         median(qs.iter().map(|q| q.ours_ms).collect()),

@@ -1,7 +1,8 @@
 //! Our exact any-angle planner beside the `polyanya` crate on the grid maps.
 //!
 //! ```text
-//! cargo run --release -p mrrt-benches --bin polyanya_anchor -- [--queries N] [--seed S] [--radius-cells R] [MAP ...]
+//! cargo run --release -p mrrt-benches --bin polyanya_anchor -- [--queries N] [--seed S] [--radius-cells R]
+//!     [--frame cells|metres] [MAP ...]
 //! ```
 //!
 //! Without maps: every `examples/maps/movingai/*.map` and `examples/maps/ros/*.yaml`. Prints,
@@ -11,7 +12,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use mrrt_benches::anchor::{self, AnchorConfig, MapRecord, DEPTH_TOLERANCE};
+use mrrt_benches::anchor::{self, AnchorConfig, Frame, MapRecord, DEPTH_TOLERANCE};
 use mrrt_core::world::maps::{load_map, Unknown};
 use mrrt_core::Real;
 
@@ -39,7 +40,7 @@ fn print_map(m: &MapRecord) {
         m.name, m.width, m.height, m.resolution, m.mesh_ms, m.polygons, m.vertices, m.world_ms
     );
     println!(
-        "{:>3} {:>10} {:>12} {:>10} {:>12} {:>12} {:>11} {:>11}",
+        "{:>3} {:>10} {:>12} {:>10} {:>12} {:>15} {:>11} {:>11}",
         "q", "ours ms", "ours m", "poly ms", "poly m", "ratio", "ours depth", "poly depth"
     );
     for (i, q) in m.queries.iter().enumerate() {
@@ -57,7 +58,7 @@ fn print_map(m: &MapRecord) {
             )
         };
         println!(
-            "{:>3} {:>10.3} {:>12.6} {:>10.3} {:>12.6} {:>12.9} {:>11.2e} {:>11.2e}{}",
+            "{:>3} {:>10.3} {:>12.6} {:>10.3} {:>12.6} {:>15.12} {:>11.2e} {:>11.2e}{}",
             i,
             q.ours_ms,
             q.ours_length,
@@ -85,10 +86,17 @@ fn main() -> ExitCode {
             "--queries" => v.parse().map(|v| cfg.queries = v).is_ok(),
             "--seed" => v.parse().map(|v| cfg.seed = v).is_ok(),
             "--radius-cells" => v.parse().map(|v| cfg.radius_cells = v).is_ok(),
+            "--frame" => match v.as_str() {
+                "cells" => Some(Frame::Cells),
+                "metres" => Some(Frame::Metres),
+                _ => None,
+            }
+            .map(|f| cfg.frame = f)
+            .is_some(),
             _ => false,
         };
         if !ok {
-            eprintln!("bad option {a} {v}: --queries N, --seed S or --radius-cells R");
+            eprintln!("bad option {a} {v}: --queries N, --seed S, --radius-cells R or --frame cells|metres");
             return ExitCode::FAILURE;
         }
     }
@@ -97,12 +105,16 @@ fn main() -> ExitCode {
     }
 
     println!(
-        "# polyanya anchor\npolyanya {} (f32, rectangle mesh of horizontal free runs, in cell \
-         units) vs our exact grid search (robot radius {:e} of a cell, near a point robot); {} \
+        "# polyanya anchor\npolyanya {} (f32, rectangle mesh of horizontal free runs, in {}, as \
+         `--frame` says) vs our exact grid search (robot radius {:e} of a cell, near a point robot); {} \
          queries a map, seed {}, both ends cell centres in one free region at least \
          {} of the free space's diagonal apart; depth = deepest point inside a blocked cell \
          (metres, dense sampling, bad past {:e} m)",
         anchor::POLYANYA_VERSION,
+        match cfg.frame {
+            Frame::Cells => "cells from the map's origin",
+            Frame::Metres => "the map's metres",
+        },
         cfg.radius_cells,
         cfg.queries,
         cfg.seed,
@@ -164,6 +176,16 @@ fn main() -> ExitCode {
             deepest.0
         );
     }
+
+    let f32_gap = records
+        .iter()
+        .flat_map(|m| &m.queries)
+        .filter(|q| q.theirs_path.is_some())
+        .map(|q| (q.theirs_reported - q.theirs_length).abs())
+        .fold(0.0, Real::max);
+    println!(
+        "polyanya's own f32 length differs from the f64 sum of its path by at most {f32_gap:.3e} m"
+    );
 
     println!("\n## Summary (medians over queries; the last row over all maps)\n");
     print!("{}", anchor::summary_table(&records));
