@@ -127,3 +127,27 @@ fn the_depth_check_finds_what_is_worked_out_by_hand() {
     let d = penetration(&g, &[Point::new(11.0, 21.0), Point::new(9.5, 21.0)]);
     assert!((d - 0.5).abs() < 1e-12, "{d}");
 }
+
+#[test]
+#[ignore = "mrrt-core: at the least growth, the exact grid search's tangent check cannot shrink the cells"]
+fn exact_grid_search_at_radius_zero_finds_the_shortest_path() {
+    // Radius 0 is taken as a billionth of a cell, and the search checks its tangents against
+    // the cells shrunk by a hair, which `CellWorld::grown` holds at that same billionth: every
+    // tangent touching its own corner counts as blocked, and the maze has no path at all.
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/maps/movingai/maze-32-32-2.map");
+    let g = load_map(&path, Unknown::Blocked).expect("the example map loads");
+    let at = |radius_cells| {
+        let cfg = AnchorConfig {
+            queries: 3,
+            radius_cells,
+            ..AnchorConfig::default()
+        };
+        run_map("maze-32-32-2.map", g.clone(), &cfg).expect("the mesh builds")
+    };
+    let (zero, tiny) = (at(0.0), at(1e-8));
+    for (z, t) in zero.queries.iter().zip(&tiny.queries) {
+        assert_eq!(z.ours_status, Status::Exact);
+        assert!((z.ours_length - t.ours_length).abs() < 1e-6, "{z:?}");
+    }
+}
