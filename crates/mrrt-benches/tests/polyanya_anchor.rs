@@ -129,11 +129,9 @@ fn the_depth_check_finds_what_is_worked_out_by_hand() {
 }
 
 #[test]
-#[ignore = "mrrt-core: at the least growth, the exact grid search's tangent check cannot shrink the cells"]
 fn exact_grid_search_at_radius_zero_finds_the_shortest_path() {
     // Radius 0 is taken as a billionth of a cell, and the search checks its tangents against
-    // the cells shrunk by a hair, which `CellWorld::grown` holds at that same billionth: every
-    // tangent touching its own corner counts as blocked, and the maze has no path at all.
+    // the cells shrunk by a hair below it: the answers equal those at 1e-8 of a cell.
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/maps/movingai/maze-32-32-2.map");
     let g = load_map(&path, Unknown::Blocked).expect("the example map loads");

@@ -640,7 +640,21 @@ mod tests {
 
     #[test]
     fn on_random_grids_it_is_never_longer_than_a_dense_visibility_graph() {
-        let mut rng = Rng::new(21);
+        random_grids_against_the_graph(21, |rng| rng.range(0.05, 0.4));
+    }
+
+    #[test]
+    fn a_point_robot_on_random_grids_gets_the_graph_s_paths() {
+        // Radius 0: the cells are grown by a billionth of a side, and the search's check of
+        // its own tangents shrinks them below that.
+        random_grids_against_the_graph(22, |_| 0.0);
+    }
+
+    /// Random grids of 3-8 x 3-8 cells (a quarter blocked), the robot radius from `radius`:
+    /// the exact path is found whenever the dense graph finds one, never longer, and shorter
+    /// by no more than the graph's chords.
+    fn random_grids_against_the_graph(seed: u64, radius: impl Fn(&mut Rng) -> Real) {
+        let mut rng = Rng::new(seed);
         let mut compared = 0;
         for _ in 0..160 {
             let (wd, ht) = (
@@ -655,8 +669,8 @@ mod tests {
                     }
                 }
             }
-            let rho = rng.range(0.05, 0.4);
-            let w = world(g, rho);
+            let w = world(g, radius(&mut rng));
+            let rho = w.radius();
             let ext = w.bounds();
             let (s, e) = (rng.point_in(ext), rng.point_in(ext));
             if !w.point_free(s) || !w.point_free(e) {
@@ -676,7 +690,8 @@ mod tests {
                 "exact {} longer than the graph {b}",
                 p.length
             );
-            let slack = (1.0 / (PI / 48.0).cos() - 1.0) * rho * 4.0 * corners(&w).len() as Real;
+            let wide = (rho / (PI / 48.0).cos()).max(1e-6);
+            let slack = (wide - rho) * 4.0 * corners(&w).len() as Real;
             assert!(
                 b <= p.length + slack + 1e-9,
                 "graph {b} vs exact {}",

@@ -650,12 +650,14 @@ impl CellWorld {
     pub fn radius(&self) -> Real {
         self.radius
     }
-    /// The same cells grown by `margin` more.
+    /// The same cells grown by `margin` more (a negative margin may shrink them below
+    /// [`touch`], as the exact search's check of its own tangents needs, but not to 0).
     pub fn grown(&self, margin: Real) -> CellWorld {
+        let r = self.radius + margin;
         CellWorld {
             grid: self.grid.clone(),
             rim: self.rim.clone(),
-            radius: (self.radius + margin).max(touch(&self.grid)),
+            radius: if r > 0.0 { r } else { touch(&self.grid) },
             bounds: self.bounds,
             components: self.components.clone(),
             guides: self.guides.clone(),
