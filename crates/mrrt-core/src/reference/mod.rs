@@ -197,17 +197,44 @@ impl Visibility {
 
     /// The shortest free path from `start` to `goal` in `world`. Cost: see the module doc
     /// (O(k n log n) for the k of n disks the search reaches).
+    ///
+    /// When the first bounded pass finds nothing (the optimum is more than 0.5 % longer than
+    /// the straight line), the length of a free path bounds the later passes: M-RRT's guide
+    /// (A* through a raster of the free space) tightened. A bound near the optimum keeps the
+    /// last pass from reaching far past it; the answer does not depend on it.
     pub fn solve(&self, world: &DiskWorld, start: Point, goal: Point) -> ShortestPath {
-        self.solve_with(world, start, goal, Graph::Union)
+        let deadline = Instant::now() + std::time::Duration::from_secs_f64(self.config.time_limit);
+        let upper = || {
+            let path = crate::planners::guide::guide_path(world, start, goal, Some(deadline))?;
+            Some(crate::path::polyline_length(
+                &crate::postprocess::tighten(world, &path).0,
+            ))
+        };
+        self.solve_with(world, start, goal, Graph::Union, upper)
     }
 
-    /// [`Visibility::solve`] over the tangent graph `graph`.
+    /// [`Visibility::solve`], with `upper` asked (once, after a first bounded pass that found
+    /// nothing) for the length of some free path: later passes are bounded by it instead of
+    /// growing past it. Any free path's length serves (none: `None`); the answer is the same
+    /// shortest path, and a bound below the optimum only costs a pass.
+    pub fn solve_bounded(
+        &self,
+        world: &DiskWorld,
+        start: Point,
+        goal: Point,
+        upper: impl FnOnce() -> Option<Real>,
+    ) -> ShortestPath {
+        self.solve_with(world, start, goal, Graph::Union, upper)
+    }
+
+    /// [`Visibility::solve_bounded`] over the tangent graph `graph`.
     fn solve_with(
         &self,
         world: &DiskWorld,
         start: Point,
         goal: Point,
         graph: Graph,
+        upper: impl FnOnce() -> Option<Real>,
     ) -> ShortestPath {
         let t0 = Instant::now();
         let mut out = ShortestPath {
@@ -227,7 +254,7 @@ impl Visibility {
             out.pieces = vec![Piece::Line { a: start, b: goal }];
         } else {
             let mut search = Search::new(world, start, goal, graph);
-            match search.run(self.config.time_limit) {
+            match search.run(self.config.time_limit, upper) {
                 Ending::Found(last, to_goal) => out.pieces = chain(&search, last, to_goal),
                 Ending::Exhausted => out.status = Status::NoPath,
                 Ending::Timeout => out.status = Status::Timeout,
@@ -256,7 +283,7 @@ pub(crate) enum Graph {
 /// The shortest path over the plain tangent graph ([`Graph::Plain`]).
 #[cfg(test)]
 pub(crate) fn shortest_path_plain(world: &DiskWorld, start: Point, goal: Point) -> ShortestPath {
-    Visibility::default().solve_with(world, start, goal, Graph::Plain)
+    Visibility::default().solve_with(world, start, goal, Graph::Plain, || None)
 }
 
 /// The shortest path with the default configuration.

@@ -249,15 +249,30 @@ impl<'w> Search<'w> {
     }
 
     /// Run passes with a growing bound until the goal is reached, a pass that dropped nothing
-    /// is exhausted, or `time_limit` seconds pass.
-    pub(crate) fn run(&mut self, time_limit: Real) -> Ending {
+    /// is exhausted, or `time_limit` seconds pass. After the first pass that finds nothing,
+    /// `upper` may give the length of a free path: the next pass is bounded by it (and finds
+    /// the optimum), and the bounds grow on past it only if that pass finds nothing after all.
+    pub(crate) fn run(&mut self, time_limit: Real, upper: impl FnOnce() -> Option<Real>) -> Ending {
         let t0 = Instant::now();
         let straight = self.start.dist(self.goal);
         let mut bound = straight * 1.005 + TOLERANCE;
+        let mut upper = Some(upper);
+        let mut cap = Real::INFINITY;
         loop {
             match self.pass(bound, t0, time_limit) {
                 Ending::Exhausted if self.dropped.is_finite() => {
-                    bound = self.dropped.max(straight + 4.0 * (bound - straight))
+                    if let Some(ask) = upper.take() {
+                        if let Some(u) = ask().filter(|u| u.is_finite()) {
+                            cap = u * (1.0 + 1e-9) + TOLERANCE;
+                        }
+                    }
+                    let next = self.dropped.max(straight + 4.0 * (bound - straight));
+                    // Straight to the free path's length, which the optimum is not above.
+                    bound = if bound < cap {
+                        cap.max(self.dropped)
+                    } else {
+                        next
+                    };
                 }
                 end => return end,
             }
