@@ -1,9 +1,9 @@
-//! M-RRT's default pipeline with and without escaping the search's homotopy class
-//! (`escape`), over the exact optimum, on built-in families: length ratio (median, p95, max)
-//! and plan time (the fastest of REPS runs per world, median, p95, max), in ms.
+//! M-RRT's default pipeline with one of its steps off and on (a boolean parameter: `escape`,
+//! `guide`, ...), over the exact optimum, on built-in families: length ratio (median, p95,
+//! max) and plan time (the fastest of REPS runs per world, median, p95, max), in ms.
 //!
-//! `REPS=5 cargo run --release -p mrrt-core --example escape_gain walls,gaps,series3 20`
-//! (families, then seeds 0..N-1).
+//! `REPS=5 cargo run --release -p mrrt-core --example param_gain guide walls,gaps,nested 50 100`
+//! (the parameter, the families, N seeds, the first seed: seeds 100..149 here; 0 by default).
 
 use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
@@ -12,14 +12,16 @@ use serde_json::{json, Map};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let n: u64 = args[2].parse().unwrap();
+    let param = args[1].as_str();
+    let n: u64 = args[3].parse().unwrap();
+    let first: u64 = args.get(4).map_or(0, |s| s.parse().unwrap());
     let reps: usize = std::env::var("REPS").map_or(5, |r| r.parse().unwrap());
-    for fam in args[1].split(',') {
+    for fam in args[2].split(',') {
         let (mut t0, mut t1, mut r0, mut r1) = (vec![], vec![], vec![], vec![]);
-        for seed in 0..n {
+        for seed in first..first + n {
             let world = World::new(Builtin::by_name(fam).unwrap().generate(seed)).unwrap();
             let v = registry::plan(&world, "visibility", 0, &Map::new()).unwrap();
-            let off = json!({"escape": false}).as_object().unwrap().clone();
+            let off = json!({ param: false }).as_object().unwrap().clone();
             let on = Map::new();
             let best = |p: &Map<String, serde_json::Value>| {
                 let mut t = f64::INFINITY;
