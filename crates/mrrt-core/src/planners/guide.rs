@@ -13,7 +13,7 @@
 //! is the shortest one or one nearly as short; greedy deletion and tightening then pull it
 //! straight as they do a tree's path.
 
-use crate::geometry::{Point, Real};
+use crate::geometry::Point;
 use crate::world::{CoverageQueries, Raster};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -78,13 +78,6 @@ fn entry<C: CoverageQueries + ?Sized>(
         .map(|(_, x, y)| (x, y))
 }
 
-/// Octile distance between two cells, in cells.
-fn octile(a: (usize, usize), b: (usize, usize)) -> Real {
-    let dx = (a.0 as Real - b.0 as Real).abs();
-    let dy = (a.1 as Real - b.1 as Real).abs();
-    dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy)
-}
-
 /// The shortest 8-connected chain of free cells from `from` to `to`, both included.
 fn astar(
     r: &Raster,
@@ -108,30 +101,41 @@ fn astar(
     let id = |c: (usize, usize)| (c.1 + 1) * w + c.0 + 1;
     let cell = |k: usize| (k % w - 1, k / w - 1);
     let wi = w as isize;
-    // The side steps, then each diagonal with the two side steps it passes between.
-    let sides = [1isize, -1, wi, -wi];
+    // The side steps (index offset, column and row offsets), then each diagonal with the two
+    // side steps it passes between.
+    let sides = [
+        (1isize, 1isize, 0isize),
+        (-1, -1, 0),
+        (wi, 0, 1),
+        (-wi, 0, -1),
+    ];
     let diagonals = [
-        (wi + 1, 1, wi),
-        (-wi + 1, 1, -wi),
-        (wi - 1, -1, wi),
-        (-wi - 1, -1, -wi),
+        (wi + 1, 1, 1, 1, wi),
+        (-wi + 1, 1, -1, 1, -wi),
+        (wi - 1, -1, 1, -1, wi),
+        (-wi - 1, -1, -1, -1, -wi),
     ];
     let mut g = vec![f32::INFINITY; n];
     let mut parent = vec![u32::MAX; n];
-    let goal = to;
-    let h = |k: usize| octile(cell(k), goal) as f32;
+    // The octile distance to the goal from padded column x and row y (no division).
+    let (gx, gy) = (to.0 + 1, to.1 + 1);
+    let h = |x: usize, y: usize| {
+        let (dx, dy) = (x.abs_diff(gx) as f32, y.abs_diff(gy) as f32);
+        dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)
+    };
     // Keys: f (non-negative, so its bits order as the number) above the cell's index.
     let key = |f: f32, k: usize| Reverse(((f.to_bits() as u64) << 32) | k as u64);
     let mut heap = BinaryHeap::new();
     let (k0, k1) = (id(from), id(to));
     g[k0] = 0.0;
-    heap.push(key(h(k0), k0));
+    heap.push(key(h(from.0 + 1, from.1 + 1), k0));
     let mut pops = 0u64;
     while let Some(Reverse(top)) = heap.pop() {
         let k = (top & 0xffff_ffff) as usize;
         let f = f32::from_bits((top >> 32) as u32);
         let gk = g[k];
-        if f > gk + h(k) {
+        let (x, y) = (k % w, k / w);
+        if f > gk + h(x, y) {
             continue;
         }
         pops += 1;
@@ -152,24 +156,25 @@ fn astar(
             let (i, j) = cell(k);
             r.centre(i, j)
         };
-        let mut relax = |kn: usize, step: f32| {
+        let mut relax = |kn: usize, sx: isize, sy: isize, step: f32| {
             let gn = gk + step;
             if gn < g[kn] && (!(tight[k] || tight[kn]) || step_free(centre(k), centre(kn))) {
                 g[kn] = gn;
                 parent[kn] = k as u32;
-                heap.push(key(gn + h(kn), kn));
+                let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
+                heap.push(key(gn + hn, kn));
             }
         };
-        for d in sides {
+        for (d, sx, sy) in sides {
             let kn = k.wrapping_add_signed(d);
             if free[kn] {
-                relax(kn, 1.0);
+                relax(kn, sx, sy, 1.0);
             }
         }
-        for (d, dx, dy) in diagonals {
+        for (d, sx, sy, ex, ey) in diagonals {
             let kn = k.wrapping_add_signed(d);
-            if free[kn] && free[k.wrapping_add_signed(dx)] && free[k.wrapping_add_signed(dy)] {
-                relax(kn, std::f32::consts::SQRT_2);
+            if free[kn] && free[k.wrapping_add_signed(ex)] && free[k.wrapping_add_signed(ey)] {
+                relax(kn, sx, sy, std::f32::consts::SQRT_2);
             }
         }
     }
