@@ -184,7 +184,7 @@ fn astar(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Aabb, Disk};
+    use crate::geometry::{Aabb, Disk, Real};
     use crate::world::{CollisionChecker, DiskWorld};
 
     #[test]
