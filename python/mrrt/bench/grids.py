@@ -26,7 +26,6 @@ from .. import api, timecheck
 from .. import io as _io
 from .._text import count
 from ..scenario import map_info
-from . import ompl_native
 
 
 def _example_maps() -> Path:
@@ -296,6 +295,8 @@ def run_query(q: Query, time_limit: float, ompl: bool = False) -> dict[str, Any]
         True,
     )
     if ompl:
+        from . import ompl_native
+
         # Native OMPL RRTConnect + simplifyMax, its motions checked exactly against the same
         # grown cells (native/cell_grid.h); solve() and simplifyMax() timed, set-up not.
         o = ompl_native.run_batch([s], "RRTConnect", [0], time_limit, simplify=True)[0]
@@ -308,6 +309,8 @@ def run_query(q: Query, time_limit: float, ompl: bool = False) -> dict[str, Any]
 
 def run(queries: Iterable[Query], time_limit: float = 10.0) -> list[dict[str, Any]]:
     """Every query (:func:`run_query`), with native OMPL when it is installed."""
+    from . import ompl_native
+
     ompl, _ = ompl_native.available()
     return [run_query(q, time_limit, ompl) for q in queries]
 
