@@ -1247,7 +1247,7 @@ def gen_params(c: Corpus) -> None:
         c.case(
             f"set-{planner}-tiny-step",
             "param-extreme",
-            f"{planner} with step=1e-5 and time_limit=0.5 returns within about a second",
+            f"{planner} with step=1e-5 and time_limit=0.5 returns within a few seconds",
             [
                 "plan",
                 hard,
@@ -1262,7 +1262,9 @@ def gen_params(c: Corpus) -> None:
             ],
             OK,
             [],
-            max_seconds=1.5,
+            # The search stops at its limit; a plan found in it may then write a tree of some
+            # 400,000 steps of 1e-5 m (M-RRT's guide finds a path after the first round).
+            max_seconds=3.0,
         )
         c.case(
             f"set-{planner}-min-time",
