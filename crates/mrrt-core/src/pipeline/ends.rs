@@ -535,9 +535,10 @@ pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Re
 }
 
 /// The smallest distance of a free path to the obstacles
-/// ([`CollisionChecker::obstacle_clearance`]), to within `tolerance` metres below: branch and
-/// bound on each piece, the clearance being 1-Lipschitz along the arc length, and never
-/// negative on a free path (a value within `tolerance` of 0 ends the search).
+/// ([`CollisionChecker::obstacle_clearance`]); the value returned is a distance reached on
+/// the path, at most `tolerance` metres above the smallest. Branch and bound on each piece:
+/// the clearance is 1-Lipschitz along the arc length, and never negative on a free path, so a
+/// value within `tolerance` of 0 ends the search.
 pub fn min_clearance<C: CollisionChecker + ?Sized>(
     checker: &C,
     pieces: &[Piece],

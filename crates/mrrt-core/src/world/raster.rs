@@ -1,10 +1,12 @@
 //! A coarse raster of the free space: square cells over the bounds. A cell is *blocked* when
 //! its centre lies in a grown obstacle or outside the bounds, *tight* when it lies within a pad
-//! of one, and open otherwise. M-RRT's guide searches it (see `planners/guide.rs`): a step
-//! between open cells needs no check (the pad of half a cell holds it), a step to or from a
-//! tight cell is checked exactly, and every path is checked again at the end.
+//! of one, and open otherwise. M-RRT's guide searches it (see `planners/guide.rs`): a side
+//! step between open cells needs no check (the pad of half a cell holds it), a step to or from
+//! a tight cell is checked exactly, and every path is checked again at the end (which also
+//! catches the rare obstacle in the middle of a diagonal step between open cells).
 
-use crate::geometry::{Aabb, Point, Real};
+use super::cells::dist2_point_box;
+use crate::geometry::{Aabb, Point, Real, Segment};
 use std::sync::{Arc, Mutex};
 
 /// Square cells of side `cell` from `origin`, `nx × ny` of them, blocked or not.
@@ -110,34 +112,37 @@ impl Raster {
         a.min(b)..b
     }
 
-    /// Mark the cells near the disk of `radius` about `centre` (a grown disk): blocked when
-    /// their centres lie in it, tight within the pad of it.
-    pub fn block_disk(&mut self, centre: Point, radius: Real) {
+    /// Mark the cells whose centres lie within `radius` + pad of a shape inside the box `bx`,
+    /// `dist` the distance from a centre to it: blocked within `radius`, tight within the pad
+    /// beyond it.
+    fn mark_near(&mut self, bx: Aabb, radius: Real, dist: impl Fn(Point) -> Real) {
         let reach = radius + self.pad;
-        let xs = self.span(centre.x - reach, centre.x + reach, self.origin.x, self.nx);
-        let ys = self.span(centre.y - reach, centre.y + reach, self.origin.y, self.ny);
+        let xs = self.span(bx.min.x - reach, bx.max.x + reach, self.origin.x, self.nx);
+        let ys = self.span(bx.min.y - reach, bx.max.y + reach, self.origin.y, self.ny);
         for j in ys {
             for i in xs.clone() {
-                let d = self.centre(i, j).dist(centre);
+                let d = dist(self.centre(i, j));
                 self.mark(i, j, d, radius);
             }
         }
     }
 
-    /// Mark the cells near the box `b` grown by `radius` (a grown cell: a rounded square),
-    /// as [`Raster::block_disk`] does.
+    /// Mark the cells near the disk of `radius` about `centre` (a grown disk).
+    pub fn block_disk(&mut self, centre: Point, radius: Real) {
+        let bx = Aabb::new(centre, centre);
+        self.mark_near(bx, radius, |p| p.dist(centre));
+    }
+
+    /// Mark the cells near the box `b` grown by `radius` (a grown cell: a rounded square).
     pub fn block_box(&mut self, b: Aabb, radius: Real) {
-        let reach = radius + self.pad;
-        let xs = self.span(b.min.x - reach, b.max.x + reach, self.origin.x, self.nx);
-        let ys = self.span(b.min.y - reach, b.max.y + reach, self.origin.y, self.ny);
-        for j in ys {
-            for i in xs.clone() {
-                let p = self.centre(i, j);
-                let dx = (b.min.x - p.x).max(p.x - b.max.x).max(0.0);
-                let dy = (b.min.y - p.y).max(p.y - b.max.y).max(0.0);
-                self.mark(i, j, (dx * dx + dy * dy).sqrt(), radius);
-            }
-        }
+        self.mark_near(b, radius, |p| dist2_point_box(p, &b).sqrt());
+    }
+
+    /// Mark the cells near the segment `a`–`b` grown by `radius` (an edge of a grown polygon:
+    /// a capsule).
+    pub fn block_segment(&mut self, a: Point, b: Point, radius: Real) {
+        let s = Segment::new(a, b);
+        self.mark_near(s.aabb(), radius, |p| s.dist_to_point(p));
     }
 }
 
@@ -168,39 +173,6 @@ impl RasterCache {
         }
         kept.push((cells, growth, r.clone()));
         r
-    }
-}
-
-impl Raster {
-    /// Mark the cells near the segment `a`–`b` grown by `radius` (an edge of a grown polygon:
-    /// a capsule), as [`Raster::block_disk`] does.
-    pub fn block_segment(&mut self, a: Point, b: Point, radius: Real) {
-        let reach = radius + self.pad;
-        let xs = self.span(
-            a.x.min(b.x) - reach,
-            a.x.max(b.x) + reach,
-            self.origin.x,
-            self.nx,
-        );
-        let ys = self.span(
-            a.y.min(b.y) - reach,
-            a.y.max(b.y) + reach,
-            self.origin.y,
-            self.ny,
-        );
-        let ab = b - a;
-        let len2 = ab.dot(ab);
-        for j in ys {
-            for i in xs.clone() {
-                let p = self.centre(i, j);
-                let t = if len2 > 0.0 {
-                    ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                self.mark(i, j, p.dist(a + ab * t), radius);
-            }
-        }
     }
 }
 
