@@ -9,7 +9,7 @@
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
 use super::raster::{Raster, RasterCache};
-use crate::geometry::{convex_hull, Aabb, CircleArc, Point, QuadBezier, Real};
+use crate::geometry::{convex_hull, Aabb, CircleArc, Point, QuadBezier, Real, Segment};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::ControlFlow;
 use std::sync::OnceLock;
@@ -319,18 +319,6 @@ pub(super) fn dist2_point_box(p: Point, b: &Aabb) -> Real {
     dx * dx + dy * dy
 }
 
-/// Squared distance from `p` to the segment `a`–`b`.
-fn dist2_point_segment(p: Point, a: Point, b: Point) -> Real {
-    let d = b - a;
-    let l2 = d.norm2();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(d) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.dist2(a + d * t)
-}
-
 /// The parameter interval `(lo, hi)` of the segment `a + t·(b - a)`, `t` in `[0, 1]`, inside
 /// the box; `open` asks for the open box (strictly inside). Empty when `lo >= hi` (open) or
 /// `lo > hi` (closed).
@@ -376,7 +364,7 @@ pub(crate) fn segment_meets_rounded_box(a: Point, b: Point, bx: &Aabb, r: Real) 
         || bx
             .corners()
             .iter()
-            .any(|&c| dist2_point_segment(c, a, b) < rr)
+            .any(|&c| Segment::new(a, b).dist2_to_point(c) < rr)
 }
 
 /// The real roots of `a t² + b t + c = 0` strictly inside (0, 1).
@@ -579,7 +567,7 @@ fn triangle_near_box(t: [Point; 3], bx: &Aabb, r: Real) -> bool {
                 || bx
                     .corners()
                     .iter()
-                    .any(|&c| dist2_point_segment(c, a, b) < rr))
+                    .any(|&c| Segment::new(a, b).dist2_to_point(c) < rr))
         {
             return true;
         }

@@ -1,18 +1,11 @@
 //! Exact distances between a polygon edge and the shapes a query asks about: a point, a
 //! segment, a quadratic Bézier piece.
 
-use crate::geometry::{Point, QuadBezier, Real};
+use crate::geometry::{Point, QuadBezier, Real, Segment};
 
-/// Squared distance from `p` to the segment `a`–`b`.
+/// Squared distance from `p` to the segment `a`–`b` ([`Segment::dist2_to_point`]).
 pub(crate) fn dist2_point_segment(p: Point, a: Point, b: Point) -> Real {
-    let d = b - a;
-    let l2 = d.norm2();
-    let t = if l2 > 0.0 {
-        ((p - a).dot(d) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.dist2(a + d * t)
+    Segment::new(a, b).dist2_to_point(p)
 }
 
 /// Whether `q` lies on the closed segment `a`–`b`, given that the three are collinear.
