@@ -1,9 +1,10 @@
-//! Per-phase medians of one configuration on the five paper maps (series 1..5).
+//! Per-phase medians of one configuration on built-in families (the five paper maps, series
+//! 1..5, unless FAMILIES names others, comma-separated).
 //!
-//! `cargo run --release -p mrrt-core --example phase_profile [REPS] [PARAMS_JSON]`
+//! `cargo run --release -p mrrt-core --example phase_profile [REPS] [PARAMS_JSON] [FAMILIES]`
 
 use mrrt_core::registry;
-use mrrt_core::scenarios::PaperMap;
+use mrrt_core::scenarios::Builtin;
 use mrrt_core::World;
 use serde_json::{Map, Value};
 use std::time::Instant;
@@ -22,14 +23,19 @@ fn main() {
         .nth(2)
         .map(|s| serde_json::from_str(&s).expect("PARAMS_JSON: a JSON object"))
         .unwrap_or_default();
+    let families: Vec<String> = std::env::args().nth(3).map_or_else(
+        || (1..=5).map(|i| format!("series{i}")).collect(),
+        |s| s.split(',').map(str::to_owned).collect(),
+    );
     let (mut build, mut total, mut search, mut prune, mut smooth) =
         (vec![], vec![], vec![], vec![], vec![]);
     let mut ratio = vec![];
     let mut wall = vec![];
     let (mut cok, mut n, mut repaired) = (0, 0, 0);
-    for i in 0..5 {
+    for family in &families {
+        let map = Builtin::by_name(family).expect("FAMILIES: built-in family names");
         for seed in 0..reps {
-            let scenario = PaperMap::series(i).generate(seed);
+            let scenario = map.generate(seed);
             let tb = Instant::now();
             let world = World::new(scenario).expect("valid");
             build.push(tb.elapsed().as_secs_f64() * 1e3);

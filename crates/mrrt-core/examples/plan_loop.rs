@@ -1,12 +1,12 @@
 //! Plans one planner (M-RRT, default preset, unless named) on the five paper maps over and
 //! over: a steady load for a profiler (`perf record`, `valgrind --tool=callgrind`).
 //!
-//! `cargo run --release -p mrrt-core --example plan_loop [SEEDS] [LOOPS] [PLANNER] [SERIES]`
+//! `cargo run --release -p mrrt-core --example plan_loop [SEEDS] [LOOPS] [PLANNER] [MAPS]`
 //!
-//! SERIES (1..5) keeps one map of the series only.
+//! MAPS: one paper map (1..5), or built-in families by name, comma-separated (`walls,gaps`).
 
 use mrrt_core::registry;
-use mrrt_core::scenarios::PaperMap;
+use mrrt_core::scenarios::Builtin;
 use mrrt_core::World;
 use serde_json::Map;
 use std::time::Instant;
@@ -25,12 +25,17 @@ fn main() {
         .ok()
         .map(|s| serde_json::from_str(&s).expect("PLAN_LOOP_PARAMS: a JSON object"))
         .unwrap_or_default();
-    let only: Option<usize> = std::env::args().nth(4).and_then(|s| s.parse().ok());
-    let worlds: Vec<(u64, World)> = (0..5)
-        .filter(|i| only.is_none_or(|k| k == i + 1))
-        .flat_map(|i| (0..seeds).map(move |s| (s, i)))
-        .map(|(s, i)| {
-            let w = World::new(PaperMap::series(i).generate(s)).expect("valid");
+    let maps: Vec<String> = match std::env::args().nth(4) {
+        None => (1..=5).map(|i| format!("series{i}")).collect(),
+        Some(m) if m.parse::<u8>().is_ok() => vec![format!("series{m}")],
+        Some(m) => m.split(',').map(str::to_owned).collect(),
+    };
+    let worlds: Vec<(u64, World)> = maps
+        .iter()
+        .map(|m| Builtin::by_name(m).expect("MAPS: built-in family names"))
+        .flat_map(|map| (0..seeds).map(move |s| (s, map)))
+        .map(|(s, map)| {
+            let w = World::new(map.generate(s)).expect("valid");
             registry::prepare(&w, &planner, &params).expect("known planner");
             (s, w)
         })

@@ -17,6 +17,8 @@ pub struct DiskWorld {
     /// The clusters of overlapping disks, found on first need (M-RRT's Eqs. 3–5 and 8 on a
     /// merging world) or by [`DiskWorld::prepare_clusters`].
     clusters: std::sync::OnceLock<Clusters>,
+    /// The guide's raster, built on first need (a world serves many plans).
+    guide: std::sync::OnceLock<(usize, std::sync::Arc<Raster>)>,
 }
 
 /// The connected components of the overlap graph (two disks overlap when their open
@@ -126,6 +128,7 @@ impl DiskWorld {
             grid,
             area: obstacle_area,
             clusters: std::sync::OnceLock::new(),
+            guide: std::sync::OnceLock::new(),
         }
     }
 
@@ -519,9 +522,13 @@ impl DiskWorld {
 
 impl CoverageQueries for DiskWorld {
     fn guide_raster(&self, cells: usize) -> Option<std::sync::Arc<Raster>> {
-        let mut r = Raster::over(self.bounds, cells);
-        self.block_raster(&mut r);
-        Some(std::sync::Arc::new(r))
+        let build = || {
+            let mut r = Raster::over(self.bounds, cells);
+            self.block_raster(&mut r);
+            std::sync::Arc::new(r)
+        };
+        let (n, kept) = self.guide.get_or_init(|| (cells, build()));
+        Some(if *n == cells { kept.clone() } else { build() })
     }
 
     fn crossing_extents(&self, a: Point, b: Point, merge_touching: bool) -> Vec<Interval> {
