@@ -255,12 +255,35 @@ def test_visibility_among_polygons_is_the_shortest_path(seed, radius):
     assert r.length <= want * (1 + 1e-3) + 1e-3, (r.length, want)
 
 
-def test_visibility_with_polygons_and_disks_is_refused_naming_the_planner():
+@settings(max_examples=20, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([0.0, 0.15]))
+def test_visibility_among_polygons_and_disks_is_the_shortest_path(seed, radius):
+    # The disks join the polygons in shapely's union: the brute graph sees both.
+    rng = np.random.default_rng(seed)
+    polys = []
+    for _ in range(int(rng.integers(1, 4))):
+        cx, cy = rng.uniform(2, 8, 2)
+        shell = star(rng, cx, cy, rng.uniform(0.5, 1.5), int(rng.integers(3, 7)))
+        polys.append(Polygon(shell))
+    disks = [[*rng.uniform(1, 9, 2), rng.uniform(0.3, 1.0)] for _ in range(int(rng.integers(1, 4)))]
+    circles = [shapely.Point(x, y).buffer(r, quad_segs=16) for x, y, r in disks]
+    union = shapely.union_all(polys + circles)
+    cand = rng.uniform(0, 10, (200, 2))
+    free = cand[shapely.distance(union, shapely.points(cand)) > radius + 1e-3]
+    if len(free) < 2:
+        return
+    start, goal = free[0], free[-1]
     s = mrrt.Scenario.from_polygons(
-        [box(4, 0, 5, 6)], start=[1, 1], goal=[9, 1], bounds=[0, 0, 10, 8], disks=[[7, 6, 0.5]]
+        polys, start=start, goal=goal, robot_radius=radius, bounds=[-6, -6, 16, 16], disks=disks
     )
-    with pytest.raises(ParameterError, match="planner: visibility plans among polygons alone"):
-        mrrt.plan(s, planner="visibility")
+    r = mrrt.plan(s, planner="visibility")
+    assert r.ok, r.status
+    # The buffered circles lie inside the true ones (chords), so the check is looser by their
+    # chord depth: 1.2e-3 of a radius at 64 sides.
+    check_path(r, union, radius - 1.3e-3, s.bounds)
+    want = brute_shortest(union, radius, start, goal)
+    assert want <= r.length + 1e-7, (r.length, want)
+    assert r.length <= want * (1 + 1e-3) + 1e-3, (r.length, want)
 
 
 def run_cli(*args: str, cwd=None) -> subprocess.CompletedProcess:

@@ -181,24 +181,95 @@ fn a_start_in_a_blocked_cell_is_refused_naming_it() {
 }
 
 #[test]
-fn the_exact_planner_refuses_a_grid_with_disks_clearly() {
+fn the_exact_planner_on_a_real_map_with_disks_goes_round_them_and_is_shortest() {
+    // Disks dropped on the map's own exact path: the exact path among cells and disks keeps
+    // its clearance from both (checked here against the squares and the disks themselves),
+    // is never shorter than the path among the cells alone, and never longer than any
+    // sampling planner's free path.
     let path = map_path("movingai/room-64-64-8.map");
-    let mut s = scenario(
-        &path,
-        0.05,
-        Point::new(1.5, 1.5),
-        Point::new(2.5, 2.5),
-        [0.0, 0.0, 64.0, 64.0],
-    );
-    s.obstacles.push(ObstacleSpec::Circle {
-        center: Point::new(5.0, 5.0),
-        radius: 0.2,
-    });
-    let world = World::new(s).unwrap();
-    let e = registry::plan(&world, "visibility", 0, &Default::default()).unwrap_err();
+    let (sq, res, origin, w, h) = squares(&path);
+    let radius = 0.05;
+    let ext = [
+        origin.x,
+        origin.y,
+        origin.x + w as Real * res,
+        origin.y + h as Real * res,
+    ];
+    let pts = free_points(&sq, res, origin, w, h, 1.0);
+    let (mut compared, mut detoured) = (0, 0);
+    for k in 0..6 {
+        let (s, g) = (
+            pts[k * 5 % pts.len()],
+            pts[(k * 11 + pts.len() / 2) % pts.len()],
+        );
+        if s.dist(g) < 20.0 {
+            continue;
+        }
+        let base = scenario(&path, radius, s, g, ext);
+        let alone = registry::plan(
+            &World::new(base.clone()).unwrap(),
+            "visibility",
+            0,
+            &Default::default(),
+        )
+        .unwrap();
+        assert!(alone.ok());
+        // Disks of radius 0.3 at a third and two thirds of the path, moved off it a little.
+        let mut with = base;
+        let mut disks = Vec::new();
+        for f in [0.33, 0.67] {
+            let total = alone.path.length;
+            let mut run = 0.0;
+            for piece in &alone.path.pieces {
+                if run + piece.length() >= f * total {
+                    let q = piece.eval((f * total - run) / piece.length());
+                    let c = Point::new(q.x + 0.1, q.y - 0.05);
+                    if min_distance(&sq, res, c) > 0.6 && c.dist(s) > 1.0 && c.dist(g) > 1.0 {
+                        disks.push((c, 0.3));
+                    }
+                    break;
+                }
+                run += piece.length();
+            }
+        }
+        if disks.is_empty() {
+            continue;
+        }
+        for &(center, r) in &disks {
+            with.obstacles
+                .push(ObstacleSpec::Circle { center, radius: r });
+        }
+        let world = World::new(with).unwrap();
+        let exact = registry::plan(&world, "visibility", 0, &Default::default()).unwrap();
+        assert!(exact.ok(), "{:?}", exact.status);
+        assert!(exact.path.length >= alone.path.length - 1e-9);
+        detoured += (exact.path.length > alone.path.length + 1e-3) as usize;
+        for piece in &exact.path.pieces {
+            let n = ((piece.length() / (res * 0.02)).ceil() as usize).clamp(4, 200_000);
+            for i in 0..=n {
+                let q = piece.eval(i as Real / n as Real);
+                assert!(
+                    min_distance(&sq, res, q) >= radius - 1e-7,
+                    "{q:?} near a cell"
+                );
+                for &(c, r) in &disks {
+                    assert!(q.dist(c) >= r + radius - 1e-7, "{q:?} in the disk at {c:?}");
+                }
+            }
+        }
+        for planner in ["mrrt", "rrt_connect"] {
+            let r = registry::plan(&world, planner, k as u64, &Default::default()).unwrap();
+            if r.ok() {
+                assert!(
+                    exact.path.length <= r.path.length + 1e-9,
+                    "{planner} shorter"
+                );
+            }
+        }
+        compared += 1;
+    }
     assert!(
-        e.to_string()
-            .starts_with("planner: visibility plans among disks, or on a grid"),
-        "{e}"
+        compared >= 3 && detoured >= 2,
+        "{compared} compared, {detoured} detoured"
     );
 }

@@ -37,7 +37,9 @@ use crate::planners::{
 use crate::postprocess::{
     self, CornerQueries, PostConfig, RepairReport, Scoped, SmoothMode, SmoothOptions,
 };
-use crate::reference::{grid_shortest_path, polygon_shortest_path, Visibility, VisibilityConfig};
+use crate::reference::{
+    grid_shortest_path, map_shortest_path, polygon_shortest_path, Visibility, VisibilityConfig,
+};
 use crate::sampling::Rng;
 use crate::world::{CollisionChecker, Counting, CoverageQueries, MapWorld, World};
 use std::sync::Arc;
@@ -501,12 +503,16 @@ fn exact_plan(
     let (start, goal) = (ends.start, ends.goal);
     let t0 = Instant::now();
     let base = grown(world, post.clearance);
-    // On a grid or among polygons (the registry refuses either with anything else) their own
-    // exact search.
+    // On a grid or among polygons alone their own exact search; with disks beside them (or
+    // both kinds of map) the corner search over all of them.
+    let no_disks = base.disks().disks().is_empty();
     let exact = match (base.cells(), base.polygons()) {
-        (Some(cells), _) => grid_shortest_path(cells, start, goal, cfg.time_limit),
-        (None, Some(polygons)) => polygon_shortest_path(polygons, start, goal, cfg.time_limit),
+        (Some(cells), None) if no_disks => grid_shortest_path(cells, start, goal, cfg.time_limit),
+        (None, Some(polygons)) if no_disks => {
+            polygon_shortest_path(polygons, start, goal, cfg.time_limit)
+        }
         (None, None) => Visibility::new(cfg.clone()).solve(base.disks(), start, goal),
+        _ => map_shortest_path(&base, start, goal, cfg.time_limit),
     };
     let max_curvature = if exact.ok() {
         exact.max_curvature()

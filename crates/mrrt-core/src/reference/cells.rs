@@ -14,27 +14,55 @@
 //! two arcs and whose segment is free. Arcs and segments are checked exactly against the
 //! rounded squares of every other cell.
 //!
+//! Disks beside the map (sensor nodes, circular obstacles: [`map_shortest_path`]) join the
+//! search as corners whose arc is their whole circle, of their own radius; a tangent joins
+//! two circles of any radii, and a turn on a disk is taken modulo a full circle.
+//!
 //! Cost: O(k n) tangents and segment queries for the k corners the search reaches of the n of
 //! the map; meant for maps of up to a few thousand convex corners (the MovingAI benchmark
 //! maps), with a time limit beyond.
 
 use super::{SearchStats, ShortestPath};
+use crate::geometry::CircleArc;
 use crate::geometry::{Point, Real};
 use crate::path::Piece;
 use crate::planners::Status;
-use crate::world::{CellWorld, CollisionChecker, PolygonWorld};
+use crate::world::{CellWorld, CollisionChecker, MapWorld, PolygonWorld};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::f64::consts::{FRAC_PI_2, TAU};
+use std::ops::ControlFlow;
 use std::time::Instant;
 
-/// A convex corner: the centre of its circle and the angles its arc spans,
-/// `[lo, lo + span]` (radians, `span` in `(0, π)`).
+/// A convex corner: the centre of its circle, the circle's radius and the angles its arc
+/// spans, `[lo, lo + span]` (radians, `span` in `(0, π)`). A disk among the obstacles is a
+/// corner whose arc is its whole circle (`span` 2π, see [`Corner::round`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Corner {
     p: Point,
+    r: Real,
     lo: Real,
     span: Real,
+}
+
+impl Corner {
+    /// Whether the arc is a whole circle (a disk's), so that a turn on it may pass angle 0.
+    fn round(&self) -> bool {
+        self.span >= TAU
+    }
+
+    /// The turn (radians, ≥ 0) from angle `from` to angle `to` of the arc, turning with
+    /// orientation `s`; `None` against it. On a whole circle a turn is taken modulo a full
+    /// one (a shortest path never loops round a disk).
+    fn turn(&self, from: Real, to: Real, s: i8) -> Option<Real> {
+        let t = (to - from) * Real::from(s);
+        if self.round() {
+            let t = t.rem_euclid(TAU);
+            Some(if t > TAU - 1e-12 { 0.0 } else { t })
+        } else {
+            (t >= -1e-12).then_some(t.max(0.0))
+        }
+    }
 }
 
 /// What the corner search asks of a world of grown obstacles with straight sides.
@@ -43,8 +71,13 @@ pub(crate) trait CornerWorld: CollisionChecker + Sized {
     fn radius(&self) -> Real;
     /// The same obstacles grown by `margin` more.
     fn grown(&self, margin: Real) -> Self;
-    /// The convex corners of the obstacles.
+    /// The convex corners of the obstacles (and its disks, as whole circles).
     fn convex_corners(&self) -> Vec<Corner>;
+    /// The smallest radius of the corners' circles that is not 0 (ρ unless the world has
+    /// disks and ρ is 0): the scale of the hair the search's own tangents are checked with.
+    fn least_radius(&self) -> Real {
+        self.radius()
+    }
     /// Whether the arc of centre `c`, radius `rho`, from angle `lo` to `hi` (`lo <= hi`)
     /// keeps at least this world's radius from every obstacle (bounds aside).
     fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool;
@@ -96,6 +129,7 @@ impl CornerWorld for PolygonWorld {
                     let from = if left { out_n(e1) } else { out_n(e2) };
                     out.push(Corner {
                         p: v,
+                        r: self.radius(),
                         lo: angle(from),
                         span: turn.abs(),
                     });
@@ -106,6 +140,65 @@ impl CornerWorld for PolygonWorld {
     }
     fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
         PolygonWorld::arc_clear(self, c, rho, lo, hi)
+    }
+}
+
+/// The grid's cells and the polygons of a world with disks beside them (or both kinds of
+/// map): the corners of each, and every disk as a whole circle, checked against all.
+impl CornerWorld for MapWorld {
+    fn radius(&self) -> Real {
+        self.cells()
+            .map(CellWorld::radius)
+            .or_else(|| self.polygons().map(PolygonWorld::radius))
+            .unwrap_or(0.0)
+    }
+    fn least_radius(&self) -> Real {
+        let rho = CornerWorld::radius(self);
+        self.disks()
+            .disks()
+            .iter()
+            .map(|d| d.radius)
+            .chain((rho > 0.0).then_some(rho))
+            .filter(|&r| r > 0.0)
+            .fold(rho, |m, r| if m > 0.0 { m.min(r) } else { r })
+    }
+    fn grown(&self, margin: Real) -> Self {
+        MapWorld::grown(self, margin)
+    }
+    fn convex_corners(&self) -> Vec<Corner> {
+        let mut out = self.cells().map_or_else(Vec::new, corners);
+        if let Some(p) = self.polygons() {
+            out.extend(p.convex_corners());
+        }
+        out.extend(
+            self.disks()
+                .disks()
+                .iter()
+                .filter(|d| d.radius > 0.0)
+                .map(|d| Corner {
+                    p: d.center,
+                    r: d.radius,
+                    lo: 0.0,
+                    span: TAU,
+                }),
+        );
+        out
+    }
+    fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
+        let disks = self.disks();
+        let arc = CircleArc::new(c, rho, lo, hi);
+        self.cells().is_none_or(|w| w.arc_clear(c, rho, lo, hi))
+            && self.polygons().is_none_or(|w| w.arc_clear(c, rho, lo, hi))
+            && disks
+                .visit_near_box(&arc.aabb(), |id| {
+                    let d = disks.disks()[id as usize];
+                    if arc.dist_to_point(d.center) < d.radius {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                })
+                .is_continue()
     }
 }
 
@@ -171,6 +264,7 @@ fn corners(w: &CellWorld) -> Vec<Corner> {
                     let lo = Real::from(q) * FRAC_PI_2;
                     out.push(Corner {
                         p,
+                        r: w.radius(),
                         lo,
                         span: FRAC_PI_2,
                     });
@@ -181,28 +275,28 @@ fn corners(w: &CellWorld) -> Vec<Corner> {
     out
 }
 
-/// The tangent from a circle of signed radius `sa·rho` at `a` to one of signed radius
-/// `sb·rho` at `b` (a point when its sign is 0; +1 keeps the centre on the path's left): its
+/// The tangent from a circle of signed radius `sa·ra` at `a` to one of signed radius
+/// `sb·rb` at `b` (a point when its sign is 0; +1 keeps the centre on the path's left): its
 /// two ends and the line's unit normal `n`, or `None` when the circles are too close for it.
-/// The ends are `a - n·sa·ρ` and `b - n·sb·ρ`, so the direction from a circle's centre to its
-/// end is `-n·s` exactly (no cancellation when ρ is tiny beside the coordinates).
-fn tangent_normal(a: Point, sa: i8, b: Point, sb: i8, rho: Real) -> Option<(Point, Point, Point)> {
+/// The ends are `a - n·sa·ra` and `b - n·sb·rb`, so the direction from a circle's centre to
+/// its end is `-n·s` exactly (no cancellation when a radius is tiny beside the coordinates).
+fn tangent_normal(
+    (a, sa, ra): (Point, i8, Real),
+    (b, sb, rb): (Point, i8, Real),
+) -> Option<(Point, Point, Point)> {
     let d = b - a;
     let len = d.norm();
     if len == 0.0 {
         return None;
     }
-    let k = Real::from(sb - sa) * rho / len;
+    let (ra, rb) = (Real::from(sa) * ra, Real::from(sb) * rb);
+    let k = (rb - ra) / len;
     if k.abs() > 1.0 {
         return None;
     }
     let e = d / len;
     let n = e * k + e.perp() * (1.0 - k * k).sqrt();
-    Some((
-        a - n * (Real::from(sa) * rho),
-        b - n * (Real::from(sb) * rho),
-        n,
-    ))
+    Some((a - n * ra, b - n * rb, n))
 }
 
 /// The angle of `v` in `[0, 2π)`.
@@ -230,7 +324,6 @@ struct Search<W> {
     /// The obstacles grown by a hair less than ρ: tangent pieces touch their own corner's
     /// circle.
     check: W,
-    rho: Real,
     corners: Vec<Corner>,
     goal: Point,
     departures: HashMap<usize, Vec<Departure>>,
@@ -247,6 +340,7 @@ impl<W: CornerWorld> Search<W> {
     /// arc and to the goal.
     fn tangents_from(&mut self, a: Point, from: Option<(usize, i8)>) -> Vec<Departure> {
         let sa = from.map_or(0, |f| f.1);
+        let ra = from.map_or(0.0, |f| self.corners[f.0].r);
         let mut out = Vec::new();
         let mut push = |me: &mut Self, ta: Point, to: End, tb: Point, n: Point| {
             if let Some((k, _)) = from {
@@ -271,7 +365,7 @@ impl<W: CornerWorld> Search<W> {
                 });
             }
         };
-        if let Some((ta, tb, n)) = tangent_normal(a, sa, self.goal, 0, self.rho) {
+        if let Some((ta, tb, n)) = tangent_normal((a, sa, ra), (self.goal, 0, 0.0)) {
             push(self, ta, End::Goal, tb, n);
         }
         for j in 0..self.corners.len() {
@@ -280,7 +374,7 @@ impl<W: CornerWorld> Search<W> {
             }
             let cj = self.corners[j];
             for sb in [1i8, -1] {
-                let Some((ta, tb, n)) = tangent_normal(a, sa, cj.p, sb, self.rho) else {
+                let Some((ta, tb, n)) = tangent_normal((a, sa, ra), (cj.p, sb, cj.r)) else {
                     continue;
                 };
                 let Some(theta) = in_span(angle(n * -Real::from(sb)), &cj) else {
@@ -302,12 +396,13 @@ impl<W: CornerWorld> Search<W> {
         &self.departures[&k]
     }
 
-    /// Whether the arc of corner `k` from `t0` to `t1` (turning with `s`) is free of every
-    /// other obstacle.
-    fn arc_free(&self, k: usize, t0: Real, t1: Real) -> bool {
+    /// Whether the arc of corner `k` from angle `t0`, turning by `turn` with orientation
+    /// `s`, is free of every other obstacle.
+    fn arc_free(&self, k: usize, t0: Real, turn: Real, s: i8) -> bool {
         let c = self.corners[k];
+        let t1 = t0 + Real::from(s) * turn;
         let (lo, hi) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
-        hi - lo < 1e-15 || self.check.arc_clear(c.p, self.rho, lo, hi)
+        hi - lo < 1e-15 || self.check.arc_clear(c.p, c.r, lo, hi)
     }
 }
 
@@ -331,6 +426,17 @@ pub fn polygon_shortest_path(
     corner_shortest_path(world, start, goal, time_limit)
 }
 
+/// The exact shortest free path from `start` to `goal` in a world of disks beside a grid's
+/// grown cells or grown polygons (or both): the disks' circles join the corners' arcs.
+pub fn map_shortest_path(
+    world: &MapWorld,
+    start: Point,
+    goal: Point,
+    time_limit: Real,
+) -> ShortestPath {
+    corner_shortest_path(world, start, goal, time_limit)
+}
+
 fn corner_shortest_path<W: CornerWorld>(
     world: &W,
     start: Point,
@@ -346,7 +452,7 @@ fn corner_shortest_path<W: CornerWorld>(
         stats: SearchStats::default(),
         seconds: 0.0,
     };
-    let rho = world.radius();
+    let rho = world.least_radius();
     // A hair less than ρ, and more than the rounding of the coordinates (a point robot's ρ is
     // a billionth of the map).
     let b = world.bounds();
@@ -363,7 +469,6 @@ fn corner_shortest_path<W: CornerWorld>(
     } else {
         let mut s = Search {
             check,
-            rho,
             corners: world.convex_corners(),
             goal,
             departures: HashMap::new(),
@@ -458,11 +563,13 @@ fn run<W: CornerWorld>(
                 continue;
             }
             // The arc turns the way the path does: counter-clockwise up, clockwise down.
-            let turn = (d.theta - ta) * Real::from(sa);
-            if turn < -1e-12 || !s.arc_free(k, ta, d.theta) {
+            let Some(turn) = s.corners[k].turn(ta, d.theta, sa) else {
+                continue;
+            };
+            if !s.arc_free(k, ta, turn, sa) {
                 continue;
             }
-            let cost = a.cost + s.rho * turn.max(0.0) + d.len;
+            let cost = a.cost + s.corners[k].r * turn + d.len;
             let point = end_point(s, d.to, goal);
             let next = Arrival {
                 at: d.to,
@@ -480,8 +587,8 @@ fn end_point<W>(s: &Search<W>, e: End, goal: Point) -> Point {
     match e {
         End::Goal => goal,
         End::Arc { k, theta, .. } => {
-            let c = s.corners[k].p;
-            c + Point::new(theta.cos(), theta.sin()) * s.rho
+            let c = s.corners[k];
+            c.p + Point::new(theta.cos(), theta.sin()) * c.r
         }
     }
 }
@@ -501,11 +608,18 @@ fn pieces<W>(s: &Search<W>, nodes: &[Arrival], last: usize, start: Point) -> Vec
         // Leaving the previous arc: find the departure's angle from the point the line
         // starts at, which is where the arc ends.
         let leave = line_start(s, &nodes[w[0]], &next);
-        if let (End::Arc { k, theta, .. }, Some(t1)) = (nodes[w[0]].at, leave.1) {
+        if let (End::Arc { k, s: sa, theta }, Some(t1)) = (nodes[w[0]].at, leave.1) {
+            let c = s.corners[k];
+            // Round a whole circle the way the path turns, past angle 0 if need be.
+            let t1 = if c.round() {
+                theta + Real::from(sa) * c.turn(theta, t1, sa).unwrap_or(0.0)
+            } else {
+                t1
+            };
             if (t1 - theta).abs() > 0.0 {
                 out.push(Piece::Arc {
-                    center: s.corners[k].p,
-                    radius: s.rho,
+                    center: c.p,
+                    radius: c.r,
                     start_angle: theta,
                     end_angle: t1,
                 });
@@ -526,17 +640,13 @@ fn line_start<W>(s: &Search<W>, from: &Arrival, to: &Arrival) -> (Point, Option<
     match from.at {
         End::Goal => (from.point, None),
         End::Arc { k, s: sa, .. } => {
-            let c = s.corners[k].p;
-            let sb = match to.at {
-                End::Goal => 0,
-                End::Arc { s, .. } => s,
+            let c = s.corners[k];
+            let (target, sb, rb) = match to.at {
+                End::Goal => (to.point, 0, 0.0),
+                End::Arc { k: j, s: sb, .. } => (s.corners[j].p, sb, s.corners[j].r),
             };
-            let target = match to.at {
-                End::Goal => to.point,
-                End::Arc { k: j, .. } => s.corners[j].p,
-            };
-            let (ta, _, n) =
-                tangent_normal(c, sa, target, sb, s.rho).expect("a tangent the search used");
+            let (ta, _, n) = tangent_normal((c.p, sa, c.r), (target, sb, rb))
+                .expect("a tangent the search used");
             let theta = in_span(angle(n * -Real::from(sa)), &s.corners[k]).expect("on the arc");
             (ta, Some(theta))
         }
@@ -562,12 +672,11 @@ mod tests {
     /// excess.
     fn brute<W: CornerWorld>(w: &W, s: Point, g: Point) -> Real {
         let n = 48;
-        let rho = w.radius();
-        // At least a millionth of a metre: a point robot's circles are below the rounding of
-        // segments between their points.
-        let wide = (rho / (PI / n as Real).cos() * (1.0 + 1e-9)).max(1e-6);
         let mut pts = vec![s, g];
         for c in w.convex_corners() {
+            // At least a millionth of a metre: a point robot's circles are below the rounding
+            // of segments between their points.
+            let wide = (c.r / (PI / n as Real).cos() * (1.0 + 1e-9)).max(1e-6);
             for i in 0..n {
                 let t = TAU * i as Real / n as Real;
                 let p = c.p + Point::new(t.cos(), t.sin()) * wide;
@@ -811,5 +920,159 @@ mod tests {
             compared += 1;
         }
         assert!(compared > 50, "{compared}");
+    }
+
+    /// 1-4 disks of radius 0.2-1.2 somewhere in `ext` (already grown, as a world's are).
+    fn random_disks(rng: &mut Rng, ext: crate::geometry::Aabb) -> Vec<crate::geometry::Disk> {
+        (0..1 + (rng.unit() * 4.0) as usize)
+            .map(|_| crate::geometry::Disk::new(rng.point_in(ext), rng.range(0.2, 1.2)))
+            .collect()
+    }
+
+    /// Random worlds of disks beside a grid or polygons (`kind` 0 or 1): the exact path is
+    /// found whenever the dense graph finds one, is free by dense sampling, never longer than
+    /// the graph, shorter by no more than its chords, and never shorter than the exact path
+    /// among the map alone or among the disks alone (the disk search of `search.rs`, which
+    /// shares nothing with the corner search).
+    fn mixed_worlds_against_the_graph(seed: u64, kind: u8) {
+        use crate::world::DiskWorld;
+        let mut rng = Rng::new(seed);
+        let (mut compared, mut rounded) = (0, 0);
+        for _ in 0..200 {
+            let rho = if rng.unit() < 0.25 {
+                0.0
+            } else {
+                rng.range(0.05, 0.4)
+            };
+            // The map is drawn twice from one seed: once beside the disks, once alone.
+            let sub = (rng.unit() * 1e12) as u64;
+            let draw = || {
+                let mut r = Rng::new(sub);
+                if kind == 0 {
+                    let (wd, ht) = (3 + (r.unit() * 6.0) as usize, 3 + (r.unit() * 6.0) as usize);
+                    let mut g = OccupancyGrid::new(wd, ht, 1.0, Point::new(0.0, 0.0));
+                    for row in 0..ht {
+                        for c in 0..wd {
+                            if r.unit() < 0.2 {
+                                g.set(c, row, true);
+                            }
+                        }
+                    }
+                    (Some(world(g, rho)), None)
+                } else {
+                    (None, Some(polygon_world(&mut r, rho)))
+                }
+            };
+            let (cells, polys) = draw();
+            let ext = cells
+                .as_ref()
+                .map_or_else(|| polys.as_ref().unwrap().bounds(), |c| c.bounds());
+            let disks = random_disks(&mut rng, ext);
+            let only_disks = DiskWorld::new(ext, disks.clone(), 0.0);
+            let w = MapWorld::new(DiskWorld::new(ext, disks, 0.0), cells).with_polygons(polys);
+            let (map_cells, map_polys) = draw();
+            let (s, e) = (rng.point_in(ext), rng.point_in(ext));
+            if !w.point_free(s) || !w.point_free(e) {
+                continue;
+            }
+            let p = map_shortest_path(&w, s, e, 10.0);
+            let b = brute(&w, s, e);
+            if b.is_infinite() {
+                assert!(p.status == Status::NoPath || p.ok());
+                continue;
+            }
+            assert!(p.ok(), "no path ({:?}), but the graph found {b}", p.status);
+            check_pieces(&w, &p, s, e);
+            assert!(
+                p.length <= b + 1e-9,
+                "exact {} longer than the graph {b}",
+                p.length
+            );
+            let corners = w.convex_corners();
+            let slack: Real = corners
+                .iter()
+                .map(|c| {
+                    let wide = (c.r / (PI / 48.0).cos() * (1.0 + 1e-9)).max(1e-6);
+                    (wide - c.r) * (4.0 + c.span) + 4e-6
+                })
+                .sum();
+            assert!(
+                b <= p.length + slack + 1e-7,
+                "graph {b} vs exact {}",
+                p.length
+            );
+            let map_alone = match (&map_cells, &map_polys) {
+                (Some(c), _) => grid_shortest_path(c, s, e, 10.0),
+                (None, p) => polygon_shortest_path(p.as_ref().unwrap(), s, e, 10.0),
+            };
+            let disks_alone = super::super::shortest_path(&only_disks, s, e);
+            for relaxed in [&map_alone, &disks_alone] {
+                assert!(relaxed.ok(), "{:?}", relaxed.status);
+                assert!(
+                    relaxed.length <= p.length + 1e-9,
+                    "fewer obstacles, longer path: {} vs {}",
+                    relaxed.length,
+                    p.length
+                );
+            }
+            rounded += p
+                .pieces
+                .iter()
+                .any(|q| matches!(q, Piece::Arc { radius, .. } if (radius - rho).abs() > 1e-12))
+                as usize;
+            compared += 1;
+        }
+        assert!(
+            compared > 60 && rounded > 10,
+            "{compared} compared, {rounded} round a disk"
+        );
+    }
+
+    #[test]
+    fn disks_beside_random_grids_get_the_graph_s_paths() {
+        mixed_worlds_against_the_graph(31, 0);
+    }
+
+    #[test]
+    fn disks_beside_random_polygons_get_the_graph_s_paths() {
+        mixed_worlds_against_the_graph(32, 1);
+    }
+
+    #[test]
+    fn on_an_empty_grid_the_disks_path_is_the_disk_search_s() {
+        // No blocked cell: the corner search among the disks alone must give the length of the
+        // disk search of search.rs, a separate implementation (rims, rails, bounded passes).
+        use crate::world::DiskWorld;
+        let mut rng = Rng::new(33);
+        let mut compared = 0;
+        for _ in 0..300 {
+            let rho = rng.range(0.05, 0.3);
+            let g = OccupancyGrid::new(12, 9, 1.0, Point::new(0.0, 0.0));
+            let cells = world(g, rho);
+            let ext = cells.bounds();
+            let disks: Vec<_> = (0..2 + (rng.unit() * 8.0) as usize)
+                .map(|_| crate::geometry::Disk::new(rng.point_in(ext), rng.range(0.3, 1.5)))
+                .collect();
+            let only = DiskWorld::new(ext, disks.clone(), 0.0);
+            let w = MapWorld::new(DiskWorld::new(ext, disks, 0.0), Some(cells));
+            let (s, e) = (rng.point_in(ext), rng.point_in(ext));
+            if !w.point_free(s) || !w.point_free(e) {
+                continue;
+            }
+            let p = map_shortest_path(&w, s, e, 10.0);
+            let q = super::super::shortest_path(&only, s, e);
+            assert_eq!(p.ok(), q.ok(), "{:?} vs {:?}", p.status, q.status);
+            if p.ok() {
+                check_pieces(&w, &p, s, e);
+                assert!(
+                    (p.length - q.length).abs() < 1e-9 * (1.0 + q.length),
+                    "corner search {} vs disk search {}",
+                    p.length,
+                    q.length
+                );
+                compared += 1;
+            }
+        }
+        assert!(compared > 150, "{compared}");
     }
 }

@@ -93,7 +93,7 @@ use crate::planners::Status;
 use crate::world::{CollisionChecker, DiskWorld};
 
 mod cells;
-pub use cells::{grid_shortest_path, polygon_shortest_path};
+pub use cells::{grid_shortest_path, map_shortest_path, polygon_shortest_path};
 use node::Ending;
 use search::Search;
 use serde::Serialize;

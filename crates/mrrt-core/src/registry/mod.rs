@@ -337,18 +337,6 @@ pub fn plan_ends(
 ) -> Result<PlanResult, ParameterError> {
     let (cfg, post) = resolve(planner, params)?;
     let exact = matches!(cfg, PlannerConfig::Visibility(_));
-    if world.has_polygons() && (world.has_grid() || !world.inflated_disks().is_empty()) && exact {
-        return Err(ParameterError::UnfitPlanner {
-            planner: "visibility",
-            needs: "visibility plans among polygons alone, not with disks or a grid too, in this version; use mrrt, rrt, rrt_connect, rrt_star or informed_rrt_star",
-        });
-    }
-    if world.has_grid() && !world.inflated_disks().is_empty() && exact {
-        return Err(ParameterError::UnfitPlanner {
-            planner: "visibility",
-            needs: "visibility plans among disks, or on a grid without disks, not both in this version; use mrrt, rrt, rrt_connect or rrt_star",
-        });
-    }
     if exact && ends.has_heading() {
         return Err(ParameterError::UnfitPlanner {
             planner: "visibility",
