@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from shapely.geometry import MultiPolygon, Polygon, box
 
 import mrrt
-from mrrt import ParameterError, ScenarioError
+from mrrt import ScenarioError
 
 ROOT = Path(__file__).resolve().parents[2]
 FLOOR = ROOT / "examples" / "maps" / "polygons" / "floor.geojson"
