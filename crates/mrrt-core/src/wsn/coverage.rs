@@ -15,7 +15,7 @@
 //! Complexity: `covered_area` is O(n² log n) for n discs (every pair is tested; the covered
 //! angles of each circle are sorted).
 
-use crate::geometry::{Aabb, Disk, Real};
+use crate::geometry::{Aabb, Disk, Point, Real};
 use std::f64::consts::{PI, TAU};
 
 /// The area of `rect` covered by the union of `discs`, square metres (exact up to round-off).
@@ -62,6 +62,46 @@ pub fn covered_area(discs: &[Disk], rect: Aabb) -> Real {
         twice_area += x0 * (u - v);
     }
     0.5 * twice_area
+}
+
+/// The area of (`discs` ∪ `cells`) ∩ `rect`, `cells` disjoint boxes (the blocked cells of an
+/// occupancy grid): the discs' area, plus each cell's part in the rectangle, less what of it
+/// the discs cover (each part measured exactly by [`covered_area`] on the cell). O(n log n)
+/// for the discs plus O(cells × discs).
+///
+/// ```
+/// use mrrt_core::geometry::{Aabb, Disk, Point};
+/// use mrrt_core::wsn::covered_area_with_cells;
+/// let rect = Aabb::new(Point::new(0.0, 0.0), Point::new(4.0, 4.0));
+/// let cell = Aabb::new(Point::new(1.0, 1.0), Point::new(2.0, 2.0));
+/// // A disc around the cell's corner covers a quarter of itself inside the cell.
+/// let d = Disk::new(Point::new(1.0, 1.0), 0.5);
+/// let a = covered_area_with_cells(&[d], &[cell], rect);
+/// assert!((a - (d.area() + 1.0 - d.area() / 4.0)).abs() < 1e-12);
+/// ```
+pub fn covered_area_with_cells(discs: &[Disk], cells: &[Aabb], rect: Aabb) -> Real {
+    let mut area = covered_area(discs, rect);
+    let mut near = Vec::new();
+    for c in cells {
+        let b = Aabb::new(
+            Point::new(c.min.x.max(rect.min.x), c.min.y.max(rect.min.y)),
+            Point::new(c.max.x.min(rect.max.x), c.max.y.min(rect.max.y)),
+        );
+        if b.min.x >= b.max.x || b.min.y >= b.max.y {
+            continue;
+        }
+        area += b.area();
+        near.clear();
+        near.extend(discs.iter().filter(|d| {
+            let dx = (b.min.x - d.center.x).max(d.center.x - b.max.x).max(0.0);
+            let dy = (b.min.y - d.center.y).max(d.center.y - b.max.y).max(0.0);
+            dx * dx + dy * dy < d.radius * d.radius
+        }));
+        if !near.is_empty() {
+            area -= covered_area(&near, b);
+        }
+    }
+    area
 }
 
 /// The fraction of `rect` covered by the union of `discs`, in `[0, 1]`.

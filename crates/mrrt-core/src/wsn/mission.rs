@@ -2,7 +2,7 @@
 //! assignment, reservations, and the report.
 
 use super::assign::assign;
-use super::coverage::{coverage_fraction, covered_area};
+use super::coverage::{coverage_fraction, covered_area_with_cells};
 use super::raster::Raster;
 use super::report::{NodeReport, WsnReport, WsnTiming, WSN_FORMAT};
 use super::schedule::{sample_path, schedule, Reservation};
@@ -81,9 +81,9 @@ pub fn wsn_mission(
         su,
     };
     m.check_grids()?;
-    let coverage = Coverage::new(scenario, &m.su);
+    let coverage = Coverage::new(scenario, &m.su)?;
     m.check_starts()?;
-    let (chosen, candidates) = m.targets(&coverage.working)?;
+    let (chosen, candidates) = m.targets(&coverage)?;
     let targets: Vec<Point> = chosen.iter().map(|t| t.position).collect();
     let t_targets = t0.elapsed().as_secs_f64();
     let plans = m.plans(&targets, planner, post, t0)?;
@@ -186,7 +186,8 @@ struct Mission<'a> {
     gap: Real,
 }
 
-/// The sensing discs of the static nodes, and the obstacles, for coverage (exact).
+/// The sensing discs of the static nodes, and the obstacles (disks, and a grid's blocked
+/// cells), for coverage (exact).
 struct Coverage {
     rect: Aabb,
     /// Every static node's disc.
@@ -194,12 +195,14 @@ struct Coverage {
     /// The discs of the nodes that did not fail.
     working: Vec<Disk>,
     obstacles: Vec<Disk>,
+    /// The grid's blocked cells (none without a grid).
+    cells: Vec<Aabb>,
     /// The area of the workspace the obstacles cover.
     blocked: Real,
 }
 
 impl Coverage {
-    fn new(scenario: &Scenario, su: &Setup) -> Self {
+    fn new(scenario: &Scenario, su: &Setup) -> Result<Self, ScenarioError> {
         let rect = scenario.workspace();
         let static_discs = |skip_failed: bool| -> Vec<Disk> {
             su.statics
@@ -217,22 +220,34 @@ impl Coverage {
                 Disk::new(*center, *radius)
             })
             .collect();
-        Coverage {
+        let mut cells = Vec::new();
+        if let Some(spec) = &scenario.grid {
+            let g = spec.load()?;
+            for r in 0..g.height() {
+                for c in 0..g.width() {
+                    if g.is_blocked(c, r) {
+                        cells.push(g.cell_box(c, r));
+                    }
+                }
+            }
+        }
+        Ok(Coverage {
             rect,
             all: static_discs(false),
             working: static_discs(true),
-            blocked: covered_area(&obstacles, rect),
+            blocked: covered_area_with_cells(&obstacles, &cells, rect),
             obstacles,
-        }
+            cells,
+        })
     }
 
     /// The fraction of the free area `discs` cover: |(U ∪ O) ∩ R| − |O ∩ R| over
-    /// |R| − |O ∩ R|, O the obstacles.
+    /// |R| − |O ∩ R|, O the obstacles (disks and blocked cells).
     fn of_free(&self, discs: &[Disk]) -> Real {
         let mut all = discs.to_vec();
         all.extend_from_slice(&self.obstacles);
-        ((covered_area(&all, self.rect) - self.blocked) / (self.rect.area() - self.blocked))
-            .clamp(0.0, 1.0)
+        let covered = covered_area_with_cells(&all, &self.cells, self.rect);
+        ((covered - self.blocked) / (self.rect.area() - self.blocked)).clamp(0.0, 1.0)
     }
 }
 
@@ -271,13 +286,16 @@ impl Mission<'_> {
         Ok(())
     }
 
-    /// Targets: greedy maximum coverage on the raster of the working nodes' coverage; the
-    /// chosen ones and the number of candidates.
-    fn targets(&self, working: &[Disk]) -> Result<(Vec<Target>, usize), ScenarioError> {
+    /// Targets: greedy maximum coverage on the raster of the working nodes' coverage (a
+    /// grid's blocked cells counted covered); the chosen ones and the number of candidates.
+    fn targets(&self, coverage: &Coverage) -> Result<(Vec<Target>, usize), ScenarioError> {
         let rect = self.scenario.workspace();
         let mut raster = Raster::new(rect, self.cfg.raster_cell);
-        for d in working {
+        for d in &coverage.working {
             raster.paint(d);
+        }
+        for b in &coverage.cells {
+            raster.paint_box(b);
         }
         let s0 = self.su.starts[0];
         let park = World::build(self.node_world(s0, s0, self.su.starts.clone()))?;
@@ -287,8 +305,8 @@ impl Mission<'_> {
         Ok(choose_targets(&TargetProblem {
             covered: &raster,
             sensing_radius: self.su.mobile_sensing,
-            park: park.disks(),
-            pass: pass.disks(),
+            park: park.checker(),
+            pass: pass.checker(),
             starts: &self.su.starts,
             separation: 2.0 * (self.su.node_radius + self.gap),
             spacing: self.cfg.candidate_spacing,

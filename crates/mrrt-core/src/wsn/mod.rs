@@ -19,7 +19,7 @@ mod setup;
 pub mod targets;
 
 pub use assign::assign;
-pub use coverage::{coverage_fraction, covered_area};
+pub use coverage::{coverage_fraction, covered_area, covered_area_with_cells};
 pub use mission::{wsn_mission, WsnError};
 pub use raster::Raster;
 pub use report::{NodeReport, WsnReport, WSN_FORMAT};

@@ -93,6 +93,22 @@ impl Raster {
             }
         }
     }
+    /// Set every cell whose centre lies in the box `b` (a blocked cell of a map: its area is
+    /// no coverage to gain).
+    pub fn paint_box(&mut self, b: &Aabb) {
+        let h = self.cell_h();
+        let span = |lo: Real, hi: Real, o: Real, c: Real, n: usize| {
+            let a = ((lo - o) / c - 0.5).ceil().max(0.0) as usize;
+            let z = (((hi - o) / c - 0.5).floor() + 1.0).clamp(0.0, n as Real) as usize;
+            a.min(z)..z
+        };
+        let xs = span(b.min.x, b.max.x, self.rect.min.x, self.cell, self.nx);
+        for iy in span(b.min.y, b.max.y, self.rect.min.y, h, self.ny) {
+            for ix in xs.clone() {
+                self.set(ix, iy);
+            }
+        }
+    }
     /// How many cells with their centre in `d` are not set.
     pub fn unset_in(&self, d: &Disk) -> usize {
         let mut n = 0;

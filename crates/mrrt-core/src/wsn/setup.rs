@@ -51,16 +51,10 @@ pub(super) struct Setup {
 
 pub(super) fn setup(s: &Scenario, cfg: &WsnConfig) -> Result<Setup, ScenarioError> {
     s.validate()?;
-    if s.grid.is_some() {
-        return Err(ScenarioError::new(
-            "grid",
-            "mrrt wsn plans among disks only in this version: remove the grid, or give its walls as obstacles",
-        ));
-    }
     if s.polygons.is_some() {
         return Err(ScenarioError::new(
             "polygons",
-            "mrrt wsn plans among disks only in this version: remove the polygons",
+            "mrrt wsn plans among disks and on occupancy grids in this version: remove the polygons (or give the floor as a grid)",
         ));
     }
     let Some(st) = &s.static_nodes else {

@@ -15,7 +15,7 @@
 
 use super::raster::Raster;
 use crate::geometry::{Disk, Point, Real};
-use crate::world::{CollisionChecker, DiskWorld};
+use crate::world::{CollisionChecker, MapWorld};
 use serde::Serialize;
 
 /// A chosen target.
@@ -34,9 +34,9 @@ pub struct TargetProblem<'a> {
     /// Sensing radius of a mobile node, metres.
     pub sensing_radius: Real,
     /// Where a parked node may stand (every obstacle, node and mobile start grown).
-    pub park: &'a DiskWorld,
+    pub park: &'a MapWorld,
     /// Where a moving node may pass (obstacles and static nodes grown; mobile nodes left out).
-    pub pass: &'a DiskWorld,
+    pub pass: &'a MapWorld,
     /// The mobile nodes' start positions.
     pub starts: &'a [Point],
     /// Smallest distance between two targets, metres.
@@ -145,7 +145,7 @@ struct Reach {
 }
 
 impl Reach {
-    fn flood(world: &DiskWorld, starts: &[Point], cell: Real) -> Reach {
+    fn flood(world: &MapWorld, starts: &[Point], cell: Real) -> Reach {
         let b = world.bounds();
         let nx = ((b.width() / cell).floor() as usize).max(1);
         let ny = ((b.height() / cell).floor() as usize).max(1);
@@ -217,7 +217,7 @@ impl Reach {
         v
     }
     /// Whether `p` sees a reached cell centre next to it.
-    fn reaches(&self, world: &DiskWorld, p: Point) -> bool {
+    fn reaches(&self, world: &MapWorld, p: Point) -> bool {
         self.around(p)
             .into_iter()
             .any(|(x, y)| self.reached[y * self.nx + x] && world.segment_free(p, self.center(x, y)))
