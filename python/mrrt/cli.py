@@ -1046,6 +1046,7 @@ def _add_wsn(sub: Any) -> None:
 
 
 def _wsn(args: argparse.Namespace) -> int:
+    from .scenario import _with_map_path_from
     from .wsn import wsn_mission
 
     scenario: Scenario | Any
@@ -1055,8 +1056,9 @@ def _wsn(args: argparse.Namespace) -> int:
     elif args.world_seed is not None:
         raise ParameterError("--world-seed: only applies to the built-in map; give it or SCENARIO")
     else:
-        # A mission file, read as it is: its start and goal may be left out (docs/wsn.md).
-        scenario = _io.read_document(args.scenario)
+        # A mission file, read as it is: its start and goal may be left out (docs/wsn.md);
+        # a map file it names is taken from its own folder.
+        scenario = _with_map_path_from(_io.read_document(args.scenario), args.scenario)
     _io.refuse_overwriting({"--out": args.out, "--plot": args.plot}, _io.input_files(args.scenario))
     for target in (args.out, args.plot):
         if target is not None:

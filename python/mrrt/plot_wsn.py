@@ -22,6 +22,8 @@ from . import _convert
 from . import io as _io
 from ._convert import PathLike
 from ._core import ScenarioError
+from .plot import _draw_grid
+from .scenario import Scenario
 from .wsn import WsnReport
 
 _COVERED = "#c8e6c9"
@@ -54,6 +56,22 @@ def _raster(discs: np.ndarray, bounds: Any, n: int = 500) -> np.ndarray:
     return cov
 
 
+def _grid_only(s: dict[str, Any], radius: float) -> Scenario:
+    """The mission's grid alone, as a scenario to draw (its cells grown by the node radius):
+    the nodes' own places need not be free of each other to draw the map."""
+    at = (s.get("mobile_nodes") or {}).get("positions") or [s["start"]]
+    return Scenario.from_dict(
+        {
+            "format": s["format"],
+            "bounds": s["bounds"],
+            "grid": s["grid"],
+            "robot": {"radius": radius},
+            "start": at[0],
+            "goal": at[0],
+        }
+    )
+
+
 def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
     s = report.scenario
     x0, y0, x1, y1 = s["bounds"]
@@ -78,6 +96,9 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
         before = _raster(np.asarray([[x, y, rs] for x, y in statics]).reshape(-1, 3), box)
         picture[before & ~working] = _rgb(_LOST)
     ax.imshow(picture, origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest")
+    grid_handles: list[Any] = []
+    if s.get("grid"):
+        grid_handles = _draw_grid(ax, _grid_only(s, float(report.to_dict()["node_radius"])))
     obstacles = [
         Circle(o["center"], o["radius"]) for o in s.get("obstacles", []) if o["type"] == "circle"
     ]
@@ -93,6 +114,7 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
         Line2D([], [], ls="", marker="x", color=_FAILED, ms=6, mew=1.8, label="failed node"),
         Line2D([], [], ls="", marker="s", color=_MOBILE, ms=5, label="mobile node (start)"),
         Line2D([], [], ls="", marker="*", color=_TARGET, mec="black", ms=10, label="target"),
+        *grid_handles,
     ]
     if repaired:
         for i, node in enumerate(report.nodes):

@@ -194,30 +194,56 @@ class WsnCheck:
         return not self.problems
 
 
-def coverage_bracket(discs: np.ndarray, bounds: Any, strips: int = 20000) -> tuple[float, float]:
+def coverage_bracket(
+    discs: np.ndarray, bounds: Any, strips: int = 20000, boxes: np.ndarray | None = None
+) -> tuple[float, float]:
     """A rigorous bracket ``(lower, upper)`` of the fraction of ``bounds`` covered by the union
-    of ``discs`` ((n, 3) ``[x, y, r]``), by horizontal strips: a strip's covered area is at
-    least its height times the union of the chords every point of the strip's height is in,
-    and at most its height times the union of the chords that meet the strip anywhere. The
-    bracket narrows about linearly with the strip height (numpy, no core code)."""
+    of ``discs`` ((n, 3) ``[x, y, r]``) and ``boxes`` ((m, 4) ``[x0, y0, x1, y1]``, a grid's
+    blocked cells), by horizontal strips: a strip's covered area is at least its height times
+    the union of the chords every point of the strip's height is in, and at most its height
+    times the union of the chords that meet the strip anywhere. The bracket narrows about
+    linearly with the strip height (numpy, no core code)."""
     x0, y0, x1, y1 = (float(b) for b in bounds)
     d = np.asarray(discs, dtype=float).reshape(-1, 3)
-    if len(d) == 0:
+    q = np.zeros((0, 4)) if boxes is None else np.asarray(boxes, dtype=float).reshape(-1, 4)
+    if len(d) == 0 and len(q) == 0:
         return 0.0, 0.0
     edges = np.linspace(y0, y1, strips + 1)
     totals = [0.0, 0.0]
-    for start in range(0, strips, 500):  # chunks of strips, each with the discs that reach it
+    for start in range(0, strips, 500):  # chunks of strips, each with the shapes that reach it
         e = edges[start : min(strips, start + 500) + 1]
         near = d[(d[:, 1] + d[:, 2] > e[0]) & (d[:, 1] - d[:, 2] < e[-1])]
-        if len(near) == 0:
+        near_boxes = q[(q[:, 3] > e[0]) & (q[:, 1] < e[-1])]
+        if len(near) == 0 and len(near_boxes) == 0:
             continue
-        for k, area in enumerate(_strip_areas(near, e, x0, x1)):
+        for k, area in enumerate(_strip_areas(near, e, x0, x1, near_boxes)):
             totals[k] += area
     whole = (x1 - x0) * (y1 - y0)
     return totals[0] / whole, totals[1] / whole
 
 
-def _strip_areas(d: np.ndarray, edges: np.ndarray, x0: float, x1: float) -> tuple[float, float]:
+def grid_boxes(scenario: Mapping[str, Any]) -> np.ndarray:
+    """The blocked cells of the scenario's grid as (m, 4) ``[x0, y0, x1, y1]`` boxes, one per
+    run of blocked cells along a row, read by :func:`mrrt.timecheck.static_grid` (no core
+    code); none without a grid."""
+    grid = timecheck.static_grid(scenario)
+    if grid is None:
+        return np.zeros((0, 4))
+    cells, res, (ox, oy) = grid
+    h = cells.shape[0]
+    out = []
+    for i, row in enumerate(cells):
+        padded = np.concatenate([[False], row, [False]])
+        flips = np.flatnonzero(padded[1:] != padded[:-1])
+        y = oy + (h - 1 - i) * res
+        for a, b in zip(flips[::2], flips[1::2]):
+            out.append([ox + a * res, y, ox + b * res, y + res])
+    return np.asarray(out, dtype=float).reshape(-1, 4)
+
+
+def _strip_areas(
+    d: np.ndarray, edges: np.ndarray, x0: float, x1: float, boxes: np.ndarray
+) -> tuple[float, float]:
     """The (lower, upper) covered area of the strips between consecutive ``edges``."""
     lo_y, hi_y = edges[:-1, None], edges[1:, None]
     cy, r = d[None, :, 1], d[None, :, 2]
@@ -225,13 +251,21 @@ def _strip_areas(d: np.ndarray, edges: np.ndarray, x0: float, x1: float) -> tupl
     far = np.maximum(np.abs(lo_y - cy), np.abs(hi_y - cy))
     inside = (lo_y <= cy) & (cy <= hi_y)
     near = np.where(inside, 0.0, np.minimum(np.abs(lo_y - cy), np.abs(hi_y - cy)))
+    # A box's chord is its whole width: in every point of a strip it spans (lower), in some
+    # point of a strip it meets (upper).
+    spans = (boxes[None, :, 1] <= lo_y) & (boxes[None, :, 3] >= hi_y)
+    meets = (boxes[None, :, 1] < hi_y) & (boxes[None, :, 3] > lo_y)
     out = []
-    for dy in (far, near):
+    for dy, box_in in ((far, spans), (near, meets)):
         h2 = r**2 - dy**2
         w = np.sqrt(np.maximum(h2, 0.0))
         a = np.clip(d[None, :, 0] - w, x0, x1)
         b = np.clip(d[None, :, 0] + w, x0, x1)
         b = np.where(h2 > 0, b, a)  # empty chords
+        ba = np.broadcast_to(np.clip(boxes[None, :, 0], x0, x1), box_in.shape)
+        bb = np.where(box_in, np.clip(boxes[None, :, 2], x0, x1), ba)
+        a = np.concatenate([a, ba], axis=1)
+        b = np.concatenate([b, bb], axis=1)
         order = np.argsort(a, axis=1)
         a = np.take_along_axis(a, order, axis=1)
         b = np.take_along_axis(b, order, axis=1)
@@ -276,13 +310,13 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
     - each coverage value lies in the rigorous bracket of :func:`coverage_bracket` computed from
       the scenario's nodes, the failures and the reached targets;
     - the same for the coverage of the free area (``free_coverage``: the workspace minus the
-      obstacles);
+      obstacles, a grid's blocked cells included);
     - every trajectory starts at its node, steps at most ``speed * time_step`` per
       ``time_step`` (<= 0.1 s), stays on its planned path (within 1 mm), and a moved node ends
       at its assigned target (distinct targets);
     - the joint execution passes :func:`mrrt.timecheck.check_tracks`: no two nodes, no node and
-      an obstacle or static node, no node and the walls may touch at any time (conservative
-      between samples).
+      an obstacle, static node or blocked cell, no node and the walls may touch at any time
+      (conservative between samples).
     """
     out = WsnCheck()
     s = record["scenario"]
@@ -341,7 +375,8 @@ def _check_coverage(
         [[*o["center"], o["radius"]] for o in s.get("obstacles", []) if o["type"] == "circle"],
         dtype=float,
     ).reshape(-1, 3)
-    b_lo, b_hi = coverage_bracket(obstacles, s["bounds"], strips)
+    cells = grid_boxes(s)
+    b_lo, b_hi = coverage_bracket(obstacles, s["bounds"], strips, cells)
     free = record.get("free_coverage", [None] * 3)
     for k, (name, discs) in enumerate(layouts.items()):
         lo, hi = coverage_bracket(discs, s["bounds"], strips)
@@ -350,7 +385,9 @@ def _check_coverage(
         if not (lo - 1e-12 <= got <= hi + 1e-12):
             out.problems.append(f"{name}: {got} is outside the bracket [{lo}, {hi}]")
         # Of the free area: (|U + O| - |O|) / (1 - |O|), increasing in |U + O|, decreasing in |O|.
-        a_lo, a_hi = coverage_bracket(np.concatenate([discs, obstacles]), s["bounds"], strips)
+        a_lo, a_hi = coverage_bracket(
+            np.concatenate([discs, obstacles]), s["bounds"], strips, cells
+        )
         f_lo = (a_lo - b_hi) / (1.0 - b_hi) if b_hi < 1 else 0.0
         f_hi = (a_hi - b_lo) / (1.0 - b_lo) if b_lo < 1 else 1.0
         label = f"free_coverage[{k}]"
@@ -413,6 +450,7 @@ def _check_contacts(
         static_disks=timecheck.static_disks(obstacles_only),
         bounds=tuple(scenario["bounds"]),
         pairs="all",
+        grid=timecheck.static_grid(scenario),
     )
     for c in out.contacts:
         out.problems.append(

@@ -9,6 +9,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -322,3 +323,74 @@ def test_scenario_keyword_constructor_takes_the_mission_fields():
             static_nodes={"positions": [[2, 2]]},
             failures={"nodes": [4]},
         )
+
+
+# --- a mission on an occupancy grid --------------------------------------------------------------
+
+
+def room_mission() -> dict:
+    """MovingAI's room-64-64-8 (8 m rooms, 1 m doors): a static node near each room's corner,
+    the nine in the top-right rooms failed, three mobile nodes in the bottom-left rooms."""
+    path = str(Path(__file__).resolve().parents[2] / "examples/maps/movingai/room-64-64-8.map")
+    cells, _, _ = timecheck.static_grid({"grid": {"file": path}})
+    h = cells.shape[0]
+
+    def snap(x: int, y: int) -> list[float]:
+        near = sorted(
+            itertools.product(range(-3, 4), repeat=2), key=lambda d: abs(d[0]) + abs(d[1])
+        )
+        for dx, dy in near:
+            c, r = x + dx, h - 1 - (y + dy)
+            if 1 <= c < 63 and 1 <= r < 63 and not cells[r - 1 : r + 2, c - 1 : c + 2].any():
+                return [x + dx + 0.5, y + dy + 0.5]
+        raise AssertionError((x, y))
+
+    statics = [snap(8 * i + 3, 8 * j + 3) for i in range(8) for j in range(8)]
+    mobiles = [snap(5, 5 + 8 * k) for k in range(3)]
+    return {
+        "format": "mrrt-scenario/1",
+        "name": "rooms",
+        "bounds": [0, 0, 64, 64],
+        "robot": {"radius": 0.2, "speed": 1.0},
+        "grid": {"file": path},
+        "static_nodes": {"radius": 0.1, "sensing_radius": 5.0, "positions": statics},
+        "mobile_nodes": {"radius": 0.2, "positions": mobiles},
+        "failures": {"nodes": [k for k, (x, y) in enumerate(statics) if x > 40 and y > 40]},
+    }
+
+
+def test_a_mission_on_a_grid_map_passes_the_independent_checks(tmp_path):
+    report = mrrt.wsn_mission(room_mission())
+    r = report.to_dict()
+    assert [n["status"] for n in r["nodes"]] == ["moved"] * 3
+    assert all(x > 40 and y > 40 for x, y in r["targets"])
+    # The free coverage counts the blocked cells out: repaired above failed, and the report's
+    # values inside the brackets of check_report, which reads the cells itself.
+    assert r["free_coverage"][2] > r["free_coverage"][1] + 0.03
+    check = report.check()
+    assert check.ok, check.problems
+    assert {"free_coverage[0]", "free_coverage[2]"} <= set(check.coverage)
+    # Every trajectory sample keeps the node radius from every blocked cell (numpy here).
+    cells, res, (ox, oy) = timecheck.static_grid(r["scenario"])
+    rows, cols = np.nonzero(cells)
+    x0 = ox + cols * res
+    y0 = oy + (cells.shape[0] - 1 - rows) * res
+    for traj in r["trajectories"]:
+        xy = np.asarray(traj)[::5, 1:]
+        dx = np.maximum(np.maximum(x0[None] - xy[:, :1], xy[:, :1] - x0[None] - res), 0)
+        dy = np.maximum(np.maximum(y0[None] - xy[:, 1:], xy[:, 1:] - y0[None] - res), 0)
+        assert np.hypot(dx, dy).min() >= r["node_radius"] - 1e-9
+    # A cell blocked under a node's way (the map given inline with it) fails the check: the
+    # check reads the cells, and can fail.
+    bad = report._full_record()
+    _, x, y = bad["trajectories"][0][len(bad["trajectories"][0]) // 2]
+    cells[cells.shape[0] - 1 - int(y), int(x)] = True
+    rows = ["".join("#" if c else "." for c in row) for row in cells]
+    bad["scenario"]["grid"] = {"rows": rows, "resolution": 1.0, "origin": [0.0, 0.0]}
+    problems = check_report(bad, strips=2000).problems
+    assert any(p.startswith("contact: cell 0") for p in problems), problems
+    from mrrt import plot_wsn
+
+    out = tmp_path / "rooms.png"
+    plot_wsn.save(out, report)
+    assert out.stat().st_size > 20_000
