@@ -86,18 +86,12 @@ fn astar(
     deadline: Option<Instant>,
     step_free: impl Fn(Point, Point) -> bool,
 ) -> Option<Vec<(usize, usize)>> {
-    // The cells with a blocked border one cell wide, so no step needs a bounds test; per
-    // cell, whether it is free and whether it is tight.
+    // The cells with a blocked border one cell wide, so no step needs a bounds test.
     let w = r.nx + 2;
-    let n = w * (r.ny + 2);
-    let mut free = vec![false; n];
-    let mut tight = vec![false; n];
-    for j in 0..r.ny {
-        for i in 0..r.nx {
-            free[(j + 1) * w + i + 1] = !r.is_blocked(i, j);
-            tight[(j + 1) * w + i + 1] = r.is_tight(i, j);
-        }
-    }
+    let state = r.padded();
+    let n = state.len();
+    let free = |k: usize| state[k] != Raster::BLOCKED;
+    let tight = |k: usize| state[k] == Raster::TIGHT;
     let id = |c: (usize, usize)| (c.1 + 1) * w + c.0 + 1;
     let cell = |k: usize| (k % w - 1, k / w - 1);
     let wi = w as isize;
@@ -158,7 +152,7 @@ fn astar(
         };
         let mut relax = |kn: usize, sx: isize, sy: isize, step: f32| {
             let gn = gk + step;
-            if gn < g[kn] && (!(tight[k] || tight[kn]) || step_free(centre(k), centre(kn))) {
+            if gn < g[kn] && (!(tight(k) || tight(kn)) || step_free(centre(k), centre(kn))) {
                 g[kn] = gn;
                 parent[kn] = k as u32;
                 let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
@@ -167,13 +161,13 @@ fn astar(
         };
         for (d, sx, sy) in sides {
             let kn = k.wrapping_add_signed(d);
-            if free[kn] {
+            if free(kn) {
                 relax(kn, sx, sy, 1.0);
             }
         }
         for (d, sx, sy, ex, ey) in diagonals {
             let kn = k.wrapping_add_signed(d);
-            if free[kn] && free[k.wrapping_add_signed(ex)] && free[k.wrapping_add_signed(ey)] {
+            if free(kn) && free(k.wrapping_add_signed(ex)) && free(k.wrapping_add_signed(ey)) {
                 relax(kn, sx, sy, std::f32::consts::SQRT_2);
             }
         }

@@ -10,7 +10,7 @@ use crate::geometry::{Aabb, Point, Real, Segment};
 use std::sync::{Arc, Mutex};
 
 /// Square cells of side `cell` from `origin`, `nx × ny` of them, blocked or not.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Raster {
     /// The lower-left corner of cell (0, 0).
     pub origin: Point,
@@ -24,6 +24,16 @@ pub struct Raster {
     pub pad: Real,
     /// Per cell: 0 open, 1 tight, 2 blocked.
     state: Vec<u8>,
+    /// The states with a blocked border one cell wide, built on first need ([`Raster::padded`]).
+    padded: std::sync::OnceLock<Vec<u8>>,
+}
+
+impl PartialEq for Raster {
+    fn eq(&self, o: &Self) -> bool {
+        (self.origin, self.cell, self.nx, self.ny, self.pad)
+            == (o.origin, o.cell, o.nx, o.ny, o.pad)
+            && self.state == o.state
+    }
 }
 
 impl Raster {
@@ -41,6 +51,7 @@ impl Raster {
             ny,
             pad,
             state: vec![OPEN; nx * ny],
+            padded: std::sync::OnceLock::new(),
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -78,6 +89,27 @@ impl Raster {
     pub fn is_blocked(&self, i: usize, j: usize) -> bool {
         i >= self.nx || j >= self.ny || self.state[j * self.nx + i] == BLOCKED
     }
+
+    /// The cells' states in rows of `nx + 2` with a blocked border one cell wide (cell
+    /// `(i, j)` at `(j + 1)(nx + 2) + i + 1`), so that a search needs no bounds test: 0 open,
+    /// 1 tight ([`Raster::TIGHT`]), 2 blocked ([`Raster::BLOCKED`]). Built once, after the
+    /// cells are marked (marking afterwards is not seen).
+    pub fn padded(&self) -> &[u8] {
+        self.padded.get_or_init(|| {
+            let w = self.nx + 2;
+            let mut out = vec![BLOCKED; w * (self.ny + 2)];
+            for j in 0..self.ny {
+                out[(j + 1) * w + 1..(j + 1) * w + 1 + self.nx]
+                    .copy_from_slice(&self.state[j * self.nx..(j + 1) * self.nx]);
+            }
+            out
+        })
+    }
+
+    /// The state of a tight cell in [`Raster::padded`].
+    pub const TIGHT: u8 = TIGHT;
+    /// The state of a blocked cell in [`Raster::padded`].
+    pub const BLOCKED: u8 = BLOCKED;
 
     /// Whether cell `(i, j)` is tight: free, but within the pad of an obstacle.
     pub fn is_tight(&self, i: usize, j: usize) -> bool {
