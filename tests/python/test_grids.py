@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import mrrt
-from mrrt import ParameterError, ScenarioError, timecheck
+from mrrt import ScenarioError, timecheck
 
 MAPS = Path(__file__).resolve().parents[2] / "examples" / "maps"
 
@@ -300,12 +300,19 @@ def test_bad_grids_from_python_name_the_field():
         mrrt.Scenario.load(MAPS / "ros" / "depot.yaml")
 
 
-def test_planners_that_cannot_plan_on_grids_say_so():
+def test_visibility_on_a_grid_with_a_disk_wraps_the_disk_exactly():
+    # No blocked cell: the exact path from (1, 1) to (8, 8) past a disk centred on the line is
+    # the two tangents and the arc between them, in closed form.
     cells = np.zeros((10, 10), dtype=bool)
-    disk = [{"type": "circle", "center": [5, 5], "radius": 1}]
-    s = mrrt.Scenario.from_grid(cells, start=[1, 1], goal=[8, 8], obstacles=disk)
-    with pytest.raises(ParameterError, match=r"^planner: visibility plans among disks, or on a"):
-        mrrt.plan(s, planner="visibility")
+    disk = [{"type": "circle", "center": [4.5, 4.5], "radius": 1}]
+    s = mrrt.Scenario.from_grid(cells, start=[1, 1], goal=[8, 8], obstacles=disk, robot_radius=0.2)
+    r = mrrt.plan(s, planner="visibility")
+    assert r.ok, r.status
+    big, d = 1.2, math.hypot(3.5, 3.5)
+    want = 2 * math.sqrt(d * d - big * big) + big * (math.pi - 2 * math.acos(big / d))
+    assert r.length == pytest.approx(want, abs=1e-9)
+    pts = sample(r.pieces, step=0.01)
+    assert np.hypot(pts[:, 0] - 4.5, pts[:, 1] - 4.5).min() >= big - 1e-9
 
 
 # -- the independent in-time check knows the grid ----------------------------------------------

@@ -150,7 +150,13 @@ fn value_from_py(
             if !path.is_empty() {
                 path.push('.');
             }
-            path.push_str(&key);
+            // A key with a line break or other control character is named quoted and escaped,
+            // so that an error stays on one line.
+            if key.chars().any(char::is_control) {
+                path.push_str(&format!("{key:?}"));
+            } else {
+                path.push_str(&key);
+            }
             let v = value_from_py(&v, root, path, depth + 1)?;
             path.truncate(len);
             map.insert(key, v);
