@@ -4,9 +4,8 @@
 //! The world gives a raster ([`CoverageQueries::guide_raster`]) whose cells are blocked in the
 //! grown obstacles and tight near them. A* over its free cells (8-connected, a diagonal step
 //! only between two free side neighbours, octile distance as heuristic, a step to or from a
-//! tight cell taken only when the world finds the segment free; the open list a bucket queue)
-//! finds a chain of cell centres from the cell of the start to the cell of the goal within
-//! 1/64 of a cell of the shortest. Runs of steps in one direction
+//! tight cell taken only when the world finds the segment free) finds the shortest chain of
+//! cell centres from the cell of the start to the cell of the goal. Runs of steps in one direction
 //! become one segment, and every segment of the polyline start, centres, goal is then checked
 //! exactly by the world: the raster only chooses the way round the obstacles (the homotopy
 //! class), and the path is free by the same queries as every other path. A chain through the
@@ -16,6 +15,8 @@
 
 use crate::geometry::Point;
 use crate::world::{CoverageQueries, Raster};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::time::Instant;
 
 /// The cells the guide asks for along the longer side of a world of disks (a grid world's own
@@ -116,20 +117,21 @@ fn astar(
         let (dx, dy) = (x.abs_diff(gx) as f32, y.abs_diff(gy) as f32);
         dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)
     };
-    let mut open = Buckets::new();
-    let mut closed = vec![false; n];
+    // Keys: f (non-negative, so its bits order as the number) above the cell's index.
+    let key = |f: f32, k: usize| Reverse(((f.to_bits() as u64) << 32) | k as u64);
+    let mut heap = BinaryHeap::new();
     let (k0, k1) = (id(from), id(to));
     g[k0] = 0.0;
-    open.push(h(from.0 + 1, from.1 + 1), k0 as u32);
+    heap.push(key(h(from.0 + 1, from.1 + 1), k0));
     let mut pops = 0u64;
-    while let Some(k) = open.pop() {
-        let k = k as usize;
-        if closed[k] {
-            continue;
-        }
-        closed[k] = true;
+    while let Some(Reverse(top)) = heap.pop() {
+        let k = (top & 0xffff_ffff) as usize;
+        let f = f32::from_bits((top >> 32) as u32);
         let gk = g[k];
         let (x, y) = (k % w, k / w);
+        if f > gk + h(x, y) {
+            continue;
+        }
         pops += 1;
         if pops % 4096 == 0 && deadline.is_some_and(|d| Instant::now() > d) {
             return None;
@@ -153,9 +155,8 @@ fn astar(
             if gn < g[kn] && (!(tight(k) || tight(kn)) || step_free(centre(k), centre(kn))) {
                 g[kn] = gn;
                 parent[kn] = k as u32;
-                closed[kn] = false;
                 let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
-                open.push(gn + hn, kn as u32);
+                heap.push(key(gn + hn, kn));
             }
         };
         for (d, sx, sy) in sides {
@@ -172,56 +173,6 @@ fn astar(
         }
     }
     None
-}
-
-/// Buckets of the estimate f per bucket of the open list: 64 per cell side.
-const PER_CELL: f32 = 64.0;
-/// Buckets held at once. A cell expanded at estimate f opens cells at f to f + 2√2 (a step of at
-/// most √2, and the octile distance changes by at most the step), so the open estimates span
-/// less than 2√2 + 1/64 cells: 182 buckets, rounded up to a power of two.
-const BUCKETS: usize = 256;
-
-/// The open list of the guide's A*: cells by estimate f in buckets of 1/64 of a cell,
-/// taken lowest bucket first and last in, first out within one. A bucket queue costs O(1) a
-/// cell where a heap costs O(log n); the chain it finds is within 1/64 of a cell of the
-/// shortest (the goal leaves its bucket before any cell whose estimate is a bucket higher).
-struct Buckets {
-    cells: Vec<Vec<u32>>,
-    /// The absolute index of the lowest bucket that may hold a cell.
-    at: u32,
-    held: usize,
-}
-
-impl Buckets {
-    fn new() -> Self {
-        Buckets {
-            cells: vec![Vec::new(); BUCKETS],
-            at: 0,
-            held: 0,
-        }
-    }
-
-    fn push(&mut self, f: f32, k: u32) {
-        // Rounding may put a child a hair below its parent's bucket: it goes in the current one.
-        let b = ((f * PER_CELL) as u32).max(self.at);
-        debug_assert!(
-            (b - self.at) < BUCKETS as u32,
-            "estimates span {BUCKETS} buckets"
-        );
-        self.cells[b as usize % BUCKETS].push(k);
-        self.held += 1;
-    }
-
-    fn pop(&mut self) -> Option<u32> {
-        while self.held > 0 {
-            if let Some(k) = self.cells[self.at as usize % BUCKETS].pop() {
-                self.held -= 1;
-                return Some(k);
-            }
-            self.at += 1;
-        }
-        None
-    }
 }
 
 #[cfg(test)]
