@@ -98,7 +98,7 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
     ax.imshow(picture, origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest")
     grid_handles: list[Any] = []
     if s.get("grid"):
-        grid_handles = _draw_grid(ax, _grid_only(s, float(report.to_dict()["node_radius"])))
+        grid_handles = _draw_grid(ax, _grid_only(s, float(report._record["node_radius"])))
     obstacles = [
         Circle(o["center"], o["radius"]) for o in s.get("obstacles", []) if o["type"] == "circle"
     ]

@@ -229,43 +229,19 @@ def brute_shortest(union, radius: float, start, goal) -> float:
     return float(dist[1])
 
 
-@settings(max_examples=60)
-@given(st.integers(0, 2**32 - 1), st.sampled_from([0.0, 0.15]))
-def test_visibility_among_polygons_is_the_shortest_path(seed, radius):
-    rng = np.random.default_rng(seed)
+def stars(rng, most: int) -> list[Polygon]:
+    """1 to ``most - 1`` random stars in [1.5, 8.5]^2."""
     polys = []
-    for _ in range(int(rng.integers(1, 5))):
+    for _ in range(int(rng.integers(1, most))):
         cx, cy = rng.uniform(2, 8, 2)
-        shell = star(rng, cx, cy, rng.uniform(0.5, 1.5), int(rng.integers(3, 7)))
-        polys.append(Polygon(shell))
-    union = shapely.union_all(polys)
-    cand = rng.uniform(0, 10, (200, 2))
-    free = cand[shapely.distance(union, shapely.points(cand)) > radius + 1e-3]
-    if len(free) < 2:
-        return
-    start, goal = free[0], free[-1]
-    s = mrrt.Scenario.from_polygons(
-        polys, start=start, goal=goal, robot_radius=radius, bounds=[-6, -6, 16, 16]
-    )
-    r = mrrt.plan(s, planner="visibility")
-    assert r.ok, r.status
-    check_path(r, union, radius - 1e-7, s.bounds)
-    want = brute_shortest(union, radius, start, goal)
-    assert want <= r.length + 1e-7, (r.length, want)
-    assert r.length <= want * (1 + 1e-3) + 1e-3, (r.length, want)
+        polys.append(Polygon(star(rng, cx, cy, rng.uniform(0.5, 1.5), int(rng.integers(3, 7)))))
+    return polys
 
 
-@settings(max_examples=20, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.sampled_from([0.0, 0.15]))
-def test_visibility_among_polygons_and_disks_is_the_shortest_path(seed, radius):
-    # The disks join the polygons in shapely's union: the brute graph sees both.
-    rng = np.random.default_rng(seed)
-    polys = []
-    for _ in range(int(rng.integers(1, 4))):
-        cx, cy = rng.uniform(2, 8, 2)
-        shell = star(rng, cx, cy, rng.uniform(0.5, 1.5), int(rng.integers(3, 7)))
-        polys.append(Polygon(shell))
-    disks = [[*rng.uniform(1, 9, 2), rng.uniform(0.3, 1.0)] for _ in range(int(rng.integers(1, 4)))]
+def visibility_is_the_brute_shortest(rng, polys, radius, disks=(), depth=1e-7) -> None:
+    """Between two random points clear of ``union`` (the polygons and the disks, as shapely
+    sees them), `visibility` is ok, keeps ``radius - depth`` from the union (shapely), and
+    agrees with the shapely-only visibility graph."""
     circles = [shapely.Point(x, y).buffer(r, quad_segs=16) for x, y, r in disks]
     union = shapely.union_all(polys + circles)
     cand = rng.uniform(0, 10, (200, 2))
@@ -274,16 +250,34 @@ def test_visibility_among_polygons_and_disks_is_the_shortest_path(seed, radius):
         return
     start, goal = free[0], free[-1]
     s = mrrt.Scenario.from_polygons(
-        polys, start=start, goal=goal, robot_radius=radius, bounds=[-6, -6, 16, 16], disks=disks
-    )
+        polys, start=start, goal=goal, robot_radius=radius, bounds=[-6, -6, 16, 16],
+        disks=list(disks),
+    )  # fmt: skip
     r = mrrt.plan(s, planner="visibility")
     assert r.ok, r.status
-    # The buffered circles lie inside the true ones (chords), so the check is looser by their
-    # chord depth: 1.2e-3 of a radius at 64 sides.
-    check_path(r, union, radius - 1.3e-3, s.bounds)
+    check_path(r, union, radius - depth, s.bounds)
     want = brute_shortest(union, radius, start, goal)
     assert want <= r.length + 1e-7, (r.length, want)
     assert r.length <= want * (1 + 1e-3) + 1e-3, (r.length, want)
+
+
+@settings(max_examples=60)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([0.0, 0.15]))
+def test_visibility_among_polygons_is_the_shortest_path(seed, radius):
+    rng = np.random.default_rng(seed)
+    visibility_is_the_brute_shortest(rng, stars(rng, 5), radius)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([0.0, 0.15]))
+def test_visibility_among_polygons_and_disks_is_the_shortest_path(seed, radius):
+    # The disks join the polygons in shapely's union: the brute graph sees both. The buffered
+    # circles lie inside the true ones (chords), so the check is looser by their chord depth:
+    # 1.2e-3 of a radius at 64 sides.
+    rng = np.random.default_rng(seed)
+    polys = stars(rng, 4)
+    disks = [[*rng.uniform(1, 9, 2), rng.uniform(0.3, 1.0)] for _ in range(int(rng.integers(1, 4)))]
+    visibility_is_the_brute_shortest(rng, polys, radius, disks, depth=1.3e-3)
 
 
 def run_cli(*args: str, cwd=None) -> subprocess.CompletedProcess:

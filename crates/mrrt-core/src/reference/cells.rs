@@ -31,7 +31,6 @@ use crate::world::{CellWorld, CollisionChecker, MapWorld, PolygonWorld};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::f64::consts::{FRAC_PI_2, TAU};
-use std::ops::ControlFlow;
 use std::time::Instant;
 
 /// A convex corner: the centre of its circle, the circle's radius and the angles its arc
@@ -154,13 +153,13 @@ impl CornerWorld for MapWorld {
     }
     fn least_radius(&self) -> Real {
         let rho = CornerWorld::radius(self);
-        self.disks()
-            .disks()
-            .iter()
-            .map(|d| d.radius)
-            .chain((rho > 0.0).then_some(rho))
-            .filter(|&r| r > 0.0)
-            .fold(rho, |m, r| if m > 0.0 { m.min(r) } else { r })
+        let least = self.disks().disks().iter().map(|d| d.radius).chain([rho]);
+        let least = least.filter(|&r| r > 0.0).fold(Real::INFINITY, Real::min);
+        if least.is_finite() {
+            least
+        } else {
+            0.0
+        }
     }
     fn grown(&self, margin: Real) -> Self {
         MapWorld::grown(self, margin)
@@ -185,20 +184,9 @@ impl CornerWorld for MapWorld {
         out
     }
     fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
-        let disks = self.disks();
-        let arc = CircleArc::new(c, rho, lo, hi);
         self.cells().is_none_or(|w| w.arc_clear(c, rho, lo, hi))
             && self.polygons().is_none_or(|w| w.arc_clear(c, rho, lo, hi))
-            && disks
-                .visit_near_box(&arc.aabb(), |id| {
-                    let d = disks.disks()[id as usize];
-                    if arc.dist_to_point(d.center) < d.radius {
-                        ControlFlow::Break(())
-                    } else {
-                        ControlFlow::Continue(())
-                    }
-                })
-                .is_continue()
+            && !self.disks().arc_enters(&CircleArc::new(c, rho, lo, hi))
     }
 }
 
@@ -759,6 +747,23 @@ mod tests {
         random_grids_against_the_graph(22, |_| 0.0);
     }
 
+    /// A grid of 3-8 x 3-8 cells of 1 m, each blocked with probability `p`.
+    fn random_grid(rng: &mut Rng, p: Real) -> OccupancyGrid {
+        let (wd, ht) = (
+            3 + (rng.unit() * 6.0) as usize,
+            3 + (rng.unit() * 6.0) as usize,
+        );
+        let mut g = OccupancyGrid::new(wd, ht, 1.0, Point::new(0.0, 0.0));
+        for r in 0..ht {
+            for c in 0..wd {
+                if rng.unit() < p {
+                    g.set(c, r, true);
+                }
+            }
+        }
+        g
+    }
+
     /// Random grids of 3-8 x 3-8 cells (a quarter blocked), the robot radius from `radius`:
     /// the exact path is found whenever the dense graph finds one, never longer, and shorter
     /// by no more than the graph's chords.
@@ -766,18 +771,7 @@ mod tests {
         let mut rng = Rng::new(seed);
         let mut compared = 0;
         for _ in 0..160 {
-            let (wd, ht) = (
-                3 + (rng.unit() * 6.0) as usize,
-                3 + (rng.unit() * 6.0) as usize,
-            );
-            let mut g = OccupancyGrid::new(wd, ht, 1.0, Point::new(0.0, 0.0));
-            for r in 0..ht {
-                for c in 0..wd {
-                    if rng.unit() < 0.25 {
-                        g.set(c, r, true);
-                    }
-                }
-            }
+            let g = random_grid(&mut rng, 0.25);
             let w = world(g, radius(&mut rng));
             let rho = w.radius();
             let ext = w.bounds();
@@ -949,15 +943,7 @@ mod tests {
             let draw = || {
                 let mut r = Rng::new(sub);
                 if kind == 0 {
-                    let (wd, ht) = (3 + (r.unit() * 6.0) as usize, 3 + (r.unit() * 6.0) as usize);
-                    let mut g = OccupancyGrid::new(wd, ht, 1.0, Point::new(0.0, 0.0));
-                    for row in 0..ht {
-                        for c in 0..wd {
-                            if r.unit() < 0.2 {
-                                g.set(c, row, true);
-                            }
-                        }
-                    }
+                    let g = random_grid(&mut r, 0.2);
                     (Some(world(g, rho)), None)
                 } else {
                     (None, Some(polygon_world(&mut r, rho)))
@@ -1036,6 +1022,38 @@ mod tests {
     #[test]
     fn disks_beside_random_polygons_get_the_graph_s_paths() {
         mixed_worlds_against_the_graph(32, 1);
+    }
+
+    #[test]
+    fn an_arc_round_a_disk_does_not_pass_through_a_disk_on_its_rim() {
+        // Small disks sit on the big one's rim, top and bottom: the way round either side
+        // wraps the small disk too, as the disk search of search.rs finds.
+        use crate::geometry::Disk;
+        use crate::world::DiskWorld;
+        let g = OccupancyGrid::new(10, 10, 1.0, Point::new(0.0, 0.0));
+        let cells = world(g, 0.1);
+        let ext = cells.bounds();
+        let disks = vec![
+            Disk::new(Point::new(5.0, 5.0), 1.0),
+            Disk::new(Point::new(5.0, 6.0), 0.15),
+            Disk::new(Point::new(5.0, 4.0), 0.15),
+        ];
+        let only = DiskWorld::new(ext, disks.clone(), 0.0);
+        let w = MapWorld::new(DiskWorld::new(ext, disks, 0.0), Some(cells));
+        let (s, e) = (Point::new(1.0, 5.0), Point::new(9.0, 5.0));
+        let p = map_shortest_path(&w, s, e, 10.0);
+        let q = super::super::shortest_path(&only, s, e);
+        assert!(p.ok() && q.ok());
+        check_pieces(&w, &p, s, e);
+        assert!(
+            (p.length - q.length).abs() < 1e-9,
+            "{} vs {}",
+            p.length,
+            q.length
+        );
+        // Round the big disk alone the way would be shorter.
+        let alone = DiskWorld::new(ext, vec![Disk::new(Point::new(5.0, 5.0), 1.0)], 0.0);
+        assert!(super::super::shortest_path(&alone, s, e).length < p.length - 1e-3);
     }
 
     #[test]

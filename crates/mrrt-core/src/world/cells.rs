@@ -313,7 +313,7 @@ impl OccupancyGrid {
 // -- exact tests against one square -------------------------------------------------------
 
 /// Squared distance from `p` to the box `b` (0 inside).
-pub(super) fn dist2_point_box(p: Point, b: &Aabb) -> Real {
+pub(crate) fn dist2_point_box(p: Point, b: &Aabb) -> Real {
     let dx = (b.min.x - p.x).max(0.0).max(p.x - b.max.x);
     let dy = (b.min.y - p.y).max(0.0).max(p.y - b.max.y);
     dx * dx + dy * dy

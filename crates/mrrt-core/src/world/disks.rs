@@ -242,6 +242,20 @@ impl DiskWorld {
         self.grid.visit_box(b, f)
     }
 
+    /// Whether the arc enters a disk (the bounds aside). O(cells overlapped × disks per cell).
+    pub(crate) fn arc_enters(&self, arc: &CircleArc) -> bool {
+        self.grid
+            .visit_box(&arc.aabb(), |id| {
+                let d = &self.disks[id as usize];
+                if arc.dist_to_point(d.center) < d.radius {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })
+            .is_break()
+    }
+
     fn any_in_segment(&self, a: Point, b: Point) -> bool {
         let hit = SegmentHit::new(a, b);
         self.grid
@@ -461,19 +475,7 @@ impl CollisionChecker for DiskWorld {
     /// that box may come nearer to the arc than its radius ([`CircleArc::dist_to_point`]).
     fn arc_free(&self, arc: &CircleArc) -> bool {
         let bx = arc.aabb();
-        if !(self.bounds.contains(bx.min) && self.bounds.contains(bx.max)) {
-            return false;
-        }
-        self.grid
-            .visit_box(&bx, |id| {
-                let d = &self.disks[id as usize];
-                if arc.dist_to_point(d.center) < d.radius {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_continue()
+        self.bounds.contains(bx.min) && self.bounds.contains(bx.max) && !self.arc_enters(arc)
     }
 
     fn clearance(&self, p: Point) -> Real {

@@ -14,6 +14,7 @@ pub mod polygons;
 mod raster;
 mod scenario;
 
+pub(crate) use cells::dist2_point_box;
 pub(crate) use cells::in_triangle;
 pub use cells::{CellWorld, OccupancyGrid};
 pub use checker::{CollisionChecker, CoverageQueries, Interval};

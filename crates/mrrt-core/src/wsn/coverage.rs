@@ -16,6 +16,7 @@
 //! angles of each circle are sorted).
 
 use crate::geometry::{Aabb, Disk, Point, Real};
+use crate::world::dist2_point_box;
 use std::f64::consts::{PI, TAU};
 
 /// The area of `rect` covered by the union of `discs`, square metres (exact up to round-off).
@@ -92,11 +93,11 @@ pub fn covered_area_with_cells(discs: &[Disk], cells: &[Aabb], rect: Aabb) -> Re
         }
         area += b.area();
         near.clear();
-        near.extend(discs.iter().filter(|d| {
-            let dx = (b.min.x - d.center.x).max(d.center.x - b.max.x).max(0.0);
-            let dy = (b.min.y - d.center.y).max(d.center.y - b.max.y).max(0.0);
-            dx * dx + dy * dy < d.radius * d.radius
-        }));
+        near.extend(
+            discs
+                .iter()
+                .filter(|d| dist2_point_box(d.center, &b) < d.radius * d.radius),
+        );
         if !near.is_empty() {
             area -= covered_area(&near, b);
         }
