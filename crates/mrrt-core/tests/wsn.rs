@@ -364,3 +364,142 @@ fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
         r.free_coverage
     );
 }
+
+// A mission among polygons: a wall with one door (two rectangles), a triangle and a square
+// with a square hole in the far room. Checked with this test's own geometry: targets and
+// every trajectory sample keep the node radius from every polygon edge and lie outside the
+// polygons, and the free coverage is a dense count of sample points outside them.
+#[test]
+fn a_mission_among_polygons_goes_through_the_door_and_repairs_the_free_coverage() {
+    let rings: Vec<Vec<Vec<[f64; 2]>>> = vec![
+        vec![vec![[20.0, 0.0], [21.0, 0.0], [21.0, 9.0], [20.0, 9.0]]],
+        vec![vec![[20.0, 11.0], [21.0, 11.0], [21.0, 20.0], [20.0, 20.0]]],
+        vec![vec![[28.0, 2.0], [33.0, 3.0], [29.0, 6.0]]],
+        vec![
+            vec![[32.0, 12.0], [37.0, 12.0], [37.0, 17.0], [32.0, 17.0]],
+            vec![[33.5, 13.5], [33.5, 15.5], [35.5, 15.5], [35.5, 13.5]],
+        ],
+    ];
+    let statics: Vec<[f64; 2]> = [4.0, 11.0, 17.0, 26.0, 34.0]
+        .iter()
+        .flat_map(|&x| [4.0, 10.0, 16.0].map(|y| [x, y]))
+        .collect();
+    let text = json!({
+        "format": "mrrt-scenario/1", "bounds": [0, 0, 40, 20],
+        "robot": {"radius": 0.2, "speed": 1.0},
+        "polygons": {"shapes": rings},
+        "static_nodes": {"radius": 0.1, "sensing_radius": 4.0, "positions": statics},
+        "mobile_nodes": {"radius": 0.2, "positions": [[8, 7], [8, 13]]},
+        "failures": {"nodes": [9, 10, 11, 12, 13, 14]},
+        "start": [1, 1], "goal": [2, 2]
+    })
+    .to_string();
+    let s = Scenario::from_json_str(&text).unwrap();
+    let r = registry::wsn_mission(&s, &Map::new()).unwrap();
+    println!(
+        "targets {:?}, lengths {:?}, free coverage {:?}",
+        r.targets,
+        r.nodes.iter().map(|n| n.length).collect::<Vec<_>>(),
+        r.free_coverage
+    );
+    let pt = |p: &[f64; 2]| Point::new(p[0], p[1]);
+    let crossing_odd = |ring: &Vec<[f64; 2]>, p: Point| {
+        let mut odd = false;
+        for k in 0..ring.len() {
+            let (u, v) = (pt(&ring[k]), pt(&ring[(k + 1) % ring.len()]));
+            if (u.y > p.y) != (v.y > p.y) && p.x < u.x + (p.y - u.y) / (v.y - u.y) * (v.x - u.x) {
+                odd = !odd;
+            }
+        }
+        odd
+    };
+    let inside = |p: Point| {
+        rings
+            .iter()
+            .any(|poly| crossing_odd(&poly[0], p) && !poly[1..].iter().any(|h| crossing_odd(h, p)))
+    };
+    let edge_gap = |p: Point| {
+        let mut best = f64::INFINITY;
+        for ring in rings.iter().flatten() {
+            for k in 0..ring.len() {
+                let (a, b) = (pt(&ring[k]), pt(&ring[(k + 1) % ring.len()]));
+                let ab = b - a;
+                let t = ((p - a).dot(ab) / ab.dot(ab)).clamp(0.0, 1.0);
+                best = best.min(p.dist(a + ab * t));
+            }
+        }
+        best
+    };
+    assert!(r.targets.iter().any(|t| t.x > 21.0), "{:?}", r.targets);
+    for t in &r.targets {
+        assert!(
+            !inside(*t) && edge_gap(*t) >= r.node_radius,
+            "target {t:?} in a wall"
+        );
+    }
+    let moved = r.nodes.iter().filter(|n| n.status == "moved").count();
+    assert!(
+        moved >= 1,
+        "{:?}",
+        r.nodes.iter().map(|n| n.status).collect::<Vec<_>>()
+    );
+    for tr in &r.trajectories {
+        for p in tr {
+            let q = Point::new(p[1], p[2]);
+            assert!(
+                !inside(q) && edge_gap(q) >= r.node_radius - 1e-9,
+                "{q:?} is {} from a polygon",
+                edge_gap(q)
+            );
+        }
+    }
+    let discs_of = |failed_too: bool, repaired: bool| {
+        let mut d: Vec<Disk> = statics
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| failed_too || !(9..15).contains(i))
+            .map(|(_, p)| Disk::new(pt(p), 4.0))
+            .collect();
+        if repaired {
+            for (i, n) in r.nodes.iter().enumerate() {
+                if n.status == "moved" {
+                    d.push(Disk::new(
+                        r.targets[r.assignment[i].unwrap()],
+                        r.mobile_sensing_radius,
+                    ));
+                }
+            }
+        }
+        d
+    };
+    // Sample points on a 0.05 m lattice, the polygons' answers computed once.
+    let lattice: Vec<Point> = (0..800)
+        .flat_map(|i| {
+            (0..400).map(move |j| Point::new((i as f64 + 0.5) * 0.05, (j as f64 + 0.5) * 0.05))
+        })
+        .filter(|&p| !inside(p))
+        .collect();
+    let counted = |discs: &[Disk]| {
+        let cov = lattice
+            .iter()
+            .filter(|&&p| discs.iter().any(|d| p.dist(d.center) < d.radius))
+            .count();
+        cov as f64 / lattice.len() as f64
+    };
+    let want = [
+        counted(&discs_of(true, false)),
+        counted(&discs_of(false, false)),
+        counted(&discs_of(false, true)),
+    ];
+    for (got, want) in r.free_coverage.iter().zip(want) {
+        assert!(
+            (got - want).abs() < 2e-3,
+            "free coverage {got} vs counted {want}"
+        );
+    }
+    assert!(
+        r.free_coverage[2] > r.free_coverage[1] + 0.02,
+        "{:?}",
+        r.free_coverage
+    );
+}

@@ -16,7 +16,7 @@
 //! angles of each circle are sorted).
 
 use crate::geometry::{Aabb, Disk, Point, Real};
-use crate::world::dist2_point_box;
+use crate::world::{dist2_point_box, Polygon, PolygonMap};
 use std::f64::consts::{PI, TAU};
 
 /// The area of `rect` covered by the union of `discs`, square metres (exact up to round-off).
@@ -103,6 +103,174 @@ pub fn covered_area_with_cells(discs: &[Disk], cells: &[Aabb], rect: Aabb) -> Re
         }
     }
     area
+}
+
+/// Polygon obstacles clipped to a rectangle (the workspace), as the straight edges of their
+/// union, each oriented with the inside on its left, for exact coverage with discs.
+pub(crate) struct Region {
+    /// The edges, relative to `origin`.
+    edges: Vec<(Point, Point)>,
+    /// Where the coordinates are taken from (the rectangle's centre).
+    origin: Point,
+    /// The region's box, relative to `origin`.
+    bbox: Aabb,
+    area: Real,
+    /// The inside test (of the polygons; the region is their part in the rectangle).
+    map: PolygonMap,
+}
+
+impl Region {
+    /// The union of `polygons` inside `rect` (`geo`'s boolean operations), or `None` when
+    /// they leave nothing of it.
+    pub(crate) fn new(polygons: &[Polygon], rect: Aabb) -> Option<Region> {
+        use geo::orient::Direction;
+        use geo::{Area, BooleanOps, Orient};
+        let geos: Vec<_> = polygons
+            .iter()
+            .map(|p| p.to_geo().orient(Direction::Default))
+            .collect();
+        let box_ = geo::Rect::new(
+            geo::coord! { x: rect.min.x, y: rect.min.y },
+            geo::coord! { x: rect.max.x, y: rect.max.y },
+        )
+        .to_polygon();
+        // Exteriors counter-clockwise, holes clockwise: the inside on the left of each edge.
+        let clipped = geo::unary_union(geos.iter())
+            .intersection(&box_)
+            .orient(Direction::Default);
+        let area = clipped.unsigned_area();
+        if area <= 0.0 {
+            return None;
+        }
+        let origin = (rect.min + rect.max) * 0.5;
+        let mut edges = Vec::new();
+        for poly in &clipped {
+            for ring in std::iter::once(poly.exterior()).chain(poly.interiors()) {
+                for line in ring.lines() {
+                    let a = Point::new(line.start.x, line.start.y) - origin;
+                    let b = Point::new(line.end.x, line.end.y) - origin;
+                    if a != b {
+                        edges.push((a, b));
+                    }
+                }
+            }
+        }
+        let pts: Vec<Point> = edges.iter().flat_map(|&(a, b)| [a, b]).collect();
+        Some(Region {
+            bbox: Aabb::from_points(&pts)?,
+            edges,
+            origin,
+            area,
+            map: PolygonMap::new(polygons.to_vec()),
+        })
+    }
+
+    /// The region's area, square metres.
+    pub(crate) fn area(&self) -> Real {
+        self.area
+    }
+
+    /// Whether the point `p` (absolute coordinates) lies in the polygons.
+    pub(crate) fn contains(&self, p: Point) -> bool {
+        self.map.inside(p)
+    }
+
+    /// The area of the region inside the union of `discs`, square metres, exact up to
+    /// round-off. By Green's theorem over the boundary of (discs ∩ region): the discs' free
+    /// arcs cut where they cross an edge, each piece kept when its midpoint lies in the region;
+    /// and the edges cut where they cross a circle, each piece kept when its midpoint lies in a
+    /// disc. O(discs × edges) plus an inside test per piece.
+    pub(crate) fn covered(&self, discs: &[Disk]) -> Real {
+        let discs: Vec<Disk> = discs
+            .iter()
+            .map(|d| Disk::new(d.center - self.origin, d.radius))
+            .filter(|d| d.radius > 0.0 && d.aabb().intersects(&self.bbox))
+            .collect();
+        let near = |d: &Disk, a: Point, b: Point| {
+            let lo = Point::new(a.x.min(b.x), a.y.min(b.y));
+            let hi = Point::new(a.x.max(b.x), a.y.max(b.y));
+            d.aabb().intersects(&Aabb::new(lo, hi))
+        };
+        let mut twice_area = 0.0;
+        let mut cuts = Vec::new();
+        for (i, d) in discs.iter().enumerate() {
+            let (c, r) = (d.center, d.radius);
+            for (a, b) in free_arcs(i, &discs, self.bbox) {
+                cuts.clear();
+                cuts.push(a);
+                cuts.push(b);
+                for &(p, q) in self.edges.iter().filter(|&&(p, q)| near(d, p, q)) {
+                    for t in circle_crossings(d, p, q) {
+                        let x = p + (q - p) * t - c;
+                        let angle = x.y.atan2(x.x).rem_euclid(TAU);
+                        if a < angle && angle < b {
+                            cuts.push(angle);
+                        }
+                    }
+                }
+                cuts.sort_by(Real::total_cmp);
+                for w in cuts.windows(2) {
+                    let (u, v) = (w[0], w[1]);
+                    // A circle tangent to an edge is not cut there: of three points of the
+                    // piece, the one farthest from the edges decides.
+                    let at = |f: Real| {
+                        let m = u + f * (v - u);
+                        c + Point::new(m.cos(), m.sin()) * r + self.origin
+                    };
+                    let probe = [0.5, 0.382, 0.618]
+                        .map(at)
+                        .into_iter()
+                        .max_by(|p, q| {
+                            self.map
+                                .edge_distance(*p)
+                                .total_cmp(&self.map.edge_distance(*q))
+                        })
+                        .expect("three points");
+                    if v > u && self.contains(probe) {
+                        twice_area += r * r * (v - u) + r * c.x * (v.sin() - u.sin())
+                            - r * c.y * (v.cos() - u.cos());
+                    }
+                }
+            }
+        }
+        let mut ts = Vec::new();
+        for &(p, q) in &self.edges {
+            ts.clear();
+            ts.push(0.0);
+            ts.push(1.0);
+            for d in discs.iter().filter(|d| near(d, p, q)) {
+                ts.extend(circle_crossings(d, p, q));
+            }
+            ts.sort_by(Real::total_cmp);
+            for w in ts.windows(2) {
+                let (u, v) = (p + (q - p) * w[0], p + (q - p) * w[1]);
+                let mid = (u + v) * 0.5;
+                if w[1] > w[0]
+                    && discs
+                        .iter()
+                        .any(|d| d.center.dist2(mid) < d.radius * d.radius)
+                {
+                    twice_area += u.x * v.y - v.x * u.y;
+                }
+            }
+        }
+        0.5 * twice_area
+    }
+}
+
+/// Where the segment `p`–`q` crosses the circle of `d`, as parameters in (0, 1).
+fn circle_crossings(d: &Disk, p: Point, q: Point) -> impl Iterator<Item = Real> {
+    let u = q - p;
+    let f = p - d.center;
+    let (a, b, c) = (u.dot(u), 2.0 * f.dot(u), f.dot(f) - d.radius * d.radius);
+    let disc = b * b - 4.0 * a * c;
+    let roots = if a > 0.0 && disc > 0.0 {
+        let s = disc.sqrt();
+        [(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)]
+    } else {
+        [Real::NAN; 2]
+    };
+    roots.into_iter().filter(|t| *t > 0.0 && *t < 1.0)
 }
 
 /// The fraction of `rect` covered by the union of `discs`, in `[0, 1]`.
@@ -393,6 +561,155 @@ mod tests {
                 "{exact} vs {approx} (bound {bound})"
             );
             assert!((exact - approx).abs() < 0.01 * exact, "{exact} vs {approx}");
+        }
+    }
+
+    fn square(x0: Real, y0: Real, x1: Real, y1: Real) -> Vec<Point> {
+        vec![
+            Point::new(x0, y0),
+            Point::new(x1, y0),
+            Point::new(x1, y1),
+            Point::new(x0, y1),
+        ]
+    }
+
+    #[test]
+    fn region_area_in_discs_has_the_closed_forms() {
+        let r = rect(0.0, 0.0, 10.0, 10.0);
+        let poly = Polygon::new(square(2.0, 2.0, 8.0, 8.0), Vec::new());
+        let region = Region::new(&[poly], r).expect("inside");
+        close(region.area(), 36.0);
+        close(region.covered(&[disc(5.0, 5.0, 1.0)]), PI);
+        close(region.covered(&[disc(2.0, 2.0, 1.0)]), PI / 4.0);
+        close(region.covered(&[disc(5.0, 8.0, 1.0)]), PI / 2.0);
+        close(region.covered(&[disc(5.0, 5.0, 10.0)]), 36.0);
+        close(region.covered(&[disc(20.0, 5.0, 1.0)]), 0.0);
+        // Tangent to the edges, from inside and from outside (the circle is not cut there).
+        close(region.covered(&[disc(5.0, 5.0, 3.0)]), 9.0 * PI);
+        close(region.covered(&[disc(11.0, 5.0, 3.0)]), 0.0);
+        close(region.covered(&[disc(5.0, 11.0, 3.0)]), 0.0);
+        // A hole of side 2 in the middle: a disc of radius 2 there covers 4π less the hole.
+        let holed = Polygon::new(
+            square(2.0, 2.0, 8.0, 8.0),
+            vec![square(4.0, 4.0, 6.0, 6.0).into_iter().rev().collect()],
+        );
+        let region = Region::new(&[holed], r).expect("inside");
+        close(region.area(), 32.0);
+        close(region.covered(&[disc(5.0, 5.0, 0.5)]), 0.0);
+        close(region.covered(&[disc(5.0, 5.0, 2.0)]), 4.0 * PI - 4.0);
+        // Two discs on the same spot count once; a lens is counted once.
+        close(
+            region.covered(&[disc(5.0, 5.0, 2.0), disc(5.0, 5.0, 2.0)]),
+            4.0 * PI - 4.0,
+        );
+        // Clipped by the rectangle: half of a square that sticks out of it.
+        let out = Polygon::new(square(8.0, 4.0, 12.0, 6.0), Vec::new());
+        let region = Region::new(&[out], r).expect("half inside");
+        close(region.area(), 4.0);
+        close(region.covered(&[disc(10.0, 5.0, 0.5)]), PI / 8.0);
+        assert!(
+            Region::new(&[Polygon::new(square(11.0, 0.0, 12.0, 1.0), Vec::new())], r).is_none()
+        );
+    }
+
+    #[test]
+    fn region_of_boxes_matches_the_rectangle_measure() {
+        // Overlapping boxes as polygons (their union an L), against covered_area on boxes
+        // (inclusion-exclusion), which clips to rectangles by its own code.
+        let mut rng = Rng::new(11);
+        let r = rect(0.0, 0.0, 20.0, 20.0);
+        let (a, b) = (rect(3.0, 3.0, 9.0, 15.0), rect(3.0, 3.0, 17.0, 8.0));
+        let both = rect(3.0, 3.0, 9.0, 8.0);
+        let polys: Vec<Polygon> = [a, b]
+            .iter()
+            .map(|q| Polygon::new(square(q.min.x, q.min.y, q.max.x, q.max.y), Vec::new()))
+            .collect();
+        let region = Region::new(&polys, r).expect("inside");
+        close(region.area(), a.area() + b.area() - both.area());
+        for _ in 0..200 {
+            let discs: Vec<Disk> = (0..1 + rng.next_u64() as usize % 12)
+                .map(|_| {
+                    disc(
+                        rng.range(0.0, 20.0),
+                        rng.range(0.0, 20.0),
+                        rng.range(0.2, 4.0),
+                    )
+                })
+                .collect();
+            let want =
+                covered_area(&discs, a) + covered_area(&discs, b) - covered_area(&discs, both);
+            let got = region.covered(&discs);
+            assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn region_area_in_discs_agrees_with_a_point_count_on_random_polygons() {
+        let mut rng = Rng::new(12);
+        let r = rect(0.0, 0.0, 20.0, 20.0);
+        for _ in 0..4 {
+            // Star-shaped polygons (rays of random length round a centre), some past the edge.
+            let polys: Vec<Polygon> = (0..3)
+                .map(|_| {
+                    let c = Point::new(rng.range(2.0, 18.0), rng.range(2.0, 18.0));
+                    let n = 5 + rng.next_u64() as usize % 8;
+                    let shell = (0..n)
+                        .map(|k| {
+                            let t = TAU * k as Real / n as Real;
+                            c + Point::new(t.cos(), t.sin()) * rng.range(1.0, 5.0)
+                        })
+                        .collect();
+                    Polygon::new(shell, Vec::new())
+                })
+                .collect();
+            let discs: Vec<Disk> = (0..10)
+                .map(|_| {
+                    disc(
+                        rng.range(0.0, 20.0),
+                        rng.range(0.0, 20.0),
+                        rng.range(0.5, 4.0),
+                    )
+                })
+                .collect();
+            let Some(region) = Region::new(&polys, r) else {
+                continue;
+            };
+            let exact = region.covered(&discs);
+            // Cell centres 0.02 apart, in a polygon (crossing-number test) and in a disc.
+            let h = 0.02;
+            let inside = |p: Point| {
+                polys.iter().any(|poly| {
+                    let s = &poly.shell;
+                    let mut odd = false;
+                    for k in 0..s.len() {
+                        let (u, v) = (s[k], s[(k + 1) % s.len()]);
+                        if (u.y > p.y) != (v.y > p.y)
+                            && p.x < u.x + (p.y - u.y) / (v.y - u.y) * (v.x - u.x)
+                        {
+                            odd = !odd;
+                        }
+                    }
+                    odd
+                })
+            };
+            let mut count = 0usize;
+            for i in 0..1000 {
+                for j in 0..1000 {
+                    let p = Point::new((i as Real + 0.5) * h, (j as Real + 0.5) * h);
+                    if discs
+                        .iter()
+                        .any(|d| d.center.dist2(p) < d.radius * d.radius)
+                        && inside(p)
+                    {
+                        count += 1;
+                    }
+                }
+            }
+            let approx = count as Real * h * h;
+            assert!(
+                (exact - approx).abs() < 0.01 * exact.max(1.0),
+                "{exact} vs {approx}"
+            );
         }
     }
 }

@@ -2,7 +2,7 @@
 //! assignment, reservations, and the report.
 
 use super::assign::assign;
-use super::coverage::{coverage_fraction, covered_area_with_cells};
+use super::coverage::{coverage_fraction, covered_area_with_cells, Region};
 use super::raster::Raster;
 use super::report::{NodeReport, WsnReport, WsnTiming, WSN_FORMAT};
 use super::schedule::{sample_path, schedule, Reservation};
@@ -186,8 +186,8 @@ struct Mission<'a> {
     gap: Real,
 }
 
-/// The sensing discs of the static nodes, and the obstacles (disks, and a grid's blocked
-/// cells), for coverage (exact).
+/// The sensing discs of the static nodes, and the obstacles (disks, a grid's blocked cells,
+/// polygons), for coverage (exact).
 struct Coverage {
     rect: Aabb,
     /// Every static node's disc.
@@ -197,6 +197,8 @@ struct Coverage {
     obstacles: Vec<Disk>,
     /// The grid's blocked cells (none without a grid).
     cells: Vec<Aabb>,
+    /// The polygons' part of the workspace (a scenario has a grid or polygons, not both).
+    region: Option<Region>,
     /// The area of the workspace the obstacles cover.
     blocked: Real,
 }
@@ -231,22 +233,39 @@ impl Coverage {
                 }
             }
         }
-        Ok(Coverage {
+        let region = match &scenario.polygons {
+            Some(spec) => Region::new(&spec.load()?, rect),
+            None => None,
+        };
+        let mut c = Coverage {
             rect,
             all: static_discs(false),
             working: static_discs(true),
-            blocked: covered_area_with_cells(&obstacles, &cells, rect),
+            blocked: 0.0,
             obstacles,
             cells,
-        })
+            region,
+        };
+        c.blocked = c.with_obstacles(&[]);
+        Ok(c)
+    }
+
+    /// |(D ∪ O) ∩ R| for the discs D, O the obstacles: |(D ∪ O_disks ∪ cells) ∩ R| plus the
+    /// polygons' part P, less what of P the discs cover.
+    fn with_obstacles(&self, discs: &[Disk]) -> Real {
+        let mut all = discs.to_vec();
+        all.extend_from_slice(&self.obstacles);
+        let mut area = covered_area_with_cells(&all, &self.cells, self.rect);
+        if let Some(p) = &self.region {
+            area += p.area() - p.covered(&all);
+        }
+        area
     }
 
     /// The fraction of the free area `discs` cover: |(U ∪ O) ∩ R| − |O ∩ R| over
-    /// |R| − |O ∩ R|, O the obstacles (disks and blocked cells).
+    /// |R| − |O ∩ R|, O the obstacles (disks, blocked cells, polygons).
     fn of_free(&self, discs: &[Disk]) -> Real {
-        let mut all = discs.to_vec();
-        all.extend_from_slice(&self.obstacles);
-        let covered = covered_area_with_cells(&all, &self.cells, self.rect);
+        let covered = self.with_obstacles(discs);
         ((covered - self.blocked) / (self.rect.area() - self.blocked)).clamp(0.0, 1.0)
     }
 }
@@ -296,6 +315,9 @@ impl Mission<'_> {
         }
         for b in &coverage.cells {
             raster.paint_box(b);
+        }
+        if let Some(p) = &coverage.region {
+            raster.paint_where(|c| p.contains(c));
         }
         let s0 = self.su.starts[0];
         let park = World::build(self.node_world(s0, s0, self.su.starts.clone()))?;

@@ -109,6 +109,16 @@ impl Raster {
             }
         }
     }
+    /// Set every cell whose centre passes `inside` (polygon obstacles: no coverage to gain).
+    pub fn paint_where(&mut self, inside: impl Fn(Point) -> bool) {
+        for iy in 0..self.ny {
+            for ix in 0..self.nx {
+                if inside(self.center(ix, iy)) {
+                    self.set(ix, iy);
+                }
+            }
+        }
+    }
     /// How many cells with their centre in `d` are not set.
     pub fn unset_in(&self, d: &Disk) -> usize {
         let mut n = 0;

@@ -51,10 +51,10 @@ pub(super) struct Setup {
 
 pub(super) fn setup(s: &Scenario, cfg: &WsnConfig) -> Result<Setup, ScenarioError> {
     s.validate()?;
-    if s.polygons.is_some() {
+    if s.polygons.is_some() && s.grid.is_some() {
         return Err(ScenarioError::new(
             "polygons",
-            "mrrt wsn plans among disks and on occupancy grids in this version: remove the polygons (or give the floor as a grid)",
+            "mrrt wsn measures coverage on a grid map or among polygons, not both at once: give the floor as one of them",
         ));
     }
     let Some(st) = &s.static_nodes else {
