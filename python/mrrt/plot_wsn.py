@@ -22,7 +22,7 @@ from . import _convert
 from . import io as _io
 from ._convert import PathLike
 from ._core import ScenarioError
-from .plot import _draw_grid
+from .plot import _draw_grid, _draw_polygons
 from .scenario import Scenario
 from .wsn import WsnReport
 
@@ -56,20 +56,21 @@ def _raster(discs: np.ndarray, bounds: Any, n: int = 500) -> np.ndarray:
     return cov
 
 
-def _grid_only(s: dict[str, Any], radius: float) -> Scenario:
-    """The mission's grid alone, as a scenario to draw (its cells grown by the node radius):
-    the nodes' own places need not be free of each other to draw the map."""
+def _map_only(s: dict[str, Any], radius: float) -> Scenario:
+    """The mission's grid or polygons alone, as a scenario to draw (grown by the node
+    radius): the nodes' own places need not be free of each other to draw the map."""
     at = (s.get("mobile_nodes") or {}).get("positions") or [s["start"]]
-    return Scenario.from_dict(
-        {
-            "format": s["format"],
-            "bounds": s["bounds"],
-            "grid": s["grid"],
-            "robot": {"radius": radius},
-            "start": at[0],
-            "goal": at[0],
-        }
-    )
+    data = {
+        "format": s["format"],
+        "bounds": s["bounds"],
+        "robot": {"radius": radius},
+        "start": at[0],
+        "goal": at[0],
+    }
+    for key in ("grid", "polygons"):
+        if s.get(key):
+            data[key] = s[key]
+    return Scenario.from_dict(data)
 
 
 def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
@@ -97,8 +98,9 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
         picture[before & ~working] = _rgb(_LOST)
     ax.imshow(picture, origin="lower", extent=(x0, x1, y0, y1), interpolation="nearest")
     grid_handles: list[Any] = []
-    if s.get("grid"):
-        grid_handles = _draw_grid(ax, _grid_only(s, float(report._record["node_radius"])))
+    if s.get("grid") or s.get("polygons"):
+        floor = _map_only(s, float(report._record["node_radius"]))
+        grid_handles = _draw_grid(ax, floor) + _draw_polygons(ax, floor)
     obstacles = [
         Circle(o["center"], o["radius"]) for o in s.get("obstacles", []) if o["type"] == "circle"
     ]

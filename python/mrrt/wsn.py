@@ -222,6 +222,30 @@ def coverage_bracket(
     return totals[0] / whole, totals[1] / whole
 
 
+def polygon_coverage_bracket(
+    discs: np.ndarray, bounds: Any, polygons: Any, segments: int = 64
+) -> tuple[float, float]:
+    """A rigorous bracket ``(lower, upper)`` of the fraction of ``bounds`` covered by the union
+    of ``discs`` ((n, 3) ``[x, y, r]``) and ``polygons`` (a shapely geometry), by shapely's exact
+    polygon areas: each disc is replaced by a regular polygon of ``4 * segments`` sides
+    inscribed in it (lower) and one drawn round it (upper), so the bracket's width is about
+    (pi / (4 segments))^2 of the discs' area (no core code)."""
+    import shapely
+
+    x0, y0, x1, y1 = (float(b) for b in bounds)
+    rect = shapely.box(x0, y0, x1, y1)
+    d = np.asarray(discs, dtype=float).reshape(-1, 3)
+    d = d[d[:, 2] > 0]
+    grow = 1.0 / math.cos(math.pi / (4 * segments))
+    out = []
+    for scale in (1.0 - 1e-12, grow * (1.0 + 1e-12)):
+        # shapely's buffer of a point puts its vertices on the circle.
+        rounds = shapely.buffer(shapely.points(d[:, :2]), d[:, 2] * scale, quad_segs=segments)
+        union = shapely.union_all([*rounds, polygons])
+        out.append(float(shapely.area(shapely.intersection(union, rect))) / rect.area)
+    return out[0], out[1]
+
+
 def grid_boxes(scenario: Mapping[str, Any]) -> np.ndarray:
     """The blocked cells of the scenario's grid as (m, 4) ``[x0, y0, x1, y1]`` boxes, one per
     run of blocked cells along a row, read by :func:`mrrt.timecheck.static_grid` (no core
@@ -310,12 +334,12 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
     - each coverage value lies in the rigorous bracket of :func:`coverage_bracket` computed from
       the scenario's nodes, the failures and the reached targets;
     - the same for the coverage of the free area (``free_coverage``: the workspace minus the
-      obstacles, a grid's blocked cells included);
+      obstacles, a grid's blocked cells and polygons included);
     - every trajectory starts at its node, steps at most ``speed * time_step`` per
       ``time_step`` (<= 0.1 s), stays on its planned path (within 1 mm), and a moved node ends
       at its assigned target (distinct targets);
     - the joint execution passes :func:`mrrt.timecheck.check_tracks`: no two nodes, no node and
-      an obstacle, static node or blocked cell, no node and the walls may touch at any time
+      an obstacle, static node, blocked cell or polygon, no node and the walls may touch at any time
       (conservative between samples).
     """
     out = WsnCheck()
@@ -376,7 +400,14 @@ def _check_coverage(
         dtype=float,
     ).reshape(-1, 3)
     cells = grid_boxes(s)
-    b_lo, b_hi = coverage_bracket(obstacles, s["bounds"], strips, cells)
+    polygons = timecheck.static_polygons(s)
+
+    def with_obstacles(discs: np.ndarray) -> tuple[float, float]:
+        if polygons is None:
+            return coverage_bracket(discs, s["bounds"], strips, cells)
+        return polygon_coverage_bracket(discs, s["bounds"], polygons)
+
+    b_lo, b_hi = with_obstacles(obstacles)
     free = record.get("free_coverage", [None] * 3)
     for k, (name, discs) in enumerate(layouts.items()):
         lo, hi = coverage_bracket(discs, s["bounds"], strips)
@@ -385,9 +416,7 @@ def _check_coverage(
         if not (lo - 1e-12 <= got <= hi + 1e-12):
             out.problems.append(f"{name}: {got} is outside the bracket [{lo}, {hi}]")
         # Of the free area: (|U + O| - |O|) / (1 - |O|), increasing in |U + O|, decreasing in |O|.
-        a_lo, a_hi = coverage_bracket(
-            np.concatenate([discs, obstacles]), s["bounds"], strips, cells
-        )
+        a_lo, a_hi = with_obstacles(np.concatenate([discs, obstacles]))
         f_lo = (a_lo - b_hi) / (1.0 - b_hi) if b_hi < 1 else 0.0
         f_hi = (a_hi - b_lo) / (1.0 - b_lo) if b_lo < 1 else 1.0
         label = f"free_coverage[{k}]"
@@ -451,6 +480,7 @@ def _check_contacts(
         bounds=tuple(scenario["bounds"]),
         pairs="all",
         grid=timecheck.static_grid(scenario),
+        polygons=timecheck.static_polygons(scenario),
     )
     for c in out.contacts:
         out.problems.append(

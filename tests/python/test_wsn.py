@@ -394,3 +394,91 @@ def test_a_mission_on_a_grid_map_passes_the_independent_checks(tmp_path):
     out = tmp_path / "rooms.png"
     plot_wsn.save(out, report)
     assert out.stat().st_size > 20_000
+
+
+# --- a mission among polygons --------------------------------------------------------------------
+
+WALLS = [
+    [[[20, 0], [21, 0], [21, 9], [20, 9]]],
+    [[[20, 11], [21, 11], [21, 20], [20, 20]]],
+    [[[28, 2], [33, 3], [29, 6]]],
+    [
+        [[36, 11], [39.5, 11], [39.5, 15], [36, 15]],
+        [[37, 12], [37, 14], [38.5, 14], [38.5, 12]],
+    ],
+]
+
+
+def polygon_mission(polygons: dict) -> dict:
+    """A wall with one door (two rectangles) between the working nodes and the failed ones, a
+    triangle and a square with a square hole in the far room."""
+    statics = [[x, y] for x in (4, 11, 17, 26, 34) for y in (4, 10, 16)]
+    return {
+        "format": "mrrt-scenario/1",
+        "name": "door",
+        "bounds": [0, 0, 40, 20],
+        "robot": {"radius": 0.2, "speed": 1.0},
+        "polygons": polygons,
+        "static_nodes": {"radius": 0.1, "sensing_radius": 4.0, "positions": statics},
+        "mobile_nodes": {"radius": 0.2, "positions": [[8, 7], [8, 13]]},
+        "failures": {"nodes": list(range(9, 15))},
+    }
+
+
+def test_a_mission_among_polygons_passes_the_independent_checks(tmp_path):
+    import shapely
+
+    report = mrrt.wsn_mission(polygon_mission({"shapes": WALLS}))
+    r = report.to_dict()
+    assert any(n["status"] == "moved" for n in r["nodes"])
+    assert all(x > 21 for x, _ in r["targets"])
+    assert r["free_coverage"][2] > r["free_coverage"][1] + 0.02
+    check = report.check()
+    assert check.ok, check.problems
+    assert {"free_coverage[0]", "free_coverage[2]"} <= set(check.coverage)
+    # The brackets are shapely's polygon areas: narrow, and the exact value inside.
+    got, lo, hi = check.coverage["free_coverage[2]"]
+    assert lo <= got <= hi and hi - lo < 2e-3
+    # Every trajectory sample keeps the node radius from the polygons (shapely here).
+    union = shapely.union_all([shapely.Polygon(p[0], p[1:]) for p in WALLS])
+    for traj in r["trajectories"]:
+        pts = shapely.points(np.asarray(traj)[:, 1:])
+        assert not shapely.intersects(union, pts).any()
+        assert shapely.distance(union, pts).min() >= r["node_radius"] - 1e-9
+    # A polygon laid across a node's way fails the check, and a free coverage moved by 1 % too:
+    # the check reads the polygons, and can fail.
+    bad = report._full_record()
+    _, x, y = bad["trajectories"][0][len(bad["trajectories"][0]) // 2]
+    block = [[[x - 0.3, y - 0.3], [x + 0.3, y - 0.3], [x + 0.3, y + 0.3], [x - 0.3, y + 0.3]]]
+    bad["scenario"]["polygons"] = {"shapes": [*WALLS, block]}
+    problems = check_report(bad, strips=2000).problems
+    assert any(p.startswith("contact: polygon 0") for p in problems), problems
+    moved = report._full_record()
+    moved["free_coverage"][2] += 0.01
+    problems = check_report(moved, strips=2000).problems
+    assert any(p.startswith("free_coverage[2]") for p in problems), problems
+    from mrrt import plot_wsn
+
+    out = tmp_path / "door.png"
+    plot_wsn.save(out, report)
+    assert out.stat().st_size > 20_000
+
+
+def test_cli_takes_a_mission_file_naming_a_polygon_file_beside_it(tmp_path, capsys):
+    features = [
+        {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon", "coordinates": p}}
+        for p in WALLS
+    ]
+    (tmp_path / "walls.geojson").write_text(
+        json.dumps({"type": "FeatureCollection", "features": features})
+    )
+    mission = tmp_path / "door.json"
+    mission.write_text(json.dumps(polygon_mission({"file": "walls.geojson"})))
+    assert cli.main(["wsn", str(mission), "--check"]) == 0
+    assert "check           passed" in capsys.readouterr().out
+    # A grid beside the polygons is refused, naming the field.
+    both = polygon_mission({"file": "walls.geojson"})
+    both["grid"] = {"rows": ["." * 40] * 20, "resolution": 1.0, "origin": [0, 0]}
+    mission.write_text(json.dumps(both))
+    assert cli.main(["wsn", str(mission)]) == 2
+    assert "polygons" in capsys.readouterr().err
