@@ -630,6 +630,16 @@ impl CellWorld {
             guides: Default::default(),
         }
     }
+    /// The same cells grown by `radius` in `bounds`: a copy sharing every index and guide
+    /// raster when both are this world's, else sharing the grid (what [`CellWorld::new`] on
+    /// the same grid would give).
+    pub(crate) fn regrown(&self, radius: Real, bounds: Aabb) -> CellWorld {
+        if radius.max(touch(&self.grid)) == self.radius && bounds == self.bounds {
+            self.grown(0.0)
+        } else {
+            CellWorld::new(self.grid.clone(), radius, bounds)
+        }
+    }
     /// The grid.
     pub fn grid(&self) -> &std::sync::Arc<OccupancyGrid> {
         &self.grid

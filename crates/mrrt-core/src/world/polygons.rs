@@ -387,6 +387,19 @@ impl PolygonWorld {
             guides: Default::default(),
         }
     }
+    /// The same polygons grown by `radius` in `bounds`: a copy sharing the area and guide
+    /// rasters when radius, bounds and workspace are this world's, else sharing the polygons
+    /// and their index (what [`PolygonWorld::new`] on the same map would give).
+    pub(crate) fn regrown(&self, radius: Real, bounds: Aabb, workspace: Aabb) -> PolygonWorld {
+        if radius.max(touch(&self.map)) == self.radius
+            && bounds == self.bounds
+            && workspace == self.workspace
+        {
+            self.grown(0.0)
+        } else {
+            PolygonWorld::new(self.map.clone(), radius, bounds, workspace)
+        }
+    }
     /// The polygons and their index.
     pub fn map(&self) -> &Arc<PolygonMap> {
         &self.map

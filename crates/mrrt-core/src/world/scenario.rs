@@ -975,6 +975,25 @@ impl World {
     /// obstacles (for replanning from arbitrary states; the planners report such states as
     /// `invalid_start` / `invalid_goal`).
     pub fn build(scenario: Scenario) -> Result<World, ScenarioError> {
+        World::build_inner(scenario, None)
+    }
+
+    /// [`World::new`], taking the grid and polygons of `base` (their loaded map, indexes and
+    /// guide rasters) when `scenario` names the same ones, instead of reading them again: the
+    /// many worlds of one map (a mission's nodes, each with the others as obstacles).
+    pub fn new_beside(scenario: Scenario, base: &World) -> Result<World, ScenarioError> {
+        let w = World::build_inner(scenario, Some(base))?;
+        w.check_endpoint("start", w.scenario.start)?;
+        w.check_endpoint("goal", w.scenario.goal)?;
+        Ok(w)
+    }
+
+    /// [`World::build`] beside `base`, as [`World::new_beside`].
+    pub fn build_beside(scenario: Scenario, base: &World) -> Result<World, ScenarioError> {
+        World::build_inner(scenario, Some(base))
+    }
+
+    fn build_inner(scenario: Scenario, base: Option<&World>) -> Result<World, ScenarioError> {
         scenario.validate()?;
         let rr = scenario.robot_radius();
         let mut disks = Vec::new();
@@ -1010,18 +1029,24 @@ impl World {
             }
         }
         let free = scenario.workspace().inflate(-rr);
-        let cells = match &scenario.grid {
-            Some(g) => Some(CellWorld::new(std::sync::Arc::new(g.load()?), rr, free)),
-            None => None,
+        let same = |b: &World| {
+            b.scenario.grid == scenario.grid && b.scenario.polygons == scenario.polygons
         };
-        let polygons = match &scenario.polygons {
-            Some(p) => Some(PolygonWorld::new(
+        let base = base.filter(|b| same(b)).map(|b| &b.map);
+        let cells = match (&scenario.grid, base.and_then(MapWorld::cells)) {
+            (Some(_), Some(c)) => Some(c.regrown(rr, free)),
+            (Some(g), None) => Some(CellWorld::new(std::sync::Arc::new(g.load()?), rr, free)),
+            (None, _) => None,
+        };
+        let polygons = match (&scenario.polygons, base.and_then(MapWorld::polygons)) {
+            (Some(_), Some(p)) => Some(p.regrown(rr, free, scenario.workspace())),
+            (Some(p), None) => Some(PolygonWorld::new(
                 std::sync::Arc::new(PolygonMap::new(p.load()?)),
                 rr,
                 free,
                 scenario.workspace(),
             )),
-            None => None,
+            (None, _) => None,
         };
         Ok(World {
             map: MapWorld::new(DiskWorld::new(free, disks, area), cells).with_polygons(polygons),

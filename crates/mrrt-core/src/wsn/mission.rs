@@ -74,14 +74,18 @@ pub fn wsn_mission(
 ) -> Result<WsnReport, WsnError> {
     let t0 = Instant::now();
     let su = setup(scenario, cfg)?;
-    let m = Mission {
+    let gap = su.speed * cfg.time_step + cfg.extra_margin;
+    let s0 = su.starts[0];
+    let mut m = Mission {
         scenario,
         cfg,
-        gap: su.speed * cfg.time_step + cfg.extra_margin,
+        gap,
+        base: None,
         su,
     };
     m.check_grids()?;
-    let coverage = Coverage::new(scenario, &m.su)?;
+    m.base = Some(World::build(m.node_world(s0, s0, Vec::new()))?);
+    let coverage = Coverage::new(scenario, &m.su, m.base())?;
     m.check_starts()?;
     let (chosen, candidates) = m.targets(&coverage)?;
     let targets: Vec<Point> = chosen.iter().map(|t| t.position).collect();
@@ -184,6 +188,8 @@ struct Mission<'a> {
     su: Setup,
     /// Clearance kept between nodes beyond their radii: speed · time_step + extra_margin.
     gap: Real,
+    /// The map (grid, polygons) loaded once, with the indexes every node world shares.
+    base: Option<World>,
 }
 
 /// The sensing discs of the static nodes, and the obstacles (disks, a grid's blocked cells,
@@ -204,7 +210,7 @@ struct Coverage {
 }
 
 impl Coverage {
-    fn new(scenario: &Scenario, su: &Setup) -> Result<Self, ScenarioError> {
+    fn new(scenario: &Scenario, su: &Setup, base: &World) -> Result<Self, ScenarioError> {
         let rect = scenario.workspace();
         let static_discs = |skip_failed: bool| -> Vec<Disk> {
             su.statics
@@ -223,8 +229,8 @@ impl Coverage {
             })
             .collect();
         let mut cells = Vec::new();
-        if let Some(spec) = &scenario.grid {
-            let g = spec.load()?;
+        if let Some(cw) = base.checker().cells() {
+            let g = cw.grid();
             for r in 0..g.height() {
                 for c in 0..g.width() {
                     if g.is_blocked(c, r) {
@@ -233,10 +239,10 @@ impl Coverage {
                 }
             }
         }
-        let region = match &scenario.polygons {
-            Some(spec) => Region::new(&spec.load()?, rect),
-            None => None,
-        };
+        let region = base
+            .checker()
+            .polygons()
+            .and_then(|p| Region::new(p.map().polygons(), rect));
         let mut c = Coverage {
             rect,
             all: static_discs(false),
@@ -279,6 +285,28 @@ struct Moves {
 }
 
 impl Mission<'_> {
+    /// The world of the map alone (loaded once).
+    fn base(&self) -> &World {
+        self.base.as_ref().expect("built before any plan")
+    }
+
+    /// The world a node plans in from `start` to `goal` among `others`, sharing the map's
+    /// indexes with [`Self::base`]; start and goal checked free when `checked`.
+    fn world(
+        &self,
+        start: Point,
+        goal: Point,
+        others: Vec<Point>,
+        checked: bool,
+    ) -> Result<World, ScenarioError> {
+        let s = self.node_world(start, goal, others);
+        if checked {
+            World::new_beside(s, self.base())
+        } else {
+            World::build_beside(s, self.base())
+        }
+    }
+
     /// The scenario node `i` plans in from `start` to `goal` among `others`.
     fn node_world(&self, start: Point, goal: Point, others: Vec<Point>) -> Scenario {
         node_scenario(self.scenario, &self.su, self.gap, start, goal, others)
@@ -292,7 +320,7 @@ impl Mission<'_> {
                 .filter(|&k| k != i)
                 .map(|k| starts[k])
                 .collect();
-            World::new(self.node_world(p, p, others)).map_err(|e| {
+            self.world(p, p, others, true).map_err(|e| {
                 ScenarioError::new(
                     format!("mobile_nodes.positions[{i}]"),
                     format!(
@@ -320,10 +348,8 @@ impl Mission<'_> {
             raster.paint_where(|c| p.contains(c));
         }
         let s0 = self.su.starts[0];
-        let park = World::build(self.node_world(s0, s0, self.su.starts.clone()))?;
-        let mut no_mobiles = self.node_world(s0, s0, Vec::new());
-        no_mobiles.mobile_nodes = None;
-        let pass = World::build(no_mobiles)?;
+        let park = self.world(s0, s0, self.su.starts.clone(), false)?;
+        let pass = self.base();
         Ok(choose_targets(&TargetProblem {
             covered: &raster,
             sensing_radius: self.su.mobile_sensing,
@@ -372,7 +398,7 @@ impl Mission<'_> {
                     .collect();
                 others.extend((0..m).filter(|&k| k != j).map(|k| targets[k]));
                 let (from, to) = (self.su.starts[i], targets[j]);
-                let Ok(world) = World::new(self.node_world(from, to, others)) else {
+                let Ok(world) = self.world(from, to, others, true) else {
                     continue;
                 };
                 let seed = pair_seed(self.cfg.seed, i, j);
