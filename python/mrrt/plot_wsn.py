@@ -101,6 +101,8 @@ def _panel(ax: Any, report: WsnReport, repaired: bool) -> list[Any]:
     if s.get("grid") or s.get("polygons"):
         floor = _map_only(s, float(report._record["node_radius"]))
         grid_handles = _draw_grid(ax, floor) + _draw_polygons(ax, floor)
+        for h in grid_handles:  # the map is grown by the node's radius here
+            h.set_label(h.get_label().replace("robot radius", "node radius"))
     obstacles = [
         Circle(o["center"], o["radius"]) for o in s.get("obstacles", []) if o["type"] == "circle"
     ]
