@@ -250,7 +250,11 @@ def grid_boxes(scenario: Mapping[str, Any]) -> np.ndarray:
     """The blocked cells of the scenario's grid as (m, 4) ``[x0, y0, x1, y1]`` boxes, one per
     run of blocked cells along a row, read by :func:`mrrt.timecheck.static_grid` (no core
     code); none without a grid."""
-    grid = timecheck.static_grid(scenario)
+    return _boxes(timecheck.static_grid(scenario))
+
+
+def _boxes(grid: tuple[np.ndarray, float, tuple[float, float]] | None) -> np.ndarray:
+    """:func:`grid_boxes` of a grid already read (``None``: no grid)."""
     if grid is None:
         return np.zeros((0, 4))
     cells, res, (ox, oy) = grid
@@ -359,9 +363,11 @@ def check_report(record: Mapping[str, Any], strips: int = 20000) -> WsnCheck:
             [_discs(statics[working], r_static), _discs(targets[reached], r_mobile)]
         ),
     }
-    _check_coverage(record, layouts, strips, out)
+    # The map, read once for the coverage brackets and the contacts.
+    grid, polygons = timecheck.static_grid(s), timecheck.static_polygons(s)
+    _check_coverage(record, layouts, strips, out, _boxes(grid), polygons)
     tracks = _check_trajectories(record, mobile, targets, out.problems)
-    _check_contacts(s, tracks, out)
+    _check_contacts(s, tracks, out, grid, polygons)
     return out
 
 
@@ -389,18 +395,22 @@ def _check_assignment(record: Mapping[str, Any], problems: list[str]) -> list[in
 
 
 def _check_coverage(
-    record: Mapping[str, Any], layouts: Mapping[str, np.ndarray], strips: int, out: WsnCheck
+    record: Mapping[str, Any],
+    layouts: Mapping[str, np.ndarray],
+    strips: int,
+    out: WsnCheck,
+    cells: np.ndarray,
+    polygons: Any,
 ) -> None:
     """Each coverage value of the report (keyed as ``layouts``, whose values are the sensing
-    discs of that moment) and of ``free_coverage`` lies in its bracket; the brackets go to
-    ``out.coverage``."""
+    discs of that moment) and of ``free_coverage`` lies in its bracket, the map's blocked
+    ``cells`` (:func:`grid_boxes`) and ``polygons`` (shapely, or ``None``) counted as obstacles;
+    the brackets go to ``out.coverage``."""
     s = record["scenario"]
     obstacles = np.asarray(
         [[*o["center"], o["radius"]] for o in s.get("obstacles", []) if o["type"] == "circle"],
         dtype=float,
     ).reshape(-1, 3)
-    cells = grid_boxes(s)
-    polygons = timecheck.static_polygons(s)
 
     def with_obstacles(discs: np.ndarray) -> tuple[float, float]:
         if polygons is None:
@@ -470,17 +480,20 @@ def _check_contacts(
     scenario: Mapping[str, Any],
     tracks: list[tuple[np.ndarray, np.ndarray, float, float]],
     out: WsnCheck,
+    grid: tuple[np.ndarray, float, tuple[float, float]] | None,
+    polygons: Any,
 ) -> None:
-    """No two tracks, no track and an obstacle or static node, no track and the walls touch
-    (:func:`mrrt.timecheck.check_tracks`); the contacts go to ``out.contacts``."""
+    """No two tracks, no track and an obstacle, static node, blocked cell of ``grid`` or
+    ``polygons``, no track and the walls touch (:func:`mrrt.timecheck.check_tracks`); the
+    contacts go to ``out.contacts``."""
     obstacles_only = {k: v for k, v in scenario.items() if k != "mobile_nodes"}
     out.contacts = timecheck.check_tracks(
         tracks,
         static_disks=timecheck.static_disks(obstacles_only),
         bounds=tuple(scenario["bounds"]),
         pairs="all",
-        grid=timecheck.static_grid(scenario),
-        polygons=timecheck.static_polygons(scenario),
+        grid=grid,
+        polygons=polygons,
     )
     for c in out.contacts:
         out.problems.append(

@@ -239,38 +239,30 @@ fn a_mission_file_may_leave_start_and_goal_out() {
     assert!(mrrt_core::wsn::fill_unused_fields(&mut odd).is_empty());
 }
 
-// A mission on an occupancy grid: a wall with one door between the working nodes and the
-// failed ones. Checked with this test's own geometry: targets and every trajectory sample
-// keep the node radius from every blocked cell, and the free coverage the report gives is a
-// dense count of sample points over the free cells.
-#[test]
-fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
-    let (w, h) = (40usize, 20usize);
-    let blocked = |c: usize, r: usize| (c == 20 && !(9..11).contains(&r)) || (c == 30 && r < 6);
-    // Rows top down, as a map file is drawn: row 0 is the top (y from 19 to 20).
-    let rows: Vec<String> = (0..h)
-        .map(|top| {
-            let r = h - 1 - top;
-            (0..w)
-                .map(|c| if blocked(c, r) { '#' } else { '.' })
-                .collect()
-        })
-        .collect();
+/// A mission across a wall with one door (x from 20 to 21, the door at y from 9 to 11) between
+/// the working nodes and the failed ones, the wall (and more) given by `map`: the scenario's
+/// map fields. Checked with the caller's own geometry: `gap(p)` is the distance from `p` to the
+/// obstacles (0 inside one), `free(p)` whether a sample point lies in the free area. Targets and
+/// every trajectory sample keep the node radius from the obstacles, and the free coverage the
+/// report gives is a dense count of sample points over the free area.
+fn door_mission(map: Value, gap: impl Fn(Point) -> f64, free: impl Fn(Point) -> bool) {
     let statics: Vec<[f64; 2]> = [4.0, 11.0, 17.0, 26.0, 34.0]
         .iter()
         .flat_map(|&x| [4.0, 10.0, 16.0].map(|y| [x, y]))
         .collect();
-    let text = json!({
+    let failed = 9..15;
+    let mut scenario = json!({
         "format": "mrrt-scenario/1", "bounds": [0, 0, 40, 20],
         "robot": {"radius": 0.2, "speed": 1.0},
-        "grid": {"rows": rows, "resolution": 1.0, "origin": [0, 0]},
         "static_nodes": {"radius": 0.1, "sensing_radius": 4.0, "positions": statics},
         "mobile_nodes": {"radius": 0.2, "positions": [[8, 7], [8, 13]]},
-        "failures": {"nodes": [9, 10, 11, 12, 13, 14]},
+        "failures": {"nodes": failed.clone().collect::<Vec<_>>()},
         "start": [1, 1], "goal": [2, 2]
-    })
-    .to_string();
-    let s = Scenario::from_json_str(&text).unwrap();
+    });
+    for (k, v) in map.as_object().expect("map fields") {
+        scenario[k] = v.clone();
+    }
+    let s = Scenario::from_json_str(&scenario.to_string()).unwrap();
     let r = registry::wsn_mission(&s, &Map::new()).unwrap();
     println!(
         "targets {:?}, lengths {:?}, free coverage {:?}",
@@ -278,21 +270,6 @@ fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
         r.nodes.iter().map(|n| n.length).collect::<Vec<_>>(),
         r.free_coverage
     );
-    let cells: Vec<(f64, f64)> = (0..w)
-        .flat_map(|c| (0..h).map(move |row| (c, row)))
-        .filter(|&(c, row)| blocked(c, row))
-        .map(|(c, row)| (c as f64, row as f64))
-        .collect();
-    let gap = |p: Point| {
-        cells
-            .iter()
-            .map(|&(x, y)| {
-                let dx = (x - p.x).max(p.x - x - 1.0).max(0.0);
-                let dy = (y - p.y).max(p.y - y - 1.0).max(0.0);
-                (dx * dx + dy * dy).sqrt()
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
     assert!(r.targets.iter().any(|t| t.x > 21.0), "{:?}", r.targets);
     for t in &r.targets {
         assert!(gap(*t) >= r.node_radius, "target {t:?} in a wall");
@@ -313,12 +290,11 @@ fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
             );
         }
     }
-    // Free coverage by sample points on a 0.05 m lattice over the free cells.
     let discs_of = |failed_too: bool, repaired: bool| {
         let mut d: Vec<Disk> = statics
             .iter()
             .enumerate()
-            .filter(|(i, _)| failed_too || !(9..15).contains(i))
+            .filter(|(i, _)| failed_too || !failed.contains(i))
             .map(|(_, p)| Disk::new(Point::new(p[0], p[1]), 4.0))
             .collect();
         if repaired {
@@ -333,19 +309,19 @@ fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
         }
         d
     };
+    // Sample points on a 0.05 m lattice over the free area.
+    let lattice: Vec<Point> = (0..800)
+        .flat_map(|i| {
+            (0..400).map(move |j| Point::new((i as f64 + 0.5) * 0.05, (j as f64 + 0.5) * 0.05))
+        })
+        .filter(|&p| free(p))
+        .collect();
     let counted = |discs: &[Disk]| {
-        let (mut free, mut cov) = (0usize, 0usize);
-        for i in 0..800 {
-            for j in 0..400 {
-                let p = Point::new((i as f64 + 0.5) * 0.05, (j as f64 + 0.5) * 0.05);
-                if blocked(p.x as usize, p.y as usize) {
-                    continue;
-                }
-                free += 1;
-                cov += discs.iter().any(|d| p.dist(d.center) < d.radius) as usize;
-            }
-        }
-        cov as f64 / free as f64
+        let cov = lattice
+            .iter()
+            .filter(|&&p| discs.iter().any(|d| p.dist(d.center) < d.radius))
+            .count();
+        cov as f64 / lattice.len() as f64
     };
     let want = [
         counted(&discs_of(true, false)),
@@ -365,10 +341,44 @@ fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
     );
 }
 
-// A mission among polygons: a wall with one door (two rectangles), a triangle and a square
-// with a square hole in the far room. Checked with this test's own geometry: targets and
-// every trajectory sample keep the node radius from every polygon edge and lie outside the
-// polygons, and the free coverage is a dense count of sample points outside them.
+// On an occupancy grid: the wall of cells, and a short wall in the far room.
+#[test]
+fn a_mission_on_a_grid_goes_through_the_door_and_repairs_the_free_coverage() {
+    let (w, h) = (40usize, 20usize);
+    let blocked = |c: usize, r: usize| (c == 20 && !(9..11).contains(&r)) || (c == 30 && r < 6);
+    // Rows top down, as a map file is drawn: row 0 is the top (y from 19 to 20).
+    let rows: Vec<String> = (0..h)
+        .map(|top| {
+            let r = h - 1 - top;
+            (0..w)
+                .map(|c| if blocked(c, r) { '#' } else { '.' })
+                .collect()
+        })
+        .collect();
+    let cells: Vec<(f64, f64)> = (0..w)
+        .flat_map(|c| (0..h).map(move |row| (c, row)))
+        .filter(|&(c, row)| blocked(c, row))
+        .map(|(c, row)| (c as f64, row as f64))
+        .collect();
+    let gap = |p: Point| {
+        cells
+            .iter()
+            .map(|&(x, y)| {
+                let dx = (x - p.x).max(p.x - x - 1.0).max(0.0);
+                let dy = (y - p.y).max(p.y - y - 1.0).max(0.0);
+                (dx * dx + dy * dy).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    door_mission(
+        json!({"grid": {"rows": rows, "resolution": 1.0, "origin": [0, 0]}}),
+        gap,
+        |p| !blocked(p.x as usize, p.y as usize),
+    );
+}
+
+// Among polygons: the wall as two rectangles, a triangle and a square with a square hole in
+// the far room; inside tests by crossing numbers, distances to the edges.
 #[test]
 fn a_mission_among_polygons_goes_through_the_door_and_repairs_the_free_coverage() {
     let rings: Vec<Vec<Vec<[f64; 2]>>> = vec![
@@ -380,28 +390,6 @@ fn a_mission_among_polygons_goes_through_the_door_and_repairs_the_free_coverage(
             vec![[37.0, 12.0], [37.0, 14.0], [38.5, 14.0], [38.5, 12.0]],
         ],
     ];
-    let statics: Vec<[f64; 2]> = [4.0, 11.0, 17.0, 26.0, 34.0]
-        .iter()
-        .flat_map(|&x| [4.0, 10.0, 16.0].map(|y| [x, y]))
-        .collect();
-    let text = json!({
-        "format": "mrrt-scenario/1", "bounds": [0, 0, 40, 20],
-        "robot": {"radius": 0.2, "speed": 1.0},
-        "polygons": {"shapes": rings},
-        "static_nodes": {"radius": 0.1, "sensing_radius": 4.0, "positions": statics},
-        "mobile_nodes": {"radius": 0.2, "positions": [[8, 7], [8, 13]]},
-        "failures": {"nodes": [9, 10, 11, 12, 13, 14]},
-        "start": [1, 1], "goal": [2, 2]
-    })
-    .to_string();
-    let s = Scenario::from_json_str(&text).unwrap();
-    let r = registry::wsn_mission(&s, &Map::new()).unwrap();
-    println!(
-        "targets {:?}, lengths {:?}, free coverage {:?}",
-        r.targets,
-        r.nodes.iter().map(|n| n.length).collect::<Vec<_>>(),
-        r.free_coverage
-    );
     let pt = |p: &[f64; 2]| Point::new(p[0], p[1]);
     let crossing_odd = |ring: &Vec<[f64; 2]>, p: Point| {
         let mut odd = false;
@@ -430,76 +418,9 @@ fn a_mission_among_polygons_goes_through_the_door_and_repairs_the_free_coverage(
         }
         best
     };
-    assert!(r.targets.iter().any(|t| t.x > 21.0), "{:?}", r.targets);
-    for t in &r.targets {
-        assert!(
-            !inside(*t) && edge_gap(*t) >= r.node_radius,
-            "target {t:?} in a wall"
-        );
-    }
-    let moved = r.nodes.iter().filter(|n| n.status == "moved").count();
-    assert!(
-        moved >= 1,
-        "{:?}",
-        r.nodes.iter().map(|n| n.status).collect::<Vec<_>>()
-    );
-    for tr in &r.trajectories {
-        for p in tr {
-            let q = Point::new(p[1], p[2]);
-            assert!(
-                !inside(q) && edge_gap(q) >= r.node_radius - 1e-9,
-                "{q:?} is {} from a polygon",
-                edge_gap(q)
-            );
-        }
-    }
-    let discs_of = |failed_too: bool, repaired: bool| {
-        let mut d: Vec<Disk> = statics
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| failed_too || !(9..15).contains(i))
-            .map(|(_, p)| Disk::new(pt(p), 4.0))
-            .collect();
-        if repaired {
-            for (i, n) in r.nodes.iter().enumerate() {
-                if n.status == "moved" {
-                    d.push(Disk::new(
-                        r.targets[r.assignment[i].unwrap()],
-                        r.mobile_sensing_radius,
-                    ));
-                }
-            }
-        }
-        d
-    };
-    // Sample points on a 0.05 m lattice, the polygons' answers computed once.
-    let lattice: Vec<Point> = (0..800)
-        .flat_map(|i| {
-            (0..400).map(move |j| Point::new((i as f64 + 0.5) * 0.05, (j as f64 + 0.5) * 0.05))
-        })
-        .filter(|&p| !inside(p))
-        .collect();
-    let counted = |discs: &[Disk]| {
-        let cov = lattice
-            .iter()
-            .filter(|&&p| discs.iter().any(|d| p.dist(d.center) < d.radius))
-            .count();
-        cov as f64 / lattice.len() as f64
-    };
-    let want = [
-        counted(&discs_of(true, false)),
-        counted(&discs_of(false, false)),
-        counted(&discs_of(false, true)),
-    ];
-    for (got, want) in r.free_coverage.iter().zip(want) {
-        assert!(
-            (got - want).abs() < 2e-3,
-            "free coverage {got} vs counted {want}"
-        );
-    }
-    assert!(
-        r.free_coverage[2] > r.free_coverage[1] + 0.02,
-        "{:?}",
-        r.free_coverage
+    door_mission(
+        json!({"polygons": {"shapes": rings}}),
+        |p| if inside(p) { 0.0 } else { edge_gap(p) },
+        |p| !inside(p),
     );
 }

@@ -16,8 +16,9 @@
 //! angles of each circle are sorted).
 
 use crate::geometry::{Aabb, Disk, Point, Real};
-use crate::world::{dist2_point_box, Polygon, PolygonMap};
+use crate::world::{dist2_point_box, PolygonMap};
 use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
 
 /// The area of `rect` covered by the union of `discs`, square metres (exact up to round-off).
 ///
@@ -115,17 +116,19 @@ pub(crate) struct Region {
     /// The region's box, relative to `origin`.
     bbox: Aabb,
     area: Real,
-    /// The inside test (of the polygons; the region is their part in the rectangle).
-    map: PolygonMap,
+    /// The polygons and their index (the inside test; the region is their part in the
+    /// rectangle).
+    map: Arc<PolygonMap>,
 }
 
 impl Region {
     /// The union of `polygons` inside `rect` (`geo`'s boolean operations), or `None` when
     /// they leave nothing of it.
-    pub(crate) fn new(polygons: &[Polygon], rect: Aabb) -> Option<Region> {
+    pub(crate) fn new(map: Arc<PolygonMap>, rect: Aabb) -> Option<Region> {
         use geo::orient::Direction;
         use geo::{Area, BooleanOps, Orient};
-        let geos: Vec<_> = polygons
+        let geos: Vec<_> = map
+            .polygons()
             .iter()
             .map(|p| p.to_geo().orient(Direction::Default))
             .collect();
@@ -161,7 +164,7 @@ impl Region {
             edges,
             origin,
             area,
-            map: PolygonMap::new(polygons.to_vec()),
+            map,
         })
     }
 
@@ -402,6 +405,7 @@ mod tests {
     use super::*;
     use crate::geometry::Point;
     use crate::sampling::Rng;
+    use crate::world::Polygon;
 
     fn rect(x0: Real, y0: Real, x1: Real, y1: Real) -> Aabb {
         Aabb::new(Point::new(x0, y0), Point::new(x1, y1))
@@ -564,6 +568,23 @@ mod tests {
         }
     }
 
+    fn region_of(polygons: &[Polygon], r: Aabb) -> Option<Region> {
+        Region::new(Arc::new(PolygonMap::new(polygons.to_vec())), r)
+    }
+
+    /// `n` discs with centres in [0, side]² and radii in [r0, r1].
+    fn random_discs(rng: &mut Rng, n: usize, side: Real, r0: Real, r1: Real) -> Vec<Disk> {
+        (0..n)
+            .map(|_| {
+                disc(
+                    rng.range(0.0, side),
+                    rng.range(0.0, side),
+                    rng.range(r0, r1),
+                )
+            })
+            .collect()
+    }
+
     fn square(x0: Real, y0: Real, x1: Real, y1: Real) -> Vec<Point> {
         vec![
             Point::new(x0, y0),
@@ -577,7 +598,7 @@ mod tests {
     fn region_area_in_discs_has_the_closed_forms() {
         let r = rect(0.0, 0.0, 10.0, 10.0);
         let poly = Polygon::new(square(2.0, 2.0, 8.0, 8.0), Vec::new());
-        let region = Region::new(&[poly], r).expect("inside");
+        let region = region_of(&[poly], r).expect("inside");
         close(region.area(), 36.0);
         close(region.covered(&[disc(5.0, 5.0, 1.0)]), PI);
         close(region.covered(&[disc(2.0, 2.0, 1.0)]), PI / 4.0);
@@ -593,7 +614,7 @@ mod tests {
             square(2.0, 2.0, 8.0, 8.0),
             vec![square(4.0, 4.0, 6.0, 6.0).into_iter().rev().collect()],
         );
-        let region = Region::new(&[holed], r).expect("inside");
+        let region = region_of(&[holed], r).expect("inside");
         close(region.area(), 32.0);
         close(region.covered(&[disc(5.0, 5.0, 0.5)]), 0.0);
         close(region.covered(&[disc(5.0, 5.0, 2.0)]), 4.0 * PI - 4.0);
@@ -604,12 +625,10 @@ mod tests {
         );
         // Clipped by the rectangle: half of a square that sticks out of it.
         let out = Polygon::new(square(8.0, 4.0, 12.0, 6.0), Vec::new());
-        let region = Region::new(&[out], r).expect("half inside");
+        let region = region_of(&[out], r).expect("half inside");
         close(region.area(), 4.0);
         close(region.covered(&[disc(10.0, 5.0, 0.5)]), PI / 8.0);
-        assert!(
-            Region::new(&[Polygon::new(square(11.0, 0.0, 12.0, 1.0), Vec::new())], r).is_none()
-        );
+        assert!(region_of(&[Polygon::new(square(11.0, 0.0, 12.0, 1.0), Vec::new())], r).is_none());
     }
 
     #[test]
@@ -624,18 +643,11 @@ mod tests {
             .iter()
             .map(|q| Polygon::new(square(q.min.x, q.min.y, q.max.x, q.max.y), Vec::new()))
             .collect();
-        let region = Region::new(&polys, r).expect("inside");
+        let region = region_of(&polys, r).expect("inside");
         close(region.area(), a.area() + b.area() - both.area());
         for _ in 0..200 {
-            let discs: Vec<Disk> = (0..1 + rng.next_u64() as usize % 12)
-                .map(|_| {
-                    disc(
-                        rng.range(0.0, 20.0),
-                        rng.range(0.0, 20.0),
-                        rng.range(0.2, 4.0),
-                    )
-                })
-                .collect();
+            let n = 1 + rng.next_u64() as usize % 12;
+            let discs = random_discs(&mut rng, n, 20.0, 0.2, 4.0);
             let want =
                 covered_area(&discs, a) + covered_area(&discs, b) - covered_area(&discs, both);
             let got = region.covered(&discs);
@@ -662,16 +674,8 @@ mod tests {
                     Polygon::new(shell, Vec::new())
                 })
                 .collect();
-            let discs: Vec<Disk> = (0..10)
-                .map(|_| {
-                    disc(
-                        rng.range(0.0, 20.0),
-                        rng.range(0.0, 20.0),
-                        rng.range(0.5, 4.0),
-                    )
-                })
-                .collect();
-            let Some(region) = Region::new(&polys, r) else {
+            let discs = random_discs(&mut rng, 10, 20.0, 0.5, 4.0);
+            let Some(region) = region_of(&polys, r) else {
                 continue;
             };
             let exact = region.covered(&discs);

@@ -74,18 +74,18 @@ pub fn wsn_mission(
 ) -> Result<WsnReport, WsnError> {
     let t0 = Instant::now();
     let su = setup(scenario, cfg)?;
+    Mission::check_grids(scenario, cfg)?;
     let gap = su.speed * cfg.time_step + cfg.extra_margin;
     let s0 = su.starts[0];
-    let mut m = Mission {
+    let base = World::build(node_scenario(scenario, &su, gap, s0, s0, Vec::new()))?;
+    let m = Mission {
         scenario,
         cfg,
         gap,
-        base: None,
         su,
+        base,
     };
-    m.check_grids()?;
-    m.base = Some(World::build(m.node_world(s0, s0, Vec::new()))?);
-    let coverage = Coverage::new(scenario, &m.su, m.base())?;
+    let coverage = Coverage::new(scenario, &m.su, &m.base);
     m.check_starts()?;
     let (chosen, candidates) = m.targets(&coverage)?;
     let targets: Vec<Point> = chosen.iter().map(|t| t.position).collect();
@@ -188,8 +188,9 @@ struct Mission<'a> {
     su: Setup,
     /// Clearance kept between nodes beyond their radii: speed · time_step + extra_margin.
     gap: Real,
-    /// The map (grid, polygons) loaded once, with the indexes every node world shares.
-    base: Option<World>,
+    /// The world of the map alone (grid, polygons: loaded once), whose indexes every node
+    /// world shares.
+    base: World,
 }
 
 /// The sensing discs of the static nodes, and the obstacles (disks, a grid's blocked cells,
@@ -210,7 +211,7 @@ struct Coverage {
 }
 
 impl Coverage {
-    fn new(scenario: &Scenario, su: &Setup, base: &World) -> Result<Self, ScenarioError> {
+    fn new(scenario: &Scenario, su: &Setup, base: &World) -> Self {
         let rect = scenario.workspace();
         let static_discs = |skip_failed: bool| -> Vec<Disk> {
             su.statics
@@ -242,7 +243,7 @@ impl Coverage {
         let region = base
             .checker()
             .polygons()
-            .and_then(|p| Region::new(p.map().polygons(), rect));
+            .and_then(|p| Region::new(p.map().clone(), rect));
         let mut c = Coverage {
             rect,
             all: static_discs(false),
@@ -253,7 +254,7 @@ impl Coverage {
             region,
         };
         c.blocked = c.with_obstacles(&[]);
-        Ok(c)
+        c
     }
 
     /// |(D ∪ O) ∩ R| for the discs D, O the obstacles: |(D ∪ O_disks ∪ cells) ∩ R| plus the
@@ -285,13 +286,8 @@ struct Moves {
 }
 
 impl Mission<'_> {
-    /// The world of the map alone (loaded once).
-    fn base(&self) -> &World {
-        self.base.as_ref().expect("built before any plan")
-    }
-
     /// The world a node plans in from `start` to `goal` among `others`, sharing the map's
-    /// indexes with [`Self::base`]; start and goal checked free when `checked`.
+    /// indexes with the base world; start and goal checked free when `checked`.
     fn world(
         &self,
         start: Point,
@@ -301,9 +297,9 @@ impl Mission<'_> {
     ) -> Result<World, ScenarioError> {
         let s = self.node_world(start, goal, others);
         if checked {
-            World::new_beside(s, self.base())
+            World::new_beside(s, &self.base)
         } else {
-            World::build_beside(s, self.base())
+            World::build_beside(s, &self.base)
         }
     }
 
@@ -349,7 +345,7 @@ impl Mission<'_> {
         }
         let s0 = self.su.starts[0];
         let park = self.world(s0, s0, self.su.starts.clone(), false)?;
-        let pass = self.base();
+        let pass = &self.base;
         Ok(choose_targets(&TargetProblem {
             covered: &raster,
             sensing_radius: self.su.mobile_sensing,
@@ -441,37 +437,36 @@ impl Mission<'_> {
     /// candidates, the reachability flood) stay within [`MAX_GRID_CELLS`] and
     /// [`MAX_CANDIDATES`]; a parameter error naming the setting (or the bounds) otherwise,
     /// before anything is allocated.
-    fn check_grids(&self) -> Result<(), WsnError> {
-        let rect = self.scenario.workspace();
+    fn check_grids(scenario: &Scenario, cfg: &WsnConfig) -> Result<(), WsnError> {
+        let rect = scenario.workspace();
         let (w, h) = (rect.width(), rect.height());
         let cells = |c: Real| (w / c).ceil().max(1.0) * (h / c).ceil().max(1.0);
         let least = |n: Real| (w * h / n).sqrt();
-        let raster = cells(self.cfg.raster_cell);
+        let raster = cells(cfg.raster_cell);
         if raster > MAX_GRID_CELLS {
             return Err(ParameterError::Conflict {
                 names: "raster_cell",
                 message: format!(
                     "a coverage raster of {} m cells over the {w} x {h} m workspace has {raster:.3e} cells, more than {MAX_GRID_CELLS:.0e}: raise raster_cell to at least {:.3} m",
-                    self.cfg.raster_cell,
+                    cfg.raster_cell,
                     least(MAX_GRID_CELLS)
                 ),
             }
             .into());
         }
-        let candidates =
-            (w / self.cfg.candidate_spacing + 1.0) * (h / self.cfg.candidate_spacing + 1.0);
+        let candidates = (w / cfg.candidate_spacing + 1.0) * (h / cfg.candidate_spacing + 1.0);
         if candidates > MAX_CANDIDATES {
             return Err(ParameterError::Conflict {
                 names: "candidate_spacing",
                 message: format!(
                     "a grid of candidate targets every {} m over the {w} x {h} m workspace has {candidates:.3e} points, more than {MAX_CANDIDATES:.0e}: raise candidate_spacing to at least {:.3} m",
-                    self.cfg.candidate_spacing,
+                    cfg.candidate_spacing,
                     least(MAX_CANDIDATES)
                 ),
             }
             .into());
         }
-        let flood = (self.cfg.candidate_spacing * 0.25).clamp(0.1, 0.25);
+        let flood = (cfg.candidate_spacing * 0.25).clamp(0.1, 0.25);
         if cells(flood) > MAX_GRID_CELLS {
             let side = (MAX_GRID_CELLS * flood * flood).sqrt();
             return Err(ScenarioError::new(
