@@ -27,15 +27,15 @@ pub(crate) struct Departure {
 }
 
 /// The departures of one disk for one turn, sorted along the rim, with a range-minimum tree
-/// over their keys and which of them have been taken.
+/// over their keys and which of them have been taken (a taken departure's key is infinite, so
+/// no window offers it again).
 pub(crate) struct Rail {
     /// The departures.
     pub dep: Vec<Departure>,
     key: Vec<Real>,
     /// `tree[m + i] = i`; `tree[p]` the index of the smaller key of its two children.
     tree: Vec<u32>,
-    /// Whether each departure has been taken.
-    pub taken: Vec<bool>,
+    taken: Vec<bool>,
 }
 
 impl Rail {
@@ -67,9 +67,23 @@ impl Rail {
         }
     }
     /// The key of departure `k`: its estimated total cost less the cost of reaching its rim
-    /// at travel angle 0.
+    /// at travel angle 0 (infinite once taken).
     pub(crate) fn key(&self, k: u32) -> Real {
         self.key[k as usize]
+    }
+    /// Whether departure `k` has been taken.
+    pub(crate) fn is_taken(&self, k: u32) -> bool {
+        self.taken[k as usize]
+    }
+    /// Mark departure `k` taken: its key becomes infinite in the tree. O(log m).
+    pub(crate) fn take(&mut self, k: u32) {
+        self.taken[k as usize] = true;
+        self.key[k as usize] = Real::INFINITY;
+        let mut p = self.dep.len() + k as usize;
+        while p > 1 {
+            p >>= 1;
+            self.tree[p] = self.better(self.tree[2 * p], self.tree[2 * p + 1]);
+        }
     }
     /// The index of the smallest key in `lo..hi` (ties to the lower index). O(log m).
     pub(crate) fn argmin(&self, lo: usize, hi: usize) -> Option<u32> {

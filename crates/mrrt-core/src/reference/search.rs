@@ -43,10 +43,25 @@ use std::time::Instant;
 /// tangent graph of a huge world grow without bound.
 const MAX_HELD: usize = 6_000_000;
 
-/// The rails of one disk (per turn) and the arrivals kept on each.
+/// How many of the disks that blocked a departure of a disk are tried first on its next ones.
+const BLOCKERS: usize = 4;
+
+/// The rails of one disk (per turn), the arrivals kept on each, and the disks that last
+/// blocked a segment leaving it (most recent first, [`NONE`] where unused).
 struct DiskRails {
     rails: [Rail; 2],
     kept: [Vec<u32>; 2],
+    blockers: [u32; BLOCKERS],
+}
+
+impl DiskRails {
+    fn new(rails: [Rail; 2]) -> Self {
+        DiskRails {
+            rails,
+            kept: Default::default(),
+            blockers: [NONE; BLOCKERS],
+        }
+    }
 }
 
 /// The search state: rims and rails of the disks reached, the open list and the arrivals.
@@ -175,21 +190,39 @@ impl<'w> Search<'w> {
         }
     }
 
-    /// Whether the segment `a`–`b` enters no disk deeper than the tolerance, ignoring the
-    /// disks `skip` it is tangent to. O(cells crossed × disks per cell).
-    fn segment_clear(&mut self, a: Point, b: Point, skip: [u32; 2]) -> bool {
+    /// Whether the segment `a`–`b` leaving the rail of `src` enters no disk deeper than the
+    /// tolerance, ignoring the disks `skip` it is tangent to. The disks that last blocked a
+    /// segment leaving `src` are tried first (neighbouring departures tend to meet the same
+    /// wall), then every disk near the segment: O(cells crossed × disks per cell).
+    fn segment_clear(&mut self, src: u32, a: Point, b: Point, skip: [u32; 2]) -> bool {
         self.stats.segment_checks += 1;
         let s = Segment::new(a, b);
         let disks = self.world.disks();
-        self.world
-            .visit_near_segment(a, b, |id| {
-                if id != skip[0] && id != skip[1] && segment_enters(&s, &disks[id as usize]) {
-                    ControlFlow::Break(())
-                } else {
-                    ControlFlow::Continue(())
-                }
-            })
-            .is_continue()
+        let enters =
+            |id: u32| id != skip[0] && id != skip[1] && segment_enters(&s, &disks[id as usize]);
+        let cache = &mut self.rails[src as usize]
+            .as_mut()
+            .expect("a reached disk has rails")
+            .blockers;
+        if let Some(i) = cache.iter().position(|&id| id != NONE && enters(id)) {
+            cache[..=i].rotate_right(1);
+            return false;
+        }
+        let mut blocker = NONE;
+        let _ = self.world.visit_near_segment(a, b, |id| {
+            if enters(id) {
+                blocker = id;
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        if blocker == NONE {
+            return true;
+        }
+        cache.rotate_right(1);
+        cache[0] = blocker;
+        false
     }
 
     fn ensure_rim(&mut self, disk: u32) -> &Rim {
@@ -230,10 +263,7 @@ impl<'w> Search<'w> {
             );
             self.dropped = dropped;
             self.held += rails[0].dep.len() + rails[1].dep.len();
-            self.rails[disk as usize] = Some(DiskRails {
-                rails,
-                kept: Default::default(),
-            });
+            self.rails[disk as usize] = Some(DiskRails::new(rails));
         }
     }
 
@@ -309,10 +339,7 @@ impl<'w> Search<'w> {
         );
         self.dropped = dropped;
         let none = Rail::new(Vec::new(), Vec::new());
-        self.rails[sid as usize] = Some(DiskRails {
-            rails: [rail, none],
-            kept: Default::default(),
-        });
+        self.rails[sid as usize] = Some(DiskRails::new([rail, none]));
         let at_start = Arrival {
             disk: sid,
             turn: Turn::Ccw,
@@ -375,6 +402,9 @@ impl<'w> Search<'w> {
             .argmin(lo as usize, hi as usize)
             .expect("a non-empty window");
         // g + r (α_k − α) + len + h = (g − r α) + key_k, a full turn more when wrapped.
+        if rail.is_taken(k) {
+            return; // every departure of the window is taken
+        }
         let r = arr.radius;
         let f = arr.g - r * arr.alpha + rail.key(k) + if wrap { TAU * r } else { 0.0 };
         if self.within(f) {
@@ -394,18 +424,20 @@ impl<'w> Search<'w> {
     /// An entry popped: its sub-windows queued, then its departure taken (once): the segment
     /// checked, the goal reached or a new arrival opened.
     fn take(&mut self, e: &Entry) -> Option<Ending> {
-        self.push_window(e.from, e.lo, e.k, e.wrap);
-        self.push_window(e.from, e.k + 1, e.hi, e.wrap);
         let arr = self.arrivals[e.from as usize];
         let (disk, turn) = (arr.disk, arr.turn);
-        let rails = &mut self.rails[disk as usize]
+        let rail = &mut self.rails[disk as usize]
             .as_mut()
             .expect("a reached disk has rails")
             .rails[turn.index()];
-        if rails.taken[e.k as usize] {
+        if rail.is_taken(e.k) {
+            // Taken since the window was queued: queue it again at its best untaken departure.
+            self.push_window(e.from, e.lo, e.hi, e.wrap);
             return None;
         }
-        rails.taken[e.k as usize] = true;
+        rail.take(e.k);
+        self.push_window(e.from, e.lo, e.k, e.wrap);
+        self.push_window(e.from, e.k + 1, e.hi, e.wrap);
         self.stats.expanded += 1;
         let d = self.departure(disk, turn, e.k);
         let (target, to_turn, n, len) = (d.target, d.to_turn, d.to_normal, d.len);
@@ -414,7 +446,7 @@ impl<'w> Search<'w> {
         let skip = if self.is_start(&arr) { NONE } else { disk };
         if target == NONE {
             return self
-                .segment_clear(from, to, [skip, NONE])
+                .segment_clear(disk, from, to, [skip, NONE])
                 .then_some(Ending::Found(e.from, (disk, turn, e.k)));
         }
         let p = diamond(n);
@@ -423,12 +455,25 @@ impl<'w> Search<'w> {
             return None;
         }
         let (room, rt) = (rim.room(p, to_turn), rim.radius);
-        if !self.segment_clear(from, to, [skip, target]) {
+        let tau = travel(n, to_turn);
+        let alpha = travel_angle(n, to_turn, tau);
+        // Dropped when an arrival kept on this rim reaches it more cheaply along a free arc
+        // (tested before the segment: either way the departure ends here).
+        if let Some(rails) = &self.rails[target as usize] {
+            let dominated = rails.kept[to_turn.index()].iter().any(|&i| {
+                let old = &self.arrivals[i as usize];
+                let forward = advance(old.tau, tau);
+                forward <= old.room + 1e-12
+                    && old.g + rt * arc_sweep(old.normal, n, to_turn, forward) <= g
+            });
+            if dominated {
+                return None;
+            }
+        }
+        if !self.segment_clear(disk, from, to, [skip, target]) {
             return None;
         }
         self.ensure_rails(target);
-        let tau = travel(n, to_turn);
-        let alpha = travel_angle(n, to_turn, tau);
         let new = Arrival {
             disk: target,
             turn: to_turn,
@@ -441,27 +486,14 @@ impl<'w> Search<'w> {
             parent: e.from,
             via: (disk, turn, e.k),
         };
-        // Dropped when an arrival kept on this rim reaches it more cheaply along a free arc.
-        let kept = &self.rails[target as usize]
-            .as_ref()
+        let id = self.arrivals.len() as u32;
+        self.arrivals.push(new);
+        self.rails[target as usize]
+            .as_mut()
             .expect("just built")
-            .kept[to_turn.index()];
-        let dominated = kept.iter().any(|&i| {
-            let old = &self.arrivals[i as usize];
-            let forward = advance(old.tau, tau);
-            forward <= old.room + 1e-12
-                && old.g + rt * arc_sweep(old.normal, n, to_turn, forward) <= g
-        });
-        if !dominated {
-            let id = self.arrivals.len() as u32;
-            self.arrivals.push(new);
-            self.rails[target as usize]
-                .as_mut()
-                .expect("just built")
-                .kept[to_turn.index()]
-            .push(id);
-            self.open(id);
-        }
+            .kept[to_turn.index()]
+        .push(id);
+        self.open(id);
         None
     }
 }
