@@ -78,6 +78,7 @@ mod node;
 mod pocket;
 mod rail;
 mod rim;
+mod rooms;
 mod search;
 mod tangent;
 #[cfg(test)]

@@ -136,6 +136,8 @@ fn along_union(
 /// `|s − from| + len + |to − g|` is within `bound` (the smallest one dropped is noted in
 /// `dropped`), and, given the candidates' rims `union`, when it lies along the union's
 /// boundary ([`along_union`]). O(m log m) for the m candidates.
+/// `h(target, head)` is the lower bound on the distance from a departure's head (a point of
+/// disk `target`, or the goal for [`NONE`]) to the goal that orders the search.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn build_rails(
     world: &DiskWorld,
@@ -146,6 +148,7 @@ pub(crate) fn build_rails(
     ends: (Point, Point),
     bound: Real,
     dropped: &mut Real,
+    h: &mut impl FnMut(u32, Point) -> Real,
 ) -> [Rail; 2] {
     let (start, goal) = ends;
     let (c, r) = (rim.center, rim.radius);
@@ -196,15 +199,15 @@ pub(crate) fn build_rails(
         });
         let key = list
             .iter()
-            .map(|d| r * d.alpha + d.len + head(world, goal, d).dist(goal))
+            .map(|d| r * d.alpha + d.len + h(d.target, head(world, goal, d)))
             .collect();
         Rail::new(list, key)
     })
 }
 
 /// The start's rail: straight to the goal, and a tangent to every candidate disk each way
-/// within the bound (and, given the candidates' rims `union`, along the union's boundary).
-/// O(m).
+/// within the bound (and, given the candidates' rims `union`, along the union's boundary),
+/// ordered by `h` as in [`build_rails`]. O(m).
 pub(crate) fn start_rail(
     world: &DiskWorld,
     candidates: &[u32],
@@ -212,6 +215,7 @@ pub(crate) fn start_rail(
     ends: (Point, Point),
     bound: Real,
     dropped: &mut Real,
+    h: &mut impl FnMut(u32, Point) -> Real,
 ) -> Rail {
     let (start, goal) = ends;
     let mut list = vec![Departure {
@@ -246,7 +250,7 @@ pub(crate) fn start_rail(
     }
     let key = list
         .iter()
-        .map(|d| d.len + head(world, goal, d).dist(goal))
+        .map(|d| d.len + h(d.target, head(world, goal, d)))
         .collect();
     Rail::new(list, key)
 }

@@ -29,6 +29,7 @@ use super::node::{Arrival, Ending, Entry, NONE};
 use super::pocket::recessed;
 use super::rail::{build_rails, start_rail, Departure, Rail};
 use super::rim::{advance, arc_sweep, diamond, travel, travel_angle, Rim, PERIOD};
+use super::rooms::Rooms;
 use super::tangent::Turn;
 use super::{segment_enters, Graph, SearchStats, TOLERANCE};
 use crate::geometry::{Point, Real, Segment};
@@ -88,6 +89,9 @@ pub(crate) struct Search<'w> {
     candidates: Vec<u32>,
     /// The smallest lower bound dropped in this pass (∞ when nothing was).
     dropped: Real,
+    /// The rooms bounding the distance to the goal (`None`: the straight line; built for the
+    /// passes after the first, see [`Rooms`]).
+    rooms: Option<Rooms>,
     /// Every arrival reached, in the order reached.
     pub arrivals: Vec<Arrival>,
     /// Counters.
@@ -116,6 +120,7 @@ impl<'w> Search<'w> {
             bound: Real::INFINITY,
             candidates: Vec::new(),
             dropped: Real::INFINITY,
+            rooms: None,
             arrivals: Vec::new(),
             stats: SearchStats::default(),
         }
@@ -251,26 +256,24 @@ impl<'w> Search<'w> {
             self.ensure_rim(disk);
             let rim = self.rims[disk as usize].as_ref().expect("just built");
             let mut dropped = self.dropped;
+            let (world, goal) = (self.world, self.goal);
+            let union = (self.graph == Graph::Union).then_some(&self.rims[..]);
+            let rooms = &mut self.rooms;
             let rails = build_rails(
-                self.world,
+                world,
                 rim,
                 disk,
                 &self.candidates,
-                self.union_rims(),
-                (self.start, self.goal),
+                union,
+                (self.start, goal),
                 self.bound,
                 &mut dropped,
+                &mut |target, x| heuristic(rooms, world, goal, target, x),
             );
             self.dropped = dropped;
             self.held += rails[0].dep.len() + rails[1].dep.len();
             self.rails[disk as usize] = Some(DiskRails::new(rails));
         }
-    }
-
-    /// The rims of the candidates, when the graph is [`Graph::Union`] (rails then keep only
-    /// tangents along the union's boundary).
-    fn union_rims(&self) -> Option<&[Option<Rim>]> {
-        (self.graph == Graph::Union).then_some(&self.rims[..])
     }
 
     /// Whether the search holds [`MAX_HELD`] departures, arrivals and open entries.
@@ -328,14 +331,21 @@ impl<'w> Search<'w> {
             }
         }
         self.candidates = candidates;
+        if self.stats.passes > 1 && self.rooms.is_none() && self.graph == Graph::Union {
+            self.rooms = Rooms::new(self.world, goal).filter(Rooms::is_useful);
+        }
         let mut dropped = self.dropped;
+        let world = self.world;
+        let union = (self.graph == Graph::Union).then_some(&self.rims[..]);
+        let rooms = &mut self.rooms;
         let rail = start_rail(
-            self.world,
+            world,
             &self.candidates,
-            self.union_rims(),
+            union,
             (start, goal),
             bound,
             &mut dropped,
+            &mut |target, x| heuristic(rooms, world, goal, target, x),
         );
         self.dropped = dropped;
         let none = Rail::new(Vec::new(), Vec::new());
@@ -495,5 +505,20 @@ impl<'w> Search<'w> {
         .push(id);
         self.open(id);
         None
+    }
+}
+
+/// The search's lower bound on the distance from `x` (a point of disk `target`, or the goal for
+/// [`NONE`]) to the goal: the rooms' when built, else the straight line.
+fn heuristic(
+    rooms: &mut Option<Rooms>,
+    world: &DiskWorld,
+    goal: Point,
+    target: u32,
+    x: Point,
+) -> Real {
+    match rooms {
+        Some(r) => r.bound(world, target, x),
+        None => x.dist(goal),
     }
 }

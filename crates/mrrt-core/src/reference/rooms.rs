@@ -1,0 +1,473 @@
+//! A lower bound on the distance to the goal that knows about walls: the free space cut into
+//! *rooms* joined by narrow *gates*, for the search's heuristic.
+//!
+//! The disk centres and four points a metre outside the corners of the bounds are triangulated
+//! (Delaunay, by `spade`). An edge between two disks that overlap by more than 2δ lies inside
+//! their union at a depth of at least δ everywhere, and an edge between two of the outer points
+//! lies outside the bounds: no path crosses either (a path enters a disk, or leaves the
+//! bounds, by at most the search's tolerance, far below δ = 10⁻⁶ m). Every other edge is
+//! crossed only on its *span*, the part less than δ deep in its end disks. Triangles joined
+//! across wide edges (span over [`GATE_WIDTH`]) form a room; the narrow edges between two rooms
+//! are its gates. A path from a point of room R to the goal, in another room, leaves R
+//! through one of R's gates G at some point y, so its length is at least
+//!
+//! `min over gates G of R of  max( min_{y∈G} |x − y| + |y − g|,  dist(x, G) + H_G )`,
+//!
+//! where `H_G` is a lower bound on the distance from G to the goal: a Dijkstra from the goal's
+//! room over the gates, two gates of one room `dist(G, G')` apart. In the goal's room the bound
+//! is `|x − g|`; a room without a way to the goal gets ∞.
+//!
+//! The bound is consistent (it is what makes it usable by A*): within a room it is 1-Lipschitz
+//! (a min of maxima of 1-Lipschitz functions), and on a gate G both rooms give
+//! `max(|y − g|, H_G)`, because the Dijkstra makes every other gate's term there at least as
+//! large. A free path only crosses gates and wide edges, so the bound changes along it by no
+//! more than its length, and it is 0 at the goal: never above the true distance.
+//!
+//! Never below `|x − g|` either (the first term), so it only ever narrows the search.
+
+use crate::geometry::{clip_segment, Aabb, Point, Real, Segment};
+use crate::world::{CollisionChecker, DiskWorld};
+use spade::handles::{FixedFaceHandle, InnerTag};
+use spade::{DelaunayTriangulation, HasPosition, Point2, PositionInTriangulation, Triangulation};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::ops::ControlFlow;
+
+/// Depth inside a disk no path reaches (far above the search's tolerance), metres.
+const DELTA: Real = 1e-6;
+
+/// The widest span an edge may have to be a gate, as a fraction of the bounds' diagonal.
+pub(crate) const GATE_WIDTH: Real = 0.06;
+
+/// The smallest extent (bounding-box diagonal) of a component of the union that enters the
+/// rooms, as a fraction of the bounds' diagonal.
+const MIN_EXTENT: Real = 0.05;
+
+/// A triangulated point: a disk centre (its radius; the largest disk of those sharing the
+/// centre) or one of the outer points (radius `-∞`).
+#[derive(Clone, Copy, Debug)]
+struct Site {
+    at: Point2<Real>,
+    radius: Real,
+    disk: u32,
+}
+
+impl HasPosition for Site {
+    type Scalar = Real;
+    fn position(&self) -> Point2<Real> {
+        self.at
+    }
+}
+
+/// A gate: the span of a narrow edge between two rooms.
+#[derive(Clone, Copy, Debug)]
+struct Gate {
+    span: Segment,
+    rooms: [u32; 2],
+    /// Lower bound on the distance from the span to the goal (∞: no way to it).
+    to_goal: Real,
+}
+
+/// The rooms and gates of a world for one goal (see the module doc).
+pub(crate) struct Rooms {
+    tri: DelaunayTriangulation<Site>,
+    /// The room of each face (by face index; the outer face's entry is unused).
+    room_of_face: Vec<u32>,
+    /// Per room, its gates that lead somewhere (finite `to_goal`).
+    gates_of_room: Vec<Vec<u32>>,
+    gates: Vec<Gate>,
+    goal_room: u32,
+    goal: Point,
+    /// Per disk, the vertex of its centre (a hint for locating its rim points).
+    vertex_of_disk: Vec<Option<spade::handles::FixedVertexHandle>>,
+    /// Per disk, the room its whole circle lies in, when one does (`NONE_ROOM`: it may cross
+    /// edges between rooms; `UNKNOWN`: not yet computed).
+    rim_room: Vec<u32>,
+}
+
+const NONE_ROOM: u32 = u32::MAX;
+const UNKNOWN: u32 = u32::MAX - 1;
+
+/// The disks that belong to a component of the union (disks overlapping by more than 2δ)
+/// whose bounding box has a diagonal of at least `extent`. Leaving the others out of the rooms
+/// only weakens the bound. O(n × disks near each).
+fn large_components(world: &DiskWorld, extent: Real) -> Vec<bool> {
+    let disks = world.disks();
+    let n = disks.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(parent: &mut [u32], mut i: u32) -> u32 {
+        while parent[i as usize] != i {
+            parent[i as usize] = parent[parent[i as usize] as usize];
+            i = parent[i as usize];
+        }
+        i
+    }
+    for (i, d) in disks.iter().enumerate() {
+        let reach = Point::new(d.radius, d.radius);
+        let _ = world.visit_near_box(&Aabb::new(d.center - reach, d.center + reach), |j| {
+            let e = &disks[j as usize];
+            if (j as usize) > i && d.center.dist(e.center) <= d.radius + e.radius - 2.0 * DELTA {
+                let (a, c) = (find(&mut parent, i as u32), find(&mut parent, j));
+                parent[a as usize] = c;
+            }
+            ControlFlow::Continue(())
+        });
+    }
+    let mut boxes: Vec<Option<Aabb>> = vec![None; n];
+    for (i, d) in disks.iter().enumerate() {
+        let r = find(&mut parent, i as u32) as usize;
+        let reach = Point::new(d.radius, d.radius);
+        let bx = Aabb::new(d.center - reach, d.center + reach);
+        boxes[r] = Some(boxes[r].map_or(bx, |o| o.include(bx.min).include(bx.max)));
+    }
+    (0..n)
+        .map(|i| {
+            let r = find(&mut parent, i as u32) as usize;
+            boxes[r].is_some_and(|bx| bx.diagonal() >= extent)
+        })
+        .collect()
+}
+
+/// How a point of an edge's line at parameter `t` (metres from `a`) lies in the end disks.
+fn depth(ra: Real, rb: Real, len: Real, t: Real) -> Real {
+    (ra - t).max(rb - (len - t))
+}
+
+impl Rooms {
+    /// The rooms of `world` for a search towards `goal`, or `None` when the centres cannot be
+    /// triangulated (then the search keeps the straight-line bound). O(n log n).
+    pub(crate) fn new(world: &DiskWorld, goal: Point) -> Option<Rooms> {
+        let b = world.bounds();
+        let keep = large_components(world, MIN_EXTENT * b.min.dist(b.max));
+        let mut sites: Vec<Site> = world
+            .disks()
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| keep[i])
+            .map(|(i, d)| Site {
+                at: Point2::new(d.center.x, d.center.y),
+                radius: d.radius,
+                disk: i as u32,
+            })
+            .collect();
+        // One site per centre: the largest disk (a smaller one inside it has no free rim).
+        sites.sort_by(|p, q| {
+            (p.at.x, p.at.y)
+                .partial_cmp(&(q.at.x, q.at.y))
+                .unwrap_or(Ordering::Equal)
+                .then(q.radius.total_cmp(&p.radius))
+        });
+        sites.dedup_by(|later, kept| later.at == kept.at);
+        for (x, y) in [
+            (b.min.x - 1.0, b.min.y - 1.0),
+            (b.max.x + 1.0, b.min.y - 1.0),
+            (b.max.x + 1.0, b.max.y + 1.0),
+            (b.min.x - 1.0, b.max.y + 1.0),
+        ] {
+            sites.push(Site {
+                at: Point2::new(x, y),
+                radius: Real::NEG_INFINITY,
+                disk: u32::MAX,
+            });
+        }
+        let tri = DelaunayTriangulation::<Site>::bulk_load(sites).ok()?;
+        let faces = tri.num_all_faces();
+        let mut parent: Vec<u32> = (0..faces as u32).collect();
+        fn find(parent: &mut [u32], mut i: u32) -> u32 {
+            while parent[i as usize] != i {
+                parent[i as usize] = parent[parent[i as usize] as usize];
+                i = parent[i as usize];
+            }
+            i
+        }
+        let wide = GATE_WIDTH * b.min.dist(b.max);
+        // Narrow edges: (span, face, face).
+        let mut narrow: Vec<(Segment, u32, u32)> = Vec::new();
+        for e in tri.undirected_edges() {
+            let [va, vb] = e.vertices();
+            let (sa, sb) = (*va.data(), *vb.data());
+            if sa.disk == u32::MAX && sb.disk == u32::MAX {
+                continue; // outside the bounds
+            }
+            let (pa, pb) = (Point::new(sa.at.x, sa.at.y), Point::new(sb.at.x, sb.at.y));
+            let len = pa.dist(pb);
+            let (ra, rb) = (sa.radius, sb.radius);
+            // The shallowest point of the edge in its end disks.
+            let t = if ra.is_finite() && rb.is_finite() {
+                ((ra - rb + len) / 2.0).clamp(0.0, len)
+            } else if ra.is_finite() {
+                len
+            } else {
+                0.0
+            };
+            if depth(ra, rb, len, t) >= DELTA {
+                continue; // inside the disks
+            }
+            let dir = e.as_directed();
+            let (f0, f1) = (
+                dir.face().fix().index() as u32,
+                dir.rev().face().fix().index() as u32,
+            );
+            let u = (pb - pa) * (1.0 / len);
+            let t0 = if ra.is_finite() {
+                (ra - DELTA).clamp(0.0, len)
+            } else {
+                0.0
+            };
+            let t1 = if rb.is_finite() {
+                (len - (rb - DELTA)).clamp(0.0, len)
+            } else {
+                len
+            };
+            // Only the part inside the bounds can be crossed.
+            let inside = Aabb::new(
+                b.min - Point::new(DELTA, DELTA),
+                b.max + Point::new(DELTA, DELTA),
+            );
+            let Some((a, c)) = clip_segment(pa + u * t0, pa + u * t1.max(t0), &inside) else {
+                continue;
+            };
+            let span = Segment::new(a, c);
+            if span.a.dist(span.b) <= wide {
+                narrow.push((span, f0, f1));
+            } else {
+                let (r0, r1) = (find(&mut parent, f0), find(&mut parent, f1));
+                parent[r0 as usize] = r1;
+            }
+        }
+        let mut room_of_face = vec![0u32; faces];
+        let mut room_id = vec![u32::MAX; faces];
+        let mut rooms = 0u32;
+        for f in 0..faces as u32 {
+            let r = find(&mut parent, f) as usize;
+            if room_id[r] == u32::MAX {
+                room_id[r] = rooms;
+                rooms += 1;
+            }
+            room_of_face[f as usize] = room_id[r];
+        }
+        let mut gates: Vec<Gate> = narrow
+            .into_iter()
+            .filter_map(|(span, f0, f1)| {
+                let rooms = [room_of_face[f0 as usize], room_of_face[f1 as usize]];
+                (rooms[0] != rooms[1]).then_some(Gate {
+                    span,
+                    rooms,
+                    to_goal: Real::INFINITY,
+                })
+            })
+            .collect();
+        let mut all_of_room: Vec<Vec<u32>> = vec![Vec::new(); rooms as usize];
+        for (i, g) in gates.iter().enumerate() {
+            for r in g.rooms {
+                all_of_room[r as usize].push(i as u32);
+            }
+        }
+        let mut rooms_out = Rooms {
+            tri,
+            room_of_face,
+            gates_of_room: Vec::new(),
+            gates: Vec::new(),
+            goal_room: 0,
+            goal,
+            vertex_of_disk: vec![None; world.disks().len()],
+            rim_room: vec![UNKNOWN; world.disks().len()],
+        };
+        for v in rooms_out.tri.fixed_vertices() {
+            let s = *rooms_out.tri.vertex(v).data();
+            if s.disk != u32::MAX {
+                rooms_out.vertex_of_disk[s.disk as usize] = Some(v);
+            }
+        }
+        rooms_out.goal_room = rooms_out.locate(goal, None)?;
+        // Dijkstra from the goal over the gates.
+        #[derive(PartialEq)]
+        struct Queued(Real, u32);
+        impl Eq for Queued {}
+        impl PartialOrd for Queued {
+            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+                Some(self.cmp(o))
+            }
+        }
+        impl Ord for Queued {
+            fn cmp(&self, o: &Self) -> Ordering {
+                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+            }
+        }
+        let mut heap = BinaryHeap::new();
+        for &i in &all_of_room[rooms_out.goal_room as usize] {
+            let d = gates[i as usize].span.dist_to_point(goal);
+            gates[i as usize].to_goal = d;
+            heap.push(Queued(d, i));
+        }
+        while let Some(Queued(d, i)) = heap.pop() {
+            if d > gates[i as usize].to_goal {
+                continue;
+            }
+            let g = gates[i as usize];
+            for r in g.rooms {
+                for &j in &all_of_room[r as usize] {
+                    let nd = d + segment_distance(&g.span, &gates[j as usize].span);
+                    if nd < gates[j as usize].to_goal {
+                        gates[j as usize].to_goal = nd;
+                        heap.push(Queued(nd, j));
+                    }
+                }
+            }
+        }
+        rooms_out.gates_of_room = all_of_room
+            .into_iter()
+            .map(|v| {
+                v.into_iter()
+                    .filter(|&i| gates[i as usize].to_goal.is_finite())
+                    .collect()
+            })
+            .collect();
+        rooms_out.gates = gates;
+        Some(rooms_out)
+    }
+
+    /// Whether the rooms tell more than the straight line anywhere (some room is not the goal's).
+    pub(crate) fn is_useful(&self) -> bool {
+        self.gates_of_room.len() > 1
+    }
+
+    /// The room of `x`, located from the vertex `hint`.
+    fn locate(&self, x: Point, hint: Option<spade::handles::FixedVertexHandle>) -> Option<u32> {
+        let p = Point2::new(x.x, x.y);
+        let at = match hint {
+            Some(h) => self.tri.locate_with_hint(p, h),
+            None => self.tri.locate(p),
+        };
+        let face = |f: FixedFaceHandle<InnerTag>| self.room_of_face[f.index()];
+        match at {
+            PositionInTriangulation::OnFace(f) => Some(face(f)),
+            PositionInTriangulation::OnEdge(e) => {
+                let e = self.tri.directed_edge(e);
+                let f = e.face().as_inner().or_else(|| e.rev().face().as_inner())?;
+                Some(face(f.fix()))
+            }
+            PositionInTriangulation::OnVertex(v) => {
+                let f = self
+                    .tri
+                    .vertex(v)
+                    .out_edges()
+                    .find_map(|e| e.face().as_inner())?;
+                Some(face(f.fix()))
+            }
+            _ => None,
+        }
+    }
+
+    /// The room the whole circle of `disk` lies in, if one does.
+    fn rim_room(&mut self, world: &DiskWorld, disk: u32) -> u32 {
+        let cached = self.rim_room[disk as usize];
+        if cached != UNKNOWN {
+            return cached;
+        }
+        let d = world.disks()[disk as usize];
+        let room = self.vertex_of_disk[disk as usize]
+            .filter(|&v| {
+                // The vertex is this disk's (not a larger one's at the same centre).
+                self.tri.vertex(v).data().disk == disk
+            })
+            .and_then(|v| {
+                let mut room = None;
+                for e in self.tri.vertex(v).out_edges() {
+                    let f = e.face().as_inner()?;
+                    let r = self.room_of_face[f.fix().index()];
+                    if room.is_some_and(|q| q != r) {
+                        return None;
+                    }
+                    room = Some(r);
+                    // The edge of the face opposite the centre must stay clear of the circle.
+                    let next = e.next();
+                    let [a, b] = next.positions();
+                    let far = Segment::new(Point::new(a.x, a.y), Point::new(b.x, b.y));
+                    if far.dist_to_point(d.center) <= d.radius * (1.0 + 1e-9) + 1e-9 {
+                        return None;
+                    }
+                }
+                room
+            })
+            .unwrap_or(NONE_ROOM);
+        self.rim_room[disk as usize] = room;
+        room
+    }
+
+    /// The lower bound on the distance from `x`, a point of the circle of `disk` (or the goal,
+    /// `disk` = `u32::MAX`), to the goal.
+    pub(crate) fn bound(&mut self, world: &DiskWorld, disk: u32, x: Point) -> Real {
+        let straight = x.dist(self.goal);
+        if disk == u32::MAX {
+            return straight;
+        }
+        let mut room = self.rim_room(world, disk);
+        if room == NONE_ROOM {
+            match self.locate(x, self.vertex_of_disk[disk as usize]) {
+                Some(r) => room = r,
+                None => return straight,
+            }
+        }
+        if room == self.goal_room {
+            return straight;
+        }
+        let mut best = Real::INFINITY;
+        for &i in &self.gates_of_room[room as usize] {
+            let g = &self.gates[i as usize];
+            let lb = through(&g.span, x, self.goal).max(g.span.dist_to_point(x) + g.to_goal);
+            best = best.min(lb);
+        }
+        best.max(straight)
+    }
+}
+
+/// `min over y in s of |x − y| + |y − g|`.
+fn through(s: &Segment, x: Point, g: Point) -> Real {
+    let d = s.b - s.a;
+    let n = Point::new(-d.y, d.x);
+    let side = |p: Point| (p - s.a).dot(n);
+    // Reflect g across the line when both lie on one side: the shortest bent path then
+    // becomes the straight segment to the reflection.
+    let nn = n.dot(n);
+    if nn == 0.0 {
+        return x.dist(s.a) + s.a.dist(g);
+    }
+    let (sx, sg) = (side(x), side(g));
+    let gg = if sx * sg > 0.0 {
+        g - n * (2.0 * sg / nn)
+    } else {
+        g
+    };
+    // Where x–gg crosses the line, as a fraction along s.
+    let (hx, hg) = (side(x), side(gg));
+    if hx != hg {
+        let c = x + (gg - x) * (hx / (hx - hg));
+        let t = (c - s.a).dot(d) / d.dot(d);
+        if (0.0..=1.0).contains(&t) {
+            return x.dist(gg);
+        }
+    } else if hx == 0.0 {
+        // Both on the line: the path runs along it.
+        let t = |p: Point| (p - s.a).dot(d) / d.dot(d);
+        let (tx, tg) = (t(x), t(gg));
+        if tx.min(tg) <= 1.0 && tx.max(tg) >= 0.0 {
+            return x.dist(g);
+        }
+    }
+    (x.dist(s.a) + s.a.dist(g)).min(x.dist(s.b) + s.b.dist(g))
+}
+
+/// The distance between two segments.
+fn segment_distance(p: &Segment, q: &Segment) -> Real {
+    let cross = |a: Point, b: Point, c: Point| (b - a).cross(c - a);
+    let (d1, d2) = (cross(p.a, p.b, q.a), cross(p.a, p.b, q.b));
+    let (d3, d4) = (cross(q.a, q.b, p.a), cross(q.a, q.b, p.b));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    p.dist_to_point(q.a)
+        .min(p.dist_to_point(q.b))
+        .min(q.dist_to_point(p.a))
+        .min(q.dist_to_point(p.b))
+}
