@@ -186,9 +186,6 @@ impl Rooms {
         for e in tri.undirected_edges() {
             let [va, vb] = e.vertices();
             let (sa, sb) = (*va.data(), *vb.data());
-            if sa.disk == u32::MAX && sb.disk == u32::MAX {
-                continue; // outside the bounds
-            }
             let (pa, pb) = (Point::new(sa.at.x, sa.at.y), Point::new(sb.at.x, sb.at.y));
             let len = pa.dist(pb);
             let (ra, rb) = (sa.radius, sb.radius);
@@ -395,16 +392,14 @@ impl Rooms {
         room
     }
 
-    /// The lower bound on the distance from `x`, a point of the circle of `disk` (or the goal,
-    /// `disk` = `u32::MAX`), to the goal.
-    pub(crate) fn bound(&mut self, world: &DiskWorld, disk: u32, x: Point) -> Real {
+    /// The lower bound on the distance from `x` to the goal: `x` a point of the circle of
+    /// `disk`, or any free point for `None`.
+    pub(crate) fn bound(&mut self, world: &DiskWorld, disk: Option<u32>, x: Point) -> Real {
         let straight = x.dist(self.goal);
-        if disk == u32::MAX {
-            return straight;
-        }
-        let mut room = self.rim_room(world, disk);
+        let mut room = disk.map_or(NONE_ROOM, |d| self.rim_room(world, d));
         if room == NONE_ROOM {
-            match self.locate(x, self.vertex_of_disk[disk as usize]) {
+            let hint = disk.and_then(|d| self.vertex_of_disk[d as usize]);
+            match self.locate(x, hint) {
                 Some(r) => room = r,
                 None => return straight,
             }
@@ -470,4 +465,136 @@ fn segment_distance(p: &Segment, q: &Segment) -> Real {
         .min(p.dist_to_point(q.b))
         .min(q.dist_to_point(p.a))
         .min(q.dist_to_point(p.b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Disk;
+    use crate::reference::shortest_path_plain;
+    use crate::reference::union_tests::random_world;
+    use crate::sampling::Rng;
+    use proptest::prelude::*;
+
+    /// `min over the segment of |x − y| + |y − g|` by golden-section search (the sum is convex
+    /// along the segment).
+    fn through_by_search(s: &Segment, x: Point, g: Point) -> Real {
+        let f = |t: Real| {
+            let y = s.a + (s.b - s.a) * t;
+            x.dist(y) + y.dist(g)
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let phi = (5f64.sqrt() - 1.0) / 2.0;
+        for _ in 0..200 {
+            let (m1, m2) = (hi - phi * (hi - lo), lo + phi * (hi - lo));
+            if f(m1) <= f(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        f((lo + hi) / 2.0).min(f(0.0)).min(f(1.0))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+        #[test]
+        fn the_bent_path_through_a_segment_is_the_searched_minimum(
+            c in prop::array::uniform8(-10.0f64..10.0),
+            on_line in 0u8..4,
+        ) {
+            let s = Segment::new(Point::new(c[0], c[1]), Point::new(c[2], c[3]));
+            let mut x = Point::new(c[4], c[5]);
+            let g = Point::new(c[6], c[7]);
+            if on_line == 0 {
+                // x on the segment's line, where the reflection degenerates.
+                x = s.a + (s.b - s.a) * (c[4] / 5.0);
+            }
+            let (ours, searched) = (through(&s, x, g), through_by_search(&s, x, g));
+            prop_assert!((ours - searched).abs() <= 1e-9 * searched.max(1.0), "{ours} vs {searched}");
+        }
+    }
+
+    /// A free point of `w` drawn from `rng` (a few tries).
+    fn free_point(w: &DiskWorld, rng: &mut Rng) -> Option<Point> {
+        let b = w.bounds();
+        (0..50).map(|_| rng.point_in(b)).find(|&p| w.point_free(p))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(1500))]
+        /// Never above the true distance, from free points and from the free rims, and
+        /// consistent: across any free segment it changes by no more than the segment's length.
+        #[test]
+        fn the_rooms_bound_is_admissible_and_consistent(kind in 0u8..6, seed in any::<u64>()) {
+            let (w, _, g) = random_world(kind, seed);
+            if !w.point_free(g) {
+                return Ok(());
+            }
+            let Some(mut rooms) = Rooms::new(&w, g) else {
+                return Err(TestCaseError::fail("no triangulation"));
+            };
+            let mut rng = Rng::new(seed ^ 0x5eed);
+            for _ in 0..4 {
+                let Some(x) = free_point(&w, &mut rng) else { continue };
+                let exact = shortest_path_plain(&w, x, g);
+                let h = rooms.bound(&w, None, x);
+                if exact.ok() {
+                    prop_assert!(h <= exact.length + 1e-9, "bound {h} above the distance {}", exact.length);
+                }
+                // A free rim point near x's nearest disk, and a point just outside it.
+                if let Some((i, d)) = w.disks().iter().enumerate().min_by(|a, b| {
+                    (a.1.center.dist(x) - a.1.radius).total_cmp(&(b.1.center.dist(x) - b.1.radius))
+                }) {
+                    let n = (x - d.center) * (1.0 / x.dist(d.center));
+                    let on = d.center + n * d.radius;
+                    let out = d.center + n * (d.radius + 1e-7);
+                    if w.point_free(out) {
+                        let exact = shortest_path_plain(&w, out, g);
+                        let h = rooms.bound(&w, Some(i as u32), on);
+                        if exact.ok() {
+                            prop_assert!(h <= exact.length + 1e-7 + 1e-9, "rim bound {h} above {}", exact.length);
+                        }
+                    }
+                }
+                // Consistency along free segments from x, most of them short.
+                for _ in 0..6 {
+                    let reach = if rng.unit() < 0.7 { 3.0 } else { 30.0 };
+                    let y = x + Point::new(rng.range(-reach, reach), rng.range(-reach, reach));
+                    if w.point_free(y) && w.segment_free(x, y) {
+                        let (hx, hy) = (rooms.bound(&w, None, x), rooms.bound(&w, None, y));
+                        let len = x.dist(y);
+                        prop_assert!(hx <= len + hy + 1e-9 && hy <= len + hx + 1e-9,
+                            "h {hx} and {hy} across a free segment of {len}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn behind_a_wall_the_bound_goes_round_its_gap() {
+        // A wall of overlapping disks across x = 20 with a gap between y = 24 and y = 28.
+        let disks: Vec<Disk> = (0..=30)
+            .map(|k| Disk::new(Point::new(20.0, k as Real), 1.0))
+            .filter(|d| d.center.y <= 24.0 || d.center.y >= 28.0)
+            .collect();
+        let w = DiskWorld::new(
+            Aabb::new(Point::new(0.0, 0.0), Point::new(40.0, 30.0)),
+            disks,
+            0.0,
+        );
+        let (x, g) = (Point::new(10.0, 5.0), Point::new(30.0, 5.0));
+        let mut rooms = Rooms::new(&w, g).expect("a triangulation");
+        // The gate's lower end: the top of the disk at y = 24, δ inside it.
+        let end = Point::new(20.0, 25.0 - DELTA);
+        let expected = x.dist(end) + end.dist(g);
+        let h = rooms.bound(&w, None, x);
+        assert!((h - expected).abs() < 1e-9, "{h} vs {expected}");
+        let exact = shortest_path_plain(&w, x, g).length;
+        assert!(h <= exact && h > x.dist(g) + 20.0, "{h}, exact {exact}");
+        // On the goal's side it is the straight line.
+        let y = Point::new(25.0, 10.0);
+        assert_eq!(rooms.bound(&w, None, y), y.dist(g));
+    }
 }

@@ -518,7 +518,7 @@ fn heuristic(
     x: Point,
 ) -> Real {
     match rooms {
-        Some(r) => r.bound(world, target, x),
-        None => x.dist(goal),
+        Some(r) if target != NONE => r.bound(world, Some(target), x),
+        _ => x.dist(goal),
     }
 }

@@ -18,7 +18,7 @@ const H: Real = 30.0;
 /// A world of kind `kind` drawn from `seed`: 0 scattered disks of mixed radii, 1 walls of
 /// overlapping disks with gaps, 2 a C-shaped trap, 3 a dense field of small disks, 4 chains of
 /// touching disks and disks nested in others, 5 all of them at once.
-fn random_world(kind: u8, seed: u64) -> (DiskWorld, Point, Point) {
+pub(super) fn random_world(kind: u8, seed: u64) -> (DiskWorld, Point, Point) {
     let mut rng = Rng::new(seed);
     let area = Aabb::new(Point::new(-2.0, -2.0), Point::new(W + 2.0, H + 2.0));
     let mut disks = Vec::new();
