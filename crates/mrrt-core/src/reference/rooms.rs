@@ -7,8 +7,10 @@
 //! lies outside the bounds: no path crosses either (a path enters a disk, or leaves the
 //! bounds, by at most the search's tolerance, far below δ = 10⁻⁶ m). Every other edge is
 //! crossed only on its *span*, the part less than δ deep in its end disks. Triangles joined
-//! across wide edges (span over [`GATE_WIDTH`]) form a room; the narrow edges between two rooms
-//! are its gates. A path from a point of room R to the goal, in another room, leaves R
+//! across wide edges (span over [`GATE_WIDTH`]) form a room, and two rooms split by an edge
+//! that is wide for the smaller of them ([`MERGE`]) are one; the narrow edges left between two
+//! rooms are its gates. Only the components of the union larger than [`MIN_EXTENT`] are
+//! triangulated (leaving obstacles out only weakens the bound). A path from a point of room R to the goal, in another room, leaves R
 //! through one of R's gates G at some point y, so its length is at least
 //!
 //! `min over gates G of R of  max( min_{y∈G} |x − y| + |y − g|,  dist(x, G) + H_G )`,
@@ -27,8 +29,9 @@
 
 use crate::geometry::{clip_segment, Aabb, Point, Real, Segment};
 use crate::world::{CollisionChecker, DiskWorld};
-use spade::handles::{FixedFaceHandle, InnerTag};
+use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
 use spade::{DelaunayTriangulation, HasPosition, Point2, PositionInTriangulation, Triangulation};
+use std::cell::Cell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::ops::ControlFlow;
@@ -37,7 +40,11 @@ use std::ops::ControlFlow;
 const DELTA: Real = 1e-6;
 
 /// The widest span an edge may have to be a gate, as a fraction of the bounds' diagonal.
-pub(crate) const GATE_WIDTH: Real = 0.06;
+const GATE_WIDTH: Real = 0.06;
+
+/// Two rooms split by a gate at least this many times as wide as the square root of the
+/// smaller one's area are one room.
+const MERGE: Real = 1.0;
 
 /// The smallest extent (bounding-box diagonal) of a component of the union that enters the
 /// rooms, as a fraction of the bounds' diagonal.
@@ -78,15 +85,12 @@ pub(crate) struct Rooms {
     gates: Vec<Gate>,
     goal_room: u32,
     goal: Point,
-    /// Per disk, the vertex of its centre (a hint for locating its rim points).
-    vertex_of_disk: Vec<Option<spade::handles::FixedVertexHandle>>,
-    /// Per disk, the room its whole circle lies in, when one does (`NONE_ROOM`: it may cross
-    /// edges between rooms; `UNKNOWN`: not yet computed).
-    rim_room: Vec<u32>,
+    /// Per disk, the index of the vertex its points are located from (`u32::MAX`: not yet
+    /// known), see [`Rooms::start_vertex`].
+    start: Vec<Cell<u32>>,
 }
 
 const NONE_ROOM: u32 = u32::MAX;
-const UNKNOWN: u32 = u32::MAX - 1;
 
 /// The disks that belong to a component of the union (disks overlapping by more than 2δ)
 /// whose bounding box has a diagonal of at least `extent`. Leaving the others out of the rooms
@@ -126,6 +130,21 @@ fn large_components(world: &DiskWorld, extent: Real) -> Vec<bool> {
             boxes[r].is_some_and(|bx| bx.diagonal() >= extent)
         })
         .collect()
+}
+
+/// A heap entry popping the smallest value first (ties to the smaller index).
+#[derive(PartialEq)]
+struct Queued(Real, u32);
+impl Eq for Queued {}
+impl PartialOrd for Queued {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Queued {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
 }
 
 /// How a point of an edge's line at parameter `t` (metres from `a`) lies in the end disks.
@@ -232,6 +251,42 @@ impl Rooms {
                 parent[r0 as usize] = r1;
             }
         }
+        // Rooms split by a gate that is wide for the smaller of them are merged, the widest
+        // (relative to that room) first: a gate only helps when it is a bottleneck.
+        let mut area = vec![0.0; faces];
+        for f in tri.inner_faces() {
+            let [a, b, c] = f.positions();
+            let i = find(&mut parent, f.fix().index() as u32) as usize;
+            area[i] += ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)).abs() / 2.0;
+        }
+        let ratio = |parent: &mut [u32], area: &[Real], i: usize| {
+            let (span, f0, f1) = narrow[i];
+            let (r0, r1) = (find(parent, f0), find(parent, f1));
+            if r0 == r1 {
+                return None;
+            }
+            let smaller = area[r0 as usize].min(area[r1 as usize]);
+            Some(span.a.dist(span.b) / smaller.max(1e-300).sqrt())
+        };
+        let mut heap: BinaryHeap<Queued> = (0..narrow.len())
+            .filter_map(|i| ratio(&mut parent, &area, i).map(|q| Queued(-q, i as u32)))
+            .collect();
+        while let Some(Queued(q, i)) = heap.pop() {
+            let Some(now) = ratio(&mut parent, &area, i as usize) else {
+                continue;
+            };
+            if now < -q {
+                heap.push(Queued(-now, i));
+                continue;
+            }
+            if now < MERGE {
+                break;
+            }
+            let (_, f0, f1) = narrow[i as usize];
+            let (r0, r1) = (find(&mut parent, f0), find(&mut parent, f1));
+            parent[r0 as usize] = r1;
+            area[r1 as usize] += area[r0 as usize];
+        }
         let mut room_of_face = vec![0u32; faces];
         let mut room_id = vec![u32::MAX; faces];
         let mut rooms = 0u32;
@@ -267,30 +322,16 @@ impl Rooms {
             gates: Vec::new(),
             goal_room: 0,
             goal,
-            vertex_of_disk: vec![None; world.disks().len()],
-            rim_room: vec![UNKNOWN; world.disks().len()],
+            start: vec![Cell::new(u32::MAX); world.disks().len()],
         };
         for v in rooms_out.tri.fixed_vertices() {
             let s = *rooms_out.tri.vertex(v).data();
             if s.disk != u32::MAX {
-                rooms_out.vertex_of_disk[s.disk as usize] = Some(v);
+                rooms_out.start[s.disk as usize].set(v.index() as u32);
             }
         }
         rooms_out.goal_room = rooms_out.locate(goal, None)?;
         // Dijkstra from the goal over the gates.
-        #[derive(PartialEq)]
-        struct Queued(Real, u32);
-        impl Eq for Queued {}
-        impl PartialOrd for Queued {
-            fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-                Some(self.cmp(o))
-            }
-        }
-        impl Ord for Queued {
-            fn cmp(&self, o: &Self) -> Ordering {
-                o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-            }
-        }
         let mut heap = BinaryHeap::new();
         for &i in &all_of_room[rooms_out.goal_room as usize] {
             let d = gates[i as usize].span.dist_to_point(goal);
@@ -330,7 +371,7 @@ impl Rooms {
     }
 
     /// The room of `x`, located from the vertex `hint`.
-    fn locate(&self, x: Point, hint: Option<spade::handles::FixedVertexHandle>) -> Option<u32> {
+    fn locate(&self, x: Point, hint: Option<FixedVertexHandle>) -> Option<u32> {
         let p = Point2::new(x.x, x.y);
         let at = match hint {
             Some(h) => self.tri.locate_with_hint(p, h),
@@ -356,50 +397,69 @@ impl Rooms {
         }
     }
 
-    /// The room the whole circle of `disk` lies in, if one does.
-    fn rim_room(&mut self, world: &DiskWorld, disk: u32) -> u32 {
-        let cached = self.rim_room[disk as usize];
-        if cached != UNKNOWN {
-            return cached;
+    /// The vertex to walk from towards the points of `disk`: its centre's when triangulated,
+    /// else a corner of the triangle holding its centre (found once).
+    fn start_vertex(&self, world: &DiskWorld, disk: u32) -> Option<FixedVertexHandle> {
+        let cached = self.start[disk as usize].get();
+        if cached != u32::MAX {
+            return Some(FixedVertexHandle::from_index(cached as usize));
         }
-        let d = world.disks()[disk as usize];
-        let room = self.vertex_of_disk[disk as usize]
-            .filter(|&v| {
-                // The vertex is this disk's (not a larger one's at the same centre).
-                self.tri.vertex(v).data().disk == disk
-            })
-            .and_then(|v| {
-                let mut room = None;
-                for e in self.tri.vertex(v).out_edges() {
-                    let f = e.face().as_inner()?;
-                    let r = self.room_of_face[f.fix().index()];
-                    if room.is_some_and(|q| q != r) {
-                        return None;
-                    }
-                    room = Some(r);
-                    // The edge of the face opposite the centre must stay clear of the circle.
-                    let next = e.next();
-                    let [a, b] = next.positions();
-                    let far = Segment::new(Point::new(a.x, a.y), Point::new(b.x, b.y));
-                    if far.dist_to_point(d.center) <= d.radius * (1.0 + 1e-9) + 1e-9 {
-                        return None;
-                    }
-                }
-                room
-            })
-            .unwrap_or(NONE_ROOM);
-        self.rim_room[disk as usize] = room;
-        room
+        let c = world.disks()[disk as usize].center;
+        let v = match self.tri.locate(Point2::new(c.x, c.y)) {
+            PositionInTriangulation::OnVertex(v) => v,
+            PositionInTriangulation::OnEdge(e) => self.tri.directed_edge(e).from().fix(),
+            PositionInTriangulation::OnFace(f) => self.tri.face(f).vertices()[0].fix(),
+            _ => return None,
+        };
+        self.start[disk as usize].set(v.index() as u32);
+        Some(v)
+    }
+
+    /// The room of `x`, walking the triangles from vertex `v` straight towards `x`: a few
+    /// steps from a disk's centre to a point of its circle. `None` when the walk meets a
+    /// degenerate case or goes on too long (then `x` is located from scratch).
+    fn walk(&self, v: FixedVertexHandle, x: Point) -> Option<u32> {
+        let p = |q: Point2<Real>| Point::new(q.x, q.y);
+        let c = p(self.tri.vertex(v).position());
+        let d = x - c;
+        // The triangle at the vertex whose corner holds the direction to x; its side opposite
+        // the centre has the direction's right on its start, its left on its end.
+        let first = self.tri.vertex(v).out_edges().find(|e| {
+            let (w, u) = (p(e.to().position()) - c, p(e.next().to().position()) - c);
+            e.face().as_inner().is_some() && w.cross(d) >= 0.0 && d.cross(u) >= 0.0
+        })?;
+        let mut side = first.next();
+        for _ in 0..64 {
+            let [a, b] = side.positions().map(p);
+            if (b - a).cross(x - a) >= 0.0 {
+                return side
+                    .face()
+                    .as_inner()
+                    .map(|f| self.room_of_face[f.fix().index()]);
+            }
+            let twin = side.rev();
+            twin.face().as_inner()?;
+            let o = p(twin.next().to().position());
+            side = if d.cross(o - c) > 0.0 {
+                twin.next()
+            } else {
+                twin.prev()
+            };
+        }
+        None
     }
 
     /// The lower bound on the distance from `x` to the goal: `x` a point of the circle of
     /// `disk`, or any free point for `None`.
-    pub(crate) fn bound(&mut self, world: &DiskWorld, disk: Option<u32>, x: Point) -> Real {
+    pub(crate) fn bound(&self, world: &DiskWorld, disk: Option<u32>, x: Point) -> Real {
         let straight = x.dist(self.goal);
-        let mut room = disk.map_or(NONE_ROOM, |d| self.rim_room(world, d));
+        let mut room = NONE_ROOM;
+        let from = disk.and_then(|d| self.start_vertex(world, d));
+        if let Some(v) = from {
+            room = self.walk(v, x).unwrap_or(NONE_ROOM);
+        }
         if room == NONE_ROOM {
-            let hint = disk.and_then(|d| self.vertex_of_disk[d as usize]);
-            match self.locate(x, hint) {
+            match self.locate(x, from) {
                 Some(r) => room = r,
                 None => return straight,
             }
@@ -531,7 +591,7 @@ mod tests {
             if !w.point_free(g) {
                 return Ok(());
             }
-            let Some(mut rooms) = Rooms::new(&w, g) else {
+            let Some(rooms) = Rooms::new(&w, g) else {
                 return Err(TestCaseError::fail("no triangulation"));
             };
             let mut rng = Rng::new(seed ^ 0x5eed);
@@ -585,7 +645,7 @@ mod tests {
             0.0,
         );
         let (x, g) = (Point::new(10.0, 5.0), Point::new(30.0, 5.0));
-        let mut rooms = Rooms::new(&w, g).expect("a triangulation");
+        let rooms = Rooms::new(&w, g).expect("a triangulation");
         // The gate's lower end: the top of the disk at y = 24, δ inside it.
         let end = Point::new(20.0, 25.0 - DELTA);
         let expected = x.dist(end) + end.dist(g);

@@ -258,7 +258,7 @@ impl<'w> Search<'w> {
             let mut dropped = self.dropped;
             let (world, goal) = (self.world, self.goal);
             let union = (self.graph == Graph::Union).then_some(&self.rims[..]);
-            let rooms = &mut self.rooms;
+            let rooms = &self.rooms;
             let rails = build_rails(
                 world,
                 rim,
@@ -337,7 +337,7 @@ impl<'w> Search<'w> {
         let mut dropped = self.dropped;
         let world = self.world;
         let union = (self.graph == Graph::Union).then_some(&self.rims[..]);
-        let rooms = &mut self.rooms;
+        let rooms = &self.rooms;
         let rail = start_rail(
             world,
             &self.candidates,
@@ -510,13 +510,7 @@ impl<'w> Search<'w> {
 
 /// The search's lower bound on the distance from `x` (a point of disk `target`, or the goal for
 /// [`NONE`]) to the goal: the rooms' when built, else the straight line.
-fn heuristic(
-    rooms: &mut Option<Rooms>,
-    world: &DiskWorld,
-    goal: Point,
-    target: u32,
-    x: Point,
-) -> Real {
+fn heuristic(rooms: &Option<Rooms>, world: &DiskWorld, goal: Point, target: u32, x: Point) -> Real {
     match rooms {
         Some(r) if target != NONE => r.bound(world, Some(target), x),
         _ => x.dist(goal),
