@@ -57,12 +57,16 @@
 //! of O(cells crossed × disks per cell). A* with the Euclidean heuristic reaches only disks near
 //! the ellipse of paths no longer than the answer, so a pass costs O(k m log m) for the k disks
 //! reached, not the O(n³) of building the whole graph; the passes grow geometrically, so the
-//! last one dominates. Measured by `examples/visibility_paper_maps.rs` on a shared 2-core Xeon:
-//! a median of 0.05–0.5 ms on the paper's five maps (144–224 disks), about 20 ms with 1,656
-//! disks and 0.6 s with 6,624. Where the optimum is far longer than the straight line (the
-//! hard families, `examples/visibility_hard_maps.rs`), the ellipse takes in most of the map:
-//! medians of 4–17 ms on walls, gaps, nested, maze and walls500 (p95 up to 42 ms, on maze),
-//! under 1 ms on the others.
+//! last one dominates. Where the first pass fails (the optimum is more than 0.5 % longer than
+//! the straight line), the later passes are ordered by a lower bound that follows the gaps of
+//! long walls (`rooms.rs`: a Delaunay triangulation of the centres of the union's large
+//! components, by the `spade` crate, cut into rooms joined by narrow gates), built once per
+//! search in O(n log n) and used only when it sees a detour from the start. Measured by
+//! `examples/visibility_paper_maps.rs` on a shared 2-core machine: a median of 0.05–0.8 ms on the
+//! paper's five maps (144–224 disks), about 6 ms with 1,656 disks and 90 ms with 6,624. On the
+//! hard families (`examples/visibility_hard_maps.rs`, 50 seeds), medians of 2–4 ms on walls,
+//! gaps, nested and walls500 (p95 up to 22 ms, on nested), 6 ms on maze (p95 40 ms: the rooms
+//! do not narrow a maze's search), about 1 ms or less on the others.
 //!
 //! ```
 //! use mrrt_core::geometry::{Aabb, Disk, Point};

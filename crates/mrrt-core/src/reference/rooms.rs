@@ -365,9 +365,10 @@ impl Rooms {
         Some(rooms_out)
     }
 
-    /// Whether the rooms tell more than the straight line anywhere (some room is not the goal's).
-    pub(crate) fn is_useful(&self) -> bool {
-        self.gates_of_room.len() > 1
+    /// Whether the rooms see a detour from `start`: their bound there exceeds the straight
+    /// line. Where they see none, ordering the search by them would only cost time.
+    pub(crate) fn sees_detour(&self, world: &DiskWorld, start: Point) -> bool {
+        self.bound(world, None, start) > start.dist(self.goal)
     }
 
     /// The room of `x`, located from the vertex `hint`.

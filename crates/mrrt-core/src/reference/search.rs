@@ -9,12 +9,17 @@
 //! where `key_k = r α_k + len_k + h(head_k)` does not depend on the arrival. So the
 //! departures of each rim are sorted along it with a range-minimum tree over their keys, and an
 //! arrival enumerates the departures in its free window in increasing `f` (pop the window's
-//! minimum, push the two sub-windows on either side). The heuristic `h` is the distance to the
-//! goal (consistent: a segment is as long as its chord, an arc longer), entries pop in `f`
-//! order with ties to the earliest pushed, and an entry's tangent segment is collision-checked
-//! only when it pops, so the first free segment to the goal ends the search with a shortest
-//! path. A departure is taken once (the first time is the cheapest), and an arrival that
-//! another arrival on the same rim reaches more cheaply along a free arc is dropped.
+//! minimum, push the two sub-windows on either side). A taken departure's key becomes
+//! infinite, so a window never offers it again (a window queued before is queued once more at
+//! its best untaken departure). The heuristic `h` is consistent: the straight-line distance to
+//! the goal in the first pass (a segment is as long as its chord, an arc longer), and in the
+//! later ones the bound of `rooms.rs`, which follows the gaps in long walls and never falls
+//! below the straight line. Entries pop in `f` order with ties to the earliest pushed, and an
+//! entry's tangent segment is collision-checked only when it pops (the disks that last blocked
+//! a segment from the same rim first), so the first free segment to the goal ends the search
+//! with a shortest path. A departure is taken once (the first time is the cheapest), and an
+//! arrival that another arrival on the same rim reaches more cheaply along a free arc is
+//! dropped before its segment is checked.
 //!
 //! Each pass is bounded by a length U: a disk no path of length ≤ U can touch (outside the
 //! ellipse |s − x| + |x − g| ≤ U) gets no tangents, and a tangent or entry whose lower bound
@@ -332,7 +337,7 @@ impl<'w> Search<'w> {
         }
         self.candidates = candidates;
         if self.stats.passes > 1 && self.rooms.is_none() && self.graph == Graph::Union {
-            self.rooms = Rooms::new(self.world, goal).filter(Rooms::is_useful);
+            self.rooms = Rooms::new(self.world, goal).filter(|r| r.sees_detour(self.world, start));
         }
         let mut dropped = self.dropped;
         let world = self.world;
