@@ -22,13 +22,13 @@
 //! the map; meant for maps of up to a few thousand convex corners (the MovingAI benchmark
 //! maps), with a time limit beyond.
 
+use super::node::Queued;
 use super::{SearchStats, ShortestPath};
 use crate::geometry::CircleArc;
 use crate::geometry::{Point, Real};
 use crate::path::Piece;
 use crate::planners::Status;
 use crate::world::{CellWorld, CollisionChecker, MapWorld, PolygonWorld};
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::time::Instant;
@@ -215,20 +215,6 @@ struct Arrival {
     point: Point,
     cost: Real,
     parent: Option<usize>,
-}
-
-#[derive(PartialEq)]
-struct Queued(Real, usize);
-impl Eq for Queued {}
-impl PartialOrd for Queued {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Queued {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
 }
 
 /// The convex corners of the blocked region of `w`'s grid.
@@ -491,7 +477,7 @@ fn run<W: CornerWorld>(
     // Best cost of each arrival, keyed by corner, orientation and angle.
     let mut best: HashMap<(usize, i8, u64), Real> = HashMap::new();
     let push = |nodes: &mut Vec<Arrival>,
-                heap: &mut BinaryHeap<Queued>,
+                heap: &mut BinaryHeap<Queued<usize>>,
                 best: &mut HashMap<(usize, i8, u64), Real>,
                 a: Arrival| {
         if let End::Arc { k, s, theta } = a.at {

@@ -77,3 +77,18 @@ pub(crate) enum Ending {
     /// The time limit passed.
     Timeout,
 }
+
+/// A heap entry that pops the smallest cost first, ties to the smaller id.
+#[derive(PartialEq)]
+pub(crate) struct Queued<I>(pub Real, pub I);
+impl<I: Ord> Eq for Queued<I> {}
+impl<I: Ord> PartialOrd for Queued<I> {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl<I: Ord> Ord for Queued<I> {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}

@@ -9,7 +9,7 @@
 //! crossed only on its *span*, the part less than δ deep in its end disks. Triangles joined
 //! across wide edges (span over [`GATE_WIDTH`]) form a room, and two rooms split by an edge
 //! that is wide for the smaller of them ([`MERGE`]) are one; the narrow edges left between two
-//! rooms are its gates. Only the components of the union larger than [`MIN_EXTENT`] are
+//! rooms are its gates. Only the clusters of overlapping disks larger than [`MIN_EXTENT`] are
 //! triangulated (leaving obstacles out only weakens the bound). A path from a point of room R to the goal, in another room, leaves R
 //! through one of R's gates G at some point y, so its length is at least
 //!
@@ -27,14 +27,15 @@
 //!
 //! Never below `|x − g|` either (the first term), so it only ever narrows the search.
 
+use super::node::Queued;
 use crate::geometry::{clip_segment, Aabb, Point, Real, Segment};
+use crate::world::polygons::dist2_segment_segment;
 use crate::world::{CollisionChecker, DiskWorld};
 use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
 use spade::{DelaunayTriangulation, HasPosition, Point2, PositionInTriangulation, Triangulation};
 use std::cell::Cell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-use std::ops::ControlFlow;
 
 /// Depth inside a disk no path reaches (far above the search's tolerance), metres.
 const DELTA: Real = 1e-6;
@@ -46,8 +47,8 @@ const GATE_WIDTH: Real = 0.06;
 /// smaller one's area are one room.
 const MERGE: Real = 1.0;
 
-/// The smallest extent (bounding-box diagonal) of a component of the union that enters the
-/// rooms, as a fraction of the bounds' diagonal.
+/// The smallest extent (bounding-box diagonal) of a cluster of overlapping disks that enters
+/// the rooms, as a fraction of the bounds' diagonal.
 const MIN_EXTENT: Real = 0.05;
 
 /// A triangulated point: a disk centre (its radius; the largest disk of those sharing the
@@ -92,59 +93,23 @@ pub(crate) struct Rooms {
 
 const NONE_ROOM: u32 = u32::MAX;
 
-/// The disks that belong to a component of the union (disks overlapping by more than 2δ)
-/// whose bounding box has a diagonal of at least `extent`. Leaving the others out of the rooms
-/// only weakens the bound. O(n × disks near each).
-fn large_components(world: &DiskWorld, extent: Real) -> Vec<bool> {
+/// The disks of the clusters of overlapping disks whose bounding box has a diagonal of at
+/// least `extent`. Leaving the others out of the rooms only weakens the bound.
+fn large_clusters(world: &DiskWorld, extent: Real) -> Vec<bool> {
     let disks = world.disks();
-    let n = disks.len();
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn find(parent: &mut [u32], mut i: u32) -> u32 {
-        while parent[i as usize] != i {
-            parent[i as usize] = parent[parent[i as usize] as usize];
-            i = parent[i as usize];
-        }
-        i
-    }
-    for (i, d) in disks.iter().enumerate() {
-        let reach = Point::new(d.radius, d.radius);
-        let _ = world.visit_near_box(&Aabb::new(d.center - reach, d.center + reach), |j| {
-            let e = &disks[j as usize];
-            if (j as usize) > i && d.center.dist(e.center) <= d.radius + e.radius - 2.0 * DELTA {
-                let (a, c) = (find(&mut parent, i as u32), find(&mut parent, j));
-                parent[a as usize] = c;
-            }
-            ControlFlow::Continue(())
+    let mut keep = vec![false; disks.len()];
+    for members in world.overlap_clusters() {
+        let bx = members.iter().fold(None, |bx: Option<Aabb>, &i| {
+            let d = disks[i as usize];
+            let r = Point::new(d.radius, d.radius);
+            let (lo, hi) = (d.center - r, d.center + r);
+            Some(bx.map_or(Aabb::new(lo, hi), |b| b.include(lo).include(hi)))
         });
+        if bx.is_some_and(|b| b.diagonal() >= extent) {
+            members.iter().for_each(|&i| keep[i as usize] = true);
+        }
     }
-    let mut boxes: Vec<Option<Aabb>> = vec![None; n];
-    for (i, d) in disks.iter().enumerate() {
-        let r = find(&mut parent, i as u32) as usize;
-        let reach = Point::new(d.radius, d.radius);
-        let bx = Aabb::new(d.center - reach, d.center + reach);
-        boxes[r] = Some(boxes[r].map_or(bx, |o| o.include(bx.min).include(bx.max)));
-    }
-    (0..n)
-        .map(|i| {
-            let r = find(&mut parent, i as u32) as usize;
-            boxes[r].is_some_and(|bx| bx.diagonal() >= extent)
-        })
-        .collect()
-}
-
-/// A heap entry popping the smallest value first (ties to the smaller index).
-#[derive(PartialEq)]
-struct Queued(Real, u32);
-impl Eq for Queued {}
-impl PartialOrd for Queued {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Queued {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
+    keep
 }
 
 /// How a point of an edge's line at parameter `t` (metres from `a`) lies in the end disks.
@@ -157,7 +122,7 @@ impl Rooms {
     /// triangulated (then the search keeps the straight-line bound). O(n log n).
     pub(crate) fn new(world: &DiskWorld, goal: Point) -> Option<Rooms> {
         let b = world.bounds();
-        let keep = large_components(world, MIN_EXTENT * b.min.dist(b.max));
+        let keep = large_clusters(world, MIN_EXTENT * b.min.dist(b.max));
         let mut sites: Vec<Site> = world
             .disks()
             .iter()
@@ -200,6 +165,7 @@ impl Rooms {
             i
         }
         let wide = GATE_WIDTH * b.min.dist(b.max);
+        let inside = b.inflate(DELTA);
         // Narrow edges: (span, face, face).
         let mut narrow: Vec<(Segment, u32, u32)> = Vec::new();
         for e in tri.undirected_edges() {
@@ -236,10 +202,6 @@ impl Rooms {
                 len
             };
             // Only the part inside the bounds can be crossed.
-            let inside = Aabb::new(
-                b.min - Point::new(DELTA, DELTA),
-                b.max + Point::new(DELTA, DELTA),
-            );
             let Some((a, c)) = clip_segment(pa + u * t0, pa + u * t1.max(t0), &inside) else {
                 continue;
             };
@@ -255,9 +217,9 @@ impl Rooms {
         // (relative to that room) first: a gate only helps when it is a bottleneck.
         let mut area = vec![0.0; faces];
         for f in tri.inner_faces() {
-            let [a, b, c] = f.positions();
+            let [a, b, c] = f.positions().map(|q| Point::new(q.x, q.y));
             let i = find(&mut parent, f.fix().index() as u32) as usize;
-            area[i] += ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)).abs() / 2.0;
+            area[i] += (b - a).cross(c - a).abs() / 2.0;
         }
         let ratio = |parent: &mut [u32], area: &[Real], i: usize| {
             let (span, f0, f1) = narrow[i];
@@ -268,7 +230,7 @@ impl Rooms {
             let smaller = area[r0 as usize].min(area[r1 as usize]);
             Some(span.a.dist(span.b) / smaller.max(1e-300).sqrt())
         };
-        let mut heap: BinaryHeap<Queued> = (0..narrow.len())
+        let mut heap: BinaryHeap<Queued<u32>> = (0..narrow.len())
             .filter_map(|i| ratio(&mut parent, &area, i).map(|q| Queued(-q, i as u32)))
             .collect();
         while let Some(Queued(q, i)) = heap.pop() {
@@ -345,7 +307,8 @@ impl Rooms {
             let g = gates[i as usize];
             for r in g.rooms {
                 for &j in &all_of_room[r as usize] {
-                    let nd = d + segment_distance(&g.span, &gates[j as usize].span);
+                    let o = gates[j as usize].span;
+                    let nd = d + dist2_segment_segment(g.span.a, g.span.b, o.a, o.b).sqrt();
                     if nd < gates[j as usize].to_goal {
                         gates[j as usize].to_goal = nd;
                         heap.push(Queued(nd, j));
@@ -512,20 +475,6 @@ fn through(s: &Segment, x: Point, g: Point) -> Real {
         }
     }
     (x.dist(s.a) + s.a.dist(g)).min(x.dist(s.b) + s.b.dist(g))
-}
-
-/// The distance between two segments.
-fn segment_distance(p: &Segment, q: &Segment) -> Real {
-    let cross = |a: Point, b: Point, c: Point| (b - a).cross(c - a);
-    let (d1, d2) = (cross(p.a, p.b, q.a), cross(p.a, p.b, q.b));
-    let (d3, d4) = (cross(q.a, q.b, p.a), cross(q.a, q.b, p.b));
-    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
-        return 0.0;
-    }
-    p.dist_to_point(q.a)
-        .min(p.dist_to_point(q.b))
-        .min(q.dist_to_point(p.a))
-        .min(q.dist_to_point(p.b))
 }
 
 #[cfg(test)]

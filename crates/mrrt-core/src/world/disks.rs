@@ -138,6 +138,12 @@ impl DiskWorld {
         self.clusters();
     }
 
+    /// The clusters of overlapping disks, each as its disks' ids.
+    pub(crate) fn overlap_clusters(&self) -> impl Iterator<Item = &[u32]> {
+        let c = self.clusters();
+        (0..c.count() as u32).map(move |i| c.members(i))
+    }
+
     fn clusters(&self) -> &Clusters {
         self.clusters.get_or_init(|| {
             // Union-find over overlapping pairs (each pair from the grid, once).
