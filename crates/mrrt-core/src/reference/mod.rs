@@ -61,12 +61,16 @@
 //! the straight line), the later passes are ordered by a lower bound that follows the gaps of
 //! long walls (`rooms.rs`: a Delaunay triangulation of the centres of the union's large
 //! components, by the `spade` crate, cut into rooms joined by narrow gates), built once per
-//! search in O(n log n) and used only when it sees a detour from the start. Measured by
+//! search in O(n log n) and used only when it sees a detour from the start, and, where the
+//! rooms leave a known path's length well above their bound (a maze, nested rings), by the
+//! larger of it and a bound that follows corridors (`lattice.rs`: king moves over the cells of
+//! a lattice that the disks do not cover, a breadth-first search from the goal's cell over at
+//! most 32,768 cells). Measured by
 //! `examples/visibility_paper_maps.rs` on a shared 2-core machine: a median of 0.05–0.8 ms on the
 //! paper's five maps (144–224 disks), about 6 ms with 1,656 disks and 90 ms with 6,624. On the
-//! hard families (`examples/visibility_hard_maps.rs`, 50 seeds), medians of 2–4 ms on walls,
-//! gaps, nested and walls500 (p95 up to 22 ms, on nested), 6 ms on maze (p95 40 ms: the rooms
-//! do not narrow a maze's search), about 1 ms or less on the others.
+//! hard families (`examples/visibility_hard_maps.rs`, 50 seeds), medians of 2–5 ms on walls,
+//! gaps, nested, maze and walls500 (p95 up to 18 ms, on nested; 12 ms on maze), about 1 ms or
+//! less on the others.
 //!
 //! ```
 //! use mrrt_core::geometry::{Aabb, Disk, Point};
@@ -78,6 +82,7 @@
 //! assert!((p.length - expected).abs() < 1e-12);
 //! ```
 
+mod lattice;
 mod node;
 mod pocket;
 mod rail;

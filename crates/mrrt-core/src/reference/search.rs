@@ -14,7 +14,8 @@
 //! its best untaken departure). The heuristic `h` is consistent: the straight-line distance to
 //! the goal in the first pass (a segment is as long as its chord, an arc longer), and in the
 //! later ones the bound of `rooms.rs`, which follows the gaps in long walls and never falls
-//! below the straight line. Entries pop in `f` order with ties to the earliest pushed, and an
+//! below the straight line, or the larger of it and the king-move bound of `lattice.rs`, which
+//! follows corridors (a maximum of consistent bounds is one). Entries pop in `f` order with ties to the earliest pushed, and an
 //! entry's tangent segment is collision-checked only when it pops (the disks that last blocked
 //! a segment from the same rim first), so the first free segment to the goal ends the search
 //! with a shortest path. A departure is taken once (the first time is the cheapest), and an
@@ -30,6 +31,7 @@
 //! no path exists. The first U is 0.5 % above the straight-line distance and the slack grows
 //! fourfold per pass, so the last pass dominates the cost.
 
+use super::lattice::Lattice;
 use super::node::{Arrival, Ending, Entry, NONE};
 use super::pocket::recessed;
 use super::rail::{build_rails, start_rail, Departure, Rail};
@@ -48,6 +50,10 @@ use std::time::Instant;
 /// indexes): a search that reaches it ends as at its time limit, so no time limit lets the
 /// tangent graph of a huge world grow without bound.
 const MAX_HELD: usize = 6_000_000;
+
+/// The lattice is built only where no path is known within this factor of the rooms' bound
+/// (or the straight line) at the start.
+const LATTICE_DETOUR: Real = 1.1;
 
 /// How many of the disks that blocked a departure of a disk are tried first on its next ones.
 const BLOCKERS: usize = 4;
@@ -97,6 +103,13 @@ pub(crate) struct Search<'w> {
     /// The rooms bounding the distance to the goal (`None`: the straight line; built for the
     /// passes after the first, see [`Rooms`]).
     rooms: Option<Rooms>,
+    /// The king-move bound on a lattice of cells (`None`: not built; built with the rooms,
+    /// see [`Lattice`]), used where it sees a detour from the start.
+    lattice: Option<Lattice>,
+    /// Whether the rooms and the lattice have been considered (once per search).
+    bounds_built: bool,
+    /// The length of a free path known to the search (∞ when none is).
+    upper: Real,
     /// Every arrival reached, in the order reached.
     pub arrivals: Vec<Arrival>,
     /// Counters.
@@ -126,6 +139,9 @@ impl<'w> Search<'w> {
             candidates: Vec::new(),
             dropped: Real::INFINITY,
             rooms: None,
+            lattice: None,
+            bounds_built: false,
+            upper: Real::INFINITY,
             arrivals: Vec::new(),
             stats: SearchStats::default(),
         }
@@ -263,7 +279,7 @@ impl<'w> Search<'w> {
             let mut dropped = self.dropped;
             let (world, goal) = (self.world, self.goal);
             let union = (self.graph == Graph::Union).then_some(&self.rims[..]);
-            let rooms = &self.rooms;
+            let (rooms, lattice) = (&self.rooms, &self.lattice);
             let rails = build_rails(
                 world,
                 rim,
@@ -273,7 +289,7 @@ impl<'w> Search<'w> {
                 (self.start, goal),
                 self.bound,
                 &mut dropped,
-                &mut |target, x| heuristic(rooms, world, goal, target, x),
+                &mut |target, x| heuristic(rooms, lattice, world, goal, target, x),
             );
             self.dropped = dropped;
             self.held += rails[0].dep.len() + rails[1].dep.len();
@@ -302,6 +318,7 @@ impl<'w> Search<'w> {
                     if let Some(ask) = upper.take() {
                         if let Some(u) = ask().filter(|u| u.is_finite()) {
                             cap = u * (1.0 + 1e-9) + TOLERANCE;
+                            self.upper = cap;
                         }
                     }
                     let next = self.dropped.max(straight + 4.0 * (bound - straight));
@@ -327,22 +344,32 @@ impl<'w> Search<'w> {
         self.arrivals.clear();
         self.rails.iter_mut().for_each(|r| *r = None);
         self.held = 0;
+        if self.stats.passes > 1 && !self.bounds_built && self.graph == Graph::Union {
+            self.bounds_built = true;
+            self.rooms = Rooms::new(self.world, goal).filter(|r| r.sees_detour(self.world, start));
+            // Where the rooms' bound, or the straight line, is already near a known path's
+            // length, the lattice could narrow the search too little to pay for itself.
+            let straight = start.dist(goal);
+            let known = match &self.rooms {
+                Some(r) => r.bound(self.world, None, start),
+                None => straight,
+            };
+            if self.upper > LATTICE_DETOUR * known {
+                self.lattice = Lattice::new(self.world, goal).filter(|l| l.bound(start) > straight);
+            }
+        }
         let mut candidates = Vec::new();
         for (j, d) in self.world.disks().iter().enumerate() {
-            if self.within(super::node::through_disk(start, goal, d))
-                && (self.graph != Graph::Union || self.is_on_rim(j as u32))
-            {
+            let lb = super::node::through_disk(start, goal, d);
+            if self.within(lb) && (self.graph != Graph::Union || self.is_on_rim(j as u32)) {
                 candidates.push(j as u32);
             }
         }
         self.candidates = candidates;
-        if self.stats.passes > 1 && self.rooms.is_none() && self.graph == Graph::Union {
-            self.rooms = Rooms::new(self.world, goal).filter(|r| r.sees_detour(self.world, start));
-        }
         let mut dropped = self.dropped;
         let world = self.world;
         let union = (self.graph == Graph::Union).then_some(&self.rims[..]);
-        let rooms = &self.rooms;
+        let (rooms, lattice) = (&self.rooms, &self.lattice);
         let rail = start_rail(
             world,
             &self.candidates,
@@ -350,7 +377,7 @@ impl<'w> Search<'w> {
             (start, goal),
             bound,
             &mut dropped,
-            &mut |target, x| heuristic(rooms, world, goal, target, x),
+            &mut |target, x| heuristic(rooms, lattice, world, goal, target, x),
         );
         self.dropped = dropped;
         let none = Rail::new(Vec::new(), Vec::new());
@@ -514,10 +541,25 @@ impl<'w> Search<'w> {
 }
 
 /// The search's lower bound on the distance from `x` (a point of disk `target`, or the goal for
-/// [`NONE`]) to the goal: the rooms' when built, else the straight line.
-fn heuristic(rooms: &Option<Rooms>, world: &DiskWorld, goal: Point, target: u32, x: Point) -> Real {
-    match rooms {
-        Some(r) if target != NONE => r.bound(world, Some(target), x),
-        _ => x.dist(goal),
+/// [`NONE`]) to the goal: the larger of the rooms' (when built, else the straight line) and
+/// the lattice's (when built).
+fn heuristic(
+    rooms: &Option<Rooms>,
+    lattice: &Option<Lattice>,
+    world: &DiskWorld,
+    goal: Point,
+    target: u32,
+    x: Point,
+) -> Real {
+    if target == NONE {
+        return x.dist(goal);
+    }
+    let h = match rooms {
+        Some(r) => r.bound(world, Some(target), x),
+        None => x.dist(goal),
+    };
+    match lattice {
+        Some(l) => h.max(l.bound(x)),
+        None => h,
     }
 }
