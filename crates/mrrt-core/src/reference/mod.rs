@@ -65,12 +65,12 @@
 //! rooms leave a known path's length well above their bound (a maze, nested rings), by the
 //! larger of it and a bound that follows corridors (`lattice.rs`: king moves over the cells of
 //! a lattice that the disks do not cover, a breadth-first search from the goal's cell over at
-//! most 32,768 cells). Measured by
+//! most 32,768 cells), or by that bound alone where it sees further from the start. Measured by
 //! `examples/visibility_paper_maps.rs` on a shared 2-core machine: a median of 0.05–0.8 ms on the
 //! paper's five maps (144–224 disks), about 6 ms with 1,656 disks and 90 ms with 6,624. On the
 //! hard families (`examples/visibility_hard_maps.rs`, 50 seeds), medians of 2–5 ms on walls,
-//! gaps, nested, maze and walls500 (p95 up to 18 ms, on nested; 12 ms on maze), about 1 ms or
-//! less on the others.
+//! gaps, nested, maze and walls500 (p95 about 20 ms on nested, 12–16 ms on maze), about 1 ms
+//! or less on the others.
 //!
 //! ```
 //! use mrrt_core::geometry::{Aabb, Disk, Point};

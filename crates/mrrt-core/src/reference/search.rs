@@ -15,7 +15,8 @@
 //! the goal in the first pass (a segment is as long as its chord, an arc longer), and in the
 //! later ones the bound of `rooms.rs`, which follows the gaps in long walls and never falls
 //! below the straight line, or the larger of it and the king-move bound of `lattice.rs`, which
-//! follows corridors (a maximum of consistent bounds is one). Entries pop in `f` order with ties to the earliest pushed, and an
+//! follows corridors (a maximum of consistent bounds is one), or the latter alone where it
+//! sees further from the start. Entries pop in `f` order with ties to the earliest pushed, and an
 //! entry's tangent segment is collision-checked only when it pops (the disks that last blocked
 //! a segment from the same rim first), so the first free segment to the goal ends the search
 //! with a shortest path. A departure is taken once (the first time is the cheapest), and an
@@ -356,6 +357,15 @@ impl<'w> Search<'w> {
             };
             if self.upper > LATTICE_DETOUR * known {
                 self.lattice = Lattice::new(self.world, goal).filter(|l| l.bound(start) > straight);
+                // Where the lattice sees further than the rooms from the start, the rooms'
+                // bound would rarely raise it and costs more to evaluate.
+                if self
+                    .lattice
+                    .as_ref()
+                    .is_some_and(|l| l.bound(start) >= known)
+                {
+                    self.rooms = None;
+                }
             }
         }
         let mut candidates = Vec::new();
