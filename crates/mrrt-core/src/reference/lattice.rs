@@ -33,7 +33,8 @@
 //!
 //! The bound is about `K a`: the length of the path in king moves, near the true length along
 //! an axis-parallel corridor and `1/√2` of it along a diagonal one, whatever the walls'
-//! widths; the search takes the larger of it, the rooms' bound and the straight line.
+//! widths; the search takes the larger of it and the straight line, and of the rooms' bound
+//! where that sees further from the start.
 
 use crate::geometry::{Disk, Point, Real};
 use crate::world::{CollisionChecker, DiskWorld};
@@ -42,8 +43,9 @@ use crate::world::{CollisionChecker, DiskWorld};
 /// search's tolerance.
 const SHRINK: Real = 1e-6;
 
-/// The cell side, as a fraction of the smallest disk radius (a wall of overlapping disks is
-/// then thick enough for the walk not to step across it, where they overlap by a third or more).
+/// The cell side, as a fraction of the smallest disk radius: a wall of overlapping disks of
+/// equal radii is then thick enough (2√2 cells) for the walk not to step across it wherever
+/// neighbours overlap by a tenth of their diameter or more.
 const SIDE_PER_RADIUS: Real = 0.3;
 
 /// The most cells the lattice has (the side grows beyond the radius rule to keep to it).
