@@ -31,6 +31,11 @@
 //! changes along it by at most its length. A wall of disks at least `2√2 a` thick keeps every
 //! cell of one side from being a neighbour of a cell of the other, so the walk goes round it.
 //!
+//! **Candidates.** The same cells with counts from the start bound the distance from the
+//! start the same way, so a path that touches a disk is at least the least `B_start(c) +
+//! B_goal(c)` over the open cells c of the disk's bounding box (the touching point lies in one
+//! of them): the search gives no tangents to a disk whose least sum is above its bound.
+//!
 //! The bound is about `K a`: the length of the path in king moves, near the true length along
 //! an axis-parallel corridor and `1/√2` of it along a diagonal one, whatever the walls'
 //! widths; the search takes the larger of it and the straight line, and of the rooms' bound
@@ -172,6 +177,54 @@ impl Lattice {
         let mut count = lattice.count;
         breadth_first(&mut count, w, source);
         Some(Lattice { count, ..lattice })
+    }
+
+    /// The same lattice (the same blocked cells) with its counts from `source` instead: the
+    /// bound on the distance from `source`. `None` when `source` is in a blocked cell.
+    pub(crate) fn rebased(&self, source: Point) -> Option<Lattice> {
+        let src = self.cell_of(source);
+        if self.count[src] == BLOCKED {
+            return None;
+        }
+        let mut count: Vec<u32> = self
+            .count
+            .iter()
+            .map(|&k| if k == BLOCKED { BLOCKED } else { UNSEEN })
+            .collect();
+        breadth_first(&mut count, self.nx + 2, src);
+        Some(Lattice {
+            origin: self.origin,
+            side: self.side,
+            nx: self.nx,
+            ny: self.ny,
+            count,
+        })
+    }
+
+    /// A lower bound on the length of a free path from the source of `from_start` to this
+    /// lattice's that touches the disk `d` (∞ when none can): the least sum of the two cell
+    /// bounds over the open cells of the disk's bounding box, where the point it touches lies.
+    pub(crate) fn through_disk(&self, from_start: &Lattice, d: &Disk) -> Real {
+        let w = self.nx + 2;
+        let reach = Point::new(d.radius + SHRINK, d.radius + SHRINK);
+        let (lo, hi) = (
+            self.cell_of(d.center - reach),
+            self.cell_of(d.center + reach),
+        );
+        let mut best = u32::MAX;
+        for j in lo / w..=hi / w {
+            for c in j * w + lo % w..=j * w + hi % w {
+                let (kg, ks) = (self.count[c], from_start.count[c]);
+                if kg < UNSEEN && ks < UNSEEN {
+                    best = best.min(kg.saturating_sub(1) + ks.saturating_sub(1));
+                }
+            }
+        }
+        if best == u32::MAX {
+            Real::INFINITY
+        } else {
+            self.side * best as Real
+        }
     }
 
     /// The index in `count` of the cell holding `x`, or of the cell of the bounds nearest it.
@@ -391,6 +444,48 @@ mod tests {
                 let outside = fine.clone().any(|x| !within(x, -1e-9));
                 let deep = fine.clone().all(|x| within(x, 1e-3));
                 prop_assert!(outside || !deep, "a side deep in the disks is called uncovered");
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(600))]
+        /// From the start, the rebased lattice is never above the true distance, and the
+        /// bound through a disk is never above the shortest path for the disks it touches.
+        #[test]
+        fn the_start_lattice_and_the_bound_through_a_disk_never_exceed_a_path(
+            kind in 0u8..6,
+            seed in any::<u64>(),
+        ) {
+            let (w, s, g) = random_world(kind, seed);
+            if !w.point_free(s) || !w.point_free(g) {
+                return Ok(());
+            }
+            let Some(to_goal) = Lattice::new(&w, g) else { return Ok(()) };
+            let Some(from_start) = to_goal.rebased(s) else {
+                return Err(TestCaseError::fail("a free start in a blocked cell"));
+            };
+            prop_assert_eq!(from_start.bound(s), 0.0);
+            let exact = shortest_path_plain(&w, s, g);
+            if exact.ok() {
+                for p in &exact.polyline {
+                    for d in w.disks() {
+                        if (p.dist(d.center) - d.radius).abs() < 1e-7 {
+                            let lb = to_goal.through_disk(&from_start, d);
+                            prop_assert!(lb <= exact.length + 1e-9,
+                                "through {d:?}: {lb} above the path's {}", exact.length);
+                        }
+                    }
+                }
+            }
+            let mut rng = Rng::new(seed ^ 0x57a7);
+            for _ in 0..3 {
+                let Some(x) = free_point(&w, &mut rng) else { continue };
+                let there = shortest_path_plain(&w, s, x);
+                if there.ok() {
+                    let h = from_start.bound(x);
+                    prop_assert!(h <= there.length + 1e-9, "{h} above {}", there.length);
+                }
             }
         }
     }

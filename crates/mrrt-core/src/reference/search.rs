@@ -24,8 +24,10 @@
 //! dropped before its segment is checked.
 //!
 //! Each pass is bounded by a length U: a disk no path of length ≤ U can touch (outside the
-//! ellipse |s − x| + |x − g| ≤ U) gets no tangents, and a tangent or entry whose lower bound
-//! (distance from the start + its own length + distance to the goal) exceeds U is dropped.
+//! ellipse |s − x| + |x − g| ≤ U, or, once the lattices are built, with the least sum of
+//! their bounds from the start and to the goal over its cells above U) gets no tangents, and
+//! a tangent or entry whose lower bound (distance from the start + its own length + distance
+//! to the goal) exceeds U is dropped.
 //! Every node of a path no longer than U passes these tests, so a pass with U ≥ the optimum
 //! finds the optimum; a pass that finds nothing is repeated with a larger U, at least the
 //! smallest lower bound it dropped. A pass that dropped nothing and found nothing proves that
@@ -55,6 +57,9 @@ const MAX_HELD: usize = 6_000_000;
 /// The lattice is built only where no path is known within this factor of the rooms' bound
 /// (or the straight line) at the start.
 const LATTICE_DETOUR: Real = 1.1;
+
+/// The start's lattice is built only when more disks than this lie in the pass's ellipse.
+const MANY_CANDIDATES: usize = 200;
 
 /// How many of the disks that blocked a departure of a disk are tried first on its next ones.
 const BLOCKERS: usize = 4;
@@ -107,6 +112,9 @@ pub(crate) struct Search<'w> {
     /// The king-move bound on a lattice of cells (`None`: not built; built with the rooms,
     /// see [`Lattice`]), used where it sees a detour from the start.
     lattice: Option<Lattice>,
+    /// The same cells' bound on the distance from the start (built with the lattice), for the
+    /// candidate disks.
+    from_start: Option<Lattice>,
     /// Whether the rooms and the lattice have been considered (once per search).
     bounds_built: bool,
     /// The length of a free path known to the search (∞ when none is).
@@ -141,6 +149,7 @@ impl<'w> Search<'w> {
             dropped: Real::INFINITY,
             rooms: None,
             lattice: None,
+            from_start: None,
             bounds_built: false,
             upper: Real::INFINITY,
             arrivals: Vec::new(),
@@ -366,11 +375,27 @@ impl<'w> Search<'w> {
                 {
                     self.rooms = None;
                 }
+                // The start's count over the cells narrows the candidates; among few disks the
+                // ellipse leaves too few for it to pay for its breadth-first search.
+                let inside = self
+                    .world
+                    .disks()
+                    .iter()
+                    .filter(|d| super::node::through_disk(start, goal, d) <= bound)
+                    .count();
+                if inside > MANY_CANDIDATES {
+                    self.from_start = self.lattice.as_ref().and_then(|l| l.rebased(start));
+                }
             }
         }
         let mut candidates = Vec::new();
         for (j, d) in self.world.disks().iter().enumerate() {
-            let lb = super::node::through_disk(start, goal, d);
+            let mut lb = super::node::through_disk(start, goal, d);
+            if let (Some(to_goal), Some(from_start)) = (&self.lattice, &self.from_start) {
+                if lb <= self.bound {
+                    lb = lb.max(to_goal.through_disk(from_start, d));
+                }
+            }
             if self.within(lb) && (self.graph != Graph::Union || self.is_on_rim(j as u32)) {
                 candidates.push(j as u32);
             }
