@@ -327,17 +327,11 @@ mod tests {
     use super::*;
     use crate::geometry::Aabb;
     use crate::reference::shortest_path_plain;
-    use crate::reference::union_tests::random_world;
+    use crate::reference::union_tests::{free_point, random_world};
     use crate::sampling::Rng;
     use crate::scenarios::HardMap;
     use crate::world::World;
     use proptest::prelude::*;
-
-    /// A free point of `w` drawn from `rng` (a few tries).
-    fn free_point(w: &DiskWorld, rng: &mut Rng) -> Option<Point> {
-        let b = w.bounds();
-        (0..50).map(|_| rng.point_in(b)).find(|&p| w.point_free(p))
-    }
 
     /// The lower-left corner of the cell at index `c` of `l.count`.
     fn corner(l: &Lattice, c: usize) -> Point {

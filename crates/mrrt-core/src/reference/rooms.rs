@@ -482,7 +482,7 @@ mod tests {
     use super::*;
     use crate::geometry::Disk;
     use crate::reference::shortest_path_plain;
-    use crate::reference::union_tests::random_world;
+    use crate::reference::union_tests::{free_point, random_world};
     use crate::sampling::Rng;
     use proptest::prelude::*;
 
@@ -523,12 +523,6 @@ mod tests {
             let (ours, searched) = (through(&s, x, g), through_by_search(&s, x, g));
             prop_assert!((ours - searched).abs() <= 1e-9 * searched.max(1.0), "{ours} vs {searched}");
         }
-    }
-
-    /// A free point of `w` drawn from `rng` (a few tries).
-    fn free_point(w: &DiskWorld, rng: &mut Rng) -> Option<Point> {
-        let b = w.bounds();
-        (0..50).map(|_| rng.point_in(b)).find(|&p| w.point_free(p))
     }
 
     proptest! {

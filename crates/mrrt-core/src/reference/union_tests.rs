@@ -15,6 +15,12 @@ use std::f64::consts::TAU;
 const W: Real = 40.0;
 const H: Real = 30.0;
 
+/// A free point of `w` drawn from `rng` (a few tries).
+pub(super) fn free_point(w: &DiskWorld, rng: &mut Rng) -> Option<Point> {
+    let b = w.bounds();
+    (0..50).map(|_| rng.point_in(b)).find(|&p| w.point_free(p))
+}
+
 /// A world of kind `kind` drawn from `seed`: 0 scattered disks of mixed radii, 1 walls of
 /// overlapping disks with gaps, 2 a C-shaped trap, 3 a dense field of small disks, 4 chains of
 /// touching disks and disks nested in others, 5 all of them at once.
