@@ -327,7 +327,7 @@ mod tests {
     use super::*;
     use crate::geometry::Aabb;
     use crate::reference::shortest_path_plain;
-    use crate::reference::union_tests::{free_point, random_world};
+    use crate::reference::union_tests::{check_lower_bound, free_point, random_world};
     use crate::sampling::Rng;
     use crate::scenarios::HardMap;
     use crate::world::World;
@@ -356,42 +356,9 @@ mod tests {
             };
             prop_assert_eq!(lattice.bound(g), 0.0);
             let mut rng = Rng::new(seed ^ 0x1a77);
-            for _ in 0..4 {
-                let Some(x) = free_point(&w, &mut rng) else { continue };
-                let exact = shortest_path_plain(&w, x, g);
-                let h = lattice.bound(x);
-                if exact.ok() {
-                    prop_assert!(h <= exact.length + 1e-9, "bound {h} above the distance {}", exact.length);
-                }
-                // A point of the circle of x's nearest disk, just outside it.
-                if let Some(d) = w.disks().iter().min_by(|a, b| {
-                    (a.center.dist(x) - a.radius).total_cmp(&(b.center.dist(x) - b.radius))
-                }) {
-                    let n = (x - d.center) * (1.0 / x.dist(d.center));
-                    let on = d.center + n * d.radius;
-                    let out = d.center + n * (d.radius + 1e-7);
-                    if w.point_free(out) {
-                        let exact = shortest_path_plain(&w, out, g);
-                        if exact.ok() {
-                            let h = lattice.bound(on);
-                            prop_assert!(h <= exact.length + 1e-7 + 1e-9, "rim bound {h} above {}", exact.length);
-                        }
-                    }
-                }
-                // Consistency along free segments from x, most of them short.
-                for _ in 0..8 {
-                    let reach = if rng.unit() < 0.7 { 2.0 * lattice.side() } else { 30.0 };
-                    let y = x + Point::new(rng.range(-reach, reach), rng.range(-reach, reach));
-                    if w.point_free(y) && w.segment_free(x, y) {
-                        let (hx, hy) = (lattice.bound(x), lattice.bound(y));
-                        let len = x.dist(y);
-                        prop_assert!(hx <= len + hy + 1e-9 && hy <= len + hx + 1e-9,
-                            "h {hx} and {hy} across a free segment of {len}");
-                    }
-                }
-            }
+            let short = 2.0 * lattice.side();
+            check_lower_bound(&w, g, &mut rng, short, 8, |_, x| lattice.bound(x))?;
         }
-
     }
 
     proptest! {

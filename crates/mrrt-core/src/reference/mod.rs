@@ -69,7 +69,7 @@
 //! `examples/visibility_paper_maps.rs` on a shared 2-core machine: a median of 0.05–0.8 ms on the
 //! paper's five maps (144–224 disks), about 6 ms with 1,656 disks and 90 ms with 6,624. On the
 //! hard families (`examples/visibility_hard_maps.rs`, 50 seeds), medians of 2–5 ms on walls,
-//! gaps, nested, maze and walls500 (p95 about 20 ms on nested, 12–16 ms on maze), about 1 ms
+//! gaps, nested, maze and walls500 (p95 about 18–25 ms on nested, 11–16 ms on maze), about 1 ms
 //! or less on the others.
 //!
 //! ```

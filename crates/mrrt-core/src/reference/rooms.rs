@@ -482,7 +482,7 @@ mod tests {
     use super::*;
     use crate::geometry::Disk;
     use crate::reference::shortest_path_plain;
-    use crate::reference::union_tests::{free_point, random_world};
+    use crate::reference::union_tests::{check_lower_bound, random_world};
     use crate::sampling::Rng;
     use proptest::prelude::*;
 
@@ -539,40 +539,7 @@ mod tests {
                 return Err(TestCaseError::fail("no triangulation"));
             };
             let mut rng = Rng::new(seed ^ 0x5eed);
-            for _ in 0..4 {
-                let Some(x) = free_point(&w, &mut rng) else { continue };
-                let exact = shortest_path_plain(&w, x, g);
-                let h = rooms.bound(&w, None, x);
-                if exact.ok() {
-                    prop_assert!(h <= exact.length + 1e-9, "bound {h} above the distance {}", exact.length);
-                }
-                // A free rim point near x's nearest disk, and a point just outside it.
-                if let Some((i, d)) = w.disks().iter().enumerate().min_by(|a, b| {
-                    (a.1.center.dist(x) - a.1.radius).total_cmp(&(b.1.center.dist(x) - b.1.radius))
-                }) {
-                    let n = (x - d.center) * (1.0 / x.dist(d.center));
-                    let on = d.center + n * d.radius;
-                    let out = d.center + n * (d.radius + 1e-7);
-                    if w.point_free(out) {
-                        let exact = shortest_path_plain(&w, out, g);
-                        let h = rooms.bound(&w, Some(i as u32), on);
-                        if exact.ok() {
-                            prop_assert!(h <= exact.length + 1e-7 + 1e-9, "rim bound {h} above {}", exact.length);
-                        }
-                    }
-                }
-                // Consistency along free segments from x, most of them short.
-                for _ in 0..6 {
-                    let reach = if rng.unit() < 0.7 { 3.0 } else { 30.0 };
-                    let y = x + Point::new(rng.range(-reach, reach), rng.range(-reach, reach));
-                    if w.point_free(y) && w.segment_free(x, y) {
-                        let (hx, hy) = (rooms.bound(&w, None, x), rooms.bound(&w, None, y));
-                        let len = x.dist(y);
-                        prop_assert!(hx <= len + hy + 1e-9 && hy <= len + hx + 1e-9,
-                            "h {hx} and {hy} across a free segment of {len}");
-                    }
-                }
-            }
+            check_lower_bound(&w, g, &mut rng, 3.0, 6, |disk, x| rooms.bound(&w, disk, x))?;
         }
     }
 

@@ -21,6 +21,68 @@ pub(super) fn free_point(w: &DiskWorld, rng: &mut Rng) -> Option<Point> {
     (0..50).map(|_| rng.point_in(b)).find(|&p| w.point_free(p))
 }
 
+/// Check a lower bound `bound(disk, x)` on the distance from `x` to `g` in `w` (`disk`: the
+/// disk whose circle `x` lies on, if any) against the exact plain-graph distance: never above
+/// it from four free points drawn from `rng`, nor from the point of each one's nearest circle
+/// (measured from just outside it), and consistent: across `segments` free segments from each
+/// point (seven in ten of them within `short` on each axis, the others within 30 m) it changes
+/// by no more than the segment's length.
+pub(super) fn check_lower_bound(
+    w: &DiskWorld,
+    g: Point,
+    rng: &mut Rng,
+    short: Real,
+    segments: usize,
+    bound: impl Fn(Option<u32>, Point) -> Real,
+) -> Result<(), TestCaseError> {
+    for _ in 0..4 {
+        let Some(x) = free_point(w, rng) else {
+            continue;
+        };
+        let exact = shortest_path_plain(w, x, g);
+        let h = bound(None, x);
+        if exact.ok() {
+            prop_assert!(
+                h <= exact.length + 1e-9,
+                "bound {h} above the distance {}",
+                exact.length
+            );
+        }
+        // The point of the circle of x's nearest disk, and a point just outside it.
+        if let Some((i, d)) = w.disks().iter().enumerate().min_by(|a, b| {
+            (a.1.center.dist(x) - a.1.radius).total_cmp(&(b.1.center.dist(x) - b.1.radius))
+        }) {
+            let n = (x - d.center) * (1.0 / x.dist(d.center));
+            let on = d.center + n * d.radius;
+            let out = d.center + n * (d.radius + 1e-7);
+            if w.point_free(out) {
+                let exact = shortest_path_plain(w, out, g);
+                if exact.ok() {
+                    let h = bound(Some(i as u32), on);
+                    prop_assert!(
+                        h <= exact.length + 1e-7 + 1e-9,
+                        "rim bound {h} above {}",
+                        exact.length
+                    );
+                }
+            }
+        }
+        for _ in 0..segments {
+            let reach = if rng.unit() < 0.7 { short } else { 30.0 };
+            let y = x + Point::new(rng.range(-reach, reach), rng.range(-reach, reach));
+            if w.point_free(y) && w.segment_free(x, y) {
+                let (hx, hy) = (bound(None, x), bound(None, y));
+                let len = x.dist(y);
+                prop_assert!(
+                    hx <= len + hy + 1e-9 && hy <= len + hx + 1e-9,
+                    "h {hx} and {hy} across a free segment of {len}"
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A world of kind `kind` drawn from `seed`: 0 scattered disks of mixed radii, 1 walls of
 /// overlapping disks with gaps, 2 a C-shaped trap, 3 a dense field of small disks, 4 chains of
 /// touching disks and disks nested in others, 5 all of them at once.
