@@ -690,6 +690,51 @@ impl CellWorld {
         r
     }
 
+    /// Calls `f` with every corner of the blocked region that may lie within `reach` of the
+    /// convex polygon `pts` (and perhaps a few more), once each: a point of the lattice of cell
+    /// corners with one or three of its four cells blocked, or two across a diagonal. A grown
+    /// cell is the convex hull of the circles of radius [`CellWorld::radius`] about its
+    /// corners, and a straight run of the region's edge is the hull of the circles at its
+    /// ends, so a line tangent to the grown cells from outside is tangent to one of these
+    /// corners' circles.
+    pub(crate) fn visit_corners_near_convex(
+        &self,
+        pts: &[Point],
+        reach: Real,
+        mut f: impl FnMut(Point) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let g = &*self.grid;
+        let blocked = |c: i64, r: i64| c >= 0 && r >= 0 && g.is_blocked(c as usize, r as usize);
+        // A corner's circle within `reach` of the polygon puts each of its cells within
+        // `reach` too, and a corner with a free cell has its blocked cells on the rim.
+        self.rim.visit_near_convex(pts, reach, |c, r| {
+            let (c, r) = (c as i64, r as i64);
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                // The lattice point (x, y), the lower left corner of cell (x, y), and its
+                // four cells, this one at index 3 - dx - 2 dy.
+                let (x, y) = (c + dx, r + dy);
+                let around = [
+                    blocked(x - 1, y - 1),
+                    blocked(x, y - 1),
+                    blocked(x - 1, y),
+                    blocked(x, y),
+                ];
+                let n = around.iter().filter(|&&b| b).count();
+                let corner = n == 1 || n == 3 || (n == 2 && around[0] == around[3]);
+                // Reported by the first of its blocked cells only.
+                let first = around.iter().position(|&b| b);
+                if corner && first == Some((3 - dx - 2 * dy) as usize) {
+                    let s = g.resolution;
+                    f(Point::new(
+                        g.origin.x + x as Real * s,
+                        g.origin.y + y as Real * s,
+                    ))?;
+                }
+            }
+            ControlFlow::Continue(())
+        })
+    }
+
     /// Label the blocked components now (M-RRT's corridor asks for them on its first plan).
     pub fn prepare_components(&self) {
         self.components();

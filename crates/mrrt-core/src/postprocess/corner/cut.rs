@@ -176,21 +176,21 @@ pub(crate) fn disk_cut_limit(
         .min(ray_in_box(bounds, apex, u_in))
         .min(ray_in_box(bounds, apex, u_out));
     let mut best = cap;
-    // Disks listed in several cells are solved once (a short list of those seen).
-    let mut seen: [*const Disk; 16] = [std::ptr::null(); 16];
+    // Disks listed in several cells are solved once (a short list of those seen, by value:
+    // a source may hand out disks it builds on the fly).
+    let mut seen = [Disk::new(Point::default(), Real::NAN); 16];
     let mut n_seen = 0;
     // The region lies in the triangle of the legs for the cut `cap`: its cells only.
     let triangle = [apex, apex + u_in * cap, apex + u_out * cap];
     disks.each(&triangle, |disk| {
         // R(best) lies in the triangle of the legs for cut `best`: a disk that misses it
         // cannot lower the answer.
-        let ptr: *const Disk = disk;
         if !disk_meets_triangle(disk, apex, apex + u_in * best, apex + u_out * best)
-            || seen[..n_seen.min(16)].contains(&ptr)
+            || seen[..n_seen.min(16)].contains(disk)
         {
             return ControlFlow::Continue(());
         }
-        seen[n_seen % 16] = ptr;
+        seen[n_seen % 16] = *disk;
         n_seen += 1;
         best = best.min(disk_contact(apex, u_in, u_out, disk));
         ControlFlow::Continue(())

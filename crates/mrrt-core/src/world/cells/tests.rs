@@ -334,3 +334,57 @@ fn arcs_agree_with_brute_force_over_all_cells() {
         "{hits} {misses}"
     );
 }
+
+#[test]
+fn corners_near_a_triangle_are_the_region_corners_each_once() {
+    let mut rng = Rng::new(17);
+    let mut found = 0;
+    for _ in 0..300 {
+        let res = rng.range(0.05, 2.0);
+        let g = random_grid(&mut rng, 16.0, 0.7, res);
+        let w = world(g.clone(), 0.0);
+        let ext = g.extent().inflate(res);
+        let t = [rng.point_in(ext), rng.point_in(ext), rng.point_in(ext)];
+        let reach = rng.range(0.0, 1.5) * res;
+        let mut seen = Vec::new();
+        let _ = w.visit_corners_near_convex(&t, reach, |p| {
+            seen.push(p);
+            ControlFlow::Continue(())
+        });
+        // Every lattice point, classified from its four cells.
+        let blocked = |c: i64, r: i64| c >= 0 && r >= 0 && g.is_blocked(c as usize, r as usize);
+        let near = |p: Point| {
+            in_triangle(p, &t)
+                || (0..3).any(|i| {
+                    let (a, b) = (t[i], t[(i + 1) % 3]);
+                    golden_min(|s| a.lerp(b, s).dist(p), 0.0, 1.0) <= reach
+                })
+        };
+        for y in 0..=g.height() as i64 {
+            for x in 0..=g.width() as i64 {
+                let q = [
+                    blocked(x - 1, y - 1),
+                    blocked(x, y - 1),
+                    blocked(x - 1, y),
+                    blocked(x, y),
+                ];
+                let n = q.iter().filter(|&&b| b).count();
+                let turn = n == 1 || n == 3 || (n == 2 && q[0] == q[3]);
+                let p = Point::new(
+                    g.origin().x + x as Real * res,
+                    g.origin().y + y as Real * res,
+                );
+                let times = seen.iter().filter(|&&s| s.dist(p) < 1e-9 * res).count();
+                assert!(times <= 1, "{p:?} reported {times} times");
+                if times == 1 {
+                    assert!(turn, "{p:?} is no corner");
+                }
+                if turn && near(p) {
+                    assert_eq!(times, 1, "{p:?} within {reach} of {t:?} missed");
+                    found += 1;
+                }
+            }
+        }
+    }
+    assert!(found > 2000, "{found}");
+}
