@@ -188,30 +188,14 @@ mod tests {
     use crate::world::{DiskWorld, OccupancyGrid};
     use std::sync::Arc;
 
-    /// Distance from the segment to the closed box, from first principles: 0 when the segment
-    /// crosses the box (clipped against its four sides), else the least of its ends' distances
-    /// to the box and the box's corners' distances to the segment.
+    /// Distance from the segment to the closed box: 0 when the segment meets the box (clipped
+    /// by `geometry::clip_segment`, which the cell world does not use), else the least of its
+    /// ends' distances to the box and the box's corners' distances to the segment.
     fn segment_box_distance(a: Point, b: Point, bx: &Aabb) -> Real {
-        let d = b - a;
-        let (mut t0, mut t1) = (0.0, 1.0);
-        let mut crosses = true;
-        for (p, q) in [
-            (-d.x, a.x - bx.min.x),
-            (d.x, bx.max.x - a.x),
-            (-d.y, a.y - bx.min.y),
-            (d.y, bx.max.y - a.y),
-        ] {
-            if p == 0.0 {
-                crosses &= q >= 0.0;
-            } else if p < 0.0 {
-                t0 = Real::max(t0, q / p);
-            } else {
-                t1 = Real::min(t1, q / p);
-            }
-        }
-        if crosses && t0 <= t1 {
+        if crate::geometry::clip_segment(a, b, bx).is_some() {
             return 0.0;
         }
+        let d = b - a;
         let to_box = |p: Point| {
             let c = Point::new(p.x.clamp(bx.min.x, bx.max.x), p.y.clamp(bx.min.y, bx.max.y));
             p.dist(c)

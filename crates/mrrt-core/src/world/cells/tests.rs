@@ -362,14 +362,20 @@ fn corners_near_a_triangle_are_the_region_corners_each_once() {
         };
         for y in 0..=g.height() as i64 {
             for x in 0..=g.width() as i64 {
-                let q = [
-                    blocked(x - 1, y - 1),
-                    blocked(x, y - 1),
-                    blocked(x - 1, y),
-                    blocked(x, y),
-                ];
-                let n = q.iter().filter(|&&b| b).count();
-                let turn = n == 1 || n == 3 || (n == 2 && q[0] == q[3]);
+                // The region's boundary edges at the point (each between a blocked and a free
+                // cell): the boundary turns there unless it goes straight through.
+                let (left, right) = (
+                    blocked(x - 1, y - 1) != blocked(x - 1, y),
+                    blocked(x, y - 1) != blocked(x, y),
+                );
+                let (down, up) = (
+                    blocked(x - 1, y - 1) != blocked(x, y - 1),
+                    blocked(x - 1, y) != blocked(x, y),
+                );
+                let edges = [left, right, down, up];
+                let straight =
+                    edges == [true, true, false, false] || edges == [false, false, true, true];
+                let turn = edges.iter().any(|&e| e) && !straight;
                 let p = Point::new(
                     g.origin().x + x as Real * res,
                     g.origin().y + y as Real * res,
