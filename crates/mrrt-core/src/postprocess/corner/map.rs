@@ -1,6 +1,8 @@
 //! Corner queries of the world a scenario builds: the disks' exact answers when it has no
-//! grid and no polygons; with either, answers built on the exact collision queries of all
-//! (corner cuts bisected over their region, corners slid until their legs are tangent).
+//! grid and no polygons; with cells and no polygons, the same constructions over the disks and
+//! the circles at the blocked region's corners, checked by the exact collision queries; with
+//! polygons, answers built on those queries alone (corner cuts bisected over their region,
+//! corners slid until their legs are tangent).
 
 use super::cut::disk_cut_limit;
 use super::relax::{relax_corner, DiskSource, Indexed};
@@ -183,7 +185,7 @@ impl CornerQueries for MapWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Aabb, Disk};
+    use crate::geometry::{Aabb, Disk, Segment};
     use crate::sampling::Rng;
     use crate::world::{DiskWorld, OccupancyGrid};
     use std::sync::Arc;
@@ -195,15 +197,11 @@ mod tests {
         if crate::geometry::clip_segment(a, b, bx).is_some() {
             return 0.0;
         }
-        let d = b - a;
         let to_box = |p: Point| {
             let c = Point::new(p.x.clamp(bx.min.x, bx.max.x), p.y.clamp(bx.min.y, bx.max.y));
             p.dist(c)
         };
-        let to_segment = |p: Point| {
-            let t = ((p - a).dot(d) / d.norm2().max(1e-300)).clamp(0.0, 1.0);
-            p.dist(a + d * t)
-        };
+        let s = Segment::new(a, b);
         let corners = [
             bx.min,
             bx.max,
@@ -212,7 +210,7 @@ mod tests {
         ];
         corners
             .iter()
-            .map(|&c| to_segment(c))
+            .map(|&c| s.dist_to_point(c))
             .fold(to_box(a).min(to_box(b)), Real::min)
     }
 
@@ -226,10 +224,9 @@ mod tests {
                 }
             }
         }
+        let s = Segment::new(a, b);
         for d in disks {
-            let e = b - a;
-            let t = ((d.center - a).dot(e) / e.norm2().max(1e-300)).clamp(0.0, 1.0);
-            best = best.min(d.center.dist(a + e * t) - d.radius);
+            best = best.min(s.dist_to_point(d.center) - d.radius);
         }
         best
     }
@@ -297,12 +294,8 @@ mod tests {
                         |p: Point| in_triangle(p, &[a, v, x]) || in_triangle(p, &[v, b, x]);
                     for r in 0..g.height() {
                         for c in 0..g.width() {
-                            assert!(
-                                !(g.is_blocked(c, r)
-                                    && between(
-                                        g.cell_box(c, r).min.lerp(g.cell_box(c, r).max, 0.5)
-                                    ))
-                            );
+                            let bx = g.cell_box(c, r);
+                            assert!(!(g.is_blocked(c, r) && between(bx.min.lerp(bx.max, 0.5))));
                         }
                     }
                     assert!(!disks.iter().any(|d| between(d.center)));
