@@ -3,11 +3,13 @@
 //!
 //! `cargo run --release -p mrrt-core --example plan_loop [SEEDS] [LOOPS] [PLANNER] [MAPS]`
 //!
-//! MAPS: one paper map (1..5), or built-in families by name, comma-separated (`walls,gaps`).
+//! MAPS: one paper map (1..5), or built-in families by name, comma-separated (`walls,gaps`),
+//! or scenario files (`*.json`, as `mrrt` writes them; a file naming a map file reads that
+//! map), each planned with seeds 0..SEEDS.
 
 use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
-use mrrt_core::World;
+use mrrt_core::{Scenario, World};
 use serde_json::Map;
 use std::time::Instant;
 
@@ -30,12 +32,21 @@ fn main() {
         Some(m) if m.parse::<u8>().is_ok() => vec![format!("series{m}")],
         Some(m) => m.split(',').map(str::to_owned).collect(),
     };
+    let scenario = |m: &str, s: u64| -> Scenario {
+        if m.ends_with(".json") {
+            let text = std::fs::read_to_string(m).expect("MAPS: a readable scenario file");
+            Scenario::from_json_str(&text).expect("MAPS: a valid scenario file")
+        } else {
+            Builtin::by_name(m)
+                .expect("MAPS: built-in family names or scenario files")
+                .generate(s)
+        }
+    };
     let worlds: Vec<(u64, World)> = maps
         .iter()
-        .map(|m| Builtin::by_name(m).expect("MAPS: built-in family names"))
-        .flat_map(|map| (0..seeds).map(move |s| (s, map)))
-        .map(|(s, map)| {
-            let w = World::new(map.generate(s)).expect("valid");
+        .flat_map(|m| (0..seeds).map(move |s| (s, m)))
+        .map(|(s, m)| {
+            let w = World::new(scenario(m, s)).expect("valid");
             registry::prepare(&w, &planner, &params).expect("known planner");
             (s, w)
         })

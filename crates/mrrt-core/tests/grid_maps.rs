@@ -141,12 +141,17 @@ fn every_planner_finds_free_paths_on_real_maps() {
                     continue;
                 }
                 found += 1;
-                // Dense sampling of every piece against every blocked square.
+                // Dense sampling of every piece against every blocked square; the reported
+                // clearance is a distance reached on the path (within 1e-4 m of the least),
+                // so it lies between the samples' least and that less half a sample's step.
+                let (mut sampled, mut step) = (Real::INFINITY, 0.0 as Real);
                 for piece in &r.path.pieces {
                     let n = ((piece.length() / (res * 0.05)).ceil() as usize).clamp(4, 200_000);
+                    step = step.max(piece.length() / n as Real);
                     for i in 0..=n {
                         let q = piece.eval(i as Real / n as Real);
                         let d = min_distance(&sq, res, q);
+                        sampled = sampled.min(d - radius);
                         assert!(
                             d >= radius - 1e-9,
                             "{rel} {planner}: {q:?} is {d} from a cell"
@@ -155,6 +160,11 @@ fn every_planner_finds_free_paths_on_real_maps() {
                         assert!(q.y >= ext[1] + radius - 1e-9 && q.y <= ext[3] - radius + 1e-9);
                     }
                 }
+                let reported = r.path.min_clearance;
+                assert!(
+                    reported <= sampled + 1e-4 + 1e-9 && reported >= sampled - 0.5 * step - 1e-9,
+                    "{rel} {planner}: clearance {reported}, sampled {sampled} (step {step})"
+                );
             }
         }
         assert!(found * 2 >= planned, "{rel}: {found} of {planned} found");

@@ -526,7 +526,18 @@ pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Re
         }
     }
     if let Some(cells) = world.cells() {
-        best = best.min(min_clearance(cells, pieces, tolerance));
+        // Straight pieces exactly (segment against square), curves by branch and bound.
+        let r = cells.radius();
+        let mut curves = Vec::new();
+        for piece in pieces {
+            match piece {
+                Piece::Line { a, b } => {
+                    best = best.min(cells.segment_distance(*a, *b, best + r) - r)
+                }
+                _ => curves.push(*piece),
+            }
+        }
+        best = best.min(min_clearance_below(cells, &curves, tolerance, best));
     }
     if let Some(polygons) = world.polygons() {
         best = best.min(min_clearance(polygons, pieces, tolerance));
@@ -544,7 +555,19 @@ pub fn min_clearance<C: CollisionChecker + ?Sized>(
     pieces: &[Piece],
     tolerance: Real,
 ) -> Real {
-    let mut best = Real::INFINITY;
+    min_clearance_below(checker, pieces, tolerance, Real::INFINITY)
+}
+
+/// [`min_clearance`], or `bound` when nothing on the pieces is nearer than `bound` (a
+/// clearance already reached elsewhere on the path, which spares the spans that cannot go
+/// below it).
+fn min_clearance_below<C: CollisionChecker + ?Sized>(
+    checker: &C,
+    pieces: &[Piece],
+    tolerance: Real,
+    bound: Real,
+) -> Real {
+    let mut best = bound;
     for piece in pieces {
         let d0 = checker.obstacle_clearance(piece.start());
         let d1 = checker.obstacle_clearance(piece.end());

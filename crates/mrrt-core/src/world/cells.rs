@@ -319,6 +319,21 @@ pub(crate) fn dist2_point_box(p: Point, b: &Aabb) -> Real {
     dx * dx + dy * dy
 }
 
+/// Squared distance from the segment `a`–`b` to the box `bx` (0 when they meet). Two disjoint
+/// convex polygons are nearest at a vertex of one of them, so the ends against the box and the
+/// box's corners against the segment cover every case.
+pub(crate) fn dist2_segment_box(a: Point, b: Point, bx: &Aabb) -> Real {
+    let (lo, hi) = clip_params(a, b, bx, false);
+    if lo <= hi {
+        return 0.0;
+    }
+    let s = Segment::new(a, b);
+    bx.corners().iter().map(|&c| s.dist2_to_point(c)).fold(
+        dist2_point_box(a, bx).min(dist2_point_box(b, bx)),
+        Real::min,
+    )
+}
+
 /// The parameter interval `(lo, hi)` of the segment `a + t·(b - a)`, `t` in `[0, 1]`, inside
 /// the box; `open` asks for the open box (strictly inside). Empty when `lo >= hi` (open) or
 /// `lo > hi` (closed).
@@ -897,6 +912,45 @@ impl CellWorld {
                 return best2.sqrt();
             }
             k *= 2;
+        }
+    }
+
+    /// Distance from the segment `a`–`b` to the nearest blocked cell (0 when it meets one;
+    /// `INFINITY` with none), exact where it is at most `limit`: a value above `limit` only
+    /// says that no cell is nearer than `limit`. The cells near the segment, on a band doubled
+    /// from one cell's width until the nearest found is inside the band or the band passes
+    /// `limit`.
+    pub fn segment_distance(&self, a: Point, b: Point, limit: Real) -> Real {
+        let g = &*self.rim;
+        if g.blocked == 0 {
+            return Real::INFINITY;
+        }
+        // Inside the blocked region a segment may meet no rim cell; from outside, the nearest
+        // blocked cell is on the rim.
+        for p in [a, b] {
+            let (c, r) = (g.col_of(p.x), g.row_of(p.y));
+            if c >= 0 && r >= 0 && self.grid.is_blocked(c as usize, r as usize) {
+                return 0.0;
+            }
+        }
+        // Every cell lies within `far` of `a`, so a band that wide holds them all.
+        let far = a.dist(g.origin) + (g.width + g.height) as Real * g.resolution;
+        let mut reach = g.resolution;
+        loop {
+            let mut best2 = Real::INFINITY;
+            let _ = g.visit_near_segment(a, b, reach, |c, row| {
+                best2 = best2.min(dist2_segment_box(a, b, &g.cell_box(c, row)));
+                if best2 == 0.0 {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            });
+            let d = best2.sqrt();
+            if d <= reach || reach >= limit || reach > far {
+                return d;
+            }
+            reach *= 2.0;
         }
     }
 

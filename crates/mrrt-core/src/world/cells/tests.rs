@@ -131,6 +131,53 @@ fn segments_agree_with_brute_force_over_all_cells() {
 }
 
 #[test]
+fn segment_distance_is_the_distance_to_the_nearest_cell_within_its_limit() {
+    let mut rng = Rng::new(12);
+    let (mut exact, mut beyond) = (0, 0);
+    for _ in 0..400 {
+        let res = rng.range(0.05, 2.0);
+        let fill = if rng.unit() < 0.3 { 0.05 } else { 0.6 };
+        let g = random_grid(&mut rng, 24.0, fill, res);
+        // Ends well outside the map too: the band must grow past the map's edge.
+        let ext = g.extent().inflate(rng.range(0.0, 10.0) * res);
+        let w = world(g.clone(), 0.5 * res);
+        for _ in 0..15 {
+            let a = rng.point_in(ext);
+            let b = if rng.unit() < 0.1 {
+                a
+            } else {
+                rng.point_in(ext)
+            };
+            let d = segment_oracle(&g, a, b);
+            if d.is_infinite() {
+                assert_eq!(w.segment_distance(a, b, Real::INFINITY), d);
+                continue;
+            }
+            let limit = if rng.unit() < 0.5 {
+                Real::INFINITY
+            } else {
+                rng.range(0.0, 3.0) * d.min(100.0)
+            };
+            let got = w.segment_distance(a, b, limit);
+            if (d - limit).abs() <= 1e-9 {
+                continue; // at the limit: floating point decides which side
+            }
+            if d <= limit {
+                assert!((got - d).abs() <= 1e-9 * (1.0 + d), "{a:?} {b:?} {got} {d}");
+                exact += 1;
+            } else {
+                assert!(
+                    got > limit && got >= d - 1e-9,
+                    "{a:?} {b:?} {got} {d} {limit}"
+                );
+                beyond += 1;
+            }
+        }
+    }
+    assert!(exact > 3000 && beyond > 300, "{exact} {beyond}");
+}
+
+#[test]
 fn at_zero_radius_touching_a_cell_is_a_hit_and_walls_have_no_seams() {
     // Two cells meeting at a corner: a point robot may not slip through the corner.
     let mut g = OccupancyGrid::new(3, 2, 1.0, Point::new(0.0, 0.0));
