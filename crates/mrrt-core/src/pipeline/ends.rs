@@ -494,8 +494,9 @@ pub fn end_headings(pieces: &[Piece]) -> (Option<Real>, Option<Real>) {
 }
 
 /// The path's smallest distance to the obstacles of `world`: exact to the disks (each piece's
-/// distance to the centres of the disks near it, found through the disk grid), and to a grid's
-/// cells to within `tolerance` below ([`min_clearance`]).
+/// distance to the centres of the disks near it, found through the disk grid), exact to a
+/// grid's cells ([`crate::world::CellWorld::piece_distance`]), and to polygons to within `tolerance` below
+/// ([`min_clearance`]).
 pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Real {
     let disks = world.disks();
     // An upper bound first (the ends of the pieces), which bounds the disks to look at.
@@ -526,18 +527,12 @@ pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Re
         }
     }
     if let Some(cells) = world.cells() {
-        // Straight pieces exactly (segment against square), curves by branch and bound.
+        // Each piece exactly against the cells near it, searched only as far as the
+        // clearance already reached.
         let r = cells.radius();
-        let mut curves = Vec::new();
         for piece in pieces {
-            match piece {
-                Piece::Line { a, b } => {
-                    best = best.min(cells.segment_distance(*a, *b, best + r) - r)
-                }
-                _ => curves.push(*piece),
-            }
+            best = best.min(cells.piece_distance(piece, best + r) - r);
         }
-        best = best.min(min_clearance_below(cells, &curves, tolerance, best));
     }
     if let Some(polygons) = world.polygons() {
         best = best.min(min_clearance(polygons, pieces, tolerance));
@@ -555,19 +550,7 @@ pub fn min_clearance<C: CollisionChecker + ?Sized>(
     pieces: &[Piece],
     tolerance: Real,
 ) -> Real {
-    min_clearance_below(checker, pieces, tolerance, Real::INFINITY)
-}
-
-/// [`min_clearance`], or `bound` when nothing on the pieces is nearer than `bound` (a
-/// clearance already reached elsewhere on the path, which spares the spans that cannot go
-/// below it).
-fn min_clearance_below<C: CollisionChecker + ?Sized>(
-    checker: &C,
-    pieces: &[Piece],
-    tolerance: Real,
-    bound: Real,
-) -> Real {
-    let mut best = bound;
+    let mut best = Real::INFINITY;
     for piece in pieces {
         let d0 = checker.obstacle_clearance(piece.start());
         let d1 = checker.obstacle_clearance(piece.end());

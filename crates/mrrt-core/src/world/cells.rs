@@ -8,8 +8,10 @@
 //! squares themselves, not of a distance transform.
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};
+use super::polygons::distance::{dist2_arc_segment, dist2_curve_segment_inner};
 use super::raster::{Raster, RasterCache};
 use crate::geometry::{convex_hull, Aabb, CircleArc, Point, QuadBezier, Real, Segment};
+use crate::path::Piece;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::ControlFlow;
 use std::sync::OnceLock;
@@ -334,6 +336,59 @@ pub(crate) fn dist2_segment_box(a: Point, b: Point, bx: &Aabb) -> Real {
     )
 }
 
+/// Squared distance from the piece to the box (0 when they meet). A curve that meets the
+/// closed box starts inside it or crosses its boundary, and one that does not is nearest to
+/// it at a point of the boundary, so the box's sides answer; and only the sides whose outer
+/// closed half-plane holds a point of the curve's convex hull `hull` (the nearest point of
+/// the box to a point outside lies on a side that the point is not strictly inside of).
+fn dist2_piece_box(piece: &Piece, hull: &[Point], bx: &Aabb) -> Real {
+    if let Piece::Line { a, b } = piece {
+        return dist2_segment_box(*a, *b, bx);
+    }
+    if dist2_point_box(piece.start(), bx) == 0.0 {
+        return 0.0;
+    }
+    // Sides in order bottom, right, top, left, side i from corner i to corner i + 1.
+    let c = bx.corners();
+    let outside = [
+        hull.iter().any(|p| p.y <= bx.min.y),
+        hull.iter().any(|p| p.x >= bx.max.x),
+        hull.iter().any(|p| p.y >= bx.max.y),
+        hull.iter().any(|p| p.x <= bx.min.x),
+    ];
+    let mut best = Real::INFINITY;
+    match piece {
+        Piece::QuadBezier(q) => {
+            for i in 0..4 {
+                if outside[i] || outside[(i + 3) % 4] {
+                    best = best.min(q.closest_param(c[i]).1);
+                }
+            }
+            for i in 0..4 {
+                if outside[i] {
+                    best = best.min(dist2_curve_segment_inner(q, c[i], c[(i + 1) % 4]));
+                }
+            }
+        }
+        Piece::Arc {
+            center,
+            radius,
+            start_angle,
+            end_angle,
+        } => {
+            let (lo, hi) = (start_angle.min(*end_angle), start_angle.max(*end_angle));
+            for i in 0..4 {
+                if outside[i] {
+                    let d2 = dist2_arc_segment(*center, *radius, lo, hi, c[i], c[(i + 1) % 4]);
+                    best = best.min(d2);
+                }
+            }
+        }
+        Piece::Line { .. } => unreachable!("lines answered above"),
+    }
+    best
+}
+
 /// The parameter interval `(lo, hi)` of the segment `a + t·(b - a)`, `t` in `[0, 1]`, inside
 /// the box; `open` asks for the open box (strictly inside). Empty when `lo >= hi` (open) or
 /// `lo > hi` (closed).
@@ -369,13 +424,18 @@ pub(crate) fn segment_meets_rounded_box(a: Point, b: Point, bx: &Aabb, r: Real) 
         let (lo, hi) = clip_params(a, b, bx, true);
         return lo < hi || (a == b && lo <= hi);
     }
-    let (lo, hi) = clip_params(a, b, bx, false);
-    if lo <= hi {
-        return true;
+    // Every point of the segment is within half its length of its middle: a box that far
+    // beyond `r` from the middle is out of reach (most candidates near a short segment).
+    let half = 0.5 * a.dist(b);
+    if dist2_point_box(a.lerp(b, 0.5), bx) >= (r + half) * (r + half) * (1.0 + 1e-9) {
+        return false;
     }
     let rr = r * r;
-    dist2_point_box(a, bx) < rr
-        || dist2_point_box(b, bx) < rr
+    if dist2_point_box(a, bx) < rr || dist2_point_box(b, bx) < rr {
+        return true;
+    }
+    let (lo, hi) = clip_params(a, b, bx, false);
+    lo <= hi
         || bx
             .corners()
             .iter()
@@ -915,31 +975,64 @@ impl CellWorld {
         }
     }
 
-    /// Distance from the segment `a`–`b` to the nearest blocked cell (0 when it meets one;
-    /// `INFINITY` with none), exact where it is at most `limit`: a value above `limit` only
-    /// says that no cell is nearer than `limit`. The cells near the segment, on a band doubled
-    /// from one cell's width until the nearest found is inside the band or the band passes
-    /// `limit`.
+    /// Distance from the segment `a`–`b` to the nearest blocked cell; see
+    /// [`CellWorld::piece_distance`].
     pub fn segment_distance(&self, a: Point, b: Point, limit: Real) -> Real {
+        self.piece_distance(&Piece::Line { a, b }, limit)
+    }
+
+    /// Distance from the piece to the nearest blocked cell (0 when it meets one; `INFINITY`
+    /// with none), exact where it is at most `limit`: a value above `limit` only says that no
+    /// cell is nearer than `limit`. The rim cells near a convex hull of the piece, on a band
+    /// doubled from one cell's width until the nearest found is inside the band or the band
+    /// passes `limit`; each cell's distance exact (segment, Bézier or arc against its square).
+    pub fn piece_distance(&self, piece: &Piece, limit: Real) -> Real {
         let g = &*self.rim;
         if g.blocked == 0 {
             return Real::INFINITY;
         }
-        // Inside the blocked region a segment may meet no rim cell; from outside, the nearest
+        // Inside the blocked region a piece may meet no rim cell; from outside, the nearest
         // blocked cell is on the rim.
-        for p in [a, b] {
+        for p in [piece.start(), piece.end()] {
             let (c, r) = (g.col_of(p.x), g.row_of(p.y));
             if c >= 0 && r >= 0 && self.grid.is_blocked(c as usize, r as usize) {
                 return 0.0;
             }
         }
-        // Every cell lies within `far` of `a`, so a band that wide holds them all.
-        let far = a.dist(g.origin) + (g.width + g.height) as Real * g.resolution;
+        let hull: Vec<Point> = match piece {
+            Piece::Line { a, b } => vec![*a, *b],
+            Piece::QuadBezier(q) => vec![q.p0, q.p1, q.p2],
+            Piece::Arc { .. } => piece
+                .as_arc()
+                .expect("an arc piece")
+                .aabb()
+                .corners()
+                .to_vec(),
+        };
+        // Every cell lies within `far` of the piece's start, so a band that wide holds them all.
+        let a = piece.start();
+        let far = a.dist(g.origin) + (g.width + g.height) as Real * g.resolution + piece.length();
+        // A curve lies within `spread` of its middle point: a cell that far beyond the
+        // nearest found from the middle cannot be nearer (a cheap test before the exact one).
+        let mid = piece.eval(0.5);
+        let spread = hull.iter().map(|h| h.dist(mid)).fold(0.0, Real::max);
+        let curved = !matches!(piece, Piece::Line { .. });
         let mut reach = g.resolution;
         loop {
-            let mut best2 = Real::INFINITY;
-            let _ = g.visit_near_segment(a, b, reach, |c, row| {
-                best2 = best2.min(dist2_segment_box(a, b, &g.cell_box(c, row)));
+            let (mut best2, mut out2) = (Real::INFINITY, Real::INFINITY);
+            let _ = g.visit_near_convex(&hull, reach, |c, row| {
+                let bx = g.cell_box(c, row);
+                if curved && dist2_point_box(mid, &bx) >= out2 {
+                    return ControlFlow::Continue(());
+                }
+                let d2 = dist2_piece_box(piece, &hull, &bx);
+                if d2 < best2 {
+                    best2 = d2;
+                    if curved {
+                        let r = d2.sqrt() + spread;
+                        out2 = r * r * (1.0 + 1e-12);
+                    }
+                }
                 if best2 == 0.0 {
                     ControlFlow::Break(())
                 } else {

@@ -8,7 +8,7 @@
 //! not with the map's. The inside test casts a ray to the right and counts, per polygon, the
 //! edges it crosses (those the R-tree holds along the ray).
 
-mod distance;
+pub(crate) mod distance;
 pub mod load;
 
 use super::checker::{CollisionChecker, CoverageQueries, Interval};

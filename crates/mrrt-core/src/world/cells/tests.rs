@@ -238,6 +238,71 @@ fn points_and_clearance_agree_with_brute_force() {
 }
 
 #[test]
+fn piece_distance_of_curves_and_arcs_is_the_distance_to_the_nearest_cell() {
+    let mut rng = Rng::new(19);
+    let (mut exact, mut beyond, mut touching) = (0, 0, 0);
+    for _ in 0..200 {
+        let res = rng.range(0.1, 1.5);
+        let fill = if rng.unit() < 0.3 { 0.05 } else { 0.6 };
+        let g = random_grid(&mut rng, 12.0, fill, res);
+        let ext = g.extent().inflate(rng.range(0.0, 6.0) * res);
+        let w = world(g.clone(), 0.5 * res);
+        for k in 0..10 {
+            let (piece, d) = if k % 2 == 0 {
+                let q = QuadBezier::new(rng.point_in(ext), rng.point_in(ext), rng.point_in(ext));
+                (Piece::QuadBezier(q), curve_oracle(&g, &q))
+            } else {
+                let centre = rng.point_in(ext);
+                let rad = rng.range(0.05, 0.6) * ext.width().max(ext.height());
+                let a0 = rng.range(-7.0, 7.0);
+                let a1 = a0 + rng.range(-6.5, 6.5);
+                let arc = CircleArc::new(centre, rad, a0, a1);
+                let piece = Piece::Arc {
+                    center: centre,
+                    radius: rad,
+                    start_angle: a0,
+                    end_angle: a1,
+                };
+                (piece, path_oracle(&g, |t| arc.eval(t)))
+            };
+            if d.is_infinite() {
+                assert_eq!(w.piece_distance(&piece, Real::INFINITY), d);
+                continue;
+            }
+            let limit = if rng.unit() < 0.5 {
+                Real::INFINITY
+            } else {
+                rng.range(0.0, 3.0) * d.min(100.0)
+            };
+            let got = w.piece_distance(&piece, limit);
+            // The oracle samples: it may stand a little above the true distance, and a curve
+            // that touches a cell reads a small positive distance there.
+            let tol = 1e-7 * (1.0 + d);
+            if (d - limit).abs() <= tol {
+                continue;
+            }
+            if d <= limit {
+                assert!(
+                    got <= d + tol && got >= d - tol,
+                    "{piece:?} got {got} oracle {d}"
+                );
+                if d < tol {
+                    touching += 1;
+                }
+                exact += 1;
+            } else {
+                assert!(got > limit && got >= d - tol, "{piece:?} {got} {d} {limit}");
+                beyond += 1;
+            }
+        }
+    }
+    assert!(
+        exact > 1000 && beyond > 80 && touching > 200,
+        "{exact} {beyond} {touching}"
+    );
+}
+
+#[test]
 fn curves_agree_with_brute_force_over_all_cells() {
     let mut rng = Rng::new(13);
     let mut checked = 0;

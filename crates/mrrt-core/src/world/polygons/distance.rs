@@ -79,10 +79,21 @@ fn unit_roots(a: Real, b: Real, c: Real, out: &mut Vec<Real>) {
 /// intervals ending where `s` is 0 or the length, or at 0 and 1; on each, `|f|` is least at
 /// an end, at a root of `f` or at its vertex, all of which are candidates here.
 pub(crate) fn dist2_curve_segment(q: &QuadBezier, a: Point, b: Point) -> Real {
-    let mut best = q.closest_param(a).1.min(q.closest_param(b).1);
+    let best = q.closest_param(a).1.min(q.closest_param(b).1);
+    if best == 0.0 {
+        return best;
+    }
+    best.min(dist2_curve_segment_inner(q, a, b))
+}
+
+/// The part of [`dist2_curve_segment`] that is not the curve's distance to the segment's two
+/// ends: the least distance from the curve to the segment over the parameters whose
+/// projection falls on the segment (`INFINITY` for a segment of no length).
+pub(crate) fn dist2_curve_segment_inner(q: &QuadBezier, a: Point, b: Point) -> Real {
+    let mut best = Real::INFINITY;
     let d = b - a;
     let len = d.norm();
-    if len == 0.0 || best == 0.0 {
+    if len == 0.0 {
         return best;
     }
     let u = d * (1.0 / len);
