@@ -91,7 +91,7 @@ impl DubinsOutcome {
 /// Search for a forward path of turning radius `cfg.radius` from `start` to `goal` in
 /// `checker`'s world. Deterministic for a seed of `rng`. The start (then the goal) not free is
 /// status invalid start (invalid goal); a spent budget, or trees of
-/// [`MAX_TREE_NODES`](super::tree::MAX_TREE_NODES) nodes, is status timeout.
+/// `MAX_TREE_NODES` nodes, is status timeout.
 pub fn dubins_connect<C: CollisionChecker + ?Sized>(
     checker: &C,
     start: Pose,

@@ -17,7 +17,7 @@ pub const MAX_TREE_NODES: usize = 2_500_000;
 /// A rooted tree of free configurations, each joined to its parent by a free segment.
 ///
 /// Nearest-neighbour queries use a bucketed 2-d tree kept balanced scapegoat-style: leaves
-/// hold up to [`LEAF_MAX`] points and split at their median along their wider side when they
+/// hold up to `LEAF_MAX` points and split at their median along their wider side when they
 /// overflow; RRT inserts points next to existing ones, often in a sweep along the corridor,
 /// which would make the splits a chain, so when an insertion lands deeper than
 /// `log_{1/0.7}(leaves) + 2`, the highest unbalanced subtree on its path is rebuilt around
@@ -115,7 +115,7 @@ impl Tree {
             .collect()
     }
 
-    /// Whether the tree holds [`MAX_TREE_NODES`] nodes and takes no more.
+    /// Whether the tree holds `MAX_TREE_NODES` nodes and takes no more.
     pub fn is_full(&self) -> bool {
         self.points.len() >= MAX_TREE_NODES
     }

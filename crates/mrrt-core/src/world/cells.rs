@@ -671,7 +671,7 @@ fn touch(g: &OccupancyGrid) -> Real {
 }
 
 /// Blocked cells grown by a radius (the robot's, plus any margin): the collision and coverage
-/// queries of an occupancy grid, exact. A radius of 0 is taken as [`touch`]: a point robot
+/// queries of an occupancy grid, exact. A radius of 0 is taken as `touch`: a point robot
 /// may come as near a cell as it likes but not touch it.
 pub struct CellWorld {
     grid: std::sync::Arc<OccupancyGrid>,
@@ -724,7 +724,7 @@ impl CellWorld {
         self.radius
     }
     /// The same cells grown by `margin` more (a negative margin may shrink them below
-    /// [`touch`], as the exact search's check of its own tangents needs, but not to 0).
+    /// `touch`, as the exact search's check of its own tangents needs, but not to 0).
     pub fn grown(&self, margin: Real) -> CellWorld {
         let r = self.radius + margin;
         CellWorld {
@@ -911,7 +911,7 @@ impl CellWorld {
     /// Whether the circular arc comes nearer than the robot radius to a blocked cell (meets
     /// one, at radius 0), exactly: the arc cut into pieces of at most a quarter turn, each in
     /// the triangle of its ends and its end tangents' meeting point, the rim cells near that
-    /// triangle tested by [`arc_meets_rounded_box`].
+    /// triangle tested by `arc_meets_rounded_box`.
     pub fn arc_hits(&self, arc: &CircleArc) -> bool {
         let r = self.radius;
         if self.point_hits(arc.start()) {
@@ -1069,35 +1069,64 @@ impl CellWorld {
 impl Components {
     /// Label the components of `g`; only `rim` cells can be corners of a component's hull.
     fn of(g: &OccupancyGrid, rim: &OccupancyGrid) -> Components {
-        let n = g.width * g.height;
-        let mut label = vec![u32::MAX; n];
+        let w = g.width;
+        let mut label = vec![u32::MAX; w * g.height];
         let mut hulls = Vec::new();
         let mut stack = Vec::new();
+        // Per row, the component's leftmost and rightmost rim cells: the corners of the cells
+        // between them lie on the same two lines between theirs, so the hull is theirs.
+        let mut ends = vec![(usize::MAX, 0usize); g.height];
+        let mut rows = Vec::new();
         for r in 0..g.height {
             let _ = g.visit_row(r, 0, g.width - 1, &mut |c, row| {
                 if label[row * g.width + c] != u32::MAX {
                     return ControlFlow::Continue(());
                 }
                 let id = hulls.len() as u32;
-                let mut corners = Vec::new();
-                label[row * g.width + c] = id;
+                // Scanline fill: each cell popped fills the run of blocked cells it lies in,
+                // and seeds the runs of the rows above and below that touch it, diagonally
+                // included (8-connected).
                 stack.push((c, row));
                 while let Some((x, y)) = stack.pop() {
-                    if rim.is_blocked(x, y) {
-                        corners.extend(g.cell_box(x, y).corners());
+                    if label[y * w + x] != u32::MAX {
+                        continue;
                     }
-                    for dy in -1i64..=1 {
-                        for dx in -1i64..=1 {
-                            let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                            if nx < 0 || ny < 0 {
-                                continue;
-                            }
-                            let (nx, ny) = (nx as usize, ny as usize);
-                            if g.is_blocked(nx, ny) && label[ny * g.width + nx] == u32::MAX {
-                                label[ny * g.width + nx] = id;
+                    let (mut lo, mut hi) = (x, x);
+                    while lo > 0 && g.is_blocked(lo - 1, y) {
+                        lo -= 1;
+                    }
+                    while g.is_blocked(hi + 1, y) {
+                        hi += 1;
+                    }
+                    label[y * w + lo..=y * w + hi].fill(id);
+                    if let Some(a) = (lo..=hi).find(|&x| rim.is_blocked(x, y)) {
+                        let b = (a..=hi).rev().find(|&x| rim.is_blocked(x, y)).unwrap_or(a);
+                        let e = &mut ends[y];
+                        if e.0 == usize::MAX {
+                            rows.push(y);
+                        }
+                        *e = (e.0.min(a), e.1.max(b));
+                    }
+                    for ny in [y.wrapping_sub(1), y + 1] {
+                        if ny >= g.height {
+                            continue;
+                        }
+                        let mut open = false;
+                        for nx in lo.saturating_sub(1)..=(hi + 1).min(w - 1) {
+                            let seed = g.is_blocked(nx, ny) && label[ny * w + nx] == u32::MAX;
+                            if seed && !open {
                                 stack.push((nx, ny));
                             }
+                            open = seed;
                         }
+                    }
+                }
+                let mut corners = Vec::with_capacity(8 * rows.len());
+                for y in rows.drain(..) {
+                    let (lo, hi) = std::mem::replace(&mut ends[y], (usize::MAX, 0));
+                    corners.extend(g.cell_box(lo, y).corners());
+                    if hi != lo {
+                        corners.extend(g.cell_box(hi, y).corners());
                     }
                 }
                 hulls.push(convex_hull(&corners));

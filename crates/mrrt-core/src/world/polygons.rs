@@ -363,7 +363,7 @@ fn touch(map: &PolygonMap) -> Real {
 }
 
 /// Polygon obstacles grown by a radius (the robot's, plus any margin): the collision and
-/// coverage queries, exact. A radius of 0 is taken as [`touch`].
+/// coverage queries, exact. A radius of 0 is taken as `touch`.
 pub struct PolygonWorld {
     map: Arc<PolygonMap>,
     radius: Real,
@@ -409,7 +409,7 @@ impl PolygonWorld {
         self.radius
     }
     /// The same polygons grown by `margin` more (a negative margin may shrink them below
-    /// [`touch`], but not to 0).
+    /// `touch`, but not to 0).
     pub fn grown(&self, margin: Real) -> PolygonWorld {
         let r = self.radius + margin;
         PolygonWorld {
@@ -503,7 +503,7 @@ impl PolygonWorld {
     /// Whether the circular arc of centre `c`, radius `rho`, from angle `lo` to `hi` (radians,
     /// `lo <= hi`) keeps at least this world's radius from every edge (bounds aside; an arc
     /// that starts outside the obstacles stays outside then). Exact
-    /// ([`distance::dist2_arc_segment`]).
+    /// (`dist2_arc_segment`).
     pub fn arc_clear(&self, c: Point, rho: Real, lo: Real, hi: Real) -> bool {
         let (r, rr) = (self.radius, self.radius * self.radius);
         let near = Aabb::new(c, c).inflate(rho + r);

@@ -141,7 +141,7 @@ impl CornerQueries for MapWorld {
     }
     /// Without cells or polygons, the disks' exact answer; with cells and no polygons, the same
     /// construction over the disks and the cells' corner circles, its legs checked. With
-    /// polygons (or when rounding makes a leg touch), [`slide_corner`].
+    /// polygons (or when rounding makes a leg touch), `slide_corner`.
     fn relax_corner(&self, a: Point, v: Point, b: Point) -> Option<Point> {
         if !self.has_map() {
             return self.disks().relax_corner(a, v, b);

@@ -358,6 +358,34 @@ fn components_count_a_wall_once_and_extents_cover_its_cells() {
 }
 
 #[test]
+fn component_hulls_are_the_hulls_of_all_their_rim_corners() {
+    let mut rng = Rng::new(23);
+    let mut parts = 0;
+    for _ in 0..300 {
+        let res = rng.range(0.05, 2.0);
+        let fill = rng.range(0.05, 0.9);
+        let g = random_grid(&mut rng, 30.0, fill, res);
+        let w = world(g.clone(), 0.3 * res);
+        let comps = w.components();
+        // Brute force: every rim cell's four corners, by the label the flood fill gave.
+        let mut corners = vec![Vec::new(); comps.hulls.len()];
+        for r in 0..g.height() {
+            for c in 0..g.width() {
+                if w.rim.is_blocked(c, r) {
+                    let id = comps.label[r * g.width() + c] as usize;
+                    corners[id].extend(g.cell_box(c, r).corners());
+                }
+            }
+        }
+        for (id, pts) in corners.iter().enumerate() {
+            assert_eq!(comps.hulls[id], convex_hull(pts), "component {id}");
+            parts += 1;
+        }
+    }
+    assert!(parts > 1000, "{parts}");
+}
+
+#[test]
 fn a_large_map_is_cheap_to_hold() {
     let g = OccupancyGrid::new(8192, 8192, 0.05, Point::new(0.0, 0.0));
     assert!(g.bytes() <= 8192 * 8192 / 8);
