@@ -132,23 +132,35 @@ impl OccupancyGrid {
     /// first, so queries that know their start is free need look at the rim only.
     pub fn rim(&self) -> OccupancyGrid {
         let mut rim = OccupancyGrid::new(self.width, self.height, self.resolution, self.origin);
+        let n = self.words_per_row;
+        // Word-parallel: per row, the cells whose row-neighbours both are blocked (a bit past
+        // either end of the row is free), then the interior is where that holds in the rows
+        // below, at and above; the rim is the rest of the blocked cells.
+        let across = |r: usize| -> Vec<u64> {
+            let row = &self.bits[r * n..(r + 1) * n];
+            (0..n)
+                .map(|w| {
+                    let left = row[w] << 1 | if w > 0 { row[w - 1] >> 63 } else { 0 };
+                    let right = row[w] >> 1 | if w + 1 < n { row[w + 1] << 63 } else { 0 };
+                    row[w] & left & right
+                })
+                .collect()
+        };
+        let none = vec![0u64; n];
+        let (mut below, mut here) = (none.clone(), across(0));
         for r in 0..self.height {
-            let _ = self.visit_row(r, 0, self.width - 1, &mut |c, _| {
-                let open = (-1i64..=1).any(|dy| {
-                    (-1i64..=1).any(|dx| {
-                        let (x, y) = (c as i64 + dx, r as i64 + dy);
-                        x < 0
-                            || y < 0
-                            || !self.is_blocked(x as usize, y as usize)
-                            || x as usize >= self.width
-                            || y as usize >= self.height
-                    })
-                });
-                if open {
-                    rim.set(c, r, true);
-                }
-                ControlFlow::Continue(())
-            });
+            let above = if r + 1 < self.height {
+                across(r + 1)
+            } else {
+                none.clone()
+            };
+            for w in 0..n {
+                let k = r * n + w;
+                let interior = below[w] & here[w] & above[w];
+                rim.bits[k] = self.bits[k] & !interior;
+                rim.blocked += rim.bits[k].count_ones() as usize;
+            }
+            below = std::mem::replace(&mut here, above);
         }
         rim
     }
@@ -747,11 +759,15 @@ impl CellWorld {
         let f = g.width.max(g.height).div_ceil(cap).max(1);
         let side = f as Real * g.resolution;
         let mut r = Raster::new(self.bounds, g.origin, side, 0.5 * side);
+        // The grid column of each raster column's centres, and row of each raster row's.
+        let cols: Vec<i64> = (0..r.nx).map(|i| g.col_of(r.centre(i, 0).x)).collect();
         for j in 0..r.ny {
-            for i in 0..r.nx {
-                let p = r.centre(i, j);
-                let (c, row) = (g.col_of(p.x), g.row_of(p.y));
-                if c >= 0 && row >= 0 && g.is_blocked(c as usize, row as usize) {
+            let row = g.row_of(r.centre(0, j).y);
+            if row < 0 {
+                continue;
+            }
+            for (i, &c) in cols.iter().enumerate() {
+                if c >= 0 && g.is_blocked(c as usize, row as usize) {
                     r.block(i, j);
                 }
             }

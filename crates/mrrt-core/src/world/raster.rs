@@ -153,8 +153,11 @@ impl Raster {
         let ys = self.span(bx.min.y - reach, bx.max.y + reach, self.origin.y, self.ny);
         for j in ys {
             for i in xs.clone() {
-                let d = dist(self.centre(i, j));
-                self.mark(i, j, d, radius);
+                // Nothing marks a blocked cell freer: spare its distance.
+                if self.state[j * self.nx + i] != BLOCKED {
+                    let d = dist(self.centre(i, j));
+                    self.mark(i, j, d, radius);
+                }
             }
         }
     }

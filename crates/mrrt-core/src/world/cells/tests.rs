@@ -358,6 +358,45 @@ fn components_count_a_wall_once_and_extents_cover_its_cells() {
 }
 
 #[test]
+fn the_rim_is_the_blocked_cells_with_a_free_or_missing_neighbour() {
+    let mut rng = Rng::new(29);
+    for case in 0..300 {
+        // Widths across word boundaries (63, 64, 65, 128, ...) as well as random ones.
+        let w = [1, 63, 64, 65, 127, 128, 129][case % 7] + rng.range(0.0, 3.0) as usize;
+        let h = 1 + rng.range(0.0, 40.0) as usize;
+        let fill = rng.range(0.3, 1.0);
+        let mut g = OccupancyGrid::new(w, h, 0.5, Point::new(-1.0, 2.0));
+        for r in 0..h {
+            for c in 0..w {
+                if rng.unit() < fill {
+                    g.set(c, r, true);
+                }
+            }
+        }
+        let rim = g.rim();
+        let mut count = 0;
+        for r in 0..h {
+            for c in 0..w {
+                let open = (-1i64..=1).any(|dy| {
+                    (-1i64..=1).any(|dx| {
+                        let (x, y) = (c as i64 + dx, r as i64 + dy);
+                        x < 0
+                            || y < 0
+                            || x >= w as i64
+                            || y >= h as i64
+                            || !g.is_blocked(x as usize, y as usize)
+                    })
+                });
+                let want = g.is_blocked(c, r) && open;
+                assert_eq!(rim.is_blocked(c, r), want, "{w} x {h}: cell ({c}, {r})");
+                count += want as usize;
+            }
+        }
+        assert_eq!(rim.blocked_count(), count);
+    }
+}
+
+#[test]
 fn component_hulls_are_the_hulls_of_all_their_rim_corners() {
     let mut rng = Rng::new(23);
     let mut parts = 0;
