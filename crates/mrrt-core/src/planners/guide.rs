@@ -3,15 +3,16 @@
 //!
 //! The world gives a raster ([`CoverageQueries::guide_raster`]) whose cells are blocked in the
 //! grown obstacles and tight near them. A* over its free cells (8-connected, a diagonal step
-//! only between two free side neighbours, octile distance as heuristic, a step to or from a
-//! tight cell taken only when the world finds the segment free) finds the shortest chain of
-//! cell centres from the cell of the start to the cell of the goal. Runs of steps in one direction
-//! become one segment, and every segment of the polyline start, centres, goal is then checked
-//! exactly by the world: the raster only chooses the way round the obstacles (the homotopy
-//! class), and the path is free by the same queries as every other path. A chain through the
-//! raster is within 8 % of the shortest path at the raster's resolution, so the class it takes
-//! is the shortest one or one nearly as short; greedy deletion and tightening then pull it
-//! straight as they do a tree's path.
+//! only between two free side neighbours, octile distance as heuristic) finds the shortest
+//! chain of cell centres from the cell of the start to the cell of the goal; a step to or from
+//! a tight cell is taken only when the world finds the segment free, or without asking when
+//! the raster marks every cell it runs through clear (a grid's raster: see [`Raster`]). Runs
+//! of steps in one direction become one segment, and every segment of the polyline start,
+//! centres, goal is then checked exactly by the world: the raster only chooses the way round
+//! the obstacles (the homotopy class), and the path is free by the same queries as every other
+//! path. A chain through the raster is within 8 % of the shortest path at the raster's
+//! resolution, so the class it takes is the shortest one or one nearly as short; greedy
+//! deletion and tightening then pull it straight as they do a tree's path.
 
 use crate::geometry::Point;
 use crate::world::{CoverageQueries, Raster};
@@ -91,7 +92,8 @@ fn astar(
     let state = r.padded();
     let n = state.len();
     let free = |k: usize| state[k] != Raster::BLOCKED;
-    let tight = |k: usize| state[k] == Raster::TIGHT;
+    let tight = |k: usize| state[k] & Raster::TIGHT != 0;
+    let clear = |k: usize| state[k] & Raster::CLEAR != 0;
     let id = |c: (usize, usize)| (c.1 + 1) * w + c.0 + 1;
     let cell = |k: usize| (k % w - 1, k / w - 1);
     let wi = w as isize;
@@ -150,9 +152,12 @@ fn astar(
             let (i, j) = cell(k);
             r.centre(i, j)
         };
-        let mut relax = |kn: usize, sx: isize, sy: isize, step: f32| {
+        // A step is checked when it touches a tight cell, unless the cells it runs through
+        // are all clear.
+        let mut relax = |kn: usize, sx: isize, sy: isize, step: f32, sure: bool| {
             let gn = gk + step;
-            if gn < g[kn] && (!(tight(k) || tight(kn)) || step_free(centre(k), centre(kn))) {
+            if gn < g[kn] && (sure || !(tight(k) || tight(kn)) || step_free(centre(k), centre(kn)))
+            {
                 g[kn] = gn;
                 parent[kn] = k as u32;
                 let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
@@ -162,13 +167,15 @@ fn astar(
         for (d, sx, sy) in sides {
             let kn = k.wrapping_add_signed(d);
             if free(kn) {
-                relax(kn, sx, sy, 1.0);
+                relax(kn, sx, sy, 1.0, clear(k) && clear(kn));
             }
         }
         for (d, sx, sy, ex, ey) in diagonals {
             let kn = k.wrapping_add_signed(d);
-            if free(kn) && free(k.wrapping_add_signed(ex)) && free(k.wrapping_add_signed(ey)) {
-                relax(kn, sx, sy, std::f32::consts::SQRT_2);
+            let (e0, e1) = (k.wrapping_add_signed(ex), k.wrapping_add_signed(ey));
+            if free(kn) && free(e0) && free(e1) {
+                let sure = clear(k) && clear(kn) && clear(e0) && clear(e1);
+                relax(kn, sx, sy, std::f32::consts::SQRT_2, sure);
             }
         }
     }
@@ -196,6 +203,61 @@ mod tests {
         assert_eq!((path[0], *path.last().unwrap()), (s, g));
         assert!(path.windows(2).all(|p| w.segment_free(p[0], p[1])));
         assert!(path.iter().any(|p| p.y > 66.0), "{path:?}");
+    }
+
+    #[test]
+    fn clear_cells_spare_checks_and_change_no_chain() {
+        use crate::world::{CellWorld, OccupancyGrid};
+        use std::cell::Cell;
+        let mut rng = crate::sampling::Rng::new(41);
+        let (mut with, mut without, mut chains) = (0u64, 0u64, 0);
+        for n in 0..150 {
+            let (w, h) = (8 + (n % 50), 8 + (n * 7 % 60));
+            let res = rng.range(0.05, 1.0);
+            let mut g = OccupancyGrid::new(w, h, res, Point::new(0.0, 0.0));
+            let fill = rng.range(0.05, 0.4);
+            for r in 0..h {
+                for c in 0..w {
+                    if rng.unit() < fill {
+                        g.set(c, r, true);
+                    }
+                }
+            }
+            let radius = res * rng.range(0.0, 2.5);
+            let bounds = g.extent().inflate(-radius);
+            let world = CellWorld::new(std::sync::Arc::new(g), radius, bounds);
+            let cells = if n % 3 == 0 { 4 } else { GUIDE_CELLS };
+            let claimed = world.guide_raster(cells).expect("a grid has a raster");
+            let plain = claimed.without_claims();
+            let free: Vec<(usize, usize)> = (0..claimed.ny)
+                .flat_map(|j| (0..claimed.nx).map(move |i| (i, j)))
+                .filter(|&(i, j)| !claimed.is_blocked(i, j))
+                .collect();
+            if free.len() < 2 {
+                continue;
+            }
+            for _ in 0..4 {
+                let from = free[rng.range(0.0, free.len() as Real) as usize % free.len()];
+                let to = free[rng.range(0.0, free.len() as Real) as usize % free.len()];
+                let count = |r: &Raster, k: &Cell<u64>| {
+                    astar(r, from, to, None, |a, b| {
+                        k.set(k.get() + 1);
+                        world.segment_free(a, b)
+                    })
+                };
+                let (k1, k2) = (Cell::new(0), Cell::new(0));
+                let (a, b) = (count(&claimed, &k1), count(&plain, &k2));
+                assert_eq!(a, b, "grid {n}: {from:?} -> {to:?}");
+                chains += usize::from(a.is_some());
+                with += k1.get();
+                without += k2.get();
+            }
+        }
+        assert!(chains > 100, "{chains}");
+        assert!(
+            with * 4 < without,
+            "{with} checks with claims, {without} without"
+        );
     }
 
     #[test]

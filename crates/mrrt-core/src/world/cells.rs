@@ -752,7 +752,8 @@ impl CellWorld {
     /// The guide's raster (see [`CoverageQueries::guide_raster`]): the grid's own cells, or
     /// squares of several when the grid has more than `4 × cells` along a side. A centre is
     /// blocked when it lies within the growth of a blocked cell, tight within half a square
-    /// more.
+    /// more, and clear (see [`Raster`]) unless its square meets a blocked cell or comes within
+    /// the growth less half a square of one.
     fn build_raster(&self, cells: usize) -> Raster {
         let g = &*self.grid;
         let cap = (4 * cells).max(1);
@@ -772,12 +773,17 @@ impl CellWorld {
                 }
             }
         }
+        // Blocked cells in the interior of the blocked region lie behind rim cells: the rim
+        // alone marks the cells near the region, and takes back the claims of clear cells.
+        r.claim_clear();
         for row in 0..self.rim.height {
             let _ = self.rim.visit_row(row, 0, self.rim.width - 1, &mut |c, _| {
-                r.block_box(g.cell_box(c, row), self.radius);
+                r.block_clear_box(g.cell_box(c, row), self.radius);
                 ControlFlow::Continue(())
             });
         }
+        // The search's padded states, built with the raster rather than in a plan.
+        r.padded();
         r
     }
 

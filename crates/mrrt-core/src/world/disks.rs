@@ -533,6 +533,8 @@ impl CoverageQueries for DiskWorld {
         let build = || {
             let mut r = Raster::over(self.bounds, cells);
             self.block_raster(&mut r);
+            // The search's padded states, built with the raster rather than in a plan.
+            r.padded();
             std::sync::Arc::new(r)
         };
         let (n, kept) = self.guide.get_or_init(|| (cells, build()));

@@ -441,6 +441,8 @@ impl PolygonWorld {
                 }
             }
         }
+        // The search's padded states, built with the raster rather than in a plan.
+        r.padded();
         r
     }
     /// Group the touching polygons now (M-RRT's corridor asks for them on its first plan).

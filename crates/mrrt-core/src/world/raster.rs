@@ -4,6 +4,12 @@
 //! step between open cells needs no check (the pad of half a cell holds it), a step to or from
 //! a tight cell is checked exactly, and every path is checked again at the end (which also
 //! catches the rare obstacle in the middle of a diagonal step between open cells).
+//!
+//! A world made of boxes (a grid's cells) may also mark cells *clear*: a cell whose square
+//! meets no obstacle and keeps farther than the growth less half a cell from every one. A step
+//! between two clear cells, or a diagonal step across four, is then free without a check: it
+//! runs through the squares of its cells at least half a cell inside their union, so every
+//! obstacle is farther from it than half a cell plus the distance to the union.
 
 use super::cells::dist2_point_box;
 use crate::geometry::{Aabb, Point, Real, Segment};
@@ -24,6 +30,8 @@ pub struct Raster {
     pub pad: Real,
     /// Per cell: 0 open, 1 tight, 2 blocked.
     state: Vec<u8>,
+    /// Per cell, whether it is clear (see the module doc); empty when the raster claims none.
+    clear: Vec<bool>,
     /// The states with a blocked border one cell wide, built on first need ([`Raster::padded`]).
     padded: std::sync::OnceLock<Vec<u8>>,
 }
@@ -33,6 +41,7 @@ impl PartialEq for Raster {
         (self.origin, self.cell, self.nx, self.ny, self.pad)
             == (o.origin, o.cell, o.nx, o.ny, o.pad)
             && self.state == o.state
+            && self.clear == o.clear
     }
 }
 
@@ -51,6 +60,7 @@ impl Raster {
             ny,
             pad,
             state: vec![OPEN; nx * ny],
+            clear: Vec::new(),
             padded: std::sync::OnceLock::new(),
         };
         for j in 0..ny {
@@ -92,24 +102,44 @@ impl Raster {
 
     /// The cells' states in rows of `nx + 2` with a blocked border one cell wide (cell
     /// `(i, j)` at `(j + 1)(nx + 2) + i + 1`), so that a search needs no bounds test: 0 open,
-    /// 1 tight ([`Raster::TIGHT`]), 2 blocked ([`Raster::BLOCKED`]). Built once, after the
-    /// cells are marked (marking afterwards is not seen).
+    /// [`Raster::TIGHT`] tight, [`Raster::BLOCKED`] blocked, a free cell's state with
+    /// [`Raster::CLEAR`] added when it is clear. Built once, on first need after the cells are
+    /// marked (marking again discards it).
     pub fn padded(&self) -> &[u8] {
         self.padded.get_or_init(|| {
             let w = self.nx + 2;
             let mut out = vec![BLOCKED; w * (self.ny + 2)];
             for j in 0..self.ny {
-                out[(j + 1) * w + 1..(j + 1) * w + 1 + self.nx]
-                    .copy_from_slice(&self.state[j * self.nx..(j + 1) * self.nx]);
+                let row = j * self.nx..(j + 1) * self.nx;
+                let to = &mut out[(j + 1) * w + 1..(j + 1) * w + 1 + self.nx];
+                to.copy_from_slice(&self.state[row.clone()]);
+                if !self.clear.is_empty() {
+                    for (s, &c) in to.iter_mut().zip(&self.clear[row]) {
+                        if c && *s != BLOCKED {
+                            *s |= CLEAR;
+                        }
+                    }
+                }
             }
             out
         })
+    }
+
+    /// Whether cell `(i, j)` is clear (see the module doc): free, with every step among clear
+    /// cells free.
+    pub fn is_clear(&self, i: usize, j: usize) -> bool {
+        i < self.nx
+            && j < self.ny
+            && self.state[j * self.nx + i] != BLOCKED
+            && self.clear.get(j * self.nx + i) == Some(&true)
     }
 
     /// The state of a tight cell in [`Raster::padded`].
     pub const TIGHT: u8 = TIGHT;
     /// The state of a blocked cell in [`Raster::padded`].
     pub const BLOCKED: u8 = BLOCKED;
+    /// Added to a free cell's state in [`Raster::padded`] when the cell is clear.
+    pub const CLEAR: u8 = CLEAR;
 
     /// Whether cell `(i, j)` is tight: free, but within the pad of an obstacle.
     pub fn is_tight(&self, i: usize, j: usize) -> bool {
@@ -119,6 +149,7 @@ impl Raster {
     /// Mark cell `(i, j)` blocked.
     pub fn block(&mut self, i: usize, j: usize) {
         if i < self.nx && j < self.ny {
+            self.padded.take();
             self.state[j * self.nx + i] = BLOCKED;
         }
     }
@@ -148,6 +179,13 @@ impl Raster {
     /// `dist` the distance from a centre to it: blocked within `radius`, tight within the pad
     /// beyond it.
     fn mark_near(&mut self, bx: Aabb, radius: Real, dist: impl Fn(Point) -> Real) {
+        // A shape other than a box of the world that claims clear cells voids the claims.
+        self.clear = Vec::new();
+        self.mark_near_keeping_claims(bx, radius, dist);
+    }
+
+    fn mark_near_keeping_claims(&mut self, bx: Aabb, radius: Real, dist: impl Fn(Point) -> Real) {
+        self.padded.take();
         let reach = radius + self.pad;
         let xs = self.span(bx.min.x - reach, bx.max.x + reach, self.origin.x, self.nx);
         let ys = self.span(bx.min.y - reach, bx.max.y + reach, self.origin.y, self.ny);
@@ -171,6 +209,62 @@ impl Raster {
     /// Mark the cells near the box `b` grown by `radius` (a grown cell: a rounded square).
     pub fn block_box(&mut self, b: Aabb, radius: Real) {
         self.mark_near(b, radius, |p| dist2_point_box(p, &b).sqrt());
+    }
+
+    /// A copy without the claims of clear cells (for comparing a search with and without them).
+    #[cfg(test)]
+    pub(crate) fn without_claims(&self) -> Raster {
+        let mut r = self.clone();
+        r.clear = Vec::new();
+        r.padded.take();
+        r
+    }
+
+    /// Claim every cell clear, for a world made only of boxes that it marks next, each with
+    /// [`Raster::block_clear_box`] (which takes back the claim for the cells near it).
+    pub fn claim_clear(&mut self) {
+        self.padded.take();
+        self.clear = vec![true; self.nx * self.ny];
+    }
+
+    /// Mark the cells near the box `b` grown by `radius` as [`Raster::block_box`] does, and
+    /// take back the claim (see [`Raster::claim_clear`]) of each cell whose square overlaps `b`
+    /// or lies within `radius` less half a cell of it.
+    pub fn block_clear_box(&mut self, b: Aabb, radius: Real) {
+        if self.clear.is_empty() {
+            return self.block_box(b, radius);
+        }
+        self.padded.take();
+        let s = self.cell;
+        let need = radius - 0.5 * s;
+        // Rounding: a square counts as near when within a billionth of the scale more.
+        let tol = 1e-9 * (s + radius.abs());
+        let lim = need + tol;
+        // The centres of the squares near the box lie within a square more than `lim` of
+        // it, and those of the cells to mark within the radius and the pad.
+        let reach = (radius + self.pad).max(lim.max(0.0) + s);
+        let xs = self.span(b.min.x - reach, b.max.x + reach, self.origin.x, self.nx);
+        let ys = self.span(b.min.y - reach, b.max.y + reach, self.origin.y, self.ny);
+        for j in ys {
+            for i in xs.clone() {
+                let k = j * self.nx + i;
+                if self.state[k] == BLOCKED {
+                    continue;
+                }
+                let c = self.centre(i, j);
+                self.mark(i, j, dist2_point_box(c, &b).sqrt(), radius);
+                if self.clear[k] {
+                    // The gaps between the cell's square and the box along each axis.
+                    let gap_x = (b.min.x - c.x).max(c.x - b.max.x) - 0.5 * s;
+                    let gap_y = (b.min.y - c.y).max(c.y - b.max.y) - 0.5 * s;
+                    let overlaps = gap_x < -tol && gap_y < -tol;
+                    let (dx, dy) = (gap_x.max(0.0), gap_y.max(0.0));
+                    if overlaps || (lim >= 0.0 && dx * dx + dy * dy <= lim * lim) {
+                        self.clear[k] = false;
+                    }
+                }
+            }
+        }
     }
 
     /// Mark the cells near the segment `a`–`b` grown by `radius` (an edge of a grown polygon:
@@ -214,6 +308,7 @@ impl RasterCache {
 const OPEN: u8 = 0;
 const TIGHT: u8 = 1;
 const BLOCKED: u8 = 2;
+const CLEAR: u8 = 4;
 
 #[cfg(test)]
 mod tests {
@@ -254,5 +349,36 @@ mod tests {
         assert_eq!((r.nx, r.ny), (10, 10));
         assert_eq!(r.cell_of(Point::new(9.99, 0.0)), Some((9, 0)));
         assert_eq!(r.cell_of(Point::new(10.5, 0.0)), None);
+    }
+
+    #[test]
+    fn claims_show_in_the_padded_states_and_another_shape_voids_them() {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0));
+        let mut r = Raster::new(bounds, bounds.min, 1.0, 0.5);
+        r.claim_clear();
+        let b = Aabb::new(Point::new(4.0, 4.0), Point::new(5.0, 5.0));
+        r.block_clear_box(b, 0.3);
+        let w = r.nx + 2;
+        let at = |r: &Raster, i: usize, j: usize| r.padded()[(j + 1) * w + i + 1];
+        // The box's own cell is blocked; its neighbours are tight and clear, being half a
+        // cell from the box's growth along their steps; a far cell open and clear.
+        assert_eq!(at(&r, 4, 4), Raster::BLOCKED);
+        assert_eq!(at(&r, 5, 4), Raster::TIGHT | Raster::CLEAR);
+        assert_eq!(at(&r, 5, 5), Raster::TIGHT | Raster::CLEAR);
+        assert_eq!(at(&r, 8, 8), Raster::CLEAR);
+        assert!(r.is_clear(5, 4) && !r.is_clear(4, 4));
+        // Grown by more than half a cell, the box takes back the claim of the cell touching
+        // it at a corner (its side neighbours are blocked), not of those a cell away.
+        let mut grown = Raster::new(bounds, bounds.min, 1.0, 0.5);
+        grown.claim_clear();
+        grown.block_clear_box(b, 0.6);
+        assert_eq!(at(&grown, 5, 4), Raster::BLOCKED);
+        assert_eq!(at(&grown, 5, 5), Raster::TIGHT);
+        assert!(grown.is_clear(6, 4) && grown.is_clear(6, 6));
+        // A disk marked afterwards voids every claim, and the padded states are built anew.
+        r.block_disk(Point::new(8.5, 8.5), 0.5);
+        assert!((0..r.nx).all(|i| (0..r.ny).all(|j| !r.is_clear(i, j))));
+        assert_eq!(at(&r, 5, 4), Raster::TIGHT);
+        assert_eq!(at(&r, 8, 8), Raster::BLOCKED);
     }
 }

@@ -573,3 +573,102 @@ fn corners_near_a_triangle_are_the_region_corners_each_once() {
     }
     assert!(found > 2000, "{found}");
 }
+
+#[test]
+fn steps_among_clear_raster_cells_are_free() {
+    let mut rng = Rng::new(31);
+    let (mut steps, mut tight_steps) = (0, 0);
+    for n in 0..400 {
+        let res = rng.range(0.05, 2.0);
+        let g = random_grid(&mut rng, 40.0, 0.5, res);
+        // Radii below and above half a square, rasters of the grid's own cells and of several.
+        let radius = res * rng.range(0.0, 3.0);
+        let w = world(g.clone(), radius);
+        let cells = if n % 2 == 0 {
+            96
+        } else {
+            1 + rng.range(0.0, 6.0) as usize
+        };
+        let r = w.build_raster(cells);
+        let clear = |i: usize, j: usize| r.is_clear(i, j);
+        let mut checked = 0;
+        for j in 0..r.ny {
+            for i in 0..r.nx {
+                if !clear(i, j) {
+                    continue;
+                }
+                let a = r.centre(i, j);
+                assert!(w.bounds.contains(a), "a clear centre outside the bounds");
+                let side = [(i + 1, j), (i, j + 1)];
+                let mut ends: Vec<(usize, usize)> =
+                    side.into_iter().filter(|&(x, y)| clear(x, y)).collect();
+                if clear(i + 1, j) && clear(i, j + 1) && clear(i + 1, j + 1) {
+                    ends.push((i + 1, j + 1));
+                }
+                if i > 0 && clear(i - 1, j) && clear(i, j + 1) && clear(i - 1, j + 1) {
+                    ends.push((i - 1, j + 1));
+                }
+                for (x, y) in ends {
+                    let b = r.centre(x, y);
+                    steps += 1;
+                    if r.is_tight(i, j) || r.is_tight(x, y) {
+                        tight_steps += 1;
+                    }
+                    assert!(!w.segment_hits(a, b), "grid {n}: {a:?}-{b:?} hits");
+                    // Brute force over every cell on a few steps of each raster.
+                    if checked < 12 && rng.unit() < 0.05 {
+                        checked += 1;
+                        let d = segment_oracle(&g, a, b);
+                        assert!(d >= radius - 1e-9, "grid {n}: {a:?}-{b:?} {d} < {radius}");
+                    }
+                }
+            }
+        }
+    }
+    // The claims do work: many steps touching tight cells are among them.
+    assert!(
+        steps > 20_000 && tight_steps > 10_000,
+        "{steps} {tight_steps}"
+    );
+}
+
+#[test]
+fn a_raster_claims_no_clear_cell_near_a_blocked_one() {
+    let mut rng = Rng::new(32);
+    for _ in 0..200 {
+        let res = rng.range(0.05, 2.0);
+        let g = random_grid(&mut rng, 30.0, 0.4, res);
+        let radius = res * rng.range(0.0, 3.0);
+        let w = world(g.clone(), radius);
+        let r = w.build_raster(1 + rng.range(0.0, 8.0) as usize);
+        for j in 0..r.ny {
+            for i in 0..r.nx {
+                let o = r.origin + Point::new(i as Real, j as Real) * r.cell;
+                let sq = Aabb::new(o, o + Point::new(r.cell, r.cell));
+                // The nearest blocked cell to the square, and whether one overlaps it.
+                let (mut near, mut overlap) = (Real::INFINITY, false);
+                for row in 0..g.height() {
+                    for c in 0..g.width() {
+                        if g.is_blocked(c, row) {
+                            let b = g.cell_box(c, row);
+                            let dx = (b.min.x - sq.max.x).max(sq.min.x - b.max.x);
+                            let dy = (b.min.y - sq.max.y).max(sq.min.y - b.max.y);
+                            overlap |= dx < -1e-9 * res && dy < -1e-9 * res;
+                            near = near.min(dx.max(0.0).hypot(dy.max(0.0)));
+                        }
+                    }
+                }
+                if r.is_clear(i, j) {
+                    assert!(!overlap && 0.5 * r.cell + near > radius, "cell {i},{j}");
+                } else if !r.is_blocked(i, j) {
+                    // Claims are taken back only within a billionth of the scale of the rule.
+                    let tol = 1e-8 * (r.cell + radius);
+                    assert!(
+                        overlap || 0.5 * r.cell + near <= radius + tol,
+                        "cell {i},{j}"
+                    );
+                }
+            }
+        }
+    }
+}
