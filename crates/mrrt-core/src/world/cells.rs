@@ -618,8 +618,13 @@ pub(crate) fn arc_meets_rounded_box(arc: &CircleArc, bx: &Aabb, r: Real) -> bool
 
 /// Whether the quadratic Bézier meets the open set of points nearer than `r` to the box: the
 /// union of the box grown by `r` across x, the box grown by `r` across y (both open) and the
-/// four open disks of radius `r` at its corners.
-pub(crate) fn curve_meets_rounded_box(q: &QuadBezier, bx: &Aabb, r: Real) -> bool {
+/// open disks of radius `r` at its corners, those of `corners` (in [`Aabb::corners`] order).
+pub(crate) fn curve_meets_rounded_box(
+    q: &QuadBezier,
+    bx: &Aabb,
+    r: Real,
+    corners: [bool; 4],
+) -> bool {
     // The curve lies in the triangle of its control points: a box at least `r` from the
     // triangle is missed (an exact lower bound, cheap beside the curve's own tests).
     if !triangle_near_box([q.p0, q.p1, q.p2], bx, r) {
@@ -632,10 +637,9 @@ pub(crate) fn curve_meets_rounded_box(q: &QuadBezier, bx: &Aabb, r: Real) -> boo
     let near = q.aabb();
     curve_meets_open_box(q, &wide)
         || curve_meets_open_box(q, &tall)
-        || bx
-            .corners()
-            .iter()
-            .any(|&c| dist2_point_box(c, &near) < r * r && q.closest_param(c).1 < r * r)
+        || bx.corners().iter().zip(corners).any(|(&c, needed)| {
+            needed && dist2_point_box(c, &near) < r * r && q.closest_param(c).1 < r * r
+        })
 }
 
 /// Whether the closed triangle comes nearer than `r` to the box (for `r = 0`: meets it):
@@ -913,21 +917,59 @@ impl CellWorld {
     }
 
     /// Whether the curve meets a grown cell (bounds aside).
+    ///
+    /// The curve lies in the triangle of its control points; from a free start only the rim
+    /// can be met first. A cell's corner disk is tested only where both of the cell's side
+    /// neighbours at that corner are free: take a point of the curve nearer than the radius
+    /// to the cells, and its nearest point of the blocked region; that lies on the region's
+    /// boundary, in a rim cell, and where it is a corner with a blocked side neighbour, the
+    /// curve's point lies in that neighbour's open cross box, or on the line through the
+    /// corner between the two (so does every point of the curve near it, unless the curve is
+    /// a straight piece along that line: then every corner is tested).
     pub fn curve_hits(&self, q: &QuadBezier) -> bool {
         let r = self.radius;
-        // The curve lies in the triangle of its control points; from a free start only the
-        // rim can be met first.
+        let along_axis =
+            (q.p0.x == q.p1.x && q.p1.x == q.p2.x) || (q.p0.y == q.p1.y && q.p1.y == q.p2.y);
         self.point_hits(q.p0)
             || self
                 .rim
                 .visit_near_convex(&[q.p0, q.p1, q.p2], r, |c, row| {
-                    if curve_meets_rounded_box(q, &self.grid.cell_box(c, row), r) {
+                    let corners = if along_axis {
+                        [true; 4]
+                    } else {
+                        self.convex_corners(c, row)
+                    };
+                    if curve_meets_rounded_box(q, &self.grid.cell_box(c, row), r, corners) {
                         ControlFlow::Break(())
                     } else {
                         ControlFlow::Continue(())
                     }
                 })
                 .is_break()
+    }
+
+    /// The corners of cell `(c, row)`, in [`Aabb::corners`] order, at which both of its side
+    /// neighbours that share the corner are free or off the grid.
+    fn convex_corners(&self, c: usize, row: usize) -> [bool; 4] {
+        let g = &*self.grid;
+        let blocked = |x: Option<usize>, y: Option<usize>| match (x, y) {
+            (Some(x), Some(y)) if x < g.width && y < g.height => g.is_blocked(x, y),
+            _ => false,
+        };
+        let (left, right) = (
+            blocked(c.checked_sub(1), Some(row)),
+            blocked(Some(c + 1), Some(row)),
+        );
+        let (down, up) = (
+            blocked(Some(c), row.checked_sub(1)),
+            blocked(Some(c), Some(row + 1)),
+        );
+        [
+            !(left || down),
+            !(right || down),
+            !(right || up),
+            !(left || up),
+        ]
     }
 
     /// Whether the circular arc comes nearer than the robot radius to a blocked cell (meets

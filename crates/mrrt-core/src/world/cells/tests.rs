@@ -309,10 +309,12 @@ fn curves_agree_with_brute_force_over_all_cells() {
     for _ in 0..150 {
         let res = rng.range(0.1, 1.5);
         let g = random_grid(&mut rng, 12.0, 0.7, res);
+        // Radii up to four cells (a Nav2 robot's), where a corner's disk reaches past the
+        // cells beside it.
         let radius = if rng.unit() < 0.2 {
             0.0
         } else {
-            rng.range(0.0, 1.0) * res
+            rng.range(0.0, 4.0) * res
         };
         let ext = g.extent().inflate(res);
         let w = world(g.clone(), radius);
@@ -671,4 +673,57 @@ fn a_raster_claims_no_clear_cell_near_a_blocked_one() {
             }
         }
     }
+}
+
+#[test]
+fn curves_near_the_corners_inside_a_wall_agree_with_brute_force() {
+    // A wall three cells thick: its cells meet at corners along its sides, where only the
+    // cross boxes of the cells beside a corner answer for its disk.
+    let mut g = OccupancyGrid::new(12, 9, 0.5, Point::new(0.0, 0.0));
+    for c in 2..10 {
+        for r in 3..6 {
+            g.set(c, r, true);
+        }
+    }
+    let mut rng = Rng::new(17);
+    let (mut hits, mut misses) = (0, 0);
+    for k in 0..3000 {
+        let radius = rng.range(0.05, 1.5);
+        let w = world(g.clone(), radius);
+        // A corner on the wall's top or bottom side, between two of its cells.
+        let x = 0.5 * (3 + k % 7) as Real;
+        let y = if k % 2 == 0 { 3.0 } else { 1.5 };
+        let out = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let tip = Point::new(x, y + out * rng.range(0.0, 2.0 * radius));
+        let q = match k % 3 {
+            // Straight along the line through the corner, towards the wall.
+            0 => QuadBezier::new(
+                Point::new(x, y + out * (radius + 1.0)),
+                Point::new(x, y + out * (radius + 0.5)),
+                tip,
+            ),
+            // Bent, its nearest point the tip, just beside the line.
+            1 => QuadBezier::new(
+                Point::new(x - 1.0, y + out * (radius + 1.0)),
+                tip + Point::new(rng.range(-0.01, 0.01), 0.0),
+                Point::new(x + 1.0, y + out * (radius + 1.0)),
+            ),
+            _ => QuadBezier::new(
+                Point::new(x + rng.range(-2.0, 2.0), y + out * (radius + 1.0)),
+                Point::new(x + rng.range(-1.0, 1.0), y + out * rng.range(0.0, 1.0)),
+                tip,
+            ),
+        };
+        let d = curve_oracle(&g, &q);
+        if (d - radius).abs() < 1e-6 {
+            continue;
+        }
+        assert_eq!(w.curve_hits(&q), d < radius, "{q:?} r {radius} d {d}");
+        if d < radius {
+            hits += 1;
+        } else {
+            misses += 1;
+        }
+    }
+    assert!(hits > 500 && misses > 500, "{hits} {misses}");
 }
