@@ -38,8 +38,8 @@ def test_a_tiny_step_still_ends_at_the_time_limit(planner, extra):
         ["plan", "--map", "hundred", "--set", "try_direct=false", "--set", "guide=false",
          "--set", "step=1e-4",
          "--set", "time_limit=600"],
-        ["bench", "--out", "{tmp}/b", "--maps", "series1", "--seeds", "40", "--ompl", "none"],
-        ["reproduce", "--out", "{tmp}/r"],
+        ["bench", "--out", "{tmp}/b", "--maps", "series1", "--seeds", "2000", "--ompl", "none"],
+        ["reproduce", "--out", "{tmp}/r", "--reps", "1000"],
         ["simulate", "examples/crossing.json", "--set", "control_hz=1000", "--set",
          "t_max=1400", "--set", "stuck_s=1000000", "--set", "speed=0.001", "--set",
          "max_log_numbers=10000000", "--out", "{tmp}/log.json"],
@@ -76,7 +76,7 @@ def test_bench_stops_at_its_wall_time_in_one_line(tmp_path, capsys):
 
     t0 = time.perf_counter()
     code = main(
-        ["bench", "--out", str(tmp_path / "b"), "--maps", "series1", "--seeds", "40",
+        ["bench", "--out", str(tmp_path / "b"), "--maps", "series1", "--seeds", "2000",
          "--ompl", "none", "--wall-time", "1", "-q"]
     )  # fmt: skip
     wall = time.perf_counter() - t0
@@ -97,8 +97,11 @@ def test_the_command_ends_at_its_wall_time_counted_from_the_process_start(tmp_pa
 
     argv = [sys.executable, "-m", "mrrt", command, "--out", str(tmp_path / "o"),
             "--wall-time", "2"]  # fmt: skip
+    # Workloads far longer than the limit, however fast the plans get.
     if command == "bench":
-        argv += ["--maps", "series1,walls", "--seeds", "40", "--ompl", "none"]
+        argv += ["--maps", "series1,walls", "--seeds", "2000", "--ompl", "none"]
+    else:
+        argv += ["--reps", "1000"]
     t0 = time.perf_counter()
     done = subprocess.run(argv, capture_output=True, text=True, timeout=120)
     wall = time.perf_counter() - t0
