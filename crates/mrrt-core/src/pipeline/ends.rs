@@ -495,8 +495,8 @@ pub fn end_headings(pieces: &[Piece]) -> (Option<Real>, Option<Real>) {
 
 /// The path's smallest distance to the obstacles of `world`: exact to the disks (each piece's
 /// distance to the centres of the disks near it, found through the disk grid), exact to a
-/// grid's cells ([`crate::world::CellWorld::piece_distance`]), and to polygons to within `tolerance` below
-/// ([`min_clearance`]).
+/// grid's cells ([`crate::world::CellWorld::piece_distance`]), and to polygons to within
+/// `tolerance` below ([`min_clearance`]).
 pub fn path_clearance(world: &MapWorld, pieces: &[Piece], tolerance: Real) -> Real {
     let disks = world.disks();
     // An upper bound first (the ends of the pieces), which bounds the disks to look at.

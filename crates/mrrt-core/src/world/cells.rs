@@ -1039,12 +1039,6 @@ impl CellWorld {
         }
     }
 
-    /// Distance from the segment `a`–`b` to the nearest blocked cell; see
-    /// [`CellWorld::piece_distance`].
-    pub fn segment_distance(&self, a: Point, b: Point, limit: Real) -> Real {
-        self.piece_distance(&Piece::Line { a, b }, limit)
-    }
-
     /// Distance from the piece to the nearest blocked cell (0 when it meets one; `INFINITY`
     /// with none), exact where it is at most `limit`: a value above `limit` only says that no
     /// cell is nearer than `limit`. The rim cells near a convex hull of the piece, on a band

@@ -181,20 +181,35 @@ impl Raster {
     fn mark_near(&mut self, bx: Aabb, radius: Real, dist: impl Fn(Point) -> Real) {
         // A shape other than a box of the world that claims clear cells voids the claims.
         self.clear = Vec::new();
-        self.mark_near_keeping_claims(bx, radius, dist);
+        self.mark_near_claims(bx, radius, 0.0, dist, |_| false);
     }
 
-    fn mark_near_keeping_claims(&mut self, bx: Aabb, radius: Real, dist: impl Fn(Point) -> Real) {
+    /// [`Raster::mark_near`] keeping the claims of clear cells, over the centres within
+    /// `reach` of `bx` too; a clear cell whose centre `unclaim` names loses its claim.
+    fn mark_near_claims(
+        &mut self,
+        bx: Aabb,
+        radius: Real,
+        reach: Real,
+        dist: impl Fn(Point) -> Real,
+        unclaim: impl Fn(Point) -> bool,
+    ) {
         self.padded.take();
-        let reach = radius + self.pad;
+        let reach = (radius + self.pad).max(reach);
         let xs = self.span(bx.min.x - reach, bx.max.x + reach, self.origin.x, self.nx);
         let ys = self.span(bx.min.y - reach, bx.max.y + reach, self.origin.y, self.ny);
+        let claims = !self.clear.is_empty();
         for j in ys {
             for i in xs.clone() {
+                let k = j * self.nx + i;
                 // Nothing marks a blocked cell freer: spare its distance.
-                if self.state[j * self.nx + i] != BLOCKED {
-                    let d = dist(self.centre(i, j));
-                    self.mark(i, j, d, radius);
+                if self.state[k] == BLOCKED {
+                    continue;
+                }
+                let c = self.centre(i, j);
+                self.mark(i, j, dist(c), radius);
+                if claims && self.clear[k] && unclaim(c) {
+                    self.clear[k] = false;
                 }
             }
         }
@@ -231,40 +246,20 @@ impl Raster {
     /// take back the claim (see [`Raster::claim_clear`]) of each cell whose square overlaps `b`
     /// or lies within `radius` less half a cell of it.
     pub fn block_clear_box(&mut self, b: Aabb, radius: Real) {
-        if self.clear.is_empty() {
-            return self.block_box(b, radius);
-        }
-        self.padded.take();
         let s = self.cell;
-        let need = radius - 0.5 * s;
         // Rounding: a square counts as near when within a billionth of the scale more.
         let tol = 1e-9 * (s + radius.abs());
-        let lim = need + tol;
-        // The centres of the squares near the box lie within a square more than `lim` of
-        // it, and those of the cells to mark within the radius and the pad.
-        let reach = (radius + self.pad).max(lim.max(0.0) + s);
-        let xs = self.span(b.min.x - reach, b.max.x + reach, self.origin.x, self.nx);
-        let ys = self.span(b.min.y - reach, b.max.y + reach, self.origin.y, self.ny);
-        for j in ys {
-            for i in xs.clone() {
-                let k = j * self.nx + i;
-                if self.state[k] == BLOCKED {
-                    continue;
-                }
-                let c = self.centre(i, j);
-                self.mark(i, j, dist2_point_box(c, &b).sqrt(), radius);
-                if self.clear[k] {
-                    // The gaps between the cell's square and the box along each axis.
-                    let gap_x = (b.min.x - c.x).max(c.x - b.max.x) - 0.5 * s;
-                    let gap_y = (b.min.y - c.y).max(c.y - b.max.y) - 0.5 * s;
-                    let overlaps = gap_x < -tol && gap_y < -tol;
-                    let (dx, dy) = (gap_x.max(0.0), gap_y.max(0.0));
-                    if overlaps || (lim >= 0.0 && dx * dx + dy * dy <= lim * lim) {
-                        self.clear[k] = false;
-                    }
-                }
-            }
-        }
+        let lim = radius - 0.5 * s + tol;
+        // The gaps between a cell's square and the box along each axis, from its centre.
+        let near = move |c: Point| {
+            let gap_x = (b.min.x - c.x).max(c.x - b.max.x) - 0.5 * s;
+            let gap_y = (b.min.y - c.y).max(c.y - b.max.y) - 0.5 * s;
+            let (dx, dy) = (gap_x.max(0.0), gap_y.max(0.0));
+            (gap_x < -tol && gap_y < -tol) || (lim >= 0.0 && dx * dx + dy * dy <= lim * lim)
+        };
+        // The centres of the squares near the box lie within a square more than `lim` of it.
+        let dist = |p: Point| dist2_point_box(p, &b).sqrt();
+        self.mark_near_claims(b, radius, lim.max(0.0) + s, dist, near);
     }
 
     /// Mark the cells near the segment `a`–`b` grown by `radius` (an edge of a grown polygon:

@@ -150,7 +150,7 @@ fn segment_distance_is_the_distance_to_the_nearest_cell_within_its_limit() {
             };
             let d = segment_oracle(&g, a, b);
             if d.is_infinite() {
-                assert_eq!(w.segment_distance(a, b, Real::INFINITY), d);
+                assert_eq!(w.piece_distance(&Piece::Line { a, b }, Real::INFINITY), d);
                 continue;
             }
             let limit = if rng.unit() < 0.5 {
@@ -158,7 +158,7 @@ fn segment_distance_is_the_distance_to_the_nearest_cell_within_its_limit() {
             } else {
                 rng.range(0.0, 3.0) * d.min(100.0)
             };
-            let got = w.segment_distance(a, b, limit);
+            let got = w.piece_distance(&Piece::Line { a, b }, limit);
             if (d - limit).abs() <= 1e-9 {
                 continue; // at the limit: floating point decides which side
             }
