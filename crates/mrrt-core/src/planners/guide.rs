@@ -16,6 +16,7 @@
 
 use crate::geometry::Point;
 use crate::world::{CoverageQueries, Raster};
+use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
@@ -87,6 +88,43 @@ fn astar(
     deadline: Option<Instant>,
     step_free: impl Fn(Point, Point) -> bool,
 ) -> Option<Vec<(usize, usize)>> {
+    SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
+        Ok(mut s) => search(r, from, to, deadline, step_free, &mut s),
+        Err(_) => search(r, from, to, deadline, step_free, &mut Scratch::default()),
+    })
+}
+
+/// One cell's search state: valid only when `stamp` is the current search's.
+#[derive(Clone, Copy, Default)]
+struct Node {
+    stamp: u32,
+    g: f32,
+    parent: u32,
+}
+
+/// The search's arrays, kept between searches on one thread: a raster's cells are never
+/// reset (a search bumps the stamp instead), and the memory is not asked of the system again
+/// for each plan. It holds at most the largest raster searched on the thread (12 bytes a
+/// cell, and the heap).
+#[derive(Default)]
+struct Scratch {
+    nodes: Vec<Node>,
+    stamp: u32,
+    heap: Vec<Reverse<u64>>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::default();
+}
+
+fn search(
+    r: &Raster,
+    from: (usize, usize),
+    to: (usize, usize),
+    deadline: Option<Instant>,
+    step_free: impl Fn(Point, Point) -> bool,
+    scratch: &mut Scratch,
+) -> Option<Vec<(usize, usize)>> {
     // The cells with a blocked border one cell wide, so no step needs a bounds test.
     let w = r.nx + 2;
     let state = r.padded();
@@ -111,8 +149,23 @@ fn astar(
         (wi - 1, -1, 1, -1, wi),
         (-wi - 1, -1, -1, -1, -wi),
     ];
-    let mut g = vec![f32::INFINITY; n];
-    let mut parent = vec![u32::MAX; n];
+    if scratch.nodes.len() < n {
+        scratch.nodes.resize(n, Node::default());
+    }
+    scratch.stamp = scratch.stamp.wrapping_add(1);
+    if scratch.stamp == 0 {
+        scratch.nodes.fill(Node::default());
+        scratch.stamp = 1;
+    }
+    let stamp = scratch.stamp;
+    let nodes = &mut scratch.nodes[..n];
+    let g_of = |nodes: &[Node], k: usize| {
+        if nodes[k].stamp == stamp {
+            nodes[k].g
+        } else {
+            f32::INFINITY
+        }
+    };
     // The octile distance to the goal from padded column x and row y (no division).
     let (gx, gy) = (to.0 + 1, to.1 + 1);
     let h = |x: usize, y: usize| {
@@ -121,32 +174,40 @@ fn astar(
     };
     // Keys: f (non-negative, so its bits order as the number) above the cell's index.
     let key = |f: f32, k: usize| Reverse(((f.to_bits() as u64) << 32) | k as u64);
-    let mut heap = BinaryHeap::new();
+    let mut heap = BinaryHeap::from(std::mem::take(&mut scratch.heap));
+    heap.clear();
     let (k0, k1) = (id(from), id(to));
-    g[k0] = 0.0;
+    nodes[k0] = Node {
+        stamp,
+        g: 0.0,
+        parent: u32::MAX,
+    };
     heap.push(key(h(from.0 + 1, from.1 + 1), k0));
     let mut pops = 0u64;
-    while let Some(Reverse(top)) = heap.pop() {
+    let found = loop {
+        let Some(Reverse(top)) = heap.pop() else {
+            break None;
+        };
         let k = (top & 0xffff_ffff) as usize;
         let f = f32::from_bits((top >> 32) as u32);
-        let gk = g[k];
+        let gk = nodes[k].g;
         let (x, y) = (k % w, k / w);
         if f > gk + h(x, y) {
             continue;
         }
         pops += 1;
         if pops % 4096 == 0 && deadline.is_some_and(|d| Instant::now() > d) {
-            return None;
+            break None;
         }
         if k == k1 {
             let mut chain = vec![cell(k)];
             let mut at = k;
-            while parent[at] != u32::MAX {
-                at = parent[at] as usize;
+            while nodes[at].parent != u32::MAX {
+                at = nodes[at].parent as usize;
                 chain.push(cell(at));
             }
             chain.reverse();
-            return Some(chain);
+            break Some(chain);
         }
         let centre = |k: usize| {
             let (i, j) = cell(k);
@@ -156,10 +217,14 @@ fn astar(
         // are all clear.
         let mut relax = |kn: usize, sx: isize, sy: isize, step: f32, sure: bool| {
             let gn = gk + step;
-            if gn < g[kn] && (sure || !(tight(k) || tight(kn)) || step_free(centre(k), centre(kn)))
+            if gn < g_of(nodes, kn)
+                && (sure || !(tight(k) || tight(kn)) || step_free(centre(k), centre(kn)))
             {
-                g[kn] = gn;
-                parent[kn] = k as u32;
+                nodes[kn] = Node {
+                    stamp,
+                    g: gn,
+                    parent: k as u32,
+                };
                 let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
                 heap.push(key(gn + hn, kn));
             }
@@ -178,8 +243,9 @@ fn astar(
                 relax(kn, sx, sy, std::f32::consts::SQRT_2, sure);
             }
         }
-    }
-    None
+    };
+    scratch.heap = heap.into_vec();
+    found
 }
 
 #[cfg(test)]
