@@ -137,17 +137,20 @@ fn search(
     let wi = w as isize;
     // The side steps (index offset, column and row offsets), then each diagonal with the two
     // side steps it passes between.
-    let sides = [
-        (1isize, 1isize, 0isize),
-        (-1, -1, 0),
-        (wi, 0, 1),
-        (-wi, 0, -1),
-    ];
-    let diagonals = [
-        (wi + 1, 1, 1, 1, wi),
-        (-wi + 1, 1, -1, 1, -wi),
-        (wi - 1, -1, 1, -1, wi),
-        (-wi - 1, -1, -1, -1, -wi),
+    // The side steps, then the diagonals: the index offset, the column and row offsets, the
+    // step's length and, for a diagonal, the offsets of the two side neighbours it passes
+    // between (0 for a side step).
+    const S: f32 = 1.0;
+    const D: f32 = std::f32::consts::SQRT_2;
+    let steps: [(isize, isize, isize, f32, isize, isize); 8] = [
+        (1, 1, 0, S, 0, 0),
+        (-1, -1, 0, S, 0, 0),
+        (wi, 0, 1, S, 0, 0),
+        (-wi, 0, -1, S, 0, 0),
+        (wi + 1, 1, 1, D, 1, wi),
+        (-wi + 1, 1, -1, D, 1, -wi),
+        (wi - 1, -1, 1, D, -1, wi),
+        (-wi - 1, -1, -1, D, -1, -wi),
     ];
     if scratch.nodes.len() < n {
         scratch.nodes.resize(n, Node::default());
@@ -209,43 +212,54 @@ fn search(
             chain.reverse();
             break Some(chain);
         }
-        let centre = |k: usize| {
-            let (i, j) = cell(k);
-            r.centre(i, j)
-        };
         // A step is checked when it touches a tight cell, unless the cells it runs through
         // are all clear.
-        let mut relax = |kn: usize, sx: isize, sy: isize, step: f32, sure: bool| {
+        let (tight_k, clear_k) = (tight(k), clear(k));
+        for &(d, sx, sy, step, ex, ey) in &steps {
+            let kn = k.wrapping_add_signed(d);
+            if !free(kn) {
+                continue;
+            }
+            let mut sure = clear_k && clear(kn);
+            if ex != 0 {
+                let (e0, e1) = (k.wrapping_add_signed(ex), k.wrapping_add_signed(ey));
+                if !(free(e0) && free(e1)) {
+                    continue;
+                }
+                sure = sure && clear(e0) && clear(e1);
+            }
             let gn = gk + step;
-            if gn < g_of(nodes, kn)
-                && (sure || !(tight(k) || tight(kn)) || step_free(centre(k), centre(kn)))
+            if gn >= g_of(nodes, kn)
+                || !(sure || !(tight_k || tight(kn)) || checked(r, &step_free, w, k, kn))
             {
-                nodes[kn] = Node {
-                    stamp,
-                    g: gn,
-                    parent: k as u32,
-                };
-                let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
-                heap.push(key(gn + hn, kn));
+                continue;
             }
-        };
-        for (d, sx, sy) in sides {
-            let kn = k.wrapping_add_signed(d);
-            if free(kn) {
-                relax(kn, sx, sy, 1.0, clear(k) && clear(kn));
-            }
-        }
-        for (d, sx, sy, ex, ey) in diagonals {
-            let kn = k.wrapping_add_signed(d);
-            let (e0, e1) = (k.wrapping_add_signed(ex), k.wrapping_add_signed(ey));
-            if free(kn) && free(e0) && free(e1) {
-                let sure = clear(k) && clear(kn) && clear(e0) && clear(e1);
-                relax(kn, sx, sy, std::f32::consts::SQRT_2, sure);
-            }
+            nodes[kn] = Node {
+                stamp,
+                g: gn,
+                parent: k as u32,
+            };
+            let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
+            heap.push(key(gn + hn, kn));
         }
     };
     scratch.heap = heap.into_vec();
     found
+}
+
+/// Whether the world finds the step between the centres of padded cells `k` and `kn` free
+/// (kept out of the search's loop: most steps need no query).
+#[cold]
+#[inline(never)]
+fn checked(
+    r: &Raster,
+    step_free: &impl Fn(Point, Point) -> bool,
+    w: usize,
+    k: usize,
+    kn: usize,
+) -> bool {
+    let centre = |k: usize| r.centre(k % w - 1, k / w - 1);
+    step_free(centre(k), centre(kn))
 }
 
 #[cfg(test)]
