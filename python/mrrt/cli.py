@@ -268,7 +268,11 @@ def _add_bench(sub: Any) -> None:
         "(docs/dynamic.md); with --report FILE.md, write that document",
     )
     be.add_argument(
-        "--reps", type=_run_count, metavar="N", help="with --dynamic: runs per map (100)"
+        "--reps",
+        type=_run_count,
+        metavar="N",
+        help="with --dynamic: runs per map (100); with --grids: runs of each query by each "
+        "planner, timed by their median (3)",
     )
     be.add_argument(
         "--grids",
@@ -840,11 +844,12 @@ def _bench_grids(args: argparse.Namespace) -> int:
     queries = [q for i, m in enumerate(maps) for q in grids.draw_queries(m, args.queries, i)]
     for scen in args.scen:
         queries += grids.read_scen(scen)
-    records = grids.run(queries, time_limit=args.time_limit)
+    reps = args.reps if args.reps is not None else 3
+    records = grids.run(queries, time_limit=args.time_limit, reps=reps)
     text = grids.summary(records)
     if args.report is not None:
         _io.prepare_output(args.report)
-        _io.write_text(args.report, grids.report(records, maps, args.queries))
+        _io.write_text(args.report, grids.report(records, maps, args.queries, reps))
     if not args.quiet:
         print(text)
         if args.report is not None:

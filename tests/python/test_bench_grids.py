@@ -55,17 +55,31 @@ def test_every_path_is_valid_and_never_shorter_than_the_optimum():
     assert "| maze-32-32-2.map | 3 | 3/3 |" in text and "| all | 3 |" in text
 
 
+def test_each_planner_runs_a_query_as_often_as_asked_and_repeats_its_path():
+    [q] = grids.draw_queries(MAZE, 1, seed=1)
+    one, three = grids.run_query(q, 10.0, reps=1), grids.run_query(q, 10.0, reps=3)
+    for key in ("mrrt", "rrt_connect", "visibility", "astar"):
+        # One run: its time is the median and the first; three: the median of three.
+        assert one[f"{key}_s"] == one[f"{key}_first_s"] > 0, key
+        assert three[f"{key}_s"] > 0 and three[f"{key}_first_s"] > 0, key
+    for key in ("mrrt", "rrt_connect"):
+        assert three[f"{key}_repeatable"] and one[f"{key}_length"] == three[f"{key}_length"]
+    assert one["optimum"] == three["optimum"]
+    assert "First runs alone (caches cold)" in grids.summary([one, three])
+
+
 @pytest.mark.cli
 def test_the_command_reports_and_writes_the_table(tmp_path):
     out = tmp_path / "grids.md"
     p = subprocess.run(
         [sys.executable, "-m", "mrrt", "bench", "--grids", MAZE, "--queries", "2",
-         "--report", str(out)],
+         "--reps", "2", "--report", str(out)],
         capture_output=True, text=True, timeout=300,
     )  # fmt: skip
     assert p.returncode == 0, p.stderr
     assert "2 queries on 1 map; 0 with an invalid path" in p.stdout
     assert out.read_text().startswith("# Real maps")
+    assert "runs each query 2 times in a row" in out.read_text()
     p = subprocess.run(
         [sys.executable, "-m", "mrrt", "bench", "--grids", "nowhere.map"],
         capture_output=True, text=True, timeout=60,

@@ -242,10 +242,12 @@ def _joined(map_file: str, radius: float, start, goal) -> bool:
     return _astar(map_file, radius, start, goal) is not None
 
 
-def _astar(map_file: str, radius: float, start, goal) -> tuple[float, float] | None:
+def _astar(
+    map_file: str, radius: float, start, goal, reps: int = 1
+) -> tuple[float, list[float]] | None:
     """pyastar2d on the cells whose centre is within ``radius`` of a blocked cell (grown by
-    the robot): (length in metres through cell centres, seconds), or ``None`` without a
-    path or without pyastar2d."""
+    the robot): (length in metres through cell centres, the seconds of each of ``reps`` runs
+    in a row), or ``None`` without a path or without pyastar2d."""
     try:
         import pyastar2d
     except ImportError:
@@ -257,62 +259,74 @@ def _astar(map_file: str, radius: float, start, goal) -> tuple[float, float] | N
     def cell(p):
         return (h - 1 - int((p[1] - origin[1]) // res), int((p[0] - origin[0]) // res))
 
-    t0 = time.perf_counter()
-    path = pyastar2d.astar_path(weights, cell(start), cell(goal), allow_diagonal=True)
-    seconds = time.perf_counter() - t0
+    seconds = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        path = pyastar2d.astar_path(weights, cell(start), cell(goal), allow_diagonal=True)
+        seconds.append(time.perf_counter() - t0)
     if path is None:
         return None
     steps = np.linalg.norm(np.diff(path.astype(float), axis=0), axis=1)
     return float(steps.sum() * res), seconds
 
 
-def run_query(q: Query, time_limit: float, ompl: bool = False) -> dict[str, Any]:
+def run_query(q: Query, time_limit: float, ompl: bool = False, reps: int = 3) -> dict[str, Any]:
     """One query: every planner, the exact path, pyastar2d and, with ``ompl``, native OMPL;
-    lengths, times, validity."""
+    lengths, times, validity. Each planner runs the query ``reps`` times in a row (the same
+    seed: the same path); ``{name}_s`` is the median of those runs' times and
+    ``{name}_first_s`` the first run's, whose caches are cold."""
     s = api.Scenario.from_map(q.map, start=q.start, goal=q.goal, robot_radius=q.radius)
     grid = _grid(q.map)
     rec: dict[str, Any] = {"map": os.path.basename(q.map), "start": q.start, "goal": q.goal}
-    v = api.plan(s, planner="visibility", time_limit=time_limit)
+
+    def times(key: str, seconds: Sequence[float]) -> None:
+        rec[f"{key}_s"] = float(np.median(seconds)) if len(seconds) else math.nan
+        rec[f"{key}_first_s"] = seconds[0] if len(seconds) else math.nan
+
+    runs = [api.plan(s, planner="visibility", time_limit=time_limit) for _ in range(reps)]
+    v = runs[0]
     rec["optimum"] = v.length if v.ok else math.nan
-    rec["visibility_s"] = v.timing["total"]
+    times("visibility", [r.timing["total"] for r in runs])
     rec["visibility_valid"] = (not v.ok) or _valid(v.pieces, grid, q.radius, s.bounds)
     for name in PLANNERS:
         # Set-up outside the timing, as pyastar2d's grown weights are: the map's index, its
         # blocked components and the guide's raster, built once per map and configuration.
         s._compiled().prepare(name, {"time_limit": time_limit})
-        r = api.plan(s, planner=name, seed=0, time_limit=time_limit)
+        runs = [api.plan(s, planner=name, seed=0, time_limit=time_limit) for _ in range(reps)]
+        r = runs[0]
         rec[f"{name}_ok"] = r.ok
         rec[f"{name}_length"] = r.length if r.ok else math.nan
-        rec[f"{name}_s"] = r.timing["total"]
+        times(name, [x.timing["total"] for x in runs])
         rec[f"{name}_valid"] = (not r.ok) or _valid(r.pieces, grid, q.radius, s.bounds)
         rec[f"{name}_curvature_ok"] = r.curvature_ok
-    a = _astar(q.map, q.radius, q.start, q.goal)
-    rec["astar_length"], rec["astar_s"] = a if a else (math.nan, math.nan)
-    rec["ompl_ok"], rec["ompl_length"], rec["ompl_s"], rec["ompl_valid"] = (
-        False,
-        math.nan,
-        math.nan,
-        True,
-    )
+        rec[f"{name}_repeatable"] = all(x.length == r.length or not x.ok for x in runs)
+    a = _astar(q.map, q.radius, q.start, q.goal, reps)
+    rec["astar_length"] = a[0] if a else math.nan
+    times("astar", a[1] if a else [])
+    rec["ompl_ok"], rec["ompl_length"], rec["ompl_valid"] = False, math.nan, True
+    times("ompl", [])
     if ompl:
         from . import ompl_native
 
         # Native OMPL RRTConnect + simplifyMax, its motions checked exactly against the same
         # grown cells (native/cell_grid.h); solve() and simplifyMax() timed, set-up not.
-        o = ompl_native.run_batch([s], "RRTConnect", [0], time_limit, simplify=True)[0]
+        runs = ompl_native.run_batch([s], "RRTConnect", [0] * reps, time_limit, simplify=True)
+        o = runs[0]
         rec["ompl_ok"] = bool(o["success"])
         if o["success"]:
-            rec["ompl_length"], rec["ompl_s"] = float(o["length"]), float(o["time_total"])
+            rec["ompl_length"] = float(o["length"])
+            times("ompl", [float(x["time_total"]) for x in runs if x["success"]])
             rec["ompl_valid"] = _valid(_lines(o["path"]), grid, q.radius, s.bounds)
     return rec
 
 
-def run(queries: Iterable[Query], time_limit: float = 10.0) -> list[dict[str, Any]]:
-    """Every query (:func:`run_query`), with native OMPL when it is installed."""
+def run(queries: Iterable[Query], time_limit: float = 10.0, reps: int = 3) -> list[dict[str, Any]]:
+    """Every query (:func:`run_query`, each planner ``reps`` times), with native OMPL when it
+    is installed."""
     from . import ompl_native
 
     ompl, _ = ompl_native.available()
-    return [run_query(q, time_limit, ompl) for q in queries]
+    return [run_query(q, time_limit, ompl, reps) for q in queries]
 
 
 def _med(xs: Iterable[float]) -> float:
@@ -363,15 +377,32 @@ def table(records: Sequence[dict[str, Any]]) -> str:
     return "\n".join(rows)
 
 
+def first_runs(records: Sequence[dict[str, Any]]) -> str:
+    """The medians over all queries of each planner's first run alone (cold caches)."""
+
+    def ms(key: str) -> float:
+        return 1e3 * _med(r[f"{key}_first_s"] for r in records)
+
+    ours, theirs = ms("mrrt"), ms("ompl")
+    return (
+        f"First runs alone (caches cold), medians over all queries: M-RRT {ours:.2f} ms, "
+        f"RRT-Connect {ms('rrt_connect'):.2f} ms, visibility {ms('visibility'):.2f} ms, "
+        f"pyastar2d {ms('astar'):.2f} ms, OMPL {theirs:.2f} ms (OMPL / M-RRT "
+        f"{theirs / ours:.1f})."
+    )
+
+
 def summary(records: Sequence[dict[str, Any]]) -> str:
     invalid = [r for r in records if not (r["mrrt_valid"] and r["rrt_connect_valid"])]
     return (
         f"{count(len(records), 'query')} on {count(len({r['map'] for r in records}), 'map')}; "
-        f"{len(invalid)} with an invalid path\n\n" + table(records)
+        f"{len(invalid)} with an invalid path\n\n" + table(records) + "\n\n" + first_runs(records)
     )
 
 
-def report(records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int) -> str:
+def report(
+    records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int, reps: int = 3
+) -> str:
     """The document ``mrrt bench --grids --report FILE.md`` writes."""
     import platform
 
@@ -387,6 +418,12 @@ def report(records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int)
         "through cell centres. OMPL is native RRTConnect + simplifyMax (seed 0), every motion "
         "checked exactly against the same grown cells; its times are solve() + simplifyMax(). "
         "Every planner's set-up (indexes, grown weights) is outside its timing. "
-        "Times are medians of one run each, on "
-        f"{platform.machine()} with {os.cpu_count()} cores.\n\n" + table(records) + "\n"
+        f"Each planner runs each query {count(reps, 'time')} in a row (the same seed, so the "
+        "same path; pyastar2d and OMPL too); a query's time is the median of its runs, and "
+        "the table gives the median over queries, on "
+        f"{platform.machine()} with {os.cpu_count()} cores.\n\n"
+        + table(records)
+        + "\n\n"
+        + first_runs(records)
+        + "\n"
     )
