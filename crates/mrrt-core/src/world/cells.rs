@@ -353,6 +353,34 @@ pub(crate) fn dist2_segment_box(a: Point, b: Point, bx: &Aabb) -> Real {
 /// it at a point of the boundary, so the box's sides answer; and only the sides whose outer
 /// closed half-plane holds a point of the curve's convex hull `hull` (the nearest point of
 /// the box to a point outside lies on a side that the point is not strictly inside of).
+/// Squared distance from the convex hull of a curve (a Bézier's control triangle, or an arc's
+/// box given by its corners in order) to a box: a lower bound of the curve's, cheap beside it.
+fn dist2_hull_box(hull: &[Point], bx: &Aabb) -> Real {
+    if let [a, b, c] = *hull {
+        if in_triangle((bx.min + bx.max) * 0.5, &[a, b, c]) {
+            return 0.0;
+        }
+        return dist2_segment_box(a, b, bx)
+            .min(dist2_segment_box(b, c, bx))
+            .min(dist2_segment_box(c, a, bx));
+    }
+    let (lo, hi) = hull.iter().fold(
+        (
+            Point::new(Real::INFINITY, Real::INFINITY),
+            Point::new(-Real::INFINITY, -Real::INFINITY),
+        ),
+        |(lo, hi), p| {
+            (
+                Point::new(lo.x.min(p.x), lo.y.min(p.y)),
+                Point::new(hi.x.max(p.x), hi.y.max(p.y)),
+            )
+        },
+    );
+    let dx = (bx.min.x - hi.x).max(lo.x - bx.max.x).max(0.0);
+    let dy = (bx.min.y - hi.y).max(lo.y - bx.max.y).max(0.0);
+    dx * dx + dy * dy
+}
+
 fn dist2_piece_box(piece: &Piece, hull: &[Point], bx: &Aabb) -> Real {
     if let Piece::Line { a, b } = piece {
         return dist2_segment_box(*a, *b, bx);
@@ -1070,33 +1098,59 @@ impl CellWorld {
         // Every cell lies within `far` of the piece's start, so a band that wide holds them all.
         let a = piece.start();
         let far = a.dist(g.origin) + (g.width + g.height) as Real * g.resolution + piece.length();
-        // A curve lies within `spread` of its middle point: a cell that far beyond the
-        // nearest found from the middle cannot be nearer (a cheap test before the exact one).
-        let mid = piece.eval(0.5);
-        let spread = hull.iter().map(|h| h.dist(mid)).fold(0.0, Real::max);
         let curved = !matches!(piece, Piece::Line { .. });
+        // A curve's cells are tried nearest its hull first (a lower bound of the curve's
+        // distance, cheap beside the exact one), until the bound passes the nearest found.
+        let mut near: Vec<(Real, Aabb)> = Vec::new();
+        // A Bézier lies within |p0 - 2 p1 + p2| / 4n² of the chords joining n + 1 points
+        // evenly spaced in its parameter (the parabola's sag over a span of 1/n): a second,
+        // tighter lower bound.
+        let chords = match piece {
+            Piece::QuadBezier(q) => {
+                const N: usize = 4;
+                let pts: Vec<Point> = (0..=N).map(|i| q.eval(i as Real / N as Real)).collect();
+                let sag = (q.p0 - q.p1 * 2.0 + q.p2).norm() / (4 * N * N) as Real;
+                Some((pts, sag * (1.0 + 1e-9)))
+            }
+            _ => None,
+        };
         let mut reach = g.resolution;
         loop {
-            let (mut best2, mut out2) = (Real::INFINITY, Real::INFINITY);
-            let _ = g.visit_near_convex(&hull, reach, |c, row| {
-                let bx = g.cell_box(c, row);
-                if curved && dist2_point_box(mid, &bx) >= out2 {
-                    return ControlFlow::Continue(());
-                }
-                let d2 = dist2_piece_box(piece, &hull, &bx);
-                if d2 < best2 {
-                    best2 = d2;
-                    if curved {
-                        let r = d2.sqrt() + spread;
-                        out2 = r * r * (1.0 + 1e-12);
-                    }
-                }
-                if best2 == 0.0 {
-                    ControlFlow::Break(())
-                } else {
+            let mut best2 = Real::INFINITY;
+            if curved {
+                near.clear();
+                let _ = g.visit_near_convex(&hull, reach, |c, row| {
+                    let bx = g.cell_box(c, row);
+                    near.push((dist2_hull_box(&hull, &bx), bx));
                     ControlFlow::Continue(())
+                });
+                near.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+                for (bound, bx) in &near {
+                    if *bound > best2 * (1.0 + 1e-9) || best2 == 0.0 {
+                        break;
+                    }
+                    if chords.as_ref().is_some_and(|(pts, err)| {
+                        let d = (1..pts.len())
+                            .map(|i| dist2_segment_box(pts[i - 1], pts[i], bx))
+                            .fold(Real::INFINITY, Real::min)
+                            .sqrt()
+                            - err;
+                        d > 0.0 && d * d > best2 * (1.0 + 1e-9)
+                    }) {
+                        continue;
+                    }
+                    best2 = best2.min(dist2_piece_box(piece, &hull, bx));
                 }
-            });
+            } else {
+                let _ = g.visit_near_convex(&hull, reach, |c, row| {
+                    best2 = best2.min(dist2_piece_box(piece, &hull, &g.cell_box(c, row)));
+                    if best2 == 0.0 {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                });
+            }
             let d = best2.sqrt();
             if d <= reach || reach >= limit || reach > far {
                 return d;
