@@ -267,12 +267,14 @@ def _add_bench(sub: Any) -> None:
         help="instead: closed-loop runs among moving obstacles, M-RRT against RRT replanning "
         "(docs/dynamic.md); with --report FILE.md, write that document",
     )
+    from .bench.grids import REPS as GRID_REPS
+
     be.add_argument(
         "--reps",
         type=_run_count,
         metavar="N",
         help="with --dynamic: runs per map (100); with --grids: runs of each query by each "
-        "planner, timed by their median (3)",
+        f"planner, timed by their median ({GRID_REPS})",
     )
     be.add_argument(
         "--grids",
@@ -844,7 +846,7 @@ def _bench_grids(args: argparse.Namespace) -> int:
     queries = [q for i, m in enumerate(maps) for q in grids.draw_queries(m, args.queries, i)]
     for scen in args.scen:
         queries += grids.read_scen(scen)
-    reps = args.reps if args.reps is not None else 3
+    reps = args.reps if args.reps is not None else grids.REPS
     records = grids.run(queries, time_limit=args.time_limit, reps=reps)
     text = grids.summary(records)
     if args.report is not None:

@@ -42,6 +42,9 @@ EXAMPLE_MAPS = _example_maps()
 #: Planners run on every query: ours, with their defaults.
 PLANNERS = ("mrrt", "rrt_connect")
 
+#: Runs of each query by each planner, timed by their median (``mrrt bench --grids --reps``).
+REPS = 3
+
 
 @dataclass(frozen=True)
 class Query:
@@ -270,7 +273,7 @@ def _astar(
     return float(steps.sum() * res), seconds
 
 
-def run_query(q: Query, time_limit: float, ompl: bool = False, reps: int = 3) -> dict[str, Any]:
+def run_query(q: Query, time_limit: float, ompl: bool = False, reps: int = REPS) -> dict[str, Any]:
     """One query: every planner, the exact path, pyastar2d and, with ``ompl``, native OMPL;
     lengths, times, validity. Each planner runs the query ``reps`` times in a row (the same
     seed: the same path); ``{name}_s`` is the median of those runs' times and
@@ -320,7 +323,9 @@ def run_query(q: Query, time_limit: float, ompl: bool = False, reps: int = 3) ->
     return rec
 
 
-def run(queries: Iterable[Query], time_limit: float = 10.0, reps: int = 3) -> list[dict[str, Any]]:
+def run(
+    queries: Iterable[Query], time_limit: float = 10.0, reps: int = REPS
+) -> list[dict[str, Any]]:
     """Every query (:func:`run_query`, each planner ``reps`` times), with native OMPL when it
     is installed."""
     from . import ompl_native
@@ -400,9 +405,7 @@ def summary(records: Sequence[dict[str, Any]]) -> str:
     )
 
 
-def report(
-    records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int, reps: int = 3
-) -> str:
+def report(records: Sequence[dict[str, Any]], maps: Sequence[str], queries: int, reps: int) -> str:
     """The document ``mrrt bench --grids --report FILE.md`` writes."""
     import platform
 

@@ -135,8 +135,6 @@ fn search(
     let id = |c: (usize, usize)| (c.1 + 1) * w + c.0 + 1;
     let cell = |k: usize| (k % w - 1, k / w - 1);
     let wi = w as isize;
-    // The side steps (index offset, column and row offsets), then each diagonal with the two
-    // side steps it passes between.
     // The side steps, then the diagonals: the index offset, the column and row offsets, the
     // step's length and, for a diagonal, the offsets of the two side neighbours it passes
     // between (0 for a side step).

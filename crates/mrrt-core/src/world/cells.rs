@@ -348,13 +348,8 @@ pub(crate) fn dist2_segment_box(a: Point, b: Point, bx: &Aabb) -> Real {
     )
 }
 
-/// Squared distance from the piece to the box (0 when they meet). A curve that meets the
-/// closed box starts inside it or crosses its boundary, and one that does not is nearest to
-/// it at a point of the boundary, so the box's sides answer; and only the sides whose outer
-/// closed half-plane holds a point of the curve's convex hull `hull` (the nearest point of
-/// the box to a point outside lies on a side that the point is not strictly inside of).
 /// Squared distance from the convex hull of a curve (a Bézier's control triangle, or an arc's
-/// box given by its corners in order) to a box: a lower bound of the curve's, cheap beside it.
+/// box given by its corners) to a box: a lower bound of the curve's, cheap beside it.
 fn dist2_hull_box(hull: &[Point], bx: &Aabb) -> Real {
     if let [a, b, c] = *hull {
         if in_triangle((bx.min + bx.max) * 0.5, &[a, b, c]) {
@@ -364,23 +359,17 @@ fn dist2_hull_box(hull: &[Point], bx: &Aabb) -> Real {
             .min(dist2_segment_box(b, c, bx))
             .min(dist2_segment_box(c, a, bx));
     }
-    let (lo, hi) = hull.iter().fold(
-        (
-            Point::new(Real::INFINITY, Real::INFINITY),
-            Point::new(-Real::INFINITY, -Real::INFINITY),
-        ),
-        |(lo, hi), p| {
-            (
-                Point::new(lo.x.min(p.x), lo.y.min(p.y)),
-                Point::new(hi.x.max(p.x), hi.y.max(p.y)),
-            )
-        },
-    );
-    let dx = (bx.min.x - hi.x).max(lo.x - bx.max.x).max(0.0);
-    let dy = (bx.min.y - hi.y).max(lo.y - bx.max.y).max(0.0);
+    let h = Aabb::from_points(hull).expect("a curve's hull has points");
+    let dx = (bx.min.x - h.max.x).max(h.min.x - bx.max.x).max(0.0);
+    let dy = (bx.min.y - h.max.y).max(h.min.y - bx.max.y).max(0.0);
     dx * dx + dy * dy
 }
 
+/// Squared distance from the piece to the box (0 when they meet). A curve that meets the
+/// closed box starts inside it or crosses its boundary, and one that does not is nearest to
+/// it at a point of the boundary, so the box's sides answer; and only the sides whose outer
+/// closed half-plane holds a point of the curve's convex hull `hull` (the nearest point of
+/// the box to a point outside lies on a side that the point is not strictly inside of).
 fn dist2_piece_box(piece: &Piece, hull: &[Point], bx: &Aabb) -> Real {
     if let Piece::Line { a, b } = piece {
         return dist2_segment_box(*a, *b, bx);
@@ -692,10 +681,7 @@ fn triangle_near_box(t: [Point; 3], bx: &Aabb, r: Real) -> bool {
         }
     }
     // No edge meets the box: the box is inside the triangle or apart from it.
-    let c = Point::new(0.5 * (bx.min.x + bx.max.x), 0.5 * (bx.min.y + bx.max.y));
-    let side = |a: Point, b: Point| (b - a).cross(c - a);
-    let (s0, s1, s2) = (side(t[0], t[1]), side(t[1], t[2]), side(t[2], t[0]));
-    (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
+    in_triangle((bx.min + bx.max) * 0.5, &t)
 }
 
 /// Whether `p` is in the closed triangle `t` (either orientation).
