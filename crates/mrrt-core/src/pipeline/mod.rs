@@ -603,9 +603,15 @@ pub fn prepare(world: &World, start: Point, goal: Point, cfg: &PlannerConfig, po
     if let PlannerConfig::Mrrt(c) = cfg {
         search.prepare_clusters();
         if c.guide {
-            search.guide_raster(crate::planners::guide::GUIDE_CELLS);
+            let landmarks = |r: std::sync::Arc<crate::world::Raster>| {
+                r.landmarks();
+            };
+            search
+                .guide_raster(crate::planners::guide::GUIDE_CELLS)
+                .map(landmarks);
             if margins.search > 0.0 {
-                base.guide_raster(crate::planners::guide::GUIDE_CELLS);
+                base.guide_raster(crate::planners::guide::GUIDE_CELLS)
+                    .map(landmarks);
                 base.prepare_clusters();
             }
         }

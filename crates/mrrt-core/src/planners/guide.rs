@@ -3,19 +3,20 @@
 //!
 //! The world gives a raster ([`CoverageQueries::guide_raster`]) whose cells are blocked in the
 //! grown obstacles and tight near them. A* over its free cells (8-connected, a diagonal step
-//! only between two free side neighbours, octile distance as heuristic) finds the shortest
-//! chain of cell centres from the cell of the start to the cell of the goal; a step to or from
-//! a tight cell is taken only when the world finds the segment free, or without asking when
-//! the raster marks every cell it runs through clear (a grid's raster: see [`Raster`]). Runs
-//! of steps in one direction become one segment, and every segment of the polyline start,
-//! centres, goal is then checked exactly by the world: the raster only chooses the way round
+//! only between two free side neighbours; as heuristic the larger of the octile distance and
+//! the bound of the raster's landmarks, [`Landmarks`], built on the raster's first search and
+//! kept with it) finds the shortest chain of cell centres from the cell of the start to the
+//! cell of the goal; a step to or from a tight cell is taken only when the world finds the
+//! segment free, or without asking when the raster marks every cell it runs through clear (a
+//! grid's raster: see [`Raster`]). Runs of steps in one direction become one segment, and every
+//! segment of the polyline start, centres, goal is then checked exactly by the world: the raster only chooses the way round
 //! the obstacles (the homotopy class), and the path is free by the same queries as every other
 //! path. A chain through the raster is within 8 % of the shortest path at the raster's
 //! resolution, so the class it takes is the shortest one or one nearly as short; greedy
 //! deletion and tightening then pull it straight as they do a tree's path.
 
 use crate::geometry::Point;
-use crate::world::{CoverageQueries, Raster};
+use crate::world::{CoverageQueries, Landmarks, Raster};
 use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -36,9 +37,14 @@ pub fn guide_path<C: CoverageQueries + ?Sized>(
     let raster = checker.guide_raster(GUIDE_CELLS)?;
     let from = entry(checker, &raster, start)?;
     let to = entry(checker, &raster, goal)?;
-    let chain = astar(&raster, from, to, deadline, |a, b| {
-        checker.segment_free(a, b)
-    })?;
+    let chain = astar(
+        &raster,
+        from,
+        to,
+        Some(raster.landmarks()),
+        deadline,
+        |a, b| checker.segment_free(a, b),
+    )?;
     let mut path = vec![start];
     let mut last_dir = None;
     for w in chain.windows(2) {
@@ -80,17 +86,22 @@ fn entry<C: CoverageQueries + ?Sized>(
         .map(|(_, x, y)| (x, y))
 }
 
-/// The shortest 8-connected chain of free cells from `from` to `to`, both included.
+/// The shortest 8-connected chain of free cells from `from` to `to`, both included: A* with
+/// the octile distance as heuristic, or the larger of it and the bound of `landmarks` (the
+/// raster's, [`Raster::landmarks`]) when given. Either heuristic is consistent, so the chain's
+/// cost is the same; the landmarks' expands fewer cells.
 fn astar(
     r: &Raster,
     from: (usize, usize),
     to: (usize, usize),
+    landmarks: Option<&Landmarks>,
     deadline: Option<Instant>,
     step_free: impl Fn(Point, Point) -> bool,
 ) -> Option<Vec<(usize, usize)>> {
+    let run = |s: &mut Scratch| search(r, from, to, landmarks, deadline, &step_free, s);
     SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
-        Ok(mut s) => search(r, from, to, deadline, step_free, &mut s),
-        Err(_) => search(r, from, to, deadline, step_free, &mut Scratch::default()),
+        Ok(mut s) => run(&mut s),
+        Err(_) => run(&mut Scratch::default()),
     })
 }
 
@@ -99,6 +110,7 @@ fn astar(
 struct Node {
     stamp: u32,
     g: f32,
+    h: f32,
     parent: u32,
 }
 
@@ -121,8 +133,9 @@ fn search(
     r: &Raster,
     from: (usize, usize),
     to: (usize, usize),
+    landmarks: Option<&Landmarks>,
     deadline: Option<Instant>,
-    step_free: impl Fn(Point, Point) -> bool,
+    step_free: &impl Fn(Point, Point) -> bool,
     scratch: &mut Scratch,
 ) -> Option<Vec<(usize, usize)>> {
     // The cells with a blocked border one cell wide, so no step needs a bounds test.
@@ -169,21 +182,28 @@ fn search(
     };
     // The octile distance to the goal from padded column x and row y (no division).
     let (gx, gy) = (to.0 + 1, to.1 + 1);
-    let h = |x: usize, y: usize| {
+    let octile = |x: usize, y: usize| {
         let (dx, dy) = (x.abs_diff(gx) as f32, y.abs_diff(gy) as f32);
         dx.max(dy) + (std::f32::consts::SQRT_2 - 1.0) * dx.min(dy)
+    };
+    let (k0, k1) = (id(from), id(to));
+    let at_goal = landmarks.map(|l| *l.of(k1));
+    let h = |x: usize, y: usize, k: usize| match (landmarks, &at_goal) {
+        (Some(l), Some(g)) => octile(x, y).max(Landmarks::bound(l.of(k), g)),
+        _ => octile(x, y),
     };
     // Keys: f (non-negative, so its bits order as the number) above the cell's index.
     let key = |f: f32, k: usize| Reverse(((f.to_bits() as u64) << 32) | k as u64);
     let mut heap = BinaryHeap::from(std::mem::take(&mut scratch.heap));
     heap.clear();
-    let (k0, k1) = (id(from), id(to));
+    let h0 = h(from.0 + 1, from.1 + 1, k0);
     nodes[k0] = Node {
         stamp,
         g: 0.0,
+        h: h0,
         parent: u32::MAX,
     };
-    heap.push(key(h(from.0 + 1, from.1 + 1), k0));
+    heap.push(key(h0, k0));
     let mut pops = 0u64;
     let found = loop {
         let Some(Reverse(top)) = heap.pop() else {
@@ -193,7 +213,7 @@ fn search(
         let f = f32::from_bits((top >> 32) as u32);
         let gk = nodes[k].g;
         let (x, y) = (k % w, k / w);
-        if f > gk + h(x, y) {
+        if f > gk + nodes[k].h {
             continue;
         }
         pops += 1;
@@ -228,16 +248,24 @@ fn search(
             }
             let gn = gk + step;
             if gn >= g_of(nodes, kn)
-                || !(sure || !(tight_k || tight(kn)) || checked(r, &step_free, w, k, kn))
+                || !(sure || !(tight_k || tight(kn)) || checked(r, step_free, w, k, kn))
             {
+                continue;
+            }
+            let hn = if nodes[kn].stamp == stamp {
+                nodes[kn].h
+            } else {
+                h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy), kn)
+            };
+            if hn == f32::INFINITY {
                 continue;
             }
             nodes[kn] = Node {
                 stamp,
                 g: gn,
+                h: hn,
                 parent: k as u32,
             };
-            let hn = h(x.wrapping_add_signed(sx), y.wrapping_add_signed(sy));
             heap.push(key(gn + hn, kn));
         }
     };
@@ -318,7 +346,7 @@ mod tests {
                 let from = free[rng.range(0.0, free.len() as Real) as usize % free.len()];
                 let to = free[rng.range(0.0, free.len() as Real) as usize % free.len()];
                 let count = |r: &Raster, k: &Cell<u64>| {
-                    astar(r, from, to, None, |a, b| {
+                    astar(r, from, to, Some(r.landmarks()), None, |a, b| {
                         k.set(k.get() + 1);
                         world.segment_free(a, b)
                     })
@@ -336,6 +364,89 @@ mod tests {
             with * 4 < without,
             "{with} checks with claims, {without} without"
         );
+    }
+
+    /// A chain's cost: side steps 1, diagonal steps the square root of 2.
+    fn cost(chain: &[(usize, usize)]) -> f64 {
+        chain
+            .windows(2)
+            .map(|w| {
+                let (dx, dy) = (w[0].0.abs_diff(w[1].0), w[0].1.abs_diff(w[1].1));
+                assert!(dx.max(dy) == 1, "not a step: {w:?}");
+                if dx + dy == 2 {
+                    std::f64::consts::SQRT_2
+                } else {
+                    1.0
+                }
+            })
+            .sum()
+    }
+
+    #[test]
+    fn landmarks_leave_the_chains_cost_unchanged() {
+        use crate::world::{CellWorld, OccupancyGrid};
+        let mut rng = crate::sampling::Rng::new(7);
+        let mut chains = 0;
+        for n in 0..200 {
+            let world: Box<dyn CoverageQueries> = if n % 2 == 0 {
+                let (w, h) = (6 + (n % 70), 6 + (n * 13 % 80));
+                let res = rng.range(0.05, 1.0);
+                let mut g = OccupancyGrid::new(w, h, res, Point::new(0.0, 0.0));
+                let fill = rng.range(0.05, 0.45);
+                for r in 0..h {
+                    for c in 0..w {
+                        if rng.unit() < fill {
+                            g.set(c, r, true);
+                        }
+                    }
+                }
+                let radius = res * rng.range(0.0, 1.5);
+                let bounds = g.extent().inflate(-radius);
+                Box::new(CellWorld::new(std::sync::Arc::new(g), radius, bounds))
+            } else {
+                let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+                let count = 20 + n % 200;
+                let disks = (0..count)
+                    .map(|_| {
+                        let c = Point::new(rng.range(0.0, 100.0), rng.range(0.0, 100.0));
+                        Disk::new(c, rng.range(0.5, 6.0))
+                    })
+                    .collect();
+                Box::new(DiskWorld::new(bounds, disks, rng.range(0.0, 1.0)))
+            };
+            let r = world.guide_raster(GUIDE_CELLS).expect("a raster");
+            let free: Vec<(usize, usize)> = (0..r.ny)
+                .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
+                .filter(|&(i, j)| !r.is_blocked(i, j))
+                .collect();
+            if free.len() < 2 {
+                continue;
+            }
+            for _ in 0..5 {
+                let pick = |rng: &mut crate::sampling::Rng| {
+                    free[rng.range(0.0, free.len() as Real) as usize % free.len()]
+                };
+                let (from, to) = (pick(&mut rng), pick(&mut rng));
+                let step_free = |a, b| world.segment_free(a, b);
+                let plain = astar(&r, from, to, None, None, step_free);
+                let with = astar(&r, from, to, Some(r.landmarks()), None, step_free);
+                match (&plain, &with) {
+                    (Some(a), Some(b)) => {
+                        assert_eq!((b[0], *b.last().unwrap()), (from, to));
+                        assert!(b.iter().all(|&(i, j)| !r.is_blocked(i, j)));
+                        let (ca, cb) = (cost(a), cost(b));
+                        assert!(
+                            (ca - cb).abs() <= 1e-4 * ca.max(1.0),
+                            "world {n}: {ca} {cb}"
+                        );
+                        chains += 1;
+                    }
+                    (None, None) => {}
+                    _ => panic!("world {n}: {from:?} -> {to:?}: {plain:?} against {with:?}"),
+                }
+            }
+        }
+        assert!(chains > 500, "{chains}");
     }
 
     #[test]

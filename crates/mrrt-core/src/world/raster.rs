@@ -12,6 +12,7 @@
 //! obstacle is farther from it than half a cell plus the distance to the union.
 
 use super::cells::dist2_point_box;
+use super::landmarks::Landmarks;
 use crate::geometry::{Aabb, Point, Real, Segment};
 use std::sync::{Arc, Mutex};
 
@@ -34,6 +35,8 @@ pub struct Raster {
     clear: Vec<bool>,
     /// The states with a blocked border one cell wide, built on first need ([`Raster::padded`]).
     padded: std::sync::OnceLock<Vec<u8>>,
+    /// The guide's landmarks, built on request ([`Raster::landmarks`]).
+    landmarks: std::sync::OnceLock<Landmarks>,
 }
 
 impl PartialEq for Raster {
@@ -62,6 +65,7 @@ impl Raster {
             state: vec![OPEN; nx * ny],
             clear: Vec::new(),
             padded: std::sync::OnceLock::new(),
+            landmarks: std::sync::OnceLock::new(),
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -125,6 +129,11 @@ impl Raster {
         })
     }
 
+    /// The landmarks of the free cells (see [`Landmarks`]), built on the first call.
+    pub fn landmarks(&self) -> &Landmarks {
+        self.landmarks.get_or_init(|| Landmarks::build(self))
+    }
+
     /// Whether cell `(i, j)` is clear (see the module doc): free, with every step among clear
     /// cells free.
     pub fn is_clear(&self, i: usize, j: usize) -> bool {
@@ -150,6 +159,7 @@ impl Raster {
     pub fn block(&mut self, i: usize, j: usize) {
         if i < self.nx && j < self.ny {
             self.padded.take();
+            self.landmarks.take();
             self.state[j * self.nx + i] = BLOCKED;
         }
     }
@@ -239,6 +249,7 @@ impl Raster {
     /// [`Raster::block_clear_box`] (which takes back the claim for the cells near it).
     pub fn claim_clear(&mut self) {
         self.padded.take();
+        self.landmarks.take();
         self.clear = vec![true; self.nx * self.ny];
     }
 
