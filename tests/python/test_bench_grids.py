@@ -65,7 +65,9 @@ def test_each_planner_runs_a_query_as_often_as_asked_and_repeats_its_path():
     for key in ("mrrt", "rrt_connect"):
         assert three[f"{key}_repeatable"] and one[f"{key}_length"] == three[f"{key}_length"]
     assert one["optimum"] == three["optimum"]
-    assert "First runs alone (caches cold)" in grids.summary([one, three])
+    assert one["mrrt_setup_s"] > 0 and three["mrrt_setup_s"] > 0
+    text = grids.summary([one, three])
+    assert "First runs alone (caches cold)" in text and "M-RRT's set-up, outside" in text
 
 
 @pytest.mark.cli

@@ -293,8 +293,12 @@ def run_query(q: Query, time_limit: float, ompl: bool = False, reps: int = REPS)
     rec["visibility_valid"] = (not v.ok) or _valid(v.pieces, grid, q.radius, s.bounds)
     for name in PLANNERS:
         # Set-up outside the timing, as pyastar2d's grown weights are: the map's index, its
-        # blocked components and the guide's raster, built once per map and configuration.
-        s._compiled().prepare(name, {"time_limit": time_limit})
+        # blocked components, the guide's raster and its landmarks, built once per map and
+        # configuration. Its time is recorded apart.
+        compiled = s._compiled()
+        t0 = time.perf_counter()
+        compiled.prepare(name, {"time_limit": time_limit})
+        rec[f"{name}_setup_s"] = time.perf_counter() - t0
         runs = [api.plan(s, planner=name, seed=0, time_limit=time_limit) for _ in range(reps)]
         r = runs[0]
         rec[f"{name}_ok"] = r.ok
@@ -389,11 +393,15 @@ def first_runs(records: Sequence[dict[str, Any]]) -> str:
         return 1e3 * _med(r[f"{key}_first_s"] for r in records)
 
     ours, theirs = ms("mrrt"), ms("ompl")
+    setup = [r["mrrt_setup_s"] for r in records if "mrrt_setup_s" in r]
     return (
         f"First runs alone (caches cold), medians over all queries: M-RRT {ours:.2f} ms, "
         f"RRT-Connect {ms('rrt_connect'):.2f} ms, visibility {ms('visibility'):.2f} ms, "
         f"pyastar2d {ms('astar'):.2f} ms, OMPL {theirs:.2f} ms (OMPL / M-RRT "
-        f"{theirs / ours:.1f})."
+        f"{theirs / ours:.1f}).\n\n"
+        f"M-RRT's set-up, outside its timing (once per map and robot radius: the map's grown "
+        f"world, its blocked components, the guide's raster and the raster's landmarks): median "
+        f"{1e3 * _med(setup):.2f} ms, largest {1e3 * max(setup, default=math.nan):.2f} ms."
     )
 
 
