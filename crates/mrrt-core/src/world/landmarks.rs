@@ -75,11 +75,6 @@ impl Landmarks {
         }
         h
     }
-
-    /// Bytes held.
-    pub fn bytes(&self) -> usize {
-        self.dist.len() * std::mem::size_of::<[f32; LANDMARKS]>()
-    }
 }
 
 /// A side step's length in the integer units of the landmarks' search, and a diagonal step's
