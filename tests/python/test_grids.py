@@ -131,6 +131,28 @@ def test_same_seed_same_path_on_a_grid():
     assert all(np.array_equal(p.points, q.points) for p, q in zip(a.pieces, b.pieces))
 
 
+def test_preparing_a_world_changes_no_plan_that_takes_the_guide():
+    # The guide's raster and its landmarks are built by prepare() or by the first plan that
+    # needs them; either way every plan, first or later, is the same.
+    cells = read_movingai(MAPS / "movingai" / "room-64-64-8.map")
+    worlds = [
+        lambda: mrrt.Scenario.from_grid(
+            cells, start=[1.5, 1.5], goal=[60.5, 60.5], robot_radius=0.05
+        ),
+        lambda: mrrt.Scenario.paper_default(3, map="nested"),
+        lambda: mrrt.Scenario.paper_default(1, map="walls"),
+    ]
+    for make in worlds:
+        prepared, fresh = make(), make()
+        prepared._compiled().prepare("mrrt", {})
+        runs = [mrrt.plan(s, seed=5) for s in (prepared, fresh, fresh, prepared)]
+        assert all(r.ok for r in runs)
+        first = runs[0]
+        for r in runs[1:]:
+            assert r.length == first.length
+            assert all(np.array_equal(p.points, q.points) for p, q in zip(r.pieces, first.pieces))
+
+
 # -- the shipped real maps --------------------------------------------------------------------
 
 
