@@ -603,15 +603,9 @@ pub fn prepare(world: &World, start: Point, goal: Point, cfg: &PlannerConfig, po
     if let PlannerConfig::Mrrt(c) = cfg {
         search.prepare_clusters();
         if c.guide {
-            let landmarks = |r: std::sync::Arc<crate::world::Raster>| {
-                r.landmarks();
-            };
-            search
-                .guide_raster(crate::planners::guide::GUIDE_CELLS)
-                .map(landmarks);
+            crate::planners::guide::raster_of(&*search);
             if margins.search > 0.0 {
-                base.guide_raster(crate::planners::guide::GUIDE_CELLS)
-                    .map(landmarks);
+                crate::planners::guide::raster_of(&*base);
                 base.prepare_clusters();
             }
         }

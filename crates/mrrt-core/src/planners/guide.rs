@@ -9,9 +9,9 @@
 //! cell of the goal; a step to or from a tight cell is taken only when the world finds the
 //! segment free, or without asking when the raster marks every cell it runs through clear (a
 //! grid's raster: see [`Raster`]). Runs of steps in one direction become one segment, and every
-//! segment of the polyline start, centres, goal is then checked exactly by the world: the raster only chooses the way round
-//! the obstacles (the homotopy class), and the path is free by the same queries as every other
-//! path. A chain through the raster is within 8 % of the shortest path at the raster's
+//! segment of the polyline start, centres, goal is then checked exactly by the world: the
+//! raster only chooses the way round the obstacles (the homotopy class), and the path is free
+//! by the same queries as every other path. A chain through the raster is within 8 % of the shortest path at the raster's
 //! resolution, so the class it takes is the shortest one or one nearly as short; greedy
 //! deletion and tightening then pull it straight as they do a tree's path.
 
@@ -20,6 +20,7 @@ use crate::world::{CoverageQueries, Landmarks, Raster};
 use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The cells the guide asks for along the longer side of a world of disks (a grid world's own
@@ -34,7 +35,7 @@ pub fn guide_path<C: CoverageQueries + ?Sized>(
     goal: Point,
     deadline: Option<Instant>,
 ) -> Option<Vec<Point>> {
-    let raster = checker.guide_raster(GUIDE_CELLS)?;
+    let raster = raster_of(checker)?;
     let from = entry(checker, &raster, start)?;
     let to = entry(checker, &raster, goal)?;
     let chain = astar(
@@ -61,6 +62,14 @@ pub fn guide_path<C: CoverageQueries + ?Sized>(
     path.windows(2)
         .all(|s| checker.segment_free(s[0], s[1]))
         .then_some(path)
+}
+
+/// The raster the guide searches in `checker`'s world, with its landmarks: built by the first
+/// call (kept by the world), which [`crate::pipeline::prepare`] makes ahead of a timed plan.
+pub fn raster_of<C: CoverageQueries + ?Sized>(checker: &C) -> Option<Arc<Raster>> {
+    let raster = checker.guide_raster(GUIDE_CELLS)?;
+    raster.landmarks();
+    Some(raster)
 }
 
 /// The free cell nearest `p` (within two cells) whose centre `p` sees.
@@ -311,27 +320,37 @@ mod tests {
         assert!(path.iter().any(|p| p.y > 66.0), "{path:?}");
     }
 
+    /// A `w` x `h` grid of cells of a random side, each blocked with a random probability
+    /// between 0.05 and `fill`, grown by a random radius of up to `radius` cells.
+    fn random_cells(
+        rng: &mut crate::sampling::Rng,
+        w: usize,
+        h: usize,
+        fill: Real,
+        radius: Real,
+    ) -> crate::world::CellWorld {
+        let res = rng.range(0.05, 1.0);
+        let mut g = crate::world::OccupancyGrid::new(w, h, res, Point::new(0.0, 0.0));
+        let fill = rng.range(0.05, fill);
+        for r in 0..h {
+            for c in 0..w {
+                if rng.unit() < fill {
+                    g.set(c, r, true);
+                }
+            }
+        }
+        let radius = res * rng.range(0.0, radius);
+        let bounds = g.extent().inflate(-radius);
+        crate::world::CellWorld::new(Arc::new(g), radius, bounds)
+    }
+
     #[test]
     fn clear_cells_spare_checks_and_change_no_chain() {
-        use crate::world::{CellWorld, OccupancyGrid};
         use std::cell::Cell;
         let mut rng = crate::sampling::Rng::new(41);
         let (mut with, mut without, mut chains) = (0u64, 0u64, 0);
         for n in 0..150 {
-            let (w, h) = (8 + (n % 50), 8 + (n * 7 % 60));
-            let res = rng.range(0.05, 1.0);
-            let mut g = OccupancyGrid::new(w, h, res, Point::new(0.0, 0.0));
-            let fill = rng.range(0.05, 0.4);
-            for r in 0..h {
-                for c in 0..w {
-                    if rng.unit() < fill {
-                        g.set(c, r, true);
-                    }
-                }
-            }
-            let radius = res * rng.range(0.0, 2.5);
-            let bounds = g.extent().inflate(-radius);
-            let world = CellWorld::new(std::sync::Arc::new(g), radius, bounds);
+            let world = random_cells(&mut rng, 8 + (n % 50), 8 + (n * 7 % 60), 0.4, 2.5);
             let cells = if n % 3 == 0 { 4 } else { GUIDE_CELLS };
             let claimed = world.guide_raster(cells).expect("a grid has a raster");
             let plain = claimed.without_claims();
@@ -384,25 +403,12 @@ mod tests {
 
     #[test]
     fn landmarks_leave_the_chains_cost_unchanged() {
-        use crate::world::{CellWorld, OccupancyGrid};
         let mut rng = crate::sampling::Rng::new(7);
         let mut chains = 0;
         for n in 0..200 {
             let world: Box<dyn CoverageQueries> = if n % 2 == 0 {
                 let (w, h) = (6 + (n % 70), 6 + (n * 13 % 80));
-                let res = rng.range(0.05, 1.0);
-                let mut g = OccupancyGrid::new(w, h, res, Point::new(0.0, 0.0));
-                let fill = rng.range(0.05, 0.45);
-                for r in 0..h {
-                    for c in 0..w {
-                        if rng.unit() < fill {
-                            g.set(c, r, true);
-                        }
-                    }
-                }
-                let radius = res * rng.range(0.0, 1.5);
-                let bounds = g.extent().inflate(-radius);
-                Box::new(CellWorld::new(std::sync::Arc::new(g), radius, bounds))
+                Box::new(random_cells(&mut rng, w, h, 0.45, 1.5))
             } else {
                 let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
                 let count = 20 + n % 200;

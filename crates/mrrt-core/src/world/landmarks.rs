@@ -37,11 +37,11 @@ impl Landmarks {
         let n = state.len();
         let mut dist = vec![[f32::INFINITY; LANDMARKS]; n];
         let mut cells = Vec::new();
-        let mut from = first_landmark(state, w);
+        let masks = step_masks(state, w);
+        let mut from = first_landmark(state, &masks, w);
         let mut d = vec![UNREACHED; n];
         let mut nearest = vec![UNREACHED; n];
         let mut buckets = vec![Vec::new(); RING];
-        let masks = step_masks(state, w);
         for l in 0..LANDMARKS {
             let Some(k) = from else { break };
             cells.push(k);
@@ -100,13 +100,14 @@ fn farthest(d: &[u32]) -> Option<usize> {
 }
 
 /// The cell of the largest 8-connected free region (by the guide's diagonal rule) that comes
-/// first in the padded layout (lowest row, then lowest column).
-fn first_landmark(state: &[u8], w: usize) -> Option<usize> {
-    let n = state.len();
-    let mut label = vec![false; n];
+/// first in the padded layout (lowest row, then lowest column). The regions are those of the
+/// side steps of `masks` alone: a diagonal step passes two free side neighbours.
+fn first_landmark(state: &[u8], masks: &[u8], w: usize) -> Option<usize> {
+    let offsets = offsets(w);
+    let mut label = vec![false; state.len()];
     let mut stack = Vec::new();
     let mut best: Option<(usize, usize)> = None;
-    for s in 0..n {
+    for s in 0..state.len() {
         if state[s] == Raster::BLOCKED || label[s] {
             continue;
         }
@@ -115,10 +116,9 @@ fn first_landmark(state: &[u8], w: usize) -> Option<usize> {
         let mut size = 0;
         while let Some(k) = stack.pop() {
             size += 1;
-            // The regions of the diagonal rule are those of side steps alone: a diagonal step
-            // passes two free side neighbours.
-            for kn in [k + 1, k - 1, k + w, k - w] {
-                if state[kn] != Raster::BLOCKED && !label[kn] {
+            for (i, &o) in offsets.iter().enumerate().take(4) {
+                let kn = k.wrapping_add_signed(o);
+                if masks[k] & (1 << i) != 0 && !label[kn] {
                     label[kn] = true;
                     stack.push(kn);
                 }
