@@ -401,6 +401,10 @@ class FileRecord:
         return float(self._r.get("rho", math.nan))
 
     @property
+    def raw_xy(self) -> np.ndarray:
+        return array(self._r["raw_path"]).ravel()
+
+    @property
     def pruned_xy(self) -> np.ndarray:
         return array(self._r["pruned_path"]).ravel()
 

@@ -23,6 +23,9 @@ _Params = Mapping[str, Any] | None
 
 # --- Scenarios and built worlds
 def set_deadline(seconds: float | None) -> None: ...
+def _file_text(obj: Any) -> str:
+    """Plain values as the compact JSON text Python's ``json.dumps`` writes (for tests)."""
+
 def validate_scenario(scenario: Mapping[str, Any]) -> dict[str, Any]:
     """The scenario validated (start and goal free) and normalised (defaults filled in)."""
 
@@ -83,6 +86,8 @@ class Plan:
         ``corners``."""
     def record(self) -> dict[str, Any]:
         """The whole ``mrrt-result/1`` record."""
+    def record_json(self) -> bytes:
+        """The whole ``mrrt-result/1`` record as the UTF-8 text of its file."""
     @property
     def status(self) -> str: ...
     @property
@@ -101,6 +106,9 @@ class Plan:
     def seed(self) -> int: ...
     @property
     def rho(self) -> float: ...
+    @property
+    def raw_xy(self) -> list[float]:
+        """The tree path, flat: ``[x0, y0, x1, y1, ...]``."""
     @property
     def pruned_xy(self) -> list[float]:
         """The pruned polyline, flat: ``[x0, y0, x1, y1, ...]``."""

@@ -191,6 +191,14 @@ class Result(_Piecewise, RecordFile):
     def __reduce__(self) -> tuple[Any, ...]:
         return (_unpickle_result, (self._record, self._scenario))
 
+    def _json_parts(self) -> list[bytes]:
+        """A result held by the core is written as the core's text of its record, so that a
+        large tree is not converted to Python values and back to be saved; one read from a
+        file is written from its dict."""
+        if isinstance(self._source, FileRecord):
+            return super()._json_parts()
+        return [self._source.record_json()]
+
     def _repr_png_(self) -> bytes | None:
         """The result over its scenario, drawn by :func:`mrrt.plot.png` (``None``, so shown
         as text, when the scenario is not known)."""
@@ -231,7 +239,7 @@ class Result(_Piecewise, RecordFile):
     @functools.cached_property
     def raw_path(self) -> np.ndarray:
         """The tree path, an (n, 2) array."""
-        return _convert.array(self._record["raw_path"])
+        return np.array(self._source.raw_xy, dtype=float).reshape(-1, 2)
 
     @functools.cached_property
     def tree_points(self) -> np.ndarray:

@@ -6,9 +6,12 @@ import json
 
 import pytest
 import yaml
+from hypothesis import given
+from hypothesis import strategies as st
 
 import mrrt
 from conftest import FAST, small_scenario_dict
+from mrrt import _core
 
 
 @pytest.mark.parametrize("suffix", [".json", ".yaml", ".yml"])
@@ -51,6 +54,43 @@ def test_scenario_robot_optional(tmp_path):
     s = mrrt.Scenario.load(path)
     assert s.world_info()["robot_radius"] == 0.2  # a mobile node by default
     assert s.world_info()["min_turn_radius"] == pytest.approx(0.3)  # R_move + R_static
+
+
+_JSON_VALUES = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(min_value=-(2**63), max_value=2**63 - 1)
+    | st.floats(allow_nan=False, allow_infinity=False)
+    | st.floats(allow_nan=False, allow_infinity=False, width=32)
+    | st.text(),
+    lambda inner: st.lists(inner, max_size=6) | st.dictionaries(st.text(), inner, max_size=6),
+    max_leaves=30,
+)
+
+
+@given(_JSON_VALUES)
+def test_the_core_spells_a_file_as_python_does(value):
+    """A result held by the core is saved as the core's text; it must be the very text that
+    Python's json.dumps writes for the same values (numbers as repr spells them, everything
+    outside printable ASCII escaped), so that a file read and saved again is the same bytes."""
+    expected = json.dumps(value, separators=(",", ":"), allow_nan=False, sort_keys=True)
+    assert _core._file_text(value) == expected
+
+
+@pytest.mark.parametrize("x", [1e-5, 1e-4, 7.0526e-5, 1e15, 1e16, 1e22, -0.0, 5e-324, 0.1, 2.0**60])
+def test_the_core_spells_the_numbers_at_the_edges_of_repr(x):
+    assert _core._file_text([x, -x]) == json.dumps([x, -x], separators=(",", ":"))
+
+
+def test_saving_a_plan_keeps_its_tree_in_the_core(tmp_path, small):
+    """Saving (and the command's summary) writes the core's text and reads the tree path by
+    its own getter: the whole record, tree included, never becomes Python values."""
+    r = mrrt.plan(small, planner="mrrt", seed=2, **FAST)
+    r.save(tmp_path / "result.json")
+    assert len(r.raw_path) >= 2 and r.to_json()
+    assert "_record" not in r.__dict__
+    assert json.loads((tmp_path / "result.json").read_text()) == r.to_dict()
+    assert "_record" in r.__dict__
 
 
 def test_result_round_trip(tmp_path, small):

@@ -9,8 +9,9 @@
 //!
 //! One module per concept: `world` (scenarios and built worlds), `plan` (planners, plans),
 //! `postprocess` (prune, tighten, smooth), `simulation` (moving obstacles), `missions`
-//! (sensor networks), `curves` (Dubins curves), `errors` (exceptions and panics) and
-//! `convert` (values both ways).
+//! (sensor networks), `curves` (Dubins curves), `errors` (exceptions and panics),
+//! `convert` (values both ways) and `filetext` (a record's file text, spelled as Python spells
+//! it).
 #![forbid(unsafe_code)]
 
 use pyo3::prelude::*;
@@ -18,6 +19,7 @@ use pyo3::prelude::*;
 mod convert;
 mod curves;
 mod errors;
+mod filetext;
 mod interrupt;
 mod missions;
 mod plan;
@@ -35,5 +37,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     curves::register(m)?;
     simulation::register(m)?;
     interrupt::register(m)?;
+    filetext::register(m)?;
     Ok(())
 }

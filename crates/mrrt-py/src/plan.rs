@@ -9,6 +9,7 @@ use mrrt_core::registry;
 use mrrt_core::PlanResult;
 use mrrt_core::World;
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 
 /// Build ahead what a plan with these parameters would build on its first call.
 pub(crate) fn prepare(
@@ -60,6 +61,16 @@ impl PyPlan {
         guarded("converting a result", || Json::of(&self.result))?.into_py(py)
     }
 
+    /// The whole `mrrt-result/1` record as the text of its file (compact JSON, keys in the
+    /// file's order, spelled as Python's `json.dumps` spells it: `filetext`), written straight
+    /// from the core: a large tree is never turned into Python values and back to be saved.
+    fn record_json<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let text = guarded("converting a result", || {
+            crate::filetext::file_text(&self.result)
+        })?;
+        Ok(PyBytes::new(py, text.as_bytes()))
+    }
+
     /// How the search ended (`exact`, `timeout`, ...).
     #[getter]
     fn status(&self) -> &'static str {
@@ -106,6 +117,16 @@ impl PyPlan {
     #[getter]
     fn rho(&self) -> f64 {
         self.result.rho
+    }
+
+    /// The tree path (before pruning), flat: `[x0, y0, x1, y1, ...]`.
+    #[getter]
+    fn raw_xy(&self) -> Vec<f64> {
+        self.result
+            .raw_path
+            .iter()
+            .flat_map(|p| [p.x, p.y])
+            .collect()
     }
 
     /// The pruned (and tightened) polyline, flat: `[x0, y0, x1, y1, ...]`.
