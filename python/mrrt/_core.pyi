@@ -108,7 +108,7 @@ class Plan:
     def rho(self) -> float: ...
     @property
     def raw_xy(self) -> list[float]:
-        """The tree path, flat: ``[x0, y0, x1, y1, ...]``."""
+        """The path the post-processing started from, flat: ``[x0, y0, x1, y1, ...]``."""
     @property
     def pruned_xy(self) -> list[float]:
         """The pruned polyline, flat: ``[x0, y0, x1, y1, ...]``."""

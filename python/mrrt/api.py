@@ -238,7 +238,8 @@ class Result(_Piecewise, RecordFile):
 
     @functools.cached_property
     def raw_path(self) -> np.ndarray:
-        """The tree path, an (n, 2) array."""
+        """The path the post-processing started from (the tree's, or the guide's way when
+        ``stats["guided"]``), an (n, 2) array."""
         return np.array(self._source.raw_xy, dtype=float).reshape(-1, 2)
 
     @functools.cached_property

@@ -7,7 +7,7 @@ mod common;
 
 use common::{walls_strategy, world_strategy, Lcg};
 use mrrt_core::geometry::{Aabb, Point, Real};
-use mrrt_core::planners::guide::guide_path;
+use mrrt_core::planners::guide::{guide_path, guide_path_refining};
 use mrrt_core::reference::shortest_path;
 use mrrt_core::world::{CellWorld, ObstacleSpec, OccupancyGrid, Scenario, World};
 use proptest::prelude::*;
@@ -95,6 +95,69 @@ fn the_guide_finds_most_ways_through_walls() {
         }
     }
     assert!(ways > 100 && found * 10 >= ways * 9, "{found} of {ways}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    #[test]
+    fn refined_guide_paths_are_free_in_walls_worlds(s in walls_strategy()) {
+        let w = World::new(s.clone()).unwrap();
+        let path = guide_path_refining(w.checker(), s.start, s.goal, None);
+        let exact = shortest_path(w.disks(), s.start, s.goal);
+        if let Some(path) = &path {
+            check_disks(&s, path)?;
+            let len: Real = path.windows(2).map(|p| p[0].dist(p[1])).sum();
+            prop_assert!(len >= exact.length - 1e-6, "{len} < optimum {}", exact.length);
+        }
+        prop_assert!(path.is_none() || exact.ok());
+        // Refining only adds ways: where the coarse raster has one, it is the one taken.
+        if let Some(coarse) = guide_path(w.checker(), s.start, s.goal, None) {
+            prop_assert_eq!(Some(coarse), path);
+        }
+    }
+}
+
+/// A wall of overlapping disks across a 100 m square with one gap 0.5 m wide once grown by
+/// the robot, half a cell of the guide's coarse raster: no cell centre falls in it, so the
+/// coarse raster has no chain; a finer one does, and its way through the gap is free by dense
+/// sampling.
+#[test]
+fn a_gap_narrower_than_a_cell_is_found_on_a_finer_raster() {
+    let obstacles = (0..40)
+        .map(|i| 1.25 + 2.5 * i as Real)
+        .filter(|y| !(67.0..73.0).contains(y))
+        .chain([67.65, 71.75])
+        .map(|y| ObstacleSpec::Circle {
+            center: Point::new(50.0, y),
+            radius: 1.6,
+        })
+        .collect();
+    let s = Scenario {
+        format: mrrt_core::world::SCENARIO_FORMAT.into(),
+        name: None,
+        bounds: [0.0, 0.0, 100.0, 100.0],
+        robot: None,
+        obstacles,
+        static_nodes: None,
+        mobile_nodes: None,
+        moving_obstacles: Vec::new(),
+        grid: None,
+        polygons: None,
+        start: Point::new(10.0, 60.0),
+        goal: Point::new(90.0, 60.0),
+        failures: None,
+        start_yaw: None,
+        goal_yaw: None,
+    };
+    let w = World::new(s.clone()).unwrap();
+    assert!(shortest_path(w.disks(), s.start, s.goal).ok());
+    assert_eq!(guide_path(w.checker(), s.start, s.goal, None), None);
+    let path = guide_path_refining(w.checker(), s.start, s.goal, None).expect("a way");
+    check_disks(&s, &path).unwrap();
+    assert!(path
+        .iter()
+        .any(|p| (p.x - 50.0).abs() < 2.0 && (p.y - 69.7).abs() < 0.3));
 }
 
 /// A random grid of `w × h` cells of side `res` at `origin`, about `fill` of them blocked in

@@ -119,7 +119,7 @@ impl PyPlan {
         self.result.rho
     }
 
-    /// The tree path (before pruning), flat: `[x0, y0, x1, y1, ...]`.
+    /// The path the post-processing started from (the tree's or the guide's), flat: `[x0, y0, x1, y1, ...]`.
     #[getter]
     fn raw_xy(&self) -> Vec<f64> {
         self.result

@@ -154,7 +154,7 @@ pub fn plan_ends(
             found = Some((f, true));
         }
     }
-    let (found, kept_margin) = found.unwrap_or_else(|| {
+    let (mut found, kept_margin) = found.unwrap_or_else(|| {
         // No path keeps the margin (a gap narrower than it): plan without, in what is left
         // of the one time limit.
         let cfg = match margins.search > 0.0 {
@@ -190,13 +190,17 @@ pub fn plan_ends(
             false => vec![(0.0, 0.0)],
         };
         let (mut t_prune, mut t_smooth) = (0.0, 0.0);
-        let mut best: Option<(Real, PathRecord, Real)> = None;
+        let mut best: Option<(Real, PathRecord, Real, Option<Vec<Point>>)> = None;
         for (line_margin, curve_margin) in candidates {
             let t1 = Instant::now();
             // §3.4: greedy deletion, then tightening, in a world the found path is free in.
             let line_world = grown(world, post.clearance + line_margin);
             let line_checker = Counting::new(&*line_world);
-            let pruned = simplify(&line_checker, &found.path, post);
+            let mut pruned = simplify(&line_checker, &found.path, post);
+            let mut way = None;
+            if let Some((raw, alt)) = second_way(cfg, &found, &line_checker, &pruned, t0, post) {
+                (pruned, way) = (alt, Some(raw));
+            }
             checks += line_checker.count();
             let t2 = Instant::now();
             // §3.5: smoothing within R_min, then repair.
@@ -209,13 +213,17 @@ pub fn plan_ends(
             let cost = path_cost(world, &rec, post);
             let better = match &best {
                 None => true,
-                Some((c, b, _)) => (rec.curvature_ok, -cost) > (b.curvature_ok, -*c),
+                Some((c, b, _, _)) => (rec.curvature_ok, -cost) > (b.curvature_ok, -*c),
             };
             if better {
-                best = Some((cost, rec, curve_margin));
+                best = Some((cost, rec, curve_margin, way));
             }
         }
-        let (_, mut path, curve_margin) = best.expect("one candidate at least");
+        let (_, mut path, curve_margin, way) = best.expect("one candidate at least");
+        if let Some(raw) = way {
+            // The guide's way is what was pruned: the record's raw path and flag say so.
+            (found.path, found.guided) = (raw, true);
+        }
         let t3 = Instant::now();
         if ends.has_heading() {
             // The lead-in and lead-out keep the curves' margin where they can, else only the
@@ -635,6 +643,36 @@ fn simplify<C: CornerQueries + ?Sized>(
     p
 }
 
+/// The guide's way, raw and then pruned and tightened, when it is shorter than `pruned` (the
+/// tree's path after the same steps) and M-RRT's guide is on but did not give the tree's path: a path
+/// longer than the straight line by more than [`SECOND_WAY`] may have taken the wrong side of
+/// an obstacle, which tightening cannot leave.
+fn second_way<C: CoverageQueries + CornerQueries + ?Sized>(
+    cfg: &PlannerConfig,
+    found: &SearchOutcome,
+    checker: &C,
+    pruned: &[Point],
+    t0: Instant,
+    post: &PostConfig,
+) -> Option<(Vec<Point>, Vec<Point>)> {
+    let PlannerConfig::Mrrt(c) = cfg else {
+        return None;
+    };
+    let (start, goal) = (*pruned.first()?, *pruned.last()?);
+    let len = crate::path::polyline_length(pruned);
+    if !c.guide || found.guided || len <= start.dist(goal) * (1.0 + SECOND_WAY) {
+        return None;
+    }
+    let deadline = t0 + std::time::Duration::from_secs_f64(c.time_limit);
+    let way = crate::planners::guide::guide_path(checker, start, goal, Some(deadline))?;
+    let alt = simplify(checker, &way, post);
+    (crate::path::polyline_length(&alt) < len - 1e-9).then_some((way, alt))
+}
+
+/// How much longer than the straight line a tree's path may be before the guide's way is
+/// tried beside it ([`second_way`]).
+const SECOND_WAY: Real = 0.02;
+
 /// Smoothing within `r_min` as `post` asks, with repair when on.
 fn smooth_stage<C: CornerQueries + ?Sized>(
     checker: &C,
@@ -681,4 +719,69 @@ pub fn smooth_path(world: &World, path: &[Point], post: &PostConfig) -> Option<P
         post,
         turn_radius(world, post),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Aabb, Disk};
+    use crate::planners::MrrtConfig;
+    use crate::world::DiskWorld;
+
+    /// A wall of disks at x = 50 from y = 10 to the top, with a gap at y in (53, 62); from
+    /// (10, 45) to (90, 45) the way round its lower end is a path in the wrong class, which
+    /// tightening keeps.
+    fn wall() -> (DiskWorld, Vec<Disk>) {
+        let bounds = Aabb::new(Point::new(0.0, 0.0), Point::new(100.0, 100.0));
+        let disks: Vec<Disk> = (0..37)
+            .map(|i| Point::new(50.0, 11.25 + 2.5 * i as Real))
+            .filter(|c| !(53.0..63.0).contains(&c.y))
+            .map(|c| Disk::new(c, 1.6))
+            .collect();
+        (DiskWorld::new(bounds, disks.clone(), 0.0), disks)
+    }
+
+    fn free_by_sampling(disks: &[Disk], path: &[Point]) -> bool {
+        path.windows(2).all(|w| {
+            let n = (w[0].dist(w[1]) / 0.005).ceil().max(1.0) as usize;
+            (0..=n).all(|k| {
+                let q = w[0] + (w[1] - w[0]) * (k as Real / n as Real);
+                disks.iter().all(|d| q.dist(d.center) >= d.radius - 1e-9)
+            })
+        })
+    }
+
+    #[test]
+    fn the_guides_way_replaces_a_tree_path_round_the_wrong_end_of_a_wall() {
+        let (w, disks) = wall();
+        let (s, g) = (Point::new(10.0, 45.0), Point::new(90.0, 45.0));
+        // Without escape, which would find the gap itself here.
+        let post = PostConfig::default();
+        let mut found = SearchOutcome::empty(Status::Exact, s);
+        found.path = vec![s, Point::new(50.0, 5.0), g];
+        assert!(free_by_sampling(&disks, &found.path));
+        let pruned = simplify(&w, &found.path, &post);
+        let cfg = PlannerConfig::Mrrt(MrrtConfig::default());
+        let t0 = Instant::now();
+        let (raw, alt) = second_way(&cfg, &found, &w, &pruned, t0, &post).expect("the gap");
+        let len = crate::path::polyline_length;
+        assert!(
+            len(&alt) < len(&pruned) - 10.0,
+            "{} {}",
+            len(&alt),
+            len(&pruned)
+        );
+        assert_eq!((raw[0], alt[0], *alt.last().unwrap()), (s, s, g));
+        assert!(free_by_sampling(&disks, &raw) && free_by_sampling(&disks, &alt));
+        assert!(alt
+            .iter()
+            .any(|p| (p.x - 50.0).abs() < 3.0 && (52.0..62.0).contains(&p.y)));
+        // Not for the paper's procedure, a path the guide gave, or one near the straight line.
+        let paper = PlannerConfig::Mrrt(MrrtConfig::paper());
+        assert!(second_way(&paper, &found, &w, &pruned, t0, &post).is_none());
+        found.guided = true;
+        assert!(second_way(&cfg, &found, &w, &pruned, t0, &post).is_none());
+        found.guided = false;
+        assert!(second_way(&cfg, &found, &w, &alt, t0, &post).is_none());
+    }
 }

@@ -276,7 +276,7 @@ pub struct PlanResult {
     pub start_yaw: Option<Real>,
     /// The heading asked for at the goal, radians.
     pub goal_yaw: Option<Real>,
-    /// The tree path.
+    /// The path the post-processing started from: the tree's, or the guide's way when `stats.guided`.
     pub raw_path: Vec<Point>,
     /// The path after greedy deletion (and tightening, when on), smoothed: its polyline is the
     /// record's `pruned_path`.

@@ -36,16 +36,62 @@ pub fn guide_path<C: CoverageQueries + ?Sized>(
     deadline: Option<Instant>,
 ) -> Option<Vec<Point>> {
     let raster = raster_of(checker)?;
-    let from = entry(checker, &raster, start)?;
-    let to = entry(checker, &raster, goal)?;
-    let chain = astar(
+    through(
+        checker,
         &raster,
-        from,
-        to,
         Some(raster.landmarks()),
+        start,
+        goal,
         deadline,
-        |a, b| checker.segment_free(a, b),
-    )?;
+    )
+}
+
+/// As [`guide_path`], and when that finds no free way, through rasters two and then four times
+/// finer (while `deadline` allows): a gap narrower than a cell may hold no cell centre, so that
+/// a coarse raster closes it. The finer rasters are built for the call and searched with the
+/// octile heuristic alone; this is for a plan that would otherwise widen its corridor round
+/// after round, not for every plan.
+pub fn guide_path_refining<C: CoverageQueries + ?Sized>(
+    checker: &C,
+    start: Point,
+    goal: Point,
+    deadline: Option<Instant>,
+) -> Option<Vec<Point>> {
+    if let Some(path) = guide_path(checker, start, goal, deadline) {
+        return Some(path);
+    }
+    let mut last = raster_of(checker).map(|r| (r.nx, r.ny));
+    for k in [2, 4] {
+        if deadline.is_some_and(|d| Instant::now() > d) {
+            return None;
+        }
+        let raster = checker.guide_raster(GUIDE_CELLS * k)?;
+        // A grid world's raster may already be at its own cells' resolution.
+        if last == Some((raster.nx, raster.ny)) {
+            continue;
+        }
+        last = Some((raster.nx, raster.ny));
+        if let Some(path) = through(checker, &raster, None, start, goal, deadline) {
+            return Some(path);
+        }
+    }
+    None
+}
+
+/// The guide's way from `start` to `goal` through `raster` (see [`guide_path`]).
+fn through<C: CoverageQueries + ?Sized>(
+    checker: &C,
+    raster: &Raster,
+    landmarks: Option<&Landmarks>,
+    start: Point,
+    goal: Point,
+    deadline: Option<Instant>,
+) -> Option<Vec<Point>> {
+    let from = entry(checker, raster, start)?;
+    let to = entry(checker, raster, goal)?;
+    let chain = astar(raster, from, to, landmarks, deadline, |a, b| {
+        checker.segment_free(a, b)
+    })?;
     let mut path = vec![start];
     let mut last_dir = None;
     for w in chain.windows(2) {

@@ -5,7 +5,7 @@
 
 use super::bidirectional::BiTrees;
 use super::extend::{Budget, Grow, Grown, Growth, OneTree};
-use super::guide::guide_path;
+use super::guide::{guide_path, guide_path_refining};
 use super::tree::Tree;
 use super::{settled, SearchOutcome, Status};
 use crate::geometry::{clip_segment, Aabb, Point, Real};
@@ -43,7 +43,7 @@ declare_config! {
         bidirectional: bool = true, unit "", range [0, 1];
         /// Try the straight segment start–goal before growing a tree.
         try_direct: bool = true, unit "", range [0, 1];
-        /// Take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly; see docs/algorithm.md) when the first round finds no path, or before any round on a grid map; the rounds go on if it finds none.
+        /// Take the first connection from a coarse raster of the free space (A* through its cells, then checked exactly, refining the raster twice if it finds no way; see docs/algorithm.md) when the first round finds no path, or before any round on a grid map, and try its way beside a tree path that stays more than 2 % longer than the straight line; the rounds go on if it finds none.
         guide: bool = true, unit "", range [0, 1];
         /// Iterations (samples) in all rounds before giving up with status timeout.
         max_iterations: u64 = 200_000, unit "", range [1, 1e12];
@@ -135,7 +135,12 @@ impl Mrrt {
         // The guide before any round where the world asks for it (a map of walls and rooms).
         let mut guide = c.guide;
         if guide && checker.guide_first() {
-            if let Some(path) = guide_path(checker, start, goal, Some(deadline)) {
+            // A search that may fail (in a world grown by a margin) does not refine the raster.
+            let way = match self.optional {
+                true => guide_path(checker, start, goal, Some(deadline)),
+                false => guide_path_refining(checker, start, goal, Some(deadline)),
+            };
+            if let Some(path) = way {
                 return SearchOutcome {
                     path,
                     guided: true,
@@ -168,7 +173,7 @@ impl Mrrt {
             match trees.grow_round(checker, rng, &mut budget, n, &mut sample, &admit) {
                 // The guide, once: the way round the obstacles that blocked the corridor.
                 Grown::RoundOver if guide && round_widths.len() == 1 => {
-                    match guide_path(checker, start, goal, Some(deadline)) {
+                    match guide_path_refining(checker, start, goal, Some(deadline)) {
                         Some(path) => {
                             guided = true;
                             break Grown::Met(path);
