@@ -1,3 +1,11 @@
+//! M-RRT's default plan over the exact optimum (`visibility`) on built-in families, world by
+//! world: the length ratio's median, p95 and worst (with its seed), the median plan time in
+//! ms (the first plan on each world, so the guide's raster is built in it), and every seed
+//! whose ratio passes 1.05, to look at.
+//!
+//! `cargo run --release -p mrrt-core --example tail_scan nested,dense400 200 0` (the
+//! families, N seeds, the first seed).
+
 use mrrt_core::registry;
 use mrrt_core::scenarios::Builtin;
 use mrrt_core::World;

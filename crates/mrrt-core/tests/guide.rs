@@ -160,6 +160,52 @@ fn a_gap_narrower_than_a_cell_is_found_on_a_finer_raster() {
         .any(|p| (p.x - 50.0).abs() < 2.0 && (p.y - 69.7).abs() < 0.3));
 }
 
+/// Two large disks 0.4 m apart in a wall across a 100 m square, no cell centre of the coarse
+/// raster between them: the cell across the gap gets a free point of its own, and the coarse
+/// raster's way goes through the gap, free by dense sampling.
+#[test]
+fn a_gap_between_two_disks_is_open_on_the_coarse_raster() {
+    let mut obstacles = vec![(50.0, 40.05, 10.0), (50.0, 60.45, 10.0)];
+    obstacles.extend((0..12).map(|i| (50.0, 1.25 + 2.5 * i as Real, 1.6)));
+    obstacles.extend((0..12).map(|i| (50.0, 98.75 - 2.5 * i as Real, 1.6)));
+    let s = Scenario {
+        format: mrrt_core::world::SCENARIO_FORMAT.into(),
+        name: None,
+        bounds: [0.0, 0.0, 100.0, 100.0],
+        robot: Some(mrrt_core::world::RobotSpec {
+            radius: 0.0,
+            speed: None,
+            max_angular_speed: None,
+            min_turn_radius: None,
+        }),
+        obstacles: obstacles
+            .into_iter()
+            .map(|(x, y, r)| ObstacleSpec::Circle {
+                center: Point::new(x, y),
+                radius: r,
+            })
+            .collect(),
+        static_nodes: None,
+        mobile_nodes: None,
+        moving_obstacles: Vec::new(),
+        grid: None,
+        polygons: None,
+        start: Point::new(10.0, 50.0),
+        goal: Point::new(90.0, 50.0),
+        failures: None,
+        start_yaw: None,
+        goal_yaw: None,
+    };
+    let w = World::new(s.clone()).unwrap();
+    let exact = shortest_path(w.disks(), s.start, s.goal);
+    assert!(exact.ok() && exact.length < 81.0, "{}", exact.length);
+    let path = guide_path(w.checker(), s.start, s.goal, None).expect("the gap");
+    check_disks(&s, &path).unwrap();
+    assert!(path
+        .iter()
+        .any(|p| (p.x - 50.0).abs() < 1.0 && (50.05..50.45).contains(&p.y)));
+}
+
 /// A random grid of `w × h` cells of side `res` at `origin`, about `fill` of them blocked in
 /// clumps (random rectangles).
 fn random_grid(rng: &mut Lcg, w: usize, h: usize, res: Real, fill: Real) -> OccupancyGrid {

@@ -94,15 +94,21 @@ fn through<C: CoverageQueries + ?Sized>(
     })?;
     let mut path = vec![start];
     let mut last_dir = None;
-    for w in chain.windows(2) {
+    // A cell with a point of its own, and its neighbours in the chain, are kept: the steps to
+    // and from it are the ones checked.
+    let own = |c: Option<&(usize, usize)>| c.is_some_and(|&(i, j)| raster.has_point(i, j));
+    for (k, w) in chain.windows(2).enumerate() {
         let dir = (w[1].0 as i64 - w[0].0 as i64, w[1].1 as i64 - w[0].1 as i64);
-        if last_dir != Some(dir) {
-            path.push(raster.centre(w[0].0, w[0].1));
+        let keep = own(Some(&w[0]))
+            || own(Some(&w[1]))
+            || own(k.checked_sub(1).and_then(|p| chain.get(p)));
+        if last_dir != Some(dir) || keep {
+            path.push(raster.point(w[0].0, w[0].1));
             last_dir = Some(dir);
         }
     }
     let end = chain.last().expect("a chain holds its first cell");
-    path.push(raster.centre(end.0, end.1));
+    path.push(raster.point(end.0, end.1));
     path.push(goal);
     path.dedup();
     path.windows(2)
@@ -130,14 +136,14 @@ fn entry<C: CoverageQueries + ?Sized>(
         for di in -2i64..=2 {
             let (x, y) = (i as i64 + di, j as i64 + dj);
             if x >= 0 && y >= 0 && !raster.is_blocked(x as usize, y as usize) {
-                let c = raster.centre(x as usize, y as usize);
+                let c = raster.point(x as usize, y as usize);
                 near.push((c.dist(p), x as usize, y as usize));
             }
         }
     }
     near.sort_by(|a, b| a.0.total_cmp(&b.0));
     near.into_iter()
-        .find(|&(_, x, y)| checker.segment_free(p, raster.centre(x, y)))
+        .find(|&(_, x, y)| checker.segment_free(p, raster.point(x, y)))
         .map(|(_, x, y)| (x, y))
 }
 
@@ -339,8 +345,8 @@ fn checked(
     k: usize,
     kn: usize,
 ) -> bool {
-    let centre = |k: usize| r.centre(k % w - 1, k / w - 1);
-    step_free(centre(k), centre(kn))
+    let point = |k: usize| r.point(k % w - 1, k / w - 1);
+    step_free(point(k), point(kn))
 }
 
 #[cfg(test)]

@@ -505,6 +505,85 @@ impl DiskWorld {
         }
     }
 
+    /// Give a free point to each blocked cell of `r` that lies across a gap narrower than a
+    /// cell ([`Raster::set_point`]): the cell's centre is in exactly one disk, within a cell of
+    /// its boundary, and the ray from that disk's centre through the cell's centre leaves it
+    /// and meets another disk within a cell; the point is the middle of the free stretch of the
+    /// ray between the two, when it lies in the cell, in the bounds and in no disk. Disk by
+    /// disk: only the neighbours within a cell of a disk can make a gap at it or hold a
+    /// point near it.
+    fn open_narrow_gaps(&self, r: &mut Raster) {
+        let cell = r.cell;
+        let mut near: Vec<u32> = Vec::new();
+        for (h, d) in self.disks.iter().enumerate() {
+            let reach = d.radius + cell;
+            near.clear();
+            let bx = Aabb::new(d.center, d.center).inflate(reach);
+            let _ = self.grid.visit_box(&bx, |id| {
+                let o = &self.disks[id as usize];
+                if id as usize != h && d.center.dist(o.center) < reach + o.radius {
+                    near.push(id);
+                }
+                ControlFlow::Continue(())
+            });
+            if near.is_empty() {
+                continue;
+            }
+            near.sort_unstable();
+            near.dedup();
+            let inner = (d.radius - cell).max(0.0);
+            let (i0, i1) = r.cells_across(d.center.x - d.radius, d.center.x + d.radius, true);
+            let (j0, j1) = r.cells_across(d.center.y - d.radius, d.center.y + d.radius, false);
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    let c = r.centre(i, j);
+                    let depth = c.dist(d.center);
+                    if depth >= d.radius || depth < inner || r.has_point(i, j) {
+                        continue;
+                    }
+                    if !self.bounds.contains(c) || !r.is_blocked(i, j) {
+                        continue;
+                    }
+                    let holds = |id: &u32, q: Point| {
+                        let o = &self.disks[*id as usize];
+                        q.dist(o.center) <= o.radius
+                    };
+                    if near.iter().any(|id| holds(id, c)) {
+                        continue;
+                    }
+                    let Some(dir) = (c - d.center).normalized() else {
+                        continue;
+                    };
+                    // Where the ray from d's centre along dir first enters another disk.
+                    let mut far = reach;
+                    for &id in &near {
+                        let o = &self.disks[id as usize];
+                        let v = o.center - d.center;
+                        let along = v.dot(dir);
+                        let across2 = v.dot(v) - along * along;
+                        let r2 = o.radius * o.radius;
+                        if across2 < r2 {
+                            let t = along - (r2 - across2).sqrt();
+                            if t > d.radius {
+                                far = far.min(t);
+                            }
+                        }
+                    }
+                    if far >= reach {
+                        continue;
+                    }
+                    let p = d.center + dir * (0.5 * (d.radius + far));
+                    if !near.iter().any(|id| holds(id, p))
+                        && self.bounds.contains(p)
+                        && r.cell_of(p) == Some((i, j))
+                    {
+                        r.set_point(i, j, p);
+                    }
+                }
+            }
+        }
+    }
+
     /// The smaller of `best` and the distance from `p` to the nearest disk boundary.
     fn nearest_disk(&self, p: Point, mut best: Real) -> Real {
         self.grid.visit_rings(p, |ids, reach| {
@@ -533,6 +612,7 @@ impl CoverageQueries for DiskWorld {
         let build = || {
             let mut r = Raster::over(self.bounds, cells);
             self.block_raster(&mut r);
+            self.open_narrow_gaps(&mut r);
             // The search's padded states, built with the raster rather than in a plan.
             r.padded();
             std::sync::Arc::new(r)

@@ -5,6 +5,10 @@
 //! a tight cell is checked exactly, and every path is checked again at the end (which also
 //! catches the rare obstacle in the middle of a diagonal step between open cells).
 //!
+//! A blocked cell may be given a free point that stands for it instead of its centre (a disk
+//! world does so across gaps narrower than a cell): it is then tight, and the guide checks
+//! every step to or from it between the points.
+//!
 //! A world made of boxes (a grid's cells) may also mark cells *clear*: a cell whose square
 //! meets no obstacle and keeps farther than the growth less half a cell from every one. A step
 //! between two clear cells, or a diagonal step across four, is then free without a check: it
@@ -33,6 +37,9 @@ pub struct Raster {
     state: Vec<u8>,
     /// Per cell, whether it is clear (see the module doc); empty when the raster claims none.
     clear: Vec<bool>,
+    /// Per cell, a free point that stands for the cell instead of its centre (NaN where none;
+    /// empty when no cell has one): see [`Raster::set_point`].
+    points: Vec<Point>,
     /// The states with a blocked border one cell wide, built on first need ([`Raster::padded`]).
     padded: std::sync::OnceLock<Vec<u8>>,
     /// The guide's landmarks, built on request ([`Raster::landmarks`]).
@@ -45,6 +52,12 @@ impl PartialEq for Raster {
             == (o.origin, o.cell, o.nx, o.ny, o.pad)
             && self.state == o.state
             && self.clear == o.clear
+            && self.points.len() == o.points.len()
+            && self
+                .points
+                .iter()
+                .zip(&o.points)
+                .all(|(a, b)| (a.x.is_nan() && b.x.is_nan()) || a == b)
     }
 }
 
@@ -64,6 +77,7 @@ impl Raster {
             pad,
             state: vec![OPEN; nx * ny],
             clear: Vec::new(),
+            points: Vec::new(),
             padded: std::sync::OnceLock::new(),
             landmarks: std::sync::OnceLock::new(),
         };
@@ -89,6 +103,49 @@ impl Raster {
             self.origin.x + (i as Real + 0.5) * self.cell,
             self.origin.y + (j as Real + 0.5) * self.cell,
         )
+    }
+
+    /// The point that stands for cell `(i, j)` in a chain: the free point set for it
+    /// ([`Raster::set_point`]), else its centre.
+    pub fn point(&self, i: usize, j: usize) -> Point {
+        match self.points.get(j * self.nx + i) {
+            Some(p) if !p.x.is_nan() => *p,
+            _ => self.centre(i, j),
+        }
+    }
+
+    /// Whether cell `(i, j)` has a point of its own ([`Raster::set_point`]).
+    pub fn has_point(&self, i: usize, j: usize) -> bool {
+        i < self.nx
+            && j < self.ny
+            && self
+                .points
+                .get(j * self.nx + i)
+                .is_some_and(|p| !p.x.is_nan())
+    }
+
+    /// Let the free point `p`, inside blocked cell `(i, j)`, stand for it: the cell becomes
+    /// tight, so that every step to or from it is checked exactly between the points. A gap
+    /// narrower than a cell between two obstacles holds no centre, but may hold such a point.
+    pub fn set_point(&mut self, i: usize, j: usize, p: Point) {
+        if i < self.nx && j < self.ny {
+            if self.points.is_empty() {
+                self.points = vec![Point::new(Real::NAN, Real::NAN); self.nx * self.ny];
+            }
+            self.padded.take();
+            self.landmarks.take();
+            self.points[j * self.nx + i] = p;
+            self.state[j * self.nx + i] = TIGHT;
+        }
+    }
+
+    /// The columns (`along_x`) or rows whose centres lie in `[lo, hi]`, as a range.
+    pub(crate) fn cells_across(&self, lo: Real, hi: Real, along_x: bool) -> (usize, usize) {
+        let r = match along_x {
+            true => self.span(lo, hi, self.origin.x, self.nx),
+            false => self.span(lo, hi, self.origin.y, self.ny),
+        };
+        (r.start, r.end)
     }
 
     /// The cell that holds `p`, if it lies over the raster.
