@@ -190,7 +190,9 @@ def main(argv: list[str]) -> int:
         line += f" (worst seeds {[s for _, s in sorted(worst, reverse=True)[:3]]});"
         line += f" first plan {1e3 * np.median(times):.2f} ms"
         if with_ompl:
-            runs = ompl_native.run_batch(worlds, "RRTConnect", seeds=[0, 1, 2], simplify=True)
+            runs = ompl_native.run_batch(
+                worlds, "RRTConnect", seeds=[0, 1, 2], time_limit=1.0, simplify=True
+            )
             by_world: dict[int, list[float]] = {}
             for r in runs:
                 by_world.setdefault(r["problem"], []).append(
