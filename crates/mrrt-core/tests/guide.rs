@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{walls_strategy, world_strategy, Lcg};
+use common::{disk_scenario, walls_strategy, world_strategy, Lcg};
 use mrrt_core::geometry::{Aabb, Point, Real};
 use mrrt_core::planners::guide::{guide_path, guide_path_refining};
 use mrrt_core::reference::shortest_path;
@@ -66,15 +66,20 @@ proptest! {
     #[test]
     fn guide_paths_are_free_in_walls_worlds(s in walls_strategy()) {
         let w = World::new(s.clone()).unwrap();
-        let path = guide_path(w.checker(), s.start, s.goal, None);
+        let coarse = guide_path(w.checker(), s.start, s.goal, None);
+        let refined = guide_path_refining(w.checker(), s.start, s.goal, None);
         let exact = shortest_path(w.disks(), s.start, s.goal);
-        if let Some(path) = &path {
+        for path in [&coarse, &refined].into_iter().flatten() {
             check_disks(&s, path)?;
             // Never better than the exact optimum (it is a free path).
             let len: Real = path.windows(2).map(|p| p[0].dist(p[1])).sum();
             prop_assert!(len >= exact.length - 1e-6, "{len} < optimum {}", exact.length);
         }
-        prop_assert!(path.is_none() || exact.ok());
+        prop_assert!(refined.is_none() || exact.ok());
+        // Refining only adds ways: where the coarse raster has one, it is the one taken.
+        if coarse.is_some() {
+            prop_assert_eq!(coarse, refined);
+        }
     }
 }
 
@@ -97,59 +102,19 @@ fn the_guide_finds_most_ways_through_walls() {
     assert!(ways > 100 && found * 10 >= ways * 9, "{found} of {ways}");
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
-
-    #[test]
-    fn refined_guide_paths_are_free_in_walls_worlds(s in walls_strategy()) {
-        let w = World::new(s.clone()).unwrap();
-        let path = guide_path_refining(w.checker(), s.start, s.goal, None);
-        let exact = shortest_path(w.disks(), s.start, s.goal);
-        if let Some(path) = &path {
-            check_disks(&s, path)?;
-            let len: Real = path.windows(2).map(|p| p[0].dist(p[1])).sum();
-            prop_assert!(len >= exact.length - 1e-6, "{len} < optimum {}", exact.length);
-        }
-        prop_assert!(path.is_none() || exact.ok());
-        // Refining only adds ways: where the coarse raster has one, it is the one taken.
-        if let Some(coarse) = guide_path(w.checker(), s.start, s.goal, None) {
-            prop_assert_eq!(Some(coarse), path);
-        }
-    }
-}
-
 /// A wall of overlapping disks across a 100 m square with one gap 0.5 m wide once grown by
 /// the robot, half a cell of the guide's coarse raster: no cell centre falls in it, so the
 /// coarse raster has no chain; a finer one does, and its way through the gap is free by dense
 /// sampling.
 #[test]
 fn a_gap_narrower_than_a_cell_is_found_on_a_finer_raster() {
-    let obstacles = (0..40)
+    let obstacles: Vec<(Real, Real, Real)> = (0..40)
         .map(|i| 1.25 + 2.5 * i as Real)
         .filter(|y| !(67.0..73.0).contains(y))
         .chain([67.65, 71.75])
-        .map(|y| ObstacleSpec::Circle {
-            center: Point::new(50.0, y),
-            radius: 1.6,
-        })
+        .map(|y| (50.0, y, 1.6))
         .collect();
-    let s = Scenario {
-        format: mrrt_core::world::SCENARIO_FORMAT.into(),
-        name: None,
-        bounds: [0.0, 0.0, 100.0, 100.0],
-        robot: None,
-        obstacles,
-        static_nodes: None,
-        mobile_nodes: None,
-        moving_obstacles: Vec::new(),
-        grid: None,
-        polygons: None,
-        start: Point::new(10.0, 60.0),
-        goal: Point::new(90.0, 60.0),
-        failures: None,
-        start_yaw: None,
-        goal_yaw: None,
-    };
+    let s = disk_scenario(100.0, 100.0, None, &obstacles, (10.0, 60.0), (90.0, 60.0));
     let w = World::new(s.clone()).unwrap();
     assert!(shortest_path(w.disks(), s.start, s.goal).ok());
     assert_eq!(guide_path(w.checker(), s.start, s.goal, None), None);
@@ -168,34 +133,14 @@ fn a_gap_between_two_disks_is_open_on_the_coarse_raster() {
     let mut obstacles = vec![(50.0, 40.05, 10.0), (50.0, 60.45, 10.0)];
     obstacles.extend((0..12).map(|i| (50.0, 1.25 + 2.5 * i as Real, 1.6)));
     obstacles.extend((0..12).map(|i| (50.0, 98.75 - 2.5 * i as Real, 1.6)));
-    let s = Scenario {
-        format: mrrt_core::world::SCENARIO_FORMAT.into(),
-        name: None,
-        bounds: [0.0, 0.0, 100.0, 100.0],
-        robot: Some(mrrt_core::world::RobotSpec {
-            radius: 0.0,
-            speed: None,
-            max_angular_speed: None,
-            min_turn_radius: None,
-        }),
-        obstacles: obstacles
-            .into_iter()
-            .map(|(x, y, r)| ObstacleSpec::Circle {
-                center: Point::new(x, y),
-                radius: r,
-            })
-            .collect(),
-        static_nodes: None,
-        mobile_nodes: None,
-        moving_obstacles: Vec::new(),
-        grid: None,
-        polygons: None,
-        start: Point::new(10.0, 50.0),
-        goal: Point::new(90.0, 50.0),
-        failures: None,
-        start_yaw: None,
-        goal_yaw: None,
-    };
+    let s = disk_scenario(
+        100.0,
+        100.0,
+        Some(0.0),
+        &obstacles,
+        (10.0, 50.0),
+        (90.0, 50.0),
+    );
     let w = World::new(s.clone()).unwrap();
     let exact = shortest_path(w.disks(), s.start, s.goal);
     assert!(exact.ok() && exact.length < 81.0, "{}", exact.length);

@@ -40,6 +40,11 @@ pub(crate) fn plan(
     Ok(PyPlan { result })
 }
 
+/// Points flat: `[x0, y0, x1, y1, ...]`.
+fn flat(points: &[mrrt_core::geometry::Point]) -> Vec<f64> {
+    points.iter().flat_map(|p| [p.x, p.y]).collect()
+}
+
 /// One finished plan, held by the core.
 #[pyclass(frozen, module = "mrrt._core", name = "Plan")]
 pub(crate) struct PyPlan {
@@ -119,25 +124,17 @@ impl PyPlan {
         self.result.rho
     }
 
-    /// The path the post-processing started from (the tree's or the guide's), flat: `[x0, y0, x1, y1, ...]`.
+    /// The path the post-processing started from (the tree's or the guide's), flat:
+    /// `[x0, y0, x1, y1, ...]`.
     #[getter]
     fn raw_xy(&self) -> Vec<f64> {
-        self.result
-            .raw_path
-            .iter()
-            .flat_map(|p| [p.x, p.y])
-            .collect()
+        flat(&self.result.raw_path)
     }
 
     /// The pruned (and tightened) polyline, flat: `[x0, y0, x1, y1, ...]`.
     #[getter]
     fn pruned_xy(&self) -> Vec<f64> {
-        self.result
-            .path
-            .polyline
-            .iter()
-            .flat_map(|p| [p.x, p.y])
-            .collect()
+        flat(&self.result.path.polyline)
     }
 
     /// The smoothed path's pieces, flat: their kinds (`line`, `quad_bezier`, `arc`), all their

@@ -644,9 +644,9 @@ fn simplify<C: CornerQueries + ?Sized>(
 }
 
 /// The guide's way, raw and then pruned and tightened, when it is shorter than `pruned` (the
-/// tree's path after the same steps) and M-RRT's guide is on but did not give the tree's path: a path
-/// longer than the straight line by more than [`SECOND_WAY`] may have taken the wrong side of
-/// an obstacle, which tightening cannot leave.
+/// tree's path after the same steps) and M-RRT's guide is on but did not give the tree's
+/// path: a path longer than the straight line by more than [`SECOND_WAY`] may have taken the
+/// wrong side of an obstacle, which tightening cannot leave.
 fn second_way<C: CoverageQueries + CornerQueries + ?Sized>(
     cfg: &PlannerConfig,
     found: &SearchOutcome,

@@ -5,15 +5,16 @@
 //! grown obstacles and tight near them. A* over its free cells (8-connected, a diagonal step
 //! only between two free side neighbours; as heuristic the larger of the octile distance and
 //! the bound of the raster's landmarks, [`Landmarks`], built on the raster's first search and
-//! kept with it) finds the shortest chain of cell centres from the cell of the start to the
-//! cell of the goal; a step to or from a tight cell is taken only when the world finds the
+//! kept with it) finds the shortest chain of cells from the cell of the start to the cell of
+//! the goal, each cell standing as its centre or as a free point of its own
+//! ([`Raster::point`]); a step to or from a tight cell is taken only when the world finds the
 //! segment free, or without asking when the raster marks every cell it runs through clear (a
 //! grid's raster: see [`Raster`]). Runs of steps in one direction become one segment, and every
-//! segment of the polyline start, centres, goal is then checked exactly by the world: the
-//! raster only chooses the way round the obstacles (the homotopy class), and the path is free
-//! by the same queries as every other path. A chain through the raster is within 8 % of the shortest path at the raster's
-//! resolution, so the class it takes is the shortest one or one nearly as short; greedy
-//! deletion and tightening then pull it straight as they do a tree's path.
+//! segment of the polyline start, cells, goal is then checked exactly by the world: the raster
+//! only chooses the way round the obstacles (the homotopy class), and the path is free by the
+//! same queries as every other path. A chain through the raster is within 8 % of the shortest
+//! path at the raster's resolution, so the class it takes is the shortest one or one nearly as
+//! short; greedy deletion and tightening then pull it straight as they do a tree's path.
 
 use crate::geometry::Point;
 use crate::world::{CoverageQueries, Landmarks, Raster};
@@ -57,10 +58,12 @@ pub fn guide_path_refining<C: CoverageQueries + ?Sized>(
     goal: Point,
     deadline: Option<Instant>,
 ) -> Option<Vec<Point>> {
-    if let Some(path) = guide_path(checker, start, goal, deadline) {
+    let coarse = raster_of(checker)?;
+    let landmarks = Some(coarse.landmarks());
+    if let Some(path) = through(checker, &coarse, landmarks, start, goal, deadline) {
         return Some(path);
     }
-    let mut last = raster_of(checker).map(|r| (r.nx, r.ny));
+    let mut last = Some((coarse.nx, coarse.ny));
     for k in [2, 4] {
         if deadline.is_some_and(|d| Instant::now() > d) {
             return None;
@@ -96,12 +99,10 @@ fn through<C: CoverageQueries + ?Sized>(
     let mut last_dir = None;
     // A cell with a point of its own, and its neighbours in the chain, are kept: the steps to
     // and from it are the ones checked.
-    let own = |c: Option<&(usize, usize)>| c.is_some_and(|&(i, j)| raster.has_point(i, j));
+    let own: Vec<bool> = chain.iter().map(|&(i, j)| raster.has_point(i, j)).collect();
     for (k, w) in chain.windows(2).enumerate() {
         let dir = (w[1].0 as i64 - w[0].0 as i64, w[1].1 as i64 - w[0].1 as i64);
-        let keep = own(Some(&w[0]))
-            || own(Some(&w[1]))
-            || own(k.checked_sub(1).and_then(|p| chain.get(p)));
+        let keep = own[k] || own[k + 1] || (k > 0 && own[k - 1]);
         if last_dir != Some(dir) || keep {
             path.push(raster.point(w[0].0, w[0].1));
             last_dir = Some(dir);
@@ -372,6 +373,14 @@ mod tests {
         assert!(path.iter().any(|p| p.y > 66.0), "{path:?}");
     }
 
+    /// The cells of `r` that are not blocked, row by row.
+    fn free_cells(r: &Raster) -> Vec<(usize, usize)> {
+        (0..r.ny)
+            .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
+            .filter(|&(i, j)| !r.is_blocked(i, j))
+            .collect()
+    }
+
     /// A `w` x `h` grid of cells of a random side, each blocked with a random probability
     /// between 0.05 and `fill`, grown by a random radius of up to `radius` cells.
     fn random_cells(
@@ -406,10 +415,7 @@ mod tests {
             let cells = if n % 3 == 0 { 4 } else { GUIDE_CELLS };
             let claimed = world.guide_raster(cells).expect("a grid has a raster");
             let plain = claimed.without_claims();
-            let free: Vec<(usize, usize)> = (0..claimed.ny)
-                .flat_map(|j| (0..claimed.nx).map(move |i| (i, j)))
-                .filter(|&(i, j)| !claimed.is_blocked(i, j))
-                .collect();
+            let free = free_cells(&claimed);
             if free.len() < 2 {
                 continue;
             }
@@ -473,10 +479,7 @@ mod tests {
                 Box::new(DiskWorld::new(bounds, disks, rng.range(0.0, 1.0)))
             };
             let r = world.guide_raster(GUIDE_CELLS).expect("a raster");
-            let free: Vec<(usize, usize)> = (0..r.ny)
-                .flat_map(|j| (0..r.nx).map(move |i| (i, j)))
-                .filter(|&(i, j)| !r.is_blocked(i, j))
-                .collect();
+            let free = free_cells(&r);
             if free.len() < 2 {
                 continue;
             }

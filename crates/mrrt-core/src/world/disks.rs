@@ -532,10 +532,10 @@ impl DiskWorld {
             near.sort_unstable();
             near.dedup();
             let inner = (d.radius - cell).max(0.0);
-            let (i0, i1) = r.cells_across(d.center.x - d.radius, d.center.x + d.radius, true);
-            let (j0, j1) = r.cells_across(d.center.y - d.radius, d.center.y + d.radius, false);
-            for j in j0..j1 {
-                for i in i0..i1 {
+            let cols = r.cells_across(d.center.x - d.radius, d.center.x + d.radius, true);
+            let rows = r.cells_across(d.center.y - d.radius, d.center.y + d.radius, false);
+            for j in rows {
+                for i in cols.clone() {
                     let c = r.centre(i, j);
                     let depth = c.dist(d.center);
                     if depth >= d.radius || depth < inner || r.has_point(i, j) {

@@ -37,9 +37,9 @@ pub struct Raster {
     state: Vec<u8>,
     /// Per cell, whether it is clear (see the module doc); empty when the raster claims none.
     clear: Vec<bool>,
-    /// Per cell, a free point that stands for the cell instead of its centre (NaN where none;
-    /// empty when no cell has one): see [`Raster::set_point`].
-    points: Vec<Point>,
+    /// Per cell, a free point that stands for the cell instead of its centre; empty when no
+    /// cell has one (see [`Raster::set_point`]).
+    points: Vec<Option<Point>>,
     /// The states with a blocked border one cell wide, built on first need ([`Raster::padded`]).
     padded: std::sync::OnceLock<Vec<u8>>,
     /// The guide's landmarks, built on request ([`Raster::landmarks`]).
@@ -52,12 +52,7 @@ impl PartialEq for Raster {
             == (o.origin, o.cell, o.nx, o.ny, o.pad)
             && self.state == o.state
             && self.clear == o.clear
-            && self.points.len() == o.points.len()
-            && self
-                .points
-                .iter()
-                .zip(&o.points)
-                .all(|(a, b)| (a.x.is_nan() && b.x.is_nan()) || a == b)
+            && self.points == o.points
     }
 }
 
@@ -109,19 +104,14 @@ impl Raster {
     /// ([`Raster::set_point`]), else its centre.
     pub fn point(&self, i: usize, j: usize) -> Point {
         match self.points.get(j * self.nx + i) {
-            Some(p) if !p.x.is_nan() => *p,
+            Some(Some(p)) => *p,
             _ => self.centre(i, j),
         }
     }
 
     /// Whether cell `(i, j)` has a point of its own ([`Raster::set_point`]).
     pub fn has_point(&self, i: usize, j: usize) -> bool {
-        i < self.nx
-            && j < self.ny
-            && self
-                .points
-                .get(j * self.nx + i)
-                .is_some_and(|p| !p.x.is_nan())
+        i < self.nx && j < self.ny && matches!(self.points.get(j * self.nx + i), Some(Some(_)))
     }
 
     /// Let the free point `p`, inside blocked cell `(i, j)`, stand for it: the cell becomes
@@ -130,22 +120,21 @@ impl Raster {
     pub fn set_point(&mut self, i: usize, j: usize, p: Point) {
         if i < self.nx && j < self.ny {
             if self.points.is_empty() {
-                self.points = vec![Point::new(Real::NAN, Real::NAN); self.nx * self.ny];
+                self.points = vec![None; self.nx * self.ny];
             }
             self.padded.take();
             self.landmarks.take();
-            self.points[j * self.nx + i] = p;
+            self.points[j * self.nx + i] = Some(p);
             self.state[j * self.nx + i] = TIGHT;
         }
     }
 
-    /// The columns (`along_x`) or rows whose centres lie in `[lo, hi]`, as a range.
-    pub(crate) fn cells_across(&self, lo: Real, hi: Real, along_x: bool) -> (usize, usize) {
-        let r = match along_x {
+    /// The columns (`along_x`) or rows whose centres lie in `[lo, hi]`.
+    pub(crate) fn cells_across(&self, lo: Real, hi: Real, along_x: bool) -> std::ops::Range<usize> {
+        match along_x {
             true => self.span(lo, hi, self.origin.x, self.nx),
             false => self.span(lo, hi, self.origin.y, self.ny),
-        };
-        (r.start, r.end)
+        }
     }
 
     /// The cell that holds `p`, if it lies over the raster.

@@ -67,6 +67,46 @@ pub fn check_path(
     Ok(())
 }
 
+/// A scenario of disks `(x, y, radius)` on `[0, w] x [0, h]` from `start` to `goal`, with a
+/// robot of radius `robot` (`None`: the default mobile node) and nothing else.
+pub fn disk_scenario(
+    w: Real,
+    h: Real,
+    robot: Option<Real>,
+    disks: &[(Real, Real, Real)],
+    start: (Real, Real),
+    goal: (Real, Real),
+) -> Scenario {
+    Scenario {
+        format: SCENARIO_FORMAT.into(),
+        name: None,
+        bounds: [0.0, 0.0, w, h],
+        robot: robot.map(|radius| RobotSpec {
+            radius,
+            speed: None,
+            max_angular_speed: None,
+            min_turn_radius: None,
+        }),
+        obstacles: disks
+            .iter()
+            .map(|&(x, y, r)| ObstacleSpec::Circle {
+                center: Point::new(x, y),
+                radius: r,
+            })
+            .collect(),
+        static_nodes: None,
+        mobile_nodes: None,
+        moving_obstacles: Vec::new(),
+        grid: None,
+        polygons: None,
+        start: Point::new(start.0, start.1),
+        goal: Point::new(goal.0, goal.1),
+        failures: None,
+        start_yaw: None,
+        goal_yaw: None,
+    }
+}
+
 /// Random worlds of 0-40 disks on 60 x 40 m, a robot radius up to 0.4 m, start and goal
 /// anywhere free (worlds where either is blocked are filtered out).
 pub fn world_strategy() -> impl Strategy<Value = Scenario> {
@@ -80,34 +120,9 @@ pub fn world_strategy() -> impl Strategy<Value = Scenario> {
         0.0..0.4f64,
     )
         .prop_filter_map("start or goal blocked", |(disks, sx, sy, gx, gy, rr)| {
-            let s = Scenario {
-                format: SCENARIO_FORMAT.into(),
-                name: None,
-                bounds: [0.0, 0.0, 60.0, 40.0],
-                robot: Some(RobotSpec {
-                    radius: rr,
-                    speed: None,
-                    max_angular_speed: None,
-                    min_turn_radius: None,
-                }),
-                obstacles: disks
-                    .into_iter()
-                    .map(|(x, y, r)| ObstacleSpec::Circle {
-                        center: Point::new(x, y),
-                        radius: r,
-                    })
-                    .collect(),
-                static_nodes: None,
-                mobile_nodes: None,
-                moving_obstacles: Vec::new(),
-                grid: None,
-                polygons: None,
-                start: Point::new(1.0 + sx * 58.0, 1.0 + sy * 38.0),
-                goal: Point::new(1.0 + gx * 58.0, 1.0 + gy * 38.0),
-                failures: None,
-                start_yaw: None,
-                goal_yaw: None,
-            };
+            let start = (1.0 + sx * 58.0, 1.0 + sy * 38.0);
+            let goal = (1.0 + gx * 58.0, 1.0 + gy * 38.0);
+            let s = disk_scenario(60.0, 40.0, Some(rr), &disks, start, goal);
             World::new(s.clone()).ok().map(|_| s)
         })
 }
@@ -144,40 +159,14 @@ pub fn walls_strategy() -> impl Strategy<Value = Scenario> {
                         .iter()
                         .any(|&(c, w)| (y - 60.0 * c).abs() < w / 2.0 + r);
                     if !open {
-                        obstacles.push(ObstacleSpec::Circle {
-                            center: Point::new(x0 + (t - 30.0) * dx, y),
-                            radius: *r,
-                        });
+                        obstacles.push((x0 + (t - 30.0) * dx, y, *r));
                     }
                     t += 1.6 * r;
                 }
             }
-            obstacles.extend(posts.iter().map(|&(x, y, r)| ObstacleSpec::Circle {
-                center: Point::new(x, y),
-                radius: r,
-            }));
-            let s = Scenario {
-                format: SCENARIO_FORMAT.into(),
-                name: None,
-                bounds: [0.0, 0.0, 100.0, 60.0],
-                robot: Some(RobotSpec {
-                    radius: 0.2,
-                    speed: None,
-                    max_angular_speed: None,
-                    min_turn_radius: None,
-                }),
-                obstacles,
-                static_nodes: None,
-                mobile_nodes: None,
-                moving_obstacles: Vec::new(),
-                grid: None,
-                polygons: None,
-                start: Point::new(3.0, 60.0 * sy),
-                goal: Point::new(97.0, 60.0 * gy),
-                failures: None,
-                start_yaw: None,
-                goal_yaw: None,
-            };
+            obstacles.extend(posts.iter().copied());
+            let (start, goal) = ((3.0, 60.0 * sy), (97.0, 60.0 * gy));
+            let s = disk_scenario(100.0, 60.0, Some(0.2), &obstacles, start, goal);
             World::new(s.clone()).ok().map(|_| s)
         })
 }
