@@ -92,6 +92,13 @@ def test_mrrt_meets_both_headings(d: dict[str, Any], seed: int) -> None:
     if r.status == "no_path":
         assert r.to_dict()["reason"].split(":")[0] in ("start yaw", "goal yaw")
         return
+    if r.status == "timeout":
+        # Only where every way squeezes through a gap of no width (disks that touch): the
+        # exact planner finds no way for a robot 5 mm wider.
+        wider = {**d, "start": d["start"][:2], "goal": d["goal"][:2]}
+        wider["robot"] = {"radius": d["robot"]["radius"] + 0.005}
+        assert not mrrt.plan(wider, planner="visibility").ok
+        return
     assert r.status == "exact"
     _verify(r, d)
     assert r.curvature_ok
