@@ -102,16 +102,16 @@ fn the_guide_finds_most_ways_through_walls() {
     assert!(ways > 100 && found * 10 >= ways * 9, "{found} of {ways}");
 }
 
-/// A wall of overlapping disks across a 100 m square with one gap 0.5 m wide once grown by
-/// the robot, half a cell of the guide's coarse raster: no cell centre falls in it, so the
-/// coarse raster has no chain; a finer one does, and its way through the gap is free by dense
+/// A wall of overlapping disks across a 100 m square, open only by a band 0.25 m wide along
+/// the top edge once grown by the robot, between rows of the guide's coarse raster: no cell
+/// centre falls in it (and a gap against the bounds gets no point of its own), so the coarse
+/// raster has no chain; a finer one does, and its way through the band is free by dense
 /// sampling.
 #[test]
 fn a_gap_narrower_than_a_cell_is_found_on_a_finer_raster() {
-    let obstacles: Vec<(Real, Real, Real)> = (0..40)
+    let obstacles: Vec<(Real, Real, Real)> = (0..39)
         .map(|i| 1.25 + 2.5 * i as Real)
-        .filter(|y| !(67.0..73.0).contains(y))
-        .chain([67.65, 71.75])
+        .chain([97.75])
         .map(|y| (50.0, y, 1.6))
         .collect();
     let s = disk_scenario(100.0, 100.0, None, &obstacles, (10.0, 60.0), (90.0, 60.0));
@@ -122,7 +122,7 @@ fn a_gap_narrower_than_a_cell_is_found_on_a_finer_raster() {
     check_disks(&s, &path).unwrap();
     assert!(path
         .iter()
-        .any(|p| (p.x - 50.0).abs() < 2.0 && (p.y - 69.7).abs() < 0.3));
+        .any(|p| (p.x - 50.0).abs() < 2.0 && (99.55..99.8).contains(&p.y)));
 }
 
 /// Two large disks 0.4 m apart in a wall across a 100 m square, no cell centre of the coarse
@@ -149,6 +149,52 @@ fn a_gap_between_two_disks_is_open_on_the_coarse_raster() {
     assert!(path
         .iter()
         .any(|p| (p.x - 50.0).abs() < 1.0 && (50.05..50.45).contains(&p.y)));
+}
+
+/// A wall of small disks through the middle of the map at `angle` to the x axis, with a gap
+/// `gap` wide between two large disks at its middle: the only way from one side to the other.
+fn tilted_gap(angle: Real, gap: Real) -> Scenario {
+    let (c, dir) = (Point::new(50.0, 50.0), Point::new(angle.cos(), angle.sin()));
+    let big = 6.0;
+    let at = |t: Real| c + dir * t;
+    let mut disks = vec![];
+    for side in [-1.0, 1.0] {
+        let p = at(side * (big + gap / 2.0));
+        disks.push((p.x, p.y, big));
+        // Small disks on to past the bounds, overlapping one another and the large disk.
+        let mut t = big * 2.0 + gap / 2.0 - 0.5;
+        while t < 80.0 {
+            let p = at(side * t);
+            disks.push((p.x, p.y, 1.6));
+            t += 2.5;
+        }
+    }
+    let n = dir.perp() * 30.0;
+    let (s, g) = (c + n + dir * 8.0, c - n - dir * 5.0);
+    disk_scenario(100.0, 100.0, Some(0.0), &disks, (s.x, s.y), (g.x, g.y))
+}
+
+#[test]
+fn a_gap_narrower_than_a_cell_is_found_at_any_angle() {
+    // Where the gap runs diagonally across the cells, its cells touch only at corners, each
+    // with two blocked side neighbours; where it holds a free centre, that centre may be too
+    // near a disk for the steps on either side of it.
+    for k in 0..24 {
+        let angle = k as Real * std::f64::consts::PI / 24.0;
+        for gap in [0.08, 0.3] {
+            let s = tilted_gap(angle, gap);
+            let w = World::new(s.clone()).unwrap();
+            let exact = shortest_path(w.disks(), s.start, s.goal);
+            assert!(exact.ok(), "angle {angle}, gap {gap}");
+            let path = guide_path(w.checker(), s.start, s.goal, None);
+            let path = path.unwrap_or_else(|| panic!("angle {angle}, gap {gap}: no way"));
+            check_disks(&s, &path).unwrap();
+            assert!(
+                path.iter().any(|p| p.dist(Point::new(50.0, 50.0)) < 1.0),
+                "angle {angle}, gap {gap}: {path:?}"
+            );
+        }
+    }
 }
 
 /// A random grid of `w × h` cells of side `res` at `origin`, about `fill` of them blocked in

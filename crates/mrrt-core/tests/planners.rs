@@ -400,9 +400,10 @@ proptest! {
         prop_assert_eq!(&on.path.pieces, &again.path.pieces);
         let off = registry::plan(&world, "mrrt", seed, &params(json!({"escape": false}))).unwrap();
         prop_assert_eq!(on.status, off.status);
-        // A repaired polyline may be longer: feasibility of the turns comes first.
+        // A repaired polyline may be longer: feasibility of the turns comes first. Two ways
+        // tightened to the same shortest path differ by rounding (a tree's, a guide's).
         if on.ok() && !on.path.repair.needed && !off.path.repair.needed {
-            prop_assert!(length(&on.path.polyline) <= length(&off.path.polyline) + 1e-9);
+            prop_assert!(length(&on.path.polyline) <= length(&off.path.polyline) + 1e-7);
         }
     }
 }

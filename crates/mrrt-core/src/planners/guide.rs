@@ -3,7 +3,8 @@
 //!
 //! The world gives a raster ([`CoverageQueries::guide_raster`]) whose cells are blocked in the
 //! grown obstacles and tight near them. A* over its free cells (8-connected, a diagonal step
-//! only between two free side neighbours; as heuristic the larger of the octile distance and
+//! between two free side neighbours, or past a blocked one from or to a tight cell; as
+//! heuristic the larger of the octile distance and
 //! the bound of the raster's landmarks, [`Landmarks`], built on the raster's first search and
 //! kept with it) finds the shortest chain of cells from the cell of the start to the cell of
 //! the goal, each cell standing as its centre or as a free point of its own
@@ -303,10 +304,15 @@ fn search(
             let mut sure = clear_k && clear(kn);
             if ex != 0 {
                 let (e0, e1) = (k.wrapping_add_signed(ex), k.wrapping_add_signed(ey));
-                if !(free(e0) && free(e1)) {
+                if free(e0) && free(e1) {
+                    sure = sure && clear(e0) && clear(e1);
+                } else if tight_k || tight(kn) {
+                    // Past a blocked side neighbour only by a step the world checks: the
+                    // cells of a narrow channel running diagonally touch at corners only.
+                    sure = false;
+                } else {
                     continue;
                 }
-                sure = sure && clear(e0) && clear(e1);
             }
             let gn = gk + step;
             if gn >= g_of(nodes, kn)
@@ -437,8 +443,9 @@ mod tests {
             }
         }
         assert!(chains > 100, "{chains}");
+        // A diagonal past a blocked side cell is checked with or without claims.
         assert!(
-            with * 4 < without,
+            with * 2 < without,
             "{with} checks with claims, {without} without"
         );
     }

@@ -505,13 +505,16 @@ impl DiskWorld {
         }
     }
 
-    /// Give a free point to each blocked cell of `r` that lies across a gap narrower than a
-    /// cell ([`Raster::set_point`]): the cell's centre is in exactly one disk, within a cell of
-    /// its boundary, and the ray from that disk's centre through the cell's centre leaves it
-    /// and meets another disk within a cell; the point is the middle of the free stretch of the
-    /// ray between the two, when it lies in the cell, in the bounds and in no disk. Disk by
-    /// disk: only the neighbours within a cell of a disk can make a gap at it or hold a
-    /// point near it.
+    /// Give a free point to the cells of `r` that lie across a gap narrower than a cell
+    /// ([`Raster::set_point`]). For each disk and each cell whose centre is within a cell of
+    /// the disk's boundary (inside it and in no other disk, or outside every disk): when the
+    /// ray from the disk's centre through the cell's centre meets another disk within a cell
+    /// of the boundary, the middle of the free stretch of the ray between the two (when it is
+    /// in the bounds and in no disk) stands for the cell it lies in, if that cell is blocked or
+    /// tight and has no point yet. A free centre in such a gap may lie too near one rim for the
+    /// steps on either side of it, and a gap along a cell border has its middle in the
+    /// neighbouring cell. Disk by disk: only the neighbours within a cell of a disk can make a
+    /// gap at it or hold a point near it.
     fn open_narrow_gaps(&self, r: &mut Raster) {
         let cell = r.cell;
         let mut near: Vec<u32> = Vec::new();
@@ -532,16 +535,19 @@ impl DiskWorld {
             near.sort_unstable();
             near.dedup();
             let inner = (d.radius - cell).max(0.0);
-            let cols = r.cells_across(d.center.x - d.radius, d.center.x + d.radius, true);
-            let rows = r.cells_across(d.center.y - d.radius, d.center.y + d.radius, false);
+            let cols = r.cells_across(d.center.x - reach, d.center.x + reach, true);
+            let rows = r.cells_across(d.center.y - reach, d.center.y + reach, false);
             for j in rows {
                 for i in cols.clone() {
                     let c = r.centre(i, j);
                     let depth = c.dist(d.center);
-                    if depth >= d.radius || depth < inner || r.has_point(i, j) {
+                    if depth >= reach || depth < inner || r.has_point(i, j) {
                         continue;
                     }
-                    if !self.bounds.contains(c) || !r.is_blocked(i, j) {
+                    // Inside d, the cell is blocked by d alone; outside, it is free (every
+                    // disk that could hold its centre is near d).
+                    let inside = depth < d.radius;
+                    if !self.bounds.contains(c) || r.is_blocked(i, j) != inside {
                         continue;
                     }
                     let holds = |id: &u32, q: Point| {
@@ -569,15 +575,19 @@ impl DiskWorld {
                             }
                         }
                     }
-                    if far >= reach {
+                    if far >= reach || far <= depth {
                         continue;
                     }
                     let p = d.center + dir * (0.5 * (d.radius + far));
-                    if !near.iter().any(|id| holds(id, p))
-                        && self.bounds.contains(p)
-                        && r.cell_of(p) == Some((i, j))
-                    {
-                        r.set_point(i, j, p);
+                    if near.iter().any(|id| holds(id, p)) || !self.bounds.contains(p) {
+                        continue;
+                    }
+                    // A gap along a cell border has its middle in the neighbouring cell: the
+                    // point stands for the cell it lies in.
+                    if let Some((pi, pj)) = r.cell_of(p) {
+                        if !r.has_point(pi, pj) && (r.is_blocked(pi, pj) || r.is_tight(pi, pj)) {
+                            r.set_point(pi, pj, p);
+                        }
                     }
                 }
             }

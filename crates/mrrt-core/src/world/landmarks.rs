@@ -3,7 +3,8 @@
 //! heuristic of Goldberg and Harrelson) rather than the octile distance alone.
 //!
 //! The distances are those of the raster's 8-connected free cells with the guide's diagonal
-//! rule (a diagonal step only between two free side neighbours) and no other test: the guide
+//! rule (a diagonal step between two free side neighbours, or past a blocked one from or to a
+//! tight cell) and no other test: the guide
 //! takes a subset of those steps (a step by a tight cell may be refused), so a distance here is
 //! never longer than the guide's, and for landmark `l`, `|d(l, goal) - d(l, n)|` is a
 //! consistent lower bound on the guide's distance from `n` to the goal (the triangle
@@ -101,7 +102,8 @@ fn farthest(d: &[u32]) -> Option<usize> {
 
 /// The cell of the largest 8-connected free region (by the guide's diagonal rule) that comes
 /// first in the padded layout (lowest row, then lowest column). The regions are those of the
-/// side steps of `masks` alone: a diagonal step passes two free side neighbours.
+/// side steps of `masks` alone, which a diagonal between tight cells past blocked side cells
+/// may split: it only places the first landmark.
 fn first_landmark(state: &[u8], masks: &[u8], w: usize) -> Option<usize> {
     let offsets = offsets(w);
     let mut label = vec![false; state.len()];
@@ -132,17 +134,19 @@ fn first_landmark(state: &[u8], masks: &[u8], w: usize) -> Option<usize> {
 }
 
 /// Per padded cell, a bit for each of its eight steps that the guide's rule allows (bit `i`
-/// for [`offsets`]`[i]`): to a free cell, a diagonal only between two free side neighbours.
+/// for [`offsets`]`[i]`): to a free cell, a diagonal between two free side neighbours or, from
+/// or to a tight cell, past a blocked one.
 /// Blocked cells allow none.
 fn step_masks(state: &[u8], w: usize) -> Vec<u8> {
     let free = |k: usize| state[k] != Raster::BLOCKED;
+    let tight = |k: usize| state[k] & Raster::TIGHT != 0;
     // A free cell is never on the blocked border, so its neighbours' indices are in range.
     let mask = |k: usize| {
         if !free(k) {
             return 0;
         }
         let (e, wv, nn, s) = (free(k + 1), free(k - 1), free(k + w), free(k - w));
-        let diag = |kn: usize, a: bool, b: bool| a && b && free(kn);
+        let diag = |kn: usize, a: bool, b: bool| (a && b || tight(k) || tight(kn)) && free(kn);
         e as u8
             | (wv as u8) << 1
             | (nn as u8) << 2
@@ -230,7 +234,9 @@ mod tests {
             ] {
                 let (a, b) = (i + di, j + dj);
                 let diagonal = di != 0 && dj != 0;
-                if !free(a, b) || (diagonal && !(free(i + di, j) && free(i, j + dj))) {
+                let tight =
+                    r.is_tight(i as usize, j as usize) || r.is_tight(a as usize, b as usize);
+                if !free(a, b) || (diagonal && !(free(i + di, j) && free(i, j + dj) || tight)) {
                     continue;
                 }
                 let step = if diagonal {

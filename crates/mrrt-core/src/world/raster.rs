@@ -114,9 +114,10 @@ impl Raster {
         i < self.nx && j < self.ny && matches!(self.points.get(j * self.nx + i), Some(Some(_)))
     }
 
-    /// Let the free point `p`, inside blocked cell `(i, j)`, stand for it: the cell becomes
-    /// tight, so that every step to or from it is checked exactly between the points. A gap
-    /// narrower than a cell between two obstacles holds no centre, but may hold such a point.
+    /// Let the free point `p`, inside cell `(i, j)`, stand for it instead of its centre: the
+    /// cell becomes tight, so that every step to or from it is checked exactly between the
+    /// points. A gap narrower than a cell between two obstacles may hold no centre (or only
+    /// one too near a rim), but may hold such a point.
     pub fn set_point(&mut self, i: usize, j: usize, p: Point) {
         if i < self.nx && j < self.ny {
             if self.points.is_empty() {
