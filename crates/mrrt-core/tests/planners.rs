@@ -381,7 +381,9 @@ proptest! {
 
     /// M-RRT's default pipeline on walls worlds, where the escape from the search's homotopy
     /// class rebuilds much of the path: every path is free by the linear scan, the same seed
-    /// gives the same path bit for bit, and escaping never lengthens the polyline.
+    /// gives the same path bit for bit, and escaping never lengthens the polyline (with no
+    /// room to turn, so that one polyline is simplified: with it, whether the polyline is
+    /// pulled tight against the obstacles depends on how much the escaped one turns).
     #[test]
     fn mrrt_default_on_walls_is_free_deterministic_and_no_longer_for_escaping(
         s in common::walls_strategy(),
@@ -398,12 +400,54 @@ proptest! {
         };
         prop_assert_eq!(bits(&on), bits(&again));
         prop_assert_eq!(&on.path.pieces, &again.path.pieces);
-        let off = registry::plan(&world, "mrrt", seed, &params(json!({"escape": false}))).unwrap();
+        let on = registry::plan(&world, "mrrt", seed, &params(json!({"turn_margin": 0.0}))).unwrap();
+        let off = registry::plan(&world, "mrrt", seed, &params(json!({"escape": false, "turn_margin": 0.0}))).unwrap();
         prop_assert_eq!(on.status, off.status);
         // A repaired polyline may be longer: feasibility of the turns comes first. Two ways
         // tightened to the same shortest path differ by rounding (a tree's, a guide's).
         if on.ok() && !on.path.repair.needed && !off.path.repair.needed {
             prop_assert!(length(&on.path.polyline) <= length(&off.path.polyline) + 1e-7);
         }
+    }
+}
+
+/// Three walls from alternate sides, their disks' rims bending less tightly than R_min: the
+/// way turns round every end, and M-RRT's default plan, which keeps room to turn while it
+/// searches and prunes, ends pulled tight round the ends, within 0.3 % of the exact optimum
+/// and nearer the disks than that room.
+#[test]
+fn mrrt_default_pulls_its_path_tight_round_wall_ends() {
+    let mut disks = vec![];
+    for (x, y0, y1) in [(20.0, -1.0, 22.0), (40.0, 8.0, 31.0), (60.0, -1.0, 22.0)] {
+        let n = ((y1 - y0) / 0.8) as usize;
+        disks.extend((0..=n).map(|k| (x, y0 + (y1 - y0) * k as Real / n as Real, 1.0)));
+    }
+    let s = common::disk_scenario(80.0, 30.0, Some(0.2), &disks, (5.0, 5.0), (75.0, 5.0));
+    let world = World::new(s.clone()).unwrap();
+    let exact = mrrt_core::reference::shortest_path(world.disks(), s.start, s.goal);
+    assert!(exact.ok());
+    let turn = params(json!({"min_turn_radius": 0.5}));
+    for seed in 0..10 {
+        let r = registry::plan(&world, "mrrt", seed, &turn).unwrap();
+        check_result(&s, &r).unwrap();
+        assert!(r.path.curvature_ok, "seed {seed}");
+        assert!(
+            r.path.length < exact.length * 1.003,
+            "seed {seed}: {} against {}",
+            r.path.length,
+            exact.length
+        );
+        // The room to turn is 0.25 R_min = 0.125 m.
+        let nearest = r
+            .path
+            .polyline
+            .windows(2)
+            .flat_map(|w| {
+                inflated(&s)
+                    .into_iter()
+                    .map(move |(c, rad)| Segment::new(w[0], w[1]).dist_to_point(c) - rad)
+            })
+            .fold(Real::INFINITY, Real::min);
+        assert!(nearest < 0.05, "seed {seed}: {nearest}");
     }
 }

@@ -92,6 +92,9 @@ fn grown(world: &World, margin: Real) -> Held<'_> {
 struct Margins {
     search: Real,
     candidates: Vec<(Real, Real)>,
+    /// Whether the last candidate tightens the one before it against the obstacles
+    /// themselves (no margin) rather than pruning the search's path again.
+    pull_tight: bool,
 }
 
 impl Margins {
@@ -99,7 +102,7 @@ impl Margins {
         let cap = |m: Real| plan_margin(base, ends.start, ends.goal, m);
         let turn = post.turn_margin * r_min;
         let prefer = post.preferred_clearance;
-        let candidates = if prefer > 0.0 {
+        let mut candidates: Vec<(Real, Real)> = if prefer > 0.0 {
             [1.0, 0.5, 0.0]
                 .iter()
                 .map(|k| (cap(k * prefer + turn), cap(k * prefer)))
@@ -107,9 +110,17 @@ impl Margins {
         } else {
             vec![(cap(turn), 0.0)]
         };
+        // The room to turn is for the smoothing: where the curves fit without it (an
+        // obstacle's rim bends no tighter than R_min), the polyline pulled tight against the
+        // obstacles is shorter, and the better of the two is kept.
+        let pull_tight = post.tighten && candidates.last().is_some_and(|&(line, _)| line > 0.0);
+        if pull_tight {
+            candidates.push((0.0, 0.0));
+        }
         Margins {
             search: cap(prefer + turn),
             candidates,
+            pull_tight,
         }
     }
 }
@@ -185,22 +196,40 @@ pub fn plan_ends(
             }
         }
     } else if found.status == Status::Exact {
-        let candidates = match kept_margin {
-            true => margins.candidates.clone(),
-            false => vec![(0.0, 0.0)],
+        let (candidates, pull_tight) = match kept_margin {
+            true => (margins.candidates.clone(), margins.pull_tight),
+            false => (vec![(0.0, 0.0)], false),
         };
         let (mut t_prune, mut t_smooth) = (0.0, 0.0);
         let mut best: Option<(Real, PathRecord, Real, Option<Vec<Point>>)> = None;
-        for (line_margin, curve_margin) in candidates {
+        let mut previous: Option<(Vec<Point>, Option<Vec<Point>>)> = None;
+        let last = candidates.len() - 1;
+        let mut previous_margin = 0.0;
+        for (i, (line_margin, curve_margin)) in candidates.into_iter().enumerate() {
             let t1 = Instant::now();
             // §3.4: greedy deletion, then tightening, in a world the found path is free in.
             let line_world = grown(world, post.clearance + line_margin);
             let line_checker = Counting::new(&*line_world);
-            let mut pruned = simplify(&line_checker, &found.path, post);
-            let mut way = None;
-            if let Some((raw, alt)) = second_way(cfg, &found, &line_checker, &pruned, t0, post) {
-                (pruned, way) = (alt, Some(raw));
-            }
+            let (pruned, way) = match previous.take() {
+                // Free in a world grown further, so free in this one: simplified again, it
+                // is pulled against the obstacles.
+                Some((p, way)) if pull_tight && i == last => {
+                    let gain = pull_tight_gain(&p, previous_margin);
+                    if gain <= PULL_TIGHT * crate::path::polyline_length(&p) {
+                        break;
+                    }
+                    (simplify(&line_checker, &p, post), way)
+                }
+                _ => {
+                    let pruned = simplify(&line_checker, &found.path, post);
+                    match second_way(cfg, &found, &line_checker, &pruned, t0, post) {
+                        Some((raw, alt)) => (alt, Some(raw)),
+                        None => (pruned, None),
+                    }
+                }
+            };
+            previous = Some((pruned.clone(), way.clone()));
+            previous_margin = line_margin;
             checks += line_checker.count();
             let t2 = Instant::now();
             // §3.5: smoothing within R_min, then repair.
@@ -668,6 +697,24 @@ fn second_way<C: CoverageQueries + CornerQueries + ?Sized>(
     let alt = simplify(checker, &way, post);
     (crate::path::polyline_length(&alt) < len - 1e-9).then_some((way, alt))
 }
+
+/// What pulling `path`, tight against obstacles grown by `margin`, against the obstacles
+/// themselves would save at most where it wraps round them: the margin times the path's
+/// total turn (a path offset by `margin` round a convex obstacle is longer by that).
+fn pull_tight_gain(path: &[Point], margin: Real) -> Real {
+    let turn: Real = path
+        .windows(3)
+        .filter_map(|w| {
+            let (a, b) = ((w[1] - w[0]).normalized()?, (w[2] - w[1]).normalized()?);
+            Some(a.cross(b).atan2(a.dot(b)).abs())
+        })
+        .sum();
+    margin * turn
+}
+
+/// The least saving, as a share of the polyline's length, that [`pull_tight_gain`]
+/// must promise before a plan pulls its polyline tight against the obstacles.
+const PULL_TIGHT: Real = 0.002;
 
 /// How much longer than the straight line a tree's path may be before the guide's way is
 /// tried beside it ([`second_way`]).
