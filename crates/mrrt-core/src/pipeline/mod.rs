@@ -92,8 +92,9 @@ fn grown(world: &World, margin: Real) -> Held<'_> {
 struct Margins {
     search: Real,
     candidates: Vec<(Real, Real)>,
-    /// Whether the last candidate tightens the one before it against the obstacles
-    /// themselves (no margin) rather than pruning the search's path again.
+    /// Whether the last candidate simplifies the polyline of the one before it again against
+    /// the obstacles themselves (no margin), when [`pull_tight_gain`] promises enough, rather
+    /// than the search's path.
     pull_tight: bool,
 }
 
