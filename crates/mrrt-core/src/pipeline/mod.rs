@@ -203,9 +203,10 @@ pub fn plan_ends(
         };
         let (mut t_prune, mut t_smooth) = (0.0, 0.0);
         let mut best: Option<(Real, PathRecord, Real, Option<Vec<Point>>)> = None;
-        let mut previous: Option<(Vec<Point>, Option<Vec<Point>>)> = None;
+        // The polyline, guide's way and line margin of the candidate before the pull-tight
+        // one, kept only for it.
+        let mut previous: Option<(Vec<Point>, Option<Vec<Point>>, Real)> = None;
         let last = candidates.len() - 1;
-        let mut previous_margin = 0.0;
         for (i, (line_margin, curve_margin)) in candidates.into_iter().enumerate() {
             let t1 = Instant::now();
             // §3.4: greedy deletion, then tightening, in a world the found path is free in.
@@ -214,14 +215,14 @@ pub fn plan_ends(
             let (pruned, way) = match previous.take() {
                 // Free in a world grown further, so free in this one: simplified again, it
                 // is pulled against the obstacles.
-                Some((p, way)) if pull_tight && i == last => {
-                    let gain = pull_tight_gain(&p, previous_margin);
+                Some((p, way, margin)) => {
+                    let gain = pull_tight_gain(&p, margin);
                     if gain <= PULL_TIGHT * crate::path::polyline_length(&p) {
                         break;
                     }
                     (simplify(&line_checker, &p, post), way)
                 }
-                _ => {
+                None => {
                     let pruned = simplify(&line_checker, &found.path, post);
                     match second_way(cfg, &found, &line_checker, &pruned, t0, post) {
                         Some((raw, alt)) => (alt, Some(raw)),
@@ -229,8 +230,9 @@ pub fn plan_ends(
                     }
                 }
             };
-            previous = Some((pruned.clone(), way.clone()));
-            previous_margin = line_margin;
+            if pull_tight && i + 1 == last {
+                previous = Some((pruned.clone(), way.clone(), line_margin));
+            }
             checks += line_checker.count();
             let t2 = Instant::now();
             // §3.5: smoothing within R_min, then repair.
